@@ -1,0 +1,31 @@
+cmake_minimum_required(VERSION 3.25)
+project(nicobench VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Benchmark suite rebuilding SOM+ESN phase recognition on a simulated NICO")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+option(NICOBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(NICOBENCH_BUILD_BENCHMARKS "Build the Google Benchmark binaries in bench/micro" ON)
+set(NICOBENCH_ARCH "x86-64-v3" CACHE STRING
+    "-march value for our targets (fixed, not 'native', so results do not depend on the host)")
+option(NICOBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(NicobenchDependencies)
+include(NicobenchHelpers)
+
+if(NICOBENCH_BUILD_TESTS)
+  enable_testing()
+endif()
+
+add_subdirectory(core)
+add_subdirectory(datasets)
+add_subdirectory(sim)
+add_subdirectory(bench)
+if(NICOBENCH_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,38 @@
+#include <iostream>
+
+#include "bench/cli/subcommand.h"
+
+namespace nicobench::cli {
+
+const std::vector<SubcommandEntry>& Subcommands() {
+  static const std::vector<SubcommandEntry> entries = {
+      {"generate", "simulate trials of the 7 actions and write the HDF5 dataset", nullptr, 4},
+      {"features", "correlation, Ward clustering and feature selection on a dataset", nullptr, 5},
+      {"som", "train the arm and hand Self-Organising Maps", nullptr, 6},
+      {"esn", "train and evaluate the Echo State Network phase recognisers", nullptr, 7},
+      {"snapshot", "render offscreen EGL snapshots of logged trial frames", nullptr, 9},
+      {"bench", "time every stage at 1 and 2 threads and report speed-ups", nullptr, 8},
+      {"compare", "compare results.json with a baseline; exit 1 on a regression", nullptr, 8},
+      {"reproduce", "run the whole paper end to end and write results and report", nullptr, 8},
+  };
+  return entries;
+}
+
+void AddSubcommands(CLI::App& app, CommandContext& context) {
+  for (const SubcommandEntry& entry : Subcommands()) {
+    if (entry.add != nullptr) {
+      entry.add(app, context);
+      continue;
+    }
+    CLI::App* sub = app.add_subcommand(entry.name, std::string(entry.summary) + " (not built yet)");
+    sub->allow_extras();
+    const std::string name = entry.name;
+    const int issue = entry.issue;
+    sub->callback([name, issue, &context] {
+      std::cerr << "nicobench " << name << ": not built yet (issue " << issue << ")\n";
+      context.exit_code = 2;
+    });
+  }
+}
+
+}  // namespace nicobench::cli

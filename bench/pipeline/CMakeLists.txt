@@ -1,0 +1,1 @@
+# bench/pipeline: the stages tied together for 'reproduce' and 'bench'.

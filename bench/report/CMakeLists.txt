@@ -1,0 +1,1 @@
+# bench/report: results.json, report.md and the figures (Cairo PNG).

@@ -1,0 +1,1 @@
+# core/features: sources are listed here with target_sources(nicobench_core PRIVATE ...).

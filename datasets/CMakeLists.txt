@@ -1,0 +1,1 @@
+# nicobench::datasets - the 108-column schema and the HDF5 dataset reader and writer.

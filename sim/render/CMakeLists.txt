@@ -1,0 +1,1 @@
+# sim/render: headless EGL + OpenGL snapshots (nicobench::render).

@@ -1,0 +1,6 @@
+add_subdirectory(common)
+add_subdirectory(features)
+add_subdirectory(windowing)
+add_subdirectory(som)
+add_subdirectory(esn)
+add_subdirectory(metrics)

@@ -1,0 +1,1 @@
+# Tests of core/esn (nicobench_add_test).

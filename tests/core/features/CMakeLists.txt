@@ -1,0 +1,1 @@
+# Tests of core/features (nicobench_add_test).

@@ -1,0 +1,1 @@
+# Tests of core/metrics (nicobench_add_test).

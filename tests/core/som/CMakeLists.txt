@@ -1,0 +1,1 @@
+# Tests of core/som (nicobench_add_test).

@@ -1,0 +1,1 @@
+# Tests of core/windowing (nicobench_add_test).

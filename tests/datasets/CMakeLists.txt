@@ -1,0 +1,1 @@
+# Tests of datasets/ (nicobench_add_test).

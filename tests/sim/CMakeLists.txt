@@ -1,0 +1,1 @@
+# Tests of sim/ (nicobench_add_test).
