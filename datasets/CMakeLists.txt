@@ -1,1 +1,9 @@
 # nicobench::datasets - the 108-column schema and the HDF5 dataset reader and writer.
+add_library(nicobench_datasets STATIC
+  schema.cc
+  hdf5_file.cc)
+add_library(nicobench::datasets ALIAS nicobench_datasets)
+nicobench_target_defaults(nicobench_datasets)
+target_include_directories(nicobench_datasets PUBLIC ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(nicobench_datasets PUBLIC ${HDF5_DEFINITIONS})
+target_link_libraries(nicobench_datasets PUBLIC nicobench::core ${HDF5_C_LIBRARIES})
