@@ -1,5 +1,6 @@
 # nicobench::datasets - the 108-column schema and the HDF5 dataset reader and writer.
 add_library(nicobench_datasets STATIC
+  labels.cc
   schema.cc
   hdf5_file.cc)
 add_library(nicobench::datasets ALIAS nicobench_datasets)
