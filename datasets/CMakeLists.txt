@@ -2,9 +2,11 @@
 add_library(nicobench_datasets STATIC
   labels.cc
   schema.cc
+  dataset_io.cc
   hdf5_file.cc)
 add_library(nicobench::datasets ALIAS nicobench_datasets)
 nicobench_target_defaults(nicobench_datasets)
 target_include_directories(nicobench_datasets PUBLIC ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(nicobench_datasets PUBLIC ${HDF5_DEFINITIONS})
 target_link_libraries(nicobench_datasets PUBLIC nicobench::core ${HDF5_C_LIBRARIES})
+target_link_libraries(nicobench_datasets PRIVATE nlohmann_json::nlohmann_json)
