@@ -1,0 +1,195 @@
+#include "datasets/hdf5_file.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "core/common/check.h"
+#include "tests/datasets/test_directory.h"
+
+namespace nicobench::h5 {
+namespace {
+
+using Hdf5FileTest = nicobench::testing::TempDirTest;
+
+// Runs `body`, expects an InputError, and returns its message.
+template <typename F>
+std::string ErrorOf(F&& body) {
+  try {
+    body();
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  ADD_FAILURE() << "expected an InputError";
+  return "";
+}
+
+TEST_F(Hdf5FileTest, ArraysOfEveryTypeRoundTrip) {
+  const auto path = Path("a.h5");
+  const std::vector<float> f = {1.5f, -2.25f, 3e-8f};
+  const std::vector<double> d = {1.0 / 3.0, -1e300};
+  const std::vector<std::int32_t> i32 = {-7, 0, 2147483647};
+  const std::vector<std::int64_t> i64 = {-9000000000000LL, 5};
+  const std::vector<std::uint64_t> u64 = {18446744073709551615ULL, 0};
+  const std::vector<float> empty;
+  {
+    File file = File::Create(path);
+    Write1D(file, "/f", f);
+    Write1D(file, "/nested/deeper/d", d);
+    Write1D(file, "/i32", i32, {.chunk_rows = 2, .deflate_level = 1});
+    Write1D(file, "/i64", i64);
+    Write1D(file, "/u64", u64);
+    Write1D(file, "/empty", empty);
+    file.Close();
+  }
+  const File file = File::OpenReadOnly(path);
+  EXPECT_EQ(Read1D<float>(file, "/f"), f);
+  EXPECT_EQ(Read1D<double>(file, "/nested/deeper/d"), d);
+  EXPECT_EQ(Read1D<std::int32_t>(file, "/i32"), i32);
+  EXPECT_EQ(Read1D<std::int64_t>(file, "/i64"), i64);
+  EXPECT_EQ(Read1D<std::uint64_t>(file, "/u64"), u64);
+  EXPECT_TRUE(Read1D<float>(file, "/empty").empty());
+  EXPECT_TRUE(file.Exists("/nested/deeper"));
+  EXPECT_FALSE(file.Exists("/nested/missing/d"));
+  EXPECT_FALSE(file.Exists("/missing/deeper"));
+}
+
+TEST_F(Hdf5FileTest, MatricesAreStoredRowMajorWhateverTheirStorageOrder) {
+  const auto path = Path("m.h5");
+  Eigen::MatrixXd column_major(2, 3);
+  column_major << 1, 2, 3, 4, 5, 6;
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major(3, 2);
+  row_major << 1, 2, 3, 4, 5, 6;
+  {
+    File file = File::Create(path);
+    WriteMatrix(file, "/cm", column_major);
+    WriteMatrix(file, "/rm", row_major, {.chunk_rows = 2});
+    WriteMatrix(file, "/block", column_major.rightCols(2));
+    file.Close();
+  }
+  const File file = File::OpenReadOnly(path);
+  EXPECT_EQ(file.Shape("/cm"), (std::vector<hsize_t>{2, 3}));
+  const auto cm = Read2D<double>(file, "/cm");
+  EXPECT_EQ(cm, column_major);
+  // Row-major on disk: the flat order is 1 2 3 4 5 6 as numpy would see it.
+  std::vector<double> flat(6);
+  ReadRows(file, "/cm", 0, 2, flat.data());
+  EXPECT_EQ(flat, (std::vector<double>{1, 2, 3, 4, 5, 6}));
+  EXPECT_EQ(Read2D<float>(file, "/rm"), row_major);
+  EXPECT_EQ(Read2D<double>(file, "/block"), column_major.rightCols(2));
+  std::vector<float> rows(4);
+  ReadRows(file, "/rm", 1, 2, rows.data());
+  EXPECT_EQ(rows, (std::vector<float>{3, 4, 5, 6}));
+  const std::string error = ErrorOf([&] { ReadRows(file, "/rm", 2, 2, rows.data()); });
+  EXPECT_NE(error.find("m.h5: /rm: expected rows [2, 4) within 3 rows"), std::string::npos)
+      << error;
+}
+
+TEST_F(Hdf5FileTest, AppendableArrayEqualsTheConcatenation) {
+  const auto path = Path("append.h5");
+  std::vector<float> all;
+  {
+    File file = File::Create(path);
+    AppendableArray rows(file, "/g/rows", Element::kFloat32, 3, 4);
+    AppendableArray values(file, "/values", Element::kInt64, 0, 2);
+    for (int chunk = 0; chunk < 5; ++chunk) {
+      std::vector<float> block;
+      for (int i = 0; i < 3 * (chunk + 1); ++i) block.push_back(static_cast<float>(all.size() + i));
+      rows.Append(std::span<const float>(block));
+      all.insert(all.end(), block.begin(), block.end());
+      const std::vector<std::int64_t> v = {chunk, -chunk};
+      values.Append(std::span<const std::int64_t>(v));
+    }
+    EXPECT_EQ(rows.rows(), 15u);
+    EXPECT_EQ(values.rows(), 10u);
+    file.Close();
+  }
+  const File file = File::OpenReadOnly(path);
+  const auto matrix = Read2D<float>(file, "/g/rows");
+  ASSERT_EQ(matrix.rows(), 15);
+  ASSERT_EQ(matrix.cols(), 3);
+  EXPECT_EQ(std::vector<float>(matrix.data(), matrix.data() + matrix.size()), all);
+  EXPECT_EQ(Read1D<std::int64_t>(file, "/values"),
+            (std::vector<std::int64_t>{0, 0, 1, -1, 2, -2, 3, -3, 4, -4}));
+}
+
+TEST_F(Hdf5FileTest, Utf8StringsAndAttributesRoundTrip) {
+  const auto path = Path("s.h5");
+  const std::vector<std::string> names = {"pick", "", "Größe ✓", "a longer string with spaces"};
+  {
+    File file = File::Create(path);
+    WriteStrings(file, "/names", names);
+    WriteStrings(file, "/none", {});
+    WriteIntAttribute(file, "/", "version", 1);
+    WriteIntAttribute(file, "/", "version", 2);  // replaces
+    WriteUint64Attribute(file, "/", "seed", 18446744073709551615ULL);
+    WriteDoubleAttribute(file, "/", "rate", 60.0);
+    WriteStringAttribute(file, "/", "commit", "abc ✓");
+    WriteStringListAttribute(file, "/names", "list", names);
+    WriteStringListAttribute(file, "/names", "empty_list", {});
+    file.Close();
+  }
+  const File file = File::OpenReadOnly(path);
+  EXPECT_EQ(ReadStrings(file, "/names"), names);
+  EXPECT_TRUE(ReadStrings(file, "/none").empty());
+  EXPECT_EQ(ReadIntAttribute(file, "/", "version"), 2);
+  EXPECT_EQ(ReadUint64Attribute(file, "/", "seed"), 18446744073709551615ULL);
+  EXPECT_EQ(ReadDoubleAttribute(file, "/", "rate"), 60.0);
+  EXPECT_EQ(ReadDoubleAttribute(file, "/", "version"), 2.0);  // integers convert to double
+  EXPECT_EQ(ReadStringAttribute(file, "/", "commit"), "abc ✓");
+  EXPECT_EQ(ReadStringListAttribute(file, "/names", "list"), names);
+  EXPECT_TRUE(ReadStringListAttribute(file, "/names", "empty_list").empty());
+  EXPECT_TRUE(HasAttribute(file, "/", "seed"));
+  EXPECT_FALSE(HasAttribute(file, "/", "nope"));
+  EXPECT_FALSE(HasAttribute(file, "/missing", "seed"));
+  // Strings are variable-length UTF-8.
+  const DatasetId dataset = file.OpenDataset("/names");
+  const TypeId type(H5Dget_type(dataset.get()));
+  EXPECT_EQ(H5Tget_cset(type.get()), H5T_CSET_UTF8);
+  EXPECT_GT(H5Tis_variable_str(type.get()), 0);
+}
+
+TEST_F(Hdf5FileTest, ErrorsNameTheFileTheObjectAndWhatWasExpected) {
+  const auto path = Path("data.h5");
+  {
+    File file = File::Create(path, "data.h5");
+    Write1D(file, "/frames", std::vector<std::int64_t>{1, 2, 3});
+    WriteStringAttribute(file, "/", "text", "x");
+    file.Close();
+  }
+  const File file = File::OpenReadOnly(path, "data.h5");
+  EXPECT_EQ(ErrorOf([&] { Read2D<float>(file, "/frames"); }),
+            "data.h5: /frames: expected 2-D float32, got 1-D [3] int64");
+  EXPECT_EQ(ErrorOf([&] { Read1D<std::int32_t>(file, "/frames"); }),
+            "data.h5: /frames: expected 1-D int32, got 1-D [3] int64");
+  EXPECT_EQ(ErrorOf([&] { Read1D<float>(file, "/trials/start"); }),
+            "data.h5: /trials/start: missing dataset");
+  EXPECT_EQ(ErrorOf([&] { ReadStrings(file, "/frames"); }),
+            "data.h5: /frames: expected 1-D string list, got 1-D [3] int64");
+  EXPECT_EQ(ErrorOf([&] { ReadIntAttribute(file, "/", "format_version"); }),
+            "data.h5: /: attribute 'format_version': missing");
+  EXPECT_EQ(ErrorOf([&] { ReadIntAttribute(file, "/", "text"); }),
+            "data.h5: /: attribute 'text': expected scalar integer, got scalar "
+            "variable-length string");
+  EXPECT_EQ(ErrorOf([&] { ReadStringAttribute(file, "/frames/x", "a"); }),
+            "data.h5: /frames/x: missing object");
+}
+
+TEST_F(Hdf5FileTest, MissingAndForeignFilesAreRejectedSilently) {
+  ::testing::internal::CaptureStderr();
+  const std::string missing = ErrorOf([&] { File::OpenReadOnly(Path("nope.h5")); });
+  EXPECT_NE(missing.find("nope.h5: missing file"), std::string::npos) << missing;
+  {
+    std::ofstream text(Path("text.h5"));
+    text << "not hdf5 at all\n";
+  }
+  const std::string foreign = ErrorOf([&] { File::OpenReadOnly(Path("text.h5")); });
+  EXPECT_NE(foreign.find("text.h5: not an HDF5 file"), std::string::npos) << foreign;
+  const std::string no_dir = ErrorOf([&] { File::Create(Path("no/such/dir/x.h5")); });
+  EXPECT_NE(no_dir.find("x.h5: cannot create HDF5 file"), std::string::npos) << no_dir;
+  // HDF5's own error stack printing is off: nothing reached stderr.
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+}
+
+}  // namespace
+}  // namespace nicobench::h5
