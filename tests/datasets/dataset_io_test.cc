@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <sstream>
 
 #include "core/common/check.h"
 #include "core/common/random.h"
@@ -368,6 +369,24 @@ check(np.array_equal(fr[:, 5].astype(np.int32), f['labels/phase'][:]), 'phase co
                               std::to_string(header.frame_count) + " " +
                               std::to_string(header.trial_count());
   EXPECT_EQ(std::system(command.c_str()), 0) << command;
+
+  // The example in FORMAT.md runs as written (on this file, which has > 10 trials).
+  const auto doc_file = Path("doc.h5");
+  WriteFile(doc_file, 12);
+  std::ifstream in("datasets/FORMAT.md");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string doc = text.str();
+  const size_t begin = doc.find("```python\n");
+  ASSERT_NE(begin, std::string::npos) << "no python example in datasets/FORMAT.md";
+  const size_t end = doc.find("```", begin + 10);
+  std::string example = doc.substr(begin + 10, end - begin - 10);
+  const size_t name = example.find("\"nico.h5\"");
+  ASSERT_NE(name, std::string::npos);
+  example.replace(name, 9, "\"" + doc_file.string() + "\"");
+  std::ofstream(Path("example.py")) << example;
+  const std::string run = python + " " + Path("example.py").string() + " >/dev/null";
+  EXPECT_EQ(std::system(run.c_str()), 0) << example;
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include "core/common/check.h"
 
@@ -155,6 +157,24 @@ TEST(SchemaTest, SidesFollowTheGroups) {
   EXPECT_EQ(arm, 6 + 9 + 4);
   EXPECT_EQ(hand, 13 + 13 + 4);
   EXPECT_EQ(context, 8);
+}
+
+// FORMAT.md documents the columns; this keeps its table in step with the code.
+TEST(SchemaTest, FormatDocumentListsEveryColumnAsTheSchemaDoes) {
+  std::ifstream in("datasets/FORMAT.md");  // tests run in the repository root
+  ASSERT_TRUE(in.good()) << "datasets/FORMAT.md not found from the working directory";
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string doc = text.str();
+  for (int i = 0; i < kColumnCount; ++i) {
+    const ColumnInfo& c = Columns()[i];
+    std::ostringstream row;
+    row << "| " << i << " | `" << c.name << "` | " << ColumnGroupName(c.group) << " | " << c.unit
+        << " | " << FeatureSideName(SideOf(c.group)) << " | "
+        << (c.stage1_candidate() ? std::string("candidate") : "excluded: " + c.stage1_reason)
+        << " |\n";
+    EXPECT_NE(doc.find(row.str()), std::string::npos) << "FORMAT.md lacks the row: " << row.str();
+  }
 }
 
 }  // namespace
