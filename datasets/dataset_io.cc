@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <ctime>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -23,8 +24,13 @@ constexpr hsize_t kPhaseChunkRows = 65536;  // 256 KiB of int32
 
 constexpr const char* kFormatName = "nicobench-dataset";
 
+// Now, or SOURCE_DATE_EPOCH when set (the reproducible-builds convention), so that a
+// regenerated file can be byte-identical.
 std::string UtcNow() {
-  const std::time_t now = std::time(nullptr);
+  std::time_t now = std::time(nullptr);
+  if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH"); epoch != nullptr && *epoch != 0) {
+    now = static_cast<std::time_t>(std::strtoll(epoch, nullptr, 10));
+  }
   std::tm utc{};
   gmtime_r(&now, &utc);
   char buffer[32];

@@ -89,6 +89,12 @@ struct Dataset {
   Eigen::Map<const MatrixXf> FrameColumns() const {
     return Eigen::Map<const MatrixXf>(frames.data(), frames.cols(), frames.rows());
   }
+  // Trial t's frames as [108 x length], one frame per column. @pre 0 <= t < trial_count().
+  Eigen::Map<const MatrixXf> TrialColumns(std::int64_t t) const {
+    const TrialRecord& trial = header.trials[static_cast<size_t>(t)];
+    return Eigen::Map<const MatrixXf>(frames.data() + trial.start * kColumnCount, kColumnCount,
+                                      trial.length);
+  }
 };
 
 // Streams trials into a new dataset file. Writes to a hidden temporary file beside `path`;

@@ -141,6 +141,13 @@ PropertyListId IntermediateGroups() {
   return lcpl;
 }
 
+// Dataset creation without modification times, so equal content gives equal bytes.
+PropertyListId DatasetCreation() {
+  PropertyListId dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  H5Pset_obj_track_times(dcpl.get(), 0);
+  return dcpl;
+}
+
 PropertyListId StrongCloseAccess() {
   // STRONG: H5Fclose really closes (and flushes) the file even if an object id is still open,
   // so a committed file is always complete.
@@ -293,7 +300,7 @@ void WriteArray(File& file, std::string_view path, Element element, const void* 
   NB_DEMAND(dims.size() == 1 || dims.size() == 2);
   NB_DEMAND(options.deflate_level >= 0 && options.deflate_level <= 9);
   const DataspaceId space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr));
-  PropertyListId dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  PropertyListId dcpl = DatasetCreation();
   if (options.chunk_rows > 0 && dims[0] > 0) {
     std::vector<hsize_t> chunk = dims;
     chunk[0] = std::min(options.chunk_rows, dims[0]);
@@ -371,7 +378,7 @@ AppendableArray::AppendableArray(File& file, std::string_view path, Element elem
   const hsize_t max_dims[2] = {H5S_UNLIMITED, cols};
   const hsize_t chunk[2] = {chunk_rows, cols};
   const DataspaceId space(H5Screate_simple(rank, dims, max_dims));
-  const PropertyListId dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  const PropertyListId dcpl = DatasetCreation();
   H5Pset_chunk(dcpl.get(), rank, chunk);
   if (deflate_level > 0) H5Pset_deflate(dcpl.get(), deflate_level);
   const PropertyListId lcpl = IntermediateGroups();
@@ -407,8 +414,9 @@ void WriteStrings(File& file, std::string_view path, const std::vector<std::stri
   const hsize_t dims[1] = {values.size()};
   const DataspaceId space(H5Screate_simple(1, dims, nullptr));
   const PropertyListId lcpl = IntermediateGroups();
+  const PropertyListId dcpl = DatasetCreation();
   const DatasetId dataset(H5Dcreate2(file.id(), std::string(path).c_str(), type.get(), space.get(),
-                                     lcpl.get(), H5P_DEFAULT, H5P_DEFAULT));
+                                     lcpl.get(), dcpl.get(), H5P_DEFAULT));
   NB_THROW_UNLESS(dataset.valid(), WithDetail(file.Where(path) + ": cannot create dataset"));
   if (values.empty()) return;
   std::vector<const char*> pointers;

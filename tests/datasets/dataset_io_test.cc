@@ -134,11 +134,29 @@ TEST_F(DatasetIoTest, WriteReadRoundTripIsBitExact) {
   EXPECT_EQ(columns.cols(), row);
   EXPECT_EQ(columns(col::kPhase, 5), data.frames(5, col::kPhase));
   EXPECT_EQ(columns.data(), data.frames.data());
+  const auto trial2 = data.TrialColumns(2);
+  EXPECT_EQ(trial2.cols(), h.trials[2].length);
+  EXPECT_EQ(trial2(col::kFrame, 3), 3.0f);
+  EXPECT_EQ(trial2(col::kTrial, 0), 2.0f);
+  EXPECT_EQ(trial2(17, 4), data.frames(h.trials[2].start + 4, 17));
 
   // The cheap header equals the full one.
   const DatasetHeader header = ReadDatasetHeader(path);
   EXPECT_EQ(header.trials, h.trials);
   EXPECT_EQ(header.frame_count, h.frame_count);
+}
+
+TEST_F(DatasetIoTest, SameContentGivesByteIdenticalFilesUnderSourceDateEpoch) {
+  setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
+  WriteFile(Path("a.h5"), 6);
+  WriteFile(Path("b.h5"), 6);
+  unsetenv("SOURCE_DATE_EPOCH");
+  auto bytes = [](const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(ReadDatasetHeader(Path("a.h5")).created_utc, "2023-11-14T22:13:20Z");
+  EXPECT_TRUE(bytes(Path("a.h5")) == bytes(Path("b.h5")));
 }
 
 TEST_F(DatasetIoTest, AbandonedWriterLeavesNoFile) {
