@@ -47,12 +47,16 @@ std::string CheckTrialRows(const TrialRecord& trial, const float* frames,
                            std::int64_t first_row) {
   for (std::int64_t f = 0; f < length; ++f) {
     const float* row = frames + f * kColumnCount;
-    std::ostringstream where;
-    where << "row " << first_row + f << " (trial " << trial.index << ", frame " << f << ")";
+    // Messages are built only on failure: this runs for every frame of a 1.3 M-frame file.
+    auto where = [&] {
+      std::ostringstream out;
+      out << "row " << first_row + f << " (trial " << trial.index << ", frame " << f << ")";
+      return out.str();
+    };
     for (int c = 0; c < kColumnCount; ++c) {
       if (!std::isfinite(row[c])) {
         std::ostringstream message;
-        message << where.str() << ", column " << c << " " << ColumnLabel(c) << ": expected a "
+        message << where() << ", column " << c << " " << ColumnLabel(c) << ": expected a "
                 << "finite value, got " << row[c];
         return message.str();
       }
@@ -69,7 +73,7 @@ std::string CheckTrialRows(const TrialRecord& trial, const float* frames,
     for (const auto& check : checks) {
       if (static_cast<double>(row[check.column]) != check.expected) {
         std::ostringstream message;
-        message << where.str() << ", column " << check.column << " " << ColumnLabel(check.column)
+        message << where() << ", column " << check.column << " " << ColumnLabel(check.column)
                 << ": expected " << check.expected << " (" << check.source << "), got "
                 << row[check.column];
         return message.str();

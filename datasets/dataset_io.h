@@ -55,7 +55,7 @@ struct ShardSpec {
 struct DatasetMetadata {
   std::uint64_t seed = 0;                 // run seed
   std::vector<std::string> object_names;  // from the simulator (14 for the paper)
-  std::int64_t trials_requested = 0;      // trials of the whole run (all shards)
+  std::int64_t trials_requested = 0;      // trials of the whole run (all shards); 0 = no bound
   std::string generator_commit;           // empty = GitCommit() of this binary
   ShardSpec shard;
   double frame_rate = kDefaultFrameRate;  // Hz
