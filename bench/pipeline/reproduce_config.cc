@@ -1,0 +1,140 @@
+#include "bench/pipeline/reproduce_config.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "bench/pipeline/config_reader.h"
+#include "core/common/check.h"
+
+namespace nicobench::pipeline {
+
+namespace {
+
+nlohmann::json GridJson(const SomGridSpec& grid) {
+  return {{"rows", grid.rows}, {"cols", grid.cols}};
+}
+
+SomGridSpec ReadGrid(ConfigNode node, const SomGridSpec& fallback) {
+  SomGridSpec grid;
+  grid.rows = static_cast<int>(node.Int("rows", fallback.rows, 1, 200));
+  grid.cols = static_cast<int>(node.Int("cols", fallback.cols, 1, 200));
+  node.RejectUnknownKeys();
+  return grid;
+}
+
+std::vector<SomGridSpec> ReadGridList(const nlohmann::json& list, const ConfigNode& parent,
+                                      const std::string& key) {
+  NB_THROW_UNLESS(list.is_array() && !list.empty(),
+                  parent.source() << ": " << parent.KeyPath(key)
+                                  << ": expected a non-empty array of {rows, cols}");
+  std::vector<SomGridSpec> grids;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    ConfigNode item(list[i], parent.source(), parent.KeyPath(key) + "[" + std::to_string(i) + "]");
+    grids.push_back(ReadGrid(item, SomGridSpec{0, 0}));
+    NB_THROW_UNLESS(grids.back().rows > 0 && grids.back().cols > 0,
+                    parent.source()
+                        << ": " << parent.KeyPath(key) << "[" << i << "]: expected rows and cols");
+  }
+  return grids;
+}
+
+}  // namespace
+
+nlohmann::json ReproduceConfig::ToJson() const {
+  nlohmann::json search = nlohmann::json::array();
+  for (const SomGridSpec& g : arm_grid_search) search.push_back(GridJson(g));
+  return {
+      {"preset", preset},
+      {"trials", trials},
+      {"seed", seed},
+      {"features", {{"tau", tau}}},
+      {"windows", {{"length", window_length}, {"stride", window_stride}}},
+      {"som",
+       {{"arm", GridJson(arm_grid)},
+        {"hand", GridJson(hand_grid)},
+        {"epochs", som_epochs},
+        {"arm_grid_search", search}}},
+      {"esn",
+       {{"grid", esn_grid.string()},
+        {"stride", esn_stride},
+        {"warmup", esn_warmup},
+        {"train_fraction", esn_train_fraction}}},
+      {"snapshots",
+       {{"enabled", snapshots},
+        {"camera", snapshot_camera},
+        {"width", snapshot_width},
+        {"height", snapshot_height}}},
+  };
+}
+
+ReproduceConfig PresetConfig(const std::string& name) {
+  ReproduceConfig config;
+  if (name == "paper") return config;
+  NB_THROW_UNLESS(name == "small", "--preset: expected 'paper' or 'small', got '" << name << "'");
+  // A few minutes end to end: enough trials for every action, object and grasp, smaller
+  // maps, and the reduced ESN grid.
+  config.preset = "small";
+  config.trials = 280;
+  config.arm_grid = {20, 20};
+  config.hand_grid = {12, 12};
+  config.arm_grid_search = {{15, 15}, {20, 20}};
+  config.esn_grid = "bench/configs/esn_grid_small.json";
+  config.snapshot_width = 240;
+  config.snapshot_height = 180;
+  return config;
+}
+
+ReproduceConfig ParseReproduceConfig(const std::string& text, const std::string& source) {
+  ConfigNode root = ConfigNode::Parse(text, source);
+  ReproduceConfig config = PresetConfig(root.String("preset", "paper"));
+  config.trials = static_cast<int>(root.Int("trials", config.trials, 7, 1000000));
+  config.seed = static_cast<std::uint64_t>(
+      root.Int("seed", static_cast<long long>(config.seed), 0, (1ll << 62)));
+
+  ConfigNode features = root.Object("features");
+  config.tau = features.PositiveDouble("tau", config.tau, 0.0, 2.0);
+  features.RejectUnknownKeys();
+
+  ConfigNode windows = root.Object("windows");
+  config.window_length = static_cast<int>(windows.Int("length", config.window_length, 1, 600));
+  config.window_stride = static_cast<int>(windows.Int("stride", config.window_stride, 1, 600));
+  windows.RejectUnknownKeys();
+
+  ConfigNode som = root.Object("som");
+  config.arm_grid = ReadGrid(som.Object("arm"), config.arm_grid);
+  config.hand_grid = ReadGrid(som.Object("hand"), config.hand_grid);
+  config.som_epochs = static_cast<int>(som.Int("epochs", config.som_epochs, 1, 10000));
+  if (som.Has("arm_grid_search")) {
+    config.arm_grid_search = ReadGridList(som.Raw("arm_grid_search"), som, "arm_grid_search");
+  }
+  som.RejectUnknownKeys();
+
+  ConfigNode esn = root.Object("esn");
+  config.esn_grid = esn.String("grid", config.esn_grid.string());
+  config.esn_stride = static_cast<int>(esn.Int("stride", config.esn_stride, 1, 600));
+  config.esn_warmup = static_cast<int>(esn.Int("warmup", config.esn_warmup, 0, 1000));
+  config.esn_train_fraction =
+      esn.PositiveDouble("train_fraction", config.esn_train_fraction, 0.0, 0.99);
+  esn.RejectUnknownKeys();
+
+  ConfigNode snapshots = root.Object("snapshots");
+  config.snapshots = snapshots.Bool("enabled", config.snapshots);
+  config.snapshot_camera = snapshots.String("camera", config.snapshot_camera);
+  config.snapshot_width = static_cast<int>(snapshots.Int("width", config.snapshot_width, 16, 8192));
+  config.snapshot_height =
+      static_cast<int>(snapshots.Int("height", config.snapshot_height, 16, 8192));
+  snapshots.RejectUnknownKeys();
+
+  root.RejectUnknownKeys();
+  return config;
+}
+
+ReproduceConfig LoadReproduceConfig(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  NB_THROW_UNLESS(in.good(), path.string() << ": cannot open config file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return ParseReproduceConfig(text.str(), path.string());
+}
+
+}  // namespace nicobench::pipeline

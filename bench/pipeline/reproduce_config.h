@@ -1,0 +1,61 @@
+// The configuration of one `nicobench reproduce` run: two presets (`paper`, the default
+// reproduction; `small`, a few hundred trials for CI) and JSON files that override them.
+//
+// A config file is an object whose keys are those of ToJson(); "preset" selects the base:
+//   {"preset": "small", "trials": 300, "som": {"arm": {"rows": 20, "cols": 20}}}
+// Unknown keys and out-of-range values are errors naming the file and key.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace nicobench::pipeline {
+
+struct SomGridSpec {
+  int rows = 0;
+  int cols = 0;
+};
+
+struct ReproduceConfig {
+  std::string preset = "paper";
+  int trials = 4200;
+  std::uint64_t seed = 0;
+
+  // Feature analysis and windowing (paper sections 2.2-2.3).
+  double tau = 0.7;
+  int window_length = 30;
+  int window_stride = 15;
+
+  // Self-Organising Maps (section 3).
+  SomGridSpec arm_grid{35, 35};
+  SomGridSpec hand_grid{18, 18};
+  int som_epochs = 10;
+  std::vector<SomGridSpec> arm_grid_search{{25, 25}, {30, 30}, {35, 35}};
+
+  // Echo State Networks (section 4).
+  std::filesystem::path esn_grid = "bench/configs/esn_grid.json";
+  int esn_stride = 5;
+  int esn_warmup = 5;
+  double esn_train_fraction = 0.8;
+
+  // Offscreen snapshots: one contact sheet per action.
+  bool snapshots = true;
+  std::string snapshot_camera = "front";
+  int snapshot_width = 320;
+  int snapshot_height = 240;
+
+  nlohmann::json ToJson() const;
+};
+
+// @throws InputError for an unknown preset name.
+ReproduceConfig PresetConfig(const std::string& name);
+
+// Reads a config file: the preset it names (default "paper"), overridden by its keys.
+// @throws InputError naming the file and key on any unknown key or bad value.
+ReproduceConfig LoadReproduceConfig(const std::filesystem::path& path);
+ReproduceConfig ParseReproduceConfig(const std::string& text, const std::string& source);
+
+}  // namespace nicobench::pipeline
