@@ -1,1 +1,5 @@
 # core/features: sources are listed here with target_sources(nicobench_core PRIVATE ...).
+target_sources(nicobench_core PRIVATE
+  correlation.cc
+  feature_selection.cc
+  ward_linkage.cc)

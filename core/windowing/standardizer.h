@@ -1,0 +1,51 @@
+// Z-score normalisation with training-set statistics (paper Sec. 2.3 and 4.2): fit once
+// on the training windows of one feature set (arm or hand, separately), then apply the
+// same mean and standard deviation to windows, raw frames or SOM/ESN inputs.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/common/eigen_types.h"
+
+namespace nicobench::windowing {
+
+class Standardizer {
+ public:
+  // From stored statistics (for example read back from a results file).
+  // @throws InputError when the sizes differ, or a std is not finite and > 0.
+  Standardizer(VectorXd mean, VectorXd stddev);
+
+  // Mean and population standard deviation (divide by n) of every row of `samples`
+  // ([features x samples], accumulated in double), so the fitted samples transform to
+  // mean 0 and population variance 1 exactly (up to rounding).
+  // @param names  optional feature names used in error messages (empty or one per row).
+  // @throws InputError when there are no samples, a value is not finite, or a feature has
+  //         zero variance (no epsilon is added: a constant SOM input is a selection bug
+  //         that must surface; the message names the feature).
+  static Standardizer Fit(ConstRef<MatrixXf> samples, std::span<const std::string> names = {});
+
+  Eigen::Index size() const { return mean_.size(); }
+  const VectorXd& mean() const { return mean_; }
+  const VectorXd& stddev() const { return stddev_; }
+
+  // (x - mean) / std, row by row. @throws InputError when x.rows() != size().
+  MatrixXf Transform(ConstRef<MatrixXf> x) const;
+  void TransformInPlace(Eigen::Ref<MatrixXf> x) const;
+
+  // Gathers the rows `rows` of raw frames ([variables x frames]) and standardises them in
+  // one pass: the result is [rows.size() x frames.cols()]; rows[i] is standardised with
+  // feature i's statistics.
+  // @throws InputError when rows.size() != size() or a row is out of range.
+  MatrixXf TransformRows(ConstRef<MatrixXf> frames, std::span<const int> rows) const;
+
+ private:
+  VectorXd mean_;
+  VectorXd stddev_;
+  // Cached float versions for the hot transform.
+  VectorXf mean_f_;
+  VectorXf inv_stddev_f_;
+};
+
+}  // namespace nicobench::windowing
