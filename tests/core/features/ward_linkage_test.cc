@@ -214,6 +214,32 @@ TEST(WardLinkageTest, CutMatchesCopheneticDefinition) {
   }
 }
 
+// Cross-check with SciPy 1.10.1 on a non-Euclidean input, d_ij = 0.05 + |sin(1.7 i + 0.9 j)|:
+//   Z = scipy.cluster.hierarchy.linkage(d, method="ward"); leaves_list(Z);
+//   fcluster(Z, 0.7, criterion="distance") = [3, 1, 2, 2, 4, 1, 4, 3, 1, 1] (1-based, SciPy's
+//   numbering; ours numbers clusters by smallest member).
+TEST(WardLinkageTest, MatchesSciPy) {
+  const Eigen::Index n = 10;
+  VectorXd d(n * (n - 1) / 2);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = i + 1; j < n; ++j) {
+      d(CondensedIndex(n, i, j)) = 0.05 + std::abs(std::sin(1.7 * i + 0.9 * j));
+    }
+  }
+  const double scipy_z[9][4] = {{5, 8, 0.057963183785937344, 2},  {0, 7, 0.066813900484349709, 2},
+                                {2, 3, 0.23216250427209589, 2},   {4, 6, 0.40822928223682875, 2},
+                                {1, 9, 0.41647912925192676, 2},   {10, 14, 0.68712947593448381, 4},
+                                {11, 13, 0.90576544549243609, 4}, {12, 16, 1.079439251221354, 6},
+                                {15, 17, 1.4895084744511831, 10}};
+  const Linkage l = WardLinkage(d);
+  for (Eigen::Index k = 0; k < n - 1; ++k) {
+    ExpectRow(l, k, scipy_z[k][0], scipy_z[k][1], scipy_z[k][2], scipy_z[k][3]);
+  }
+  EXPECT_EQ(LeafOrder(l), (std::vector<int>{5, 8, 1, 9, 2, 3, 0, 7, 4, 6}));
+  EXPECT_EQ(CutAtHeight(l, 0.7), (std::vector<int>{0, 1, 2, 2, 3, 1, 3, 0, 1, 1}));
+  EXPECT_EQ(CutAtHeight(l, 1.2), (std::vector<int>{0, 1, 0, 0, 0, 1, 0, 0, 1, 1}));
+}
+
 TEST(WardLinkageTest, RejectsBadInput) {
   EXPECT_THROW(WardLinkage(VectorXd::Zero(4)), InputError);  // not n(n-1)/2
   EXPECT_THROW(WardLinkage(VectorXd::Zero(0)), InputError);  // n < 2
