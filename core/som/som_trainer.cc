@@ -1,0 +1,37 @@
+#include "core/som/som_trainer.h"
+
+#include "core/common/check.h"
+#include "core/metrics/som_metrics.h"
+#include "core/som/batch_trainer.h"
+#include "core/som/bmu_search.h"
+#include "core/som/online_trainer.h"
+
+namespace nicobench::som {
+
+namespace internal {
+void CheckTrainingSamples(ConstRef<MatrixXf> samples) {
+  NB_THROW_UNLESS(samples.rows() >= 1, "som training samples: expected dimension >= 1, got 0");
+  NB_THROW_UNLESS(samples.cols() >= 1, "som training samples: expected at least 1 sample, got 0");
+  NB_THROW_UNLESS(samples.allFinite(),
+                  "som training samples: expected finite values, got NaN or inf");
+}
+}  // namespace internal
+
+TrainedSom TrainSom(ConstRef<MatrixXf> samples, const SomConfig& config,
+                    const Parallelism& parallelism) {
+  if (config.algorithm == Algorithm::kOnline) {
+    return OnlineTrainer(config).Train(samples, parallelism);
+  }
+  return BatchTrainer(config).Train(samples, parallelism);
+}
+
+EpochStats EvaluateEpoch(const SomMap& map, ConstRef<MatrixXf> samples,
+                         const Parallelism& parallelism) {
+  const BmuResult bmus = FindBmus(map, samples, parallelism, true);
+  EpochStats stats;
+  stats.quantisation_error = metrics::QuantisationError(bmus);
+  stats.topographic_error = metrics::TopographicError(map.grid(), bmus);
+  return stats;
+}
+
+}  // namespace nicobench::som

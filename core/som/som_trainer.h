@@ -1,0 +1,53 @@
+// SOM training entry point and its result, shared by the online and batch trainers.
+//
+// How the two compare (measured on synthetic data in tests/core/som and on the A-SOM
+// benchmark): both start from the same initial map and follow the same sigma schedule.
+// The online trainer (Eq. 1) moves the BMU neighbourhood towards one sample at a time,
+// in a seeded random order; the batch trainer replaces every weight vector once per
+// epoch by the neighbourhood-weighted mean of all samples,
+//   w_j = sum_i h(bmu_i, j) x_i / sum_i h(bmu_i, j),
+// which is the fixed point online training oscillates around when alpha is small. Batch
+// maps reach a QE within a few per cent of online maps (usually slightly lower at equal
+// epochs, since they end exactly at the local mean), have no learning rate and no sample
+// order, and parallelise; online maps depend on the order seed. Neither is "the paper's":
+// the paper states Eq. 1 (online); batch is our fast variant.
+#pragma once
+
+#include <vector>
+
+#include "core/common/eigen_types.h"
+#include "core/common/parallelism.h"
+#include "core/som/som_config.h"
+#include "core/som/som_map.h"
+
+namespace nicobench::som {
+
+// Map quality after one epoch, on the training samples.
+struct EpochStats {
+  int epoch = 0;                    // 0-based
+  double sigma = 0;                 // neighbourhood width used (at the epoch's end, online)
+  double alpha = 0;                 // learning rate at the epoch's end (0 for batch)
+  double quantisation_error = 0;    // mean ||x - w_bmu||
+  double topographic_error = 0;     // share of samples whose BMU and 2nd BMU are not neighbours
+};
+
+struct TrainedSom {
+  SomMap map;
+  std::vector<EpochStats> history;  // one entry per epoch when config.record_history
+};
+
+// Trains with config.algorithm. @param samples [d x n] (z-scored windows, one per column).
+// @throws InputError for an invalid config, d == 0, n == 0 or non-finite samples.
+TrainedSom TrainSom(ConstRef<MatrixXf> samples, const SomConfig& config,
+                    const Parallelism& parallelism);
+
+// QE and TE of `map` on `samples` (used for the per-epoch history).
+EpochStats EvaluateEpoch(const SomMap& map, ConstRef<MatrixXf> samples,
+                         const Parallelism& parallelism);
+
+namespace internal {
+// @throws InputError unless samples is non-empty and finite.
+void CheckTrainingSamples(ConstRef<MatrixXf> samples);
+}  // namespace internal
+
+}  // namespace nicobench::som
