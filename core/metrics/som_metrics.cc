@@ -83,9 +83,8 @@ double QuantisationError(const som::BmuResult& bmus) {
 double TopographicError(const som::SomGrid& grid, const som::BmuResult& bmus) {
   const Eigen::Index n = bmus.bmu.size();
   if (n == 0) return 0.0;
-  NB_THROW_UNLESS(bmus.second.size() == n,
-                  "som topographic error: expected second BMUs for " << n << " samples, got "
-                                                                     << bmus.second.size());
+  NB_THROW_UNLESS(bmus.second.size() == n, "som topographic error: expected second BMUs for "
+                                               << n << " samples, got " << bmus.second.size());
   Eigen::Index errors = 0;
   for (Eigen::Index s = 0; s < n; ++s) {
     CheckBmu(bmus.bmu(s), grid.size());

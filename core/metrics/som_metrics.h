@@ -82,7 +82,7 @@ struct SomReport {
   DominantLabels dominant_phase;
   DominantLabels dominant_action;
   DominantLabels dominant_grasp;
-  VectorXi hits;    // [K] samples per neuron
+  VectorXi hits;      // [K] samples per neuron
   VectorXf u_matrix;  // [K]
 };
 

@@ -97,9 +97,9 @@ void FindBmusInto(ConstRef<MatrixXf> codebook, ConstRef<VectorXf> squared_norms,
 
 BmuResult FindBmus(const SomMap& map, ConstRef<MatrixXf> samples, const Parallelism& parallelism,
                    bool with_second) {
-  NB_THROW_UNLESS(samples.rows() == map.dimension(),
-                  "som samples: expected dimension " << map.dimension() << " (the map's), got "
-                                                     << samples.rows());
+  NB_THROW_UNLESS(samples.rows() == map.dimension(), "som samples: expected dimension "
+                                                         << map.dimension() << " (the map's), got "
+                                                         << samples.rows());
   NB_THROW_UNLESS(samples.allFinite(), "som samples: expected finite values, got NaN or inf");
   const Eigen::Index n = samples.cols();
   BmuResult result;

@@ -45,10 +45,10 @@ std::string GridSearchTable(const std::vector<GridSearchRow>& rows) {
   char line[256];
   for (const GridSearchRow& row : rows) {
     const double gain = rows.empty() ? 0 : 100.0 * (row.phase_purity - rows.front().phase_purity);
-    std::snprintf(line, sizeof(line), "| %dx%d | %.1f%% | %.1f%% | %.1f%% | %.1f%% | %.3f | %.3f | %+.1f |\n",
-                  row.rows, row.cols, 100 * row.utilisation, 100 * row.phase_purity,
-                  100 * row.action_purity, 100 * row.grasp_purity, row.quantisation_error,
-                  row.topographic_error, gain);
+    std::snprintf(line, sizeof(line),
+                  "| %dx%d | %.1f%% | %.1f%% | %.1f%% | %.1f%% | %.3f | %.3f | %+.1f |\n", row.rows,
+                  row.cols, 100 * row.utilisation, 100 * row.phase_purity, 100 * row.action_purity,
+                  100 * row.grasp_purity, row.quantisation_error, row.topographic_error, gain);
     out << line;
   }
   return out.str();

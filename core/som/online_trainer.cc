@@ -15,7 +15,7 @@ namespace nicobench::som {
 
 namespace {
 
-constexpr int kChunk = 32;            // neurons per distance chunk (4 AVX2 registers)
+constexpr int kChunk = 32;               // neurons per distance chunk (4 AVX2 registers)
 constexpr float kPaddingWeight = 1e18f;  // padded neurons: distance ~1e36, never a BMU
 constexpr double kHexRowSpacing = 0.86602540378443864676;
 
@@ -63,12 +63,9 @@ int OnlineBmu(const float* wt, int k_padded, int dim, const float* x) {
 
 }  // namespace
 
-OnlineTrainer::OnlineTrainer(SomConfig config) : config_(std::move(config)) {
-  config_.Validate();
-}
+OnlineTrainer::OnlineTrainer(SomConfig config) : config_(std::move(config)) { config_.Validate(); }
 
-TrainedSom OnlineTrainer::Train(ConstRef<MatrixXf> samples,
-                                const Parallelism& parallelism) const {
+TrainedSom OnlineTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& parallelism) const {
   internal::CheckTrainingSamples(samples);
   const SomGrid grid = config_.grid();
   const SomMap initial = InitialMap(config_, samples);

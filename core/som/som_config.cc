@@ -59,9 +59,8 @@ void ValidateSchedule(const Schedule& s, const char* field, bool at_most_one) {
 }  // namespace
 
 void SomConfig::Validate() const {
-  NB_THROW_UNLESS(rows >= 1 && cols >= 1,
-                  "som config: grid: expected rows >= 1 and cols >= 1, got " << rows << "x"
-                                                                             << cols);
+  NB_THROW_UNLESS(rows >= 1 && cols >= 1, "som config: grid: expected rows >= 1 and cols >= 1, got "
+                                              << rows << "x" << cols);
   NB_THROW_UNLESS(epochs >= 1, "som config: epochs: expected >= 1, got " << epochs);
   ValidateSchedule(alpha, "alpha", true);
   ValidateSchedule(sigma, "sigma", false);

@@ -82,8 +82,8 @@ SomMap PcaInit(const SomGrid& grid, ConstRef<MatrixXf> samples) {
   for (int k = 0; k < grid.size(); ++k) {
     const double u = unit(grid.X(k), min_x, max_x);
     const double v = unit(grid.Y(k), min_y, max_y);
-    const VectorXd w =
-        first_along_cols ? VectorXd(mean + u * first + v * second) : VectorXd(mean + v * first + u * second);
+    const VectorXd w = first_along_cols ? VectorXd(mean + u * first + v * second)
+                                        : VectorXd(mean + v * first + u * second);
     codebook.col(k) = w.cast<float>();
   }
   return SomMap(grid, std::move(codebook));

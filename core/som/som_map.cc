@@ -19,8 +19,8 @@ std::string TopologyName(Topology topology) {
 Topology ParseTopology(const std::string& name, const std::string& field) {
   if (name == "rectangular") return Topology::kRectangular;
   if (name == "hexagonal") return Topology::kHexagonal;
-  NB_THROW_UNLESS(false, field << ": expected \"rectangular\" or \"hexagonal\", got \"" << name
-                               << "\"");
+  NB_THROW_UNLESS(false,
+                  field << ": expected \"rectangular\" or \"hexagonal\", got \"" << name << "\"");
   return Topology::kRectangular;
 }
 

@@ -24,11 +24,11 @@ namespace nicobench::som {
 
 // Map quality after one epoch, on the training samples.
 struct EpochStats {
-  int epoch = 0;                    // 0-based
-  double sigma = 0;                 // neighbourhood width used (at the epoch's end, online)
-  double alpha = 0;                 // learning rate at the epoch's end (0 for batch)
-  double quantisation_error = 0;    // mean ||x - w_bmu||
-  double topographic_error = 0;     // share of samples whose BMU and 2nd BMU are not neighbours
+  int epoch = 0;                  // 0-based
+  double sigma = 0;               // neighbourhood width used (at the epoch's end, online)
+  double alpha = 0;               // learning rate at the epoch's end (0 for batch)
+  double quantisation_error = 0;  // mean ||x - w_bmu||
+  double topographic_error = 0;   // share of samples whose BMU and 2nd BMU are not neighbours
 };
 
 struct TrainedSom {

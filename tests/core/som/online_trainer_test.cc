@@ -1,0 +1,92 @@
+#include "core/som/online_trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/common/check.h"
+#include "core/metrics/som_metrics.h"
+#include "core/som/bmu_search.h"
+#include "tests/core/som/som_test_data.h"
+#include "tests/core/som/trainer_test_util.h"
+
+namespace nicobench::som {
+namespace {
+
+SomConfig LineConfig(int neurons) {
+  SomConfig config = DefaultSomConfig(1, neurons, Algorithm::kOnline);
+  config.initialisation = Initialisation::kRandomSamples;  // unordered start
+  config.seed = 9;
+  return config;
+}
+
+TEST(OnlineTrainerTest, OneDimensionalMapOfALineComesOutOrdered) {
+  const MatrixXf x = testing::PointsOnLine(2000, 3, 1);
+  const TrainedSom trained = OnlineTrainer(LineConfig(20)).Train(x, Parallelism(1));
+  const VectorXf direction = x.col(0).normalized();
+  EXPECT_TRUE(testing::IsOrderedAlong(trained.map, direction)) << trained.map.codebook();
+  const BmuResult bmus = FindBmus(trained.map, x, Parallelism(1));
+  EXPECT_EQ(metrics::TopographicError(trained.map.grid(), bmus), 0.0);
+  ASSERT_EQ(trained.history.size(), 10u);
+  EXPECT_EQ(trained.history.back().topographic_error, 0.0);
+  // 20 neurons evenly on a segment of length 2: mean distance ~ 2 / 20 / 4.
+  EXPECT_LT(trained.history.back().quantisation_error, 0.05);
+}
+
+TEST(OnlineTrainerTest, HistoryTracksTheEpochs) {
+  const MatrixXf x = testing::GaussianBlobs(1500, 4, 5, 2);
+  SomConfig config = DefaultSomConfig(8, 8, Algorithm::kOnline);
+  config.epochs = 5;
+  const TrainedSom trained = OnlineTrainer(config).Train(x, Parallelism(2));
+  ASSERT_EQ(trained.history.size(), 5u);
+  for (int e = 0; e < 5; ++e) EXPECT_EQ(trained.history[e].epoch, e);
+  EXPECT_LT(trained.history.back().quantisation_error, trained.history.front().quantisation_error);
+  EXPECT_NEAR(trained.history.back().sigma, 1.0, 1e-9);
+  EXPECT_NEAR(trained.history.back().alpha, 0.01, 1e-9);
+  const EpochStats direct = EvaluateEpoch(trained.map, x, Parallelism(1));
+  EXPECT_DOUBLE_EQ(direct.quantisation_error, trained.history.back().quantisation_error);
+  EXPECT_DOUBLE_EQ(direct.topographic_error, trained.history.back().topographic_error);
+}
+
+TEST(OnlineTrainerTest, SeededAndThreadIndependent) {
+  const MatrixXf x = testing::GaussianBlobs(800, 3, 4, 3);
+  SomConfig config = DefaultSomConfig(6, 6, Algorithm::kOnline);
+  config.epochs = 3;
+  config.seed = 5;
+  const TrainedSom a = OnlineTrainer(config).Train(x, Parallelism(1));
+  const TrainedSom b = OnlineTrainer(config).Train(x, Parallelism(2));
+  EXPECT_EQ(a.map.codebook(), b.map.codebook());
+  config.seed = 6;
+  const TrainedSom c = OnlineTrainer(config).Train(x, Parallelism(1));
+  EXPECT_NE(a.map.codebook(), c.map.codebook());
+}
+
+TEST(OnlineTrainerTest, HexagonalGridAndLinearSchedulesTrain) {
+  const MatrixXf x = testing::GaussianBlobs(1000, 2, 3, 4);
+  SomConfig config = DefaultSomConfig(7, 7, Algorithm::kOnline);
+  config.topology = Topology::kHexagonal;
+  config.alpha.kind = Schedule::Kind::kLinear;
+  config.sigma.kind = Schedule::Kind::kLinear;
+  const TrainedSom trained = OnlineTrainer(config).Train(x, Parallelism(1));
+  EXPECT_TRUE(trained.map.codebook().allFinite());
+  EXPECT_LT(trained.history.back().quantisation_error, 0.4);
+}
+
+TEST(OnlineTrainerTest, BadInputIsAnInputError) {
+  SomConfig config = DefaultSomConfig(3, 3, Algorithm::kOnline);
+  EXPECT_THROW(OnlineTrainer(config).Train(MatrixXf(2, 0), Parallelism(1)), InputError);
+  MatrixXf nan = MatrixXf::Zero(2, 4);
+  nan(0, 1) = std::nanf("");
+  EXPECT_THROW(OnlineTrainer(config).Train(nan, Parallelism(1)), InputError);
+  config.epochs = 0;
+  EXPECT_THROW(OnlineTrainer{config}, InputError);
+  config = DefaultSomConfig(3, 3, Algorithm::kOnline);
+  config.alpha.start = 1.5;
+  EXPECT_THROW(OnlineTrainer{config}, InputError);
+  config = DefaultSomConfig(3, 3, Algorithm::kOnline);
+  config.rows = 0;
+  EXPECT_THROW(OnlineTrainer{config}, InputError);
+}
+
+}  // namespace
+}  // namespace nicobench::som
