@@ -3,3 +3,4 @@ nicobench_add_test(bench_cli_test
   LIBS nicobench::core)
 target_compile_definitions(bench_cli_test PRIVATE NICOBENCH_BINARY="$<TARGET_FILE:nicobench>")
 add_dependencies(bench_cli_test nicobench)
+add_subdirectory(report)
