@@ -10,13 +10,7 @@
 
 namespace nicobench::report {
 
-Rgb SeriesColor(int i) {
-  // The strong half of the phase palette first (blue, orange, green, red, ...).
-  const std::vector<Rgb>& palette = PhasePalette();
-  const int strong = 9;
-  if (i < strong) return palette[2 * i];
-  return palette[(18 + (i - strong)) % palette.size()];
-}
+Rgb SeriesColor(int i) { return DistinctColor(i); }
 
 void DrawLineChart(const LineChartFigure& figure, const std::filesystem::path& png_path) {
   NB_THROW_UNLESS(!figure.series.empty(),

@@ -144,7 +144,7 @@ void DrawDendrogram(const DendrogramFigure& figure, const std::filesystem::path&
     node_cluster[order[r]] = clusters[order[r]];
   }
   const Rgb above_cut{0.35, 0.35, 0.35};
-  auto cluster_color = [](int c) { return PhasePalette()[c % PhasePalette().size()]; };
+  auto cluster_color = [](int c) { return DistinctColor(c); };
 
   DrawXAxis(canvas, plot, x_scale, NiceTicks(0.0, hi, 8), figure.distance_label);
   for (int i = 0; i < leaves - 1; ++i) {

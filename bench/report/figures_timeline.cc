@@ -84,7 +84,6 @@ void DrawPhaseTimeline(const PhaseTimelineFigure& figure, const std::filesystem:
   for (int p : present)
     legend.push_back(
         {std::to_string(p) + " " + figure.phase_names[p], LabelColor(PaletteKind::kPhase, p)});
-  legend.push_back({"x  wrong prediction", {1.0, 1.0, 1.0}});
   const Rect legend_size = MeasureLegend(canvas, legend, 1, 11.0, "phase");
 
   const double left = 110.0;
@@ -96,7 +95,7 @@ void DrawPhaseTimeline(const PhaseTimelineFigure& figure, const std::filesystem:
   const std::size_t tracks = 1 + figure.predictions.size();
   const double band = 26.0;
   const double band_gap = 6.0;
-  const double panel_gap = 34.0;
+  const double panel_gap = 50.0;
   const double top_h = tracks * (band + band_gap);
   const double dist_h = std::max(40.0, (bottom - top - top_h - 2.0 * panel_gap) / 2.0);
 
@@ -157,7 +156,16 @@ void DrawPhaseTimeline(const PhaseTimelineFigure& figure, const std::filesystem:
                 {.size = 12.0, .bold = true, .v_align = VAlign::kBottom});
     DrawXAxis(canvas, area, x_scale, x_ticks, p == 1 ? "step" : "");
   }
-  DrawLegend(canvas, figure.width - legend_size.w - 12.0, top, legend, 1, 11.0, "phase");
+  const Rect box =
+      DrawLegend(canvas, figure.width - legend_size.w - 12.0, top, legend, 1, 11.0, "phase");
+  if (!figure.predictions.empty()) {
+    // The error mark explained below the legend, drawn as in the bands.
+    const double cx = box.x + 12.0;
+    const double cy = box.bottom() + 16.0;
+    canvas.Line(cx - 5, cy - 5, cx + 5, cy + 5, {0, 0, 0}, 1.6);
+    canvas.Line(cx - 5, cy + 5, cx + 5, cy - 5, {0, 0, 0}, 1.6);
+    canvas.Text(cx + 12.0, cy, "wrong prediction", {.size = 11.0, .v_align = VAlign::kMiddle});
+  }
   canvas.WritePng(png_path);
 }
 

@@ -56,6 +56,16 @@ Rgb LabelColor(PaletteKind kind, int label) {
   return palette[label];
 }
 
+Rgb DistinctColor(int i) {
+  const std::vector<Rgb>& palette = PhasePalette();
+  const int n = static_cast<int>(palette.size());
+  i = ((i % n) + n) % n;
+  constexpr int kStrong = 9;  // indices 0, 2, ..., 16 are Tableau's saturated colours
+  if (i < kStrong) return palette[2 * i];
+  if (i < kStrong + 9) return palette[18 + (i - kStrong)];
+  return palette[2 * (i - kStrong - 9) + 1];
+}
+
 Rgb DeadColor() { return Rgb::FromHex(0xdcdcdc); }
 Rgb DeadMarkColor() { return Rgb::FromHex(0x8a8a8a); }
 

@@ -36,6 +36,10 @@ const std::vector<Rgb>& Palette(PaletteKind kind);
 // Colour of label `label` in `kind`. @throws InputError if label is outside the palette.
 Rgb LabelColor(PaletteKind kind, int label);
 
+// The i-th colour of a sequence of unrelated categories (clusters, chart series): the
+// strong half of the phase palette first, so neighbours in the sequence contrast.
+Rgb DistinctColor(int i);
+
 // Dead neurons (no sample mapped) and missing values.
 Rgb DeadColor();
 Rgb DeadMarkColor();

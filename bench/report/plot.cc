@@ -16,7 +16,7 @@ constexpr double kLabelFont = 13.0;
 double NiceStep(double span, int max_ticks) {
   const double raw = span / std::max(1, max_ticks - 1);
   const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double factor : {1.0, 2.0, 2.5, 5.0, 10.0}) {
+  for (double factor : {1.0, 2.0, 5.0, 10.0}) {
     if (factor * magnitude >= raw) return factor * magnitude;
   }
   return 10.0 * magnitude;
@@ -62,18 +62,20 @@ void NiceRange(double& lo, double& hi, int max_ticks) {
 }
 
 std::string FormatTick(double value, double step) {
+  // As many decimals as the step needs to be written exactly (0.25 -> 2, 2.5 -> 1, 5 -> 0).
   int decimals = 0;
-  if (step > 0.0 && step < 1.0) {
-    decimals = static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
-    // 0.25 needs two decimals, not one.
-    const double scaled = step * std::pow(10.0, decimals);
-    if (std::abs(scaled - std::round(scaled)) > 1e-6) ++decimals;
+  if (step > 0.0) {
+    while (decimals < 8) {
+      const double scaled = step * std::pow(10.0, decimals);
+      if (std::abs(scaled - std::round(scaled)) <= 1e-6 * std::max(1.0, scaled)) break;
+      ++decimals;
+    }
   }
   char buffer[64];
-  if (std::abs(value) >= 1e6 && step >= 1.0) {
+  if (std::abs(value) >= 1e6 && decimals == 0) {
     std::snprintf(buffer, sizeof(buffer), "%.3g", value);
   } else {
-    std::snprintf(buffer, sizeof(buffer), "%.*f", std::min(decimals, 8), value);
+    std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, value);
   }
   return buffer;
 }

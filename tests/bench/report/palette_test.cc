@@ -64,6 +64,8 @@ TEST(PlotTest, NiceTicksAreRoundAndCover) {
   EXPECT_EQ(FormatTick(0.25, 0.25), "0.25");
   EXPECT_EQ(FormatTick(40.0, 20.0), "40");
   EXPECT_EQ(FormatTick(0.5, 0.1), "0.5");
+  EXPECT_EQ(FormatTick(7.5, 2.5), "7.5");
+  EXPECT_EQ(FormatTick(2e6, 1e6), "2e+06");
   EXPECT_FALSE(NiceTicks(2.0, 2.0, 5).empty());
 }
 
