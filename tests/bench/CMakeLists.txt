@@ -7,3 +7,4 @@ add_dependencies(bench_cli_test nicobench)
 nicobench_add_test(bench_pipeline_test
   SOURCES pipeline/reproduce_config_test.cc
   LIBS nicobench::pipeline)
+add_subdirectory(report)
