@@ -1,1 +1,2 @@
 # Tests of sim/ (nicobench_add_test).
+add_subdirectory(render)
