@@ -2,3 +2,4 @@
 # test (see nicobench_add_benchmark in cmake/NicobenchHelpers.cmake).
 nicobench_add_benchmark(random_benchmark SOURCES random_benchmark.cc LIBS nicobench::core)
 nicobench_add_benchmark(correlation_benchmark SOURCES correlation_benchmark.cc LIBS nicobench::core)
+nicobench_add_benchmark(windowing_benchmark SOURCES windowing_benchmark.cc LIBS nicobench::core)

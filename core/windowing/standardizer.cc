@@ -58,7 +58,8 @@ void Standardizer::TransformInPlace(Eigen::Ref<MatrixXf> x) const {
   x.array().colwise() *= inv_stddev_f_.array();
 }
 
-MatrixXf Standardizer::TransformRows(ConstRef<MatrixXf> frames, std::span<const int> rows) const {
+MatrixXf Standardizer::TransformRows(ConstRef<MatrixXf> frames, std::span<const int> rows,
+                                     const Parallelism& parallelism) const {
   NB_THROW_UNLESS(static_cast<Eigen::Index>(rows.size()) == size(),
                   "standardizer: rows: expected " << size() << ", got " << rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -67,11 +68,14 @@ MatrixXf Standardizer::TransformRows(ConstRef<MatrixXf> frames, std::span<const 
         "standardizer: row " << i << ": expected [0, " << frames.rows() << "), got " << rows[i]);
   }
   MatrixXf out(size(), frames.cols());
-  for (Eigen::Index f = 0; f < frames.cols(); ++f) {
+  const Eigen::Index d = size(), n = frames.cols();
+  const float* mean = mean_f_.data();
+  const float* inv_std = inv_stddev_f_.data();
+#pragma omp parallel for num_threads(parallelism.num_threads()) schedule(static)
+  for (Eigen::Index f = 0; f < n; ++f) {
     const float* column = frames.data() + f * frames.outerStride();
-    for (Eigen::Index i = 0; i < size(); ++i) {
-      out(i, f) = (column[rows[i]] - mean_f_(i)) * inv_stddev_f_(i);
-    }
+    float* target = out.data() + f * d;
+    for (Eigen::Index i = 0; i < d; ++i) target[i] = (column[rows[i]] - mean[i]) * inv_std[i];
   }
   return out;
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/common/eigen_types.h"
+#include "core/common/parallelism.h"
 
 namespace nicobench::windowing {
 
@@ -36,9 +37,10 @@ class Standardizer {
 
   // Gathers the rows `rows` of raw frames ([variables x frames]) and standardises them in
   // one pass: the result is [rows.size() x frames.cols()]; rows[i] is standardised with
-  // feature i's statistics.
+  // feature i's statistics. Frames are split over `parallelism`'s threads.
   // @throws InputError when rows.size() != size() or a row is out of range.
-  MatrixXf TransformRows(ConstRef<MatrixXf> frames, std::span<const int> rows) const;
+  MatrixXf TransformRows(ConstRef<MatrixXf> frames, std::span<const int> rows,
+                         const Parallelism& parallelism = Parallelism::Serial()) const;
 
  private:
   VectorXd mean_;
