@@ -7,7 +7,8 @@ namespace nicobench::cli {
 const std::vector<SubcommandEntry>& Subcommands() {
   static const std::vector<SubcommandEntry> entries = {
       {"generate", "simulate trials of the 7 actions and write the HDF5 dataset", nullptr, 4},
-      {"features", "correlation, Ward clustering and feature selection on a dataset", nullptr, 5},
+      {"features", "correlation, Ward clustering and feature selection on a dataset",
+       AddFeaturesCommand, 5},
       {"som", "train the arm and hand Self-Organising Maps", nullptr, 6},
       {"esn", "train and evaluate the Echo State Network phase recognisers", nullptr, 7},
       {"snapshot", "render offscreen EGL snapshots of logged trial frames", nullptr, 9},

@@ -5,6 +5,8 @@ target_compile_definitions(bench_cli_test PRIVATE NICOBENCH_BINARY="$<TARGET_FIL
 add_dependencies(bench_cli_test nicobench)
 
 nicobench_add_test(bench_pipeline_test
-  SOURCES pipeline/reproduce_config_test.cc
+  SOURCES
+    pipeline/feature_stage_test.cc
+    pipeline/reproduce_config_test.cc
   LIBS nicobench::pipeline)
 add_subdirectory(report)

@@ -1,0 +1,128 @@
+// nicobench features --dataset FILE --out DIR [--tau T] [--window W] [--stride S]
+//                    [--seed N] [--threads N]
+// Stage-1 candidates, |Pearson r| over all frames, Ward linkage, cut at tau, one
+// representative per cluster; then windows, stratifies and z-scores the selected arm and
+// hand features as the SOM stage will. Writes DIR/features.json and DIR/dendrogram.png.
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "bench/cli/subcommand.h"
+#include "bench/pipeline/feature_stage.h"
+#include "bench/report/figures_dendrogram.h"
+#include "core/common/check.h"
+#include "datasets/dataset_io.h"
+
+namespace nicobench::cli {
+namespace {
+
+struct FeaturesOptions {
+  std::string dataset;
+  std::string out;
+  double tau = 0.7;
+  int window = 30;
+  int stride = 15;
+  std::optional<std::uint64_t> seed;
+  int threads = 0;
+};
+
+std::string Join(const std::vector<std::string>& names) {
+  std::string text;
+  for (const std::string& name : names) text += (text.empty() ? "" : " ") + name;
+  return text.empty() ? "(none)" : text;
+}
+
+void RunFeatures(const FeaturesOptions& options) {
+  const Parallelism parallelism(options.threads);
+  const Dataset dataset = ReadDataset(options.dataset);
+  const std::filesystem::path out_dir(options.out);
+
+  const pipeline::FeatureAnalysis analysis =
+      pipeline::AnalyseFeatures(dataset.FrameColumns(), options.tau, parallelism);
+  const features::FeatureSelection& s = analysis.selection;
+  std::cout << "features: " << analysis.candidate_columns.size() << " candidates over "
+            << analysis.correlation.frames << " frames (" << dataset.header.trial_count()
+            << " trials); correlation " << analysis.correlation_seconds << " s on "
+            << parallelism.num_threads() << " threads\n";
+  for (std::size_t i = 0; i < analysis.correlation.constant.size(); ++i) {
+    if (analysis.correlation.constant[i]) {
+      std::cout << "features: note: " << analysis.candidate_names[i]
+                << " is constant over all frames (r = 0 to all, never selected)\n";
+    }
+  }
+  pipeline::FeatureSets sets;
+  sets.tau = s.tau;
+  sets.arm_columns = analysis.ArmColumns();
+  sets.hand_columns = analysis.HandColumns();
+  for (int c : s.arm) sets.arm_names.push_back(analysis.candidate_names[c]);
+  for (int c : s.hand) sets.hand_names.push_back(analysis.candidate_names[c]);
+  std::vector<std::string> context_names;
+  for (int c : s.context) context_names.push_back(analysis.candidate_names[c]);
+  std::cout << "features: tau " << s.tau << " -> " << s.clusters.size() << " clusters, "
+            << s.selected.size() << " selected: " << s.arm.size() << " arm, " << s.hand.size()
+            << " hand, " << s.context.size() << " context\n"
+            << "  arm:     " << Join(sets.arm_names) << "\n"
+            << "  hand:    " << Join(sets.hand_names) << "\n"
+            << "  context: " << Join(context_names) << "\n";
+
+  // Windowing summary for the SOM stage; a selection without an arm or hand set, or a
+  // dataset too short for one window, still gets its features.json.
+  const windowing::WindowParams params{options.window, options.stride};
+  const std::uint64_t seed = options.seed.value_or(dataset.header.seed);
+  std::unique_ptr<pipeline::SomInputs> som_inputs;
+  try {
+    som_inputs = std::make_unique<pipeline::SomInputs>(
+        pipeline::PrepareSomInputs(dataset, sets, params, seed, parallelism));
+    const Eigen::Index kept = som_inputs->windows.size();
+    std::cout << "windowing: W " << params.width << ", S " << params.stride << ": "
+              << som_inputs->windows_before_stratification << " windows; stratified to " << kept
+              << " ("
+              << kept / std::max<Eigen::Index>(
+                            1, static_cast<Eigen::Index>(som_inputs->windows_per_action.size()))
+              << " per action present), z-scored per arm and hand set\n";
+  } catch (const InputError& e) {
+    std::cout << "windowing: skipped: " << e.what() << "\n";
+  }
+
+  const nlohmann::json doc = pipeline::FeatureAnalysisToJson(
+      analysis, options.dataset, dataset.header, som_inputs.get(), params, seed);
+  pipeline::WriteFeaturesJson(doc, out_dir / "features.json");
+
+  report::DendrogramFigure figure;
+  figure.linkage = analysis.linkage.z;
+  figure.leaf_labels = analysis.candidate_names;
+  figure.tau = s.tau;
+  figure.leaf_clusters = s.cluster_of;
+  figure.selected.assign(analysis.candidate_names.size(), false);
+  for (int c : s.selected) figure.selected[c] = true;
+  figure.title = "Feature dendrogram: Ward on 1 - |r|, " + std::to_string(s.selected.size()) +
+                 " of " + std::to_string(analysis.candidate_names.size()) + " kept at tau";
+  report::DrawDendrogram(figure, out_dir / "dendrogram.png");
+  std::cout << "wrote " << (out_dir / "features.json").string() << ", "
+            << (out_dir / "dendrogram.png").string() << "\n";
+}
+
+}  // namespace
+
+void AddFeaturesCommand(CLI::App& app, CommandContext& /*context*/) {
+  auto options = std::make_shared<FeaturesOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "features", "correlation, Ward clustering and feature selection on a dataset");
+  sub->add_option("--dataset", options->dataset, "HDF5 dataset written by 'nicobench generate'")
+      ->required();
+  sub->add_option("--out", options->out, "output directory (features.json, dendrogram.png)")
+      ->required();
+  sub->add_option("--tau", options->tau, "dendrogram cut height")->capture_default_str();
+  sub->add_option("--window", options->window, "window length W in frames")->capture_default_str();
+  sub->add_option("--stride", options->stride, "window stride S in frames")->capture_default_str();
+  sub->add_option("--seed", options->seed,
+                  "seed of the action stratification (default: the dataset's seed)");
+  sub->add_option("--threads", options->threads, "threads (0 = all)")->capture_default_str();
+  sub->callback([options] { RunFeatures(*options); });
+}
+
+}  // namespace nicobench::cli

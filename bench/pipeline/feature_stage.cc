@@ -1,0 +1,304 @@
+#include "bench/pipeline/feature_stage.h"
+
+#include <chrono>
+#include <fstream>
+#include <sstream>
+#include <type_traits>
+
+#include "bench/pipeline/config_reader.h"
+#include "core/common/build_info.h"
+#include "core/common/check.h"
+#include "core/common/output_file.h"
+#include "datasets/schema.h"
+
+namespace nicobench::pipeline {
+namespace {
+
+constexpr const char* kFormat = "nicobench.features";
+constexpr int kVersion = 1;
+constexpr const char* kRepresentativeRule =
+    "in each flat cluster, the member with the highest mean |r| to the other members; "
+    "ties: lowest candidate index; constant candidates are never chosen";
+
+features::FeatureSide CoreSide(FeatureSide side) {
+  switch (side) {
+    case FeatureSide::kArm:
+      return features::FeatureSide::kArm;
+    case FeatureSide::kHand:
+      return features::FeatureSide::kHand;
+    case FeatureSide::kContext:
+    case FeatureSide::kNone:
+      break;
+  }
+  return features::FeatureSide::kContext;
+}
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::vector<int> ColumnsOf(const FeatureAnalysis& analysis, const std::vector<int>& candidates) {
+  std::vector<int> columns;
+  for (int c : candidates) columns.push_back(analysis.candidate_columns[c]);
+  return columns;
+}
+
+nlohmann::json MatrixRows(const MatrixXd& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+nlohmann::json VectorJson(const VectorXd& v) {
+  return nlohmann::json(std::vector<double>(v.data(), v.data() + v.size()));
+}
+
+std::vector<std::string> NamesOf(const std::vector<int>& columns) {
+  std::vector<std::string> names;
+  for (int c : columns) names.push_back(Columns()[c].name);
+  return names;
+}
+
+// One selected set ("arm" or "hand") from the "selected" object, checked against the schema.
+void ReadSet(ConfigNode& selected, const std::string& key, std::vector<std::string>& names,
+             std::vector<int>& columns) {
+  const std::string names_path = selected.KeyPath(key);
+  const std::string columns_key = key + "_columns";
+  const std::string columns_path = selected.KeyPath(columns_key);
+  NB_THROW_UNLESS(selected.Has(key), selected.source() << ": " << names_path << ": missing");
+  NB_THROW_UNLESS(selected.Has(columns_key), selected.source()
+                                                 << ": " << columns_path << ": missing");
+  const nlohmann::json& name_list = selected.Raw(key);
+  const nlohmann::json& column_list = selected.Raw(columns_key);
+  NB_THROW_UNLESS(name_list.is_array() && !name_list.empty(),
+                  selected.source()
+                      << ": " << names_path << ": expected a non-empty array of column names");
+  NB_THROW_UNLESS(column_list.is_array() && column_list.size() == name_list.size(),
+                  selected.source() << ": " << columns_path << ": expected " << name_list.size()
+                                    << " column indices");
+  for (std::size_t i = 0; i < name_list.size(); ++i) {
+    NB_THROW_UNLESS(name_list[i].is_string(),
+                    selected.source() << ": " << names_path << "[" << i << "]: expected a string");
+    NB_THROW_UNLESS(column_list[i].is_number_integer(), selected.source()
+                                                            << ": " << columns_path << "[" << i
+                                                            << "]: expected an integer");
+    const std::string name = name_list[i].get<std::string>();
+    const int column = column_list[i].get<int>();
+    int expected = -1;
+    for (int c = 0; c < kColumnCount; ++c) {
+      if (Columns()[c].name == name) expected = c;
+    }
+    NB_THROW_UNLESS(expected >= 0, selected.source() << ": " << names_path << "[" << i
+                                                     << "]: expected a dataset column name, got '"
+                                                     << name << "'");
+    NB_THROW_UNLESS(column == expected, selected.source()
+                                            << ": " << columns_path << "[" << i
+                                            << "]: expected the column index of '" << name << "' ("
+                                            << expected << "), got " << column);
+    NB_THROW_UNLESS(Columns()[column].stage1_candidate(),
+                    selected.source() << ": " << names_path << "[" << i << "]: '" << name
+                                      << "' is excluded by Stage 1");
+    names.push_back(name);
+    columns.push_back(column);
+  }
+}
+
+}  // namespace
+
+std::vector<int> FeatureAnalysis::ArmColumns() const { return ColumnsOf(*this, selection.arm); }
+std::vector<int> FeatureAnalysis::HandColumns() const { return ColumnsOf(*this, selection.hand); }
+std::vector<int> FeatureAnalysis::ContextColumns() const {
+  return ColumnsOf(*this, selection.context);
+}
+
+FeatureAnalysis AnalyseFeatures(ConstRef<MatrixXf> frames, double tau,
+                                const Parallelism& parallelism) {
+  NB_THROW_UNLESS(frames.rows() == kColumnCount, "features: frames: expected " << kColumnCount
+                                                                               << " variables, got "
+                                                                               << frames.rows());
+  FeatureAnalysis analysis;
+  analysis.threads = parallelism.num_threads();
+  analysis.candidate_columns = Stage1Candidates();
+  for (int column : analysis.candidate_columns) {
+    const ColumnInfo& info = Columns()[column];
+    analysis.candidate_names.push_back(info.name);
+    analysis.candidate_sides.push_back(CoreSide(SideOf(info.group)));
+  }
+
+  auto start = std::chrono::steady_clock::now();
+  analysis.correlation =
+      features::PearsonCorrelation(frames, analysis.candidate_columns, parallelism);
+  analysis.correlation_seconds = SecondsSince(start);
+
+  start = std::chrono::steady_clock::now();
+  analysis.linkage = features::WardLinkage(features::CorrelationDistance(analysis.correlation.r));
+  analysis.linkage_seconds = SecondsSince(start);
+  analysis.leaf_order = features::LeafOrder(analysis.linkage);
+  analysis.selection = features::SelectFeatures(
+      analysis.linkage, features::AbsoluteCorrelation(analysis.correlation.r),
+      analysis.candidate_sides, tau, analysis.correlation.constant);
+  return analysis;
+}
+
+SomInputs PrepareSomInputs(const Dataset& dataset, const FeatureSets& sets,
+                           const windowing::WindowParams& params, std::uint64_t seed,
+                           const Parallelism& parallelism) {
+  NB_THROW_UNLESS(!sets.arm_columns.empty(), "som inputs: arm features: expected at least 1");
+  NB_THROW_UNLESS(!sets.hand_columns.empty(), "som inputs: hand features: expected at least 1");
+  std::vector<int> rows = sets.arm_columns;
+  rows.insert(rows.end(), sets.hand_columns.begin(), sets.hand_columns.end());
+
+  const DatasetHeader& header = dataset.header;
+  const auto n_frames = static_cast<std::size_t>(dataset.frames.rows());
+  std::vector<std::int64_t> starts, lengths;
+  std::vector<std::int32_t> action(n_frames), grasp(n_frames);
+  for (const TrialRecord& trial : header.trials) {
+    starts.push_back(trial.start);
+    lengths.push_back(trial.length);
+    NB_THROW_UNLESS(
+        trial.start >= 0 && trial.start + trial.length <= static_cast<std::int64_t>(n_frames),
+        "som inputs: trial " << trial.index << ": frames outside the dataset");
+    std::fill(action.begin() + trial.start, action.begin() + trial.start + trial.length,
+              trial.action);
+    std::fill(grasp.begin() + trial.start, grasp.begin() + trial.start + trial.length, trial.grasp);
+  }
+  static_assert(std::is_same_v<Eigen::VectorXi::Scalar, std::int32_t>);
+  const std::span<const std::int32_t> phase(dataset.phases.data(),
+                                            static_cast<std::size_t>(dataset.phases.size()));
+
+  windowing::Windows all = windowing::MakeWindows(dataset.FrameColumns(), rows, {starts, lengths},
+                                                  {phase, action, grasp}, params, parallelism);
+  NB_THROW_UNLESS(all.size() > 0, "som inputs: expected at least one trial of "
+                                      << params.width << " frames or more, got none");
+  SomInputs inputs;
+  inputs.windows_before_stratification = all.size();
+  for (std::int32_t a : all.action) {
+    if (static_cast<std::size_t>(a) >= inputs.windows_per_action.size()) {
+      inputs.windows_per_action.resize(static_cast<std::size_t>(a) + 1, 0);
+    }
+    ++inputs.windows_per_action[a];
+  }
+  const std::vector<Eigen::Index> kept = windowing::StratifyByAction(all.action, seed);
+  inputs.windows = windowing::SelectWindows(all, kept);
+
+  const auto n_arm = static_cast<Eigen::Index>(sets.arm_columns.size());
+  const auto n_hand = static_cast<Eigen::Index>(sets.hand_columns.size());
+  inputs.arm_standardizer =
+      windowing::Standardizer::Fit(inputs.windows.features.topRows(n_arm), sets.arm_names);
+  inputs.hand_standardizer =
+      windowing::Standardizer::Fit(inputs.windows.features.bottomRows(n_hand), sets.hand_names);
+  inputs.arm = inputs.arm_standardizer->Transform(inputs.windows.features.topRows(n_arm));
+  inputs.hand = inputs.hand_standardizer->Transform(inputs.windows.features.bottomRows(n_hand));
+  return inputs;
+}
+
+nlohmann::json FeatureAnalysisToJson(const FeatureAnalysis& analysis, const std::string& dataset,
+                                     const DatasetHeader& header, const SomInputs* som_inputs,
+                                     const windowing::WindowParams& params, std::uint64_t seed) {
+  const features::FeatureSelection& s = analysis.selection;
+  nlohmann::json doc;
+  doc["format"] = kFormat;
+  doc["version"] = kVersion;
+  doc["dataset"] = dataset;
+  doc["frames"] = analysis.correlation.frames;
+  doc["trials"] = header.trial_count();
+  doc["threads"] = analysis.threads;
+  doc["git_commit"] = GitCommit();
+  doc["tau"] = s.tau;
+  doc["seconds"] = {{"correlation", analysis.correlation_seconds},
+                    {"linkage", analysis.linkage_seconds}};
+
+  nlohmann::json candidates = nlohmann::json::array();
+  for (std::size_t i = 0; i < analysis.candidate_columns.size(); ++i) {
+    const ColumnInfo& info = Columns()[analysis.candidate_columns[i]];
+    candidates.push_back({{"index", i},
+                          {"column", analysis.candidate_columns[i]},
+                          {"name", info.name},
+                          {"group", std::string(ColumnGroupName(info.group))},
+                          {"side", features::FeatureSideName(analysis.candidate_sides[i])},
+                          {"mean", analysis.correlation.mean(static_cast<Eigen::Index>(i))},
+                          {"std", analysis.correlation.stddev(static_cast<Eigen::Index>(i))},
+                          {"constant", static_cast<bool>(analysis.correlation.constant[i])},
+                          {"cluster", s.cluster_of[i]}});
+  }
+  doc["candidates"] = std::move(candidates);
+  doc["R"] = MatrixRows(features::AbsoluteCorrelation(analysis.correlation.r));
+  doc["r_signed"] = MatrixRows(analysis.correlation.r);
+  doc["Z"] = MatrixRows(analysis.linkage.z);
+  doc["leaf_order"] = analysis.leaf_order;
+
+  nlohmann::json clusters = nlohmann::json::array();
+  for (std::size_t c = 0; c < s.clusters.size(); ++c) {
+    nlohmann::json rep =
+        s.representative[c] >= 0 ? nlohmann::json(s.representative[c]) : nlohmann::json();
+    clusters.push_back({{"members", s.clusters[c]}, {"representative", rep}});
+  }
+  doc["clusters"] = std::move(clusters);
+  doc["representative_rule"] = kRepresentativeRule;
+
+  const std::vector<int> arm = analysis.ArmColumns(), hand = analysis.HandColumns(),
+                         context = analysis.ContextColumns();
+  doc["selected"] = {{"arm", NamesOf(arm)}, {"hand", NamesOf(hand)}, {"context", NamesOf(context)},
+                     {"arm_columns", arm},  {"hand_columns", hand},  {"context_columns", context}};
+  doc["counts"] = {{"candidates", analysis.candidate_columns.size()},
+                   {"clusters", s.clusters.size()},
+                   {"selected", s.selected.size()},
+                   {"arm", arm.size()},
+                   {"hand", hand.size()},
+                   {"context", context.size()}};
+
+  if (som_inputs != nullptr) {
+    std::vector<std::int64_t> stratified(som_inputs->windows_per_action.size(), 0);
+    for (std::int32_t a : som_inputs->windows.action) ++stratified[a];
+    doc["windowing"] = {{"width", params.width},
+                        {"stride", params.stride},
+                        {"seed", seed},
+                        {"windows", som_inputs->windows_before_stratification},
+                        {"windows_per_action", som_inputs->windows_per_action},
+                        {"stratified_per_action", stratified},
+                        {"stratified_windows", som_inputs->windows.size()},
+                        {"arm",
+                         {{"mean", VectorJson(som_inputs->arm_standardizer->mean())},
+                          {"std", VectorJson(som_inputs->arm_standardizer->stddev())}}},
+                        {"hand",
+                         {{"mean", VectorJson(som_inputs->hand_standardizer->mean())},
+                          {"std", VectorJson(som_inputs->hand_standardizer->stddev())}}}};
+  }
+  return doc;
+}
+
+void WriteFeaturesJson(const nlohmann::json& document, const std::filesystem::path& path) {
+  WriteFileAtomically(path, document.dump(1) + "\n");
+}
+
+FeatureSets ParseFeatureSets(const std::string& text, const std::string& source) {
+  ConfigNode root = ConfigNode::Parse(text, source);
+  const std::string format = root.String("format", "");
+  NB_THROW_UNLESS(format == kFormat,
+                  source << ": format: expected \"" << kFormat << "\", got \"" << format << "\"");
+  const long long version = root.Int("version", 0, 0, 1000000);
+  NB_THROW_UNLESS(version == kVersion,
+                  source << ": version: expected " << kVersion << ", got " << version);
+  NB_THROW_UNLESS(root.Has("tau"), source << ": tau: missing");
+  FeatureSets sets;
+  sets.tau = root.Double("tau", 0.0, 0.0, 1e9);
+  NB_THROW_UNLESS(root.Has("selected"), source << ": selected: missing");
+  ConfigNode selected = root.Object("selected");
+  ReadSet(selected, "arm", sets.arm_names, sets.arm_columns);
+  ReadSet(selected, "hand", sets.hand_names, sets.hand_columns);
+  return sets;
+}
+
+FeatureSets ReadFeatureSets(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  NB_THROW_UNLESS(in.good(), path.string() << ": cannot open (expected a features.json)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseFeatureSets(text.str(), path.string());
+}
+
+}  // namespace nicobench::pipeline
