@@ -10,3 +10,9 @@ nicobench_add_test(bench_pipeline_test
     pipeline/reproduce_config_test.cc
   LIBS nicobench::pipeline)
 add_subdirectory(report)
+
+nicobench_add_test(bench_features_command_test
+  SOURCES cli/features_command_test.cc
+  LIBS nicobench::datasets nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_features_command_test PRIVATE NICOBENCH_BINARY="$<TARGET_FILE:nicobench>")
+add_dependencies(bench_features_command_test nicobench)

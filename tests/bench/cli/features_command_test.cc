@@ -1,0 +1,144 @@
+// Runs `nicobench features` on a small synthetic HDF5 dataset written with DatasetWriter:
+// features.json and dendrogram.png appear, the selection is the planted one, and bad input
+// ends with "error: ..." and exit code 2.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/common/random.h"
+#include "datasets/dataset_io.h"
+#include "datasets/schema.h"
+
+namespace nicobench {
+namespace {
+
+struct CommandResult {
+  int exit_code;
+  std::string output;
+};
+
+CommandResult RunNicobench(const std::string& args) {
+  const std::string command = std::string(NICOBENCH_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  EXPECT_NE(pipe, nullptr);
+  std::string output;
+  std::array<char, 512> buffer;
+  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+// Candidates are noisy copies of latent signals: arm columns of 3 signals, hand columns
+// of 2, context columns of 1 (independent), so tau = 0.7 keeps 3 arm, 2 hand, 1 context.
+void WriteSyntheticDataset(const std::filesystem::path& path, int trials) {
+  DatasetMetadata metadata;
+  metadata.seed = 5;
+  metadata.object_names = {"cube_small", "sphere_small"};
+  metadata.trials_requested = trials;
+  DatasetWriter writer(path, metadata);
+  std::vector<int> latent_of(kColumnCount, -1);
+  int arm = 0, hand = 0;
+  for (int c : Stage1Candidates()) {
+    const FeatureSide side = SideOf(Columns()[c].group);
+    if (side == FeatureSide::kArm) latent_of[c] = arm++ % 3;
+    if (side == FeatureSide::kHand) latent_of[c] = 3 + hand++ % 2;
+    if (side == FeatureSide::kContext) latent_of[c] = 5;
+  }
+  for (int t = 0; t < trials; ++t) {
+    TrialRecord trial;
+    trial.index = t;
+    trial.action = t % 7;
+    trial.grasp = trial.action <= 2 ? t % 2 : trial.action - 1;
+    trial.object = t % 2;
+    trial.seed = static_cast<std::uint64_t>(t);
+    const int length = 40 + (t * 13) % 40;
+    Rng rng(7, static_cast<std::uint64_t>(t));
+    RowMatrixXf frames(length, kColumnCount);
+    std::vector<std::int32_t> phases(length);
+    for (int f = 0; f < length; ++f) {
+      double latent[6];
+      for (double& l : latent) l = rng.Normal();
+      for (int c = 0; c < kColumnCount; ++c) {
+        frames(f, c) = static_cast<float>(
+            latent_of[c] >= 0 ? (0.5 + 0.01 * c) * latent[latent_of[c]] + 0.02 * rng.Normal()
+                              : rng.Normal());
+      }
+      phases[f] = f < length / 2 ? 0 : 1;
+      frames(f, col::kTrial) = static_cast<float>(t);
+      frames(f, col::kFrame) = static_cast<float>(f);
+      frames(f, col::kTime) = static_cast<float>(f / 60.0);
+      frames(f, col::kAction) = static_cast<float>(trial.action);
+      frames(f, col::kGrasp) = static_cast<float>(trial.grasp);
+      frames(f, col::kPhase) = static_cast<float>(phases[f]);
+    }
+    writer.AppendTrial(trial, frames, phases);
+  }
+  writer.Finish();
+}
+
+class FeaturesCommandTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() / "nicobench_features_command_test";
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::filesystem::path dir_;
+};
+
+TEST_F(FeaturesCommandTest, WritesFeaturesJsonAndDendrogram) {
+  WriteSyntheticDataset(dir_ / "data.h5", 70);
+  const CommandResult run = RunNicobench("features --dataset " + (dir_ / "data.h5").string() +
+                                         " --out " + (dir_ / "out").string() + " --threads 2");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("3 arm, 2 hand, 1 context"), std::string::npos) << run.output;
+
+  std::ifstream json_file(dir_ / "out" / "features.json");
+  ASSERT_TRUE(json_file.good());
+  const nlohmann::json doc = nlohmann::json::parse(json_file);
+  EXPECT_EQ(doc["format"], "nicobench.features");
+  EXPECT_EQ(doc["tau"], 0.7);
+  EXPECT_EQ(doc["candidates"].size(), 57u);
+  EXPECT_EQ(doc["Z"].size(), 56u);
+  EXPECT_EQ(doc["counts"]["arm"], 3);
+  EXPECT_EQ(doc["counts"]["hand"], 2);
+  EXPECT_EQ(doc["selected"]["arm"].size(), 3u);
+  EXPECT_EQ(doc["windowing"]["width"], 30);
+  // 10 trials per action, each of 40..79 frames.
+  const auto& stratified = doc["windowing"]["stratified_per_action"];
+  ASSERT_EQ(stratified.size(), 7u);
+  for (const auto& count : stratified) EXPECT_EQ(count, stratified[0]);
+
+  std::ifstream png(dir_ / "out" / "dendrogram.png", std::ios::binary);
+  ASSERT_TRUE(png.good());
+  std::array<char, 8> signature{};
+  png.read(signature.data(), signature.size());
+  EXPECT_EQ(std::string(signature.data() + 1, 3), "PNG");
+}
+
+TEST_F(FeaturesCommandTest, MissingDatasetIsAnError) {
+  const CommandResult run = RunNicobench("features --dataset " + (dir_ / "none.h5").string() +
+                                         " --out " + (dir_ / "out").string());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_EQ(run.output.rfind("error: ", 0), 0u) << run.output;
+  EXPECT_NE(run.output.find("none.h5"), std::string::npos) << run.output;
+}
+
+TEST_F(FeaturesCommandTest, BadTauIsAnError) {
+  WriteSyntheticDataset(dir_ / "data.h5", 7);
+  const CommandResult run = RunNicobench("features --dataset " + (dir_ / "data.h5").string() +
+                                         " --out " + (dir_ / "out").string() + " --tau -1");
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("tau"), std::string::npos) << run.output;
+}
+
+}  // namespace
+}  // namespace nicobench
