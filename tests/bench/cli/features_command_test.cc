@@ -3,6 +3,7 @@
 // ends with "error: ..." and exit code 2.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -86,7 +87,11 @@ void WriteSyntheticDataset(const std::filesystem::path& path, int trials) {
 class FeaturesCommandTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() / "nicobench_features_command_test";
+    // One directory per test: ctest runs the tests of this file in parallel processes.
+    dir_ = std::filesystem::temp_directory_path() /
+           ("nicobench_features_command_test_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+            std::to_string(getpid()));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }

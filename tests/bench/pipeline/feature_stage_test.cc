@@ -1,6 +1,7 @@
 #include "bench/pipeline/feature_stage.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -134,8 +135,8 @@ TEST(FeatureStageTest, JsonRoundTripAndSomInputs) {
   EXPECT_EQ(doc["counts"]["selected"], 6);
   EXPECT_EQ(doc["windowing"]["stratified_windows"], inputs.windows.size());
 
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / "nicobench_feature_stage_test";
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("nicobench_feature_stage_test_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   WriteFeaturesJson(doc, dir / "features.json");
   const FeatureSets back = ReadFeatureSets(dir / "features.json");
