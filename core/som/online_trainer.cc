@@ -7,6 +7,10 @@
 #include <utility>
 #include <vector>
 
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
 #include "core/common/check.h"
 #include "core/common/random.h"
 #include "core/som/som_init.h"
@@ -19,26 +23,61 @@ constexpr int kChunk = 32;               // neurons per distance chunk (4 AVX2 r
 constexpr float kPaddingWeight = 1e18f;  // padded neurons: distance ~1e36, never a BMU
 constexpr double kHexRowSpacing = 0.86602540378443864676;
 
-// table[m] = exp(-(m unit)^2 / (2 sigma^2)) for m = 0 .. size-1, by the recurrence
+// table[m] = exp(-(m unit)^2 / (2 sigma^2)) for m = 0 .. count-1, by the recurrence
 // g(m+1) = g(m) q^(2m+1) with q = exp(-unit^2 / (2 sigma^2)).
-void GaussianTable(double unit, double sigma, std::vector<double>* table) {
+void GaussianTable(double unit, double sigma, int count, double* table) {
   const double q = std::exp(-unit * unit / (2.0 * sigma * sigma));
   const double q2 = q * q;
   double value = 1.0;
   double ratio = q;
-  for (double& entry : *table) {
-    entry = value;
+  for (int m = 0; m < count; ++m) {
+    table[m] = value;
     value *= ratio;
     ratio *= q2;
   }
 }
 
 // Index of the lowest-index minimum of ||x - w_j||^2 over the K real neurons.
+// AVX2 path: 32 neurons per chunk in 4 registers, with partial-distance elimination:
+// every 4 features, a chunk none of whose partial sums is below the best distance so far
+// is abandoned. Partial sums of squares never decrease, so this is exact, and surviving
+// chunks accumulate in the same order as the plain loop.
 int OnlineBmu(const float* wt, int k_padded, int dim, const float* x) {
   float best = std::numeric_limits<float>::infinity();
   int best_index = 0;
+  alignas(32) float acc[kChunk];
   for (int j0 = 0; j0 < k_padded; j0 += kChunk) {
-    float acc[kChunk] = {};
+#if defined(__AVX2__)
+    __m256 a0 = _mm256_setzero_ps(), a1 = a0, a2 = a0, a3 = a0;
+    const __m256 bound = _mm256_set1_ps(best);
+    bool beaten = false;
+    for (int f = 0; f < dim; ++f) {
+      const float* w = wt + static_cast<std::size_t>(f) * k_padded + j0;
+      const __m256 xf = _mm256_set1_ps(x[f]);
+      const __m256 d0 = _mm256_sub_ps(_mm256_loadu_ps(w), xf);
+      const __m256 d1 = _mm256_sub_ps(_mm256_loadu_ps(w + 8), xf);
+      const __m256 d2 = _mm256_sub_ps(_mm256_loadu_ps(w + 16), xf);
+      const __m256 d3 = _mm256_sub_ps(_mm256_loadu_ps(w + 24), xf);
+      a0 = _mm256_fmadd_ps(d0, d0, a0);
+      a1 = _mm256_fmadd_ps(d1, d1, a1);
+      a2 = _mm256_fmadd_ps(d2, d2, a2);
+      a3 = _mm256_fmadd_ps(d3, d3, a3);
+      if ((f & 3) == 3 || f == dim - 1) {
+        const __m256 lt = _mm256_or_ps(_mm256_or_ps(_mm256_cmp_ps(a0, bound, _CMP_LT_OQ),
+                                                    _mm256_cmp_ps(a1, bound, _CMP_LT_OQ)),
+                                       _mm256_or_ps(_mm256_cmp_ps(a2, bound, _CMP_LT_OQ),
+                                                    _mm256_cmp_ps(a3, bound, _CMP_LT_OQ)));
+        if (_mm256_movemask_ps(lt) == 0) break;
+        beaten = f == dim - 1;
+      }
+    }
+    if (!beaten) continue;
+    _mm256_store_ps(acc, a0);
+    _mm256_store_ps(acc + 8, a1);
+    _mm256_store_ps(acc + 16, a2);
+    _mm256_store_ps(acc + 24, a3);
+#else
+    for (int jj = 0; jj < kChunk; ++jj) acc[jj] = 0.0f;
     for (int f = 0; f < dim; ++f) {
       const float* w = wt + static_cast<std::size_t>(f) * k_padded + j0;
       const float xf = x[f];
@@ -47,14 +86,11 @@ int OnlineBmu(const float* wt, int k_padded, int dim, const float* x) {
         acc[jj] += diff * diff;
       }
     }
-    float chunk_min = acc[0];
-    for (int jj = 1; jj < kChunk; ++jj) chunk_min = std::min(chunk_min, acc[jj]);
-    if (chunk_min < best) {
-      for (int jj = 0; jj < kChunk; ++jj) {
-        if (acc[jj] < best) {
-          best = acc[jj];
-          best_index = j0 + jj;
-        }
+#endif
+    for (int jj = 0; jj < kChunk; ++jj) {
+      if (acc[jj] < best) {
+        best = acc[jj];
+        best_index = j0 + jj;
       }
     }
   }
@@ -83,6 +119,8 @@ TrainedSom OnlineTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& p
   std::vector<double> gx(2 * grid.cols() + 2);  // half-cell column offsets
   std::vector<double> gy(grid.rows());          // whole-row offsets
   std::vector<float> coef(grid.cols());
+  std::vector<float> col_factor[2] = {coef, coef};
+  std::vector<float> col_dx2[2] = {coef, coef};
   std::vector<int> order(n);
   const Rng order_base(config_.seed, Stream::kSomOrder);
   const double total_steps = static_cast<double>(config_.epochs) * n;
@@ -105,25 +143,36 @@ TrainedSom OnlineTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& p
       const int c0 = grid.Col(bmu);
       const double cut = config_.neighbourhood_cutoff * sigma;
       const double cut2 = cut * cut;
-      GaussianTable(0.5, sigma, &gx);
-      GaussianTable(row_unit, sigma, &gy);
-      const int row_reach = static_cast<int>(cut / row_unit);
-      const int col_reach = static_cast<int>(cut) + 1;
+      const int row_reach = std::min(grid.rows() - 1, static_cast<int>(cut / row_unit));
+      const int col_reach = std::min(grid.cols(), static_cast<int>(cut) + 1);
+      GaussianTable(0.5, sigma, 2 * col_reach + 2, gx.data());
+      GaussianTable(row_unit, sigma, row_reach + 1, gy.data());
       const int r_lo = std::max(0, r0 - row_reach);
       const int r_hi = std::min(grid.rows() - 1, r0 + row_reach);
       const int c_lo = std::max(0, c0 - col_reach);
       const int c_hi = std::min(grid.cols() - 1, c0 + col_reach);
       const int count = c_hi - c_lo + 1;
       const double x0 = grid.X(bmu);
+      // Column factors and squared x offsets for target rows of each parity (hexagonal
+      // odd rows sit half a cell to the right).
+      for (int parity = 0; parity < (hex ? 2 : 1); ++parity) {
+        for (int i = 0; i < count; ++i) {
+          const double dx = c_lo + i + 0.5 * parity - x0;
+          const int half_cells = static_cast<int>(std::abs(2.0 * dx) + 0.5);
+          col_factor[parity][i] = static_cast<float>(alpha * gx[half_cells]);
+          col_dx2[parity][i] = static_cast<float>(dx * dx);
+        }
+      }
       for (int r = r_lo; r <= r_hi; ++r) {
         const int dr = std::abs(r - r0);
-        const double dy = dr * row_unit;
-        const double shift = hex && (r & 1) ? 0.5 : 0.0;
-        for (int c = c_lo; c <= c_hi; ++c) {
-          const double dx = c + shift - x0;
-          const bool inside = dx * dx + dy * dy <= cut2;
-          const int half_cells = static_cast<int>(std::lround(std::abs(dx) * 2.0));
-          coef[c - c_lo] = inside ? static_cast<float>(alpha * gy[dr] * gx[half_cells]) : 0.0f;
+        const float dy2 = static_cast<float>(dr * row_unit * dr * row_unit);
+        const int parity = hex ? (r & 1) : 0;
+        const float row_factor = static_cast<float>(gy[dr]);
+        const float* factor = col_factor[parity].data();
+        const float* dx2 = col_dx2[parity].data();
+        const float limit = static_cast<float>(cut2);
+        for (int i = 0; i < count; ++i) {
+          coef[i] = dx2[i] + dy2 <= limit ? row_factor * factor[i] : 0.0f;
         }
         // Eq. 1 on one grid row, one feature at a time (contiguous, vectorised).
         const int k_lo = grid.Index(r, c_lo);

@@ -1,0 +1,93 @@
+// SOM kernels at the paper's sizes: BMU search throughput for the A-SOM (35x35, d = 13)
+// and H-SOM (18x18, d = 9), and a full A-SOM training of 10 epochs over 61,523 windows
+// (the paper's stratified window count) with the batch and the online trainer.
+// The last argument is the thread count, so 1 and 2 threads run side by side.
+// Data: synthetic z-scored windows (a mixture of 27 Gaussian blobs, one per "phase").
+#include <benchmark/benchmark.h>
+
+#include "core/common/eigen_types.h"
+#include "core/common/parallelism.h"
+#include "core/common/random.h"
+#include "core/som/batch_trainer.h"
+#include "core/som/bmu_search.h"
+#include "core/som/online_trainer.h"
+#include "core/som/som_init.h"
+
+namespace {
+
+using nicobench::MatrixXf;
+using nicobench::Parallelism;
+namespace som = nicobench::som;
+
+constexpr int kWindows = 61523;
+
+MatrixXf SyntheticWindows(int dim, int n) {
+  nicobench::Rng rng(1234, static_cast<std::uint64_t>(dim));
+  constexpr int kClusters = 27;
+  MatrixXf centres(dim, kClusters);
+  for (int c = 0; c < kClusters; ++c) {
+    for (int f = 0; f < dim; ++f) centres(f, c) = static_cast<float>(rng.Normal());
+  }
+  MatrixXf x(dim, n);
+  for (int i = 0; i < n; ++i) {
+    const int c = static_cast<int>(rng.UniformInt(kClusters));
+    for (int f = 0; f < dim; ++f) {
+      x(f, i) = centres(f, c) + 0.4f * static_cast<float>(rng.Normal());
+    }
+  }
+  return x;
+}
+
+// Args: side (map is side x side), d, threads.
+void BM_BmuSearch(benchmark::State& state) {
+  const int side = static_cast<int>(state.range(0));
+  const int dim = static_cast<int>(state.range(1));
+  const Parallelism parallelism(static_cast<int>(state.range(2)));
+  const MatrixXf x = SyntheticWindows(dim, kWindows);
+  const som::SomMap map = som::RandomSampleInit(som::SomGrid(side, side), x, 1);
+  som::BmuResult warm = som::FindBmus(map, x, parallelism);
+  for (auto _ : state) {
+    som::BmuResult result = som::FindBmus(map, x, parallelism);
+    benchmark::DoNotOptimize(result.bmu.data());
+  }
+  state.SetItemsProcessed(state.iterations() * kWindows);
+  state.counters["threads"] = parallelism.num_threads();
+}
+BENCHMARK(BM_BmuSearch)
+    ->ArgNames({"side", "d", "threads"})
+    ->Args({35, 13, 1})
+    ->Args({35, 13, 2})
+    ->Args({18, 9, 1})
+    ->Args({18, 9, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+// Args: threads. A-SOM 35x35 on 13 features, 10 epochs, no per-epoch history.
+template <som::Algorithm kAlgorithm>
+void BM_TrainArmSom(benchmark::State& state) {
+  const Parallelism parallelism(static_cast<int>(state.range(0)));
+  const MatrixXf x = SyntheticWindows(13, kWindows);
+  som::SomConfig config = som::ArmSomConfig(kAlgorithm);
+  config.record_history = false;
+  for (auto _ : state) {
+    som::TrainedSom trained = som::TrainSom(x, config, parallelism);
+    benchmark::DoNotOptimize(trained.map.codebook().data());
+  }
+  state.SetItemsProcessed(state.iterations() * kWindows * config.epochs);
+  state.counters["threads"] = parallelism.num_threads();
+}
+BENCHMARK(BM_TrainArmSom<som::Algorithm::kBatch>)
+    ->Name("BM_TrainArmSomBatch")
+    ->ArgNames({"threads"})
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrainArmSom<som::Algorithm::kOnline>)
+    ->Name("BM_TrainArmSomOnline")
+    ->ArgNames({"threads"})
+    ->Arg(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
