@@ -6,3 +6,4 @@ nicobench_add_test(datasets_test
     labels_test.cc
     schema_test.cc
   LIBS nicobench::datasets)
+nicobench_add_test(som_file_test SOURCES som_file_test.cc LIBS nicobench::datasets)  # som branch
