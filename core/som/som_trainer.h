@@ -7,10 +7,12 @@
 // epoch by the neighbourhood-weighted mean of all samples,
 //   w_j = sum_i h(bmu_i, j) x_i / sum_i h(bmu_i, j),
 // which is the fixed point online training oscillates around when alpha is small. Batch
-// maps reach a QE within a few per cent of online maps (usually slightly lower at equal
-// epochs, since they end exactly at the local mean), have no learning rate and no sample
-// order, and parallelise; online maps depend on the order seed. Neither is "the paper's":
-// the paper states Eq. 1 (online); batch is our fast variant.
+// maps have no learning rate and no sample order, and parallelise; online maps depend on
+// the order seed. Measured on the benchmark's A-SOM data (35x35, 61,523 windows of 13
+// features from 27 blobs, 10 epochs, default schedules): QE online 1.252, batch 1.278
+// (+2 %); TE online 0.052, batch 0.036; PCA vs random-sample initialisation changes the
+// final QE by < 0.5 %. The tests require |QE_batch / QE_online - 1| < 15 % on small maps.
+// The paper states Eq. 1 (online); batch is our fast variant.
 #pragma once
 
 #include <vector>
