@@ -19,8 +19,8 @@ namespace nicobench::som {
 
 namespace {
 
-constexpr int kChunk = 32;               // neurons per distance chunk (4 AVX2 registers)
-constexpr float kPaddingWeight = 1e18f;  // padded neurons: distance ~1e36, never a BMU
+constexpr int kChunk = internal::kOnlineChunk;  // 4 AVX2 registers of neurons
+constexpr float kPaddingWeight = 1e18f;         // padded neurons: distance ~1e36, never a BMU
 constexpr double kHexRowSpacing = 0.86602540378443864676;
 
 // table[m] = exp(-(m unit)^2 / (2 sigma^2)) for m = 0 .. count-1, by the recurrence
@@ -42,7 +42,9 @@ void GaussianTable(double unit, double sigma, int count, double* table) {
 // every 4 features, a chunk none of whose partial sums is below the best distance so far
 // is abandoned. Partial sums of squares never decrease, so this is exact, and surviving
 // chunks accumulate in the same order as the plain loop.
-int OnlineBmu(const float* wt, int k_padded, int dim, const float* x) {
+}  // namespace
+
+int internal::FeatureMajorBmu(const float* wt, int k_padded, int dim, const float* x) {
   float best = std::numeric_limits<float>::infinity();
   int best_index = 0;
   alignas(32) float acc[kChunk];
@@ -97,8 +99,6 @@ int OnlineBmu(const float* wt, int k_padded, int dim, const float* x) {
   return best_index;
 }
 
-}  // namespace
-
 OnlineTrainer::OnlineTrainer(SomConfig config) : config_(std::move(config)) { config_.Validate(); }
 
 TrainedSom OnlineTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& parallelism) const {
@@ -138,7 +138,7 @@ TrainedSom OnlineTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& p
       alpha = config_.alpha.At(t);
       sigma = config_.sigma.At(t);
       const float* x = samples.col(s).data();
-      const int bmu = OnlineBmu(wt.data(), k_padded, dim, x);
+      const int bmu = internal::FeatureMajorBmu(wt.data(), k_padded, dim, x);
       const int r0 = grid.Row(bmu);
       const int c0 = grid.Col(bmu);
       const double cut = config_.neighbourhood_cutoff * sigma;

@@ -30,4 +30,13 @@ class OnlineTrainer {
   SomConfig config_;
 };
 
+namespace internal {
+// Neurons per chunk of the feature-major codebook; k_padded is a multiple of it.
+inline constexpr int kOnlineChunk = 32;
+// The online trainer's BMU kernel, exposed for tests: lowest-index argmin over j of
+// sum_f (wt[f * k_padded + j] - x[f])^2 (float). wt is feature-major [d][k_padded]; padded
+// neurons must hold huge weights so they never win. @pre k_padded % kOnlineChunk == 0.
+int FeatureMajorBmu(const float* wt, int k_padded, int dim, const float* x);
+}  // namespace internal
+
 }  // namespace nicobench::som

@@ -88,5 +88,32 @@ TEST(OnlineTrainerTest, BadInputIsAnInputError) {
   EXPECT_THROW(OnlineTrainer{config}, InputError);
 }
 
+// The pruned AVX2 kernel against a plain double-precision scan, ties included.
+TEST(OnlineTrainerTest, FeatureMajorBmuIsTheExactArgmin) {
+  const int dim = 13, k = 1225, k_padded = 1248;
+  const MatrixXf x = testing::GaussianBlobs(400, dim, 6, 8);
+  MatrixXf wt = MatrixXf::Constant(k_padded, dim, 1e18f);
+  wt.topRows(k) = testing::GaussianBlobs(k, dim, 6, 9).transpose();
+  wt.row(700) = wt.row(300);  // an exact tie: 300 must win
+  MatrixXf queries = x;
+  queries.col(0) = wt.row(300).transpose();
+  for (int s = 0; s < queries.cols(); ++s) {
+    int best = 0;
+    double best_d = 1e300;
+    for (int j = 0; j < k; ++j) {
+      const double d = (wt.row(j).transpose() - queries.col(s)).cast<double>().squaredNorm();
+      if (d < best_d) {
+        best_d = d;
+        best = j;
+      }
+    }
+    const int got = internal::FeatureMajorBmu(wt.data(), k_padded, dim, queries.col(s).data());
+    const double got_d = (wt.row(got).transpose() - queries.col(s)).cast<double>().squaredNorm();
+    // Equal, or a float near-tie with the double reference.
+    EXPECT_TRUE(got == best || std::abs(got_d - best_d) < 1e-5 * best_d) << s;
+  }
+  EXPECT_EQ(internal::FeatureMajorBmu(wt.data(), k_padded, dim, queries.col(0).data()), 300);
+}
+
 }  // namespace
 }  // namespace nicobench::som
