@@ -1,1 +1,9 @@
 # core/esn: sources are listed here with target_sources(nicobench_core PRIVATE ...).
+target_sources(nicobench_core PRIVATE
+  esn_inputs.cc
+  fixed_order_product.cc
+  phase_evaluation.cc
+  phase_recognizer.cc
+  reservoir.cc
+  ridge_readout.cc
+  state_collection.cc)

@@ -1,1 +1,11 @@
 # Tests of core/esn (nicobench_add_test).
+nicobench_add_test(core_esn_test
+  SOURCES
+    esn_inputs_test.cc
+    fixed_order_product_test.cc
+    phase_evaluation_test.cc
+    phase_recognizer_test.cc
+    reservoir_test.cc
+    ridge_readout_test.cc
+    state_collection_test.cc
+  LIBS nicobench::core)

@@ -1,0 +1,145 @@
+// The ESN's inputs (paper Sec. 4.2): the dataset subsampled at a stride of 5 frames; at
+// each step the raw arm and hand features are z-scored with the SOMs' training statistics,
+// mapped to their best-matching units, and the two BMU weight vectors are concatenated;
+// the contexts append the action one-hot, the normalised palm-object distance and the
+// contact flag. Also the stratified train/test split over trials.
+//
+// Input layout of one step u(t) (rows):
+//   [0, d_A)            A-SOM BMU weight vector (z-scored units of the A-SOM)
+//   [d_A, d_A + d_H)    H-SOM BMU weight vector
+//   ctx-act, ctx-all:   + 7 rows, action one-hot (vocabulary order)
+//   ctx-dst, ctx-all:   + 1 row, palm-object distance z-scored with the mean and standard
+//                       deviation of the training trials' subsampled steps
+//   ctx-all:            + 1 row, object contact flag (0 or 1)
+// With the paper's 13 + 9 features: ctx-no 22, ctx-act 29, ctx-dst 30, ctx-all 31 dims.
+// Contexts are cumulative as in the paper (ctx-dst includes the action one-hot).
+#pragma once
+
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/common/eigen_types.h"
+
+namespace nicobench::esn {
+
+inline constexpr int kActionCount = 7;
+inline constexpr int kPhaseCount = 27;
+inline constexpr int kDefaultStride = 5;
+inline constexpr int kDefaultWarmupSteps = 5;
+
+enum class Context { kNone, kAction, kDistance, kAll };
+
+// "ctx-no", "ctx-act", "ctx-dst", "ctx-all".
+std::string_view ContextName(Context context);
+// @throws InputError naming `where` unless name is one of the four names.
+Context ParseContext(std::string_view name, std::string_view where);
+inline constexpr Context kAllContexts[] = {Context::kNone, Context::kAction, Context::kDistance,
+                                           Context::kAll};
+bool UsesAction(Context context);
+bool UsesDistance(Context context);
+bool UsesContact(Context context);
+// Rows the context adds after the BMU vectors: 0, 7, 8, 9.
+int ContextExtraDims(Context context);
+
+// One SOM as the ESN sees it: plain data, no training state.
+struct SomCodebook {
+  MatrixXf codebook;  // [d x K], one neuron's weight vector per column (z-scored units)
+  VectorXf mean;      // [d] z-score mean of the raw features (the SOM's training statistics)
+  VectorXf stddev;    // [d] z-score standard deviation, > 0
+  int dims() const { return static_cast<int>(codebook.rows()); }
+  int neurons() const { return static_cast<int>(codebook.cols()); }
+};
+// @throws InputError naming `name` on empty or inconsistent data or stddev <= 0.
+void ValidateSomCodebook(const SomCodebook& som, std::string_view name);
+
+// The BMU of one z-scored sample: argmin_i ||w_i - x||^2 over columns, ties to the lowest
+// index. Exact per-sample loop (no GEMM expansion), so batch and streaming agree bit for bit.
+int FindBmu(const SomCodebook& som, const float* z_scored);
+
+// Per-step raw values of one trial after subsampling (one step per column).
+struct RawTrialSteps {
+  int trial_id = 0;        // index of the trial in the dataset
+  int action = 0;          // 0..6
+  std::vector<int> frame;  // [steps] frame index within the trial (0, stride, 2 stride, ...)
+  std::vector<int> phase;  // [steps] ground-truth phase 0..26
+  MatrixXf arm;            // [d_A x steps] raw arm features
+  MatrixXf hand;           // [d_H x steps] raw hand features
+  VectorXf distance;       // [steps] raw palm-object distance [m]
+  VectorXf contact;        // [steps] object contact 0/1
+  int steps() const { return static_cast<int>(frame.size()); }
+};
+
+// Frame indices kept by subsampling a trial of `length` frames: 0, stride, 2 stride, ...
+// (ceil(length / stride) steps). @throws InputError if stride < 1.
+std::vector<int> SubsampleFrames(int length, int stride);
+
+// Statistics of the distance context.
+struct DistanceNormaliser {
+  float mean = 0.0f;
+  float stddev = 1.0f;
+  float Apply(float raw) const { return (raw - mean) / stddev; }
+};
+// Mean and (population) standard deviation of `distance` over the given trials' steps;
+// stddev falls back to 1 when the distance is constant. @pre trials non-empty.
+DistanceNormaliser FitDistanceNormaliser(std::span<const RawTrialSteps> trials,
+                                         std::span<const int> which);
+
+// Turns raw per-step values into ESN inputs. Immutable; shared by batch and streaming code.
+class InputEncoder {
+ public:
+  // @throws InputError on invalid codebooks.
+  InputEncoder(SomCodebook arm, SomCodebook hand, DistanceNormaliser distance);
+
+  const SomCodebook& arm() const { return arm_; }
+  const SomCodebook& hand() const { return hand_; }
+  const DistanceNormaliser& distance() const { return distance_; }
+  int bmu_dims() const { return arm_.dims() + hand_.dims(); }
+  int dims(Context context) const { return bmu_dims() + ContextExtraDims(context); }
+
+  // BMUs of one step from raw features (z-scored here with each SOM's statistics).
+  void FindBmus(const float* arm_raw, const float* hand_raw, int* arm_bmu, int* hand_bmu) const;
+  // Writes one step's input u(t) [dims(context)] (layout in the file comment).
+  // @pre 0 <= action < 7 when the context uses it.
+  void WriteInput(Context context, int arm_bmu, int hand_bmu, int action, float distance_raw,
+                  float contact, float* u) const;
+
+ private:
+  SomCodebook arm_;
+  SomCodebook hand_;
+  DistanceNormaliser distance_;
+};
+
+// A trial ready for the reservoir: BMUs of every step (shared by all contexts) and labels.
+struct EncodedTrial {
+  int trial_id = 0;
+  int action = 0;
+  std::vector<int> frame;     // [steps]
+  std::vector<int> phase;     // [steps]
+  std::vector<int> arm_bmu;   // [steps]
+  std::vector<int> hand_bmu;  // [steps]
+  VectorXf distance;          // [steps] raw
+  VectorXf contact;           // [steps]
+  int steps() const { return static_cast<int>(frame.size()); }
+};
+
+// @throws InputError if the trial's feature rows do not match the encoder's SOMs or a
+// label is out of range.
+EncodedTrial EncodeTrial(const InputEncoder& encoder, const RawTrialSteps& trial);
+
+// u(t) for every step of a trial: [dims(context) x steps].
+MatrixXf BuildInputs(const InputEncoder& encoder, const EncodedTrial& trial, Context context);
+
+// Stratified split by action: within each action (in action order) the trial indices are
+// shuffled with Rng(seed, Stream::kDatasetSplit) (one generator, actions drawn in order)
+// and the first round(train_fraction x count) go to training. Both lists come back sorted.
+struct TrialSplit {
+  std::vector<int> train;
+  std::vector<int> test;
+};
+// @param actions  the action 0..6 of each trial. @throws InputError on a bad action or
+// a fraction outside (0, 1).
+TrialSplit StratifiedSplit(std::span<const int> actions, double train_fraction, std::uint64_t seed);
+
+}  // namespace nicobench::esn

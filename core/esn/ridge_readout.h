@@ -1,0 +1,93 @@
+// The readout of the paper's Eqs. 4-5: ridge regression on reservoir states with one-hot
+// phase targets, accumulated and solved in double precision, and the online argmax.
+//
+//   W_out = (X^T X + lambda I)^-1 X^T Y           (Eq. 4)
+//   phase(t) = argmax_k [W_out^T x(t)]_k          (Eq. 5)
+//
+// Bias: with `bias` (the default, recommended) every sample is x(t) extended by a constant
+// 1, so W_out has N + 1 rows and the last one is the bias; lambda regularises it like the
+// other weights (Eq. 4 applied to the extended state). Without it, exactly Eq. 4 on x(t).
+//
+// X^T X is never formed from a stored X: samples are buffered in blocks of columns and
+// added with selfadjointView<Lower>().rankUpdate (a SYRK), X^T Y by adding each sample to
+// its class column. Accumulators are merged in a fixed order by the caller, so results do
+// not depend on the thread count. Scores for Eq. 5 use a float copy of W_out and the
+// fixed-order product, so an online step and a batched step give the same argmax.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/common/eigen_types.h"
+
+namespace nicobench::esn {
+
+class RidgeAccumulator {
+ public:
+  // @param units  N; features = N + (bias ? 1 : 0). @param block  samples per SYRK update.
+  RidgeAccumulator(int units, int classes, bool bias, int block = 256);
+
+  // Adds one sample: x [units] (float) with class `label` in [0, classes).
+  void Add(const float* x, int label);
+  // Adds the pending block. Called by Merge and Solve; call before reading xtx().
+  void Flush();
+  // this += other (both flushed first). @pre same shape.
+  void Merge(RidgeAccumulator& other);
+
+  int units() const { return units_; }
+  int classes() const { return classes_; }
+  bool bias() const { return bias_; }
+  int features() const { return units_ + (bias_ ? 1 : 0); }
+  std::int64_t samples() const { return samples_; }
+  // Lower triangle of X^T X [features x features] (upper part unspecified), after Flush.
+  const MatrixXd& xtx_lower() const { return xtx_; }
+  // X^T Y [features x classes], after Flush.
+  const MatrixXd& xty() const { return xty_; }
+
+ private:
+  int units_;
+  int classes_;
+  bool bias_;
+  MatrixXd xtx_;
+  MatrixXd xty_;
+  MatrixXd pending_;  // [features x block]
+  int pending_count_ = 0;
+  std::int64_t samples_ = 0;
+};
+
+// The trained readout.
+class RidgeReadout {
+ public:
+  // @pre w_out is [(units + bias) x classes].
+  RidgeReadout(int units, bool bias, MatrixXd w_out);
+
+  int units() const { return units_; }
+  bool bias() const { return bias_; }
+  int classes() const { return static_cast<int>(w_out_.cols()); }
+  // W_out [(N + bias) x classes], double, as solved.
+  const MatrixXd& w_out() const { return w_out_; }
+
+  // Eq. 5 for n state columns laid out as Reservoir state columns (x in rows [0, N), the
+  // constant 1 in row Np = N rounded up to 8), leading dimension ldz: labels[j] = argmax,
+  // ties to the lowest class. `scores` is a workspace of padded_classes() x n floats.
+  void Predict(const float* z, int ldz, int n, float* scores, int* labels) const;
+  int padded_classes() const { return static_cast<int>(packed_.rows()); }
+
+ private:
+  int units_;
+  bool bias_;
+  MatrixXd w_out_;
+  // [padded_classes x (Np + 1)] float W_out^T; column Np holds the bias weights.
+  MatrixXf packed_;
+};
+
+// Solves Eq. 4 with LLT (LDLT if LLT fails) in double. @throws InputError if lambda < 0 or
+// no sample was added.
+RidgeReadout SolveRidge(RidgeAccumulator& accumulator, double lambda);
+
+// Convenience for tests and small problems: the same solution from an explicit X
+// [samples x N] and labels (via the accumulator).
+RidgeReadout FitRidge(ConstRef<MatrixXf> x, const std::vector<int>& labels, int classes, bool bias,
+                      double lambda);
+
+}  // namespace nicobench::esn

@@ -1,0 +1,185 @@
+#include "core/esn/state_collection.h"
+
+#include <algorithm>
+#include <numeric>
+
+#include "core/common/check.h"
+
+namespace nicobench::esn {
+namespace {
+
+int Steps(const SequenceRef& s) { return static_cast<int>(s.inputs->cols()); }
+
+void ValidateSequences(const Reservoir& reservoir, std::span<const SequenceRef> sequences,
+                       bool need_labels, int classes) {
+  for (std::size_t i = 0; i < sequences.size(); ++i) {
+    const SequenceRef& s = sequences[i];
+    NB_DEMAND(s.inputs != nullptr);
+    NB_THROW_UNLESS(s.inputs->rows() == reservoir.input_dims(),
+                    "esn: sequence " << i << ": inputs: expected " << reservoir.input_dims()
+                                     << " rows, got " << s.inputs->rows());
+    if (!need_labels) continue;
+    NB_THROW_UNLESS(s.labels != nullptr && static_cast<int>(s.labels->size()) == Steps(s),
+                    "esn: sequence " << i << ": expected " << Steps(s) << " labels");
+    for (int label : *s.labels) {
+      NB_THROW_UNLESS(label >= 0 && label < classes, "esn: sequence "
+                                                         << i << ": label: expected 0.."
+                                                         << classes - 1 << ", got " << label);
+    }
+  }
+}
+
+// Sequence indices longest first (ties by index), cut into kLockstepGroups contiguous groups.
+std::vector<std::vector<int>> PartitionIntoGroups(std::span<const SequenceRef> sequences,
+                                                  int batch_size) {
+  NB_THROW_UNLESS(batch_size >= 1, "esn.batch_size: expected >= 1, got " << batch_size);
+  std::vector<int> order(sequences.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return Steps(sequences[a]) > Steps(sequences[b]); });
+  const int batches = (static_cast<int>(order.size()) + batch_size - 1) / batch_size;
+  std::vector<std::vector<int>> groups(kLockstepGroups);
+  for (int g = 0; g < kLockstepGroups; ++g) {
+    const int first_batch = g * batches / kLockstepGroups;
+    const int end_batch = (g + 1) * batches / kLockstepGroups;
+    const int begin = std::min<int>(first_batch * batch_size, order.size());
+    const int end = std::min<int>(end_batch * batch_size, order.size());
+    groups[g].assign(order.begin() + begin, order.begin() + end);
+  }
+  return groups;
+}
+
+}  // namespace
+
+void RunLockstep(const Reservoir& reservoir, std::span<const SequenceRef> sequences,
+                 std::span<const int> which, int batch_size, const LockstepVisitor& visit) {
+  NB_DEMAND(batch_size >= 1);
+  const int stride = reservoir.column_stride();
+  const int input_row = reservoir.input_row();
+  const int dims = reservoir.input_dims();
+  const int capacity = std::max(1, std::min(batch_size, static_cast<int>(which.size())));
+  MatrixXf z(stride, capacity);
+  MatrixXf pre(reservoir.padded_units(), capacity);
+  std::vector<int> members;
+  for (std::size_t begin = 0; begin < which.size(); begin += batch_size) {
+    const std::size_t end = std::min(which.size(), begin + batch_size);
+    members.assign(which.begin() + begin, which.begin() + end);
+    // Longest first inside the batch: the running trials are always a prefix.
+    std::stable_sort(members.begin(), members.end(),
+                     [&](int a, int b) { return Steps(sequences[a]) > Steps(sequences[b]); });
+    const int size = static_cast<int>(members.size());
+    reservoir.ResetColumns(z.data(), size);
+    int active = size;
+    for (int t = 0;; ++t) {
+      while (active > 0 && Steps(sequences[members[active - 1]]) <= t) --active;
+      if (active == 0) break;
+      for (int j = 0; j < active; ++j) {
+        const float* u = sequences[members[j]].inputs->col(t).data();
+        std::copy_n(u, dims, z.data() + static_cast<long>(j) * stride + input_row);
+      }
+      reservoir.AdvanceColumns(z.data(), active, pre.data());
+      visit(t, active, z.data(), members.data());
+    }
+  }
+}
+
+RidgeAccumulator CollectRidgeStatistics(const Reservoir& reservoir,
+                                        std::span<const SequenceRef> sequences, int classes,
+                                        bool bias, const LockstepOptions& options,
+                                        const Parallelism& parallelism) {
+  ValidateSequences(reservoir, sequences, /*need_labels=*/true, classes);
+  const std::vector<std::vector<int>> groups = PartitionIntoGroups(sequences, options.batch_size);
+  std::vector<RidgeAccumulator> partial;
+  partial.reserve(kLockstepGroups);
+  for (int g = 0; g < kLockstepGroups; ++g) partial.emplace_back(reservoir.units(), classes, bias);
+  const int stride = reservoir.column_stride();
+  const int warmup = options.warmup_steps;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
+  for (int g = 0; g < kLockstepGroups; ++g) {
+    RidgeAccumulator& acc = partial[g];
+    RunLockstep(reservoir, sequences, groups[g], options.batch_size,
+                [&](int t, int active, const float* z, const int* seq) {
+                  if (t < warmup) return;
+                  for (int j = 0; j < active; ++j) {
+                    acc.Add(z + static_cast<long>(j) * stride, (*sequences[seq[j]].labels)[t]);
+                  }
+                });
+    acc.Flush();
+  }
+  // Fixed merge order: identical sums for any thread count.
+  RidgeAccumulator total = std::move(partial[0]);
+  for (int g = 1; g < kLockstepGroups; ++g) total.Merge(partial[g]);
+  return total;
+}
+
+std::vector<std::vector<int>> PredictLockstep(const Reservoir& reservoir,
+                                              const RidgeReadout& readout,
+                                              std::span<const SequenceRef> sequences,
+                                              const LockstepOptions& options,
+                                              const Parallelism& parallelism) {
+  ValidateSequences(reservoir, sequences, /*need_labels=*/false, 0);
+  NB_THROW_UNLESS(readout.units() == reservoir.units(), "esn: readout has " << readout.units()
+                                                                            << " units, reservoir "
+                                                                            << reservoir.units());
+  const int warmup = options.warmup_steps;
+  std::vector<std::vector<int>> result(sequences.size());
+  for (std::size_t i = 0; i < sequences.size(); ++i) {
+    result[i].assign(std::max(0, Steps(sequences[i]) - warmup), -1);
+  }
+  const std::vector<std::vector<int>> groups = PartitionIntoGroups(sequences, options.batch_size);
+  const int stride = reservoir.column_stride();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
+  for (int g = 0; g < kLockstepGroups; ++g) {
+    MatrixXf scores(readout.padded_classes(), options.batch_size);
+    std::vector<int> labels(options.batch_size);
+    RunLockstep(reservoir, sequences, groups[g], options.batch_size,
+                [&](int t, int active, const float* z, const int* seq) {
+                  if (t < warmup) return;
+                  readout.Predict(z, stride, active, scores.data(), labels.data());
+                  for (int j = 0; j < active; ++j) result[seq[j]][t - warmup] = labels[j];
+                });
+  }
+  return result;
+}
+
+std::vector<MatrixXf> CollectStates(const Reservoir& reservoir,
+                                    std::span<const SequenceRef> sequences,
+                                    const LockstepOptions& options,
+                                    const Parallelism& parallelism) {
+  ValidateSequences(reservoir, sequences, /*need_labels=*/false, 0);
+  std::vector<MatrixXf> result(sequences.size());
+  for (std::size_t i = 0; i < sequences.size(); ++i) {
+    result[i].resize(reservoir.units(), Steps(sequences[i]));
+  }
+  const std::vector<std::vector<int>> groups = PartitionIntoGroups(sequences, options.batch_size);
+  const int stride = reservoir.column_stride();
+  const int n = reservoir.units();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
+  for (int g = 0; g < kLockstepGroups; ++g) {
+    RunLockstep(reservoir, sequences, groups[g], options.batch_size,
+                [&](int t, int active, const float* z, const int* seq) {
+                  for (int j = 0; j < active; ++j) {
+                    std::copy_n(z + static_cast<long>(j) * stride, n, result[seq[j]].col(t).data());
+                  }
+                });
+  }
+  return result;
+}
+
+MatrixXf StatesStepByStep(const Reservoir& reservoir, ConstRef<MatrixXf> inputs) {
+  ReservoirState state(reservoir);
+  MatrixXf states(reservoir.units(), inputs.cols());
+  for (Eigen::Index t = 0; t < inputs.cols(); ++t) {
+    state.Step(inputs.col(t));
+    states.col(t) = state.x();
+  }
+  return states;
+}
+
+std::int64_t CountScoredSteps(std::span<const SequenceRef> sequences, int warmup_steps) {
+  std::int64_t total = 0;
+  for (const SequenceRef& s : sequences) total += std::max(0, Steps(s) - warmup_steps);
+  return total;
+}
+
+}  // namespace nicobench::esn

@@ -1,0 +1,111 @@
+#include "core/esn/ridge_readout.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/QR>
+
+#include "core/common/check.h"
+#include "core/common/random.h"
+
+namespace nicobench::esn {
+namespace {
+
+struct Problem {
+  MatrixXf x;  // [samples x N]
+  std::vector<int> labels;
+  MatrixXd y;  // one-hot [samples x classes]
+};
+
+Problem MakeProblem(int samples, int units, int classes) {
+  Rng rng(3, 0);
+  Problem p;
+  p.x.resize(samples, units);
+  for (int i = 0; i < p.x.size(); ++i) p.x.data()[i] = static_cast<float>(rng.Normal());
+  p.y = MatrixXd::Zero(samples, classes);
+  for (int i = 0; i < samples; ++i) {
+    p.labels.push_back(static_cast<int>(rng.UniformInt(classes)));
+    p.y(i, p.labels.back()) = 1.0;
+  }
+  return p;
+}
+
+// Ridge = least squares on the augmented system [X; sqrt(lambda) I] w = [Y; 0], solved
+// independently with Householder QR.
+MatrixXd DirectRidge(const MatrixXd& x, const MatrixXd& y, double lambda) {
+  const int n = static_cast<int>(x.cols());
+  MatrixXd a(x.rows() + n, n);
+  a << x, std::sqrt(lambda) * MatrixXd::Identity(n, n);
+  MatrixXd b = MatrixXd::Zero(x.rows() + n, y.cols());
+  b.topRows(x.rows()) = y;
+  return a.householderQr().solve(b);
+}
+
+TEST(RidgeReadoutTest, MatchesDirectLeastSquaresWithoutBias) {
+  const Problem p = MakeProblem(503, 12, 5);  // 503: not a multiple of the block size
+  for (double lambda : {0.0, 1e-4, 10.0}) {
+    const RidgeReadout r = FitRidge(p.x, p.labels, 5, /*bias=*/false, lambda);
+    const MatrixXd ref = DirectRidge(p.x.cast<double>(), p.y, lambda);
+    EXPECT_LT((r.w_out() - ref).cwiseAbs().maxCoeff(), 1e-10) << lambda;
+  }
+}
+
+TEST(RidgeReadoutTest, BiasIsAConstantOneFeature) {
+  const Problem p = MakeProblem(300, 8, 4);
+  const RidgeReadout r = FitRidge(p.x, p.labels, 4, /*bias=*/true, 1e-3);
+  MatrixXd x1(300, 9);
+  x1 << p.x.cast<double>(), MatrixXd::Ones(300, 1);
+  EXPECT_EQ(r.w_out().rows(), 9);
+  EXPECT_LT((r.w_out() - DirectRidge(x1, p.y, 1e-3)).cwiseAbs().maxCoeff(), 1e-10);
+}
+
+TEST(RidgeReadoutTest, MergedAccumulatorsEqualOne) {
+  const Problem p = MakeProblem(200, 6, 3);
+  const MatrixXf xt = p.x.transpose();
+  RidgeAccumulator whole(6, 3, true), first(6, 3, true), second(6, 3, true);
+  for (int i = 0; i < 200; ++i) {
+    whole.Add(xt.col(i).data(), p.labels[i]);
+    (i < 77 ? first : second).Add(xt.col(i).data(), p.labels[i]);
+  }
+  first.Merge(second);
+  whole.Flush();
+  EXPECT_EQ(first.samples(), 200);
+  EXPECT_LT((MatrixXd(first.xtx_lower().triangularView<Eigen::Lower>()) -
+             MatrixXd(whole.xtx_lower().triangularView<Eigen::Lower>()))
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-9);
+  EXPECT_LT((first.xty() - whole.xty()).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+// Eq. 5 on state columns equals the argmax of the double scores.
+TEST(RidgeReadoutTest, PredictIsArgmaxOfScores) {
+  const int units = 13, padded = 16;
+  const Problem p = MakeProblem(400, units, 27);
+  const RidgeReadout r = FitRidge(p.x, p.labels, 27, true, 1e-2);
+  MatrixXf z = MatrixXf::Zero(padded + 8, 50);
+  for (int j = 0; j < 50; ++j) {
+    z.col(j).head(units) = p.x.row(j).transpose();
+    z(padded, j) = 1.0f;
+  }
+  MatrixXf scores(r.padded_classes(), 50);
+  std::vector<int> labels(50);
+  r.Predict(z.data(), padded + 8, 50, scores.data(), labels.data());
+  for (int j = 0; j < 50; ++j) {
+    VectorXd x1(units + 1);
+    x1 << p.x.row(j).transpose().cast<double>(), 1.0;
+    const VectorXd s = r.w_out().transpose() * x1;
+    Eigen::Index best;
+    s.maxCoeff(&best);
+    EXPECT_EQ(labels[j], best) << j;
+  }
+}
+
+TEST(RidgeReadoutTest, RejectsNegativeLambdaAndEmptyData) {
+  RidgeAccumulator empty(4, 3, true);
+  EXPECT_THROW(SolveRidge(empty, 1e-4), InputError);
+  const Problem p = MakeProblem(20, 4, 3);
+  EXPECT_THROW(FitRidge(p.x, p.labels, 3, true, -1.0), InputError);
+}
+
+}  // namespace
+}  // namespace nicobench::esn

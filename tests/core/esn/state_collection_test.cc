@@ -1,0 +1,141 @@
+#include "core/esn/state_collection.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "core/common/check.h"
+#include "core/common/random.h"
+
+namespace nicobench::esn {
+namespace {
+
+struct Sequences {
+  std::vector<MatrixXf> inputs;
+  std::vector<std::vector<int>> labels;
+  std::vector<SequenceRef> refs;
+};
+
+// Trials of very different lengths, including ones shorter than the warm-up and empty.
+Sequences MakeSequences(int count, int dims, std::uint64_t seed) {
+  Sequences s;
+  Rng rng(seed, 1);
+  for (int i = 0; i < count; ++i) {
+    const int steps = i == 3 ? 0 : (i == 4 ? 2 : 1 + static_cast<int>(rng.UniformInt(40)));
+    MatrixXf u(dims, steps);
+    for (int k = 0; k < u.size(); ++k) u.data()[k] = static_cast<float>(rng.Normal());
+    std::vector<int> labels(steps);
+    for (int& l : labels) l = static_cast<int>(rng.UniformInt(27));
+    s.inputs.push_back(std::move(u));
+    s.labels.push_back(std::move(labels));
+  }
+  for (int i = 0; i < count; ++i) s.refs.push_back({&s.inputs[i], &s.labels[i]});
+  return s;
+}
+
+Reservoir MakeReservoir(int units, int dims) {
+  ReservoirConfig c;
+  c.units = units;
+  c.spectral_radius = 0.95;
+  c.leak = 0.4;
+  c.connectivity = 0.2;
+  c.seed = 5;
+  return Reservoir::Create(c, dims);
+}
+
+// Lockstep-batched states are bit-identical to stepping each trial alone (which also
+// shows the state is reset at each trial start: neighbours in a batch do not leak in).
+TEST(StateCollectionTest, LockstepStatesEqualStepByStepStates) {
+  const Sequences s = MakeSequences(23, 7, 1);
+  for (int units : {13, 64}) {
+    const Reservoir r = MakeReservoir(units, 7);
+    for (int batch : {1, 4, 5, 64}) {
+      LockstepOptions o;
+      o.batch_size = batch;
+      const std::vector<MatrixXf> lockstep = CollectStates(r, s.refs, o, Parallelism(2));
+      for (int i = 0; i < 23; ++i) {
+        const MatrixXf alone = StatesStepByStep(r, s.inputs[i]);
+        ASSERT_EQ(lockstep[i].cols(), alone.cols());
+        EXPECT_EQ(0, std::memcmp(lockstep[i].data(), alone.data(), alone.size() * sizeof(float)))
+            << "units " << units << " batch " << batch << " trial " << i;
+      }
+    }
+  }
+}
+
+TEST(StateCollectionTest, WarmupStepsAreExcludedExactly) {
+  const Sequences s = MakeSequences(31, 5, 2);
+  const Reservoir r = MakeReservoir(20, 5);
+  for (int warmup : {0, 1, 5}) {
+    LockstepOptions o;
+    o.warmup_steps = warmup;
+    o.batch_size = 8;
+    std::int64_t expected = 0;
+    std::vector<std::int64_t> per_class(27, 0);
+    for (const auto& labels : s.labels) {
+      for (std::size_t t = warmup; t < labels.size(); ++t) {
+        ++expected;
+        ++per_class[labels[t]];
+      }
+    }
+    RidgeAccumulator acc = CollectRidgeStatistics(r, s.refs, 27, true, o, Parallelism(1));
+    EXPECT_EQ(acc.samples(), expected);
+    EXPECT_EQ(CountScoredSteps(s.refs, warmup), expected);
+    // The bias feature counts samples per class in X^T Y's last row.
+    for (int c = 0; c < 27; ++c) EXPECT_EQ(acc.xty()(20, c), per_class[c]) << c;
+    const RidgeReadout readout = SolveRidge(acc, 1e-3);
+    const auto predictions = PredictLockstep(r, readout, s.refs, o, Parallelism(1));
+    for (int i = 0; i < 31; ++i) {
+      EXPECT_EQ(static_cast<int>(predictions[i].size()),
+                std::max<int>(0, static_cast<int>(s.labels[i].size()) - warmup));
+    }
+  }
+}
+
+// The training statistics equal those from states collected one trial at a time.
+TEST(StateCollectionTest, StatisticsMatchStatesFromSingleTrials) {
+  const Sequences s = MakeSequences(12, 4, 3);
+  const Reservoir r = MakeReservoir(16, 4);
+  LockstepOptions o;
+  RidgeAccumulator acc = CollectRidgeStatistics(r, s.refs, 27, false, o, Parallelism(1));
+  MatrixXd xtx = MatrixXd::Zero(16, 16);
+  for (int i = 0; i < 12; ++i) {
+    const MatrixXf states = StatesStepByStep(r, s.inputs[i]);
+    for (int t = o.warmup_steps; t < states.cols(); ++t) {
+      xtx += states.col(t).cast<double>() * states.col(t).cast<double>().transpose();
+    }
+  }
+  const MatrixXd got = acc.xtx_lower().selfadjointView<Eigen::Lower>();
+  EXPECT_LT((got - xtx).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(StateCollectionTest, OneAndTwoThreadsGiveIdenticalResults) {
+  const Sequences s = MakeSequences(100, 6, 4);
+  const Reservoir r = MakeReservoir(40, 6);
+  LockstepOptions o;
+  o.batch_size = 6;
+  RidgeAccumulator one = CollectRidgeStatistics(r, s.refs, 27, true, o, Parallelism(1));
+  RidgeAccumulator two = CollectRidgeStatistics(r, s.refs, 27, true, o, Parallelism(2));
+  const MatrixXd l1 = one.xtx_lower().triangularView<Eigen::Lower>();
+  const MatrixXd l2 = two.xtx_lower().triangularView<Eigen::Lower>();
+  EXPECT_EQ(l1, l2);
+  EXPECT_EQ(one.xty(), two.xty());
+  const RidgeReadout readout = SolveRidge(one, 1e-4);
+  EXPECT_EQ(PredictLockstep(r, readout, s.refs, o, Parallelism(1)),
+            PredictLockstep(r, readout, s.refs, o, Parallelism(2)));
+}
+
+TEST(StateCollectionTest, RejectsMismatchedInputs) {
+  const Sequences s = MakeSequences(3, 6, 5);
+  const Reservoir r = MakeReservoir(10, 5);
+  EXPECT_THROW(CollectStates(r, s.refs, {}, Parallelism(1)), InputError);
+  const Reservoir ok = MakeReservoir(10, 6);
+  std::vector<int> short_labels = {1};
+  std::vector<SequenceRef> bad = {{&s.inputs[0], &short_labels}};
+  if (s.inputs[0].cols() != 1) {
+    EXPECT_THROW(CollectRidgeStatistics(ok, bad, 27, true, {}, Parallelism(1)), InputError);
+  }
+}
+
+}  // namespace
+}  // namespace nicobench::esn
