@@ -3,3 +3,4 @@
 nicobench_add_benchmark(random_benchmark SOURCES random_benchmark.cc LIBS nicobench::core)
 nicobench_add_benchmark(dataset_io_benchmark SOURCES dataset_io_benchmark.cc LIBS nicobench::datasets)
 nicobench_add_benchmark(correlation_benchmark SOURCES correlation_benchmark.cc LIBS nicobench::core)
+nicobench_add_benchmark(esn_benchmark SOURCES esn_benchmark.cc LIBS nicobench::core)

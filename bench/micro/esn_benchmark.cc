@@ -1,0 +1,144 @@
+// ESN kernels: lockstep reservoir steps (N = 300, 1000; 1 and 2 threads), the training
+// pass with X^T X accumulation, the ridge solve, and the streaming recogniser's latency.
+// Sizes follow the paper: 31-D inputs (ctx-all), ~62 steps per trial, A-SOM 35x35x13,
+// H-SOM 18x18x9.
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "core/common/random.h"
+#include "core/esn/phase_recognizer.h"
+#include "core/esn/state_collection.h"
+
+namespace {
+
+using namespace nicobench;
+using namespace nicobench::esn;
+
+constexpr int kDims = 31;
+constexpr int kSteps = 62;
+
+struct Data {
+  std::vector<MatrixXf> inputs;
+  std::vector<std::vector<int>> labels;
+  std::vector<SequenceRef> refs;
+};
+
+Data MakeData(int trials) {
+  Data d;
+  Rng rng(1, 0);
+  for (int i = 0; i < trials; ++i) {
+    const int steps = kSteps - 3 + static_cast<int>(rng.UniformInt(7));
+    MatrixXf u(kDims, steps);
+    for (int k = 0; k < u.size(); ++k) u.data()[k] = static_cast<float>(rng.Normal());
+    std::vector<int> l(steps);
+    for (int& x : l) x = static_cast<int>(rng.UniformInt(kPhaseCount));
+    d.inputs.push_back(std::move(u));
+    d.labels.push_back(std::move(l));
+  }
+  for (int i = 0; i < trials; ++i) d.refs.push_back({&d.inputs[i], &d.labels[i]});
+  return d;
+}
+
+Reservoir MakeReservoir(int units, int dims) {
+  ReservoirConfig c;
+  c.units = units;
+  c.spectral_radius = 0.9;
+  c.seed = 1;
+  return Reservoir::Create(c, dims);
+}
+
+std::int64_t TotalSteps(const Data& d) {
+  std::int64_t n = 0;
+  for (const MatrixXf& u : d.inputs) n += u.cols();
+  return n;
+}
+
+// Reservoir steps only (Eqs. 2-3 in lockstep, no readout work): steps/s over all trials.
+void BM_LockstepReservoirSteps(benchmark::State& state) {
+  const int units = static_cast<int>(state.range(0));
+  const Parallelism p(static_cast<int>(state.range(1)));
+  const Data d = MakeData(512);
+  const Reservoir r = MakeReservoir(units, kDims);
+  LockstepOptions o;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(CollectStates(r, d.refs, o, p).size());
+  }
+  state.SetItemsProcessed(state.iterations() * TotalSteps(d));
+  state.counters["units"] = units;
+}
+BENCHMARK(BM_LockstepReservoirSteps)
+    ->ArgsProduct({{300, 1000}, {1, 2}})
+    ->ArgNames({"N", "threads"})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+// The training pass: lockstep steps + X^T X / X^T Y accumulation (double SYRK).
+void BM_StateCollectionTraining(benchmark::State& state) {
+  const int units = static_cast<int>(state.range(0));
+  const Parallelism p(static_cast<int>(state.range(1)));
+  const Data d = MakeData(512);
+  const Reservoir r = MakeReservoir(units, kDims);
+  LockstepOptions o;
+  for (auto _ : state) {
+    RidgeAccumulator acc = CollectRidgeStatistics(r, d.refs, kPhaseCount, true, o, p);
+    benchmark::DoNotOptimize(acc.samples());
+  }
+  state.SetItemsProcessed(state.iterations() * TotalSteps(d));
+}
+BENCHMARK(BM_StateCollectionTraining)
+    ->ArgsProduct({{300, 1000}, {1, 2}})
+    ->ArgNames({"N", "threads"})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+// Eq. 4: symmetrise, add lambda, LLT, solve for 27 classes.
+void BM_RidgeSolve(benchmark::State& state) {
+  const int units = static_cast<int>(state.range(0));
+  RidgeAccumulator acc(units, kPhaseCount, true);
+  Rng rng(2, 0);
+  VectorXf x(units);
+  for (int i = 0; i < 2 * units; ++i) {
+    for (int k = 0; k < units; ++k) x[k] = static_cast<float>(rng.Normal());
+    acc.Add(x.data(), i % kPhaseCount);
+  }
+  acc.Flush();
+  for (auto _ : state) {
+    RidgeAccumulator copy = acc;
+    benchmark::DoNotOptimize(SolveRidge(copy, 1e-4).w_out().data());
+  }
+}
+BENCHMARK(BM_RidgeSolve)->Arg(30)->Arg(300)->Arg(1000)->ArgName("N")->Unit(benchmark::kMillisecond);
+
+// One reservoir step of the streaming recogniser (z-score, 2 BMU searches, Eqs. 2-3, Eq. 5),
+// i.e. the latency of a frame that advances the ESN (the other 4 of 5 frames cost ~0).
+void BM_StreamingLatency(benchmark::State& state) {
+  const int units = static_cast<int>(state.range(0));
+  Rng rng(3, 0);
+  auto som = [&](int d, int k) {
+    SomCodebook s;
+    s.codebook.resize(d, k);
+    for (int i = 0; i < s.codebook.size(); ++i)
+      s.codebook.data()[i] = static_cast<float>(rng.Normal());
+    s.mean = VectorXf::Zero(d);
+    s.stddev = VectorXf::Ones(d);
+    return s;
+  };
+  const InputEncoder encoder(som(13, 35 * 35), som(9, 18 * 18), {});
+  const Reservoir r = MakeReservoir(units, encoder.dims(Context::kAll));
+  MatrixXd w_out(units + 1, kPhaseCount);
+  for (int i = 0; i < w_out.size(); ++i) w_out.data()[i] = rng.Normal();
+  const RidgeReadout readout(units, true, w_out);
+  PhaseRecognizer recognizer(r, readout, encoder, Context::kAll, /*stride=*/1);
+  VectorXf arm(13), hand(9);
+  for (int k = 0; k < 13; ++k) arm[k] = static_cast<float>(rng.Normal());
+  for (int k = 0; k < 9; ++k) hand[k] = static_cast<float>(rng.Normal());
+  const FrameContext ctx{1, 0.2f, 0.0f};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(recognizer.Push(arm.data(), hand.data(), ctx).phase);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_StreamingLatency)->Arg(300)->Arg(1000)->ArgName("N")->Unit(benchmark::kMicrosecond);
+
+}  // namespace
