@@ -2,6 +2,8 @@
 add_library(nicobench_pipeline STATIC
   config_reader.cc
   reproduce_config.cc)
+# ESN stage (issue 7)
+target_sources(nicobench_pipeline PRIVATE esn_grid.cc esn_stage.cc)
 add_library(nicobench::pipeline ALIAS nicobench_pipeline)
 nicobench_target_defaults(nicobench_pipeline)
 target_link_libraries(nicobench_pipeline PUBLIC nicobench::core nlohmann_json::nlohmann_json)

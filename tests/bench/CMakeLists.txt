@@ -8,3 +8,8 @@ nicobench_add_test(bench_pipeline_test
   SOURCES pipeline/reproduce_config_test.cc
   LIBS nicobench::pipeline)
 add_subdirectory(report)
+
+# ESN grid config and stage (issue 7)
+nicobench_add_test(bench_pipeline_esn_test
+  SOURCES pipeline/esn_grid_test.cc pipeline/esn_stage_test.cc
+  LIBS nicobench::pipeline)

@@ -1,0 +1,105 @@
+// The ESN stage of the pipeline: from raw per-trial feature columns and the two SOMs to
+// the grid of runs x contexts, each trained on the training trials and scored online on
+// the test trials, plus the single-trial analysis of one Eat test trial (paper Fig. 5).
+//
+// Order of work: split (stratified by action, Rng(seed, kDatasetSplit)); distance
+// normaliser from the training trials' subsampled steps; BMUs of every step (once, shared
+// by all runs); for each run, W_res drawn and scaled once and shared by its contexts
+// (W_in extends with the input dimension); training pass + ridge solve; lockstep test pass.
+//
+// Single-trial analysis: the Eat test trial with the lowest trial index; per scored step
+// the ground truth, the predictions of `single_trial_run` with ctx-no and ctx-all (when
+// those contexts are in the grid), the BMUs, and the phase distribution of the active A-SOM
+// and H-SOM neuron, i.e. the share of each phase among the training trials' steps that
+// neuron won (computed on the ESN's subsampled training steps).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "bench/pipeline/esn_grid.h"
+#include "core/common/eigen_types.h"
+#include "core/common/parallelism.h"
+#include "core/esn/esn_inputs.h"
+#include "core/esn/phase_evaluation.h"
+#include "core/esn/reservoir.h"
+#include "core/esn/ridge_readout.h"
+
+namespace nicobench::pipeline {
+
+// Where the ESN's raw values sit in a frame matrix.
+struct EsnColumnLayout {
+  std::vector<int> arm;   // row indices of the A-SOM features in the frame matrix
+  std::vector<int> hand;  // row indices of the H-SOM features
+  int distance = -1;      // palm_object_distance
+  int contact = -1;       // object_contact
+  std::vector<std::string> arm_names, hand_names;
+};
+
+// Per-trial raw steps from a [variables x frames] matrix (one frame per column), trial
+// table (start, length, action) and per-frame phases, subsampled at `stride`.
+// @throws InputError on out-of-range rows or trials outside the frame range.
+std::vector<esn::RawTrialSteps> ExtractTrialSteps(ConstRef<MatrixXf> frames,
+                                                  const Eigen::VectorXi& phases,
+                                                  const std::vector<std::int64_t>& starts,
+                                                  const std::vector<std::int64_t>& lengths,
+                                                  const std::vector<int>& actions,
+                                                  const EsnColumnLayout& layout, int stride);
+
+struct EsnRunResult {
+  std::string run;
+  esn::Context context = esn::Context::kNone;
+  esn::ReservoirConfig reservoir;
+  double lambda = 0.0;
+  int dims = 0;
+  std::int64_t train_steps = 0;  // post-warm-up training steps (rows of X)
+  std::int64_t test_steps = 0;   // post-warm-up test steps scored
+  esn::PhaseEvaluation evaluation;
+  double seconds_reservoir = 0.0;  // drawing and scaling W_res (shared per run), W_in
+  double seconds_train = 0.0;      // training pass (states + X^T X)
+  double seconds_solve = 0.0;      // Eq. 4
+  double seconds_test = 0.0;       // lockstep test pass + scoring
+  double seconds = 0.0;            // total of this run and context
+  // Trained model (kept for model files and the single-trial analysis).
+  MatrixXf w_res, w_in;
+  MatrixXd w_out;
+  std::vector<esn::TrialPredictions> test_predictions;  // in test-trial order
+};
+
+struct SingleTrialAnalysis {
+  bool present = false;
+  int trial_id = -1;
+  int action = -1;
+  std::string run;
+  std::vector<int> frame, truth, ctx_no, ctx_all;  // per scored step (ctx_* empty if absent)
+  std::vector<int> arm_bmu, hand_bmu;
+  MatrixXd arm_distribution, hand_distribution;  // [scored steps x 27], rows sum to 1 (or 0)
+  double ctx_no_accuracy = -1.0, ctx_all_accuracy = -1.0;
+  int unique_arm_neurons = 0;
+  int steps = 0;  // all steps of the trial (warm-up included)
+};
+
+struct EsnStageResult {
+  esn::TrialSplit split;
+  esn::DistanceNormaliser distance;
+  int arm_dims = 0, hand_dims = 0;
+  std::vector<EsnRunResult> runs;
+  SingleTrialAnalysis single_trial;
+  double seconds_encode = 0.0;
+  double seconds_total = 0.0;
+};
+
+// @throws InputError if there are no trials, dimensions disagree with the SOMs, or the
+// split leaves no training or no test trial.
+EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
+                           const esn::SomCodebook& arm, const esn::SomCodebook& hand,
+                           const EsnGrid& grid, const Parallelism& parallelism,
+                           bool show_progress = true);
+
+// esn.json: grid settings, split sizes, input layout, every run (parameters, dims, steps,
+// PRA, delays, confusion, timings) and the single-trial analysis.
+nlohmann::json EsnStageToJson(const EsnStageResult& result, const EsnGrid& grid,
+                              const EsnColumnLayout& layout, int threads);
+
+}  // namespace nicobench::pipeline

@@ -1,0 +1,65 @@
+#include "bench/pipeline/esn_stage.h"
+
+#include <gtest/gtest.h>
+
+#include "core/common/check.h"
+#include "tests/core/esn/esn_test_data.h"
+
+namespace nicobench::pipeline {
+namespace {
+
+EsnGrid SmallGrid() {
+  return ParseEsnGrid(nlohmann::json::parse(R"({
+      "seed": 4, "batch_size": 16,
+      "runs": [{"name": "S", "units": 40, "spectral_radius": 0.9, "leak": 0.5, "lambda": 1e-4},
+               {"name": "T", "units": 20, "spectral_radius": 0.8, "leak": 0.3, "lambda": 1e-3}],
+      "single_trial_run": "S"})"),
+                      "test");
+}
+
+// The stage on a synthetic problem: every run x context is scored, counts add up, the
+// single-trial analysis is an Eat test trial, and 1 and 2 threads agree exactly.
+TEST(EsnStageTest, RunsTheGridOnSyntheticTrials) {
+  const esn::testing::SyntheticProblem p = esn::testing::MakeSyntheticProblem(140, 9);
+  const EsnGrid grid = SmallGrid();
+  const EsnStageResult one = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false);
+  const EsnStageResult two = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(2), false);
+  ASSERT_EQ(one.runs.size(), 8u);
+  EXPECT_EQ(one.split.train.size(), 112u);
+  std::int64_t expected_test = 0;
+  for (int i : one.split.test) expected_test += std::max(0, p.trials[i].steps() - 5);
+  for (std::size_t k = 0; k < one.runs.size(); ++k) {
+    EXPECT_EQ(one.runs[k].test_steps, expected_test);
+    EXPECT_EQ(one.runs[k].evaluation.pra, two.runs[k].evaluation.pra);
+    EXPECT_GT(one.runs[k].evaluation.pra, 0.5);
+  }
+  EXPECT_EQ(one.runs[3].dims, 4 + 3 + 9);
+  const SingleTrialAnalysis& st = one.single_trial;
+  ASSERT_TRUE(st.present);
+  EXPECT_EQ(p.trials[st.trial_id].action, 1);
+  EXPECT_EQ(st.ctx_no.size(), st.truth.size());
+  EXPECT_EQ(st.ctx_all.size(), st.truth.size());
+  EXPECT_NEAR(st.arm_distribution.row(0).sum(), 1.0, 1e-12);
+  const nlohmann::json j = EsnStageToJson(one, grid, {}, 1);
+  EXPECT_EQ(j["runs"].size(), 8u);
+  EXPECT_EQ(j["runs"][0]["confusion"].size(), 27u);
+  EXPECT_EQ(j["single_trial"]["trial"], st.trial_id);
+}
+
+TEST(EsnStageTest, ExtractsSubsampledSteps) {
+  MatrixXf frames(4, 12);
+  for (int f = 0; f < 12; ++f) frames.col(f) << f, 10 * f, 0.5f, f % 2;
+  Eigen::VectorXi phases = Eigen::VectorXi::LinSpaced(12, 0, 11);
+  EsnColumnLayout layout{{0}, {1}, 2, 3, {"a"}, {"h"}};
+  const auto trials = ExtractTrialSteps(frames, phases, {0, 7}, {7, 5}, {1, 2}, layout, 5);
+  ASSERT_EQ(trials.size(), 2u);
+  EXPECT_EQ(trials[0].frame, (std::vector<int>{0, 5}));
+  EXPECT_EQ(trials[1].phase, (std::vector<int>{7}));
+  EXPECT_EQ(trials[0].hand(0, 1), 50.0f);
+  EXPECT_EQ(trials[1].contact[0], 1.0f);
+  layout.distance = 9;
+  EXPECT_THROW(ExtractTrialSteps(frames, phases, {0}, {7}, {1}, layout, 5), InputError);
+}
+
+}  // namespace
+}  // namespace nicobench::pipeline
