@@ -4,6 +4,8 @@ add_library(nicobench_datasets STATIC
   schema.cc
   dataset_io.cc
   hdf5_file.cc)
+# ESN model files (issue 7)
+target_sources(nicobench_datasets PRIVATE esn_model_file.cc)
 add_library(nicobench::datasets ALIAS nicobench_datasets)
 nicobench_target_defaults(nicobench_datasets)
 target_include_directories(nicobench_datasets PUBLIC ${HDF5_INCLUDE_DIRS})

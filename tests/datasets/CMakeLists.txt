@@ -6,3 +6,8 @@ nicobench_add_test(datasets_test
     labels_test.cc
     schema_test.cc
   LIBS nicobench::datasets)
+
+# ESN model files (issue 7)
+nicobench_add_test(datasets_esn_model_test
+  SOURCES esn_model_file_test.cc
+  LIBS nicobench::datasets)
