@@ -1,5 +1,8 @@
 add_executable(nicobench
   main.cc
   subcommands.cc)
+# ESN stage (issue 7)
+target_sources(nicobench PRIVATE esn_command.cc)
+target_link_libraries(nicobench PRIVATE nicobench::pipeline nicobench::datasets)
 nicobench_target_defaults(nicobench)
 target_link_libraries(nicobench PRIVATE nicobench::core CLI11::CLI11)

@@ -30,6 +30,9 @@ struct SubcommandEntry {
 // Every subcommand, in the order `nicobench --help` lists them.
 const std::vector<SubcommandEntry>& Subcommands();
 
+// Subcommand implementations (bench/cli/<name>_command.cc).
+void AddEsnCommand(CLI::App& app, CommandContext& context);
+
 // Registers all subcommands on `app`.
 void AddSubcommands(CLI::App& app, CommandContext& context);
 
