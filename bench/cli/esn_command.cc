@@ -39,10 +39,10 @@ esn::SomCodebook ReadSomForEsn(const h5::File& f, const std::string& map,
   s.codebook = codebook.transpose();  // [d x K], one neuron per column
   const std::vector<double> stddev = h5::Read1D<double>(f, g + "/zscore_std");
   const std::vector<double> mean = h5::Read1D<double>(f, g + "/zscore_mean");
-  NB_THROW_UNLESS(static_cast<Eigen::Index>(mean.size()) == codebook.cols() &&
-                      static_cast<Eigen::Index>(stddev.size()) == codebook.cols(),
-                  f.Where(g) << ": zscore_mean/zscore_std: expected " << codebook.cols()
-                             << " values each");
+  NB_THROW_UNLESS(
+      static_cast<Eigen::Index>(mean.size()) == codebook.cols() &&
+          static_cast<Eigen::Index>(stddev.size()) == codebook.cols(),
+      f.Where(g) << ": zscore_mean/zscore_std: expected " << codebook.cols() << " values each");
   s.mean = Eigen::Map<const VectorXd>(mean.data(), mean.size()).cast<float>();
   s.stddev = Eigen::Map<const VectorXd>(stddev.data(), stddev.size()).cast<float>();
   *names = h5::ReadStrings(f, g + "/feature_names");
@@ -55,8 +55,8 @@ esn::SomCodebook ReadSomForEsn(const h5::File& f, const std::string& map,
 std::string LayoutText(const pipeline::EsnColumnLayout& layout, esn::Context context) {
   std::ostringstream o;
   const std::size_t a = layout.arm_names.size(), h = layout.hand_names.size();
-  o << "rows [0," << a << "): A-SOM BMU weight vector (z-scored " << a << " arm features); ["
-    << a << "," << a + h << "): H-SOM BMU weight vector";
+  o << "rows [0," << a << "): A-SOM BMU weight vector (z-scored " << a << " arm features); [" << a
+    << "," << a + h << "): H-SOM BMU weight vector";
   std::size_t row = a + h;
   if (esn::UsesAction(context)) {
     o << "; [" << row << "," << row + 7 << "): action one-hot";

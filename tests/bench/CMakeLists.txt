@@ -13,3 +13,9 @@ add_subdirectory(report)
 nicobench_add_test(bench_pipeline_esn_test
   SOURCES pipeline/esn_grid_test.cc pipeline/esn_stage_test.cc
   LIBS nicobench::pipeline)
+
+nicobench_add_test(bench_cli_esn_test
+  SOURCES cli/esn_command_test.cc
+  LIBS nicobench::datasets nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_cli_esn_test PRIVATE NICOBENCH_BINARY="$<TARGET_FILE:nicobench>")
+add_dependencies(bench_cli_esn_test nicobench)

@@ -1,0 +1,139 @@
+// Runs `nicobench esn` end to end on a small synthetic dataset and som.h5.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "datasets/dataset_io.h"
+#include "datasets/esn_model_file.h"
+#include "datasets/hdf5_file.h"
+#include "datasets/schema.h"
+#include "tests/core/esn/esn_test_data.h"
+#include "tests/datasets/test_directory.h"
+
+namespace nicobench {
+namespace {
+
+struct CommandResult {
+  int exit_code;
+  std::string output;
+};
+
+CommandResult RunNicobench(const std::string& args) {
+  const std::string command = std::string(NICOBENCH_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  EXPECT_NE(pipe, nullptr);
+  std::string output;
+  std::array<char, 512> buffer;
+  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+class EsnCommandTest : public testing::TempDirTest {
+ protected:
+  void SetUp() override {
+    TempDirTest::SetUp();
+    const esn::testing::SyntheticProblem p = esn::testing::MakeSyntheticProblem(70, 5);
+    const std::vector<std::string> arm = {"dq_r_shoulder_z", "dq_r_shoulder_y", "dq_r_arm_x",
+                                          "dq_r_elbow_y"};
+    const std::vector<std::string> hand = {"q_r_thumb_1", "q_r_index_1", "aperture_thumb_index"};
+    const int grasp_of_action[7] = {0, 1, 0, 2, 3, 4, 5};
+    DatasetMetadata meta;
+    meta.seed = 1;
+    meta.object_names = {"sphere_small"};
+    meta.trials_requested = 70;
+    DatasetWriter writer(Path("data.h5"), meta);
+    for (const esn::RawTrialSteps& t : p.trials) {
+      const int frames = t.steps() * 5 - 2;  // the last step has 3 frames
+      RowMatrixXf f = RowMatrixXf::Zero(frames, kColumnCount);
+      std::vector<std::int32_t> phases(frames);
+      for (int r = 0; r < frames; ++r) {
+        const int s = r / 5;
+        f(r, 0) = static_cast<float>(t.trial_id);
+        f(r, 1) = static_cast<float>(r);
+        f(r, 2) = static_cast<float>(r / 60.0);
+        f(r, 3) = static_cast<float>(t.action);
+        f(r, 4) = static_cast<float>(grasp_of_action[t.action]);
+        f(r, 5) = static_cast<float>(t.phase[s]);
+        for (int k = 0; k < 4; ++k) f(r, ColumnIndex(arm[k])) = t.arm(k, s);
+        for (int k = 0; k < 3; ++k) f(r, ColumnIndex(hand[k])) = t.hand(k, s);
+        f(r, ColumnIndex("palm_object_distance")) = t.distance[s];
+        f(r, ColumnIndex("object_contact")) = t.contact[s];
+        phases[r] = t.phase[s];
+      }
+      TrialRecord rec;
+      rec.index = t.trial_id;
+      rec.action = t.action;
+      rec.grasp = grasp_of_action[t.action];
+      writer.AppendTrial(rec, f, phases);
+    }
+    writer.Finish();
+    std::filesystem::create_directories(Path("som"));
+    h5::File som = h5::File::Create(Path("som") / "som.h5");
+    auto write_map = [&](const std::string& g, const esn::SomCodebook& s,
+                         const std::vector<std::string>& names) {
+      som.CreateGroup("/" + g);
+      h5::WriteMatrix(som, "/" + g + "/codebook", MatrixXf(s.codebook.transpose()));
+      h5::WriteStrings(som, "/" + g + "/feature_names", names);
+      const VectorXd mean = s.mean.cast<double>(), stddev = s.stddev.cast<double>();
+      h5::Write1D(som, "/" + g + "/zscore_mean",
+                  std::vector<double>(mean.data(), mean.data() + mean.size()));
+      h5::Write1D(som, "/" + g + "/zscore_std",
+                  std::vector<double>(stddev.data(), stddev.data() + stddev.size()));
+    };
+    write_map("arm", p.arm, arm);
+    write_map("hand", p.hand, hand);
+    som.Close();
+    std::ofstream(Path("grid.json")) << R"({"seed": 3, "runs": [
+        {"name": "A", "units": 40, "spectral_radius": 0.9, "leak": 0.5, "lambda": 1e-4},
+        {"name": "B", "units": 20, "spectral_radius": 0.95, "leak": 0.3, "lambda": 1e-6}]})";
+  }
+};
+
+TEST_F(EsnCommandTest, WritesEsnJsonAndModelsThatReproducePredictions) {
+  const CommandResult run = RunNicobench("esn --dataset " + Path("data.h5").string() + " --som " +
+                                         Path("som").string() + " --out " + Path("out").string() +
+                                         " --grid " + Path("grid.json").string() + " --threads 2");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::ifstream in(Path("out") / "esn.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["runs"].size(), 8u);
+  EXPECT_EQ(j["train_trials"], 56);
+  EXPECT_EQ(j["test_trials"], 14);
+  EXPECT_EQ(j["runs"][3]["dims"], 4 + 3 + 9);
+  EXPECT_GT(j["runs"][0]["pra"].get<double>(), 0.5);
+  EXPECT_FALSE(j["single_trial"].is_null());
+  const datasets::EsnModel m =
+      datasets::ReadEsnModel(Path("out") / j["runs"][0]["model_file"].get<std::string>());
+  EXPECT_EQ(m.run, "A");
+  EXPECT_EQ(m.test.size(), 14u);
+  std::int64_t steps = 0, correct = 0;
+  for (const auto& t : m.test) {
+    for (std::size_t s = 0; s < t.truth.size(); ++s) correct += t.truth[s] == t.predicted[s];
+    steps += static_cast<std::int64_t>(t.truth.size());
+  }
+  EXPECT_EQ(steps, j["runs"][0]["test_steps"].get<std::int64_t>());
+  EXPECT_DOUBLE_EQ(static_cast<double>(correct) / steps, j["runs"][0]["pra"].get<double>());
+}
+
+TEST_F(EsnCommandTest, BadInputGivesOneClearError) {
+  const CommandResult missing =
+      RunNicobench("esn --dataset " + Path("nope.h5").string() + " --som " + Path("som").string() +
+                   " --out " + Path("out").string() + " --grid " + Path("grid.json").string());
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+  EXPECT_NE(missing.output.find("nope.h5"), std::string::npos) << missing.output;
+  std::ofstream(Path("bad.json")) << R"({"runs": [{"name": "A", "units": 40}]})";
+  const CommandResult bad =
+      RunNicobench("esn --dataset " + Path("data.h5").string() + " --som " + Path("som").string() +
+                   " --out " + Path("out").string() + " --grid " + Path("bad.json").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("bad.json: runs[0].spectral_radius: missing"), std::string::npos)
+      << bad.output;
+}
+
+}  // namespace
+}  // namespace nicobench
