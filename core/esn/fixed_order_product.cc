@@ -1,5 +1,6 @@
 #include "core/esn/fixed_order_product.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/common/check.h"
@@ -82,6 +83,111 @@ void FixedOrderProduct(const float* a, int lda, const float* b, int ldb, float* 
     }
   }
 #endif
+}
+
+CsrMatrix ToCsr(const float* a, int lda, int m, int k) {
+  CsrMatrix csr;
+  csr.rows = m;
+  csr.cols = k;
+  csr.row_start.assign(1, 0);
+  for (int i = 0; i < m; ++i) {
+    for (int p = 0; p < k; ++p) {
+      const float v = a[i + static_cast<long>(p) * lda];
+      if (v != 0.0f) {
+        csr.col.push_back(p);
+        csr.value.push_back(v);
+      }
+    }
+    csr.row_start.push_back(static_cast<int>(csr.col.size()));
+  }
+  return csr;
+}
+
+namespace {
+constexpr int kCsrPanel = 64;  // columns per pass: 8 vector accumulators
+int RoundUp8(int n) { return (n + 7) / 8 * 8; }
+
+#if NICOBENCH_ESN_AVX2
+template <int kChunks>
+inline void CsrRows(const CsrMatrix& a, const float* bt, int width, float* ct) {
+  for (int i = 0; i < a.rows; ++i) {
+    __m256 acc[kChunks];
+    for (int q = 0; q < kChunks; ++q) acc[q] = _mm256_setzero_ps();
+    for (int e = a.row_start[i]; e < a.row_start[i + 1]; ++e) {
+      const __m256 w = _mm256_set1_ps(a.value[e]);
+      const float* row = bt + static_cast<long>(a.col[e]) * width;
+      for (int q = 0; q < kChunks; ++q) {
+        acc[q] = _mm256_fmadd_ps(w, _mm256_loadu_ps(row + 8 * q), acc[q]);
+      }
+    }
+    for (int q = 0; q < kChunks; ++q) {
+      _mm256_storeu_ps(ct + static_cast<long>(i) * width + 8 * q, acc[q]);
+    }
+  }
+}
+#endif
+}  // namespace
+
+int CsrProductWorkspace(const CsrMatrix& a, int n) {
+  const int width = RoundUp8(std::min(n, kCsrPanel));
+  return (a.cols + a.rows) * width;
+}
+
+void CsrProduct(const CsrMatrix& a, const float* b, int ldb, float* c, int ldc, int n,
+                float* workspace) {
+  NB_DEMAND(n >= 0 && ldb >= a.cols && ldc >= a.rows);
+  for (int j0 = 0; j0 < n; j0 += kCsrPanel) {
+    const int cols = std::min(kCsrPanel, n - j0);
+    const int width = RoundUp8(cols);
+    float* bt = workspace;                                      // [k x width], row-major
+    float* ct = workspace + static_cast<long>(a.cols) * width;  // [m x width], row-major
+    for (int p = 0; p < a.cols; ++p) {
+      float* row = bt + static_cast<long>(p) * width;
+      for (int j = 0; j < cols; ++j) row[j] = b[p + static_cast<long>(j0 + j) * ldb];
+      for (int j = cols; j < width; ++j) row[j] = 0.0f;
+    }
+#if NICOBENCH_ESN_AVX2
+    switch (width / 8) {
+      case 1:
+        CsrRows<1>(a, bt, width, ct);
+        break;
+      case 2:
+        CsrRows<2>(a, bt, width, ct);
+        break;
+      case 3:
+        CsrRows<3>(a, bt, width, ct);
+        break;
+      case 4:
+        CsrRows<4>(a, bt, width, ct);
+        break;
+      case 5:
+        CsrRows<5>(a, bt, width, ct);
+        break;
+      case 6:
+        CsrRows<6>(a, bt, width, ct);
+        break;
+      case 7:
+        CsrRows<7>(a, bt, width, ct);
+        break;
+      default:
+        CsrRows<8>(a, bt, width, ct);
+        break;
+    }
+#else
+    for (int i = 0; i < a.rows; ++i) {
+      float* out = ct + static_cast<long>(i) * width;
+      for (int j = 0; j < width; ++j) out[j] = 0.0f;
+      for (int e = a.row_start[i]; e < a.row_start[i + 1]; ++e) {
+        const float* row = bt + static_cast<long>(a.col[e]) * width;
+        for (int j = 0; j < width; ++j) out[j] = std::fma(a.value[e], row[j], out[j]);
+      }
+    }
+#endif
+    for (int j = 0; j < cols; ++j) {
+      float* out = c + static_cast<long>(j0 + j) * ldc;
+      for (int i = 0; i < a.rows; ++i) out[i] = ct[static_cast<long>(i) * width + j];
+    }
+  }
 }
 
 }  // namespace nicobench::esn

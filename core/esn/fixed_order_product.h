@@ -11,6 +11,8 @@
 // AVX2/FMA a scalar std::fma loop gives the same bits, only slower.
 #pragma once
 
+#include <vector>
+
 namespace nicobench::esn {
 
 // C[m x n] = A[m x k] * B[k x n], all column-major with leading dimensions lda, ldb, ldc.
@@ -18,5 +20,30 @@ namespace nicobench::esn {
 // C does not overlap A or B.
 void FixedOrderProduct(const float* a, int lda, const float* b, int ldb, float* c, int ldc, int m,
                        int k, int n);
+
+// A in compressed sparse rows, for products that skip A's zeros. Skipping a zero term
+// does not change any bit: every chain starts at +0, the sum never becomes -0 (round to
+// nearest gives -0 only for -0 + -0), and fma(0, b, s) == s for finite b and s != -0.
+// So CsrProduct equals FixedOrderProduct bit for bit on finite inputs.
+struct CsrMatrix {
+  int rows = 0;
+  int cols = 0;
+  std::vector<int> row_start;  // [rows + 1]
+  std::vector<int> col;        // [nnz], ascending within a row
+  std::vector<float> value;    // [nnz]
+  int nonzeros() const { return static_cast<int>(value.size()); }
+};
+
+// The nonzeros of A [m x k] (column-major, lda).
+CsrMatrix ToCsr(const float* a, int lda, int m, int k);
+
+// Bytes of workspace CsrProduct needs for n columns, in floats.
+int CsrProductWorkspace(const CsrMatrix& a, int n);
+
+// C[m x n] = A * B for B [k x n] (column-major, ldb), C column-major (ldc), overwritten.
+// Vectorised across the columns of B (B is transposed into `workspace`, which must hold
+// CsrProductWorkspace(a, n) floats). @pre a.cols == k.
+void CsrProduct(const CsrMatrix& a, const float* b, int ldb, float* c, int ldc, int n,
+                float* workspace);
 
 }  // namespace nicobench::esn

@@ -14,7 +14,7 @@ PhaseRecognizer::PhaseRecognizer(const Reservoir& reservoir, const RidgeReadout&
       stride_(stride),
       warmup_(warmup_steps),
       column_(reservoir.column_stride()),
-      pre_(reservoir.padded_units()),
+      pre_(reservoir.workspace_floats(1)),
       scores_(readout.padded_classes()) {
   NB_THROW_UNLESS(stride >= 1, "esn.stride: expected >= 1, got " << stride);
   NB_THROW_UNLESS(encoder.dims(context) == reservoir.input_dims(),

@@ -121,6 +121,12 @@ Reservoir::Reservoir(const ReservoirConfig& config, const MatrixXf& w_res, const
   packed_ = MatrixXf::Zero(padded_units_, column_rows());
   packed_.topLeftCorner(units_, units_) = w_res;
   packed_.block(0, input_row(), units_, input_dims_) = w_in;
+  sparse_ = ToCsr(packed_.data(), padded_units_, padded_units_, column_rows());
+  use_sparse_ = sparse_.nonzeros() < 0.5 * static_cast<double>(packed_.size());
+}
+
+int Reservoir::workspace_floats(int n) const {
+  return padded_units_ * n + CsrProductWorkspace(sparse_, n);
 }
 
 MatrixXf Reservoir::w_res() const { return packed_.topLeftCorner(units_, units_); }
@@ -135,10 +141,16 @@ void Reservoir::ResetColumns(float* z, int n) const {
   }
 }
 
-void Reservoir::AdvanceColumns(float* z, int n, float* pre) const {
-  NB_DEMAND(Aligned32(z) && Aligned32(pre));
-  FixedOrderProduct(packed_.data(), padded_units_, z, column_stride_, pre, padded_units_,
-                    padded_units_, column_rows(), n);
+void Reservoir::AdvanceColumns(float* z, int n, float* workspace) const {
+  NB_DEMAND(Aligned32(z) && Aligned32(workspace));
+  float* pre = workspace;
+  if (use_sparse_ && n >= 8) {
+    CsrProduct(sparse_, z, column_stride_, pre, padded_units_, n,
+               workspace + static_cast<long>(padded_units_) * n);
+  } else {
+    FixedOrderProduct(packed_.data(), padded_units_, z, column_stride_, pre, padded_units_,
+                      padded_units_, column_rows(), n);
+  }
   const float keep = static_cast<float>(1.0 - config_.leak);
   const float leak = static_cast<float>(config_.leak);
   for (int j = 0; j < n; ++j) {

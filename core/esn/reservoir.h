@@ -25,6 +25,7 @@
 #include <cstdint>
 
 #include "core/common/eigen_types.h"
+#include "core/esn/fixed_order_product.h"
 
 namespace nicobench::esn {
 
@@ -81,9 +82,12 @@ class Reservoir {
   // Writes the zero state, the bias 1 and zero inputs into n state columns.
   void ResetColumns(float* z, int n) const;
   // One step of Eqs. 2-3 for n state columns whose input rows already hold u(t):
-  // x <- (1 - alpha) x + alpha tanh(W_res x + W_in u). `pre` is a workspace of
-  // padded_units() x n floats. @pre z is 32-byte aligned.
-  void AdvanceColumns(float* z, int n, float* pre) const;
+  // x <- (1 - alpha) x + alpha tanh(W_res x + W_in u). `workspace` holds at least
+  // workspace_floats(n) floats. @pre z and workspace are 32-byte aligned.
+  // Batches (n >= 8) of a sparse W_res use the CSR product (zeros skipped), single columns
+  // the dense one; both give the same bits (see fixed_order_product.h).
+  void AdvanceColumns(float* z, int n, float* workspace) const;
+  int workspace_floats(int n) const;
 
  private:
   ReservoirConfig config_;
@@ -93,6 +97,8 @@ class Reservoir {
   int column_stride_;
   // [padded_units x column_rows]: [W_res | 0 (bias slot) | W_in], zero-padded rows.
   MatrixXf packed_;
+  CsrMatrix sparse_;  // packed_ without its zeros
+  bool use_sparse_;   // nonzero share < 0.5
 };
 
 // The state of one trial's reservoir, for stepping one trial online.

@@ -59,7 +59,7 @@ void RunLockstep(const Reservoir& reservoir, std::span<const SequenceRef> sequen
   const int dims = reservoir.input_dims();
   const int capacity = std::max(1, std::min(batch_size, static_cast<int>(which.size())));
   MatrixXf z(stride, capacity);
-  MatrixXf pre(reservoir.padded_units(), capacity);
+  VectorXf pre(reservoir.workspace_floats(capacity));
   std::vector<int> members;
   for (std::size_t begin = 0; begin < which.size(); begin += batch_size) {
     const std::size_t end = std::min(which.size(), begin + batch_size);

@@ -55,5 +55,25 @@ TEST(FixedOrderProductTest, HonoursLeadingDimensions) {
   EXPECT_TRUE((c.bottomRows(8).array() == 7.0f).all());
 }
 
+// Skipping zeros changes no bit: the CSR product equals the dense fixed-order product.
+TEST(FixedOrderProductTest, CsrProductEqualsDenseBitForBit) {
+  const int m = 104, k = 131;
+  MatrixXf a = RandomMatrix(m, k, 7);
+  Rng rng(9, 0);
+  for (int i = 0; i < a.size(); ++i) {
+    if (rng.Uniform() < 0.85) a.data()[i] = 0.0f;
+  }
+  a.row(5).setZero();  // an empty row
+  const CsrMatrix csr = ToCsr(a.data(), m, m, k);
+  for (int n : {1, 7, 8, 30, 64, 70}) {
+    const MatrixXf b = RandomMatrix(k, n, 8);
+    MatrixXf dense(m, n), sparse(m, n);
+    std::vector<float> work(CsrProductWorkspace(csr, n));
+    FixedOrderProduct(a.data(), m, b.data(), k, dense.data(), m, m, k, n);
+    CsrProduct(csr, b.data(), k, sparse.data(), m, n, work.data());
+    EXPECT_EQ(0, std::memcmp(dense.data(), sparse.data(), dense.size() * sizeof(float))) << n;
+  }
+}
+
 }  // namespace
 }  // namespace nicobench::esn
