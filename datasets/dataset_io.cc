@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <ctime>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -23,8 +24,13 @@ constexpr hsize_t kPhaseChunkRows = 65536;  // 256 KiB of int32
 
 constexpr const char* kFormatName = "nicobench-dataset";
 
+// Now, or SOURCE_DATE_EPOCH when set (the reproducible-builds convention), so that a
+// regenerated file can be byte-identical.
 std::string UtcNow() {
-  const std::time_t now = std::time(nullptr);
+  std::time_t now = std::time(nullptr);
+  if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH"); epoch != nullptr && *epoch != 0) {
+    now = static_cast<std::time_t>(std::strtoll(epoch, nullptr, 10));
+  }
   std::tm utc{};
   gmtime_r(&now, &utc);
   char buffer[32];
@@ -41,12 +47,16 @@ std::string CheckTrialRows(const TrialRecord& trial, const float* frames,
                            std::int64_t first_row) {
   for (std::int64_t f = 0; f < length; ++f) {
     const float* row = frames + f * kColumnCount;
-    std::ostringstream where;
-    where << "row " << first_row + f << " (trial " << trial.index << ", frame " << f << ")";
+    // Messages are built only on failure: this runs for every frame of a 1.3 M-frame file.
+    auto where = [&] {
+      std::ostringstream out;
+      out << "row " << first_row + f << " (trial " << trial.index << ", frame " << f << ")";
+      return out.str();
+    };
     for (int c = 0; c < kColumnCount; ++c) {
       if (!std::isfinite(row[c])) {
         std::ostringstream message;
-        message << where.str() << ", column " << c << " " << ColumnLabel(c) << ": expected a "
+        message << where() << ", column " << c << " " << ColumnLabel(c) << ": expected a "
                 << "finite value, got " << row[c];
         return message.str();
       }
@@ -63,7 +73,7 @@ std::string CheckTrialRows(const TrialRecord& trial, const float* frames,
     for (const auto& check : checks) {
       if (static_cast<double>(row[check.column]) != check.expected) {
         std::ostringstream message;
-        message << where.str() << ", column " << check.column << " " << ColumnLabel(check.column)
+        message << where() << ", column " << check.column << " " << ColumnLabel(check.column)
                 << ": expected " << check.expected << " (" << check.source << "), got "
                 << row[check.column];
         return message.str();
