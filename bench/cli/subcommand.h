@@ -33,6 +33,8 @@ const std::vector<SubcommandEntry>& Subcommands();
 // Implemented subcommands (bench/cli/<name>_command.cc).
 void AddFeaturesCommand(CLI::App& app, CommandContext& context);
 
+void AddEsnCommand(CLI::App& app, CommandContext& context);
+
 // Registers all subcommands on `app`.
 void AddSubcommands(CLI::App& app, CommandContext& context);
 

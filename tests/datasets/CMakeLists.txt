@@ -7,3 +7,8 @@ nicobench_add_test(datasets_test
     schema_test.cc
   LIBS nicobench::datasets)
 nicobench_add_test(som_file_test SOURCES som_file_test.cc LIBS nicobench::datasets)  # som branch
+
+# ESN model files (issue 7)
+nicobench_add_test(datasets_esn_model_test
+  SOURCES esn_model_file_test.cc
+  LIBS nicobench::datasets)
