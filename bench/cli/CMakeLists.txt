@@ -1,5 +1,6 @@
 add_executable(nicobench
+  compare_command.cc
   main.cc
   subcommands.cc)
 nicobench_target_defaults(nicobench)
-target_link_libraries(nicobench PRIVATE nicobench::core CLI11::CLI11)
+target_link_libraries(nicobench PRIVATE nicobench::core nicobench::report CLI11::CLI11)

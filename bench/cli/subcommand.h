@@ -3,7 +3,6 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-
 #include <string>
 #include <vector>
 
@@ -29,6 +28,9 @@ struct SubcommandEntry {
 
 // Every subcommand, in the order `nicobench --help` lists them.
 const std::vector<SubcommandEntry>& Subcommands();
+
+// The implemented subcommands (bench/cli/<name>_command.cc).
+void AddCompareCommand(CLI::App& app, CommandContext& context);
 
 // Registers all subcommands on `app`.
 void AddSubcommands(CLI::App& app, CommandContext& context);

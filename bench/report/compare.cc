@@ -83,7 +83,9 @@ ToleranceRule DefaultRule(const std::string& path, const nlohmann::json& baselin
   }
   if (leaf == "quantization_error") return {Direction::kLowerIsBetter, {0.0, 0.05}};
   if (leaf == "topographic_error") return {Direction::kLowerIsBetter, {0.01, 0.0}};
-  if (EndsWith(leaf, "seconds")) return {Direction::kLowerIsBetter, {1.0, 0.5}};
+  if (EndsWith(leaf, "seconds") || StartsWith(path, "stage_seconds")) {
+    return {Direction::kLowerIsBetter, {1.0, 0.5}};
+  }
   if (leaf == "frames_per_second" || (StartsWith(path, "throughput") && leaf == "value")) {
     return {Direction::kHigherIsBetter, {0.0, 0.30}};
   }
@@ -268,6 +270,10 @@ std::string FormatComparison(const Comparison& comparison) {
       << comparison.Count(Verdict::kRegressed) << " regressed, "
       << comparison.Count(Verdict::kMissing) << " missing, " << comparison.Count(Verdict::kUnset)
       << " without baseline value\n"
+      << (comparison.Count(Verdict::kUnset) > 0
+              ? "note: metrics without a baseline value are not checked; record them with "
+                "'nicobench compare --update BASELINE RESULTS'\n"
+              : "")
       << (comparison.Failed() ? "FAIL: regression against the baseline\n" : "PASS\n");
   return out.str();
 }

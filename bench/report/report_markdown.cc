@@ -37,9 +37,14 @@ const json* Lookup(const json& root, const std::string& path) {
 bool IsNumber(const json* value) { return value != nullptr && value->is_number(); }
 
 std::string Grouped(long long v) {
-  std::string digits = std::to_string(std::llabs(v));
-  for (int i = static_cast<int>(digits.size()) - 3; i > 0; i -= 3) digits.insert(i, ",");
-  return (v < 0 ? "-" : "") + digits;
+  const std::string digits = std::to_string(v < 0 ? -v : v);
+  std::string out;
+  if (v < 0) out.push_back('-');
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) out.push_back(',');
+    out.push_back(digits[i]);
+  }
+  return out;
 }
 
 std::string Format(const json* value, Kind kind) {
@@ -63,6 +68,8 @@ std::string Format(const json* value, Kind kind) {
       std::snprintf(buffer, sizeof(buffer), v < 10.0 ? "%.3f s" : "%.1f s", v);
       return buffer;
     default:
+      // Large rates read better as grouped integers than in exponent form.
+      if (std::abs(v) >= 1e4 && std::abs(v) < 1e15) return Grouped(std::llround(v));
       std::snprintf(buffer, sizeof(buffer), "%.4g", v);
       return buffer;
   }

@@ -39,7 +39,7 @@ const std::vector<ResultsKey>& ResultsKeys() {
       {"features.selected", "integer", "features", "features kept at the cut (paper 22)"},
       {"features.arm", "integer", "features", "selected arm features, the A-SOM input (paper 13)"},
       {"features.hand", "integer", "features", "selected hand features, the H-SOM input (paper 9)"},
-      {"features.tau", "number", "1 - |r|", "dendrogram cut height (0.7)"},
+      {"features.tau", "number", "1 - abs(r)", "dendrogram cut height (0.7)"},
       {"features.candidate_names", "strings", "", "the candidate column names, dataset order"},
       {"features.selected_names", "strings", "", "the selected column names"},
       {"features.arm_names", "strings", "", "selected arm feature names (A-SOM input order)"},
