@@ -3,4 +3,9 @@ nicobench_add_test(bench_cli_test
   LIBS nicobench::core)
 target_compile_definitions(bench_cli_test PRIVATE NICOBENCH_BINARY="$<TARGET_FILE:nicobench>")
 add_dependencies(bench_cli_test nicobench)
+nicobench_add_test(bench_compare_command_test
+  SOURCES cli/compare_command_test.cc
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_compare_command_test PRIVATE NICOBENCH_BINARY="$<TARGET_FILE:nicobench>")
+add_dependencies(bench_compare_command_test nicobench)
 add_subdirectory(report)

@@ -1,0 +1,151 @@
+// Runs the real `nicobench compare` binary on the results fixture: exit codes 0, 1 and 2,
+// the printed table, and --update / --write-template.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+struct CommandResult {
+  int exit_code;
+  std::string output;  // stdout and stderr together
+};
+
+CommandResult RunNicobench(const std::string& args) {
+  const std::string command = std::string(NICOBENCH_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  EXPECT_NE(pipe, nullptr);
+  std::string output;
+  std::array<char, 512> buffer;
+  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+constexpr const char* kFixture = "tests/testdata/results_full.json";
+
+class CompareCommandTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("nicobench_compare_cli_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    // A baseline recorded from the fixture itself.
+    baseline_ = (dir_ / "baseline.json").string();
+    const CommandResult made = RunNicobench("compare --write-template " + baseline_ + " test");
+    ASSERT_EQ(made.exit_code, 0) << made.output;
+    const CommandResult updated = RunNicobench("compare --update " + baseline_ + " " + kFixture);
+    ASSERT_EQ(updated.exit_code, 0) << updated.output;
+  }
+
+  std::string Write(const std::string& name, const std::string& text) {
+    const std::string path = (dir_ / name).string();
+    std::ofstream(path) << text;
+    return path;
+  }
+
+  nlohmann::json Fixture() {
+    std::ifstream in(kFixture);
+    return nlohmann::json::parse(in);
+  }
+
+  std::filesystem::path dir_;
+  std::string baseline_;
+};
+
+TEST_F(CompareCommandTest, IdenticalResultsExitZero) {
+  const CommandResult run = RunNicobench("compare " + baseline_ + " " + kFixture);
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("metric"), std::string::npos);
+  EXPECT_NE(run.output.find("tolerance"), std::string::npos);
+  EXPECT_NE(run.output.find("esn.runs[run=R5,context=ctx-no].pra"), std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find("PASS"), std::string::npos) << run.output;
+}
+
+TEST_F(CompareCommandTest, PlantedPraDropExitsOne) {
+  nlohmann::json results = Fixture();
+  for (auto& entry : results["esn"]["runs"]) {
+    if (entry["run"] == "R5" && entry["context"] == "ctx-no")
+      entry["pra"] = entry["pra"].get<double>() - 0.01;
+  }
+  const std::string path = Write("dropped.json", results.dump());
+  const CommandResult run = RunNicobench("compare " + baseline_ + " " + path);
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("REGRESSED"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("FAIL"), std::string::npos) << run.output;
+}
+
+TEST_F(CompareCommandTest, ImprovementExitsZero) {
+  nlohmann::json results = Fixture();
+  results["som"]["arm"]["phase_purity"] = 0.9;
+  const CommandResult run =
+      RunNicobench("compare " + baseline_ + " " + Write("better.json", results.dump()));
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("improved"), std::string::npos) << run.output;
+}
+
+TEST_F(CompareCommandTest, MissingMetricExitsOne) {
+  nlohmann::json results = Fixture();
+  results["som"].erase("hand");
+  const CommandResult run =
+      RunNicobench("compare " + baseline_ + " " + Write("partial.json", results.dump()));
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("MISSING"), std::string::npos) << run.output;
+}
+
+TEST_F(CompareCommandTest, UnreadableOrMalformedInputExitsTwoWithOneLine) {
+  const std::string broken = Write("broken.json", "{\"metrics\": [");
+  const std::string bad_field =
+      Write("bad_field.json", R"({"metrics": [{"path": "a", "value": 1, "direction": "up"}]})");
+  const struct {
+    std::string args;
+    std::string expected;
+  } cases[] = {
+      {"compare " + broken + " " + kFixture, broken + ": not valid JSON"},
+      {"compare " + bad_field + " " + kFixture, bad_field + ": metrics[0].direction: expected"},
+      {"compare " + baseline_ + " " + broken, broken + ": not valid JSON"},
+      {"compare " + baseline_ + " " + (dir_ / "absent.json").string(), "absent.json: cannot read"},
+      {"compare " + baseline_, "expected BASELINE RESULTS"},
+  };
+  for (const auto& c : cases) {
+    const CommandResult run = RunNicobench(c.args);
+    EXPECT_EQ(run.exit_code, 2) << c.args << "\n" << run.output;
+    EXPECT_EQ(run.output.rfind("error: ", 0), 0u) << run.output;
+    EXPECT_NE(run.output.find(c.expected), std::string::npos) << c.expected << "\n" << run.output;
+    EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 1) << run.output;
+  }
+}
+
+TEST_F(CompareCommandTest, UpdateRecordedTheFixtureValues) {
+  std::ifstream in(baseline_);
+  const nlohmann::json baseline = nlohmann::json::parse(in);
+  EXPECT_EQ(baseline["format"], "nicobench-baseline");
+  EXPECT_EQ(baseline["source"]["results"], kFixture);
+  bool found = false;
+  for (const auto& metric : baseline["metrics"]) {
+    if (metric["path"] == "som.hand.grasp_purity") {
+      EXPECT_EQ(metric["value"], 0.975);
+      found = true;
+    }
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST_F(CompareCommandTest, CommittedBaselinesRunAgainstTheFixture) {
+  for (const char* path : {"results/baseline.json", "results/baseline-small.json"}) {
+    const CommandResult run = RunNicobench(std::string("compare ") + path + " " + kFixture);
+    EXPECT_EQ(run.exit_code, 0) << path << "\n" << run.output;
+  }
+}
+
+}  // namespace
