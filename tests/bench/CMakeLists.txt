@@ -8,4 +8,8 @@ nicobench_add_test(bench_compare_command_test
   LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_compare_command_test PRIVATE NICOBENCH_BINARY="$<TARGET_FILE:nicobench>")
 add_dependencies(bench_compare_command_test nicobench)
+
+nicobench_add_test(bench_pipeline_test
+  SOURCES pipeline/reproduce_config_test.cc
+  LIBS nicobench::pipeline)
 add_subdirectory(report)
