@@ -3,7 +3,6 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-
 #include <string>
 #include <vector>
 
@@ -30,10 +29,10 @@ struct SubcommandEntry {
 // Every subcommand, in the order `nicobench --help` lists them.
 const std::vector<SubcommandEntry>& Subcommands();
 
-// Implemented subcommands (bench/cli/<name>_command.cc).
-void AddFeaturesCommand(CLI::App& app, CommandContext& context);
-
+// The implemented subcommands (bench/cli/<name>_command.cc).
+void AddCompareCommand(CLI::App& app, CommandContext& context);
 void AddEsnCommand(CLI::App& app, CommandContext& context);
+void AddFeaturesCommand(CLI::App& app, CommandContext& context);
 
 // Registers all subcommands on `app`.
 void AddSubcommands(CLI::App& app, CommandContext& context);
