@@ -21,13 +21,15 @@ namespace {
 // EGL displays are process-wide singletons per (platform, native display): two
 // EglContexts on the same platform get the same EGLDisplay, and eglTerminate would
 // destroy the other's context. Count users and terminate with the last one.
+// Both are deliberately never destroyed: an EglContext with static storage duration
+// may be destroyed after them at exit.
 std::mutex& DisplayMutex() {
-  static std::mutex mutex;
-  return mutex;
+  static auto* mutex = new std::mutex;
+  return *mutex;
 }
 std::map<EGLDisplay, int>& DisplayUsers() {
-  static std::map<EGLDisplay, int> users;
-  return users;
+  static auto* users = new std::map<EGLDisplay, int>;
+  return *users;
 }
 
 std::string EglErrorName(EGLint error) {

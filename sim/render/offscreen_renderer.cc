@@ -3,6 +3,7 @@
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/glcorearb.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -175,6 +176,14 @@ GLuint CompileShader(GLenum type, const char* source) {
   return shader;
 }
 
+// Round meshes come in three tessellations, chosen per primitive by its projected radius:
+// below kLodRadiusPx[0] pixels the coarsest, below kLodRadiusPx[1] the middle one. The
+// silhouette then deviates from a true circle by at most about 0.3 pixel, while a scene
+// of small finger capsules costs a fraction of the triangles (llvmpipe's time is mostly
+// per triangle here).
+constexpr std::array<int, 3> kLodSlices = {12, 20, 36};
+constexpr std::array<double, 2> kLodRadiusPx = {8.0, 30.0};
+
 Eigen::Matrix4f ToFloat(const Eigen::Matrix4d& m) { return m.cast<float>(); }
 
 }  // namespace
@@ -184,7 +193,9 @@ struct OffscreenRenderer::Gl {
   GLint u_mvp = -1, u_model = -1, u_normal_matrix = -1, u_colour = -1, u_light = -1, u_eye = -1,
         u_weights = -1;
   GLuint vao = 0, vbo = 0, ebo = 0;
-  MeshRange box, sphere, cylinder;
+  MeshRange box;
+  // Levels of detail, coarse to fine (see kLodRadiusPx).
+  std::array<MeshRange, 3> sphere, cylinder;
   GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0;
   GLuint resolve_fbo = 0, resolve_colour = 0;
   std::vector<std::uint8_t> readback;
@@ -221,8 +232,10 @@ OffscreenRenderer::OffscreenRenderer(EglContext& context, const RenderOptions& o
 
   MeshBuilder meshes;
   gl_->box = meshes.Box();
-  gl_->sphere = meshes.Sphere(16, 32);
-  gl_->cylinder = meshes.Cylinder(32);
+  for (std::size_t lod = 0; lod < kLodSlices.size(); ++lod) {
+    gl_->sphere[lod] = meshes.Sphere(kLodSlices[lod] / 2, kLodSlices[lod]);
+    gl_->cylinder[lod] = meshes.Cylinder(kLodSlices[lod]);
+  }
   glGenVertexArrays(1, &gl_->vao);
   glBindVertexArray(gl_->vao);
   glGenBuffers(1, &gl_->vbo);
@@ -353,6 +366,16 @@ void OffscreenRenderer::Draw(const Scene& scene, const Camera& camera) {
   glUniform3fv(gl_->u_eye, 1, eye_W.data());
   glUniform3f(gl_->u_weights, options_.ambient, options_.diffuse, options_.specular);
 
+  // Level of detail from the projected radius of a round primitive at world point p_W.
+  const double focal_px =
+      0.5 * h / std::tan(0.5 * camera.vertical_fov_deg * std::numbers::pi / 180.0);
+  auto lod = [&](double radius, const Eigen::Vector3d& p_W) -> std::size_t {
+    const double depth = std::max(-(view * p_W.homogeneous()).z(), camera.near_m);
+    const double radius_px = radius * focal_px / depth;
+    if (radius_px < kLodRadiusPx[0]) return 0;
+    return radius_px < kLodRadiusPx[1] ? 1 : 2;
+  };
+
   // Draws one unit mesh with world transform X_WP * diag(scale).
   auto draw = [&](const MeshRange& mesh, const Eigen::Isometry3d& X_WP,
                   const Eigen::Vector3d& scale, const Rgb& colour) {
@@ -377,17 +400,21 @@ void OffscreenRenderer::Draw(const Scene& scene, const Camera& camera) {
         draw(gl_->box, p.X_WP, p.half_extents, p.colour);
         break;
       case PrimitiveShape::kSphere:
-        draw(gl_->sphere, p.X_WP, Eigen::Vector3d::Constant(p.radius), p.colour);
+        draw(gl_->sphere[lod(p.radius, p.X_WP.translation())], p.X_WP,
+             Eigen::Vector3d::Constant(p.radius), p.colour);
         break;
       case PrimitiveShape::kCylinder:
-        draw(gl_->cylinder, p.X_WP, {p.radius, p.radius, p.length}, p.colour);
+        draw(gl_->cylinder[lod(p.radius, p.X_WP.translation())], p.X_WP,
+             {p.radius, p.radius, p.length}, p.colour);
         break;
       case PrimitiveShape::kCapsule: {
-        if (p.length > 0.0) draw(gl_->cylinder, p.X_WP, {p.radius, p.radius, p.length}, p.colour);
+        const std::size_t level = lod(p.radius, p.X_WP.translation());
+        if (p.length > 0.0)
+          draw(gl_->cylinder[level], p.X_WP, {p.radius, p.radius, p.length}, p.colour);
         for (int sign = -1; sign <= 1; sign += 2) {
           const Eigen::Isometry3d X_WC =
               p.X_WP * Eigen::Translation3d(0.0, 0.0, 0.5 * sign * p.length);
-          draw(gl_->sphere, X_WC, Eigen::Vector3d::Constant(p.radius), p.colour);
+          draw(gl_->sphere[level], X_WC, Eigen::Vector3d::Constant(p.radius), p.colour);
         }
         break;
       }
