@@ -1,0 +1,181 @@
+// World: one ODE simulation of the seated NICO, the table and (at most) one object.
+//
+// Scene (world frame W: z up, x forward towards the table, y to the robot's left, metres):
+//  - Robot base: the URDF root link `torso` is W itself (X_WB = identity) and is fixed;
+//    the right shoulder (r_shoulder_z) sits at (0.027, -0.050, 0.749). At q = 0 the arm
+//    hangs straight down beside the torso.
+//  - Table: TableSpec (sim/world/objects.h), top surface at z = Table().top_height_m;
+//    a floor plane at z = 0 catches dropped objects.
+//  - Objects: placed in ObjectRegion() on the table top, every point of which is
+//    reachable by the palm with a top or a side grasp (tested).
+//
+// Physics: fixed step h = step_size() (default 1/240 s, 4 steps per 60 Hz frame),
+// dWorldQuickStep, ERP and CFM from WorldOptions (global ERP 0.2, CFM 1e-7; contacts
+// softened with their own ERP/CFM), gravity -9.81 m/s^2 along z. Joints are ODE hinges
+// with the URDF limits as stops, driven by joint-space PD implemented as velocity motors:
+// commanded velocity = dq_ff + kp (q* - q), capped by the joint's maximum torque (ODE
+// solves the motor implicitly, which is stable at any gain). Robot links do not collide
+// with each other; they collide with the table and the object; the object collides with
+// the table and the floor. Friction: pyramid approximation (dContactApprox1).
+//
+// Grasping: finger contacts with friction, plus a contact-triggered attachment (on by
+// default, WorldOptions::grasp_assist) for stable holding of small objects: it engages
+// when the thumb and at least one opposing finger (index, middle or pinky) touch the
+// object while the commanded closure is at least grasp_engage_closure_deg, fixing the
+// object to the palm in its current relative pose; it releases as soon as the commanded
+// closure falls below grasp_release_fraction of its value at engagement (the hand
+// opens). While attached, hand-object contacts are still reported but not simulated.
+//
+// Faults: after every step the world checks for NaN/inf, body speeds above
+// fault_max_speed, and joints beyond their limits by more than fault_limit_margin_rad;
+// the first such event latches fault() with a reason and further Step() calls do
+// nothing, so a blown-up trial is never logged. Reset() clears it.
+//
+// Threads and determinism: ODE is initialised once per process (thread-safe, on first
+// use); each World has its own ODE world, spaces, contact group and threading
+// implementation, and may be used by one thread at a time. dWorldQuickStep draws from
+// ODE's PROCESS-GLOBAL random generator, so for bit-identical trials call
+// SeedOdeRandom(trial seed) right before each trial (after Reset) and run one World per
+// worker process (as the generator does). Contact generation order is deterministic
+// (simple spaces, fixed geom order).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "sim/model/robot_model.h"
+#include "sim/world/objects.h"
+
+namespace nicobench::sim {
+
+// The region of the table top where the trial randomiser may place objects (W, metres):
+// object frame origin x in [x_min, x_max], y in [y_min, y_max].
+struct PlacementRegion {
+  double x_min = 0.0, x_max = 0.0;
+  double y_min = 0.0, y_max = 0.0;
+};
+const PlacementRegion& ObjectRegion();
+
+struct WorldOptions {
+  double step_size_s = 1.0 / 240.0;  // must divide 1/60 s into an integer number of steps
+  int quickstep_iterations = 30;
+  double erp = 0.2;
+  double cfm = 1e-7;
+  double contact_erp = 0.2;
+  double contact_cfm = 1e-5;
+  int max_contacts_per_pair = 4;
+  double gravity_z = -9.81;  // m/s^2
+  // Arm PD: kp (1/s) and maximum motor torque (N m) per arm joint (controller order).
+  ArmVector arm_kp = ArmVector::Constant(40.0);
+  ArmVector arm_max_torque = (ArmVector() << 12, 12, 8, 8, 3, 3).finished();
+  // Finger PD: kp (1/s) and maximum torque (N m), the same for every finger joint.
+  double finger_kp = 40.0;
+  double finger_max_torque = 0.4;
+  // Contact-triggered attachment (see the file comment).
+  bool grasp_assist = true;
+  double grasp_engage_closure_deg = 10.0;
+  double grasp_release_fraction = 0.6;
+  // Fault thresholds.
+  double fault_max_speed = 20.0;         // m/s, any body
+  double fault_limit_margin_rad = 0.35;  // beyond a joint stop
+};
+
+// Hand parts that can touch the object.
+enum class HandPart { kPalm, kThumb, kIndex, kMiddle, kPinky };
+inline constexpr int kNumHandParts = 5;
+
+struct HandContacts {
+  std::array<bool, kNumHandParts> part{};  // indexed by HandPart
+  int num_contacts = 0;                    // contact points between hand and object
+  bool any() const { return num_contacts > 0; }
+  bool touches(HandPart p) const { return part[static_cast<int>(p)]; }
+};
+
+struct WorldFault {
+  bool faulted = false;
+  double time_s = 0.0;
+  std::string reason;  // e.g. "NaN in body r_index_2" / "r_elbow_y 0.52 rad beyond its limit"
+};
+
+// Linear and angular velocity of a frame in W.
+struct FrameVelocity {
+  Eigen::Vector3d linear = Eigen::Vector3d::Zero();   // m/s, of the frame origin
+  Eigen::Vector3d angular = Eigen::Vector3d::Zero();  // rad/s
+};
+
+class World {
+ public:
+  // Builds the ODE scene for `model` (which must outlive the World) at q = 0.
+  // @throws InputError for invalid options (step size not dividing 1/60 s, ...).
+  World(const RobotModel& model, const WorldOptions& options = {});
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  // Puts the robot at rest at (q_arm, q_finger) (clamped into the limits), targets equal
+  // to that configuration, removes the object, clears fault and attachment, time = 0.
+  void Reset(const ArmVector& q_arm, const FingerVector& q_finger);
+
+  // Places `spec` at rest at X_WO (replacing any object). @pre spec outlives the World.
+  void PlaceObject(const ObjectSpec& spec, const Eigen::Isometry3d& X_WO);
+  void RemoveObject();
+  bool has_object() const;
+  const ObjectSpec* object_spec() const;
+
+  // Joint-space targets (rad; clamped into the limits) and optional feed-forward
+  // velocities (rad/s).
+  void SetArmTargets(const ArmVector& q, const ArmVector& dq_ff = ArmVector::Zero());
+  void SetFingerTargets(const FingerVector& q);
+  const ArmVector& arm_targets() const;
+  const FingerVector& finger_targets() const;
+
+  // One physics step of step_size() seconds. No-op once faulted.
+  void Step();
+  // Steps n times (stops early on a fault).
+  void Step(int n);
+  double step_size() const;
+  double time() const;  // simulated seconds since Reset
+  std::int64_t step_count() const;
+
+  // Joint state, controller order.
+  ArmVector arm_q() const;
+  ArmVector arm_dq() const;
+  FingerVector finger_q() const;
+  FingerVector finger_dq() const;
+
+  // Link frames (index = model link index) and TCPs, measured from the ODE bodies.
+  Eigen::Isometry3d LinkPose(int link) const;
+  FrameVelocity LinkVelocity(int link) const;
+  Eigen::Isometry3d TcpPose(Tcp tcp) const;
+  FrameVelocity TcpVelocity(Tcp tcp) const;
+
+  // Object state; @pre has_object().
+  Eigen::Isometry3d ObjectPose() const;
+  FrameVelocity ObjectVelocity() const;
+
+  // Which hand parts touched the object during the last Step().
+  const HandContacts& HandObjectContacts() const;
+  // Whether the object touched the table during the last Step().
+  bool ObjectTouchesTable() const;
+  // Whether the contact-triggered attachment holds the object now.
+  bool grasp_attached() const;
+
+  const WorldFault& fault() const;
+  bool faulted() const { return fault().faulted; }
+
+  const RobotModel& model() const;
+  const WorldOptions& options() const;
+
+  // Seeds ODE's process-global generator used by dWorldQuickStep (see file comment).
+  static void SeedOdeRandom(std::uint64_t seed);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace nicobench::sim
