@@ -104,9 +104,10 @@ std::string_view TcpName(Tcp tcp);
 // A TCP is a fixed frame on a link.
 //  kPalm: centre of the palm's inner (grasping) surface; its z axis is the palm normal
 //         (pointing out of the palm, towards a grasped object), its x axis points along
-//         the fingers (from the wrist towards the finger bases), y = z cross x (towards
-//         the thumb side).
-//  finger tips: the tip of the distal segment, with the distal link's orientation.
+//         the fingers (from the wrist towards the finger bases), y = z cross x (from the
+//         thumb side towards the pinky side).
+//  finger tips: the end of the distal segment (twice the distal capsule's centre, since
+//         the capsule is centred on the segment), with the distal link's orientation.
 struct TcpFrame {
   int link = -1;
   Eigen::Isometry3d X_LT = Eigen::Isometry3d::Identity();
