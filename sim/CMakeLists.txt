@@ -3,6 +3,8 @@
 add_library(nicobench_sim STATIC
   model/kinematics.cc
   model/robot_model.cc
+  world/objects.cc
+  world/world.cc
   control/hand_synergy.cc
   control/ik.cc)
 add_library(nicobench::sim ALIAS nicobench_sim)

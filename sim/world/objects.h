@@ -59,6 +59,12 @@ inline constexpr int kNumObjects = 14;
 int ObjectIndex(std::string_view name);
 const ObjectSpec& ObjectByName(std::string_view name);
 
+// Volume (m^3) of a primitive, and its rotational inertia (kg m^2) about its own centre
+// in its own axes for a uniform `mass_kg` (the formulas of ODE's dMassSet*; a capsule is
+// a cylinder plus two hemispherical caps).
+double PrimitiveVolume(const CollisionPrimitive& primitive);
+Eigen::Matrix3d PrimitiveInertia(const CollisionPrimitive& primitive, double mass_kg);
+
 // The table: a box whose top surface is the plane z = top_height_m.
 struct TableSpec {
   Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();  // centre of the box (m)
