@@ -83,7 +83,7 @@ Camera NamedCamera(std::string_view name, const Eigen::Vector3d& target, double 
   } else if (name == "top") {
     direction = {0.0, 0.0, 1.0};
   } else if (name == "over-the-shoulder") {
-    direction = {-0.85, -0.5, 0.8};
+    direction = {-0.6, -0.75, 0.75};
   } else {
     std::string valid;
     for (const std::string& n : CameraNames()) valid += (valid.empty() ? "" : ", ") + n;
