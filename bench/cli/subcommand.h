@@ -30,6 +30,9 @@ struct SubcommandEntry {
 // Every subcommand, in the order `nicobench --help` lists them.
 const std::vector<SubcommandEntry>& Subcommands();
 
+// nicobench snapshot (bench/cli/snapshot_command.cc, issue 9).
+void AddSnapshotCommand(CLI::App& app, CommandContext& context);
+
 // Registers all subcommands on `app`.
 void AddSubcommands(CLI::App& app, CommandContext& context);
 

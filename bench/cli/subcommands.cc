@@ -10,7 +10,7 @@ const std::vector<SubcommandEntry>& Subcommands() {
       {"features", "correlation, Ward clustering and feature selection on a dataset", nullptr, 5},
       {"som", "train the arm and hand Self-Organising Maps", nullptr, 6},
       {"esn", "train and evaluate the Echo State Network phase recognisers", nullptr, 7},
-      {"snapshot", "render offscreen EGL snapshots of logged trial frames", nullptr, 9},
+      {"snapshot", "render offscreen EGL snapshots of logged trial frames", AddSnapshotCommand, 9},
       {"bench", "time every stage at 1 and 2 threads and report speed-ups", nullptr, 8},
       {"compare", "compare results.json with a baseline; exit 1 on a regression", nullptr, 8},
       {"reproduce", "run the whole paper end to end and write results and report", nullptr, 8},
