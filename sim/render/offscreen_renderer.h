@@ -5,7 +5,8 @@
 //   Image image = renderer.Render(scene, camera);
 //
 // OpenGL 3.3 core: unit meshes (box, sphere, cylinder; a capsule is a cylinder plus two
-// spheres) are generated once and drawn per primitive with a model matrix; one
+// spheres) are generated once, the round ones in three tessellations picked per primitive
+// by its projected radius, and drawn per primitive with a model matrix; one
 // directional light fixed to the camera (upper left, behind the viewer) plus ambient;
 // a multisampled colour + depth framebuffer resolved with glBlitFramebuffer for
 // anti-aliasing, then glReadPixels and a row flip. Rendering the same scene twice gives

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -90,6 +91,24 @@ TEST_F(SnapshotCliTest, SheetHasOnePanelPerPhaseAndAFreeCameraWorks) {
       LayoutContactSheet(5, 64, 48, {.title = "t"});  // push: 5 phases
   EXPECT_EQ(sheet.width, layout.width);
   EXPECT_EQ(sheet.height, layout.height);
+}
+
+std::string ReadBytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+TEST_F(SnapshotCliTest, RasteriserThreadCountDoesNotChangeTheBytes) {
+  RequireEgl();
+  // llvmpipe splits the image into tiles across LP_NUM_THREADS threads (other drivers
+  // ignore the variable): one thread and the default must give the same file.
+  const std::string args =
+      "snapshot --dataset " + Dataset() + " --trial 0 --frames 6 --size 160x120 --out ";
+  ASSERT_EQ(RunNicobench(args + (dir_ / "t1").string(), "LP_NUM_THREADS=1").exit_code, 0);
+  ASSERT_EQ(RunNicobench(args + (dir_ / "t2").string(), "LP_NUM_THREADS=2").exit_code, 0);
+  const std::string one = ReadBytes(dir_ / "t1" / "trial0_front_f0006.png");
+  EXPECT_FALSE(one.empty());
+  EXPECT_EQ(one, ReadBytes(dir_ / "t2" / "trial0_front_f0006.png"));
 }
 
 TEST_F(SnapshotCliTest, BadArgumentsGiveOneErrorLineAndExitTwo) {
