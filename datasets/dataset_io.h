@@ -55,7 +55,7 @@ struct ShardSpec {
 struct DatasetMetadata {
   std::uint64_t seed = 0;                 // run seed
   std::vector<std::string> object_names;  // from the simulator (14 for the paper)
-  std::int64_t trials_requested = 0;      // trials of the whole run (all shards)
+  std::int64_t trials_requested = 0;      // trials of the whole run (all shards); 0 = no bound
   std::string generator_commit;           // empty = GitCommit() of this binary
   ShardSpec shard;
   double frame_rate = kDefaultFrameRate;  // Hz
@@ -88,6 +88,12 @@ struct Dataset {
   // the core's sample-per-column convention, without a copy.
   Eigen::Map<const MatrixXf> FrameColumns() const {
     return Eigen::Map<const MatrixXf>(frames.data(), frames.cols(), frames.rows());
+  }
+  // Trial t's frames as [108 x length], one frame per column. @pre 0 <= t < trial_count().
+  Eigen::Map<const MatrixXf> TrialColumns(std::int64_t t) const {
+    const TrialRecord& trial = header.trials[static_cast<size_t>(t)];
+    return Eigen::Map<const MatrixXf>(frames.data() + trial.start * kColumnCount, kColumnCount,
+                                      trial.length);
   }
 };
 

@@ -30,6 +30,11 @@ struct SubcommandEntry {
 // Every subcommand, in the order `nicobench --help` lists them.
 const std::vector<SubcommandEntry>& Subcommands();
 
+// Implemented subcommands (bench/cli/<name>_command.cc).
+void AddFeaturesCommand(CLI::App& app, CommandContext& context);
+
+void AddEsnCommand(CLI::App& app, CommandContext& context);
+
 // nicobench snapshot (bench/cli/snapshot_command.cc, issue 9).
 void AddSnapshotCommand(CLI::App& app, CommandContext& context);
 

@@ -5,6 +5,24 @@ target_compile_definitions(bench_cli_test PRIVATE NICOBENCH_BINARY="$<TARGET_FIL
 add_dependencies(bench_cli_test nicobench)
 
 nicobench_add_test(bench_pipeline_test
-  SOURCES pipeline/reproduce_config_test.cc
+  SOURCES
+    pipeline/feature_stage_test.cc
+    pipeline/reproduce_config_test.cc
   LIBS nicobench::pipeline)
 add_subdirectory(report)
+
+nicobench_add_test(bench_features_command_test
+  SOURCES cli/features_command_test.cc
+  LIBS nicobench::datasets nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_features_command_test PRIVATE NICOBENCH_BINARY="$<TARGET_FILE:nicobench>")
+add_dependencies(bench_features_command_test nicobench)
+# ESN grid config and stage (issue 7)
+nicobench_add_test(bench_pipeline_esn_test
+  SOURCES pipeline/esn_grid_test.cc pipeline/esn_stage_test.cc
+  LIBS nicobench::pipeline)
+
+nicobench_add_test(bench_cli_esn_test
+  SOURCES cli/esn_command_test.cc
+  LIBS nicobench::datasets nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_cli_esn_test PRIVATE NICOBENCH_BINARY="$<TARGET_FILE:nicobench>")
+add_dependencies(bench_cli_esn_test nicobench)

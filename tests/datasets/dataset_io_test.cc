@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <sstream>
 
 #include "core/common/check.h"
 #include "core/common/random.h"
@@ -133,11 +134,29 @@ TEST_F(DatasetIoTest, WriteReadRoundTripIsBitExact) {
   EXPECT_EQ(columns.cols(), row);
   EXPECT_EQ(columns(col::kPhase, 5), data.frames(5, col::kPhase));
   EXPECT_EQ(columns.data(), data.frames.data());
+  const auto trial2 = data.TrialColumns(2);
+  EXPECT_EQ(trial2.cols(), h.trials[2].length);
+  EXPECT_EQ(trial2(col::kFrame, 3), 3.0f);
+  EXPECT_EQ(trial2(col::kTrial, 0), 2.0f);
+  EXPECT_EQ(trial2(17, 4), data.frames(h.trials[2].start + 4, 17));
 
   // The cheap header equals the full one.
   const DatasetHeader header = ReadDatasetHeader(path);
   EXPECT_EQ(header.trials, h.trials);
   EXPECT_EQ(header.frame_count, h.frame_count);
+}
+
+TEST_F(DatasetIoTest, SameContentGivesByteIdenticalFilesUnderSourceDateEpoch) {
+  setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
+  WriteFile(Path("a.h5"), 6);
+  WriteFile(Path("b.h5"), 6);
+  unsetenv("SOURCE_DATE_EPOCH");
+  auto bytes = [](const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(ReadDatasetHeader(Path("a.h5")).created_utc, "2023-11-14T22:13:20Z");
+  EXPECT_TRUE(bytes(Path("a.h5")) == bytes(Path("b.h5")));
 }
 
 TEST_F(DatasetIoTest, AbandonedWriterLeavesNoFile) {
@@ -368,6 +387,24 @@ check(np.array_equal(fr[:, 5].astype(np.int32), f['labels/phase'][:]), 'phase co
                               std::to_string(header.frame_count) + " " +
                               std::to_string(header.trial_count());
   EXPECT_EQ(std::system(command.c_str()), 0) << command;
+
+  // The example in FORMAT.md runs as written (on this file, which has > 10 trials).
+  const auto doc_file = Path("doc.h5");
+  WriteFile(doc_file, 12);
+  std::ifstream in("datasets/FORMAT.md");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string doc = text.str();
+  const size_t begin = doc.find("```python\n");
+  ASSERT_NE(begin, std::string::npos) << "no python example in datasets/FORMAT.md";
+  const size_t end = doc.find("```", begin + 10);
+  std::string example = doc.substr(begin + 10, end - begin - 10);
+  const size_t name = example.find("\"nico.h5\"");
+  ASSERT_NE(name, std::string::npos);
+  example.replace(name, 9, "\"" + doc_file.string() + "\"");
+  std::ofstream(Path("example.py")) << example;
+  const std::string run = python + " " + Path("example.py").string() + " >/dev/null";
+  EXPECT_EQ(std::system(run.c_str()), 0) << example;
 }
 
 }  // namespace
