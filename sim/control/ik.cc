@@ -21,10 +21,22 @@ struct Residual {
   double cost = 0;  // 0.5 |e|^2
 };
 
-Residual Evaluate(const Eigen::Isometry3d& X_target, const Eigen::Isometry3d& X, double w) {
+Residual Evaluate(const Eigen::Isometry3d& X_target, const Eigen::Isometry3d& X, double w,
+                  bool free_z) {
   Residual r;
   r.e.head<3>() = X_target.translation() - X.translation();
-  const Eigen::Vector3d rot = RotationError(X_target.linear(), X.linear());
+  Eigen::Vector3d rot;
+  if (free_z) {
+    // The rotation vector that turns the current z axis onto the target's.
+    const Eigen::Vector3d z = X.linear().col(2), z_target = X_target.linear().col(2);
+    const Eigen::Vector3d c = z.cross(z_target);
+    const double s = c.norm();
+    const double angle = std::atan2(s, z.dot(z_target));
+    rot = s > 1e-12 ? Eigen::Vector3d(c * (angle / s)) : Eigen::Vector3d::Zero();
+    if (s <= 1e-12 && angle > 1.0) rot = X.linear().col(0) * angle;  // opposite axes
+  } else {
+    rot = RotationError(X_target.linear(), X.linear());
+  }
   r.e.tail<3>() = w * rot;
   r.position_error = r.e.head<3>().norm();
   r.orientation_error = rot.norm();
@@ -65,12 +77,17 @@ IkResult SolveIk(const RobotModel& model, const Eigen::Isometry3d& X_WT_target,
     }
     Eigen::Isometry3d X;
     TcpJacobian J = ComputeTcpJacobian(model, q, options.q_finger, options.tcp, &X);
-    Residual r = Evaluate(X_WT_target, X, w);
+    Residual r = Evaluate(X_WT_target, X, w, options.free_rotation_about_z);
     double lambda = options.damping;
     for (int it = 0; it < options.max_iterations; ++it) {
       if (Converged(r, options)) break;
       ++total_iterations;
       TcpJacobian Jw = J;
+      if (options.free_rotation_about_z) {
+        // Rotation about the current z axis changes nothing: project it out.
+        const Eigen::Vector3d z = X.linear().col(2);
+        Jw.bottomRows<3>() = (Eigen::Matrix3d::Identity() - z * z.transpose()) * J.bottomRows<3>();
+      }
       Jw.bottomRows<3>() *= w;
       // Levenberg-Marquardt step with joint-limit projection: joints pinned at a limit
       // and pushed outwards are frozen so the others can take up the error.
@@ -102,10 +119,11 @@ IkResult SolveIk(const RobotModel& model, const Eigen::Isometry3d& X_WT_target,
         Eigen::Isometry3d X_new;
         const TcpJacobian J_new =
             ComputeTcpJacobian(model, q_new, options.q_finger, options.tcp, &X_new);
-        const Residual r_new = Evaluate(X_WT_target, X_new, w);
+        const Residual r_new = Evaluate(X_WT_target, X_new, w, options.free_rotation_about_z);
         if (r_new.cost < r.cost) {
           q = q_new;
           J = J_new;
+          X = X_new;
           r = r_new;
           lambda = std::max(lambda * 0.3, 1e-9);
           improved = true;

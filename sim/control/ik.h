@@ -26,6 +26,11 @@ struct IkOptions {
   // for position only (orientation is then ignored for success); values < 1 let
   // position win when both cannot be met (position priority).
   double orientation_weight = 0.3;
+  // When true only the direction of the TCP's z axis is constrained (for the palm: the
+  // palm normal), and the rotation about it is free: a grasp of a round object does not
+  // care about it, and far more targets become reachable. orientation_error_rad is then
+  // the angle between the target and the achieved z axes.
+  bool free_rotation_about_z = false;
   int max_iterations = 100;
   // Initial Levenberg-Marquardt damping (adapted during the solve).
   double damping = 1e-3;

@@ -88,6 +88,7 @@ struct GeomTag {
 };
 
 constexpr double kRadToDeg = 180.0 / M_PI;
+constexpr double kStopMarginRad = 0.05;
 
 }  // namespace
 
@@ -128,6 +129,8 @@ struct World::Impl {
   bool object_on_table = false;
   WorldFault fault;
   std::vector<dContact> contact_buffer;
+  std::vector<double> subtree_mass;
+  std::vector<Eigen::Vector3d> subtree_moment;
 
   Impl(const RobotModel& m, const WorldOptions& o) : model(m), options(o) {}
 
@@ -202,7 +205,45 @@ struct World::Impl {
     }
   }
 
+  // Gravity compensation: the motors' constraint rows converge slowly in QuickStep along
+  // a 19-body chain, so without it the arm sags by several degrees. Each hinge gets the
+  // torque that cancels gravity on its subtree (the attached object included).
+  void ApplyGravityCompensation() {
+    const int n = model.num_links();
+    subtree_mass.assign(n, 0.0);
+    subtree_moment.assign(n, Eigen::Vector3d::Zero());
+    for (int l = n - 1; l >= 1; --l) {
+      const dReal* p = dBodyGetPosition(bodies[l]);
+      const double m = model.links()[l].inertial.mass_kg;
+      subtree_mass[l] += m;
+      subtree_moment[l] += m * Eigen::Vector3d(p[0], p[1], p[2]);
+      if (l == model.palm_link() && attachment != nullptr) {
+        const dReal* po = dBodyGetPosition(object_body);
+        subtree_mass[l] += object->mass_kg;
+        subtree_moment[l] += object->mass_kg * Eigen::Vector3d(po[0], po[1], po[2]);
+      }
+      const int parent = model.joints()[model.links()[l].parent_joint].parent_link;
+      if (parent >= 1) {
+        subtree_mass[parent] += subtree_mass[l];
+        subtree_moment[parent] += subtree_moment[l];
+      }
+    }
+    const Eigen::Vector3d g(0, 0, options.gravity_z);
+    for (int j = 0; j < model.num_joints(); ++j) {
+      if (model.joints()[j].type != JointType::kRevolute) continue;
+      const int c = model.joints()[j].child_link;
+      dVector3 anchor, axis;
+      dJointGetHingeAnchor(joints[j], anchor);
+      dJointGetHingeAxis(joints[j], axis);
+      const Eigen::Vector3d r =
+          subtree_moment[c] - subtree_mass[c] * Eigen::Vector3d(anchor[0], anchor[1], anchor[2]);
+      const double tau = r.cross(g).dot(Eigen::Vector3d(axis[0], axis[1], axis[2]));
+      dJointAddHingeTorque(joints[j], -tau);
+    }
+  }
+
   void ApplyMotors() {
+    if (options.gravity_compensation) ApplyGravityCompensation();
     for (int i = 0; i < kNumArmJoints; ++i) {
       const dJointID j = joints[model.arm_joints()[i]];
       const double q = dJointGetHingeAngle(j);
@@ -290,6 +331,7 @@ World::World(const RobotModel& model, const WorldOptions& options)
   dWorldSetERP(d.world, options.erp);
   dWorldSetCFM(d.world, options.cfm);
   dWorldSetQuickStepNumIterations(d.world, options.quickstep_iterations);
+  dWorldSetQuickStepW(d.world, options.quickstep_sor);
   dWorldSetContactSurfaceLayer(d.world, 0.0005);
   dWorldSetContactMaxCorrectingVel(d.world, 1.0);
   dWorldSetAutoDisableFlag(d.world, 0);
@@ -324,7 +366,10 @@ World::World(const RobotModel& model, const WorldOptions& options)
     if (l > 0) {
       body = dBodyCreate(d.world);
       d.p_LCm[l] = link.inertial.p_LCm;
-      const Eigen::Matrix3d& I = link.inertial.I_Cm;
+      // Armature: reflected rotor inertia added to every link, which keeps the gram-scale
+      // finger links well conditioned in QuickStep.
+      const Eigen::Matrix3d I =
+          link.inertial.I_Cm + options.armature_inertia * Eigen::Matrix3d::Identity();
       dMass mass;
       dMassSetParameters(&mass, link.inertial.mass_kg, 0, 0, 0, I(0, 0), I(1, 1), I(2, 2), I(0, 1),
                          I(0, 2), I(1, 2));
@@ -363,8 +408,12 @@ World::World(const RobotModel& model, const WorldOptions& options)
     const Eigen::Vector3d axis = X_WL[joint.child_link].linear() * joint.axis;
     dJointSetHingeAnchor(h, anchor.x(), anchor.y(), anchor.z());
     dJointSetHingeAxis(h, axis.x(), axis.y(), axis.z());
-    dJointSetHingeParam(h, dParamLoStop, joint.lower_rad);
-    dJointSetHingeParam(h, dParamHiStop, joint.upper_rad);
+    // The stops sit a little outside the URDF limits: targets are clamped to the limits,
+    // so a joint resting at a limit (an open finger at 0) is held by its motor instead of
+    // by a stop row fighting the motor row, which QuickStep resolves badly for the
+    // gram-scale finger links.
+    dJointSetHingeParam(h, dParamLoStop, std::max(-M_PI, joint.lower_rad - kStopMarginRad));
+    dJointSetHingeParam(h, dParamHiStop, std::min(M_PI, joint.upper_rad + kStopMarginRad));
     double fmax = options.finger_max_torque;
     if (joint.arm_index >= 0) fmax = options.arm_max_torque[joint.arm_index];
     dJointSetHingeParam(h, dParamFMax, fmax);

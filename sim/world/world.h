@@ -14,9 +14,10 @@
 // softened with their own ERP/CFM), gravity -9.81 m/s^2 along z. Joints are ODE hinges
 // with the URDF limits as stops, driven by joint-space PD implemented as velocity motors:
 // commanded velocity = dq_ff + kp (q* - q), capped by the joint's maximum torque (ODE
-// solves the motor implicitly, which is stable at any gain). Robot links do not collide
-// with each other; they collide with the table and the object; the object collides with
-// the table and the floor. Friction: pyramid approximation (dContactApprox1).
+// solves the motor implicitly, which is stable at any gain), plus gravity-compensation
+// torques computed from the link masses (WorldOptions::gravity_compensation). Robot links do not
+// collide with each other; they collide with the table and the object; the object collides with the
+// table and the floor. Friction: pyramid approximation (dContactApprox1).
 //
 // Grasping: finger contacts with friction, plus a contact-triggered attachment (on by
 // default, WorldOptions::grasp_assist) for stable holding of small objects: it engages
@@ -61,8 +62,9 @@ struct PlacementRegion {
 const PlacementRegion& ObjectRegion();
 
 struct WorldOptions {
-  double step_size_s = 1.0 / 240.0;  // must divide 1/60 s into an integer number of steps
-  int quickstep_iterations = 30;
+  double step_size_s = 1.0 / 120.0;  // must divide 1/60 s into an integer number of steps
+  int quickstep_iterations = 20;
+  double quickstep_sor = 1.3;  // successive over-relaxation factor (ODE's default)
   double erp = 0.2;
   double cfm = 1e-7;
   double contact_erp = 0.2;
@@ -75,6 +77,13 @@ struct WorldOptions {
   // Finger PD: kp (1/s) and maximum torque (N m), the same for every finger joint.
   double finger_kp = 40.0;
   double finger_max_torque = 0.4;
+  // Model-based gravity compensation torques on every hinge (the real NICO's servos hold
+  // their position; QuickStep alone lets a long chain sag).
+  bool gravity_compensation = true;
+  // Added to the diagonal of every link's inertia (kg m^2), like a servo's reflected
+  // rotor inertia ("armature"): the finger links' own inertias (~1e-7) are so small that
+  // QuickStep diverges without it at larger steps.
+  double armature_inertia = 2e-4;
   // Contact-triggered attachment (see the file comment).
   bool grasp_assist = true;
   double grasp_engage_closure_deg = 10.0;
