@@ -5,6 +5,7 @@ add_library(nicobench_sim STATIC
   model/robot_model.cc
   world/objects.cc
   world/world.cc
+  world/grasp.cc
   control/hand_synergy.cc
   control/ik.cc)
 add_library(nicobench::sim ALIAS nicobench_sim)

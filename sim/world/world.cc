@@ -97,6 +97,13 @@ const PlacementRegion& ObjectRegion() {
   return region;
 }
 
+ArmVector HomeConfiguration() {
+  constexpr double kDeg = M_PI / 180.0;
+  ArmVector q;
+  q << 0, 20 * kDeg, 0, -100 * kDeg, 0, 25 * kDeg;
+  return q;
+}
+
 struct World::Impl {
   const RobotModel& model;
   WorldOptions options;

@@ -61,6 +61,11 @@ struct PlacementRegion {
 };
 const PlacementRegion& ObjectRegion();
 
+// A rest pose of the arm above the table and clear of the object region: palm about
+// 0.21 m above the table top at (0.29, -0.14), palm facing left, hand open-ready.
+// (0, 20, 0, -100, 0, 25) degrees.
+ArmVector HomeConfiguration();
+
 struct WorldOptions {
   double step_size_s = 1.0 / 120.0;  // must divide 1/60 s into an integer number of steps
   int quickstep_iterations = 20;

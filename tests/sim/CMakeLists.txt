@@ -1,1 +1,4 @@
 # Tests of sim/ (nicobench_add_test).
+add_subdirectory(model)
+add_subdirectory(control)
+add_subdirectory(world)

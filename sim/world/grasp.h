@@ -1,0 +1,56 @@
+// Grasp planning for a resting object: where to put the palm TCP for a Power or a
+// Precision grasp, and the arm angles that get it there. Used by the pick tests and
+// available to the action state machines.
+//
+// The palm approaches from the robot's right and above, its normal tilted down by
+// `palm_tilt` from horizontal (facing +y_W at 0 deg, straight down at 90 deg), fingers
+// pointing forward; the rotation about the palm normal is left to the IK. Tilts are tried
+// in the order of GraspOptions::tilts_deg until both the pre-grasp and the grasp poses are
+// reachable.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "sim/control/hand_synergy.h"
+#include "sim/control/ik.h"
+#include "sim/model/robot_model.h"
+#include "sim/world/objects.h"
+
+namespace nicobench::sim {
+
+enum class GraspType { kPower, kPrecision };
+
+struct GraspOptions {
+  std::vector<double> tilts_deg = {60.0, 45.0, 75.0, 30.0, 90.0};
+  double pregrasp_distance_m = 0.05;  // back-off along the palm normal
+  double pregrasp_height_m = 0.04;    // and up (the approach comes from above)
+  double lift_height_m = 0.10;        // the lift pose is the grasp pose raised by this
+};
+
+struct GraspPlan {
+  bool feasible = false;  // all three poses reachable
+  GraspType type = GraspType::kPower;
+  double tilt_deg = 0.0;
+  Eigen::Isometry3d X_WT_pregrasp = Eigen::Isometry3d::Identity();  // palm TCP targets
+  Eigen::Isometry3d X_WT_grasp = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_WT_lift = Eigen::Isometry3d::Identity();
+  ArmVector q_pregrasp = ArmVector::Zero();  // IK solutions (rad), chained warm starts
+  ArmVector q_grasp = ArmVector::Zero();
+  ArmVector q_lift = ArmVector::Zero();
+  Synergy preshape;  // the open hand before closing
+  Synergy closed;    // the commanded grasp (fingers stop on the object)
+};
+
+// Where the object's centre sits in the palm TCP frame for a grasp type (m): in the
+// palm's hollow for Power, between the thumb and index tips for Precision.
+Eigen::Vector3d GraspPointInPalm(const ObjectSpec& object, GraspType type);
+
+// Plans a grasp of `object` resting at X_WO, warm-starting the IK from q_start.
+// feasible == false when no tilt works (the plan then holds the last attempt).
+GraspPlan PlanGrasp(const RobotModel& model, const ObjectSpec& object,
+                    const Eigen::Isometry3d& X_WO, GraspType type, const ArmVector& q_start,
+                    const GraspOptions& options = {});
+
+}  // namespace nicobench::sim

@@ -1,0 +1,159 @@
+// Pick test for each of the 14 objects with every grasp type it allows: plan the grasp,
+// approach, close the hand, lift; the object must rise at least 5 cm and stay there for
+// 1 s of holding.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "sim/control/hand_synergy.h"
+#include "sim/control/ik.h"
+#include "sim/world/grasp.h"
+#include "sim/world/objects.h"
+#include "sim/world/world.h"
+
+namespace nicobench::sim {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+struct PickOutcome {
+  bool planned = false;
+  bool attached = false;
+  double lift_m = 0;           // object rise at the end of the lift
+  double min_hold_lift_m = 0;  // lowest rise during the 1 s hold
+  std::string fault;
+};
+
+ArmVector Home() { return HomeConfiguration(); }
+
+// Moves the arm targets from a to b (smoothstep) while blending the hand synergy.
+void Move(World& world, const ArmVector& a, const ArmVector& b, const Synergy& s0,
+          const Synergy& s1, double seconds) {
+  const int n = static_cast<int>(std::lround(seconds / world.step_size()));
+  for (int i = 1; i <= n; ++i) {
+    const double t = static_cast<double>(i) / n;
+    const double s = t * t * (3 - 2 * t);
+    world.SetArmTargets(a + s * (b - a));
+    world.SetFingerTargets(FingerTargets(Interpolate(s0, s1, s)));
+    world.Step();
+  }
+}
+
+// Moves the palm TCP along a straight line with slerped orientation, one IK solve per
+// 60 Hz frame (warm-started from the previous solution), as an action controller does.
+ArmVector MoveCartesian(World& world, const Eigen::Isometry3d& X_from,
+                        const Eigen::Isometry3d& X_to, ArmVector q, const Synergy& s0,
+                        const Synergy& s1, double seconds) {
+  const int steps_per_frame = static_cast<int>(std::lround(1.0 / 60.0 / world.step_size()));
+  const int frames = static_cast<int>(std::lround(seconds * 60.0));
+  const Eigen::Quaterniond r0(X_from.linear()), r1(X_to.linear());
+  IkOptions ik;
+  ik.free_rotation_about_z = true;
+  ArmVector q_prev = q;
+  for (int f = 1; f <= frames; ++f) {
+    const double t = static_cast<double>(f) / frames;
+    const double s = t * t * (3 - 2 * t);
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = r0.slerp(s, r1).toRotationMatrix();
+    X.translation() = X_from.translation() + s * (X_to.translation() - X_from.translation());
+    const IkResult r = SolveIk(world.model(), X, q_prev, ik);
+    const ArmVector dq = (r.q - q_prev) * 60.0;
+    q_prev = r.q;
+    world.SetArmTargets(r.q, dq);
+    world.SetFingerTargets(FingerTargets(Interpolate(s0, s1, s)));
+    world.Step(steps_per_frame);
+  }
+  world.SetArmTargets(q_prev);
+  return q_prev;
+}
+
+void Trace(const World& world, const char* phase, const Eigen::Vector3d& p0) {
+  if (std::getenv("NB_PICK_TRACE") == nullptr) return;
+  const HandContacts& c = world.HandObjectContacts();
+  const Eigen::Vector3d d = world.ObjectPose().translation() - p0;
+  std::printf(
+      "  %-9s t=%.2f obj d=(%+.3f %+.3f %+.3f) contacts palm%d thumb%d idx%d mid%d pky%d "
+      "attached %d table %d\n",
+      phase, world.time(), d.x(), d.y(), d.z(), c.part[0], c.part[1], c.part[2], c.part[3],
+      c.part[4], world.grasp_attached(), world.ObjectTouchesTable());
+}
+
+PickOutcome Pick(const ObjectSpec& object, GraspType type, const Eigen::Vector2d& xy) {
+  PickOutcome out;
+  const RobotModel& model = DefaultRobotModel();
+  World world(model);
+  World::SeedOdeRandom(7);
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.translation() = Eigen::Vector3d(xy.x(), xy.y(), Table().top_height_m + object.rest_height_m);
+  const GraspPlan plan = PlanGrasp(model, object, X_WO, type, Home());
+  out.planned = plan.feasible;
+  if (!plan.feasible) return out;
+  world.Reset(Home(), FingerTargets(plan.preshape));
+  world.PlaceObject(object, X_WO);
+  const double z0 = world.ObjectPose().translation().z();
+  Move(world, Home(), Home(), plan.preshape, plan.preshape, 0.2);
+  const Eigen::Vector3d p0 = X_WO.translation();
+  if (std::getenv("NB_PICK_TRACE"))
+    std::printf("%s tilt %.0f\n", object.name.c_str(), plan.tilt_deg);
+  Move(world, Home(), plan.q_pregrasp, plan.preshape, plan.preshape, 1.0);
+  Trace(world, "pregrasp", p0);
+  ArmVector q = MoveCartesian(world, plan.X_WT_pregrasp, plan.X_WT_grasp, plan.q_pregrasp,
+                              plan.preshape, plan.preshape, 0.8);
+  Trace(world, "grasp", p0);
+  Move(world, q, q, plan.preshape, plan.closed, 0.6);
+  Trace(world, "closed", p0);
+  Move(world, q, q, plan.closed, plan.closed, 0.2);
+  Trace(world, "settled", p0);
+  out.attached = world.grasp_attached();
+  MoveCartesian(world, plan.X_WT_grasp, plan.X_WT_lift, q, plan.closed, plan.closed, 1.0);
+  Trace(world, "lifted", p0);
+  out.lift_m = world.ObjectPose().translation().z() - z0;
+  out.min_hold_lift_m = out.lift_m;
+  const int hold_steps = static_cast<int>(std::lround(1.0 / world.step_size()));
+  for (int i = 0; i < hold_steps; ++i) {
+    world.Step();
+    out.min_hold_lift_m = std::min(out.min_hold_lift_m, world.ObjectPose().translation().z() - z0);
+  }
+  out.fault = world.fault().reason;
+  return out;
+}
+
+class PickTest : public ::testing::TestWithParam<std::tuple<int, GraspType>> {};
+
+TEST_P(PickTest, LiftsAtLeast5cmAndHoldsFor1s) {
+  const ObjectSpec& object = AllObjects()[std::get<0>(GetParam())];
+  const GraspType type = std::get<1>(GetParam());
+  if (type == GraspType::kPower && !object.allows_power) GTEST_SKIP() << "no power grasp";
+  if (type == GraspType::kPrecision && !object.allows_precision) {
+    GTEST_SKIP() << "no precision grasp";
+  }
+  // Two places in the object region: its centre and a corner nearer the robot.
+  const PlacementRegion& region = ObjectRegion();
+  for (const Eigen::Vector2d& xy :
+       {Eigen::Vector2d(0.5 * (region.x_min + region.x_max), 0.5 * (region.y_min + region.y_max)),
+        Eigen::Vector2d(region.x_min + 0.02, region.y_min + 0.04)}) {
+    SCOPED_TRACE(object.name + " at " + std::to_string(xy.x()) + ", " + std::to_string(xy.y()));
+    const PickOutcome out = Pick(object, type, xy);
+    ASSERT_TRUE(out.planned);
+    EXPECT_EQ(out.fault, "");
+    EXPECT_TRUE(out.attached);
+    EXPECT_GE(out.lift_m, 0.05);
+    EXPECT_GE(out.min_hold_lift_m, 0.05);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllObjects, PickTest,
+                         ::testing::Combine(::testing::Range(0, kNumObjects),
+                                            ::testing::Values(GraspType::kPower,
+                                                              GraspType::kPrecision)),
+                         [](const ::testing::TestParamInfo<PickTest::ParamType>& info) {
+                           return AllObjects()[std::get<0>(info.param)].name +
+                                  (std::get<1>(info.param) == GraspType::kPower ? "_power"
+                                                                                : "_precision");
+                         });
+
+}  // namespace
+}  // namespace nicobench::sim
