@@ -49,7 +49,7 @@ GraspPlan PlanGrasp(const RobotModel& model, const ObjectSpec& object,
     plan.X_WT_grasp.translation() = X_WO.translation() - R * p_T_object;
     plan.X_WT_pregrasp = plan.X_WT_grasp;
     plan.X_WT_pregrasp.translation() -= options.pregrasp_distance_m * R.col(2);
-    plan.X_WT_pregrasp.translation().z() += options.pregrasp_height_m;
+    plan.X_WT_pregrasp.translation().z() += options.pregrasp_height_m + object.height_m;
     plan.X_WT_lift = plan.X_WT_grasp;
     plan.X_WT_lift.translation().z() += options.lift_height_m;
     // Solve the grasp first (it matters most), then the approach and the lift from it,

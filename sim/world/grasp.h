@@ -25,7 +25,7 @@ enum class GraspType { kPower, kPrecision };
 struct GraspOptions {
   std::vector<double> tilts_deg = {60.0, 45.0, 75.0, 30.0, 90.0};
   double pregrasp_distance_m = 0.05;  // back-off along the palm normal
-  double pregrasp_height_m = 0.04;    // and up (the approach comes from above)
+  double pregrasp_height_m = 0.04;    // and up by this plus the object's height
   double lift_height_m = 0.10;        // the lift pose is the grasp pose raised by this
 };
 
