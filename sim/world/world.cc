@@ -100,7 +100,7 @@ const PlacementRegion& ObjectRegion() {
 ArmVector HomeConfiguration() {
   constexpr double kDeg = M_PI / 180.0;
   ArmVector q;
-  q << 0, 20 * kDeg, 0, -100 * kDeg, 0, 25 * kDeg;
+  q << 0, 20 * kDeg, 0, -95 * kDeg, 0, 25 * kDeg;
   return q;
 }
 
@@ -375,8 +375,9 @@ World::World(const RobotModel& model, const WorldOptions& options)
       d.p_LCm[l] = link.inertial.p_LCm;
       // Armature: reflected rotor inertia added to every link, which keeps the gram-scale
       // finger links well conditioned in QuickStep.
-      const Eigen::Matrix3d I =
-          link.inertial.I_Cm + options.armature_inertia * Eigen::Matrix3d::Identity();
+      const double armature = link.colour == ColourGroup::kHand ? options.hand_armature_inertia
+                                                                : options.armature_inertia;
+      const Eigen::Matrix3d I = link.inertial.I_Cm + armature * Eigen::Matrix3d::Identity();
       dMass mass;
       dMassSetParameters(&mass, link.inertial.mass_kg, 0, 0, 0, I(0, 0), I(1, 1), I(2, 2), I(0, 1),
                          I(0, 2), I(1, 2));
@@ -522,7 +523,8 @@ const ObjectSpec* World::object_spec() const { return impl_->object; }
 void World::SetArmTargets(const ArmVector& q, const ArmVector& dq_ff) {
   const RobotModel& model = impl_->model;
   impl_->arm_target = q.cwiseMax(model.arm_lower()).cwiseMin(model.arm_upper());
-  impl_->arm_ff = dq_ff;
+  // No feed-forward into a limit: a clamped target does not move.
+  impl_->arm_ff = (impl_->arm_target.array() == q.array()).select(dq_ff, 0.0);
 }
 
 void World::SetFingerTargets(const FingerVector& q) {

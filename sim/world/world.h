@@ -63,7 +63,7 @@ const PlacementRegion& ObjectRegion();
 
 // A rest pose of the arm above the table and clear of the object region: palm about
 // 0.21 m above the table top at (0.29, -0.14), palm facing left, hand open-ready.
-// (0, 20, 0, -100, 0, 25) degrees.
+// (0, 20, 0, -95, 0, 25) degrees.
 ArmVector HomeConfiguration();
 
 struct WorldOptions {
@@ -88,7 +88,8 @@ struct WorldOptions {
   // Added to the diagonal of every link's inertia (kg m^2), like a servo's reflected
   // rotor inertia ("armature"): the finger links' own inertias (~1e-7) are so small that
   // QuickStep diverges without it at larger steps.
-  double armature_inertia = 2e-4;
+  double armature_inertia = 1e-3;       // arm links
+  double hand_armature_inertia = 2e-4;  // palm and finger links (lighter: they must yield)
   // Contact-triggered attachment (see the file comment).
   bool grasp_assist = true;
   double grasp_engage_closure_deg = 10.0;
@@ -141,7 +142,7 @@ class World {
   const ObjectSpec* object_spec() const;
 
   // Joint-space targets (rad; clamped into the limits) and optional feed-forward
-  // velocities (rad/s).
+  // velocities (rad/s; dropped for a joint whose target was clamped).
   void SetArmTargets(const ArmVector& q, const ArmVector& dq_ff = ArmVector::Zero());
   void SetFingerTargets(const FingerVector& q);
   const ArmVector& arm_targets() const;

@@ -184,7 +184,7 @@ TEST(RobotModel, MissingControllerJointNamesIt) {
 
 TEST(RobotModel, NonPositiveMassIsRejected) {
   const std::string xml =
-      Replace(DefaultUrdfText(), "<mass value=\"0.005\"/>", "<mass value=\"0\"/>");
+      Replace(DefaultUrdfText(), "<mass value=\"0.008\"/>", "<mass value=\"0\"/>");
   const std::string error = ErrorOf(xml);
   EXPECT_NE(error.find("<mass>"), std::string::npos) << error;
 }

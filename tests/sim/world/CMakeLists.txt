@@ -1,3 +1,3 @@
 nicobench_add_test(sim_world_test
-  SOURCES pick_test.cc
+  SOURCES world_test.cc pick_test.cc
   LIBS nicobench::sim)
