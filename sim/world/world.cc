@@ -78,7 +78,10 @@ void PlaceGeom(dGeomID geom, dBodyID body, const Eigen::Isometry3d& X) {
   }
 }
 
-enum class GeomKind { kRobot, kTable, kFloor, kObject };
+// The table is two geoms: a box the robot collides with, and its top plane (infinite)
+// that objects rest on, because ODE's cylinder-box collider lets upright cylinders
+// topple on a box while cylinder-plane contacts are stable.
+enum class GeomKind { kRobot, kTable, kTablePlane, kFloor, kObject };
 
 struct GeomTag {
   GeomKind kind = GeomKind::kRobot;
@@ -167,7 +170,7 @@ struct World::Impl {
       contacts.num_contacts += n;
       if (attachment != nullptr) return;  // the attachment holds the object
     }
-    if (with_object && (t1->kind == GeomKind::kTable || t2->kind == GeomKind::kTable)) {
+    if (with_object && (t1->kind == GeomKind::kTablePlane || t2->kind == GeomKind::kTablePlane)) {
       object_on_table = true;
     }
     const double mu = std::min(t1->friction, t2->friction);
@@ -435,6 +438,9 @@ World::World(const RobotModel& model, const WorldOptions& options)
   dGeomSetPosition(table_geom, table.centre_W.x(), table.centre_W.y(), table.centre_W.z());
   d.tags.push_back(GeomTag{GeomKind::kTable, -1, -1, table.friction});
   dGeomSetData(table_geom, &d.tags.back());
+  dGeomID table_top = dCreatePlane(d.env_space, 0, 0, 1, table.top_height_m);
+  d.tags.push_back(GeomTag{GeomKind::kTablePlane, -1, -1, table.friction});
+  dGeomSetData(table_top, &d.tags.back());
   dGeomID floor = dCreatePlane(d.env_space, 0, 0, 1, 0);
   d.tags.push_back(GeomTag{GeomKind::kFloor, -1, -1, 0.8});
   dGeomSetData(floor, &d.tags.back());

@@ -5,7 +5,9 @@
 //    the right shoulder (r_shoulder_z) sits at (0.027, -0.050, 0.749). At q = 0 the arm
 //    hangs straight down beside the torso.
 //  - Table: TableSpec (sim/world/objects.h), top surface at z = Table().top_height_m;
-//    a floor plane at z = 0 catches dropped objects.
+//    for objects the table top is the infinite plane z = top_height_m (ODE's cylinder-box
+//    contacts let upright cylinders topple; cylinder-plane contacts are stable), for the
+//    robot it is the box. A floor plane at z = 0 remains.
 //  - Objects: placed in ObjectRegion() on the table top, every point of which is
 //    reachable by the palm with a top or a side grasp (tested).
 //

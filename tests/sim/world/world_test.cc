@@ -157,7 +157,9 @@ TEST(World, VelocityReadoutsMatchFiniteDifferences) {
     const double T = n * world.step_size();
     const ArmVector dq_fd = (world.arm_q() - q0) / T;
     const Eigen::Vector3d v_fd = (world.TcpPose(Tcp::kIndexTip).translation() - p0) / T;
-    if (window == 0) EXPECT_GT(dq_fd.norm(), 0.2);  // the arm really moves
+    if (window == 0) {
+      EXPECT_GT(dq_fd.norm(), 0.2);  // the arm really moves
+    }
     EXPECT_LT((dq_sum / n - dq_fd).cwiseAbs().maxCoeff(), 0.15) << "window " << window;
     EXPECT_LT((v_sum / n - v_fd).norm(), 0.01) << "window " << window;
     EXPECT_LT((jv_sum / n - v_fd).norm(), 0.04) << "window " << window;
