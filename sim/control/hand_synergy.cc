@@ -76,7 +76,7 @@ Synergy SynergyFor(HandConfiguration configuration) {
       return {60.0, -45.0, 55.0, 55.0};
     case HandConfiguration::kPrecision:
       // Thumb opposed to the index; the other fingers curled out of the way.
-      return {32.5, -12.0, 33.0, 55.0};
+      return {32.5, -14.0, 38.0, 55.0};
     case HandConfiguration::kPush:
       // Flat hand, thumb alongside the palm.
       return {0.0, 0.0, 0.0, 0.0};

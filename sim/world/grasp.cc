@@ -47,23 +47,28 @@ GraspPlan PlanGrasp(const RobotModel& model, const ObjectSpec& object,
     plan.tilt_deg = tilt;
     plan.X_WT_grasp.linear() = R;
     plan.X_WT_grasp.translation() = X_WO.translation() - R * p_T_object;
-    plan.X_WT_pregrasp = plan.X_WT_grasp;
-    plan.X_WT_pregrasp.translation() -= options.pregrasp_distance_m * R.col(2);
-    plan.X_WT_pregrasp.translation().z() += options.pregrasp_height_m + object.height_m;
     plan.X_WT_lift = plan.X_WT_grasp;
     plan.X_WT_lift.translation().z() += options.lift_height_m;
     // Solve the grasp first (it matters most), then the approach and the lift from it,
     // so the three configurations lie on one branch.
     const IkResult grasp = SolveIk(model, plan.X_WT_grasp, q_start, ik);
     if (!grasp.converged) continue;
-    const IkResult pre = SolveIk(model, plan.X_WT_pregrasp, grasp.q, ik);
     const IkResult lift = SolveIk(model, plan.X_WT_lift, grasp.q, ik);
     plan.q_grasp = grasp.q;
-    plan.q_pregrasp = pre.q;
     plan.q_lift = lift.q;
-    if (pre.converged && lift.converged) {
-      plan.feasible = true;
-      return plan;
+    if (!lift.converged) continue;
+    // The approach comes from above the object when reachable, else from lower.
+    for (double height_fraction : {1.0, 0.5, 0.0}) {
+      plan.X_WT_pregrasp = plan.X_WT_grasp;
+      plan.X_WT_pregrasp.translation() -= options.pregrasp_distance_m * R.col(2);
+      plan.X_WT_pregrasp.translation().z() +=
+          options.pregrasp_height_m + height_fraction * object.height_m;
+      const IkResult pre = SolveIk(model, plan.X_WT_pregrasp, grasp.q, ik);
+      plan.q_pregrasp = pre.q;
+      if (pre.converged) {
+        plan.feasible = true;
+        return plan;
+      }
     }
   }
   return plan;

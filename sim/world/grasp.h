@@ -23,9 +23,11 @@ namespace nicobench::sim {
 enum class GraspType { kPower, kPrecision };
 
 struct GraspOptions {
-  std::vector<double> tilts_deg = {60.0, 45.0, 75.0, 30.0, 90.0};
+  std::vector<double> tilts_deg = {60.0, 45.0, 75.0, 30.0, 90.0, 15.0, 0.0};
   double pregrasp_distance_m = 0.05;  // back-off along the palm normal
-  double pregrasp_height_m = 0.04;    // and up by this plus the object's height
+  // and up by this plus the object's height (or half of it, or nothing, when the higher
+  // approach is out of reach)
+  double pregrasp_height_m = 0.04;
   double lift_height_m = 0.10;        // the lift pose is the grasp pose raised by this
 };
 

@@ -81,8 +81,15 @@ TEST(HandSynergy, GraspGeometryOnTheModel) {
     return (TcpPose(model, q, f, Tcp::kPalm).inverse() * TcpPose(model, q, f, tcp).translation())
         .eval();
   };
+  // Closing towards kPrecision (which squeezes past contact) the tips meet within 4 mm.
+  double closest = 1.0;
+  for (double t = 0; t <= 1.0; t += 0.01) {
+    const FingerVector f = FingerTargets(Interpolate(SynergyFor(HandConfiguration::kOpen),
+                                                     SynergyFor(HandConfiguration::kPrecision), t));
+    closest = std::min(closest, (in_palm(f, Tcp::kThumbTip) - in_palm(f, Tcp::kIndexTip)).norm());
+  }
+  EXPECT_LT(closest, 0.004);
   const FingerVector precision = FingerTargets(SynergyFor(HandConfiguration::kPrecision));
-  EXPECT_LT((in_palm(precision, Tcp::kThumbTip) - in_palm(precision, Tcp::kIndexTip)).norm(), 0.01);
   EXPECT_GT(in_palm(precision, Tcp::kIndexTip).z(), 0.02);
   const FingerVector power = FingerTargets(SynergyFor(HandConfiguration::kPower));
   for (Tcp tip : {Tcp::kIndexTip, Tcp::kMiddleTip, Tcp::kPinkyTip}) {

@@ -21,7 +21,7 @@ constexpr double kDeg = M_PI / 180.0;
 
 struct PickOutcome {
   bool planned = false;
-  bool attached = false;
+  bool attached = false;  // held by the grasp at the end of the hold
   double lift_m = 0;           // object rise at the end of the lift
   double min_hold_lift_m = 0;  // lowest rise during the 1 s hold
   std::string fault;
@@ -117,6 +117,7 @@ PickOutcome Pick(const ObjectSpec& object, GraspType type, const Eigen::Vector2d
     world.Step();
     out.min_hold_lift_m = std::min(out.min_hold_lift_m, world.ObjectPose().translation().z() - z0);
   }
+  out.attached = world.grasp_attached();
   out.fault = world.fault().reason;
   return out;
 }
