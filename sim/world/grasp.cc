@@ -46,7 +46,11 @@ GraspPlan PlanGrasp(const RobotModel& model, const ObjectSpec& object,
     const Eigen::Matrix3d R = PalmOrientation(tilt);
     plan.tilt_deg = tilt;
     plan.X_WT_grasp.linear() = R;
-    plan.X_WT_grasp.translation() = X_WO.translation() - R * p_T_object;
+    Eigen::Vector3d p_W_object = X_WO.translation();
+    if (type == GraspType::kPrecision) {
+      p_W_object += X_WO.linear().col(2) * object.precision_grasp_height_m;
+    }
+    plan.X_WT_grasp.translation() = p_W_object - R * p_T_object;
     plan.X_WT_lift = plan.X_WT_grasp;
     plan.X_WT_lift.translation().z() += options.lift_height_m;
     // Solve the grasp first (it matters most), then the approach and the lift from it,

@@ -28,7 +28,7 @@ struct GraspOptions {
   // and up by this plus the object's height (or half of it, or nothing, when the higher
   // approach is out of reach)
   double pregrasp_height_m = 0.04;
-  double lift_height_m = 0.10;        // the lift pose is the grasp pose raised by this
+  double lift_height_m = 0.10;  // the lift pose is the grasp pose raised by this
 };
 
 struct GraspPlan {

@@ -45,6 +45,9 @@ struct ObjectSpec {
   // index fingertips). Large objects allow Power only, tiny ones Precision only.
   bool allows_power = true;
   bool allows_precision = true;
+  // Height of the Precision pinch point above O (m): 0 pinches at the centre of mass;
+  // the T-block is pinched at its crossbar.
+  double precision_grasp_height_m = 0.0;
   // Principal inertia of the composite about O in O's axes (kg m^2), from the primitives.
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
 };

@@ -21,7 +21,7 @@ constexpr double kDeg = M_PI / 180.0;
 
 struct PickOutcome {
   bool planned = false;
-  bool attached = false;  // held by the grasp at the end of the hold
+  bool attached = false;       // held by the grasp at the end of the hold
   double lift_m = 0;           // object rise at the end of the lift
   double min_hold_lift_m = 0;  // lowest rise during the 1 s hold
   std::string fault;
