@@ -7,3 +7,5 @@ nicobench_add_benchmark(dataset_io_benchmark SOURCES dataset_io_benchmark.cc LIB
 nicobench_add_benchmark(correlation_benchmark SOURCES correlation_benchmark.cc LIBS nicobench::core)
 nicobench_add_benchmark(windowing_benchmark SOURCES windowing_benchmark.cc LIBS nicobench::core)
 nicobench_add_benchmark(esn_benchmark SOURCES esn_benchmark.cc LIBS nicobench::core)
+nicobench_add_benchmark(physics_benchmark SOURCES physics_benchmark.cc LIBS nicobench::sim)
+nicobench_add_benchmark(ik_benchmark SOURCES ik_benchmark.cc LIBS nicobench::sim)

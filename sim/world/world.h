@@ -5,7 +5,9 @@
 //    the right shoulder (r_shoulder_z) sits at (0.027, -0.050, 0.749). At q = 0 the arm
 //    hangs straight down beside the torso.
 //  - Table: TableSpec (sim/world/objects.h), top surface at z = Table().top_height_m;
-//    a floor plane at z = 0 catches dropped objects.
+//    for objects the table top is the infinite plane z = top_height_m (ODE's cylinder-box
+//    contacts let upright cylinders topple; cylinder-plane contacts are stable), for the
+//    robot it is the box. A floor plane at z = 0 remains.
 //  - Objects: placed in ObjectRegion() on the table top, every point of which is
 //    reachable by the palm with a top or a side grasp (tested).
 //
@@ -14,9 +16,10 @@
 // softened with their own ERP/CFM), gravity -9.81 m/s^2 along z. Joints are ODE hinges
 // with the URDF limits as stops, driven by joint-space PD implemented as velocity motors:
 // commanded velocity = dq_ff + kp (q* - q), capped by the joint's maximum torque (ODE
-// solves the motor implicitly, which is stable at any gain). Robot links do not collide
-// with each other; they collide with the table and the object; the object collides with
-// the table and the floor. Friction: pyramid approximation (dContactApprox1).
+// solves the motor implicitly, which is stable at any gain), plus gravity-compensation
+// torques computed from the link masses (WorldOptions::gravity_compensation). Robot links do not
+// collide with each other; they collide with the table and the object; the object collides with the
+// table and the floor. Friction: pyramid approximation (dContactApprox1).
 //
 // Grasping: finger contacts with friction, plus a contact-triggered attachment (on by
 // default, WorldOptions::grasp_assist) for stable holding of small objects: it engages
@@ -60,9 +63,15 @@ struct PlacementRegion {
 };
 const PlacementRegion& ObjectRegion();
 
+// A rest pose of the arm above the table and clear of the object region: palm about
+// 0.21 m above the table top at (0.29, -0.14), palm facing left, hand open-ready.
+// (0, 20, 0, -95, 0, 25) degrees.
+ArmVector HomeConfiguration();
+
 struct WorldOptions {
-  double step_size_s = 1.0 / 240.0;  // must divide 1/60 s into an integer number of steps
-  int quickstep_iterations = 30;
+  double step_size_s = 1.0 / 120.0;  // must divide 1/60 s into an integer number of steps
+  int quickstep_iterations = 20;
+  double quickstep_sor = 1.3;  // successive over-relaxation factor (ODE's default)
   double erp = 0.2;
   double cfm = 1e-7;
   double contact_erp = 0.2;
@@ -75,6 +84,14 @@ struct WorldOptions {
   // Finger PD: kp (1/s) and maximum torque (N m), the same for every finger joint.
   double finger_kp = 40.0;
   double finger_max_torque = 0.4;
+  // Model-based gravity compensation torques on every hinge (the real NICO's servos hold
+  // their position; QuickStep alone lets a long chain sag).
+  bool gravity_compensation = true;
+  // Added to the diagonal of every link's inertia (kg m^2), like a servo's reflected
+  // rotor inertia ("armature"): the finger links' own inertias (~1e-7) are so small that
+  // QuickStep diverges without it at larger steps.
+  double armature_inertia = 1e-3;       // arm links
+  double hand_armature_inertia = 2e-4;  // palm and finger links (lighter: they must yield)
   // Contact-triggered attachment (see the file comment).
   bool grasp_assist = true;
   double grasp_engage_closure_deg = 10.0;
@@ -127,7 +144,7 @@ class World {
   const ObjectSpec* object_spec() const;
 
   // Joint-space targets (rad; clamped into the limits) and optional feed-forward
-  // velocities (rad/s).
+  // velocities (rad/s; dropped for a joint whose target was clamped).
   void SetArmTargets(const ArmVector& q, const ArmVector& dq_ff = ArmVector::Zero());
   void SetFingerTargets(const FingerVector& q);
   const ArmVector& arm_targets() const;
