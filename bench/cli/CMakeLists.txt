@@ -3,7 +3,9 @@ add_executable(nicobench
   esn_command.cc
   features_command.cc
   main.cc
+  snapshot_command.cc
   subcommands.cc)
 nicobench_target_defaults(nicobench)
 target_link_libraries(nicobench PRIVATE
-  nicobench::core nicobench::datasets nicobench::pipeline nicobench::report CLI11::CLI11)
+  nicobench::core nicobench::datasets nicobench::pipeline nicobench::report nicobench::render
+  nlohmann_json::nlohmann_json CLI11::CLI11)

@@ -34,6 +34,9 @@ void AddCompareCommand(CLI::App& app, CommandContext& context);
 void AddEsnCommand(CLI::App& app, CommandContext& context);
 void AddFeaturesCommand(CLI::App& app, CommandContext& context);
 
+// nicobench snapshot (bench/cli/snapshot_command.cc, issue 9).
+void AddSnapshotCommand(CLI::App& app, CommandContext& context);
+
 // Registers all subcommands on `app`.
 void AddSubcommands(CLI::App& app, CommandContext& context);
 
