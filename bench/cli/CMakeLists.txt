@@ -4,6 +4,7 @@ add_executable(nicobench
   features_command.cc
   main.cc
   snapshot_command.cc
+  som_command.cc
   subcommands.cc)
 nicobench_target_defaults(nicobench)
 target_link_libraries(nicobench PRIVATE

@@ -33,6 +33,7 @@ const std::vector<SubcommandEntry>& Subcommands();
 void AddCompareCommand(CLI::App& app, CommandContext& context);
 void AddEsnCommand(CLI::App& app, CommandContext& context);
 void AddFeaturesCommand(CLI::App& app, CommandContext& context);
+void AddSomCommand(CLI::App& app, CommandContext& context);
 
 // nicobench snapshot (bench/cli/snapshot_command.cc, issue 9).
 void AddSnapshotCommand(CLI::App& app, CommandContext& context);

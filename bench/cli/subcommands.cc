@@ -9,7 +9,7 @@ const std::vector<SubcommandEntry>& Subcommands() {
       {"generate", "simulate trials of the 7 actions and write the HDF5 dataset", nullptr, 4},
       {"features", "correlation, Ward clustering and feature selection on a dataset",
        AddFeaturesCommand, 5},
-      {"som", "train the arm and hand Self-Organising Maps", nullptr, 6},
+      {"som", "train the arm and hand Self-Organising Maps", AddSomCommand, 6},
       {"esn", "train and evaluate the Echo State Network phase recognisers", AddEsnCommand, 7},
       {"snapshot", "render offscreen EGL snapshots of logged trial frames", AddSnapshotCommand, 9},
       {"bench", "time every stage at 1 and 2 threads and report speed-ups", nullptr, 8},

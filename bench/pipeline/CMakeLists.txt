@@ -2,7 +2,8 @@
 add_library(nicobench_pipeline STATIC
   config_reader.cc
   feature_stage.cc
-  reproduce_config.cc)
+  reproduce_config.cc
+  som_stage.cc)
 # ESN stage (issue 7)
 target_sources(nicobench_pipeline PRIVATE esn_grid.cc esn_stage.cc)
 add_library(nicobench::pipeline ALIAS nicobench_pipeline)

@@ -54,11 +54,7 @@ nlohmann::json ReproduceConfig::ToJson() const {
         {"hand", GridJson(hand_grid)},
         {"epochs", som_epochs},
         {"arm_grid_search", search}}},
-      {"esn",
-       {{"grid", esn_grid.string()},
-        {"stride", esn_stride},
-        {"warmup", esn_warmup},
-        {"train_fraction", esn_train_fraction}}},
+      {"esn", {{"grid", esn_grid.string()}}},
       {"snapshots",
        {{"enabled", snapshots},
         {"camera", snapshot_camera},
@@ -111,10 +107,6 @@ ReproduceConfig ParseReproduceConfig(const std::string& text, const std::string&
 
   ConfigNode esn = root.Object("esn");
   config.esn_grid = esn.String("grid", config.esn_grid.string());
-  config.esn_stride = static_cast<int>(esn.Int("stride", config.esn_stride, 1, 600));
-  config.esn_warmup = static_cast<int>(esn.Int("warmup", config.esn_warmup, 0, 1000));
-  config.esn_train_fraction =
-      esn.PositiveDouble("train_fraction", config.esn_train_fraction, 0.0, 0.99);
   esn.RejectUnknownKeys();
 
   ConfigNode snapshots = root.Object("snapshots");

@@ -35,11 +35,9 @@ struct ReproduceConfig {
   int som_epochs = 10;
   std::vector<SomGridSpec> arm_grid_search{{25, 25}, {30, 30}, {35, 35}};
 
-  // Echo State Networks (section 4).
+  // Echo State Networks (section 4): the grid file holds runs, contexts, stride, warm-up
+  // and split; its seed is replaced by the run seed.
   std::filesystem::path esn_grid = "bench/configs/esn_grid.json";
-  int esn_stride = 5;
-  int esn_warmup = 5;
-  double esn_train_fraction = 0.8;
 
   // Offscreen snapshots: one contact sheet per action.
   bool snapshots = true;

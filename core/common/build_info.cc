@@ -39,6 +39,20 @@ const std::string& GitCommit() {
   return commit;
 }
 
+std::string SourceTreeHash(const std::vector<std::string>& paths) {
+  const std::string git = "git -C '" NICOBENCH_SOURCE_DIR "' ";
+  std::string joined, quoted;
+  for (const std::string& path : paths) {
+    const std::string hash = RunCommand(git + "rev-parse 'HEAD:" + path + "' 2>/dev/null");
+    if (hash.empty()) return "";
+    joined += hash + " ";
+    quoted += " '" + path + "'";
+  }
+  const std::string status =
+      RunCommand(git + "status --porcelain --untracked-files=no --" + quoted + " 2>/dev/null");
+  return status.empty() ? joined : "";
+}
+
 std::string MachineDescription() {
   std::string cpu = "unknown CPU";
   std::ifstream cpuinfo("/proc/cpuinfo");

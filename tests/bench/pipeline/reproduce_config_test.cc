@@ -25,8 +25,7 @@ TEST(ReproduceConfigTest, PaperPresetHasThePapersParameters) {
   EXPECT_EQ(c.window_stride, 15);
   EXPECT_EQ(c.arm_grid.rows, 35);
   EXPECT_EQ(c.hand_grid.cols, 18);
-  EXPECT_EQ(c.esn_stride, 5);
-  EXPECT_EQ(c.esn_warmup, 5);
+  EXPECT_EQ(c.esn_grid, "bench/configs/esn_grid.json");
 }
 
 TEST(ReproduceConfigTest, FileOverridesItsPreset) {

@@ -1,0 +1,117 @@
+// nicobench som --dataset FILE --features DIR --out DIR [--threads T] [--seed S]
+//               [--epochs E] [--online] [--arm RxC] [--hand RxC] [--grid-search RxC,...]
+// Windows the features selected in DIR/features.json, trains the A-SOM and the H-SOM and
+// writes OUT/som.h5, OUT/som.json and OUT/figures/*.png.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include "bench/cli/subcommand.h"
+#include "bench/pipeline/som_stage.h"
+#include "core/common/build_info.h"
+#include "core/common/check.h"
+#include "datasets/dataset_io.h"
+
+namespace nicobench::cli {
+
+namespace {
+
+struct SomOptions {
+  std::string dataset;
+  std::string features;
+  std::string out;
+  int threads = 0;
+  std::optional<std::uint64_t> seed;
+  int epochs = 10;
+  bool online = false;
+  std::string arm = "35x35";
+  std::string hand = "18x18";
+  std::string grid_search = "25x25,30x30,35x35";
+};
+
+std::pair<int, int> ParseGridSize(const std::string& text, const std::string& option) {
+  int rows = 0, cols = 0;
+  char x = 0, extra = 0;
+  NB_THROW_UNLESS(std::sscanf(text.c_str(), "%d%c%d%c", &rows, &x, &cols, &extra) == 3 &&
+                      x == 'x' && rows > 0 && cols > 0,
+                  option << ": expected ROWSxCOLS with positive sizes (e.g. 35x35), got '"
+                         << text << "'");
+  return {rows, cols};
+}
+
+void RunSom(const SomOptions& o) {
+  const Parallelism parallelism(o.threads);
+  const std::filesystem::path features_json = std::filesystem::path(o.features) / "features.json";
+  const pipeline::FeatureSets sets = pipeline::ReadFeatureSets(features_json);
+  const Dataset dataset = ReadDataset(o.dataset);
+
+  pipeline::SomStageOptions options;
+  std::tie(options.arm_rows, options.arm_cols) = ParseGridSize(o.arm, "--arm");
+  std::tie(options.hand_rows, options.hand_cols) = ParseGridSize(o.hand, "--hand");
+  options.epochs = o.epochs;
+  options.algorithm = o.online ? som::Algorithm::kOnline : som::Algorithm::kBatch;
+  options.seed = o.seed.value_or(dataset.header.seed);
+  std::stringstream list(o.grid_search);
+  for (std::string item; std::getline(list, item, ',');) {
+    if (!item.empty()) options.arm_grid_search.push_back(ParseGridSize(item, "--grid-search"));
+  }
+
+  const pipeline::SomInputs inputs =
+      pipeline::PrepareSomInputs(dataset, sets, windowing::WindowParams{}, options.seed,
+                                 parallelism);
+  std::cerr << "som: " << inputs.windows.size() << " windows, arm d=" << inputs.arm.rows()
+            << ", hand d=" << inputs.hand.rows() << ", " << parallelism.num_threads()
+            << " threads\n";
+  const pipeline::SomStageResult result = pipeline::RunSomStage(inputs, options, parallelism);
+  const std::filesystem::path out(o.out);
+  const nlohmann::json provenance = {{"dataset", o.dataset},
+                                     {"features", features_json.string()},
+                                     {"git_commit", GitCommit()},
+                                     {"threads", parallelism.num_threads()}};
+  pipeline::WriteSomOutputs(result, inputs, sets, options, provenance, out);
+  pipeline::DrawSomFigures(result, out / "figures");
+
+  std::printf("%-5s %-7s %8s %8s %8s %8s %8s %8s %8s\n", "map", "grid", "active", "phase",
+              "action", "grasp", "QE", "TE", "seconds");
+  for (const pipeline::TrainedMap* m : {&result.arm, &result.hand}) {
+    const metrics::SomReport& r = m->report;
+    std::printf("%-5s %3dx%-3d %7.1f%% %7.1f%% %7.1f%% %7.1f%% %8.3f %8.3f %8.2f\n",
+                m->name.c_str(), m->config.rows, m->config.cols, 100 * r.utilisation,
+                100 * r.phase_purity, 100 * r.action_purity, 100 * r.grasp_purity,
+                r.quantisation_error, r.topographic_error, m->train_seconds);
+  }
+  if (!result.grid_search.empty()) std::cout << "\n" << som::GridSearchTable(result.grid_search);
+  std::cout << "som: wrote " << (out / "som.h5").string() << " and " << (out / "som.json").string()
+            << "\n";
+}
+
+}  // namespace
+
+void AddSomCommand(CLI::App& app, CommandContext& /*context*/) {
+  auto options = std::make_shared<SomOptions>();
+  CLI::App* sub = app.add_subcommand("som", "train the arm and hand Self-Organising Maps");
+  sub->add_option("--dataset", options->dataset, "dataset HDF5 file (from generate)")
+      ->required();
+  sub->add_option("--features", options->features, "directory holding features.json")
+      ->required();
+  sub->add_option("--out", options->out, "output directory for som.h5, som.json, figures/")
+      ->required();
+  sub->add_option("--threads", options->threads, "threads (0 = all cores)")->capture_default_str();
+  sub->add_option("--seed", options->seed, "seed (default: the dataset's seed)");
+  sub->add_option("--epochs", options->epochs, "training epochs")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  sub->add_flag("--online", options->online,
+                "online Kohonen training (paper Eq. 1) instead of the parallel batch trainer");
+  sub->add_option("--arm", options->arm, "A-SOM grid ROWSxCOLS")->capture_default_str();
+  sub->add_option("--hand", options->hand, "H-SOM grid ROWSxCOLS")->capture_default_str();
+  sub->add_option("--grid-search", options->grid_search,
+                  "A-SOM sizes to compare, comma-separated ('' = none)")
+      ->capture_default_str();
+  sub->callback([options] { RunSom(*options); });
+}
+
+}  // namespace nicobench::cli

@@ -1,0 +1,218 @@
+#include "bench/pipeline/som_stage.h"
+
+#include <chrono>
+
+#include "bench/report/figures_charts.h"
+#include "bench/report/figures_som.h"
+#include "core/common/check.h"
+#include "core/common/output_file.h"
+#include "datasets/labels.h"
+#include "datasets/som_file.h"
+
+namespace nicobench::pipeline {
+
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+metrics::SampleLabels LabelsOf(const windowing::Windows& windows) {
+  metrics::SampleLabels labels;
+  labels.phase = windows.phase;
+  labels.action = windows.action;
+  labels.grasp = windows.grasp;
+  return labels;
+}
+
+TrainedMap TrainMap(const std::string& name, ConstRef<MatrixXf> samples, int rows, int cols,
+                    const SomStageOptions& options, const metrics::SampleLabels& labels,
+                    const Parallelism& parallelism) {
+  TrainedMap out;
+  out.name = name;
+  out.config = som::DefaultSomConfig(rows, cols, options.algorithm);
+  out.config.epochs = options.epochs;
+  out.config.seed = options.seed;
+  const auto start = std::chrono::steady_clock::now();
+  out.trained = som::TrainSom(samples, out.config, parallelism);
+  out.train_seconds = SecondsSince(start);
+  out.report = metrics::EvaluateSom(out.trained.map, samples, labels, parallelism);
+  return out;
+}
+
+nlohmann::json MapJson(const TrainedMap& m) {
+  const metrics::SomReport& r = m.report;
+  nlohmann::json history = nlohmann::json::array();
+  for (const som::EpochStats& e : m.trained.history) {
+    history.push_back({{"epoch", e.epoch},
+                       {"sigma", e.sigma},
+                       {"alpha", e.alpha},
+                       {"quantization_error", e.quantisation_error},
+                       {"topographic_error", e.topographic_error}});
+  }
+  return {{"rows", m.config.rows},
+          {"cols", m.config.cols},
+          {"algorithm", som::AlgorithmName(m.config.algorithm)},
+          {"initialisation", som::InitialisationName(m.config.initialisation)},
+          {"epochs", m.config.epochs},
+          {"sigma_start", m.config.sigma.start},
+          {"sigma_end", m.config.sigma.end},
+          {"seed", m.config.seed},
+          {"neurons", r.neurons},
+          {"active_neurons", r.active_neurons},
+          {"active", r.utilisation},
+          {"phase_purity", r.phase_purity},
+          {"action_purity", r.action_purity},
+          {"grasp_purity", r.grasp_purity},
+          {"quantization_error", r.quantisation_error},
+          {"topographic_error", r.topographic_error},
+          {"train_seconds", m.train_seconds},
+          {"history", history}};
+}
+
+datasets::StoredSom Stored(const TrainedMap& m, const MatrixXf& windows_z,
+                           const windowing::Windows& windows,
+                           const windowing::Standardizer& standardizer,
+                           const std::vector<std::string>& names) {
+  datasets::StoredSom s;
+  s.name = m.name;
+  s.config = m.config;
+  s.map = m.trained.map;
+  s.feature_names = names;
+  s.zscore_mean = standardizer.mean();
+  s.zscore_std = standardizer.stddev();
+  s.windows = windows_z;
+  s.window_trial = windows.trial;
+  s.window_start = windows.start;
+  s.window_phase = windows.phase;
+  s.window_action = windows.action;
+  s.window_grasp = windows.grasp;
+  s.history = m.trained.history;
+  return s;
+}
+
+std::vector<int> ToVector(const VectorXi& v) { return std::vector<int>(v.data(), v.data() + v.size()); }
+std::vector<double> ToVector(const VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+}  // namespace
+
+SomStageResult RunSomStage(const SomInputs& inputs, const SomStageOptions& options,
+                           const Parallelism& parallelism) {
+  NB_THROW_UNLESS(inputs.windows.size() > 0, "som: expected training windows, got none");
+  const metrics::SampleLabels labels = LabelsOf(inputs.windows);
+  SomStageResult result;
+  result.arm = TrainMap("arm", inputs.arm, options.arm_rows, options.arm_cols, options, labels,
+                        parallelism);
+  result.hand = TrainMap("hand", inputs.hand, options.hand_rows, options.hand_cols, options,
+                         labels, parallelism);
+  if (!options.arm_grid_search.empty()) {
+    som::SomConfig base = result.arm.config;
+    const auto start = std::chrono::steady_clock::now();
+    result.grid_search =
+        som::RunGridSearch(inputs.arm, labels, options.arm_grid_search, base, parallelism);
+    result.grid_search_seconds = SecondsSince(start);
+  }
+  return result;
+}
+
+nlohmann::json SomStageToJson(const SomStageResult& result, const SomStageOptions& options) {
+  nlohmann::json search = nlohmann::json::array();
+  for (const som::GridSearchRow& row : result.grid_search) {
+    search.push_back({{"rows", row.rows},
+                      {"cols", row.cols},
+                      {"active", row.utilisation},
+                      {"phase_purity", row.phase_purity},
+                      {"action_purity", row.action_purity},
+                      {"grasp_purity", row.grasp_purity},
+                      {"quantization_error", row.quantisation_error},
+                      {"topographic_error", row.topographic_error}});
+  }
+  return {{"format", "nicobench.som"},
+          {"format_version", 1},
+          {"seed", options.seed},
+          {"arm", MapJson(result.arm)},
+          {"hand", MapJson(result.hand)},
+          {"grid_search", search},
+          {"grid_search_seconds", result.grid_search_seconds}};
+}
+
+void WriteSomOutputs(const SomStageResult& result, const SomInputs& inputs,
+                     const FeatureSets& sets, const SomStageOptions& options,
+                     const nlohmann::json& provenance, const std::filesystem::path& dir) {
+  NB_DEMAND(inputs.arm_standardizer.has_value() && inputs.hand_standardizer.has_value());
+  datasets::WriteSomFile(
+      dir / "som.h5",
+      {Stored(result.arm, inputs.arm, inputs.windows, *inputs.arm_standardizer, sets.arm_names),
+       Stored(result.hand, inputs.hand, inputs.windows, *inputs.hand_standardizer,
+              sets.hand_names)});
+  nlohmann::json document = SomStageToJson(result, options);
+  document["provenance"] = provenance;
+  document["arm"]["features"] = sets.arm_names;
+  document["hand"]["features"] = sets.hand_names;
+  document["windows"] = inputs.windows.size();
+  WriteFileAtomically(dir / "som.json", document.dump(2) + "\n");
+}
+
+void DrawSomFigures(const SomStageResult& result, const std::filesystem::path& figures_dir) {
+  const metrics::SomReport& arm = result.arm.report;
+  const metrics::SomReport& hand = result.hand.report;
+
+  report::SomLabelMapFigure phase_map;
+  phase_map.rows = result.arm.config.rows;
+  phase_map.cols = result.arm.config.cols;
+  phase_map.labels = ToVector(arm.dominant_phase.label);
+  phase_map.purity = ToVector(arm.dominant_phase.purity);
+  phase_map.label_names = PhaseNameList();
+  phase_map.palette = report::PaletteKind::kPhase;
+  phase_map.purity_numbers = false;
+  phase_map.title = "A-SOM dominant phase per neuron";
+  phase_map.mean_purity = arm.phase_purity;
+  report::DrawSomLabelMap(phase_map, figures_dir / "a_som_phase.png");
+
+  report::SomLabelMapFigure grasp_map;
+  grasp_map.rows = result.hand.config.rows;
+  grasp_map.cols = result.hand.config.cols;
+  grasp_map.labels = ToVector(hand.dominant_grasp.label);
+  grasp_map.purity = ToVector(hand.dominant_grasp.purity);
+  grasp_map.label_names = GraspNameList();
+  grasp_map.palette = report::PaletteKind::kGrasp;
+  grasp_map.title = "H-SOM dominant grasp per neuron";
+  grasp_map.mean_purity = hand.grasp_purity;
+  report::DrawSomLabelMap(grasp_map, figures_dir / "h_som_grasp.png");
+
+  for (const TrainedMap* m : {&result.arm, &result.hand}) {
+    report::UMatrixFigure u;
+    const int rows = m->config.rows, cols = m->config.cols;
+    u.values.resize(rows, cols);
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < cols; ++c) u.values(r, c) = m->report.u_matrix(r * cols + c);
+    }
+    u.title = (m->name == "arm" ? "A-SOM" : "H-SOM") + std::string(" U-matrix");
+    report::DrawUMatrix(u, figures_dir / (m->name == "arm" ? "a_som_umatrix.png"
+                                                           : "h_som_umatrix.png"));
+  }
+
+  report::LineChartFigure training;
+  training.title = "SOM training: quantisation and topographic error per epoch";
+  training.x_label = "epoch";
+  training.y_label = "QE (z-score units) / TE (fraction)";
+  for (const TrainedMap* m : {&result.arm, &result.hand}) {
+    report::LineSeries qe{(m->name == "arm" ? "A-SOM QE" : "H-SOM QE"), {}, {}};
+    report::LineSeries te{(m->name == "arm" ? "A-SOM TE" : "H-SOM TE"), {}, {}};
+    for (const som::EpochStats& e : m->trained.history) {
+      qe.x.push_back(e.epoch + 1);
+      qe.y.push_back(e.quantisation_error);
+      te.x.push_back(e.epoch + 1);
+      te.y.push_back(e.topographic_error);
+    }
+    if (!qe.x.empty()) {
+      training.series.push_back(qe);
+      training.series.push_back(te);
+    }
+  }
+  if (!training.series.empty()) report::DrawLineChart(training, figures_dir / "som_training.png");
+}
+
+}  // namespace nicobench::pipeline
