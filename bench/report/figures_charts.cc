@@ -80,6 +80,13 @@ void DrawLineChart(const LineChartFigure& figure, const std::filesystem::path& p
 void DrawBarChart(const BarChartFigure& figure, const std::filesystem::path& png_path) {
   const std::size_t groups = figure.groups.size();
   const std::size_t series = figure.series_names.size();
+  NB_THROW_UNLESS(figure.series_colors.empty() || figure.series_colors.size() == series,
+                  "bar chart series_colors: expected none or " << series << ", got "
+                                                               << figure.series_colors.size());
+  auto color = [&](std::size_t s) {
+    return figure.series_colors.empty() ? SeriesColor(static_cast<int>(s))
+                                        : figure.series_colors[s];
+  };
   NB_THROW_UNLESS(groups > 0,
                   "bar chart '" << figure.title << "': expected at least one group, got none");
   NB_THROW_UNLESS(series > 0,
@@ -110,8 +117,7 @@ void DrawBarChart(const BarChartFigure& figure, const std::filesystem::path& png
   Canvas canvas(figure.width, figure.height);
   DrawTitle(canvas, figure.title);
   std::vector<LegendEntry> legend;
-  for (std::size_t s = 0; s < series; ++s)
-    legend.push_back({figure.series_names[s], SeriesColor(static_cast<int>(s))});
+  for (std::size_t s = 0; s < series; ++s) legend.push_back({figure.series_names[s], color(s)});
   const Rect legend_size = MeasureLegend(canvas, legend);
 
   // Rotate group labels when they do not fit under their group.
@@ -133,8 +139,7 @@ void DrawBarChart(const BarChartFigure& figure, const std::filesystem::path& png
       const double v = std::clamp(figure.values[s][g], lo, hi);
       const double x = area.x + g * group_w + group_w * 0.1 + s * bar_w;
       const double y = ys(v);
-      canvas.FillRect(x, std::min(y, baseline), bar_w * 0.92, std::abs(baseline - y),
-                      SeriesColor(static_cast<int>(s)));
+      canvas.FillRect(x, std::min(y, baseline), bar_w * 0.92, std::abs(baseline - y), color(s));
       if (figure.value_labels) {
         char text[64];
         std::snprintf(text, sizeof(text), "%.*f", figure.value_decimals, figure.values[s][g]);

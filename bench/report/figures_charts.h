@@ -42,7 +42,9 @@ struct BarChartFigure {
   std::vector<std::string> groups;          // categories along x
   std::vector<std::string> series_names;    // bars within a group (legend)
   std::vector<std::vector<double>> values;  // [series][group]
-  bool value_labels = true;                 // print each bar's value above it
+  // Optional colour per series; empty: SeriesColor(i).
+  std::vector<Rgb> series_colors;
+  bool value_labels = true;  // print each bar's value above it
   int value_decimals = 1;
   std::optional<double> y_min;  // unset: 0 (or the data minimum when negative)
   std::optional<double> y_max;

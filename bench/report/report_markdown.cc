@@ -8,6 +8,7 @@
 
 #include "bench/report/figures_charts.h"
 #include "bench/report/json_path.h"
+#include "bench/report/palette.h"
 #include "bench/report/paper_values.h"
 #include "core/common/check.h"
 #include "core/common/output_file.h"
@@ -475,10 +476,10 @@ std::vector<std::filesystem::path> RenderResultsFigures(const json& results,
     chart.title = "Phase recognition accuracy per run and context";
     chart.y_label = "PRA (%)";
     chart.groups = run_names;
-    chart.y_min = 0.0;
     chart.y_max = 100.0;
     chart.value_labels = run_names.size() <= 5;
-    for (const char* context : kContexts) {
+    double lowest = 100.0;
+    for (const char* const& context : kContexts) {
       for (int source = 0; source < 2; ++source) {
         const json& doc = source == 0 ? results : PaperAsResults();
         std::vector<double> values;
@@ -491,9 +492,17 @@ std::vector<std::filesystem::path> RenderResultsFigures(const json& results,
         if (!any) continue;
         chart.series_names.push_back(std::string(context) + (source == 0 ? " ours" : " paper"));
         chart.values.push_back(values);
+        // Tableau pairs: ours in the strong colour, the paper's in its light partner.
+        const int c = static_cast<int>(&context - &kContexts[0]);
+        chart.series_colors.push_back(PhasePalette()[2 * c + source]);
+        for (double v : values) {
+          if (v > 0.0) lowest = std::min(lowest, v);
+        }
       }
     }
     if (!chart.values.empty()) {
+      // Start the axis below the lowest bar so differences of tenths of a point show.
+      chart.y_min = std::max(0.0, std::floor((lowest - 5.0) / 10.0) * 10.0);
       chart.width = 1100;
       DrawBarChart(chart, figures_dir / "esn_pra.png");
       written.push_back(figures_dir / "esn_pra.png");

@@ -96,6 +96,12 @@ TEST(BarChartTest, BarsHaveSeriesColours) {
   (void)legend_and_margin;
   EXPECT_EQ(png.Pixel(130, 150), SeriesColor(0).ToHex());
   EXPECT_EQ(png.Pixel(1, 1), 0xffffffu);
+  // An explicit series colour replaces the default one; a wrong count is rejected.
+  figure.series_colors = {Rgb::FromHex(0x123456)};
+  DrawBarChart(figure, dir / "bar_colored.png");
+  EXPECT_EQ(Png(dir / "bar_colored.png").Pixel(130, 150), 0x123456u);
+  figure.series_colors.push_back(Rgb::FromHex(0x654321));
+  EXPECT_THROW(DrawBarChart(figure, dir / "x.png"), InputError);
 }
 
 TEST(BarChartTest, GroupedChartRendersDeterministically) {
