@@ -82,7 +82,9 @@ std::string Difference(const json* paper, const json* ours, Kind kind) {
   const double o = ours->get<double>();
   char buffer[64];
   if (kind == Kind::kPercent) {
-    std::snprintf(buffer, sizeof(buffer), "%+.1f pp", 100.0 * (o - p));
+    const double points = 100.0 * (o - p);
+    // A change that rounds to zero prints as +0.0, never -0.0.
+    std::snprintf(buffer, sizeof(buffer), "%+.1f pp", std::abs(points) < 0.05 ? 0.0 : points);
   } else if (p != 0.0) {
     std::snprintf(buffer, sizeof(buffer), "%+.4g (%+.1f %%)", o - p, 100.0 * (o - p) / std::abs(p));
   } else {

@@ -38,6 +38,7 @@ TEST(ReportMarkdownTest, FullResultsGivePaperOursDifference) {
   EXPECT_TRUE(Contains(md, "| esn | 120.5 s |")) << md;
   EXPECT_TRUE(Contains(md, "Retried trials by cause: joint_limit 1, nan 3.")) << md;
   EXPECT_FALSE(Contains(md, "not run")) << md;
+  EXPECT_FALSE(Contains(md, "-0.0 pp")) << md;  // 94.55 % vs 94.6 % rounds to +0.0
   // Figures are absent on disk: named, not linked.
   EXPECT_TRUE(Contains(md, "not rendered (`figures/a_som_phase.png` missing)")) << md;
 }
