@@ -160,6 +160,11 @@ std::vector<ObjectSpec> BuildObjects() {
       MakeObject("irregular_tblock", S::kIrregular, Z::kMedium,
                  {Box(0.020, 0.020, 0.036, {0, 0, 0.018}), Box(0.056, 0.020, 0.018, {0, 0, 0.045})},
                  0.06, 0.8, true, true));
+  // Pinch point at the crossbar (its centre lies 0.045 - z_cm above the centre of mass).
+  objects.back().precision_grasp_height_m = 0.045 - objects.back().rest_height_m;
+  // Known weakness: the Precision pinch of the T-block still fails in the pick test (the
+  // thumb tips the block before the index arrives), so it is Power-only for now.
+  objects.back().allows_precision = false;
   return objects;
 }
 
