@@ -9,9 +9,11 @@
 //    contacts let upright cylinders topple; cylinder-plane contacts are stable), for the
 //    robot it is the box. A floor plane at z = 0 remains.
 //  - Objects: placed in ObjectRegion() on the table top, every point of which is
-//    reachable by the palm with a top or a side grasp (tested).
+//    reachable by the palm with a grasp from above-right (the pick tests grasp every
+//    object at the region's centre and near its robot-side corner; GraspPlan finds the
+//    palm tilt).
 //
-// Physics: fixed step h = step_size() (default 1/240 s, 4 steps per 60 Hz frame),
+// Physics: fixed step h = step_size() (default 1/120 s, 2 steps per 60 Hz frame),
 // dWorldQuickStep, ERP and CFM from WorldOptions (global ERP 0.2, CFM 1e-7; contacts
 // softened with their own ERP/CFM), gravity -9.81 m/s^2 along z. Joints are ODE hinges
 // with the URDF limits as stops, driven by joint-space PD implemented as velocity motors:
