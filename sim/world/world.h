@@ -8,8 +8,8 @@
 //    for objects the table top is the infinite plane z = top_height_m (ODE's cylinder-box
 //    contacts let upright cylinders topple; cylinder-plane contacts are stable), for the
 //    robot it is the box. A floor plane at z = 0 remains.
-//  - Objects: placed in ObjectRegion() on the table top, every point of which is
-//    reachable by the palm with a grasp from above-right (the pick tests grasp every
+//  - Objects: placed in ObjectRegion() on the table top, chosen from an IK reachability
+//    scan for grasps from above-right (the pick tests grasp every
 //    object at the region's centre and near its robot-side corner; GraspPlan finds the
 //    palm tilt).
 //
