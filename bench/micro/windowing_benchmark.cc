@@ -97,6 +97,26 @@ void BM_StandardizeRawFrames(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * r.frames.cols());
 }
+// The same into a preallocated output: the kernel without the 113 MB allocation.
+void BM_StandardizeRawFramesInto(benchmark::State& state) {
+  const Recording& r = TheRecording();
+  const std::vector<int> rows = SelectedRows();
+  const nicobench::windowing::Standardizer standardizer(nicobench::VectorXd::Constant(22, 0.5),
+                                                        nicobench::VectorXd::Constant(22, 0.29));
+  nicobench::MatrixXf z(22, r.frames.cols());
+  const nicobench::Parallelism parallelism(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    standardizer.TransformRowsInto(r.frames, rows, z, parallelism);
+    benchmark::DoNotOptimize(z.data());
+  }
+  state.SetItemsProcessed(state.iterations() * r.frames.cols());
+}
+BENCHMARK(BM_StandardizeRawFramesInto)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 BENCHMARK(BM_StandardizeRawFrames)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

@@ -60,6 +60,14 @@ void Standardizer::TransformInPlace(Eigen::Ref<MatrixXf> x) const {
 
 MatrixXf Standardizer::TransformRows(ConstRef<MatrixXf> frames, std::span<const int> rows,
                                      const Parallelism& parallelism) const {
+  MatrixXf out(size(), frames.cols());
+  TransformRowsInto(frames, rows, out, parallelism);
+  return out;
+}
+
+void Standardizer::TransformRowsInto(ConstRef<MatrixXf> frames, std::span<const int> rows,
+                                     Eigen::Ref<MatrixXf> out,
+                                     const Parallelism& parallelism) const {
   NB_THROW_UNLESS(static_cast<Eigen::Index>(rows.size()) == size(),
                   "standardizer: rows: expected " << size() << ", got " << rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -67,17 +75,21 @@ MatrixXf Standardizer::TransformRows(ConstRef<MatrixXf> frames, std::span<const 
         rows[i] >= 0 && rows[i] < frames.rows(),
         "standardizer: row " << i << ": expected [0, " << frames.rows() << "), got " << rows[i]);
   }
-  MatrixXf out(size(), frames.cols());
+  NB_THROW_UNLESS(out.rows() == size() && out.cols() == frames.cols(),
+                  "standardizer: output: expected " << size() << " x " << frames.cols() << ", got "
+                                                    << out.rows() << " x " << out.cols());
   const Eigen::Index d = size(), n = frames.cols();
   const float* mean = mean_f_.data();
   const float* inv_std = inv_stddev_f_.data();
+  const int* row_index = rows.data();
 #pragma omp parallel for num_threads(parallelism.num_threads()) schedule(static)
   for (Eigen::Index f = 0; f < n; ++f) {
     const float* column = frames.data() + f * frames.outerStride();
-    float* target = out.data() + f * d;
-    for (Eigen::Index i = 0; i < d; ++i) target[i] = (column[rows[i]] - mean[i]) * inv_std[i];
+    float* target = out.data() + f * out.outerStride();
+    for (Eigen::Index i = 0; i < d; ++i) {
+      target[i] = (column[row_index[i]] - mean[i]) * inv_std[i];
+    }
   }
-  return out;
 }
 
 }  // namespace nicobench::windowing

@@ -41,6 +41,12 @@ class Standardizer {
   // @throws InputError when rows.size() != size() or a row is out of range.
   MatrixXf TransformRows(ConstRef<MatrixXf> frames, std::span<const int> rows,
                          const Parallelism& parallelism = Parallelism::Serial()) const;
+  // The same into a preallocated [size() x frames.cols()] output (no allocation, for
+  // stages that z-score batch after batch).
+  // @throws InputError as TransformRows, or when `out` has the wrong shape.
+  void TransformRowsInto(ConstRef<MatrixXf> frames, std::span<const int> rows,
+                         Eigen::Ref<MatrixXf> out,
+                         const Parallelism& parallelism = Parallelism::Serial()) const;
 
  private:
   VectorXd mean_;

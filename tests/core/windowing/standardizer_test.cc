@@ -78,6 +78,11 @@ TEST(StandardizerTest, TransformRowsGathersRawFrames) {
   gathered.row(1) = frames.row(0);
   const Standardizer s = Standardizer::Fit(gathered);
   EXPECT_EQ(s.TransformRows(frames, rows), s.Transform(gathered));
+  MatrixXf into(2, 200);
+  s.TransformRowsInto(frames, rows, into, Parallelism(2));
+  EXPECT_EQ(into, s.Transform(gathered));
+  MatrixXf wrong(2, 199);
+  EXPECT_THROW(s.TransformRowsInto(frames, rows, wrong), InputError);
   EXPECT_THROW(s.TransformRows(frames, std::vector<int>{0}), InputError);
   EXPECT_THROW(s.TransformRows(frames, std::vector<int>{0, 5}), InputError);
 }
