@@ -1,7 +1,11 @@
 add_executable(nicobench
+  compare_command.cc
+  esn_command.cc
   features_command.cc
   main.cc
+  snapshot_command.cc
   subcommands.cc)
 nicobench_target_defaults(nicobench)
-target_link_libraries(nicobench PRIVATE nicobench::core CLI11::CLI11)
-target_link_libraries(nicobench PRIVATE nicobench::pipeline nicobench::report)
+target_link_libraries(nicobench PRIVATE
+  nicobench::core nicobench::datasets nicobench::pipeline nicobench::report nicobench::render
+  nlohmann_json::nlohmann_json CLI11::CLI11)

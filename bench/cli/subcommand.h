@@ -3,7 +3,6 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-
 #include <string>
 #include <vector>
 
@@ -30,8 +29,13 @@ struct SubcommandEntry {
 // Every subcommand, in the order `nicobench --help` lists them.
 const std::vector<SubcommandEntry>& Subcommands();
 
-// Implemented subcommands (bench/cli/<name>_command.cc).
+// The implemented subcommands (bench/cli/<name>_command.cc).
+void AddCompareCommand(CLI::App& app, CommandContext& context);
+void AddEsnCommand(CLI::App& app, CommandContext& context);
 void AddFeaturesCommand(CLI::App& app, CommandContext& context);
+
+// nicobench snapshot (bench/cli/snapshot_command.cc, issue 9).
+void AddSnapshotCommand(CLI::App& app, CommandContext& context);
 
 // Registers all subcommands on `app`.
 void AddSubcommands(CLI::App& app, CommandContext& context);
