@@ -1,6 +1,7 @@
 #include "sim/render/png_writer.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -25,8 +26,7 @@ Image Gradient(int w, int h) {
 
 std::filesystem::path TempDir() {
   const auto dir =
-      std::filesystem::temp_directory_path() /
-      ("nicobench_png_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+      std::filesystem::temp_directory_path() / ("nicobench_png_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir;
 }

@@ -1,6 +1,7 @@
 // Runs the real `nicobench snapshot` on a small dataset.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -39,8 +40,7 @@ class SnapshotCliTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = std::filesystem::temp_directory_path() /
-           ("nicobench_snapshot_cli_" +
-            std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+           ("nicobench_snapshot_cli_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir_);
     testing::WriteSyntheticDataset(dir_ / "tiny.h5", {3, 4});  // push (5 phases), tap (5 phases)
     try {

@@ -1,6 +1,7 @@
 #include "sim/render/trial_snapshots.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 
@@ -18,8 +19,7 @@ class TrialSnapshotsTest : public EglTest {
   static void SetUpTestSuite() {
     EglTest::SetUpTestSuite();
     dir_ = std::filesystem::temp_directory_path() /
-           ("nicobench_trial_snapshots_" +
-            std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+           ("nicobench_trial_snapshots_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir_);
     // pick (6 phases), wave (4), place (8).
     testing::WriteSyntheticDataset(dir_ / "tiny.h5", {0, 6, 2});
