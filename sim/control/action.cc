@@ -1,0 +1,193 @@
+#include "sim/control/action.h"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <utility>
+
+#include "core/common/check.h"
+#include "datasets/labels.h"
+
+namespace nicobench::sim {
+namespace {
+
+constexpr std::array<std::string_view, kFailureCauseCount> kFailureNames = {
+    "none", "object_dropped", "target_unreachable", "timeout", "physics_fault"};
+
+// Smooth 0 -> 1 -> 0 envelope for oscillations: ramps of `ramp` seconds at both ends.
+double Envelope(double t, double duration, double ramp) {
+  if (duration <= 0.0) return 0.0;
+  ramp = std::min(ramp, 0.5 * duration);
+  return MinJerk(t / ramp) * MinJerk((duration - t) / ramp);
+}
+
+}  // namespace
+
+// Names come from the dataset vocabulary (datasets/labels.h), so there is one list.
+std::string_view PhaseName(Phase phase) { return PhaseNames()[static_cast<int>(phase)]; }
+std::string_view ActionName(ActionKind action) { return ActionNames()[static_cast<int>(action)]; }
+std::string_view GraspName(GraspKind grasp) { return GraspNames()[static_cast<int>(grasp)]; }
+std::string_view FailureCauseName(FailureCause cause) {
+  return kFailureNames[static_cast<int>(cause)];
+}
+
+const std::vector<Phase>& PhaseSequence(ActionKind action) {
+  using P = Phase;
+  static const std::array<std::vector<Phase>, kActionCount> kSequences = {{
+      {P::kPreshape, P::kMoveToGrasp, P::kClosing, P::kLift, P::kPickHold, P::kPickReturn},
+      {P::kPreshape, P::kMoveToGrasp, P::kClosing, P::kMoveToEat, P::kEatHold, P::kOpenAfterEat},
+      {P::kPreshape, P::kMoveToGrasp, P::kClosing, P::kLift, P::kTransport, P::kLower, P::kRelease,
+       P::kPlaceRetract},
+      {P::kPreshape, P::kMoveToPush, P::kPushContact, P::kPush, P::kPushRetract},
+      {P::kPreshape, P::kMoveToTap, P::kTapDown, P::kTapUp, P::kTapRetract},
+      {P::kPreshape, P::kMoveToPoint, P::kPointHold, P::kPointRetract},
+      {P::kPreshape, P::kRaiseArm, P::kWave, P::kLowerArm},
+  }};
+  return kSequences[static_cast<int>(action)];
+}
+
+HandConfiguration HandConfigurationFor(GraspKind grasp) {
+  switch (grasp) {
+    case GraspKind::kPower:
+      return HandConfiguration::kPower;
+    case GraspKind::kPrecision:
+      return HandConfiguration::kPrecision;
+    case GraspKind::kPush:
+      return HandConfiguration::kPush;
+    case GraspKind::kTap:
+      return HandConfiguration::kTap;
+    case GraspKind::kPoint:
+      return HandConfiguration::kPoint;
+    case GraspKind::kWave:
+      return HandConfiguration::kWave;
+  }
+  NB_DEMAND(false);
+  return HandConfiguration::kOpen;
+}
+
+ActionRunner::ActionRunner(ActionScript script, const Eigen::Isometry3d& X_WT_initial,
+                           const Synergy& hand_initial)
+    : script_(std::move(script)) {
+  NB_DEMAND(!script_.phases.empty());
+  ControlCommand start;
+  start.X_WT = X_WT_initial;
+  start.hand = hand_initial;
+  Enter(0, 0.0, start);
+}
+
+void ActionRunner::Enter(int index, double time, const ControlCommand& from) {
+  index_ = index;
+  phase_start_ = time;
+  condition_since_ = -1.0;
+  const PhaseSpec& spec = script_.phases[index];
+  visited_.push_back(spec.label);
+
+  Eigen::Isometry3d X_W_end = from.X_WT;
+  switch (spec.arm.mode) {
+    case ArmGoal::Mode::kHold:
+      break;
+    case ArmGoal::Mode::kAbsolute:
+      X_W_end = spec.arm.pose;
+      break;
+    case ArmGoal::Mode::kRelative:
+      X_W_end.translation() += spec.arm.pose.translation();
+      break;
+  }
+  segment_ = MinJerkPose(from.X_WT, X_W_end, spec.arm.duration);
+  hand_start_ = from.hand;
+  hand_end_ = spec.hand.keep ? from.hand : spec.hand.target;
+  hand_duration_ = spec.hand.keep ? 0.0 : spec.hand.duration;
+}
+
+ControlCommand ActionRunner::CommandAt(double t) const {
+  const PhaseSpec& spec = script_.phases[index_];
+  const double tau = t - phase_start_;
+  ControlCommand command;
+  command.X_WT = segment_.At(tau);
+  if (spec.arm.arc_height_m != 0.0 && spec.arm.duration > 0.0) {
+    const double s_arc = MinJerk(tau / spec.arm.duration);
+    command.X_WT.translation().z() += 4.0 * s_arc * (1.0 - s_arc) * spec.arm.arc_height_m;
+  }
+  if (spec.arm.oscillation_cycles > 0 && spec.arm.duration > 0.0) {
+    const double clamped = std::clamp(tau, 0.0, spec.arm.duration);
+    const double angle =
+        2.0 * std::numbers::pi * spec.arm.oscillation_cycles * clamped / spec.arm.duration;
+    // Ramps of a quarter cycle keep the start and end of the wave smooth.
+    const double ramp = 0.25 * spec.arm.duration / spec.arm.oscillation_cycles;
+    const double w = Envelope(clamped, spec.arm.duration, ramp) * std::sin(angle);
+    command.X_WT.translation() += w * spec.arm.oscillation_amplitude_m * spec.arm.oscillation_axis;
+    command.X_WT.linear() =
+        Eigen::AngleAxisd(w * spec.arm.oscillation_amplitude_rad, spec.arm.oscillation_axis)
+            .toRotationMatrix() *
+        command.X_WT.linear();
+  }
+  const double s = hand_duration_ > 0.0 ? MinJerk(tau / hand_duration_) : 1.0;
+  command.hand = Interpolate(hand_start_, hand_end_, s);
+  return command;
+}
+
+bool ActionRunner::ExitHolds(const SensedState& state, double phase_time) {
+  const PhaseSpec& spec = script_.phases[index_];
+  const bool arm_done = phase_time >= spec.arm.duration;
+  const bool hand_done = phase_time >= hand_duration_;
+  bool condition = false;
+  switch (spec.exit) {
+    case ExitCondition::kMotionDone: {
+      const double error = (state.X_WT.translation() - segment_.end().translation()).norm();
+      condition = arm_done && hand_done && error <= spec.position_tolerance_m;
+      break;
+    }
+    case ExitCondition::kGraspClosed:
+      condition =
+          state.grasp_contact && (hand_duration_ <= 0.0 || phase_time >= 0.5 * hand_duration_);
+      break;
+    case ExitCondition::kContact:
+      condition = state.object_contact;
+      break;
+    case ExitCondition::kReleased:
+      condition = hand_done && !state.object_contact;
+      break;
+  }
+  if (!condition) {
+    // Contact-type conditions must hold continuously through the hold.
+    condition_since_ = -1.0;
+    return false;
+  }
+  if (condition_since_ < 0.0) condition_since_ = state.time;
+  // A small epsilon so a hold of k frames ends after exactly k ticks.
+  return state.time - condition_since_ + 1e-9 >= spec.hold;
+}
+
+void ActionRunner::Update(const SensedState& state) {
+  if (finished_ || failure_ != FailureCause::kNone) return;
+  const PhaseSpec& spec = script_.phases[index_];
+  const double phase_time = state.time - phase_start_;
+
+  if (spec.carrying) {
+    const double distance = (state.p_WO - state.X_WT.translation()).norm();
+    if (distance > spec.carry_distance_m) {
+      failure_ = FailureCause::kObjectDropped;
+      std::ostringstream reason;
+      reason << PhaseName(spec.label) << ": object " << distance << " m from the palm (limit "
+             << spec.carry_distance_m << " m)";
+      failure_reason_ = reason.str();
+      return;
+    }
+  }
+  if (ExitHolds(state, phase_time)) {
+    if (index_ + 1 == static_cast<int>(script_.phases.size())) {
+      finished_ = true;
+      return;
+    }
+    Enter(index_ + 1, state.time, CommandAt(state.time));
+    return;
+  }
+  if (phase_time > spec.timeout) {
+    failure_ = FailureCause::kTimeout;
+    std::ostringstream reason;
+    reason << PhaseName(spec.label) << ": exit condition not met within " << spec.timeout << " s";
+    failure_reason_ = reason.str();
+  }
+}
+
+}  // namespace nicobench::sim

@@ -1,0 +1,70 @@
+// What an action's script is built from, and the geometry the seven actions share.
+//
+// Every Make<Action>Action(context) returns the trial's ActionScript: the phase list with
+// absolute arm goals computed from the object's pose, the palm's pose at frame 0 and the
+// plan's variations (durations x tempo x per-phase factor, small waypoint offsets).
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include "sim/control/action.h"
+#include "sim/control/trial_plan.h"
+#include "sim/world/objects.h"
+
+namespace nicobench::sim {
+
+struct ActionContext {
+  TrialPlan plan;
+  const ObjectSpec* object = nullptr;
+  // The object's pose when the trial starts (resting on the table).
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  // The palm TCP pose at frame 0 (the home posture).
+  Eigen::Isometry3d X_WT_home = Eigen::Isometry3d::Identity();
+  // Height of the table top, z in W [m].
+  double table_top_z = 0.0;
+  // Shoulder position in W (the reach origin, for choosing approach directions).
+  Eigen::Vector3d p_W_shoulder = Eigen::Vector3d::Zero();
+  // Where the Eat action brings the object (in front of the mouth) [m].
+  Eigen::Vector3d p_W_mouth = Eigen::Vector3d::Zero();
+};
+
+// The duration [s] of the phase at `position` in the action's sequence: base x tempo x
+// the plan's factor for that position.
+double PhaseDuration(const ActionContext& context, int position, double base_s);
+
+// The rotation whose columns are the palm TCP axes: x along the fingers, z the palm normal
+// (see sim/model/robot_model.h), y = z x x. `fingers` is orthogonalised against `normal`.
+// @pre normal and fingers not parallel.
+Eigen::Matrix3d PalmRotation(const Eigen::Vector3d& normal_W, const Eigen::Vector3d& fingers_W);
+
+// Horizontal unit direction from the shoulder to the point, in W.
+Eigen::Vector3d ReachDirection(const ActionContext& context, const Eigen::Vector3d& p_W);
+
+// The palm's pose for grasping the object: a top-down grasp (palm normal down, fingers
+// along the reach direction, turned to the nearest grasp axis of boxes), at a height over
+// the object's centre that depends on the grasp (power: palm on the object, precision:
+// fingertips around its upper half).
+Eigen::Isometry3d GraspPose(const ActionContext& context);
+
+// The common preshape goal: the palm raised a little and turned towards the workspace.
+Eigen::Isometry3d ReadyPose(const ActionContext& context);
+
+// The preshape phase (position 0 of every action): the arm to ReadyPose, the hand to
+// `hand` (open for the grasping actions, the dedicated configuration otherwise).
+PhaseSpec PreshapePhase(const ActionContext& context, HandConfiguration hand);
+
+// The move-to-grasp and closing phases shared by pick, eat and place (positions 1, 2),
+// appended to `script`.
+void AppendReachAndGrasp(const ActionContext& context, ActionScript* script);
+
+// A carrying phase's drop limit: object centre farther than this from the palm TCP.
+double CarryDistance(const ActionContext& context);
+
+// A pose with the given position and the rotation of another.
+Eigen::Isometry3d PoseAt(const Eigen::Vector3d& p_W, const Eigen::Matrix3d& R_W);
+
+// The script of the plan's action (dispatches to the seven Make...Action functions).
+// @pre context.object != nullptr.
+ActionScript MakeAction(const ActionContext& context);
+
+}  // namespace nicobench::sim

@@ -1,0 +1,11 @@
+// The Eat action's state machine (see sim/control/action.h for the table of all seven).
+#pragma once
+
+#include "sim/control/action_context.h"
+
+namespace nicobench::sim {
+
+// The Eat script for one trial. @pre context.object != nullptr.
+ActionScript MakeEatAction(const ActionContext& context);
+
+}  // namespace nicobench::sim

@@ -1,0 +1,11 @@
+// The Point action's state machine (see sim/control/action.h for the table of all seven).
+#pragma once
+
+#include "sim/control/action_context.h"
+
+namespace nicobench::sim {
+
+// The Point script for one trial. @pre context.object != nullptr.
+ActionScript MakePointAction(const ActionContext& context);
+
+}  // namespace nicobench::sim
