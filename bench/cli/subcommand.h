@@ -27,6 +27,9 @@ struct SubcommandEntry {
   int issue;
 };
 
+// Subcommands that are built (bench/cli/<name>_command.cc).
+void AddGenerateCommand(CLI::App& app, CommandContext& context);
+
 // Every subcommand, in the order `nicobench --help` lists them.
 const std::vector<SubcommandEntry>& Subcommands();
 

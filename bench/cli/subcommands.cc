@@ -6,7 +6,7 @@ namespace nicobench::cli {
 
 const std::vector<SubcommandEntry>& Subcommands() {
   static const std::vector<SubcommandEntry> entries = {
-      {"generate", "simulate trials of the 7 actions and write the HDF5 dataset", nullptr, 4},
+      {"generate", "simulate trials of the 7 actions and write the HDF5 dataset", AddGenerateCommand, 4},
       {"features", "correlation, Ward clustering and feature selection on a dataset", nullptr, 5},
       {"som", "train the arm and hand Self-Organising Maps", nullptr, 6},
       {"esn", "train and evaluate the Echo State Network phase recognisers", nullptr, 7},

@@ -55,8 +55,12 @@ ActionScript MakePlaceAction(const ActionContext& context) {
   lower.timeout = 3.0;
   script.phases.push_back(lower);
 
+  // Open the hand while easing the palm up, so no finger or palm stays on the object.
   PhaseSpec release;
   release.label = Phase::kRelease;
+  release.arm.mode = ArmGoal::Mode::kRelative;
+  release.arm.pose.translation() = Eigen::Vector3d(0.0, 0.0, 0.025);
+  release.arm.duration = PhaseDuration(context, 6, 0.5);
   release.hand.keep = false;
   release.hand.target = SynergyFor(HandConfiguration::kOpen);
   release.hand.duration = PhaseDuration(context, 6, 0.5);

@@ -11,7 +11,9 @@ namespace {
 constexpr std::uint64_t kTrialPlanStream = (1ull << 40) + 0x7000;
 }  // namespace
 
-void AssignTrial(std::uint64_t run_seed, std::int64_t trial, int object_count, TrialPlan& plan) {
+void AssignTrial(std::uint64_t run_seed, std::int64_t trial, const std::vector<ObjectSpec>& objects,
+                 TrialPlan& plan) {
+  const int object_count = static_cast<int>(objects.size());
   NB_DEMAND(trial >= 0 && object_count > 0);
   // Per-action rotations of the object and grasp cycles, drawn once per run.
   Rng rotations(run_seed, kTrialPlanStream);
@@ -33,6 +35,13 @@ void AssignTrial(std::uint64_t run_seed, std::int64_t trial, int object_count, T
       plan.grasp = ((k / object_count + static_cast<std::int64_t>(grasp_offset[a])) % 2 == 0)
                        ? GraspKind::kPower
                        : GraspKind::kPrecision;
+      {
+        const ObjectSpec& object = objects[static_cast<std::size_t>(plan.object)];
+        if (plan.grasp == GraspKind::kPower && !object.allows_power)
+          plan.grasp = GraspKind::kPrecision;
+        if (plan.grasp == GraspKind::kPrecision && !object.allows_precision)
+          plan.grasp = GraspKind::kPower;
+      }
       break;
     case ActionKind::kPush:
       plan.grasp = GraspKind::kPush;
@@ -49,12 +58,12 @@ void AssignTrial(std::uint64_t run_seed, std::int64_t trial, int object_count, T
   }
 }
 
-TrialPlan PlanTrial(std::uint64_t run_seed, std::int64_t trial, int attempt, int object_count,
-                    const TableRegion& region) {
+TrialPlan PlanTrial(std::uint64_t run_seed, std::int64_t trial, int attempt,
+                    const std::vector<ObjectSpec>& objects, const TableRegion& region) {
   NB_DEMAND(attempt >= 0);
   NB_DEMAND(region.x_min < region.x_max && region.y_min < region.y_max);
   TrialPlan plan;
-  AssignTrial(run_seed, trial, object_count, plan);
+  AssignTrial(run_seed, trial, objects, plan);
   plan.attempt = attempt;
   const auto stream = static_cast<std::uint64_t>(trial);
   plan.trial_seed = attempt == 0

@@ -8,7 +8,8 @@
 //   object  = (k + r_a) mod object_count     (objects spread evenly over each action;
 //                                             r_a a seeded rotation per action)
 //   grasp   = power/precision alternating with (k div object_count + g_a) mod 2 for pick,
-//             eat and place (every object gets both grasps), the dedicated grasp otherwise.
+//             eat and place (every object gets both grasps), the dedicated grasp otherwise;
+//             an object that allows only one grasp (ObjectSpec::allows_*) always gets it.
 // r_a and g_a come from a whole-run stream of S (see trial_plan.cc). Everything else of trial t
 // comes from Rng(S, t) on the first attempt; a retry (attempt a >= 1) uses the derived key (Rng(S,
 // t).DeriveSeed(a), t), so the recorded per-trial seed reproduces it alone.
@@ -20,6 +21,7 @@
 
 #include "core/common/random.h"
 #include "sim/control/action.h"
+#include "sim/world/objects.h"
 
 namespace nicobench::sim {
 
@@ -61,13 +63,14 @@ struct TrialPlan {
   double extra = 0.0;
 };
 
-// The deterministic part of trial t's plan (action, object, grasp).
-// @pre trial >= 0, object_count > 0.
-void AssignTrial(std::uint64_t run_seed, std::int64_t trial, int object_count, TrialPlan& plan);
+// The deterministic part of trial t's plan (action, object, grasp) for the object set
+// `objects` (normally AllObjects()). @pre trial >= 0, objects not empty.
+void AssignTrial(std::uint64_t run_seed, std::int64_t trial, const std::vector<ObjectSpec>& objects,
+                 TrialPlan& plan);
 
 // The full plan of trial t, attempt `attempt` (0 for the first try).
 // @pre region.x_min < region.x_max and region.y_min < region.y_max.
-TrialPlan PlanTrial(std::uint64_t run_seed, std::int64_t trial, int attempt, int object_count,
-                    const TableRegion& region);
+TrialPlan PlanTrial(std::uint64_t run_seed, std::int64_t trial, int attempt,
+                    const std::vector<ObjectSpec>& objects, const TableRegion& region);
 
 }  // namespace nicobench::sim

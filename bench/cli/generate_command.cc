@@ -1,0 +1,108 @@
+// nicobench generate: simulate the trials and write the HDF5 dataset, or merge shards.
+//
+//   nicobench generate --trials 4200 --seed 1 --threads 2 --out data/nico.h5
+//   nicobench generate --trials 4200 --seed 1 --shard 0/3 --out shard0.h5   (and 1/3, 2/3)
+//   nicobench generate --merge data/nico.h5 shard0.h5 shard1.h5 shard2.h5
+#include <charconv>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "bench/cli/subcommand.h"
+#include "core/common/check.h"
+#include "core/common/parallelism.h"
+#include "datasets/dataset_io.h"
+#include "sim/generator/generator.h"
+#include "sim/model/robot_model.h"
+
+namespace nicobench::cli {
+namespace {
+
+struct GenerateArgs {
+  std::int64_t trials = 4200;
+  std::uint64_t seed = 1;
+  int threads = 1;
+  std::string out;
+  std::string shard;
+  std::vector<std::string> merge;
+  bool quiet = false;
+};
+
+ShardSpec ParseShard(const std::string& text) {
+  const auto slash = text.find('/');
+  ShardSpec spec;
+  bool ok = slash != std::string::npos;
+  if (ok) {
+    const char* b = text.data();
+    const auto r1 = std::from_chars(b, b + slash, spec.index);
+    const auto r2 = std::from_chars(b + slash + 1, b + text.size(), spec.count);
+    ok = r1.ec == std::errc() && r1.ptr == b + slash && r2.ec == std::errc() &&
+         r2.ptr == b + text.size();
+  }
+  NB_THROW_UNLESS(ok && spec.count >= 1 && spec.index >= 0 && spec.index < spec.count,
+                  "--shard: expected I/K with 0 <= I < K (e.g. 0/4), got '" << text << "'");
+  return spec;
+}
+
+void RunGenerate(const GenerateArgs& args) {
+  if (!args.merge.empty()) {
+    NB_THROW_UNLESS(
+        args.merge.size() >= 2,
+        "--merge: expected OUT and at least one shard file, got " << args.merge.size() << " paths");
+    const std::filesystem::path out = args.merge.front();
+    const std::vector<std::filesystem::path> inputs(args.merge.begin() + 1, args.merge.end());
+    MergeDatasets(inputs, out);
+    const DatasetHeader header = ReadDatasetHeader(out);
+    std::cout << "merged " << inputs.size() << " shards into " << out.string() << ": "
+              << header.trial_count() << " trials, " << header.frame_count << " frames\n";
+    return;
+  }
+  NB_THROW_UNLESS(!args.out.empty(), "--out: expected the output file (or use --merge)");
+  sim::GenerateOptions options;
+  options.trials = args.trials;
+  options.seed = args.seed;
+  options.workers = Parallelism(args.threads).num_threads();
+  options.progress = !args.quiet;
+  if (!args.shard.empty()) options.shard = ParseShard(args.shard);
+  const sim::RobotModel& model = sim::DefaultRobotModel();
+  const sim::GenerationStats stats = sim::GenerateDataset(model, options, args.out);
+
+  std::cout << "generated " << stats.trials << " trials, " << stats.frames << " frames ("
+            << (stats.trials > 0 ? static_cast<double>(stats.frames) / stats.trials : 0.0)
+            << " per trial) into " << args.out << "\n";
+  std::cout << "retries:";
+  for (int c = 1; c < sim::kFailureCauseCount; ++c) {
+    std::cout << " " << sim::FailureCauseName(static_cast<sim::FailureCause>(c)) << "="
+              << stats.retries[c];
+  }
+  std::cout << "\n";
+  std::cout << "workers " << stats.workers << ", wall " << stats.wall_seconds << " s, "
+            << stats.frames_per_second() << " frames/s, " << stats.trials_per_second()
+            << " trials/s, " << stats.real_time_factor() << "x real time\n";
+  std::cout << "stats " << stats.ToJson() << "\n";
+}
+
+}  // namespace
+
+void AddGenerateCommand(CLI::App& app, CommandContext& /*context*/) {
+  auto args = std::make_shared<GenerateArgs>();
+  CLI::App* sub =
+      app.add_subcommand("generate", "simulate trials of the 7 actions and write the HDF5 dataset");
+  sub->add_option("--trials", args->trials, "trials of the whole run (600 per action for 4200)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--seed", args->seed, "run seed")->capture_default_str();
+  sub->add_option("--threads,--workers", args->threads,
+                  "worker processes (0 = all hardware threads)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--out", args->out, "output HDF5 file");
+  sub->add_option("--shard", args->shard,
+                  "generate only shard I of K (I/K, 0-based); join shards with --merge");
+  sub->add_option("--merge", args->merge, "OUT IN...: merge shard files into OUT")
+      ->expected(2, CLI::detail::expected_max_vector_size);
+  sub->add_flag("--quiet", args->quiet, "no progress line");
+  sub->callback([args] { RunGenerate(*args); });
+}
+
+}  // namespace nicobench::cli

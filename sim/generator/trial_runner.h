@@ -1,0 +1,100 @@
+// Runs one trial of the dataset in a World: plan -> action script -> 60 Hz control loop
+// (state machine, minimum-jerk Cartesian targets, IK, synergy targets, physics steps) ->
+// logged rows; retries failed attempts with derived seeds.
+//
+// The control loop, per frame k (t = k / 60 s):
+//   1. sense the World (palm pose, object pose, contacts) and run the state machine;
+//      a finished script ends the trial (the finishing tick is not logged);
+//   2. log the frame's 108 columns with the phase now active (frame 0 is preshape's first);
+//   3. take the Cartesian palm target for t + 1/60 s, solve IK warm-started from the last
+//      solution, and the synergy's 13 finger targets;
+//   4. step the physics steps_per_frame times, the joint targets ramping linearly from
+//      the previous frame's to the new ones (with the matching velocity feed-forward).
+// Failures (each ends the attempt, counted by cause): the object leaves the hand while
+// carrying, the IK misses the path (position error > ik_path_tolerance_m), a phase times
+// out, the trial exceeds max_frames, or the physics faults. Before the loop every
+// absolute waypoint of the script is checked with IK, so most unreachable plans fail
+// before any step.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/control/action.h"
+#include "sim/control/trial_plan.h"
+#include "sim/logger/frame_logger.h"
+#include "sim/model/robot_model.h"
+#include "sim/world/world.h"
+
+namespace nicobench::sim {
+
+struct TrialRunnerOptions {
+  WorldOptions world;
+  int max_attempts = 25;  // per trial before the run is abandoned
+  int max_frames = 900;   // 15 s: a hard bound on any attempt
+  double ik_path_tolerance_m = 0.01;
+  double ik_path_tolerance_rad = 0.35;
+  double ik_orientation_weight = 0.3;
+};
+
+// Retry counts by cause (index = FailureCause; kNone unused).
+using FailureCounts = std::array<std::int64_t, kFailureCauseCount>;
+
+// One trial's logged data.
+struct TrialResult {
+  TrialPlan plan;                    // the successful attempt's plan
+  std::vector<float> frames;         // length x kColumnCount, row-major
+  std::vector<std::int32_t> phases;  // per frame
+  FailureCounts failures{};          // failed attempts before the successful one, by cause
+  std::int64_t length() const { return static_cast<std::int64_t>(phases.size()); }
+};
+
+// The outcome of one attempt (for tests and diagnostics).
+struct AttemptOutcome {
+  FailureCause failure = FailureCause::kNone;
+  std::string reason;
+  std::vector<Phase> visited;  // phases entered, in order
+};
+
+class TrialRunner {
+ public:
+  // @param model  shared, must outlive the runner.
+  TrialRunner(const RobotModel& model, const TrialRunnerOptions& options);
+  ~TrialRunner();
+  TrialRunner(const TrialRunner&) = delete;
+  TrialRunner& operator=(const TrialRunner&) = delete;
+
+  // Runs trial `trial` of the run `run_seed` until an attempt succeeds.
+  // @throws InternalError when max_attempts attempts all fail (the message lists the
+  //   causes): a systematic failure, never silently skipped.
+  TrialResult Run(std::uint64_t run_seed, std::int64_t trial);
+
+  // Runs one attempt of `plan`, filling `result->frames` / `phases` (cleared first).
+  AttemptOutcome RunAttempt(const TrialPlan& plan, TrialResult* result);
+
+  // The arm's home posture (frame 0 of every trial) and the hand's start synergy.
+  const ArmVector& home_posture() const { return q_home_; }
+  const TableRegion& region() const { return region_; }
+  World& world() { return *world_; }
+
+ private:
+  const RobotModel& model_;
+  TrialRunnerOptions options_;
+  std::unique_ptr<World> world_;
+  FrameLogger logger_;
+  ArmVector q_home_ = ArmVector::Zero();
+  TableRegion region_;
+  int steps_per_frame_ = 4;
+};
+
+// The home posture: the palm above the near edge of the object region, palm down.
+// Deterministic (IK from fixed seeds). @throws InternalError if no posture is found.
+ArmVector HomePosture(const RobotModel& model);
+
+// The palm target in front of the mouth used by Eat (W, metres).
+Eigen::Vector3d MouthPosition();
+
+}  // namespace nicobench::sim

@@ -1,0 +1,56 @@
+// The 60 Hz frame logger: the World's state -> one row of the 108 columns of
+// datasets/schema.h, in the schema's units (degrees, deg/s, metres, m/s, W frame).
+//
+// Sources of the columns:
+//  - joint angles and velocities: the ODE hinges (World::arm_q/dq, finger_q/dq);
+//  - TCP positions and velocities: the ODE bodies of the TCP links (World::TcpPose and
+//    World::TcpVelocity, i.e. the rigid-body velocity of the TCP point, not a finite
+//    difference), so they are exact at the frame's instant;
+//  - q_cmd_*: the finger joint targets the synergy controller commands at this frame;
+//  - aperture_rate: the exact time derivative of aperture_thumb_index from the thumb and
+//    index tip velocities, (p_t - p_i) . (v_t - v_i) / |p_t - p_i|;
+//  - quaternions (palm, object) as w x y z, kept on one hemisphere through a trial (each
+//    frame's sign is chosen nearest the previous frame's; frame 0 has w >= 0), so the
+//    columns are continuous;
+//  - object_contact: 1 when any hand link touched the object during the last physics
+//    step; palm_object_distance: palm TCP to object centre; object_size: the object's
+//    bounding radius.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <span>
+
+#include "datasets/schema.h"
+#include "sim/world/world.h"
+
+namespace nicobench::sim {
+
+// The metadata of one frame.
+struct FrameLabels {
+  std::int64_t trial = 0;
+  int frame = 0;      // 0-based within the trial
+  double time = 0.0;  // s within the trial (= frame / 60)
+  int action = 0;
+  int grasp = 0;
+  int phase = 0;
+};
+
+class FrameLogger {
+ public:
+  FrameLogger() = default;
+
+  // Starts a new trial (resets the quaternion hemispheres).
+  void BeginTrial();
+
+  // Writes the frame's 108 values into `row`. @pre row.size() == kColumnCount and the
+  // world has an object.
+  void Log(const World& world, const FrameLabels& labels, std::span<float> row);
+
+ private:
+  bool first_frame_ = true;
+  Eigen::Quaterniond last_palm_ = Eigen::Quaterniond::Identity();
+  Eigen::Quaterniond last_object_ = Eigen::Quaterniond::Identity();
+};
+
+}  // namespace nicobench::sim

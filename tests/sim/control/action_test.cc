@@ -1,0 +1,222 @@
+// The action state machines on an ideal plant (the palm follows the command exactly, the
+// object follows the palm once grasped): every action runs its phase sequence in order
+// and ends in its final phase; exits and failures fire on the sensed conditions.
+#include "sim/control/action.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "datasets/labels.h"
+#include "sim/control/action_context.h"
+#include "sim/control/trial_plan.h"
+
+namespace nicobench::sim {
+namespace {
+
+constexpr double kDt = 1.0 / 60.0;
+
+ObjectSpec TestObject() {
+  ObjectSpec spec;
+  spec.name = "cube_medium";
+  spec.shape_class = ShapeClass::kCube;
+  spec.size_class = SizeClass::kMedium;
+  spec.mass_kg = 0.1;
+  spec.height_m = 0.05;
+  spec.rest_height_m = 0.025;
+  spec.bounding_radius_m = 0.0433;
+  spec.grasp_width_m = 0.05;
+  return spec;
+}
+
+std::vector<ObjectSpec> TestObjects(int n) {
+  std::vector<ObjectSpec> objects(static_cast<std::size_t>(n), TestObject());
+  return objects;
+}
+
+ActionContext TestContext(const TrialPlan& plan, const ObjectSpec& object) {
+  ActionContext context;
+  context.plan = plan;
+  context.object = &object;
+  context.table_top_z = 0.55;
+  context.X_WO.translation() = Eigen::Vector3d(plan.object_x, plan.object_y, 0.575);
+  context.X_WO.linear() =
+      Eigen::AngleAxisd(plan.object_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  context.X_WT_home.translation() = Eigen::Vector3d(0.16, -0.15, 0.68);
+  context.X_WT_home.linear() = PalmRotation(-Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX());
+  context.p_W_shoulder = Eigen::Vector3d(0.027, -0.05, 0.749);
+  context.p_W_mouth = Eigen::Vector3d(0.16, -0.02, 0.80);
+  return context;
+}
+
+struct IdealRun {
+  std::vector<Phase> frame_phases;
+  ActionRunner runner;
+};
+
+// Plant: the palm is where it was commanded; the object sits still until the closing
+// phase has run 0.2 s with the palm on it, then moves with the palm until the hand opens
+// (then it falls to the table).
+// Contact = palm within the object's bounding radius, or the object held.
+IdealRun RunIdeal(const ActionContext& context, bool grasp_ever = true, bool follow_palm = true,
+                  int max_frames = 1200) {
+  ActionScript script = MakeAction(context);
+  ActionRunner runner(script, context.X_WT_home, SynergyFor(HandConfiguration::kOpen));
+  std::vector<Phase> phases;
+  Eigen::Isometry3d X_WT = context.X_WT_home;
+  Eigen::Vector3d p_WO = context.X_WO.translation();
+  Eigen::Vector3d p_TO = Eigen::Vector3d::Zero();
+  bool held = false;
+  double closing_since = -1.0;
+  for (int frame = 0; frame < max_frames; ++frame) {
+    const double t = frame * kDt;
+    SensedState s;
+    s.time = t;
+    s.X_WT = X_WT;
+    s.p_WO = p_WO;
+    const bool near = (p_WO - X_WT.translation()).norm() < context.object->bounding_radius_m;
+    s.object_contact = near || held;
+    s.grasp_contact = held;
+    runner.Update(s);
+    if (runner.finished() || runner.failure() != FailureCause::kNone) break;
+    phases.push_back(runner.phase());
+    const ControlCommand command = runner.CommandAt(t + kDt);
+    X_WT = command.X_WT;
+    // Grasp and release.
+    const Phase phase = runner.phase();
+    if (phase == Phase::kClosing) {
+      if (closing_since < 0) closing_since = t;
+      if (grasp_ever && t - closing_since >= 0.2 && !held) {
+        held = true;
+        p_TO = p_WO - X_WT.translation();
+      }
+    }
+    if ((phase == Phase::kRelease || phase == Phase::kOpenAfterEat) && held) {
+      // Released: the object falls back to the table.
+      held = false;
+      p_WO.z() = context.X_WO.translation().z();
+    }
+    if (held && follow_palm) p_WO = X_WT.translation() + p_TO;
+  }
+  return IdealRun{std::move(phases), std::move(runner)};
+}
+
+TrialPlan Plan(std::uint64_t seed, std::int64_t trial) {
+  return PlanTrial(seed, trial, 0, TestObjects(14), TableRegion{0.20, 0.32, -0.25, -0.05});
+}
+
+TEST(ActionTest, EveryActionRunsItsSequenceInOrderAndEndsInItsFinalPhase) {
+  for (std::uint64_t seed : {1ull, 7ull, 12345ull}) {
+    for (std::int64_t trial = 0; trial < 14; ++trial) {
+      const TrialPlan plan = Plan(seed, trial);
+      const ObjectSpec object = TestObject();
+      const IdealRun run = RunIdeal(TestContext(plan, object));
+      const std::string where = std::string(ActionName(plan.action)) + " seed " +
+                                std::to_string(seed) + " trial " + std::to_string(trial);
+      ASSERT_TRUE(run.runner.finished()) << where << ": " << run.runner.failure_reason();
+      EXPECT_EQ(run.runner.visited(), PhaseSequence(plan.action)) << where;
+      // Frame labels: non-decreasing positions in the sequence, starting with preshape,
+      // ending with the final phase.
+      ASSERT_FALSE(run.frame_phases.empty());
+      EXPECT_EQ(run.frame_phases.front(), Phase::kPreshape) << where;
+      EXPECT_EQ(run.frame_phases.back(), PhaseSequence(plan.action).back()) << where;
+      // Trials last about 5 s (the paper's 306 frames on average), for every action.
+      EXPECT_GT(run.frame_phases.size(), 220u) << where;
+      EXPECT_LT(run.frame_phases.size(), 400u) << where;
+    }
+  }
+}
+
+TEST(ActionTest, EatIsThePapersSequence) {
+  std::vector<std::string> names;
+  for (Phase p : PhaseSequence(ActionKind::kEat)) names.emplace_back(PhaseName(p));
+  EXPECT_EQ(names, (std::vector<std::string>{"preshape", "move-to-grasp", "closing", "move-to-eat",
+                                             "eat-hold", "open-after-eat"}));
+}
+
+TEST(ActionTest, SequencesAndNamesAgreeWithTheDatasetVocabulary) {
+  for (int a = 0; a < kActionCount; ++a) {
+    std::vector<int> ours;
+    for (Phase p : PhaseSequence(static_cast<ActionKind>(a))) ours.push_back(static_cast<int>(p));
+    EXPECT_EQ(ours, nicobench::PhaseSequence(a)) << a;
+  }
+  // 27 distinct labels across the 7 actions, every one used.
+  std::vector<bool> used(kPhaseCount, false);
+  for (int a = 0; a < kActionCount; ++a) {
+    for (Phase p : PhaseSequence(static_cast<ActionKind>(a))) used[static_cast<int>(p)] = true;
+    EXPECT_EQ(PhaseSequence(static_cast<ActionKind>(a)).front(), Phase::kPreshape);
+  }
+  for (int p = 0; p < kPhaseCount; ++p) EXPECT_TRUE(used[p]) << PhaseNames()[p];
+  EXPECT_EQ(PhaseName(Phase::kLowerArm), "lower-arm");
+  EXPECT_EQ(ActionName(ActionKind::kWave), "wave");
+  EXPECT_EQ(GraspName(GraspKind::kPrecision), "precision");
+}
+
+TEST(ActionTest, NoGraspContactTimesOutInClosing) {
+  const TrialPlan plan = Plan(3, 0);  // trial 0 is a pick
+  ASSERT_EQ(plan.action, ActionKind::kPick);
+  const ObjectSpec object = TestObject();
+  const IdealRun run = RunIdeal(TestContext(plan, object), /*grasp_ever=*/false);
+  EXPECT_EQ(run.runner.failure(), FailureCause::kTimeout);
+  EXPECT_EQ(run.runner.phase(), Phase::kClosing);
+  EXPECT_NE(run.runner.failure_reason().find("closing"), std::string::npos);
+}
+
+TEST(ActionTest, ObjectLeftBehindIsADrop) {
+  const TrialPlan plan = Plan(3, 2);  // trial 2 is a place
+  ASSERT_EQ(plan.action, ActionKind::kPlace);
+  const ObjectSpec object = TestObject();
+  const IdealRun run = RunIdeal(TestContext(plan, object), true, /*follow_palm=*/false);
+  EXPECT_EQ(run.runner.failure(), FailureCause::kObjectDropped);
+  EXPECT_EQ(run.runner.phase(), Phase::kLift);
+}
+
+TEST(ActionTest, HoldCountsWholeFramesAndCommandsAreContinuousAcrossPhases) {
+  const TrialPlan plan = Plan(5, 5);  // point
+  ASSERT_EQ(plan.action, ActionKind::kPoint);
+  const ObjectSpec object = TestObject();
+  const ActionContext context = TestContext(plan, object);
+  ActionRunner runner(MakeAction(context), context.X_WT_home, SynergyFor(HandConfiguration::kOpen));
+  Eigen::Isometry3d X_WT = context.X_WT_home;
+  Eigen::Vector3d last = X_WT.translation();
+  double max_step = 0.0;
+  for (int frame = 0; frame < 1000 && !runner.finished(); ++frame) {
+    SensedState s;
+    s.time = frame * kDt;
+    s.X_WT = X_WT;
+    s.p_WO = context.X_WO.translation();
+    runner.Update(s);
+    X_WT = runner.CommandAt(s.time + kDt).X_WT;
+    max_step = std::max(max_step, (X_WT.translation() - last).norm());
+    last = X_WT.translation();
+  }
+  ASSERT_TRUE(runner.finished());
+  // No jumps: at most ~1.9 x the mean speed of the longest move (< 1 m/s) per frame.
+  EXPECT_LT(max_step, 1.0 * kDt);
+}
+
+TEST(ActionTest, WaveOscillatesAndReturnsToItsGoal) {
+  PhaseSpec wave;
+  wave.label = Phase::kWave;
+  wave.arm.duration = 2.0;
+  wave.arm.oscillation_axis = Eigen::Vector3d::UnitY();
+  wave.arm.oscillation_amplitude_m = 0.05;
+  wave.arm.oscillation_cycles = 3;
+  ActionScript script;
+  script.phases.push_back(wave);
+  ActionRunner runner(script, Eigen::Isometry3d::Identity(), Synergy{});
+  double max_y = 0.0, min_y = 0.0;
+  for (int i = 0; i <= 120; ++i) {
+    const double y = runner.CommandAt(i * kDt).X_WT.translation().y();
+    max_y = std::max(max_y, y);
+    min_y = std::min(min_y, y);
+  }
+  EXPECT_GT(max_y, 0.04);
+  EXPECT_LT(min_y, -0.04);
+  EXPECT_NEAR(runner.CommandAt(2.0).X_WT.translation().y(), 0.0, 1e-12);
+  EXPECT_NEAR(runner.CommandAt(0.0).X_WT.translation().y(), 0.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace nicobench::sim

@@ -1,0 +1,3 @@
+nicobench_add_test(sim_logger_test
+  SOURCES frame_logger_test.cc
+  LIBS nicobench::sim nicobench::datasets)
