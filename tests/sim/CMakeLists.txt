@@ -1,1 +1,3 @@
 # Tests of sim/ (nicobench_add_test).
+# Issue 4 (actions engineer): actions, logger, generator.
+include(control/actions.cmake)
