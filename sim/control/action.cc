@@ -93,7 +93,14 @@ void ActionRunner::Enter(int index, double time, const ControlCommand& from) {
       X_W_end.translation() += spec.arm.pose.translation();
       break;
   }
-  segment_ = MinJerkPose(from.X_WT, X_W_end, spec.arm.duration);
+  if (spec.arm.has_via && spec.arm.mode == ArmGoal::Mode::kAbsolute) {
+    via_time_ = spec.arm.via_fraction * spec.arm.duration;
+    via_segment_ = MinJerkPose(from.X_WT, spec.arm.via, via_time_);
+    segment_ = MinJerkPose(spec.arm.via, X_W_end, spec.arm.duration - via_time_);
+  } else {
+    via_time_ = 0.0;
+    segment_ = MinJerkPose(from.X_WT, X_W_end, spec.arm.duration);
+  }
   hand_start_ = from.hand;
   hand_end_ = spec.hand.keep ? from.hand : spec.hand.target;
   hand_duration_ = spec.hand.keep ? 0.0 : spec.hand.duration;
@@ -103,9 +110,11 @@ ControlCommand ActionRunner::CommandAt(double t) const {
   const PhaseSpec& spec = script_.phases[index_];
   const double tau = t - phase_start_;
   ControlCommand command;
-  command.X_WT = segment_.At(tau);
-  if (spec.arm.arc_height_m != 0.0 && spec.arm.duration > 0.0) {
-    const double s_arc = MinJerk(tau / spec.arm.duration);
+  const double arc_duration = via_time_ > 0.0 ? via_time_ : spec.arm.duration;
+  command.X_WT =
+      (via_time_ > 0.0 && tau < via_time_) ? via_segment_.At(tau) : segment_.At(tau - via_time_);
+  if (spec.arm.arc_height_m != 0.0 && arc_duration > 0.0) {
+    const double s_arc = MinJerk(tau / arc_duration);
     command.X_WT.translation().z() += 4.0 * s_arc * (1.0 - s_arc) * spec.arm.arc_height_m;
   }
   if (spec.arm.oscillation_cycles > 0 && spec.arm.duration > 0.0) {
@@ -145,7 +154,7 @@ bool ActionRunner::ExitHolds(const SensedState& state, double phase_time) {
       condition = state.object_contact;
       break;
     case ExitCondition::kReleased:
-      condition = hand_done && !state.object_contact;
+      condition = hand_done && !state.grasp_contact;
       break;
   }
   if (!condition) {
@@ -185,7 +194,10 @@ void ActionRunner::Update(const SensedState& state) {
   if (phase_time > spec.timeout) {
     failure_ = FailureCause::kTimeout;
     std::ostringstream reason;
-    reason << PhaseName(spec.label) << ": exit condition not met within " << spec.timeout << " s";
+    reason << PhaseName(spec.label) << ": exit condition not met within " << spec.timeout
+           << " s (palm " << (state.X_WT.translation() - segment_.end().translation()).norm()
+           << " m from the goal, contact " << state.object_contact << ", grasp contact "
+           << state.grasp_contact << ")";
     failure_reason_ = reason.str();
   }
 }

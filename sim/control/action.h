@@ -126,7 +126,8 @@ enum class ExitCondition {
   kGraspClosed,
   // Any hand-object contact made; the phase ends `hold` seconds later.
   kContact,
-  // Hand motion done and no hand-object contact for `hold` seconds.
+  // Hand motion done and the grasp released (no longer thumb and an opposing finger on
+  // the object) for `hold` seconds.
   kReleased,
 };
 
@@ -143,6 +144,12 @@ struct ArmGoal {
   // Height [m] of an upward arc added to the straight path (4 s (1 - s) arc_height along
   // +z_W, zero at both ends): approaches from above without sweeping through the object.
   double arc_height_m = 0.0;
+  // An optional via pose (kAbsolute only): the first `via_fraction` of the duration goes
+  // to `via` (e.g. the pre-grasp pose), the rest from there to `pose`, each a
+  // minimum-jerk segment.
+  bool has_via = false;
+  Eigen::Isometry3d via = Eigen::Isometry3d::Identity();
+  double via_fraction = 0.6;
   // An oscillation superposed on the goal (the wave): translation amplitude [m] along
   // `oscillation_axis` (unit, W) and rotation amplitude [rad] about the same axis,
   // `cycles` full cycles spread over `duration`, with smooth onset and end.
@@ -170,7 +177,7 @@ struct PhaseSpec {
   bool carrying = false;
   double carry_distance_m = 0.0;
   // The measured TCP must be within this of the arm goal for kMotionDone.
-  double position_tolerance_m = 0.02;
+  double position_tolerance_m = 0.045;
 };
 
 struct ActionScript {
@@ -233,6 +240,8 @@ class ActionRunner {
   std::string failure_reason_;
   std::vector<Phase> visited_;
   MinJerkPose segment_;
+  MinJerkPose via_segment_;  // used while t < via_time_ when the phase has a via pose
+  double via_time_ = 0.0;
   Synergy hand_start_{};
   Synergy hand_end_{};
   double hand_duration_ = 0.0;

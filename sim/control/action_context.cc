@@ -45,69 +45,82 @@ Eigen::Isometry3d PoseAt(const Eigen::Vector3d& p_W, const Eigen::Matrix3d& R_W)
   return X;
 }
 
-Eigen::Isometry3d GraspPose(const ActionContext& context) {
-  const ObjectSpec& object = *context.object;
-  const Eigen::Vector3d p_WO = context.X_WO.translation();
-  Eigen::Vector3d fingers = ReachDirection(context, p_WO);
-  // Boxes and irregular shapes are gripped across faces: turn the fingers to the object
-  // axis (its yaw + k * 90 deg) nearest to the reach direction.
-  if (object.shape_class == ShapeClass::kCube || object.shape_class == ShapeClass::kIrregular) {
-    const Eigen::Vector3d x_O = context.X_WO.linear().col(0);
-    const double yaw_object = std::atan2(x_O.y(), x_O.x());
-    const double yaw_reach = std::atan2(fingers.y(), fingers.x());
-    const double quarter = 0.5 * std::numbers::pi;
-    const double k = std::round((yaw_reach - yaw_object) / quarter);
-    const double yaw = yaw_object + k * quarter;
-    fingers = Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0);
+Eigen::Matrix3d TiltedPalm(double tilt_deg) {
+  Eigen::Matrix3d R0;
+  R0.col(0) = Eigen::Vector3d::UnitX();
+  R0.col(2) = Eigen::Vector3d::UnitY();
+  R0.col(1) = R0.col(2).cross(R0.col(0));
+  return Eigen::AngleAxisd(-tilt_deg * std::numbers::pi / 180.0, Eigen::Vector3d::UnitX()) * R0;
+}
+
+Eigen::Vector3d GraspPointInPalm(const ObjectSpec& object, GraspKind grasp) {
+  // The geometry of the NICO hand model (sim/model): the pinch point of
+  // SynergyFor(kPrecision), and the hollow between palm centre and finger bases.
+  if (grasp == GraspKind::kPrecision) return Eigen::Vector3d(0.043, -0.015, 0.030);
+  return Eigen::Vector3d(0.028, 0.0, 0.5 * object.grasp_width_m + 0.004);
+}
+
+Synergy GraspPreshape(GraspKind grasp) {
+  if (grasp == GraspKind::kPrecision) {
+    const Synergy closed = SynergyFor(HandConfiguration::kPrecision);
+    return Synergy{closed.thumb_rotation, 0.0, 0.0, closed.finger_closure};
   }
-  const bool power = context.plan.grasp == GraspKind::kPower;
-  const double above_centre = 0.5 * object.height_m + (power ? 0.005 : 0.02);
-  Eigen::Vector3d p = p_WO + Eigen::Vector3d(0.0, 0.0, above_centre);
-  return PoseAt(p, PalmRotation(-Eigen::Vector3d::UnitZ(), fingers));
+  return SynergyFor(HandConfiguration::kOpen);
+}
+
+Eigen::Isometry3d GraspPoseAtTilt(const ActionContext& context, double tilt_deg) {
+  const Eigen::Matrix3d R = TiltedPalm(tilt_deg);
+  const Eigen::Vector3d p_TO = GraspPointInPalm(*context.object, context.plan.grasp);
+  return PoseAt(context.X_WO.translation() - R * p_TO, R);
+}
+
+Eigen::Isometry3d PregraspPose(const Eigen::Isometry3d& X_WT_grasp) {
+  Eigen::Isometry3d X = X_WT_grasp;
+  X.translation() -= 0.05 * X_WT_grasp.linear().col(2);
+  return X;
 }
 
 Eigen::Isometry3d ReadyPose(const ActionContext& context) {
   Eigen::Isometry3d X = context.X_WT_home;
-  X.translation() += Eigen::Vector3d(0.03, 0.0, 0.05) + context.plan.waypoint_jitter[0];
+  X.translation() += Eigen::Vector3d(-0.04, 0.0, 0.03) + context.plan.waypoint_jitter[0];
   return X;
 }
 
-PhaseSpec PreshapePhase(const ActionContext& context, HandConfiguration hand) {
+PhaseSpec PreshapePhase(const ActionContext& context, const Synergy& hand) {
   PhaseSpec phase;
   phase.label = Phase::kPreshape;
   phase.arm.mode = ArmGoal::Mode::kAbsolute;
   phase.arm.pose = ReadyPose(context);
   phase.arm.duration = PhaseDuration(context, 0, 0.7);
   phase.hand.keep = false;
-  phase.hand.target = SynergyFor(hand);
+  phase.hand.target = hand;
   phase.hand.duration = PhaseDuration(context, 0, 0.6);
   phase.exit = ExitCondition::kMotionDone;
-  phase.position_tolerance_m = 0.03;
   phase.timeout = 3.0;
   return phase;
 }
 
 void AppendReachAndGrasp(const ActionContext& context, ActionScript* script) {
-  const Eigen::Isometry3d X_WG = GraspPose(context);
-
+  // Over the pre-grasp (approach along the palm normal), then in to the grasp.
   PhaseSpec reach;
   reach.label = Phase::kMoveToGrasp;
   reach.arm.mode = ArmGoal::Mode::kAbsolute;
-  reach.arm.pose = X_WG;
-  reach.arm.pose.translation() +=
-      0.3 * context.plan.waypoint_jitter[1].cwiseProduct(Eigen::Vector3d(1.0, 1.0, 0.0));
+  reach.arm.pose = context.X_WT_grasp;
+  reach.arm.has_via = true;
+  reach.arm.via = context.X_WT_pregrasp;
+  reach.arm.via.translation() += 0.5 * context.plan.waypoint_jitter[1];
+  reach.arm.via_fraction = 0.6;
   reach.arm.duration = PhaseDuration(context, 1, 1.2);
-  reach.arm.arc_height_m = 0.06 + 2.0 * std::abs(context.plan.waypoint_jitter[1].z());
+  reach.arm.arc_height_m = 0.03 + 2.0 * std::abs(context.plan.waypoint_jitter[1].z());
   reach.exit = ExitCondition::kMotionDone;
-  reach.position_tolerance_m = 0.015;
   reach.hold = 0.05;
-  reach.timeout = 4.0;
+  reach.timeout = 3.0;
   script->phases.push_back(reach);
 
   PhaseSpec closing;
   closing.label = Phase::kClosing;
   closing.hand.keep = false;
-  closing.hand.target = SynergyFor(HandConfigurationFor(context.plan.grasp));
+  closing.hand.target = context.grasp_closed;
   closing.hand.duration = PhaseDuration(context, 2, 0.6);
   closing.exit = ExitCondition::kGraspClosed;
   closing.hold = 0.15;

@@ -26,7 +26,27 @@ struct ActionContext {
   Eigen::Vector3d p_W_shoulder = Eigen::Vector3d::Zero();
   // Where the Eat action brings the object (in front of the mouth) [m].
   Eigen::Vector3d p_W_mouth = Eigen::Vector3d::Zero();
+  // The grasp of pick, eat and place (set by the trial runner, reachable): palm TCP poses
+  // before and at the grasp, the hand's pre-shape and its closed command.
+  Eigen::Isometry3d X_WT_pregrasp = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_WT_grasp = Eigen::Isometry3d::Identity();
+  Synergy grasp_preshape{};
+  Synergy grasp_closed{};
 };
+
+// The palm orientation the NICO arm reaches best over the table: fingers (x_T) forward,
+// the palm normal (z_T) facing +y_W (the robot's left) and tilted down by `tilt_deg`
+// about x_W (0: facing left, 90: facing down). The IK leaves the rotation about the
+// normal free, so only the normal matters.
+Eigen::Matrix3d TiltedPalm(double tilt_deg);
+
+// Where the object's centre sits in the palm TCP frame for a grasp [m]: in the palm's
+// hollow for Power, at the thumb-index pinch point for Precision.
+Eigen::Vector3d GraspPointInPalm(const ObjectSpec& object, GraspKind grasp);
+
+// The open hand before a grasp: open for Power; for Precision the thumb already opposed
+// and the fingers other than the index curled away.
+Synergy GraspPreshape(GraspKind grasp);
 
 // The duration [s] of the phase at `position` in the action's sequence: base x tempo x
 // the plan's factor for that position.
@@ -40,18 +60,17 @@ Eigen::Matrix3d PalmRotation(const Eigen::Vector3d& normal_W, const Eigen::Vecto
 // Horizontal unit direction from the shoulder to the point, in W.
 Eigen::Vector3d ReachDirection(const ActionContext& context, const Eigen::Vector3d& p_W);
 
-// The palm's pose for grasping the object: a top-down grasp (palm normal down, fingers
-// along the reach direction, turned to the nearest grasp axis of boxes), at a height over
-// the object's centre that depends on the grasp (power: palm on the object, precision:
-// fingertips around its upper half).
-Eigen::Isometry3d GraspPose(const ActionContext& context);
+// The palm pose of a grasp with the given tilt: the object's centre at GraspPointInPalm.
+Eigen::Isometry3d GraspPoseAtTilt(const ActionContext& context, double tilt_deg);
+// The pre-grasp: the grasp pose backed off 5 cm along the palm normal.
+Eigen::Isometry3d PregraspPose(const Eigen::Isometry3d& X_WT_grasp);
 
 // The common preshape goal: the palm raised a little and turned towards the workspace.
 Eigen::Isometry3d ReadyPose(const ActionContext& context);
 
 // The preshape phase (position 0 of every action): the arm to ReadyPose, the hand to
 // `hand` (open for the grasping actions, the dedicated configuration otherwise).
-PhaseSpec PreshapePhase(const ActionContext& context, HandConfiguration hand);
+PhaseSpec PreshapePhase(const ActionContext& context, const Synergy& hand);
 
 // The move-to-grasp and closing phases shared by pick, eat and place (positions 1, 2),
 // appended to `script`.

@@ -8,7 +8,7 @@ ActionScript MakeEatAction(const ActionContext& context) {
   ActionScript script;
   script.action = ActionKind::kEat;
   script.grasp = context.plan.grasp;
-  script.phases.push_back(PreshapePhase(context, HandConfiguration::kOpen));
+  script.phases.push_back(PreshapePhase(context, context.grasp_preshape));
   AppendReachAndGrasp(context, &script);
   const double carry = CarryDistance(context);
 
@@ -16,13 +16,11 @@ ActionScript MakeEatAction(const ActionContext& context) {
   PhaseSpec to_mouth;
   to_mouth.label = Phase::kMoveToEat;
   to_mouth.arm.mode = ArmGoal::Mode::kAbsolute;
-  to_mouth.arm.pose =
-      PoseAt(context.p_W_mouth + context.plan.waypoint_jitter[2], GraspPose(context).linear());
+  to_mouth.arm.pose = PoseAt(context.p_W_mouth + context.plan.waypoint_jitter[2], TiltedPalm(0.0));
   to_mouth.arm.duration = PhaseDuration(context, 3, 1.4);
   to_mouth.carrying = true;
   to_mouth.carry_distance_m = carry;
-  to_mouth.position_tolerance_m = 0.03;
-  to_mouth.timeout = 3.5;
+  to_mouth.timeout = 2.8;
   script.phases.push_back(to_mouth);
 
   PhaseSpec hold;
@@ -30,7 +28,6 @@ ActionScript MakeEatAction(const ActionContext& context) {
   hold.hold = PhaseDuration(context, 4, 0.8);
   hold.carrying = true;
   hold.carry_distance_m = carry;
-  hold.position_tolerance_m = 0.03;
   hold.timeout = 3.0;
   script.phases.push_back(hold);
 

@@ -7,7 +7,7 @@ ActionScript MakePickAction(const ActionContext& context) {
   ActionScript script;
   script.action = ActionKind::kPick;
   script.grasp = context.plan.grasp;
-  script.phases.push_back(PreshapePhase(context, HandConfiguration::kOpen));
+  script.phases.push_back(PreshapePhase(context, context.grasp_preshape));
   AppendReachAndGrasp(context, &script);
   const double carry = CarryDistance(context);
 
@@ -15,19 +15,17 @@ ActionScript MakePickAction(const ActionContext& context) {
   lift.label = Phase::kLift;
   lift.arm.mode = ArmGoal::Mode::kRelative;
   lift.arm.pose.translation() = Eigen::Vector3d(0.0, 0.0, 0.10) + context.plan.waypoint_jitter[2];
-  lift.arm.duration = PhaseDuration(context, 3, 0.8);
+  lift.arm.duration = PhaseDuration(context, 3, 0.7);
   lift.carrying = true;
   lift.carry_distance_m = carry;
-  lift.position_tolerance_m = 0.03;
   lift.timeout = 3.0;
   script.phases.push_back(lift);
 
   PhaseSpec hold;
   hold.label = Phase::kPickHold;
-  hold.hold = PhaseDuration(context, 4, 0.6);
+  hold.hold = PhaseDuration(context, 4, 0.5);
   hold.carrying = true;
   hold.carry_distance_m = carry;
-  hold.position_tolerance_m = 0.03;
   hold.timeout = 3.0;
   script.phases.push_back(hold);
 
@@ -37,12 +35,11 @@ ActionScript MakePickAction(const ActionContext& context) {
   back.arm.mode = ArmGoal::Mode::kAbsolute;
   back.arm.pose = ReadyPose(context);
   back.arm.pose.translation() += Eigen::Vector3d(0.04, 0.0, 0.06) + context.plan.waypoint_jitter[3];
-  back.arm.pose.linear() = GraspPose(context).linear();
-  back.arm.duration = PhaseDuration(context, 5, 1.1);
+  back.arm.pose.linear() = context.X_WT_grasp.linear();
+  back.arm.duration = PhaseDuration(context, 5, 0.9);
   back.carrying = true;
   back.carry_distance_m = carry;
-  back.position_tolerance_m = 0.03;
-  back.timeout = 3.5;
+  back.timeout = 2.8;
   script.phases.push_back(back);
   return script;
 }

@@ -9,20 +9,19 @@ ActionScript MakePlaceAction(const ActionContext& context) {
   ActionScript script;
   script.action = ActionKind::kPlace;
   script.grasp = context.plan.grasp;
-  script.phases.push_back(PreshapePhase(context, HandConfiguration::kOpen));
+  script.phases.push_back(PreshapePhase(context, context.grasp_preshape));
   AppendReachAndGrasp(context, &script);
   const double carry = CarryDistance(context);
-  const Eigen::Isometry3d X_WG = GraspPose(context);
+  const Eigen::Isometry3d X_WG = context.X_WT_grasp;
   const double lift_height = 0.08;
 
   PhaseSpec lift;
   lift.label = Phase::kLift;
   lift.arm.mode = ArmGoal::Mode::kRelative;
   lift.arm.pose.translation() = Eigen::Vector3d(0.0, 0.0, lift_height);
-  lift.arm.duration = PhaseDuration(context, 3, 0.6);
+  lift.arm.duration = PhaseDuration(context, 3, 0.45);
   lift.carrying = true;
   lift.carry_distance_m = carry;
-  lift.position_tolerance_m = 0.03;
   lift.timeout = 3.0;
   script.phases.push_back(lift);
 
@@ -37,10 +36,9 @@ ActionScript MakePlaceAction(const ActionContext& context) {
   transport.label = Phase::kTransport;
   transport.arm.mode = ArmGoal::Mode::kAbsolute;
   transport.arm.pose = PoseAt(p_place + Eigen::Vector3d(0.0, 0.0, lift_height), X_WG.linear());
-  transport.arm.duration = PhaseDuration(context, 4, 0.9);
+  transport.arm.duration = PhaseDuration(context, 4, 0.7);
   transport.carrying = true;
   transport.carry_distance_m = carry;
-  transport.position_tolerance_m = 0.03;
   transport.timeout = 3.0;
   script.phases.push_back(transport);
 
@@ -48,10 +46,9 @@ ActionScript MakePlaceAction(const ActionContext& context) {
   lower.label = Phase::kLower;
   lower.arm.mode = ArmGoal::Mode::kAbsolute;
   lower.arm.pose = PoseAt(p_place + Eigen::Vector3d(0.0, 0.0, 0.005), X_WG.linear());
-  lower.arm.duration = PhaseDuration(context, 5, 0.7);
+  lower.arm.duration = PhaseDuration(context, 5, 0.5);
   lower.carrying = true;
   lower.carry_distance_m = carry;
-  lower.position_tolerance_m = 0.03;
   lower.timeout = 3.0;
   script.phases.push_back(lower);
 
@@ -60,10 +57,10 @@ ActionScript MakePlaceAction(const ActionContext& context) {
   release.label = Phase::kRelease;
   release.arm.mode = ArmGoal::Mode::kRelative;
   release.arm.pose.translation() = Eigen::Vector3d(0.0, 0.0, 0.025);
-  release.arm.duration = PhaseDuration(context, 6, 0.5);
+  release.arm.duration = PhaseDuration(context, 6, 0.4);
   release.hand.keep = false;
   release.hand.target = SynergyFor(HandConfiguration::kOpen);
-  release.hand.duration = PhaseDuration(context, 6, 0.5);
+  release.hand.duration = PhaseDuration(context, 6, 0.4);
   release.exit = ExitCondition::kReleased;
   release.hold = 0.1;
   release.timeout = 2.5;
@@ -73,9 +70,8 @@ ActionScript MakePlaceAction(const ActionContext& context) {
   retract.label = Phase::kPlaceRetract;
   retract.arm.mode = ArmGoal::Mode::kAbsolute;
   retract.arm.pose = ReadyPose(context);
-  retract.arm.duration = PhaseDuration(context, 7, 0.9);
+  retract.arm.duration = PhaseDuration(context, 7, 0.7);
   retract.arm.arc_height_m = 0.04;
-  retract.position_tolerance_m = 0.03;
   retract.timeout = 3.0;
   script.phases.push_back(retract);
   return script;

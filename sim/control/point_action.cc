@@ -3,36 +3,32 @@
 namespace nicobench::sim {
 
 // point: preshape, move-to-point, point-hold, point-retract.
-// The hand in the point configuration stops 12..16 cm short of the object and above it,
-// fingers along the line towards the object, holds, and returns.
+// The hand in the point configuration stops 12..16 cm from the object, above it and to
+// its right, holds, and returns.
 ActionScript MakePointAction(const ActionContext& context) {
   ActionScript script;
   script.action = ActionKind::kPoint;
   script.grasp = GraspKind::kPoint;
-  script.phases.push_back(PreshapePhase(context, HandConfiguration::kPoint));
+  script.phases.push_back(PreshapePhase(context, SynergyFor(HandConfiguration::kPoint)));
 
+  // The hand stops above and to the right of the object, 12..16 cm from it.
   const Eigen::Vector3d p_WO = context.X_WO.translation();
-  const Eigen::Vector3d reach = ReachDirection(context, p_WO);
-  const double back = 0.12 + 0.04 * context.plan.extra;
-  const Eigen::Vector3d p_point = p_WO - back * reach + Eigen::Vector3d(0.0, 0.0, 0.10);
-  const Eigen::Vector3d fingers = (p_WO - p_point).normalized();
-  // Palm facing down as far as the pointing direction allows.
-  const Eigen::Matrix3d R = PalmRotation(-Eigen::Vector3d::UnitZ() + 0.5 * reach, fingers);
+  const double back = 0.08 + 0.04 * context.plan.extra;
+  const Eigen::Vector3d p_point = p_WO + Eigen::Vector3d(-0.03, -back, 0.08);
+  const Eigen::Matrix3d R = TiltedPalm(35.0);
 
   PhaseSpec approach;
   approach.label = Phase::kMoveToPoint;
   approach.arm.mode = ArmGoal::Mode::kAbsolute;
   approach.arm.pose = PoseAt(p_point + context.plan.waypoint_jitter[1], R);
   approach.arm.duration = PhaseDuration(context, 1, 1.3);
-  approach.position_tolerance_m = 0.02;
-  approach.timeout = 4.0;
+  approach.timeout = 3.0;
   script.phases.push_back(approach);
 
   PhaseSpec hold;
   hold.label = Phase::kPointHold;
   hold.hold = PhaseDuration(context, 2, 1.5);
-  hold.position_tolerance_m = 0.03;
-  hold.timeout = 4.0;
+  hold.timeout = 3.0;
   script.phases.push_back(hold);
 
   PhaseSpec retract;
@@ -40,8 +36,7 @@ ActionScript MakePointAction(const ActionContext& context) {
   retract.arm.mode = ArmGoal::Mode::kAbsolute;
   retract.arm.pose = ReadyPose(context);
   retract.arm.duration = PhaseDuration(context, 3, 1.3);
-  retract.position_tolerance_m = 0.03;
-  retract.timeout = 3.5;
+  retract.timeout = 2.8;
   script.phases.push_back(retract);
   return script;
 }

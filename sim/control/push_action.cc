@@ -12,12 +12,12 @@ ActionScript MakePushAction(const ActionContext& context) {
   ActionScript script;
   script.action = ActionKind::kPush;
   script.grasp = GraspKind::kPush;
-  script.phases.push_back(PreshapePhase(context, HandConfiguration::kPush));
+  script.phases.push_back(PreshapePhase(context, SynergyFor(HandConfiguration::kPush)));
 
   const ObjectSpec& object = *context.object;
   const Eigen::Vector3d p_WO = context.X_WO.translation();
   const Eigen::Vector3d push_dir = Eigen::Vector3d::UnitY();
-  const Eigen::Matrix3d R = PalmRotation(push_dir, ReachDirection(context, p_WO));
+  const Eigen::Matrix3d R = TiltedPalm(0.0);  // palm facing +y_W: the push direction
   // Palm centre level with the object's centre, but never lower than 2.5 cm over the table.
   const double z = std::max(p_WO.z(), context.table_top_z + 0.025);
   const double standoff = object.bounding_radius_m + 0.05;
@@ -29,10 +29,13 @@ ActionScript MakePushAction(const ActionContext& context) {
   approach.arm.pose = PoseAt(
       p_start + context.plan.waypoint_jitter[1].cwiseProduct(Eigen::Vector3d(0.5, 0.5, 0.3)), R);
   approach.arm.duration = PhaseDuration(context, 1, 1.3);
-  approach.arm.arc_height_m = 0.06;
-  approach.position_tolerance_m = 0.015;
+  // Over the start from above, so the hand never sweeps through the object.
+  approach.arm.has_via = true;
+  approach.arm.via = approach.arm.pose;
+  approach.arm.via.translation().z() += 0.07;
+  approach.arm.via_fraction = 0.7;
   approach.hold = 0.05;
-  approach.timeout = 4.0;
+  approach.timeout = 3.0;
   script.phases.push_back(approach);
 
   // Slowly in until the hand touches the object (the goal lies past its centre, so the
@@ -52,7 +55,6 @@ ActionScript MakePushAction(const ActionContext& context) {
   push.arm.mode = ArmGoal::Mode::kRelative;
   push.arm.pose.translation() = (0.05 + 0.03 * context.plan.extra) * push_dir;
   push.arm.duration = PhaseDuration(context, 3, 1.0);
-  push.position_tolerance_m = 0.03;
   push.timeout = 3.0;
   script.phases.push_back(push);
 
@@ -62,8 +64,7 @@ ActionScript MakePushAction(const ActionContext& context) {
   retract.arm.pose = ReadyPose(context);
   retract.arm.duration = PhaseDuration(context, 4, 1.2);
   retract.arm.arc_height_m = 0.05;
-  retract.position_tolerance_m = 0.03;
-  retract.timeout = 3.5;
+  retract.timeout = 2.8;
   script.phases.push_back(retract);
   return script;
 }

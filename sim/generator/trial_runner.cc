@@ -20,6 +20,7 @@ IkOptions PathIkOptions(const TrialRunnerOptions& options) {
   IkOptions ik;
   ik.tcp = Tcp::kPalm;
   ik.orientation_weight = options.ik_orientation_weight;
+  ik.free_rotation_about_z = true;
   // Warm-started from the last frame's solution: a few iterations, no restarts.
   ik.max_iterations = 12;
   ik.restarts = 0;
@@ -30,6 +31,7 @@ IkOptions WaypointIkOptions(const TrialRunnerOptions& options) {
   IkOptions ik;
   ik.tcp = Tcp::kPalm;
   ik.orientation_weight = options.ik_orientation_weight;
+  ik.free_rotation_about_z = true;
   ik.max_iterations = 60;
   ik.restarts = 4;
   return ik;
@@ -47,34 +49,17 @@ TableRegion RegionFromWorld() {
 
 }  // namespace
 
-Eigen::Vector3d MouthPosition() { return Eigen::Vector3d(0.16, -0.02, 0.80); }
+Eigen::Vector3d MouthPosition() { return Eigen::Vector3d(0.30, -0.06, 0.80); }
 
 ArmVector HomePosture(const RobotModel& model) {
-  const PlacementRegion& r = ObjectRegion();
-  const Eigen::Vector3d p_home(r.x_min - 0.04, 0.5 * (r.y_min + r.y_max) - 0.02,
-                               Table().top_height_m + 0.14);
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = p_home;
-  Eigen::Matrix3d R;
-  // Palm down, fingers forward: x_T = +x_W, z_T = -z_W, y_T = z x x.
-  R.col(0) = Eigen::Vector3d::UnitX();
-  R.col(2) = -Eigen::Vector3d::UnitZ();
-  R.col(1) = R.col(2).cross(R.col(0));
-  X.linear() = R;
-  IkOptions ik;
-  ik.tcp = Tcp::kPalm;
-  ik.orientation_weight = 0.3;
-  ik.max_iterations = 200;
-  ik.restarts = 12;
-  const ArmVector q_mid = 0.5 * (model.arm_lower() + model.arm_upper());
-  IkResult result = SolveIk(model, X, q_mid, ik);
-  if (!result.converged) {
-    // Position first: any orientation the arm can reach there.
-    ik.orientation_weight = 0.0;
-    result = SolveIk(model, X, q_mid, ik);
-  }
-  NB_DEMAND(result.converged);
-  return result.q;
+  // Upper arm 30 deg forward, elbow bent 50 deg, wrist tilted 25 deg: the hand rests
+  // over the near half of the table, palm facing left.
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  ArmVector q;
+  q << 0.0, 30.0 * kDeg, 0.0, -50.0 * kDeg, 0.0, 25.0 * kDeg;
+  NB_DEMAND((q.array() >= model.arm_lower().array()).all() &&
+            (q.array() <= model.arm_upper().array()).all());
+  return q;
 }
 
 TrialRunner::TrialRunner(const RobotModel& model, const TrialRunnerOptions& options)
@@ -89,6 +74,29 @@ TrialRunner::TrialRunner(const RobotModel& model, const TrialRunnerOptions& opti
 }
 
 TrialRunner::~TrialRunner() = default;
+
+bool TrialRunner::PlanGrasp(ActionContext* context) const {
+  // Tilts tried in order (the first reachable wins): a grasp from the right and above.
+  constexpr std::array<double, 5> kTilts = {60.0, 45.0, 75.0, 30.0, 90.0};
+  IkOptions ik = WaypointIkOptions(options_);
+  context->grasp_preshape = GraspPreshape(context->plan.grasp);
+  context->grasp_closed = SynergyFor(HandConfigurationFor(context->plan.grasp));
+  for (double tilt : kTilts) {
+    const Eigen::Isometry3d X_grasp = GraspPoseAtTilt(*context, tilt);
+    const IkResult grasp = SolveIk(model_, X_grasp, q_home_, ik);
+    if (!grasp.converged) continue;
+    const Eigen::Isometry3d X_pre = PregraspPose(X_grasp);
+    Eigen::Isometry3d X_lift = X_grasp;
+    X_lift.translation().z() += 0.10;
+    const IkResult pre = SolveIk(model_, X_pre, grasp.q, ik);
+    const IkResult lift = SolveIk(model_, X_lift, grasp.q, ik);
+    if (!pre.converged || !lift.converged) continue;
+    context->X_WT_grasp = X_grasp;
+    context->X_WT_pregrasp = X_pre;
+    return true;
+  }
+  return false;
+}
 
 AttemptOutcome TrialRunner::RunAttempt(const TrialPlan& plan, TrialResult* result) {
   result->frames.clear();
@@ -117,6 +125,14 @@ AttemptOutcome TrialRunner::RunAttempt(const TrialPlan& plan, TrialResult* resul
   const int shoulder = model_.joints()[model_.arm_joints()[0]].child_link;
   context.p_W_shoulder = world.LinkPose(shoulder).translation();
   context.p_W_mouth = MouthPosition();
+  if (plan.action == ActionKind::kPick || plan.action == ActionKind::kEat ||
+      plan.action == ActionKind::kPlace) {
+    if (!PlanGrasp(&context)) {
+      outcome.failure = FailureCause::kTargetUnreachable;
+      outcome.reason = "move-to-grasp: no reachable grasp at any palm tilt";
+      return outcome;
+    }
+  }
   ActionScript script = MakeAction(context);
 
   // Every absolute waypoint must be reachable (chained warm starts, as executed).
@@ -125,6 +141,10 @@ AttemptOutcome TrialRunner::RunAttempt(const TrialPlan& plan, TrialResult* resul
     const IkOptions ik = WaypointIkOptions(options_);
     for (const PhaseSpec& spec : script.phases) {
       if (spec.arm.mode != ArmGoal::Mode::kAbsolute) continue;
+      if (spec.arm.has_via) {
+        const IkResult via = SolveIk(model_, spec.arm.via, q, ik);
+        if (WithinPathTolerance(via, options_)) q = via.q;
+      }
       const IkResult r = SolveIk(model_, spec.arm.pose, q, ik);
       if (!WithinPathTolerance(r, options_)) {
         outcome.failure = FailureCause::kTargetUnreachable;

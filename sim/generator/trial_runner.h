@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "sim/control/action.h"
+#include "sim/control/action_context.h"
 #include "sim/control/trial_plan.h"
 #include "sim/logger/frame_logger.h"
 #include "sim/model/robot_model.h"
@@ -78,6 +79,10 @@ class TrialRunner {
   // The arm's home posture (frame 0 of every trial) and the hand's start synergy.
   const ArmVector& home_posture() const { return q_home_; }
   const TableRegion& region() const { return region_; }
+
+  // Chooses the grasp of context->plan (palm tilt with reachable pre-grasp, grasp and
+  // lift poses) and fills the context's grasp fields. False when none is reachable.
+  bool PlanGrasp(ActionContext* context) const;
   World& world() { return *world_; }
 
  private:
@@ -90,8 +95,8 @@ class TrialRunner {
   int steps_per_frame_ = 4;
 };
 
-// The home posture: the palm above the near edge of the object region, palm down.
-// Deterministic (IK from fixed seeds). @throws InternalError if no posture is found.
+// The home posture of frame 0: q = (0, 30, 0, -50, 0, 25) deg, the palm over the table
+// facing left.
 ArmVector HomePosture(const RobotModel& model);
 
 // The palm target in front of the mouth used by Eat (W, metres).

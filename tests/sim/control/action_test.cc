@@ -46,7 +46,11 @@ ActionContext TestContext(const TrialPlan& plan, const ObjectSpec& object) {
   context.X_WT_home.translation() = Eigen::Vector3d(0.16, -0.15, 0.68);
   context.X_WT_home.linear() = PalmRotation(-Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX());
   context.p_W_shoulder = Eigen::Vector3d(0.027, -0.05, 0.749);
-  context.p_W_mouth = Eigen::Vector3d(0.16, -0.02, 0.80);
+  context.p_W_mouth = Eigen::Vector3d(0.30, -0.06, 0.80);
+  context.X_WT_grasp = GraspPoseAtTilt(context, 60.0);
+  context.X_WT_pregrasp = PregraspPose(context.X_WT_grasp);
+  context.grasp_preshape = GraspPreshape(plan.grasp);
+  context.grasp_closed = SynergyFor(HandConfigurationFor(plan.grasp));
   return context;
 }
 

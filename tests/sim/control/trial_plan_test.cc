@@ -56,10 +56,13 @@ TEST(TrialPlanTest, ObjectsAllowingOneGraspAlwaysGetIt) {
   for (std::int64_t t = 0; t < 700; ++t) {
     TrialPlan plan;
     AssignTrial(5, t, objects, plan);
-    if (plan.object == 2 && plan.action <= ActionKind::kPlace)
+    const bool grasping = plan.action <= ActionKind::kPlace;
+    if (grasping && plan.object == 2) {
       EXPECT_EQ(plan.grasp, GraspKind::kPower);
-    if (plan.object == 9 && plan.action <= ActionKind::kPlace)
+    }
+    if (grasping && plan.object == 9) {
       EXPECT_EQ(plan.grasp, GraspKind::kPrecision);
+    }
   }
 }
 

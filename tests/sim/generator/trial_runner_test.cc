@@ -1,0 +1,106 @@
+// Trials in the real ODE World: every action runs its phase sequence in order and ends in
+// its final phase; one trial per object generates end to end; the logged rows carry the
+// trial's labels.
+#include "sim/generator/trial_runner.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "datasets/schema.h"
+#include "sim/world/objects.h"
+
+namespace nicobench::sim {
+namespace {
+
+// The distinct phases of a trial, in order of appearance.
+std::vector<Phase> PhaseRuns(const std::vector<std::int32_t>& phases) {
+  std::vector<Phase> runs;
+  for (std::int32_t p : phases) {
+    if (runs.empty() || static_cast<int>(runs.back()) != p) runs.push_back(static_cast<Phase>(p));
+  }
+  return runs;
+}
+
+void ExpectConsistentTrial(const TrialResult& result) {
+  const std::string where = "trial " + std::to_string(result.plan.trial) + " (" +
+                            std::string(ActionName(result.plan.action)) + ", " +
+                            AllObjects()[result.plan.object].name + ")";
+  ASSERT_GT(result.length(), 0) << where;
+  ASSERT_EQ(result.frames.size(), static_cast<std::size_t>(result.length() * kColumnCount));
+  EXPECT_EQ(PhaseRuns(result.phases), PhaseSequence(result.plan.action)) << where;
+  for (std::int64_t f = 0; f < result.length(); ++f) {
+    const float* row = &result.frames[static_cast<std::size_t>(f * kColumnCount)];
+    ASSERT_EQ(row[col::kTrial], static_cast<float>(result.plan.trial));
+    ASSERT_EQ(row[col::kFrame], static_cast<float>(f));
+    ASSERT_FLOAT_EQ(row[col::kTime], static_cast<float>(f / 60.0));
+    ASSERT_EQ(row[col::kAction], static_cast<float>(result.plan.action));
+    ASSERT_EQ(row[col::kGrasp], static_cast<float>(result.plan.grasp));
+    ASSERT_EQ(row[col::kPhase], static_cast<float>(result.phases[f]));
+    for (int c = 0; c < kColumnCount; ++c) ASSERT_TRUE(std::isfinite(row[c])) << where << " " << c;
+  }
+}
+
+TEST(TrialRunnerTest, EveryActionRunsItsSequenceOnSeveralSeeds) {
+  TrialRunner runner(DefaultRobotModel(), TrialRunnerOptions{});
+  for (std::uint64_t seed : {1ull, 2ull, 3ull}) {
+    for (std::int64_t trial = 0; trial < kActionCount; ++trial) {
+      const TrialResult result = runner.Run(seed, trial);
+      EXPECT_EQ(static_cast<int>(result.plan.action), trial);
+      ExpectConsistentTrial(result);
+      // Frame 0 is the first frame of preshape.
+      EXPECT_EQ(result.phases.front(), static_cast<int>(Phase::kPreshape));
+    }
+  }
+}
+
+TEST(TrialRunnerTest, OneTrialPerObjectEndToEnd) {
+  TrialRunner runner(DefaultRobotModel(), TrialRunnerOptions{});
+  const std::uint64_t seed = 11;
+  std::set<int> done;
+  for (std::int64_t trial = 0; done.size() < AllObjects().size() && trial < 400; ++trial) {
+    TrialPlan plan;
+    AssignTrial(seed, trial, AllObjects(), plan);
+    if (done.count(plan.object)) continue;
+    const TrialResult result = runner.Run(seed, trial);
+    EXPECT_EQ(result.plan.object, plan.object);
+    ExpectConsistentTrial(result);
+    const float size = result.frames[col::kObjectSize];
+    EXPECT_FLOAT_EQ(size, static_cast<float>(AllObjects()[plan.object].bounding_radius_m));
+    done.insert(plan.object);
+  }
+  EXPECT_EQ(done.size(), AllObjects().size());
+}
+
+TEST(TrialRunnerTest, SameTrialTwiceGivesIdenticalBytes) {
+  TrialRunner a(DefaultRobotModel(), TrialRunnerOptions{});
+  const TrialResult first = a.Run(5, 2);
+  const TrialResult other = a.Run(5, 3);  // something else in between
+  const TrialResult again = a.Run(5, 2);
+  ASSERT_EQ(first.frames.size(), again.frames.size());
+  EXPECT_EQ(0, std::memcmp(first.frames.data(), again.frames.data(), first.frames.size() * 4));
+  EXPECT_EQ(first.phases, again.phases);
+  EXPECT_NE(first.frames.size(), 0u);
+  EXPECT_GT(other.length(), 0);
+}
+
+TEST(TrialRunnerTest, GraspingActionsCarryTheObject) {
+  TrialRunner runner(DefaultRobotModel(), TrialRunnerOptions{});
+  for (std::int64_t trial : {0, 7, 14}) {  // picks
+    const TrialResult result = runner.Run(21, trial);
+    ASSERT_EQ(result.plan.action, ActionKind::kPick);
+    // During pick-hold the object is above its resting height and touches the hand.
+    const double rest_z = result.frames[col::kObjPos + 2];  // frame 0: resting on the table
+    bool lifted = false;
+    for (std::int64_t f = 0; f < result.length(); ++f) {
+      if (result.phases[f] != static_cast<int>(Phase::kPickHold)) continue;
+      const float* row = &result.frames[static_cast<std::size_t>(f * kColumnCount)];
+      EXPECT_EQ(row[col::kObjectContact], 1.0f);
+      lifted = lifted || row[col::kObjPos + 2] > rest_z + 0.05;
+    }
+    EXPECT_TRUE(lifted) << "trial " << trial;
+  }
+}
+
+}  // namespace
+}  // namespace nicobench::sim
