@@ -1,3 +1,4 @@
 # Google Benchmark binaries, one per hot kernel family; each also runs as a ctest smoke
 # test (see nicobench_add_benchmark in cmake/NicobenchHelpers.cmake).
 nicobench_add_benchmark(random_benchmark SOURCES random_benchmark.cc LIBS nicobench::core)
+nicobench_add_benchmark(generator_benchmark SOURCES generator_benchmark.cc LIBS nicobench::sim)
