@@ -78,7 +78,10 @@ void PlaceGeom(dGeomID geom, dBodyID body, const Eigen::Isometry3d& X) {
   }
 }
 
-enum class GeomKind { kRobot, kTable, kFloor, kObject };
+// The table is two geoms: a box the robot collides with, and its top plane (infinite)
+// that objects rest on, because ODE's cylinder-box collider lets upright cylinders
+// topple on a box while cylinder-plane contacts are stable.
+enum class GeomKind { kRobot, kTable, kTablePlane, kFloor, kObject };
 
 struct GeomTag {
   GeomKind kind = GeomKind::kRobot;
@@ -95,6 +98,13 @@ constexpr double kStopMarginRad = 0.05;
 const PlacementRegion& ObjectRegion() {
   static const PlacementRegion region{0.18, 0.38, -0.32, 0.02};
   return region;
+}
+
+ArmVector HomeConfiguration() {
+  constexpr double kDeg = M_PI / 180.0;
+  ArmVector q;
+  q << 0, 20 * kDeg, 0, -95 * kDeg, 0, 25 * kDeg;
+  return q;
 }
 
 struct World::Impl {
@@ -160,7 +170,7 @@ struct World::Impl {
       contacts.num_contacts += n;
       if (attachment != nullptr) return;  // the attachment holds the object
     }
-    if (with_object && (t1->kind == GeomKind::kTable || t2->kind == GeomKind::kTable)) {
+    if (with_object && (t1->kind == GeomKind::kTablePlane || t2->kind == GeomKind::kTablePlane)) {
       object_on_table = true;
     }
     const double mu = std::min(t1->friction, t2->friction);
@@ -368,8 +378,9 @@ World::World(const RobotModel& model, const WorldOptions& options)
       d.p_LCm[l] = link.inertial.p_LCm;
       // Armature: reflected rotor inertia added to every link, which keeps the gram-scale
       // finger links well conditioned in QuickStep.
-      const Eigen::Matrix3d I =
-          link.inertial.I_Cm + options.armature_inertia * Eigen::Matrix3d::Identity();
+      const double armature = link.colour == ColourGroup::kHand ? options.hand_armature_inertia
+                                                                : options.armature_inertia;
+      const Eigen::Matrix3d I = link.inertial.I_Cm + armature * Eigen::Matrix3d::Identity();
       dMass mass;
       dMassSetParameters(&mass, link.inertial.mass_kg, 0, 0, 0, I(0, 0), I(1, 1), I(2, 2), I(0, 1),
                          I(0, 2), I(1, 2));
@@ -427,6 +438,9 @@ World::World(const RobotModel& model, const WorldOptions& options)
   dGeomSetPosition(table_geom, table.centre_W.x(), table.centre_W.y(), table.centre_W.z());
   d.tags.push_back(GeomTag{GeomKind::kTable, -1, -1, table.friction});
   dGeomSetData(table_geom, &d.tags.back());
+  dGeomID table_top = dCreatePlane(d.env_space, 0, 0, 1, table.top_height_m);
+  d.tags.push_back(GeomTag{GeomKind::kTablePlane, -1, -1, table.friction});
+  dGeomSetData(table_top, &d.tags.back());
   dGeomID floor = dCreatePlane(d.env_space, 0, 0, 1, 0);
   d.tags.push_back(GeomTag{GeomKind::kFloor, -1, -1, 0.8});
   dGeomSetData(floor, &d.tags.back());
@@ -515,7 +529,8 @@ const ObjectSpec* World::object_spec() const { return impl_->object; }
 void World::SetArmTargets(const ArmVector& q, const ArmVector& dq_ff) {
   const RobotModel& model = impl_->model;
   impl_->arm_target = q.cwiseMax(model.arm_lower()).cwiseMin(model.arm_upper());
-  impl_->arm_ff = dq_ff;
+  // No feed-forward into a limit: a clamped target does not move.
+  impl_->arm_ff = (impl_->arm_target.array() == q.array()).select(dq_ff, 0.0);
 }
 
 void World::SetFingerTargets(const FingerVector& q) {

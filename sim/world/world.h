@@ -5,7 +5,9 @@
 //    the right shoulder (r_shoulder_z) sits at (0.027, -0.050, 0.749). At q = 0 the arm
 //    hangs straight down beside the torso.
 //  - Table: TableSpec (sim/world/objects.h), top surface at z = Table().top_height_m;
-//    a floor plane at z = 0 catches dropped objects.
+//    for objects the table top is the infinite plane z = top_height_m (ODE's cylinder-box
+//    contacts let upright cylinders topple; cylinder-plane contacts are stable), for the
+//    robot it is the box. A floor plane at z = 0 remains.
 //  - Objects: placed in ObjectRegion() on the table top, every point of which is
 //    reachable by the palm with a top or a side grasp (tested).
 //
@@ -61,6 +63,11 @@ struct PlacementRegion {
 };
 const PlacementRegion& ObjectRegion();
 
+// A rest pose of the arm above the table and clear of the object region: palm about
+// 0.21 m above the table top at (0.29, -0.14), palm facing left, hand open-ready.
+// (0, 20, 0, -95, 0, 25) degrees.
+ArmVector HomeConfiguration();
+
 struct WorldOptions {
   double step_size_s = 1.0 / 120.0;  // must divide 1/60 s into an integer number of steps
   int quickstep_iterations = 20;
@@ -83,7 +90,8 @@ struct WorldOptions {
   // Added to the diagonal of every link's inertia (kg m^2), like a servo's reflected
   // rotor inertia ("armature"): the finger links' own inertias (~1e-7) are so small that
   // QuickStep diverges without it at larger steps.
-  double armature_inertia = 2e-4;
+  double armature_inertia = 1e-3;       // arm links
+  double hand_armature_inertia = 2e-4;  // palm and finger links (lighter: they must yield)
   // Contact-triggered attachment (see the file comment).
   bool grasp_assist = true;
   double grasp_engage_closure_deg = 10.0;
@@ -136,7 +144,7 @@ class World {
   const ObjectSpec* object_spec() const;
 
   // Joint-space targets (rad; clamped into the limits) and optional feed-forward
-  // velocities (rad/s).
+  // velocities (rad/s; dropped for a joint whose target was clamped).
   void SetArmTargets(const ArmVector& q, const ArmVector& dq_ff = ArmVector::Zero());
   void SetFingerTargets(const FingerVector& q);
   const ArmVector& arm_targets() const;

@@ -1,4 +1,7 @@
 # Tests of sim/ (nicobench_add_test).
+add_subdirectory(model)
+add_subdirectory(control)
+add_subdirectory(world)
 # Issue 4 (actions engineer): actions, logger, generator.
 include(control/actions.cmake)
 add_subdirectory(logger)
