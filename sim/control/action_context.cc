@@ -82,7 +82,7 @@ Eigen::Isometry3d PregraspPose(const Eigen::Isometry3d& X_WT_grasp) {
 
 Eigen::Isometry3d ReadyPose(const ActionContext& context) {
   Eigen::Isometry3d X = context.X_WT_home;
-  X.translation() += Eigen::Vector3d(-0.04, 0.0, 0.03) + context.plan.waypoint_jitter[0];
+  X.translation() += Eigen::Vector3d(0.02, 0.0, -0.04) + context.plan.waypoint_jitter[0];
   return X;
 }
 

@@ -131,6 +131,20 @@ std::string GenerationStats::ToJson() const {
   return j.dump();
 }
 
+std::string GenerationStats::FileJson() const {
+  nlohmann::ordered_json j;
+  j["trials"] = trials;
+  j["frames"] = frames;
+  nlohmann::ordered_json r = nlohmann::ordered_json::object();
+  for (int c = 1; c < kFailureCauseCount; ++c) {
+    r[std::string(FailureCauseName(static_cast<FailureCause>(c)))] = retries[c];
+  }
+  j["retries"] = r;
+  j["retries_total"] = total_retries();
+  j["wall_seconds"] = wall_seconds;
+  return j.dump();
+}
+
 std::pair<std::int64_t, std::int64_t> ShardRange(std::int64_t trials, const ShardSpec& shard) {
   NB_THROW_UNLESS(
       shard.count >= 1 && shard.index >= 0 && shard.index < shard.count,
@@ -292,7 +306,7 @@ GenerationStats GenerateDataset(const RobotModel& model, const GenerateOptions& 
         writer.AppendTrial(record, std::span<const float>(result.frames),
                            std::span<const std::int32_t>(result.phases));
       });
-  writer.Finish(stats.ToJson());
+  writer.Finish(stats.FileJson());
   return stats;
 }
 

@@ -48,6 +48,9 @@ struct GenerationStats {
   // {"trials":..,"frames":..,"mean_frames_per_trial":..,"retries":{"object_dropped":..,..},
   //  "workers":..,"wall_seconds":..,"frames_per_second":..}
   std::string ToJson() const;
+  // The additive part (counts and wall seconds), stored in the file's generation_stats
+  // attribute, which MergeDatasets sums key by key over shards.
+  std::string FileJson() const;
 };
 
 // The trials [begin, end) of shard `shard` of a run of `trials`.

@@ -52,11 +52,7 @@ TableRegion RegionFromWorld() {
 Eigen::Vector3d MouthPosition() { return Eigen::Vector3d(0.30, -0.06, 0.80); }
 
 ArmVector HomePosture(const RobotModel& model) {
-  // Upper arm 30 deg forward, elbow bent 50 deg, wrist tilted 25 deg: the hand rests
-  // over the near half of the table, palm facing left.
-  constexpr double kDeg = std::numbers::pi / 180.0;
-  ArmVector q;
-  q << 0.0, 30.0 * kDeg, 0.0, -50.0 * kDeg, 0.0, 25.0 * kDeg;
+  const ArmVector q = HomeConfiguration();
   NB_DEMAND((q.array() >= model.arm_lower().array()).all() &&
             (q.array() <= model.arm_upper().array()).all());
   return q;

@@ -95,8 +95,8 @@ class TrialRunner {
   int steps_per_frame_ = 4;
 };
 
-// The home posture of frame 0: q = (0, 30, 0, -50, 0, 25) deg, the palm over the table
-// facing left.
+// The home posture of frame 0: the World's HomeConfiguration() (palm ~0.21 m over the
+// table, facing left, clear of the object region).
 ArmVector HomePosture(const RobotModel& model);
 
 // The palm target in front of the mouth used by Eat (W, metres).
