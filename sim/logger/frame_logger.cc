@@ -9,6 +9,7 @@ namespace nicobench::sim {
 namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
+constexpr double kLogRate = 60.0;  // Hz
 
 // q or -q, whichever is nearer `previous` (frame 0: w >= 0).
 Eigen::Quaterniond Continuous(Eigen::Quaterniond q, const Eigen::Quaterniond& previous,
@@ -92,7 +93,8 @@ void FrameLogger::Log(const World& world, const FrameLabels& labels, std::span<f
   row[col::kApertureThumbMiddle] = static_cast<float>((p_thumb - p_middle).norm());
   row[col::kHandSpreadIndexPinky] = static_cast<float>((p_index - p_pinky).norm());
   row[col::kApertureRate] =
-      static_cast<float>(aperture > 1e-9 ? d_ti.dot(v_thumb - v_index) / aperture : 0.0);
+      static_cast<float>(first_frame_ ? 0.0 : (aperture - last_aperture_) * kLogRate);
+  last_aperture_ = aperture;
 
   // Object state.
   const Eigen::Isometry3d X_WO = world.ObjectPose();

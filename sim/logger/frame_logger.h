@@ -7,8 +7,10 @@
 //    World::TcpVelocity, i.e. the rigid-body velocity of the TCP point, not a finite
 //    difference), so they are exact at the frame's instant;
 //  - q_cmd_*: the finger joint targets the synergy controller commands at this frame;
-//  - aperture_rate: the exact time derivative of aperture_thumb_index from the thumb and
-//    index tip velocities, (p_t - p_i) . (v_t - v_i) / |p_t - p_i|;
+//  - aperture_rate: the time derivative of aperture_thumb_index as the backward difference
+//    over one frame, (a[k] - a[k-1]) * 60 (0 on frame 0). The instantaneous rate from the
+//    tip velocities is dominated by contact chatter of the fingers at the physics rate;
+//    the 60 Hz difference is what the logged aperture itself shows;
 //  - quaternions (palm, object) as w x y z, kept on one hemisphere through a trial (each
 //    frame's sign is chosen nearest the previous frame's; frame 0 has w >= 0), so the
 //    columns are continuous;
@@ -49,6 +51,7 @@ class FrameLogger {
 
  private:
   bool first_frame_ = true;
+  double last_aperture_ = 0.0;
   Eigen::Quaterniond last_palm_ = Eigen::Quaterniond::Identity();
   Eigen::Quaterniond last_object_ = Eigen::Quaterniond::Identity();
 };

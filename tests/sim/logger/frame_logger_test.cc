@@ -81,7 +81,7 @@ TEST(FrameLoggerTest, ColumnsMatchTheWorldInTheSchemasUnits) {
                   static_cast<float>(kDeg * world.ObjectVelocity().angular.z()));
 }
 
-TEST(FrameLoggerTest, ApertureRateIsTheDerivativeAndQuaternionsAreContinuous) {
+TEST(FrameLoggerTest, ApertureRateIsTheFrameDerivativeAndQuaternionsAreContinuous) {
   TrialRunner runner(DefaultRobotModel(), TrialRunnerOptions{});
   const TrialResult result = runner.Run(3, 1);  // an eat: the hand closes and opens
   const std::int64_t n = result.length();
@@ -89,15 +89,16 @@ TEST(FrameLoggerTest, ApertureRateIsTheDerivativeAndQuaternionsAreContinuous) {
   auto at = [&](std::int64_t f, int c) {
     return static_cast<double>(result.frames[static_cast<std::size_t>(f * kColumnCount + c)]);
   };
-  double error = 0.0, magnitude = 0.0;
-  for (std::int64_t f = 1; f + 1 < n; ++f) {
+  // Backward differences of the logged (double) aperture, rounded to float like the row.
+  EXPECT_EQ(at(0, col::kApertureRate), 0.0);
+  double magnitude = 0.0;
+  for (std::int64_t f = 1; f < n; ++f) {
     const double numeric =
-        (at(f + 1, col::kApertureThumbIndex) - at(f - 1, col::kApertureThumbIndex)) * 30.0;
-    error += std::abs(numeric - at(f, col::kApertureRate));
+        (at(f, col::kApertureThumbIndex) - at(f - 1, col::kApertureThumbIndex)) * 60.0;
+    ASSERT_NEAR(at(f, col::kApertureRate), numeric, 1e-4) << "frame " << f;
     magnitude += std::abs(numeric);
   }
-  ASSERT_GT(magnitude, 0.0);
-  EXPECT_LT(error, 0.25 * magnitude);  // 60 Hz differences smooth the exact rate
+  EXPECT_GT(magnitude, 0.1);  // the hand did open and close
   for (std::int64_t f = 1; f < n; ++f) {
     for (int q : {col::kPalmQuat, col::kObjQuat}) {
       double dot = 0.0;
