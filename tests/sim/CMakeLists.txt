@@ -1,5 +1,9 @@
 # Tests of sim/ (nicobench_add_test).
-add_subdirectory(render)
 add_subdirectory(model)
 add_subdirectory(control)
 add_subdirectory(world)
+add_subdirectory(render)
+# Issue 4 (actions engineer): actions, logger, generator.
+include(control/actions.cmake)
+add_subdirectory(logger)
+add_subdirectory(generator)

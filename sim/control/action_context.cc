@@ -1,0 +1,157 @@
+#include "sim/control/action_context.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "core/common/check.h"
+#include "sim/control/eat_action.h"
+#include "sim/control/pick_action.h"
+#include "sim/control/place_action.h"
+#include "sim/control/point_action.h"
+#include "sim/control/push_action.h"
+#include "sim/control/tap_action.h"
+#include "sim/control/wave_action.h"
+
+namespace nicobench::sim {
+
+double PhaseDuration(const ActionContext& context, int position, double base_s) {
+  NB_DEMAND(position >= 0 && position < kMaxPhases);
+  return base_s * context.plan.tempo * context.plan.phase_factor[position];
+}
+
+Eigen::Matrix3d PalmRotation(const Eigen::Vector3d& normal_W, const Eigen::Vector3d& fingers_W) {
+  const Eigen::Vector3d z = normal_W.normalized();
+  Eigen::Vector3d x = fingers_W - fingers_W.dot(z) * z;
+  NB_DEMAND(x.norm() > 1e-9);
+  x.normalize();
+  Eigen::Matrix3d R;
+  R.col(0) = x;
+  R.col(1) = z.cross(x);
+  R.col(2) = z;
+  return R;
+}
+
+Eigen::Vector3d ReachDirection(const ActionContext& context, const Eigen::Vector3d& p_W) {
+  Eigen::Vector3d d = p_W - context.p_W_shoulder;
+  d.z() = 0.0;
+  if (d.norm() < 1e-6) return Eigen::Vector3d::UnitX();
+  return d.normalized();
+}
+
+Eigen::Isometry3d PoseAt(const Eigen::Vector3d& p_W, const Eigen::Matrix3d& R_W) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = p_W;
+  X.linear() = R_W;
+  return X;
+}
+
+Eigen::Matrix3d TiltedPalm(double tilt_deg) {
+  Eigen::Matrix3d R0;
+  R0.col(0) = Eigen::Vector3d::UnitX();
+  R0.col(2) = Eigen::Vector3d::UnitY();
+  R0.col(1) = R0.col(2).cross(R0.col(0));
+  return Eigen::AngleAxisd(-tilt_deg * std::numbers::pi / 180.0, Eigen::Vector3d::UnitX()) * R0;
+}
+
+Eigen::Vector3d GraspPointInPalm(const ObjectSpec& object, GraspKind grasp) {
+  // The geometry of the NICO hand model (sim/model): the pinch point of
+  // SynergyFor(kPrecision), and the hollow between palm centre and finger bases.
+  if (grasp == GraspKind::kPrecision) return Eigen::Vector3d(0.043, -0.015, 0.030);
+  return Eigen::Vector3d(0.028, 0.0, 0.5 * object.grasp_width_m + 0.004);
+}
+
+Synergy GraspPreshape(GraspKind grasp) {
+  if (grasp == GraspKind::kPrecision) {
+    const Synergy closed = SynergyFor(HandConfiguration::kPrecision);
+    return Synergy{closed.thumb_rotation, 0.0, 0.0, closed.finger_closure};
+  }
+  return SynergyFor(HandConfiguration::kOpen);
+}
+
+Eigen::Isometry3d GraspPoseAtTilt(const ActionContext& context, double tilt_deg) {
+  const Eigen::Matrix3d R = TiltedPalm(tilt_deg);
+  const Eigen::Vector3d p_TO = GraspPointInPalm(*context.object, context.plan.grasp);
+  return PoseAt(context.X_WO.translation() - R * p_TO, R);
+}
+
+Eigen::Isometry3d PregraspPose(const Eigen::Isometry3d& X_WT_grasp) {
+  Eigen::Isometry3d X = X_WT_grasp;
+  X.translation() -= 0.05 * X_WT_grasp.linear().col(2);
+  return X;
+}
+
+Eigen::Isometry3d ReadyPose(const ActionContext& context) {
+  Eigen::Isometry3d X = context.X_WT_home;
+  X.translation() += Eigen::Vector3d(0.02, 0.0, -0.04) + context.plan.waypoint_jitter[0];
+  return X;
+}
+
+PhaseSpec PreshapePhase(const ActionContext& context, const Synergy& hand) {
+  PhaseSpec phase;
+  phase.label = Phase::kPreshape;
+  phase.arm.mode = ArmGoal::Mode::kAbsolute;
+  phase.arm.pose = ReadyPose(context);
+  phase.arm.duration = PhaseDuration(context, 0, 0.7);
+  phase.hand.keep = false;
+  phase.hand.target = hand;
+  phase.hand.duration = PhaseDuration(context, 0, 0.6);
+  phase.exit = ExitCondition::kMotionDone;
+  phase.timeout = 3.0;
+  return phase;
+}
+
+void AppendReachAndGrasp(const ActionContext& context, ActionScript* script) {
+  // Over the pre-grasp (approach along the palm normal), then in to the grasp.
+  PhaseSpec reach;
+  reach.label = Phase::kMoveToGrasp;
+  reach.arm.mode = ArmGoal::Mode::kAbsolute;
+  reach.arm.pose = context.X_WT_grasp;
+  reach.arm.has_via = true;
+  reach.arm.via = context.X_WT_pregrasp;
+  reach.arm.via.translation() += 0.5 * context.plan.waypoint_jitter[1];
+  reach.arm.via_fraction = 0.6;
+  reach.arm.duration = PhaseDuration(context, 1, 1.2);
+  reach.arm.arc_height_m = 0.03 + 2.0 * std::abs(context.plan.waypoint_jitter[1].z());
+  reach.exit = ExitCondition::kMotionDone;
+  reach.hold = 0.05;
+  reach.timeout = 3.0;
+  script->phases.push_back(reach);
+
+  PhaseSpec closing;
+  closing.label = Phase::kClosing;
+  closing.hand.keep = false;
+  closing.hand.target = context.grasp_closed;
+  closing.hand.duration = PhaseDuration(context, 2, 0.6);
+  closing.exit = ExitCondition::kGraspClosed;
+  closing.hold = 0.15;
+  closing.timeout = 2.0;
+  script->phases.push_back(closing);
+}
+
+double CarryDistance(const ActionContext& context) {
+  return context.object->bounding_radius_m + 0.06;
+}
+
+ActionScript MakeAction(const ActionContext& context) {
+  NB_DEMAND(context.object != nullptr);
+  switch (context.plan.action) {
+    case ActionKind::kPick:
+      return MakePickAction(context);
+    case ActionKind::kEat:
+      return MakeEatAction(context);
+    case ActionKind::kPlace:
+      return MakePlaceAction(context);
+    case ActionKind::kPush:
+      return MakePushAction(context);
+    case ActionKind::kTap:
+      return MakeTapAction(context);
+    case ActionKind::kPoint:
+      return MakePointAction(context);
+    case ActionKind::kWave:
+      return MakeWaveAction(context);
+  }
+  NB_DEMAND(false);
+  return {};
+}
+
+}  // namespace nicobench::sim

@@ -1,0 +1,255 @@
+#include "sim/generator/trial_runner.h"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "core/common/check.h"
+#include "sim/control/action_context.h"
+#include "sim/control/hand_synergy.h"
+#include "sim/control/ik.h"
+#include "sim/model/kinematics.h"
+
+namespace nicobench::sim {
+namespace {
+
+constexpr double kFrameRate = 60.0;
+constexpr double kFramePeriod = 1.0 / kFrameRate;
+
+IkOptions PathIkOptions(const TrialRunnerOptions& options) {
+  IkOptions ik;
+  ik.tcp = Tcp::kPalm;
+  ik.orientation_weight = options.ik_orientation_weight;
+  ik.free_rotation_about_z = true;
+  // Warm-started from the last frame's solution: a few iterations, no restarts.
+  ik.max_iterations = 12;
+  ik.restarts = 0;
+  return ik;
+}
+
+IkOptions WaypointIkOptions(const TrialRunnerOptions& options) {
+  IkOptions ik;
+  ik.tcp = Tcp::kPalm;
+  ik.orientation_weight = options.ik_orientation_weight;
+  ik.free_rotation_about_z = true;
+  ik.max_iterations = 60;
+  ik.restarts = 4;
+  return ik;
+}
+
+bool WithinPathTolerance(const IkResult& ik, const TrialRunnerOptions& options) {
+  return ik.position_error_m <= options.ik_path_tolerance_m &&
+         ik.orientation_error_rad <= options.ik_path_tolerance_rad;
+}
+
+TableRegion RegionFromWorld() {
+  const PlacementRegion& r = ObjectRegion();
+  return TableRegion{r.x_min, r.x_max, r.y_min, r.y_max};
+}
+
+}  // namespace
+
+Eigen::Vector3d MouthPosition() { return Eigen::Vector3d(0.30, -0.06, 0.80); }
+
+ArmVector HomePosture(const RobotModel& model) {
+  const ArmVector q = HomeConfiguration();
+  NB_DEMAND((q.array() >= model.arm_lower().array()).all() &&
+            (q.array() <= model.arm_upper().array()).all());
+  return q;
+}
+
+TrialRunner::TrialRunner(const RobotModel& model, const TrialRunnerOptions& options)
+    : model_(model),
+      options_(options),
+      world_(std::make_unique<World>(model, options.world)),
+      q_home_(HomePosture(model)),
+      region_(RegionFromWorld()) {
+  const double steps = kFramePeriod / world_->step_size();
+  steps_per_frame_ = static_cast<int>(std::lround(steps));
+  NB_DEMAND(steps_per_frame_ >= 1 && std::abs(steps - steps_per_frame_) < 1e-9);
+}
+
+TrialRunner::~TrialRunner() = default;
+
+bool TrialRunner::PlanGrasp(ActionContext* context) const {
+  // Tilts tried in order (the first reachable wins): a grasp from the right and above.
+  constexpr std::array<double, 5> kTilts = {60.0, 45.0, 75.0, 30.0, 90.0};
+  IkOptions ik = WaypointIkOptions(options_);
+  context->grasp_preshape = GraspPreshape(context->plan.grasp);
+  context->grasp_closed = SynergyFor(HandConfigurationFor(context->plan.grasp));
+  for (double tilt : kTilts) {
+    const Eigen::Isometry3d X_grasp = GraspPoseAtTilt(*context, tilt);
+    const IkResult grasp = SolveIk(model_, X_grasp, q_home_, ik);
+    if (!grasp.converged) continue;
+    const Eigen::Isometry3d X_pre = PregraspPose(X_grasp);
+    Eigen::Isometry3d X_lift = X_grasp;
+    X_lift.translation().z() += 0.10;
+    const IkResult pre = SolveIk(model_, X_pre, grasp.q, ik);
+    const IkResult lift = SolveIk(model_, X_lift, grasp.q, ik);
+    if (!pre.converged || !lift.converged) continue;
+    context->X_WT_grasp = X_grasp;
+    context->X_WT_pregrasp = X_pre;
+    return true;
+  }
+  return false;
+}
+
+AttemptOutcome TrialRunner::RunAttempt(const TrialPlan& plan, TrialResult* result) {
+  result->frames.clear();
+  result->phases.clear();
+  AttemptOutcome outcome;
+  const ObjectSpec& object = AllObjects().at(static_cast<std::size_t>(plan.object));
+  World& world = *world_;
+
+  // The scene: home posture, hand open, the object resting at its planned pose.
+  const Synergy hand_open = SynergyFor(HandConfiguration::kOpen);
+  const FingerVector q_open = FingerTargets(hand_open);
+  world.Reset(q_home_, q_open);
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.translation() =
+      Eigen::Vector3d(plan.object_x, plan.object_y, Table().top_height_m + object.rest_height_m);
+  X_WO.linear() = Eigen::AngleAxisd(plan.object_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  world.PlaceObject(object, X_WO);
+  World::SeedOdeRandom(plan.ode_seed);
+
+  ActionContext context;
+  context.plan = plan;
+  context.object = &object;
+  context.X_WO = X_WO;
+  context.X_WT_home = world.TcpPose(Tcp::kPalm);
+  context.table_top_z = Table().top_height_m;
+  const int shoulder = model_.joints()[model_.arm_joints()[0]].child_link;
+  context.p_W_shoulder = world.LinkPose(shoulder).translation();
+  context.p_W_mouth = MouthPosition();
+  if (plan.action == ActionKind::kPick || plan.action == ActionKind::kEat ||
+      plan.action == ActionKind::kPlace) {
+    if (!PlanGrasp(&context)) {
+      outcome.failure = FailureCause::kTargetUnreachable;
+      outcome.reason = "move-to-grasp: no reachable grasp at any palm tilt";
+      return outcome;
+    }
+  }
+  ActionScript script = MakeAction(context);
+
+  // Every absolute waypoint must be reachable (chained warm starts, as executed).
+  {
+    ArmVector q = q_home_;
+    const IkOptions ik = WaypointIkOptions(options_);
+    for (const PhaseSpec& spec : script.phases) {
+      if (spec.arm.mode != ArmGoal::Mode::kAbsolute) continue;
+      if (spec.arm.has_via) {
+        const IkResult via = SolveIk(model_, spec.arm.via, q, ik);
+        if (WithinPathTolerance(via, options_)) q = via.q;
+      }
+      const IkResult r = SolveIk(model_, spec.arm.pose, q, ik);
+      if (!WithinPathTolerance(r, options_)) {
+        outcome.failure = FailureCause::kTargetUnreachable;
+        std::ostringstream reason;
+        reason << PhaseName(spec.label) << ": waypoint unreachable (position error "
+               << r.position_error_m << " m, orientation error " << r.orientation_error_rad
+               << " rad)";
+        outcome.reason = reason.str();
+        return outcome;
+      }
+      q = r.q;
+    }
+  }
+
+  ActionRunner runner(std::move(script), context.X_WT_home, hand_open);
+  logger_.BeginTrial();
+  const IkOptions ik_options = PathIkOptions(options_);
+  ArmVector q_target = q_home_;
+  FingerVector finger_target = q_open;
+  std::vector<float> row(kColumnCount);
+  const int action = static_cast<int>(plan.action);
+  const int grasp = static_cast<int>(plan.grasp);
+
+  for (int frame = 0;; ++frame) {
+    const double t = frame * kFramePeriod;
+    SensedState sensed;
+    sensed.time = t;
+    sensed.X_WT = world.TcpPose(Tcp::kPalm);
+    sensed.p_WO = world.ObjectPose().translation();
+    const HandContacts& contacts = world.HandObjectContacts();
+    sensed.object_contact = contacts.any();
+    sensed.grasp_contact =
+        contacts.touches(HandPart::kThumb) &&
+        (contacts.touches(HandPart::kIndex) || contacts.touches(HandPart::kMiddle) ||
+         contacts.touches(HandPart::kPinky));
+    runner.Update(sensed);
+    if (runner.failure() != FailureCause::kNone) {
+      outcome.failure = runner.failure();
+      outcome.reason = runner.failure_reason();
+      break;
+    }
+    if (runner.finished()) break;
+    if (frame >= options_.max_frames) {
+      outcome.failure = FailureCause::kTimeout;
+      outcome.reason = "trial longer than max_frames";
+      break;
+    }
+
+    FrameLabels labels;
+    labels.trial = plan.trial;
+    labels.frame = frame;
+    labels.time = t;
+    labels.action = action;
+    labels.grasp = grasp;
+    labels.phase = static_cast<int>(runner.phase());
+    logger_.Log(world, labels, row);
+    result->frames.insert(result->frames.end(), row.begin(), row.end());
+    result->phases.push_back(labels.phase);
+
+    // The next frame's targets.
+    const ControlCommand command = runner.CommandAt(t + kFramePeriod);
+    const IkResult ik = SolveIk(model_, command.X_WT, q_target, ik_options);
+    if (!WithinPathTolerance(ik, options_)) {
+      outcome.failure = FailureCause::kTargetUnreachable;
+      std::ostringstream reason;
+      reason << PhaseName(runner.phase()) << ": path point unreachable at frame " << frame
+             << " (position error " << ik.position_error_m << " m)";
+      outcome.reason = reason.str();
+      break;
+    }
+    const FingerVector finger_next = FingerTargets(ClampSynergy(command.hand));
+    const ArmVector dq_ff = (ik.q - q_target) * kFrameRate;
+    for (int s = 1; s <= steps_per_frame_; ++s) {
+      const double w = static_cast<double>(s) / steps_per_frame_;
+      world.SetArmTargets(q_target + w * (ik.q - q_target), dq_ff);
+      world.SetFingerTargets(finger_target + w * (finger_next - finger_target));
+      world.Step();
+    }
+    q_target = ik.q;
+    finger_target = finger_next;
+    if (world.faulted()) {
+      outcome.failure = FailureCause::kPhysicsFault;
+      outcome.reason = world.fault().reason;
+      break;
+    }
+  }
+  outcome.visited = runner.visited();
+  return outcome;
+}
+
+TrialResult TrialRunner::Run(std::uint64_t run_seed, std::int64_t trial) {
+  TrialResult result;
+  std::ostringstream causes;
+  for (int attempt = 0; attempt < options_.max_attempts; ++attempt) {
+    const TrialPlan plan = PlanTrial(run_seed, trial, attempt, AllObjects(), region_);
+    const AttemptOutcome outcome = RunAttempt(plan, &result);
+    if (outcome.failure == FailureCause::kNone) {
+      result.plan = plan;
+      return result;
+    }
+    ++result.failures[static_cast<int>(outcome.failure)];
+    causes << "\n  attempt " << attempt << ": " << FailureCauseName(outcome.failure) << ": "
+           << outcome.reason;
+  }
+  std::ostringstream message;
+  message << "trial " << trial << " ("
+          << ActionName(PlanTrial(run_seed, trial, 0, AllObjects(), region_).action) << ") failed "
+          << options_.max_attempts << " attempts:" << causes.str();
+  throw InternalError(message.str());
+}
+
+}  // namespace nicobench::sim
