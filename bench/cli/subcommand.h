@@ -26,9 +26,6 @@ struct SubcommandEntry {
   int issue;
 };
 
-// Subcommands that are built (bench/cli/<name>_command.cc).
-void AddGenerateCommand(CLI::App& app, CommandContext& context);
-
 // Every subcommand, in the order `nicobench --help` lists them.
 const std::vector<SubcommandEntry>& Subcommands();
 
@@ -36,6 +33,7 @@ const std::vector<SubcommandEntry>& Subcommands();
 void AddCompareCommand(CLI::App& app, CommandContext& context);
 void AddEsnCommand(CLI::App& app, CommandContext& context);
 void AddFeaturesCommand(CLI::App& app, CommandContext& context);
+void AddGenerateCommand(CLI::App& app, CommandContext& context);
 void AddReproduceCommand(CLI::App& app, CommandContext& context);
 void AddSomCommand(CLI::App& app, CommandContext& context);
 
