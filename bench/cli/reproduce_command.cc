@@ -2,13 +2,13 @@
 //                     [--seed S] [--threads T] [--no-reuse] [--no-snapshots]
 // The whole paper end to end (bench/pipeline/reproduce.h); prints a summary at the end.
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <iostream>
 #include <optional>
 
 #include "bench/cli/subcommand.h"
 #include "bench/pipeline/reproduce.h"
+#include "core/common/check.h"
 
 namespace nicobench::cli {
 
@@ -34,7 +34,8 @@ void PrintSummary(const nlohmann::json& r) {
   std::printf("\n%-34s %12s\n", "summary", "value");
   std::printf("%-34s %12.0f\n", "trials", Get(r, P("/dataset/trials")));
   std::printf("%-34s %12.0f\n", "frames", Get(r, P("/dataset/frames")));
-  std::printf("%-34s %12.1f\n", "mean frames per trial", Get(r, P("/dataset/mean_frames_per_trial")));
+  std::printf("%-34s %12.1f\n", "mean frames per trial",
+              Get(r, P("/dataset/mean_frames_per_trial")));
   std::printf("%-34s %12.0f\n", "selected features (arm+hand)", Get(r, P("/features/selected")));
   std::printf("%-34s %12.0f\n", "windows", Get(r, P("/windows/total")));
   for (const char* map : {"arm", "hand"}) {
@@ -48,8 +49,8 @@ void PrintSummary(const nlohmann::json& r) {
   }
   if (r.contains("esn")) {
     for (const auto& run : r["esn"]["runs"]) {
-      const std::string name = run["run"].get<std::string>() + " " + run["context"].get<std::string>() +
-                               " PRA";
+      const std::string name =
+          run["run"].get<std::string>() + " " + run["context"].get<std::string>() + " PRA";
       std::printf("%-34s %11.1f%%\n", name.c_str(), 100 * run["pra"].get<double>());
     }
   }
@@ -63,8 +64,8 @@ void PrintSummary(const nlohmann::json& r) {
 
 void RunReproduceCommand(const ReproduceCliOptions& o) {
   pipeline::ReproduceOptions options;
-  options.config = o.config.empty() ? pipeline::PresetConfig(o.preset)
-                                    : pipeline::LoadReproduceConfig(o.config);
+  options.config =
+      o.config.empty() ? pipeline::PresetConfig(o.preset) : pipeline::LoadReproduceConfig(o.config);
   if (o.trials) {
     NB_THROW_UNLESS(*o.trials >= 7, "--trials: expected >= 7 (one per action), got " << *o.trials);
     options.config.trials = *o.trials;
@@ -82,8 +83,8 @@ void RunReproduceCommand(const ReproduceCliOptions& o) {
 
 void AddReproduceCommand(CLI::App& app, CommandContext& /*context*/) {
   auto o = std::make_shared<ReproduceCliOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "reproduce", "run the whole paper end to end and write results and report");
+  CLI::App* sub = app.add_subcommand("reproduce",
+                                     "run the whole paper end to end and write results and report");
   sub->add_option("--preset", o->preset, "paper (4,200 trials) or small (CI-sized)")
       ->check(CLI::IsMember({"paper", "small"}))
       ->capture_default_str();

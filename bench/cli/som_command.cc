@@ -3,7 +3,6 @@
 // Windows the features selected in DIR/features.json, trains the A-SOM and the H-SOM and
 // writes OUT/som.h5, OUT/som.json and OUT/figures/*.png.
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -35,10 +34,10 @@ struct SomOptions {
 std::pair<int, int> ParseGridSize(const std::string& text, const std::string& option) {
   int rows = 0, cols = 0;
   char x = 0, extra = 0;
-  NB_THROW_UNLESS(std::sscanf(text.c_str(), "%d%c%d%c", &rows, &x, &cols, &extra) == 3 &&
-                      x == 'x' && rows > 0 && cols > 0,
-                  option << ": expected ROWSxCOLS with positive sizes (e.g. 35x35), got '"
-                         << text << "'");
+  NB_THROW_UNLESS(
+      std::sscanf(text.c_str(), "%d%c%d%c", &rows, &x, &cols, &extra) == 3 && x == 'x' &&
+          rows > 0 && cols > 0,
+      option << ": expected ROWSxCOLS with positive sizes (e.g. 35x35), got '" << text << "'");
   return {rows, cols};
 }
 
@@ -59,9 +58,8 @@ void RunSom(const SomOptions& o) {
     if (!item.empty()) options.arm_grid_search.push_back(ParseGridSize(item, "--grid-search"));
   }
 
-  const pipeline::SomInputs inputs =
-      pipeline::PrepareSomInputs(dataset, sets, windowing::WindowParams{}, options.seed,
-                                 parallelism);
+  const pipeline::SomInputs inputs = pipeline::PrepareSomInputs(
+      dataset, sets, windowing::WindowParams{}, options.seed, parallelism);
   std::cerr << "som: " << inputs.windows.size() << " windows, arm d=" << inputs.arm.rows()
             << ", hand d=" << inputs.hand.rows() << ", " << parallelism.num_threads()
             << " threads\n";
@@ -74,8 +72,8 @@ void RunSom(const SomOptions& o) {
   pipeline::WriteSomOutputs(result, inputs, sets, options, provenance, out);
   pipeline::DrawSomFigures(result, out / "figures");
 
-  std::printf("%-5s %-7s %8s %8s %8s %8s %8s %8s %8s\n", "map", "grid", "active", "phase",
-              "action", "grasp", "QE", "TE", "seconds");
+  std::printf("%-5s %-7s %8s %8s %8s %8s %8s %8s %8s\n", "map", "grid", "active", "phase", "action",
+              "grasp", "QE", "TE", "seconds");
   for (const pipeline::TrainedMap* m : {&result.arm, &result.hand}) {
     const metrics::SomReport& r = m->report;
     std::printf("%-5s %3dx%-3d %7.1f%% %7.1f%% %7.1f%% %7.1f%% %8.3f %8.3f %8.2f\n",
@@ -93,10 +91,8 @@ void RunSom(const SomOptions& o) {
 void AddSomCommand(CLI::App& app, CommandContext& /*context*/) {
   auto options = std::make_shared<SomOptions>();
   CLI::App* sub = app.add_subcommand("som", "train the arm and hand Self-Organising Maps");
-  sub->add_option("--dataset", options->dataset, "dataset HDF5 file (from generate)")
-      ->required();
-  sub->add_option("--features", options->features, "directory holding features.json")
-      ->required();
+  sub->add_option("--dataset", options->dataset, "dataset HDF5 file (from generate)")->required();
+  sub->add_option("--features", options->features, "directory holding features.json")->required();
   sub->add_option("--out", options->out, "output directory for som.h5, som.json, figures/")
       ->required();
   sub->add_option("--threads", options->threads, "threads (0 = all cores)")->capture_default_str();

@@ -175,8 +175,8 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   const auto run_start = Clock::now();
   const ReproduceConfig& config = options.config;
   const Parallelism parallelism(options.threads);
-  const fs::path out = options.out_dir.empty() ? fs::path("results/runs") / DefaultRunName()
-                                               : options.out_dir;
+  const fs::path out =
+      options.out_dir.empty() ? fs::path("results/runs") / DefaultRunName() : options.out_dir;
   const fs::path figures = out / "figures";
   fs::create_directories(figures);
   std::cerr << "reproduce: preset " << config.preset << ", " << config.trials << " trials, seed "
@@ -189,9 +189,8 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
 
   // 1. The dataset, reused when the same configuration and code made one before.
   log.Begin("generate", std::to_string(config.trials) + " trials");
-  fs::path dataset_path = options.reuse_dataset
-                              ? CachedDatasetPath(config, "datasets/generated")
-                              : fs::path();
+  fs::path dataset_path =
+      options.reuse_dataset ? CachedDatasetPath(config, "datasets/generated") : fs::path();
   bool reused = false;
   if (!dataset_path.empty() && fs::exists(dataset_path)) {
     reused = true;
@@ -214,8 +213,7 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
 
   // 2. Feature analysis and selection.
   log.Begin("features", "|Pearson r| over all frames, Ward linkage, cut at tau");
-  const FeatureAnalysis analysis =
-      AnalyseFeatures(dataset.FrameColumns(), config.tau, parallelism);
+  const FeatureAnalysis analysis = AnalyseFeatures(dataset.FrameColumns(), config.tau, parallelism);
   FeatureSets sets;
   sets.tau = analysis.selection.tau;
   sets.arm_columns = analysis.ArmColumns();
@@ -230,25 +228,25 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
                     out / "features" / "features.json");
   DrawDendrogramFigure(analysis, figures / "dendrogram.png");
   const features::FeatureSelection& selection = analysis.selection;
-  results["features"] = {{"candidates", static_cast<int>(analysis.candidate_columns.size())},
-                         {"selected", static_cast<int>(selection.arm.size() + selection.hand.size())},
-                         {"arm", static_cast<int>(selection.arm.size())},
-                         {"hand", static_cast<int>(selection.hand.size())},
-                         {"context", static_cast<int>(selection.context.size())},
-                         {"clusters", static_cast<int>(selection.clusters.size())},
-                         {"tau", selection.tau},
-                         {"candidate_names", analysis.candidate_names},
-                         {"selected_names", Names(analysis, selection.selected)},
-                         {"arm_names", sets.arm_names},
-                         {"hand_names", sets.hand_names}};
+  results["features"] = {
+      {"candidates", static_cast<int>(analysis.candidate_columns.size())},
+      {"selected", static_cast<int>(selection.arm.size() + selection.hand.size())},
+      {"arm", static_cast<int>(selection.arm.size())},
+      {"hand", static_cast<int>(selection.hand.size())},
+      {"context", static_cast<int>(selection.context.size())},
+      {"clusters", static_cast<int>(selection.clusters.size())},
+      {"tau", selection.tau},
+      {"candidate_names", analysis.candidate_names},
+      {"selected_names", Names(analysis, selection.selected)},
+      {"arm_names", sets.arm_names},
+      {"hand_names", sets.hand_names}};
   const std::int64_t actions_present = std::max<std::int64_t>(
       1, std::set<int>(som_inputs.windows.action.begin(), som_inputs.windows.action.end()).size());
   results["windows"] = {{"per_action", som_inputs.windows.size() / actions_present},
                         {"total", som_inputs.windows.size()},
                         {"before_stratification", som_inputs.windows_before_stratification}};
-  log.End(std::to_string(selection.arm.size()) + " arm + " +
-          std::to_string(selection.hand.size()) + " hand features, " +
-          std::to_string(som_inputs.windows.size()) + " windows");
+  log.End(std::to_string(selection.arm.size()) + " arm + " + std::to_string(selection.hand.size()) +
+          " hand features, " + std::to_string(som_inputs.windows.size()) + " windows");
 
   // 3. The two maps and the grid search.
   log.Begin("som", "A-SOM " + std::to_string(config.arm_grid.rows) + "x" +

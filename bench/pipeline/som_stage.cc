@@ -1,5 +1,6 @@
 #include "bench/pipeline/som_stage.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "bench/report/figures_charts.h"
@@ -28,16 +29,14 @@ metrics::SampleLabels LabelsOf(const windowing::Windows& windows) {
 TrainedMap TrainMap(const std::string& name, ConstRef<MatrixXf> samples, int rows, int cols,
                     const SomStageOptions& options, const metrics::SampleLabels& labels,
                     const Parallelism& parallelism) {
-  TrainedMap out;
-  out.name = name;
-  out.config = som::DefaultSomConfig(rows, cols, options.algorithm);
-  out.config.epochs = options.epochs;
-  out.config.seed = options.seed;
+  som::SomConfig config = som::DefaultSomConfig(rows, cols, options.algorithm);
+  config.epochs = options.epochs;
+  config.seed = options.seed;
   const auto start = std::chrono::steady_clock::now();
-  out.trained = som::TrainSom(samples, out.config, parallelism);
-  out.train_seconds = SecondsSince(start);
-  out.report = metrics::EvaluateSom(out.trained.map, samples, labels, parallelism);
-  return out;
+  som::TrainedSom trained = som::TrainSom(samples, config, parallelism);
+  const double seconds = SecondsSince(start);
+  metrics::SomReport report = metrics::EvaluateSom(trained.map, samples, labels, parallelism);
+  return TrainedMap{name, config, std::move(trained), std::move(report), seconds};
 }
 
 nlohmann::json MapJson(const TrainedMap& m) {
@@ -74,26 +73,29 @@ datasets::StoredSom Stored(const TrainedMap& m, const MatrixXf& windows_z,
                            const windowing::Windows& windows,
                            const windowing::Standardizer& standardizer,
                            const std::vector<std::string>& names) {
-  datasets::StoredSom s;
-  s.name = m.name;
-  s.config = m.config;
-  s.map = m.trained.map;
-  s.feature_names = names;
-  s.zscore_mean = standardizer.mean();
-  s.zscore_std = standardizer.stddev();
-  s.windows = windows_z;
-  s.window_trial = windows.trial;
-  s.window_start = windows.start;
-  s.window_phase = windows.phase;
-  s.window_action = windows.action;
-  s.window_grasp = windows.grasp;
-  s.history = m.trained.history;
-  return s;
+  return datasets::StoredSom{.name = m.name,
+                             .config = m.config,
+                             .map = m.trained.map,
+                             .feature_names = names,
+                             .zscore_mean = standardizer.mean(),
+                             .zscore_std = standardizer.stddev(),
+                             .windows = windows_z,
+                             .window_trial = windows.trial,
+                             .window_start = windows.start,
+                             .window_phase = windows.phase,
+                             .window_action = windows.action,
+                             .window_grasp = windows.grasp,
+                             .history = m.trained.history};
 }
 
-std::vector<int> ToVector(const VectorXi& v) { return std::vector<int>(v.data(), v.data() + v.size()); }
-std::vector<double> ToVector(const VectorXd& v) {
-  return std::vector<double>(v.data(), v.data() + v.size());
+std::vector<int> ToVector(const VectorXi& v) {
+  return std::vector<int>(v.data(), v.data() + v.size());
+}
+// Purities for the figures: dead neurons (-1) become 0; their label -1 marks them.
+std::vector<double> FigurePurity(const VectorXd& v) {
+  std::vector<double> out(v.data(), v.data() + v.size());
+  for (double& p : out) p = std::max(p, 0.0);
+  return out;
 }
 
 }  // namespace
@@ -102,19 +104,20 @@ SomStageResult RunSomStage(const SomInputs& inputs, const SomStageOptions& optio
                            const Parallelism& parallelism) {
   NB_THROW_UNLESS(inputs.windows.size() > 0, "som: expected training windows, got none");
   const metrics::SampleLabels labels = LabelsOf(inputs.windows);
-  SomStageResult result;
-  result.arm = TrainMap("arm", inputs.arm, options.arm_rows, options.arm_cols, options, labels,
-                        parallelism);
-  result.hand = TrainMap("hand", inputs.hand, options.hand_rows, options.hand_cols, options,
-                         labels, parallelism);
+  TrainedMap arm =
+      TrainMap("arm", inputs.arm, options.arm_rows, options.arm_cols, options, labels, parallelism);
+  TrainedMap hand = TrainMap("hand", inputs.hand, options.hand_rows, options.hand_cols, options,
+                             labels, parallelism);
+  std::vector<som::GridSearchRow> grid_search;
+  double grid_search_seconds = 0.0;
   if (!options.arm_grid_search.empty()) {
-    som::SomConfig base = result.arm.config;
     const auto start = std::chrono::steady_clock::now();
-    result.grid_search =
-        som::RunGridSearch(inputs.arm, labels, options.arm_grid_search, base, parallelism);
-    result.grid_search_seconds = SecondsSince(start);
+    grid_search =
+        som::RunGridSearch(inputs.arm, labels, options.arm_grid_search, arm.config, parallelism);
+    grid_search_seconds = SecondsSince(start);
   }
-  return result;
+  return SomStageResult{std::move(arm), std::move(hand), std::move(grid_search),
+                        grid_search_seconds};
 }
 
 nlohmann::json SomStageToJson(const SomStageResult& result, const SomStageOptions& options) {
@@ -138,15 +141,14 @@ nlohmann::json SomStageToJson(const SomStageResult& result, const SomStageOption
           {"grid_search_seconds", result.grid_search_seconds}};
 }
 
-void WriteSomOutputs(const SomStageResult& result, const SomInputs& inputs,
-                     const FeatureSets& sets, const SomStageOptions& options,
-                     const nlohmann::json& provenance, const std::filesystem::path& dir) {
+void WriteSomOutputs(const SomStageResult& result, const SomInputs& inputs, const FeatureSets& sets,
+                     const SomStageOptions& options, const nlohmann::json& provenance,
+                     const std::filesystem::path& dir) {
   NB_DEMAND(inputs.arm_standardizer.has_value() && inputs.hand_standardizer.has_value());
-  datasets::WriteSomFile(
-      dir / "som.h5",
-      {Stored(result.arm, inputs.arm, inputs.windows, *inputs.arm_standardizer, sets.arm_names),
-       Stored(result.hand, inputs.hand, inputs.windows, *inputs.hand_standardizer,
-              sets.hand_names)});
+  datasets::WriteSomFile(dir / "som.h5", {Stored(result.arm, inputs.arm, inputs.windows,
+                                                 *inputs.arm_standardizer, sets.arm_names),
+                                          Stored(result.hand, inputs.hand, inputs.windows,
+                                                 *inputs.hand_standardizer, sets.hand_names)});
   nlohmann::json document = SomStageToJson(result, options);
   document["provenance"] = provenance;
   document["arm"]["features"] = sets.arm_names;
@@ -163,7 +165,7 @@ void DrawSomFigures(const SomStageResult& result, const std::filesystem::path& f
   phase_map.rows = result.arm.config.rows;
   phase_map.cols = result.arm.config.cols;
   phase_map.labels = ToVector(arm.dominant_phase.label);
-  phase_map.purity = ToVector(arm.dominant_phase.purity);
+  phase_map.purity = FigurePurity(arm.dominant_phase.purity);
   phase_map.label_names = PhaseNameList();
   phase_map.palette = report::PaletteKind::kPhase;
   phase_map.purity_numbers = false;
@@ -175,7 +177,7 @@ void DrawSomFigures(const SomStageResult& result, const std::filesystem::path& f
   grasp_map.rows = result.hand.config.rows;
   grasp_map.cols = result.hand.config.cols;
   grasp_map.labels = ToVector(hand.dominant_grasp.label);
-  grasp_map.purity = ToVector(hand.dominant_grasp.purity);
+  grasp_map.purity = FigurePurity(hand.dominant_grasp.purity);
   grasp_map.label_names = GraspNameList();
   grasp_map.palette = report::PaletteKind::kGrasp;
   grasp_map.title = "H-SOM dominant grasp per neuron";
@@ -190,8 +192,8 @@ void DrawSomFigures(const SomStageResult& result, const std::filesystem::path& f
       for (int c = 0; c < cols; ++c) u.values(r, c) = m->report.u_matrix(r * cols + c);
     }
     u.title = (m->name == "arm" ? "A-SOM" : "H-SOM") + std::string(" U-matrix");
-    report::DrawUMatrix(u, figures_dir / (m->name == "arm" ? "a_som_umatrix.png"
-                                                           : "h_som_umatrix.png"));
+    report::DrawUMatrix(
+        u, figures_dir / (m->name == "arm" ? "a_som_umatrix.png" : "h_som_umatrix.png"));
   }
 
   report::LineChartFigure training;

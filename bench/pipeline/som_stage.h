@@ -52,9 +52,9 @@ nlohmann::json SomStageToJson(const SomStageResult& result, const SomStageOption
 
 // Writes `dir`/som.h5 (both maps with their z-score statistics and training windows) and
 // `dir`/som.json, atomically.
-void WriteSomOutputs(const SomStageResult& result, const SomInputs& inputs,
-                     const FeatureSets& sets, const SomStageOptions& options,
-                     const nlohmann::json& provenance, const std::filesystem::path& dir);
+void WriteSomOutputs(const SomStageResult& result, const SomInputs& inputs, const FeatureSets& sets,
+                     const SomStageOptions& options, const nlohmann::json& provenance,
+                     const std::filesystem::path& dir);
 
 // The paper's Figs. 2-3 and U-matrices into `figures_dir`: a_som_phase.png,
 // h_som_grasp.png, a_som_umatrix.png, h_som_umatrix.png, som_training.png.

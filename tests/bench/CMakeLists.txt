@@ -31,3 +31,10 @@ nicobench_add_test(bench_cli_esn_test
   LIBS nicobench::datasets nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_cli_esn_test PRIVATE NICOBENCH_BINARY="$<TARGET_FILE:nicobench>")
 add_dependencies(bench_cli_esn_test nicobench)
+
+# The small configuration end to end, compared with the committed accuracy baseline.
+add_test(NAME e2e.reproduce_small
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/reproduce_small_e2e.sh
+                 $<TARGET_FILE:nicobench> ${PROJECT_BINARY_DIR}/e2e-small
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(e2e.reproduce_small PROPERTIES TIMEOUT 900 LABELS e2e RUN_SERIAL TRUE)
