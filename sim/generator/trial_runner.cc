@@ -235,7 +235,19 @@ TrialResult TrialRunner::Run(std::uint64_t run_seed, std::int64_t trial) {
   TrialResult result;
   std::ostringstream causes;
   for (int attempt = 0; attempt < options_.max_attempts; ++attempt) {
-    const TrialPlan plan = PlanTrial(run_seed, trial, attempt, AllObjects(), region_);
+    TrialPlan plan = PlanTrial(run_seed, trial, attempt, AllObjects(), region_);
+    // Some object and grasp pairs fail often (a flat disc in a precision pinch): after
+    // half the attempts, the grasping actions switch to the other grasp if the object
+    // allows it (the trial keeps its action and object; its grasp label follows).
+    if (attempt >= options_.max_attempts / 2 &&
+        (plan.grasp == GraspKind::kPower || plan.grasp == GraspKind::kPrecision)) {
+      const ObjectSpec& object = AllObjects()[static_cast<std::size_t>(plan.object)];
+      if (plan.grasp == GraspKind::kPower && object.allows_precision) {
+        plan.grasp = GraspKind::kPrecision;
+      } else if (plan.grasp == GraspKind::kPrecision && object.allows_power) {
+        plan.grasp = GraspKind::kPower;
+      }
+    }
     const AttemptOutcome outcome = RunAttempt(plan, &result);
     if (outcome.failure == FailureCause::kNone) {
       result.plan = plan;
@@ -246,9 +258,11 @@ TrialResult TrialRunner::Run(std::uint64_t run_seed, std::int64_t trial) {
            << outcome.reason;
   }
   std::ostringstream message;
-  message << "trial " << trial << " ("
-          << ActionName(PlanTrial(run_seed, trial, 0, AllObjects(), region_).action) << ") failed "
-          << options_.max_attempts << " attempts:" << causes.str();
+  const TrialPlan first = PlanTrial(run_seed, trial, 0, AllObjects(), region_);
+  message << "trial " << trial << " (" << ActionName(first.action) << ", "
+          << AllObjects()[static_cast<std::size_t>(first.object)].name << ", "
+          << GraspName(first.grasp) << ") failed " << options_.max_attempts
+          << " attempts:" << causes.str();
   throw InternalError(message.str());
 }
 

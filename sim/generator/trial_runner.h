@@ -34,7 +34,7 @@ namespace nicobench::sim {
 
 struct TrialRunnerOptions {
   WorldOptions world;
-  int max_attempts = 25;  // per trial before the run is abandoned
+  int max_attempts = 40;  // per trial before the run is abandoned
   int max_frames = 900;   // 15 s: a hard bound on any attempt
   double ik_path_tolerance_m = 0.01;
   double ik_path_tolerance_rad = 0.35;
