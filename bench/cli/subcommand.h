@@ -3,7 +3,6 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-
 #include <string>
 #include <vector>
 
@@ -27,11 +26,19 @@ struct SubcommandEntry {
   int issue;
 };
 
-// Subcommands that are built (bench/cli/<name>_command.cc).
-void AddGenerateCommand(CLI::App& app, CommandContext& context);
-
 // Every subcommand, in the order `nicobench --help` lists them.
 const std::vector<SubcommandEntry>& Subcommands();
+
+// The implemented subcommands (bench/cli/<name>_command.cc).
+void AddCompareCommand(CLI::App& app, CommandContext& context);
+void AddEsnCommand(CLI::App& app, CommandContext& context);
+void AddFeaturesCommand(CLI::App& app, CommandContext& context);
+void AddGenerateCommand(CLI::App& app, CommandContext& context);
+void AddReproduceCommand(CLI::App& app, CommandContext& context);
+void AddSomCommand(CLI::App& app, CommandContext& context);
+
+// nicobench snapshot (bench/cli/snapshot_command.cc, issue 9).
+void AddSnapshotCommand(CLI::App& app, CommandContext& context);
 
 // Registers all subcommands on `app`.
 void AddSubcommands(CLI::App& app, CommandContext& context);
