@@ -1,4 +1,5 @@
 add_executable(nicobench
+  bench_command.cc
   compare_command.cc
   esn_command.cc
   features_command.cc

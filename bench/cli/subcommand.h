@@ -30,6 +30,7 @@ struct SubcommandEntry {
 const std::vector<SubcommandEntry>& Subcommands();
 
 // The implemented subcommands (bench/cli/<name>_command.cc).
+void AddBenchCommand(CLI::App& app, CommandContext& context);
 void AddCompareCommand(CLI::App& app, CommandContext& context);
 void AddEsnCommand(CLI::App& app, CommandContext& context);
 void AddFeaturesCommand(CLI::App& app, CommandContext& context);

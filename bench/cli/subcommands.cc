@@ -12,7 +12,7 @@ const std::vector<SubcommandEntry>& Subcommands() {
       {"som", "train the arm and hand Self-Organising Maps", AddSomCommand, 6},
       {"esn", "train and evaluate the Echo State Network phase recognisers", AddEsnCommand, 7},
       {"snapshot", "render offscreen EGL snapshots of logged trial frames", AddSnapshotCommand, 9},
-      {"bench", "time every stage at 1 and 2 threads and report speed-ups", nullptr, 8},
+      {"bench", "time every stage at 1 and 2 threads and report speed-ups", AddBenchCommand, 8},
       {"compare", "compare results.json with a baseline; exit 1 on a regression", AddCompareCommand,
        8},
       {"reproduce", "run the whole paper end to end and write results and report", nullptr, 8},

@@ -10,3 +10,6 @@ add_library(nicobench::pipeline ALIAS nicobench_pipeline)
 nicobench_target_defaults(nicobench_pipeline)
 target_link_libraries(nicobench_pipeline PUBLIC nicobench::core nlohmann_json::nlohmann_json)
 target_link_libraries(nicobench_pipeline PUBLIC nicobench::datasets)
+# nicobench bench: per-stage throughput (issue 8); snapshots need the renderer.
+target_sources(nicobench_pipeline PRIVATE stage_bench.cc)
+target_link_libraries(nicobench_pipeline PUBLIC nicobench::render)
