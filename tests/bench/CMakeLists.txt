@@ -31,3 +31,12 @@ nicobench_add_test(bench_cli_esn_test
   LIBS nicobench::datasets nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_cli_esn_test PRIVATE NICOBENCH_BINARY="$<TARGET_FILE:nicobench>")
 add_dependencies(bench_cli_esn_test nicobench)
+# nicobench bench: per-stage throughput (issue 8)
+nicobench_add_test(bench_stage_bench_test
+  SOURCES pipeline/stage_bench_test.cc
+  LIBS nicobench::pipeline)
+nicobench_add_test(bench_cli_bench_test
+  SOURCES cli/bench_command_test.cc
+  LIBS nicobench::datasets nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_cli_bench_test PRIVATE NICOBENCH_BINARY="$<TARGET_FILE:nicobench>")
+add_dependencies(bench_cli_bench_test nicobench)

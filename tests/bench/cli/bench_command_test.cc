@@ -1,0 +1,205 @@
+// Runs `nicobench bench` on a small synthetic dataset: results.json has a throughput entry
+// per stage and thread count and a positive speed-up per stage, --into merges into an
+// existing results.json, and bad options end with "error: ..." and exit code 2.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "core/common/random.h"
+#include "datasets/dataset_io.h"
+#include "datasets/schema.h"
+#include "tests/datasets/test_directory.h"
+
+namespace nicobench {
+namespace {
+
+struct CommandResult {
+  int exit_code;
+  std::string output;
+};
+
+CommandResult RunNicobench(const std::string& args) {
+  const std::string command = std::string(NICOBENCH_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  EXPECT_NE(pipe, nullptr);
+  std::string output;
+  std::array<char, 512> buffer;
+  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+// Candidates are noisy copies of latent signals (3 arm, 2 hand, 1 context), so the feature
+// selection keeps arm and hand features; 5 trials per action of 40..79 frames.
+void WriteSyntheticDataset(const std::filesystem::path& path, int trials, bool renderable = false) {
+  DatasetMetadata metadata;
+  metadata.seed = 5;
+  metadata.object_names = {"cube_small", "sphere_small"};
+  metadata.trials_requested = trials;
+  DatasetWriter writer(path, metadata);
+  std::vector<int> latent_of(kColumnCount, -1);
+  int arm = 0, hand = 0;
+  for (int c : Stage1Candidates()) {
+    const FeatureSide side = SideOf(Columns()[c].group);
+    if (side == FeatureSide::kArm) latent_of[c] = arm++ % 3;
+    if (side == FeatureSide::kHand) latent_of[c] = 3 + hand++ % 2;
+    if (side == FeatureSide::kContext) latent_of[c] = 5;
+  }
+  for (int t = 0; t < trials; ++t) {
+    TrialRecord trial;
+    trial.index = t;
+    trial.action = t % 7;
+    trial.grasp = trial.action <= 2 ? t % 2 : trial.action - 1;
+    trial.object = t % 2;
+    trial.seed = static_cast<std::uint64_t>(t);
+    const int length = 40 + (t * 13) % 40;
+    Rng rng(7, static_cast<std::uint64_t>(t));
+    RowMatrixXf frames(length, kColumnCount);
+    std::vector<std::int32_t> phases(length);
+    for (int f = 0; f < length; ++f) {
+      double latent[6];
+      for (double& l : latent) l = rng.Normal();
+      for (int c = 0; c < kColumnCount; ++c) {
+        frames(f, c) = static_cast<float>(
+            latent_of[c] >= 0 ? (0.5 + 0.01 * c) * latent[latent_of[c]] + 0.02 * rng.Normal()
+                              : 0.1 * rng.Normal());
+      }
+      phases[f] = f < length / 2 ? 0 : 1;
+      frames(f, col::kTrial) = static_cast<float>(t);
+      frames(f, col::kFrame) = static_cast<float>(f);
+      frames(f, col::kTime) = static_cast<float>(f / 60.0);
+      frames(f, col::kAction) = static_cast<float>(trial.action);
+      frames(f, col::kGrasp) = static_cast<float>(trial.grasp);
+      frames(f, col::kPhase) = static_cast<float>(phases[f]);
+      if (renderable) {  // a unit object quaternion (w, x, y, z), object on the table
+        for (int k = 0; k < 4; ++k) frames(f, col::kObjQuat + k) = k == 0 ? 1.0f : 0.0f;
+        frames(f, col::kObjPos) = 0.35f;
+        frames(f, col::kObjPos + 1) = -0.1f;
+        frames(f, col::kObjPos + 2) = 0.6f;
+      }
+    }
+    writer.AppendTrial(trial, frames, phases);
+  }
+  writer.Finish();
+}
+
+nlohmann::json ReadJson(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  return nlohmann::json::parse(in);
+}
+
+class BenchCommandTest : public testing::TempDirTest {};
+
+TEST_F(BenchCommandTest, WritesThroughputAndScalingForBothThreadCounts) {
+  WriteSyntheticDataset(Path("data.h5"), 35);
+  const CommandResult run =
+      RunNicobench("bench --dataset " + Path("data.h5").string() +
+                   " --repetitions 1 --threads-list 1,2 --stages correlation,som,som_bmu,esn,ridge"
+                   " --out " +
+                   Path("out").string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("speed-up"), std::string::npos) << run.output;
+
+  const nlohmann::json doc = ReadJson(Path("out") / "results.json");
+  ASSERT_TRUE(doc.contains("meta")) << doc.dump(2);
+  EXPECT_EQ(doc["meta"]["config"]["repetitions"], 1);
+  ASSERT_TRUE(doc["throughput"].is_array());
+  const std::vector<std::string> stages = {"correlation", "som", "som_bmu", "esn", "ridge"};
+  ASSERT_EQ(doc["throughput"].size(), 2 * stages.size()) << doc["throughput"].dump(2);
+  std::set<std::pair<std::string, int>> seen;
+  for (const nlohmann::json& e : doc["throughput"]) {
+    ASSERT_TRUE(e["stage"].is_string() && e["unit"].is_string() && e["threads"].is_number_integer())
+        << e.dump();
+    EXPECT_GT(e["value"].get<double>(), 0.0) << e.dump();
+    EXPECT_EQ(e["repetitions"], 1) << e.dump();
+    seen.insert({e["stage"].get<std::string>(), e["threads"].get<int>()});
+  }
+  for (const std::string& stage : stages) {
+    EXPECT_TRUE(seen.count({stage, 1})) << stage;
+    EXPECT_TRUE(seen.count({stage, 2})) << stage;
+    ASSERT_TRUE(doc["scaling"].contains(stage)) << doc["scaling"].dump();
+    EXPECT_GT(doc["scaling"][stage].get<double>(), 0.0) << stage;
+    // The speed-up is the ratio of the two medians.
+    double one = 0, two = 0;
+    for (const nlohmann::json& e : doc["throughput"]) {
+      if (e["stage"] == stage) (e["threads"] == 1 ? one : two) = e["value"].get<double>();
+    }
+    EXPECT_NEAR(doc["scaling"][stage].get<double>(), two / one, 1e-9 * two / one) << stage;
+  }
+}
+
+TEST_F(BenchCommandTest, IntoMergesIntoAnExistingResultsJson) {
+  WriteSyntheticDataset(Path("data.h5"), 14);
+  {
+    std::ofstream out(Path("results.json"));
+    out << R"({"meta": {"seed": 9}, "features": {"arm": 3}, "scaling": {"old": 1.5}})";
+  }
+  const CommandResult run =
+      RunNicobench("bench --dataset " + Path("data.h5").string() +
+                   " --repetitions 1 --stages correlation --into " + Path("results.json").string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json doc = ReadJson(Path("results.json"));
+  EXPECT_EQ(doc["meta"]["seed"], 9);  // kept
+  EXPECT_EQ(doc["features"]["arm"], 3);
+  ASSERT_EQ(doc["throughput"].size(), 2u);
+  EXPECT_EQ(doc["throughput"][0]["stage"], "correlation");
+  EXPECT_EQ(doc["throughput"][0]["unit"], "GB/s");
+  EXPECT_FALSE(doc["scaling"].contains("old"));  // replaced, not mixed
+  EXPECT_GT(doc["scaling"]["correlation"].get<double>(), 0.0);
+}
+
+TEST_F(BenchCommandTest, SnapshotsAreMeasuredAtOneThreadOrSkipped) {
+  WriteSyntheticDataset(Path("data.h5"), 7, /*renderable=*/true);
+  const CommandResult run =
+      RunNicobench("bench --dataset " + Path("data.h5").string() +
+                   " --repetitions 1 --stages snapshots --out " + Path("out").string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json doc = ReadJson(Path("out") / "results.json");
+  if (doc["meta"]["config"].contains("skipped")) {
+    EXPECT_TRUE(doc["meta"]["config"]["skipped"].contains("snapshots"));
+    EXPECT_TRUE(doc["throughput"].empty());
+  } else {
+    ASSERT_EQ(doc["throughput"].size(), 1u) << doc.dump(2);
+    EXPECT_EQ(doc["throughput"][0]["threads"], 1);
+    EXPECT_EQ(doc["throughput"][0]["unit"], "frames/s");
+    EXPECT_GT(doc["throughput"][0]["value"].get<double>(), 0.0);
+  }
+  EXPECT_FALSE(doc["scaling"].contains("snapshots"));
+}
+
+TEST_F(BenchCommandTest, BadStageIsAnError) {
+  WriteSyntheticDataset(Path("data.h5"), 7);
+  const CommandResult run =
+      RunNicobench("bench --dataset " + Path("data.h5").string() +
+                   " --stages correlation,warp --out " + Path("out").string());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_EQ(run.output.rfind("error: ", 0), 0u) << run.output;
+  EXPECT_NE(run.output.find("--stages"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("warp"), std::string::npos) << run.output;
+  EXPECT_FALSE(std::filesystem::exists(Path("out") / "results.json"));
+}
+
+TEST_F(BenchCommandTest, BadThreadsListAndMissingDatasetAreErrors) {
+  WriteSyntheticDataset(Path("data.h5"), 7);
+  const CommandResult threads =
+      RunNicobench("bench --dataset " + Path("data.h5").string() + " --threads-list 1,zero --out " +
+                   Path("out").string());
+  EXPECT_EQ(threads.exit_code, 2) << threads.output;
+  EXPECT_NE(threads.output.find("--threads-list"), std::string::npos) << threads.output;
+  const CommandResult missing = RunNicobench("bench --dataset " + Path("none.h5").string() +
+                                             " --out " + Path("out").string());
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+  EXPECT_NE(missing.output.find("none.h5"), std::string::npos) << missing.output;
+}
+
+}  // namespace
+}  // namespace nicobench
