@@ -3,11 +3,13 @@ add_executable(nicobench
   compare_command.cc
   esn_command.cc
   features_command.cc
+  generate_command.cc
   main.cc
+  reproduce_command.cc
   snapshot_command.cc
   som_command.cc
   subcommands.cc)
 nicobench_target_defaults(nicobench)
 target_link_libraries(nicobench PRIVATE
-  nicobench::core nicobench::datasets nicobench::pipeline nicobench::report nicobench::render
-  nlohmann_json::nlohmann_json CLI11::CLI11)
+  nicobench::core nicobench::datasets nicobench::sim nicobench::pipeline nicobench::report
+  nicobench::render nlohmann_json::nlohmann_json CLI11::CLI11)

@@ -34,6 +34,8 @@ void AddBenchCommand(CLI::App& app, CommandContext& context);
 void AddCompareCommand(CLI::App& app, CommandContext& context);
 void AddEsnCommand(CLI::App& app, CommandContext& context);
 void AddFeaturesCommand(CLI::App& app, CommandContext& context);
+void AddGenerateCommand(CLI::App& app, CommandContext& context);
+void AddReproduceCommand(CLI::App& app, CommandContext& context);
 void AddSomCommand(CLI::App& app, CommandContext& context);
 
 // nicobench snapshot (bench/cli/snapshot_command.cc, issue 9).

@@ -6,7 +6,8 @@ namespace nicobench::cli {
 
 const std::vector<SubcommandEntry>& Subcommands() {
   static const std::vector<SubcommandEntry> entries = {
-      {"generate", "simulate trials of the 7 actions and write the HDF5 dataset", nullptr, 4},
+      {"generate", "simulate trials of the 7 actions and write the HDF5 dataset",
+       AddGenerateCommand, 4},
       {"features", "correlation, Ward clustering and feature selection on a dataset",
        AddFeaturesCommand, 5},
       {"som", "train the arm and hand Self-Organising Maps", AddSomCommand, 6},
@@ -15,7 +16,8 @@ const std::vector<SubcommandEntry>& Subcommands() {
       {"bench", "time every stage at 1 and 2 threads and report speed-ups", AddBenchCommand, 8},
       {"compare", "compare results.json with a baseline; exit 1 on a regression", AddCompareCommand,
        8},
-      {"reproduce", "run the whole paper end to end and write results and report", nullptr, 8},
+      {"reproduce", "run the whole paper end to end and write results and report",
+       AddReproduceCommand, 8},
   };
   return entries;
 }

@@ -9,3 +9,4 @@ nicobench_add_benchmark(windowing_benchmark SOURCES windowing_benchmark.cc LIBS 
 nicobench_add_benchmark(esn_benchmark SOURCES esn_benchmark.cc LIBS nicobench::core)
 nicobench_add_benchmark(physics_benchmark SOURCES physics_benchmark.cc LIBS nicobench::sim)
 nicobench_add_benchmark(ik_benchmark SOURCES ik_benchmark.cc LIBS nicobench::sim)
+nicobench_add_benchmark(generator_benchmark SOURCES generator_benchmark.cc LIBS nicobench::sim)
