@@ -1,5 +1,7 @@
 #include "bench/pipeline/stage_bench.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -23,6 +25,7 @@
 #include "core/som/som_config.h"
 #include "core/som/som_trainer.h"
 #include "datasets/schema.h"
+#include "sim/generator/generator.h"
 #include "sim/model/robot_model.h"
 #include "sim/render/egl_context.h"
 #include "sim/render/robot_scene.h"
@@ -32,6 +35,7 @@ namespace nicobench::pipeline {
 
 namespace {
 
+constexpr int kGenerateTrials = 14;
 constexpr int kRidgeUnits = 1000;
 constexpr int kRidgeTrials = 64;
 constexpr int kSnapshotFrames = 30;
@@ -104,8 +108,8 @@ EsnGrid BenchEsnGrid(std::uint64_t seed) {
 }  // namespace
 
 const std::vector<std::string>& BenchStageNames() {
-  static const std::vector<std::string> names = {"correlation", "som",   "som_bmu",
-                                                 "esn",         "ridge", "snapshots"};
+  static const std::vector<std::string> names = {"generate", "correlation", "som",      "som_bmu",
+                                                 "esn",      "ridge",       "snapshots"};
   return names;
 }
 
@@ -254,6 +258,23 @@ StageBenchResult RunStageBench(const Dataset& dataset, const StageBenchOptions& 
   };
   std::vector<StageSpec> specs;
 
+  // generate: 14 trials (one per action and two objects' worth) into a scratch file.
+  const std::filesystem::path scratch =
+      std::filesystem::temp_directory_path() /
+      ("nicobench_bench_generate_" + std::to_string(getpid()) + ".h5");
+  specs.push_back({"generate", "frames/s", [&](const Parallelism& p, double* seconds) {
+                     sim::GenerateOptions generate;
+                     generate.trials = kGenerateTrials;
+                     generate.seed = options.seed;
+                     generate.workers = p.num_threads();
+                     generate.progress = false;
+                     const sim::GenerationStats stats =
+                         sim::GenerateDataset(sim::DefaultRobotModel(), generate, scratch);
+                     std::filesystem::remove(scratch);
+                     *seconds = stats.wall_seconds;
+                     NB_DEMAND(stats.trials == kGenerateTrials);
+                     return static_cast<double>(stats.frames);
+                   }});
   // correlation: bytes of the candidate float rows read.
   specs.push_back({"correlation", "GB/s", [&](const Parallelism& p, double* seconds) {
                      const auto start = std::chrono::steady_clock::now();

@@ -4,6 +4,9 @@
 // thread count one untimed warm-up and R timed repetitions; the value is the median rate.
 //
 // Stages and units (value = work / seconds of the timed call):
+//   generate     frames/s      frames / wall seconds of sim::GenerateDataset of 14 trials
+//                              (run seed, trials 0..13) into a scratch file, with
+//                              workers = threads (worker processes, see generator.h).
 //   correlation  GB/s          57 Stage-1 candidate float rows read: 57 * frames * 4 bytes
 //                              / seconds of features::PearsonCorrelation over all frames.
 //   som          samples/s     windows * epochs / seconds of som::TrainSom (batch A-SOM,
@@ -25,7 +28,6 @@
 //                              wide, so this stage is measured at 1 list entry only (the
 //                              first thread count) and has no scaling; skipped without EGL.
 // The ridge solve runs in Eigen with EIGEN_DONT_PARALLELIZE, so it is expected not to scale.
-// `generate` is not available yet (the generator is not in this branch).
 #pragma once
 
 #include <cstdint>

@@ -11,7 +11,7 @@ namespace {
 TEST(StageBenchTest, ParsesStagesInRunOrderWithoutDuplicates) {
   EXPECT_EQ(ParseBenchStages("ridge, correlation,ridge", "--stages"),
             (std::vector<std::string>{"correlation", "ridge"}));
-  EXPECT_EQ(ParseBenchStages("snapshots,correlation,som,som_bmu,esn,ridge", "--stages"),
+  EXPECT_EQ(ParseBenchStages("snapshots,correlation,som,som_bmu,esn,ridge,generate", "--stages"),
             BenchStageNames());
 }
 
