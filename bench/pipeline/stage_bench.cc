@@ -324,18 +324,9 @@ StageBenchResult RunStageBench(const Dataset& dataset, const StageBenchOptions& 
                      return RidgeSolveFlops(statistics.features(), esn::kPhaseCount) / 1e9;
                    }});
 
+  // Created when the stage starts (after the generator has forked its workers).
   std::unique_ptr<render::EglContext> egl;
   std::unique_ptr<render::TrialSnapshots> snapshots;
-  if (Wants(options, "snapshots")) {
-    try {
-      egl = std::make_unique<render::EglContext>();
-      snapshots = std::make_unique<render::TrialSnapshots>(
-          *egl, sim::DefaultRobotModel(),
-          render::RenderOptions{.width = kSnapshotWidth, .height = kSnapshotHeight});
-    } catch (const render::EglUnavailableError& e) {
-      result.skipped["snapshots"] = e.what();
-    }
-  }
   specs.push_back({"snapshots", "frames/s", [&](const Parallelism&, double* seconds) {
                      const render::Camera camera =
                          render::WorkspaceCamera(sim::DefaultRobotModel(), "front");
@@ -357,7 +348,18 @@ StageBenchResult RunStageBench(const Dataset& dataset, const StageBenchOptions& 
                    }});
 
   for (const StageSpec& spec : specs) {
-    if (!Wants(options, spec.name) || result.skipped.count(spec.name) > 0) continue;
+    if (!Wants(options, spec.name)) continue;
+    if (spec.name == "snapshots") {
+      try {
+        egl = std::make_unique<render::EglContext>();
+        snapshots = std::make_unique<render::TrialSnapshots>(
+            *egl, sim::DefaultRobotModel(),
+            render::RenderOptions{.width = kSnapshotWidth, .height = kSnapshotHeight});
+      } catch (const render::EglUnavailableError& e) {
+        result.skipped["snapshots"] = e.what();
+        continue;
+      }
+    }
     // Process-wide renderer threads: measured once.
     const std::vector<int> threads_list =
         spec.name == "snapshots" ? std::vector<int>{1} : options.threads_list;
