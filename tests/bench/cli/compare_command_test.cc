@@ -141,10 +141,16 @@ TEST_F(CompareCommandTest, UpdateRecordedTheFixtureValues) {
   EXPECT_TRUE(found);
 }
 
+// The committed baselines hold recorded values, which the synthetic fixture does not
+// match: they must parse (exit 0 or 1, never 2), every metric must have a value, and every
+// metric path must exist in a complete results.json (no MISSING verdict).
 TEST_F(CompareCommandTest, CommittedBaselinesRunAgainstTheFixture) {
   for (const char* path : {"results/baseline.json", "results/baseline-small.json"}) {
     const CommandResult run = RunNicobench(std::string("compare ") + path + " " + kFixture);
-    EXPECT_EQ(run.exit_code, 0) << path << "\n" << run.output;
+    EXPECT_TRUE(run.exit_code == 0 || run.exit_code == 1) << path << "\n" << run.output;
+    EXPECT_EQ(run.output.find("MISSING"), std::string::npos) << path << "\n" << run.output;
+    EXPECT_NE(run.output.find(" 0 missing, 0 without baseline value"), std::string::npos)
+        << path << "\n" << run.output;
   }
 }
 
