@@ -13,7 +13,6 @@
 
 #include "bench/cli/subcommand.h"
 #include "bench/pipeline/feature_stage.h"
-#include "bench/report/figures_dendrogram.h"
 #include "core/common/check.h"
 #include "datasets/dataset_io.h"
 
@@ -92,16 +91,7 @@ void RunFeatures(const FeaturesOptions& options) {
       analysis, options.dataset, dataset.header, som_inputs.get(), params, seed);
   pipeline::WriteFeaturesJson(doc, out_dir / "features.json");
 
-  report::DendrogramFigure figure;
-  figure.linkage = analysis.linkage.z;
-  figure.leaf_labels = analysis.candidate_names;
-  figure.tau = s.tau;
-  figure.leaf_clusters = s.cluster_of;
-  figure.selected.assign(analysis.candidate_names.size(), false);
-  for (int c : s.selected) figure.selected[c] = true;
-  figure.title = "Feature dendrogram: Ward on 1 - |r|, " + std::to_string(s.selected.size()) +
-                 " of " + std::to_string(analysis.candidate_names.size()) + " kept at tau";
-  report::DrawDendrogram(figure, out_dir / "dendrogram.png");
+  pipeline::DrawFeatureDendrogram(analysis, out_dir / "dendrogram.png");
   std::cout << "wrote " << (out_dir / "features.json").string() << ", "
             << (out_dir / "dendrogram.png").string() << "\n";
 }

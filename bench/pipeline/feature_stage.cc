@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "bench/pipeline/config_reader.h"
+#include "bench/report/figures_dendrogram.h"
 #include "core/common/build_info.h"
 #include "core/common/check.h"
 #include "core/common/output_file.h"
@@ -299,6 +300,20 @@ FeatureSets ReadFeatureSets(const std::filesystem::path& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return ParseFeatureSets(text.str(), path.string());
+}
+
+void DrawFeatureDendrogram(const FeatureAnalysis& analysis, const std::filesystem::path& png_path) {
+  const features::FeatureSelection& s = analysis.selection;
+  report::DendrogramFigure figure;
+  figure.linkage = analysis.linkage.z;
+  figure.leaf_labels = analysis.candidate_names;
+  figure.tau = s.tau;
+  figure.leaf_clusters = s.cluster_of;
+  figure.selected.assign(analysis.candidate_names.size(), false);
+  for (int c : s.selected) figure.selected[c] = true;
+  figure.title = "Feature dendrogram: Ward on 1 - |r|, " + std::to_string(s.selected.size()) +
+                 " of " + std::to_string(analysis.candidate_names.size()) + " kept at tau";
+  report::DrawDendrogram(figure, png_path);
 }
 
 }  // namespace nicobench::pipeline

@@ -92,6 +92,10 @@ nlohmann::json FeatureAnalysisToJson(const FeatureAnalysis& analysis, const std:
                                      const DatasetHeader& header, const SomInputs* som_inputs,
                                      const windowing::WindowParams& params, std::uint64_t seed);
 
+// The dendrogram figure (leaves coloured by cluster, tau drawn, selected features marked)
+// to `png_path`, atomically.
+void DrawFeatureDendrogram(const FeatureAnalysis& analysis, const std::filesystem::path& png_path);
+
 // Writes `document` to `path` atomically (temp file + rename), pretty-printed.
 void WriteFeaturesJson(const nlohmann::json& document, const std::filesystem::path& path);
 

@@ -10,7 +10,6 @@
 #include "bench/pipeline/esn_stage.h"
 #include "bench/pipeline/feature_stage.h"
 #include "bench/pipeline/som_stage.h"
-#include "bench/report/figures_dendrogram.h"
 #include "bench/report/figures_som.h"
 #include "bench/report/figures_timeline.h"
 #include "bench/report/report_markdown.h"
@@ -100,20 +99,6 @@ nlohmann::json DatasetSection(const Dataset& dataset) {
           {"generation_seconds", seconds},
           {"frames_per_second", seconds > 0 ? frames / seconds : 0.0},
           {"retries_by_cause", stats.value("retries", nlohmann::json::object())}};
-}
-
-void DrawDendrogramFigure(const FeatureAnalysis& analysis, const fs::path& png) {
-  const features::FeatureSelection& s = analysis.selection;
-  report::DendrogramFigure figure;
-  figure.linkage = analysis.linkage.z;
-  figure.leaf_labels = analysis.candidate_names;
-  figure.tau = s.tau;
-  figure.leaf_clusters = s.cluster_of;
-  figure.selected.assign(analysis.candidate_names.size(), false);
-  for (int c : s.selected) figure.selected[c] = true;
-  figure.title = "Feature dendrogram: Ward on 1 - |r|, " + std::to_string(s.selected.size()) +
-                 " of " + std::to_string(analysis.candidate_names.size()) + " kept at tau";
-  report::DrawDendrogram(figure, png);
 }
 
 std::vector<std::string> Names(const FeatureAnalysis& a, const std::vector<int>& indices) {
@@ -226,7 +211,7 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   WriteFeaturesJson(FeatureAnalysisToJson(analysis, dataset_path.string(), dataset.header,
                                           &som_inputs, window_params, config.seed),
                     out / "features" / "features.json");
-  DrawDendrogramFigure(analysis, figures / "dendrogram.png");
+  DrawFeatureDendrogram(analysis, figures / "dendrogram.png");
   const features::FeatureSelection& selection = analysis.selection;
   results["features"] = {
       {"candidates", static_cast<int>(analysis.candidate_columns.size())},
