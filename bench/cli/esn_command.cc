@@ -87,15 +87,8 @@ void Run(const EsnOptions& o) {
 
   std::cerr << "esn: reading " << o.dataset << "\n";
   const Dataset dataset = ReadDataset(o.dataset);
-  std::vector<std::int64_t> starts, lengths;
-  std::vector<int> actions;
-  for (const TrialRecord& t : dataset.header.trials) {
-    starts.push_back(t.start);
-    lengths.push_back(t.length);
-    actions.push_back(t.action);
-  }
-  const std::vector<esn::RawTrialSteps> trials = pipeline::ExtractTrialSteps(
-      dataset.FrameColumns(), dataset.phases, starts, lengths, actions, layout, grid.stride);
+  const std::vector<esn::RawTrialSteps> trials =
+      pipeline::ExtractDatasetTrialSteps(dataset, layout, grid.stride);
   std::cerr << "esn: " << trials.size() << " trials, " << grid.runs.size() * grid.contexts.size()
             << " runs on " << parallelism.num_threads() << " threads\n";
   const pipeline::EsnStageResult result =

@@ -6,6 +6,7 @@
 #include "core/common/check.h"
 #include "core/common/progress.h"
 #include "core/esn/state_collection.h"
+#include "datasets/schema.h"
 
 namespace nicobench::pipeline {
 namespace {
@@ -312,6 +313,31 @@ nlohmann::json EsnStageToJson(const EsnStageResult& r, const EsnGrid& grid,
           {"seconds_total", r.seconds_total},
           {"runs", runs},
           {"single_trial", single}};
+}
+
+EsnColumnLayout LayoutOfFeatureSets(const FeatureSets& sets) {
+  EsnColumnLayout layout;
+  layout.arm = sets.arm_columns;
+  layout.hand = sets.hand_columns;
+  layout.arm_names = sets.arm_names;
+  layout.hand_names = sets.hand_names;
+  layout.distance = ColumnIndex("palm_object_distance");
+  layout.contact = ColumnIndex("object_contact");
+  return layout;
+}
+
+std::vector<esn::RawTrialSteps> ExtractDatasetTrialSteps(const Dataset& dataset,
+                                                         const EsnColumnLayout& layout,
+                                                         int stride) {
+  std::vector<std::int64_t> starts, lengths;
+  std::vector<int> actions;
+  for (const TrialRecord& t : dataset.header.trials) {
+    starts.push_back(t.start);
+    lengths.push_back(t.length);
+    actions.push_back(t.action);
+  }
+  return ExtractTrialSteps(dataset.FrameColumns(), dataset.phases, starts, lengths, actions, layout,
+                           stride);
 }
 
 }  // namespace nicobench::pipeline

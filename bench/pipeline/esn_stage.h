@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "bench/pipeline/esn_grid.h"
+#include "bench/pipeline/feature_stage.h"
 #include "core/common/eigen_types.h"
 #include "core/common/parallelism.h"
 #include "core/esn/esn_inputs.h"
@@ -46,6 +47,14 @@ std::vector<esn::RawTrialSteps> ExtractTrialSteps(ConstRef<MatrixXf> frames,
                                                   const std::vector<std::int64_t>& lengths,
                                                   const std::vector<int>& actions,
                                                   const EsnColumnLayout& layout, int stride);
+
+// The layout of the selected arm and hand features (features.json), plus the dataset's
+// palm_object_distance and object_contact columns.
+EsnColumnLayout LayoutOfFeatureSets(const FeatureSets& sets);
+
+// ExtractTrialSteps over every trial of `dataset`, in file order.
+std::vector<esn::RawTrialSteps> ExtractDatasetTrialSteps(const Dataset& dataset,
+                                                         const EsnColumnLayout& layout, int stride);
 
 struct EsnRunResult {
   std::string run;

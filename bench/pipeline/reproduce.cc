@@ -273,22 +273,9 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   EsnGrid grid = LoadEsnGrid(config.esn_grid);
   grid.seed = config.seed;
   log.Begin("esn", std::to_string(grid.runs.size() * grid.contexts.size()) + " runs");
-  EsnColumnLayout layout;
-  layout.arm = sets.arm_columns;
-  layout.hand = sets.hand_columns;
-  layout.arm_names = sets.arm_names;
-  layout.hand_names = sets.hand_names;
-  layout.distance = ColumnIndex("palm_object_distance");
-  layout.contact = ColumnIndex("object_contact");
-  std::vector<std::int64_t> starts, lengths;
-  std::vector<int> actions;
-  for (const TrialRecord& t : dataset.header.trials) {
-    starts.push_back(t.start);
-    lengths.push_back(t.length);
-    actions.push_back(t.action);
-  }
-  const std::vector<esn::RawTrialSteps> steps = ExtractTrialSteps(
-      dataset.FrameColumns(), dataset.phases, starts, lengths, actions, layout, grid.stride);
+  const EsnColumnLayout layout = LayoutOfFeatureSets(sets);
+  const std::vector<esn::RawTrialSteps> steps =
+      ExtractDatasetTrialSteps(dataset, layout, grid.stride);
   esn::SomCodebook arm_codebook, hand_codebook;
   arm_codebook.codebook = som.arm.trained.map.codebook();
   arm_codebook.mean = som_inputs.arm_standardizer->mean().cast<float>();

@@ -196,22 +196,8 @@ StageBenchResult RunStageBench(const Dataset& dataset, const StageBenchOptions& 
       data.arm_map = som::TrainSom(data.som_inputs->arm, arm, all).map;
     }
     if (Wants(options, "esn") || Wants(options, "ridge")) {
-      EsnColumnLayout layout;
-      layout.arm = sets.arm_columns;
-      layout.hand = sets.hand_columns;
-      layout.arm_names = sets.arm_names;
-      layout.hand_names = sets.hand_names;
-      layout.distance = ColumnIndex("palm_object_distance");
-      layout.contact = ColumnIndex("object_contact");
-      std::vector<std::int64_t> starts, lengths;
-      std::vector<int> actions;
-      for (const TrialRecord& t : dataset.header.trials) {
-        starts.push_back(t.start);
-        lengths.push_back(t.length);
-        actions.push_back(t.action);
-      }
-      data.esn_trials = ExtractTrialSteps(frames, dataset.phases, starts, lengths, actions, layout,
-                                          esn::kDefaultStride);
+      data.esn_trials =
+          ExtractDatasetTrialSteps(dataset, LayoutOfFeatureSets(sets), esn::kDefaultStride);
     }
     if (Wants(options, "esn")) {
       som::SomConfig hand = som::DefaultSomConfig(18, 18);
