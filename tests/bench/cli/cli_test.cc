@@ -6,23 +6,12 @@
 #include <cstdio>
 #include <string>
 
+#include "tests/bench/cli/run_nicobench.h"
+
 namespace {
 
-struct CommandResult {
-  int exit_code;
-  std::string output;  // stdout and stderr together
-};
-
-CommandResult RunNicobench(const std::string& args) {
-  const std::string command = std::string(NICOBENCH_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  EXPECT_NE(pipe, nullptr);
-  std::string output;
-  std::array<char, 512> buffer;
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using nicobench::test::CommandResult;
+using nicobench::test::RunNicobench;
 
 TEST(CliTest, HelpListsEverySubcommand) {
   const CommandResult run = RunNicobench("--help");

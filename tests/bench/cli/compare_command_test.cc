@@ -11,23 +11,12 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/bench/cli/run_nicobench.h"
+
 namespace {
 
-struct CommandResult {
-  int exit_code;
-  std::string output;  // stdout and stderr together
-};
-
-CommandResult RunNicobench(const std::string& args) {
-  const std::string command = std::string(NICOBENCH_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  EXPECT_NE(pipe, nullptr);
-  std::string output;
-  std::array<char, 512> buffer;
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using nicobench::test::CommandResult;
+using nicobench::test::RunNicobench;
 
 constexpr const char* kFixture = "tests/testdata/results_full.json";
 
@@ -150,7 +139,8 @@ TEST_F(CompareCommandTest, CommittedBaselinesRunAgainstTheFixture) {
     EXPECT_TRUE(run.exit_code == 0 || run.exit_code == 1) << path << "\n" << run.output;
     EXPECT_EQ(run.output.find("MISSING"), std::string::npos) << path << "\n" << run.output;
     EXPECT_NE(run.output.find(" 0 missing, 0 without baseline value"), std::string::npos)
-        << path << "\n" << run.output;
+        << path << "\n"
+        << run.output;
   }
 }
 

@@ -11,27 +11,15 @@
 #include "datasets/esn_model_file.h"
 #include "datasets/hdf5_file.h"
 #include "datasets/schema.h"
+#include "tests/bench/cli/run_nicobench.h"
 #include "tests/core/esn/esn_test_data.h"
 #include "tests/datasets/test_directory.h"
 
 namespace nicobench {
 namespace {
 
-struct CommandResult {
-  int exit_code;
-  std::string output;
-};
-
-CommandResult RunNicobench(const std::string& args) {
-  const std::string command = std::string(NICOBENCH_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  EXPECT_NE(pipe, nullptr);
-  std::string output;
-  std::array<char, 512> buffer;
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using nicobench::test::CommandResult;
+using nicobench::test::RunNicobench;
 
 class EsnCommandTest : public testing::TempDirTest {
  protected:

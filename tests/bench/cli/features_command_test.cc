@@ -16,25 +16,13 @@
 #include "core/common/random.h"
 #include "datasets/dataset_io.h"
 #include "datasets/schema.h"
+#include "tests/bench/cli/run_nicobench.h"
 
 namespace nicobench {
 namespace {
 
-struct CommandResult {
-  int exit_code;
-  std::string output;
-};
-
-CommandResult RunNicobench(const std::string& args) {
-  const std::string command = std::string(NICOBENCH_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  EXPECT_NE(pipe, nullptr);
-  std::string output;
-  std::array<char, 512> buffer;
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using nicobench::test::CommandResult;
+using nicobench::test::RunNicobench;
 
 // Candidates are noisy copies of latent signals: arm columns of 3 signals, hand columns
 // of 2, context columns of 1 (independent), so tau = 0.7 keeps 3 arm, 2 hand, 1 context.
