@@ -10,6 +10,7 @@
 #include "bench/pipeline/esn_stage.h"
 #include "bench/pipeline/feature_stage.h"
 #include "bench/pipeline/som_stage.h"
+#include "bench/pipeline/stage_bench.h"
 #include "bench/report/figures_som.h"
 #include "bench/report/figures_timeline.h"
 #include "bench/report/report_markdown.h"
@@ -57,7 +58,7 @@ std::string DefaultRunName() {
   return stamp + "-" + (commit == "unknown" ? commit : commit.substr(0, 8));
 }
 
-// Prints "[k/6] stage ... done in s" lines: one line per stage, whatever the terminal.
+// Prints "[k/7] stage ... done in s" lines: one line per stage, whatever the terminal.
 class StageLog {
  public:
   explicit StageLog(nlohmann::json* seconds) : seconds_(seconds) {}
@@ -65,14 +66,14 @@ class StageLog {
     ++index_;
     stage_ = stage;
     start_ = Clock::now();
-    std::cerr << "[" << index_ << "/6] " << stage << ": " << what << "\n";
+    std::cerr << "[" << index_ << "/7] " << stage << ": " << what << "\n";
   }
   double End(const std::string& summary) {
     const double s = SecondsSince(start_);
     (*seconds_)[stage_] = s;
     char line[64];
     std::snprintf(line, sizeof line, "%.1f s", s);
-    std::cerr << "[" << index_ << "/6] " << stage_ << ": " << summary << " (" << line << ")\n";
+    std::cerr << "[" << index_ << "/7] " << stage_ << ": " << summary << " (" << line << ")\n";
     return s;
   }
 
@@ -332,7 +333,27 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   }
   log.End("best PRA " + std::to_string(best));
 
-  // 5. Snapshots: one contact sheet per action. Without EGL the run goes on without them.
+  // 5. Throughput and scaling: every `bench` stage at 1 and 2 threads on this dataset. It
+  // runs before the snapshots: its generation forks workers, best done before EGL starts
+  // the renderer's threads.
+  log.Begin("throughput", "every stage at 1 and 2 threads, median of " +
+                              std::to_string(config.bench_repetitions));
+  if (config.bench) {
+    StageBenchOptions bench;
+    bench.threads_list = {1, 2};
+    bench.repetitions = config.bench_repetitions;
+    bench.seed = config.seed;
+    bench.show_progress = options.progress;
+    const StageBenchResult measured = RunStageBench(dataset, bench);
+    results["throughput"] = ThroughputToJson(measured);
+    results["scaling"] = ScalingToJson(measured);
+    std::cerr << StageBenchTable(measured, bench.threads_list);
+    log.End(std::to_string(measured.throughput.size()) + " measurements");
+  } else {
+    log.End("disabled by the configuration");
+  }
+
+  // 6. Snapshots: one contact sheet per action. Without EGL the run goes on without them.
   log.Begin("snapshots", "one contact sheet per action");
   if (config.snapshots) {
     try {
@@ -348,7 +369,7 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
     log.End("disabled by the configuration");
   }
 
-  // 6. results.json last, then the report regenerated from it.
+  // 7. results.json last, then the report regenerated from it.
   log.Begin("report", "results.json, report.md, figures");
   results["stage_seconds"] = stage_seconds;
   report::RunMeta meta;

@@ -60,6 +60,7 @@ nlohmann::json ReproduceConfig::ToJson() const {
         {"camera", snapshot_camera},
         {"width", snapshot_width},
         {"height", snapshot_height}}},
+      {"throughput", {{"enabled", bench}, {"repetitions", bench_repetitions}}},
   };
 }
 
@@ -77,6 +78,7 @@ ReproduceConfig PresetConfig(const std::string& name) {
   config.esn_grid = "bench/configs/esn_grid_small.json";
   config.snapshot_width = 240;
   config.snapshot_height = 180;
+  config.bench_repetitions = 1;
   return config;
 }
 
@@ -116,6 +118,12 @@ ReproduceConfig ParseReproduceConfig(const std::string& text, const std::string&
   config.snapshot_height =
       static_cast<int>(snapshots.Int("height", config.snapshot_height, 16, 8192));
   snapshots.RejectUnknownKeys();
+
+  ConfigNode throughput = root.Object("throughput");
+  config.bench = throughput.Bool("enabled", config.bench);
+  config.bench_repetitions =
+      static_cast<int>(throughput.Int("repetitions", config.bench_repetitions, 1, 1000));
+  throughput.RejectUnknownKeys();
 
   root.RejectUnknownKeys();
   return config;

@@ -45,6 +45,11 @@ struct ReproduceConfig {
   int snapshot_width = 320;
   int snapshot_height = 240;
 
+  // Throughput and scaling: `nicobench bench`'s stages at 1 and 2 threads on the run's
+  // dataset, the median of `bench_repetitions` timed runs each.
+  bool bench = true;
+  int bench_repetitions = 3;
+
   nlohmann::json ToJson() const;
 };
 

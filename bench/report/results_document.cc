@@ -236,4 +236,43 @@ std::vector<std::string> ValidateResults(const nlohmann::json& results) {
   return problems;
 }
 
+namespace {
+
+// Does a documented key pattern occur everywhere it can: in every element of its arrays
+// and every member of its "<stage>" objects, none of them empty?
+bool PresentEverywhere(const nlohmann::json& node, const std::string& pattern) {
+  const std::size_t dot = pattern.find('.');
+  std::string head = pattern.substr(0, dot);
+  const std::string rest = dot == std::string::npos ? "" : pattern.substr(dot + 1);
+  auto descend = [&](const nlohmann::json& child) {
+    return rest.empty() || PresentEverywhere(child, rest);
+  };
+  if (head == "<stage>") {
+    if (!node.is_object() || node.empty()) return false;
+    for (const auto& [key, value] : node.items()) {
+      if (!descend(value)) return false;
+    }
+    return true;
+  }
+  const bool every = head.size() > 2 && head.compare(head.size() - 2, 2, "[]") == 0;
+  if (every) head.resize(head.size() - 2);
+  if (!node.is_object() || !node.contains(head)) return false;
+  if (!every) return descend(node[head]);
+  if (!node[head].is_array() || node[head].empty()) return false;
+  for (const auto& element : node[head]) {
+    if (!descend(element)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::vector<std::string> MissingResultsKeys(const nlohmann::json& results) {
+  std::vector<std::string> missing;
+  for (const ResultsKey& key : ResultsKeys()) {
+    if (!PresentEverywhere(results, key.path)) missing.push_back(key.path);
+  }
+  return missing;
+}
+
 }  // namespace nicobench::report

@@ -53,4 +53,9 @@ nlohmann::json ReadJsonFile(const std::filesystem::path& path);
 // negative time or count. Unknown and absent keys are not problems. Empty = valid.
 std::vector<std::string> ValidateResults(const nlohmann::json& results);
 
+// Documented keys (ResultsKeys paths) missing from `results`: absent, or absent from some
+// element of an array or member of a "<stage>" object, or under an empty one. What a run
+// that executed every stage must not leave out. Empty = complete.
+std::vector<std::string> MissingResultsKeys(const nlohmann::json& results);
+
 }  // namespace nicobench::report

@@ -46,4 +46,15 @@ add_test(NAME e2e.reproduce_small
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/reproduce_small_e2e.sh
                  $<TARGET_FILE:nicobench> ${PROJECT_BINARY_DIR}/e2e-small
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(e2e.reproduce_small PROPERTIES TIMEOUT 900 LABELS e2e RUN_SERIAL TRUE)
+set_tests_properties(e2e.reproduce_small PROPERTIES TIMEOUT 900 LABELS e2e RUN_SERIAL TRUE
+                     FIXTURES_SETUP small_run)
+# Checks on that run's results.json and report.md; they run after it.
+add_executable(bench_reproduce_small_results_test reproduce_small_results_test.cc)
+nicobench_target_defaults(bench_reproduce_small_results_test)
+target_link_libraries(bench_reproduce_small_results_test PRIVATE nicobench::pipeline
+                      GTest::gtest GTest::gtest_main)
+target_compile_definitions(bench_reproduce_small_results_test PRIVATE
+                           NICOBENCH_SMALL_RUN_DIR="${PROJECT_BINARY_DIR}/e2e-small")
+add_test(NAME e2e.reproduce_small_results COMMAND bench_reproduce_small_results_test
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(e2e.reproduce_small_results PROPERTIES LABELS e2e FIXTURES_REQUIRED small_run)

@@ -26,6 +26,8 @@ TEST(ReproduceConfigTest, PaperPresetHasThePapersParameters) {
   EXPECT_EQ(c.arm_grid.rows, 35);
   EXPECT_EQ(c.hand_grid.cols, 18);
   EXPECT_EQ(c.esn_grid, "bench/configs/esn_grid.json");
+  EXPECT_TRUE(c.bench);
+  EXPECT_EQ(c.bench_repetitions, 3);
 }
 
 TEST(ReproduceConfigTest, FileOverridesItsPreset) {
@@ -59,6 +61,8 @@ TEST(ReproduceConfigTest, BadInputNamesFileAndKey) {
   EXPECT_EQ(ErrorOf(R"([1, 2])"), "cfg.json: top level: expected a JSON object, got array");
   EXPECT_EQ(ErrorOf(R"({"som": {"arm_grid_search": []}})"),
             "cfg.json: som.arm_grid_search: expected a non-empty array of {rows, cols}");
+  EXPECT_EQ(ErrorOf(R"({"throughput": {"repetitions": 0}})"),
+            "cfg.json: throughput.repetitions: expected an integer in [1, 1000], got 0");
 }
 
 TEST(ReproduceConfigTest, MissingFileIsAnError) {

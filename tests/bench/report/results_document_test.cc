@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -20,35 +21,21 @@ std::string ReadText(const std::filesystem::path& path) {
   return text.str();
 }
 
-// Does a documented key pattern ("esn.runs[].pra", "scaling.<stage>") occur in the document?
-bool Present(const nlohmann::json& node, const std::string& pattern) {
-  const std::size_t dot = pattern.find('.');
-  std::string head = pattern.substr(0, dot);
-  const std::string rest = dot == std::string::npos ? "" : pattern.substr(dot + 1);
-  auto descend = [&](const nlohmann::json& child) { return rest.empty() || Present(child, rest); };
-  if (head == "<stage>") {
-    if (!node.is_object() || node.empty()) return false;
-    for (const auto& [key, value] : node.items()) {
-      if (!descend(value)) return false;
-    }
-    return true;
-  }
-  const bool every = head.size() > 2 && head.substr(head.size() - 2) == "[]";
-  if (every) head.resize(head.size() - 2);
-  if (!node.is_object() || !node.contains(head)) return false;
-  if (!every) return descend(node[head]);
-  if (!node[head].is_array() || node[head].empty()) return false;
-  for (const auto& element : node[head]) {
-    if (!descend(element)) return false;
-  }
-  return true;
+TEST(ResultsDocumentTest, FixtureHasEveryDocumentedKey) {
+  const std::vector<std::string> missing = MissingResultsKeys(ReadJsonFile(kFixture));
+  EXPECT_TRUE(missing.empty()) << missing.front() << " missing in " << kFixture;
 }
 
-TEST(ResultsDocumentTest, FixtureHasEveryDocumentedKey) {
-  const nlohmann::json results = ReadJsonFile(kFixture);
-  for (const ResultsKey& key : ResultsKeys()) {
-    EXPECT_TRUE(Present(results, key.path)) << key.path << " missing in " << kFixture;
+TEST(ResultsDocumentTest, MissingKeysAreNamed) {
+  nlohmann::json results = ReadJsonFile(kFixture);
+  results.erase("scaling");
+  results["esn"]["runs"][2].erase("pra");
+  results["throughput"] = nlohmann::json::array();
+  const std::vector<std::string> missing = MissingResultsKeys(results);
+  for (const char* key : {"scaling", "scaling.<stage>", "esn.runs[].pra", "throughput[].stage"}) {
+    EXPECT_NE(std::find(missing.begin(), missing.end(), key), missing.end()) << key;
   }
+  EXPECT_EQ(std::find(missing.begin(), missing.end(), "esn.runs[].rho"), missing.end());
 }
 
 TEST(ResultsDocumentTest, FixtureIsValid) {
