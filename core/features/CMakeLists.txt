@@ -2,4 +2,5 @@
 target_sources(nicobench_core PRIVATE
   correlation.cc
   feature_selection.cc
+  moments.cc
   ward_linkage.cc)

@@ -1,11 +1,7 @@
 // Pearson correlation of candidate features over all frames (paper Sec. 2.2).
 //
-// One parallel pass over the frames: the frames are cut into fixed chunks (independent of
-// the thread count), each chunk is processed in cache-sized blocks that are converted to
-// double and centred on their own block mean, and the centred cross-products are merged
-// with the pairwise update of Chan, Golub and LeVeque:
-//   M_AB = M_A + M_B + (mean_B - mean_A)(mean_B - mean_A)^T * n_A n_B / (n_A + n_B).
-// Chunks are merged in chunk order, so the result is bit-identical for any thread count.
+// One deterministic parallel pass over the frames (features/moments.h): bit-identical for
+// any thread count.
 #pragma once
 
 #include <span>

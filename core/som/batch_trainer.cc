@@ -18,8 +18,10 @@ constexpr double kHexRowSpacing = 0.86602540378443864676;
 
 // numerator/denominator of step 3: out = sums smoothed by h over the grid.
 // sums [(d+1) x K]: rows 0..d-1 feature sums, row d the counts.
+// Every output block is written by one thread in a fixed order: any thread count gives the
+// same bits.
 void SmoothOverGrid(const SomGrid& grid, double sigma, const MatrixXd& sums, MatrixXd* out,
-                    MatrixXd* scratch) {
+                    MatrixXd* scratch, const Parallelism& parallelism) {
   const int rows = grid.rows();
   const int cols = grid.cols();
   const bool hex = grid.topology() == Topology::kHexagonal;
@@ -50,21 +52,26 @@ void SmoothOverGrid(const SomGrid& grid, double sigma, const MatrixXd& sums, Mat
   // Pass 1, along each source row: scratch block pt holds the x-smoothed sums for
   // targets of parity pt.
   scratch->resize(width, static_cast<Eigen::Index>(parities) * grid.size());
-  for (int pt = 0; pt < parities; ++pt) {
-    for (int rs = 0; rs < rows; ++rs) {
-      const int ps = hex ? (rs & 1) : 0;
-      scratch->middleCols(static_cast<Eigen::Index>(pt) * grid.size() + rs * cols, cols).noalias() =
-          sums.middleCols(rs * cols, cols) * gx[pt][ps];
-    }
-  }
-  // Pass 2, across rows, in a fixed order.
   out->setZero(width, grid.size());
-  for (int rt = 0; rt < rows; ++rt) {
-    const int pt = hex ? (rt & 1) : 0;
-    auto target = out->middleCols(rt * cols, cols);
-    for (int rs = 0; rs < rows; ++rs) {
-      target += gy(rs, rt) *
-                scratch->middleCols(static_cast<Eigen::Index>(pt) * grid.size() + rs * cols, cols);
+#pragma omp parallel num_threads(parallelism.num_threads())
+  {
+#pragma omp for schedule(static) collapse(2)
+    for (int pt = 0; pt < parities; ++pt) {
+      for (int rs = 0; rs < rows; ++rs) {
+        const int ps = hex ? (rs & 1) : 0;
+        scratch->middleCols(static_cast<Eigen::Index>(pt) * grid.size() + rs * cols, cols)
+            .noalias() = sums.middleCols(rs * cols, cols) * gx[pt][ps];
+      }
+    }
+    // Pass 2, across rows, each target row summed in source-row order.
+#pragma omp for schedule(static)
+    for (int rt = 0; rt < rows; ++rt) {
+      const int pt = hex ? (rt & 1) : 0;
+      auto target = out->middleCols(rt * cols, cols);
+      for (int rs = 0; rs < rows; ++rs) {
+        target += gy(rs, rt) *
+                  scratch->middleCols(static_cast<Eigen::Index>(pt) * grid.size() + rs * cols, cols);
+      }
     }
   }
 }
@@ -76,7 +83,7 @@ BatchTrainer::BatchTrainer(SomConfig config) : config_(std::move(config)) { conf
 TrainedSom BatchTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& parallelism) const {
   internal::CheckTrainingSamples(samples);
   const SomGrid grid = config_.grid();
-  const SomMap initial = InitialMap(config_, samples);
+  const SomMap initial = InitialMap(config_, samples, parallelism);
   const int dim = static_cast<int>(samples.rows());
   const int n = static_cast<int>(samples.cols());
   const int k = grid.size();
@@ -119,7 +126,8 @@ TrainedSom BatchTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& pa
     std::vector<int> cursor(offsets.begin(), offsets.end() - 1);
     for (int s = 0; s < n; ++s) members[cursor[bmu[s]]++] = s;
 
-#pragma omp parallel for schedule(static) num_threads(parallelism.num_threads())
+    // Neurons hold very different sample counts: dynamic chunks balance the threads.
+#pragma omp parallel for schedule(dynamic, 16) num_threads(parallelism.num_threads())
     for (int j = 0; j < k; ++j) {
       auto column = sums.col(j);
       column.setZero();
@@ -129,14 +137,15 @@ TrainedSom BatchTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& pa
       column(dim) = offsets[j + 1] - offsets[j];
     }
 
-    SmoothOverGrid(grid, sigma, sums, &smoothed, &scratch);
+    SmoothOverGrid(grid, sigma, sums, &smoothed, &scratch, parallelism);
+#pragma omp parallel for schedule(static) num_threads(parallelism.num_threads())
     for (int j = 0; j < k; ++j) {
       const double denominator = smoothed(dim, j);
       if (denominator > 0) {
         codebook.col(j) = (smoothed.col(j).head(dim) / denominator).cast<float>();
       }
+      norms(j) = codebook.col(j).squaredNorm();
     }
-    norms = codebook.colwise().squaredNorm().transpose();
     previous_sigma = sigma;
   }
   if (config_.record_history) {

@@ -104,7 +104,7 @@ OnlineTrainer::OnlineTrainer(SomConfig config) : config_(std::move(config)) { co
 TrainedSom OnlineTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& parallelism) const {
   internal::CheckTrainingSamples(samples);
   const SomGrid grid = config_.grid();
-  const SomMap initial = InitialMap(config_, samples);
+  const SomMap initial = InitialMap(config_, samples, parallelism);
   const int dim = static_cast<int>(samples.rows());
   const int n = static_cast<int>(samples.cols());
   const int k = grid.size();

@@ -8,6 +8,7 @@
 
 #include "core/common/check.h"
 #include "core/common/random.h"
+#include "core/features/moments.h"
 
 namespace nicobench::som {
 
@@ -40,14 +41,17 @@ SomMap RandomSampleInit(const SomGrid& grid, ConstRef<MatrixXf> samples, std::ui
   return SomMap(grid, std::move(codebook));
 }
 
-SomMap PcaInit(const SomGrid& grid, ConstRef<MatrixXf> samples) {
+SomMap PcaInit(const SomGrid& grid, ConstRef<MatrixXf> samples, const Parallelism& parallelism) {
   CheckSamples(samples);
   const Eigen::Index d = samples.rows();
-  const MatrixXd x = samples.cast<double>();
-  const VectorXd mean = x.rowwise().mean();
-  const MatrixXd centred = x.colwise() - mean;
+  std::vector<int> rows(static_cast<std::size_t>(d));
+  std::iota(rows.begin(), rows.end(), 0);
+  const features::Moments moments =
+      features::ComputeMoments(samples, rows, parallelism, "som samples");
+  const VectorXd& mean = moments.mean;
+  // The solver reads the lower triangle, the one the moments hold.
   const MatrixXd covariance =
-      (centred * centred.transpose()) / std::max<double>(1.0, static_cast<double>(x.cols() - 1));
+      moments.m / std::max<double>(1.0, static_cast<double>(samples.cols() - 1));
   Eigen::SelfAdjointEigenSolver<MatrixXd> solver(covariance);
   NB_DEMAND(solver.info() == Eigen::Success);
   // Eigenvalues ascend: the last two columns are the leading components.
@@ -89,8 +93,11 @@ SomMap PcaInit(const SomGrid& grid, ConstRef<MatrixXf> samples) {
   return SomMap(grid, std::move(codebook));
 }
 
-SomMap InitialMap(const SomConfig& config, ConstRef<MatrixXf> samples) {
-  if (config.initialisation == Initialisation::kPca) return PcaInit(config.grid(), samples);
+SomMap InitialMap(const SomConfig& config, ConstRef<MatrixXf> samples,
+                  const Parallelism& parallelism) {
+  if (config.initialisation == Initialisation::kPca) {
+    return PcaInit(config.grid(), samples, parallelism);
+  }
   return RandomSampleInit(config.grid(), samples, config.seed);
 }
 

@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "core/common/eigen_types.h"
+#include "core/common/parallelism.h"
 #include "core/som/som_config.h"
 #include "core/som/som_map.h"
 
@@ -18,11 +19,13 @@ SomMap RandomSampleInit(const SomGrid& grid, ConstRef<MatrixXf> samples, std::ui
 // the two leading principal components e1, e2 (eigenvalues l1 >= l2):
 //   w = mean + u sqrt(l1) e1 + v sqrt(l2) e2,  u, v in [-1, 1] across the grid,
 // with e1 along the longer grid side (columns when cols >= rows). Eigenvector signs are
-// fixed (largest-magnitude component positive), so the result is deterministic.
+// fixed (largest-magnitude component positive). The covariance is one parallel pass
+// (features/moments.h), so the result is identical for any thread count.
 // @throws InputError when n == 0 or d == 0.
-SomMap PcaInit(const SomGrid& grid, ConstRef<MatrixXf> samples);
+SomMap PcaInit(const SomGrid& grid, ConstRef<MatrixXf> samples, const Parallelism& parallelism);
 
 // Dispatches on config.initialisation.
-SomMap InitialMap(const SomConfig& config, ConstRef<MatrixXf> samples);
+SomMap InitialMap(const SomConfig& config, ConstRef<MatrixXf> samples,
+                  const Parallelism& parallelism);
 
 }  // namespace nicobench::som

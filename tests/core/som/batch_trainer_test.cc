@@ -36,7 +36,7 @@ void ExpectOneEpochMatchesFormula(Topology topology) {
   config.topology = topology;
   config.epochs = 1;
   config.sigma = {1.3, 1.3, Schedule::Kind::kExponential};
-  const SomMap initial = InitialMap(config, x);
+  const SomMap initial = InitialMap(config, x, Parallelism(1));
   const BmuResult bmus = FindBmus(initial, x, Parallelism(1));
   const SomGrid grid = config.grid();
   MatrixXd expected(3, grid.size());

@@ -42,7 +42,7 @@ TEST(PcaInitTest, SpansTheLeadingComponentsAroundTheMean) {
   MatrixXf x = testing::PointsOnLine(500, 3, 3);
   x.colwise() += Eigen::Vector3f::Ones();
   const SomGrid grid(3, 7);
-  const SomMap map = PcaInit(grid, x);
+  const SomMap map = PcaInit(grid, x, Parallelism(1));
   const VectorXf mean = x.rowwise().mean();
   // The centre neuron is the mean; the corners along columns are mean +- sqrt(l1) e1.
   EXPECT_LT((map.codebook().col(grid.Index(1, 3)) - mean).norm(), 1e-5);
@@ -61,18 +61,25 @@ TEST(PcaInitTest, SpansTheLeadingComponentsAroundTheMean) {
   }
 }
 
+TEST(PcaInitTest, SameCodebookOnOneAndTwoThreads) {
+  // More samples than one parallel chunk of the covariance pass, so both threads work.
+  const MatrixXf x = testing::GaussianBlobs(70000, 5, 4, 3);
+  const SomGrid grid(9, 12);
+  EXPECT_EQ(PcaInit(grid, x, Parallelism(1)).codebook(), PcaInit(grid, x, Parallelism(2)).codebook());
+}
+
 TEST(PcaInitTest, OneDimensionalDataAndOneNeuron) {
   const MatrixXf x = testing::PointsOnLine(100, 1, 4);
-  const SomMap line = PcaInit(SomGrid(1, 5), x);
+  const SomMap line = PcaInit(SomGrid(1, 5), x, Parallelism(1));
   EXPECT_TRUE(line.codebook().allFinite());
-  const SomMap single = PcaInit(SomGrid(1, 1), x);
+  const SomMap single = PcaInit(SomGrid(1, 1), x, Parallelism(1));
   EXPECT_NEAR(single.codebook()(0, 0), x.mean(), 1e-5);
 }
 
 TEST(SomInitTest, EmptyDataIsAnInputError) {
-  EXPECT_THROW(PcaInit(SomGrid(2, 2), MatrixXf(3, 0)), InputError);
+  EXPECT_THROW(PcaInit(SomGrid(2, 2), MatrixXf(3, 0), Parallelism(1)), InputError);
   EXPECT_THROW(RandomSampleInit(SomGrid(2, 2), MatrixXf(3, 0), 1), InputError);
-  EXPECT_THROW(PcaInit(SomGrid(2, 2), MatrixXf(0, 5)), InputError);
+  EXPECT_THROW(PcaInit(SomGrid(2, 2), MatrixXf(0, 5), Parallelism(1)), InputError);
 }
 
 }  // namespace
