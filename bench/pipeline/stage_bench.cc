@@ -35,7 +35,9 @@ namespace nicobench::pipeline {
 
 namespace {
 
-constexpr int kGenerateTrials = 14;
+// Enough trials that the fork of a process holding the dataset and the last trial's tail
+// do not dominate the 2-worker time (14 trials gave 1.56x where the full run gives 1.89x).
+constexpr int kGenerateTrials = 56;
 constexpr int kRidgeUnits = 1000;
 constexpr int kRidgeTrials = 64;
 constexpr int kSnapshotFrames = 30;
@@ -244,7 +246,7 @@ StageBenchResult RunStageBench(const Dataset& dataset, const StageBenchOptions& 
   };
   std::vector<StageSpec> specs;
 
-  // generate: 14 trials (one per action and two objects' worth) into a scratch file.
+  // generate: 56 trials (8 of every action, 4 of every object) into a scratch file.
   const std::filesystem::path scratch =
       std::filesystem::temp_directory_path() /
       ("nicobench_bench_generate_" + std::to_string(getpid()) + ".h5");

@@ -4,8 +4,8 @@
 // thread count one untimed warm-up and R timed repetitions; the value is the median rate.
 //
 // Stages and units (value = work / seconds of the timed call):
-//   generate     frames/s      frames / wall seconds of sim::GenerateDataset of 14 trials
-//                              (run seed, trials 0..13) into a scratch file, with
+//   generate     frames/s      frames / wall seconds of sim::GenerateDataset of 56 trials
+//                              (run seed, trials 0..55) into a scratch file, with
 //                              workers = threads (worker processes, see generator.h).
 //   correlation  GB/s          57 Stage-1 candidate float rows read: 57 * frames * 4 bytes
 //                              / seconds of features::PearsonCorrelation over all frames.
