@@ -14,8 +14,8 @@
 #include "core/common/parallelism.h"
 #include "datasets/dataset_io.h"
 #include "datasets/esn_model_file.h"
-#include "datasets/hdf5_file.h"
 #include "datasets/schema.h"
+#include "datasets/som_file.h"
 
 namespace nicobench::cli {
 namespace {
@@ -29,26 +29,14 @@ struct EsnOptions {
   bool models = true;
 };
 
-// One map of som.h5 as the ESN needs it: codebook, feature names, z-score statistics
-// (layout of results/README.md, "som.h5": /<map>/codebook float32 [rows*cols, d], ...).
-esn::SomCodebook ReadSomForEsn(const h5::File& f, const std::string& map,
-                               std::vector<std::string>* names) {
-  const std::string g = "/" + map;
-  const RowMatrixXf codebook = h5::Read2D<float>(f, g + "/codebook");  // [K, d]
+// One map of som.h5 (datasets/som_file.h) as the ESN needs it: codebook and z-score
+// statistics.
+esn::SomCodebook EsnCodebook(const datasets::StoredSom& stored, const std::string& where) {
   esn::SomCodebook s;
-  s.codebook = codebook.transpose();  // [d x K], one neuron per column
-  const std::vector<double> stddev = h5::Read1D<double>(f, g + "/zscore_std");
-  const std::vector<double> mean = h5::Read1D<double>(f, g + "/zscore_mean");
-  NB_THROW_UNLESS(
-      static_cast<Eigen::Index>(mean.size()) == codebook.cols() &&
-          static_cast<Eigen::Index>(stddev.size()) == codebook.cols(),
-      f.Where(g) << ": zscore_mean/zscore_std: expected " << codebook.cols() << " values each");
-  s.mean = Eigen::Map<const VectorXd>(mean.data(), mean.size()).cast<float>();
-  s.stddev = Eigen::Map<const VectorXd>(stddev.data(), stddev.size()).cast<float>();
-  *names = h5::ReadStrings(f, g + "/feature_names");
-  NB_THROW_UNLESS(static_cast<Eigen::Index>(names->size()) == codebook.cols(),
-                  f.Where(g + "/feature_names") << ": expected " << codebook.cols() << " names");
-  esn::ValidateSomCodebook(s, f.Where(g));
+  s.codebook = stored.map.codebook();
+  s.mean = stored.zscore_mean.cast<float>();
+  s.stddev = stored.zscore_std.cast<float>();
+  esn::ValidateSomCodebook(s, where);
   return s;
 }
 
@@ -74,12 +62,12 @@ void Run(const EsnOptions& o) {
   const pipeline::EsnGrid grid = pipeline::LoadEsnGrid(o.grid);
   const std::filesystem::path som_path = std::filesystem::path(o.som_dir) / "som.h5";
   pipeline::EsnColumnLayout layout;
-  esn::SomCodebook arm, hand;
-  {
-    const h5::File f = h5::File::OpenReadOnly(som_path);
-    arm = ReadSomForEsn(f, "arm", &layout.arm_names);
-    hand = ReadSomForEsn(f, "hand", &layout.hand_names);
-  }
+  const datasets::StoredSom arm_map = datasets::ReadSomFileMap(som_path, "arm");
+  const datasets::StoredSom hand_map = datasets::ReadSomFileMap(som_path, "hand");
+  const esn::SomCodebook arm = EsnCodebook(arm_map, som_path.string() + ": /arm");
+  const esn::SomCodebook hand = EsnCodebook(hand_map, som_path.string() + ": /hand");
+  layout.arm_names = arm_map.feature_names;
+  layout.hand_names = hand_map.feature_names;
   for (const std::string& name : layout.arm_names) layout.arm.push_back(ColumnIndex(name));
   for (const std::string& name : layout.hand_names) layout.hand.push_back(ColumnIndex(name));
   layout.distance = ColumnIndex("palm_object_distance");

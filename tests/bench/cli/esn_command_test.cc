@@ -9,8 +9,8 @@
 
 #include "datasets/dataset_io.h"
 #include "datasets/esn_model_file.h"
-#include "datasets/hdf5_file.h"
 #include "datasets/schema.h"
+#include "datasets/som_file.h"
 #include "tests/bench/cli/run_nicobench.h"
 #include "tests/core/esn/esn_test_data.h"
 #include "tests/datasets/test_directory.h"
@@ -61,21 +61,29 @@ class EsnCommandTest : public testing::TempDirTest {
     }
     writer.Finish();
     std::filesystem::create_directories(Path("som"));
-    h5::File som = h5::File::Create(Path("som") / "som.h5");
-    auto write_map = [&](const std::string& g, const esn::SomCodebook& s,
-                         const std::vector<std::string>& names) {
-      som.CreateGroup("/" + g);
-      h5::WriteMatrix(som, "/" + g + "/codebook", MatrixXf(s.codebook.transpose()));
-      h5::WriteStrings(som, "/" + g + "/feature_names", names);
-      const VectorXd mean = s.mean.cast<double>(), stddev = s.stddev.cast<double>();
-      h5::Write1D(som, "/" + g + "/zscore_mean",
-                  std::vector<double>(mean.data(), mean.data() + mean.size()));
-      h5::Write1D(som, "/" + g + "/zscore_std",
-                  std::vector<double>(stddev.data(), stddev.data() + stddev.size()));
+    auto stored = [](const std::string& name, const esn::SomCodebook& s,
+                     const std::vector<std::string>& names) {
+      // A 1 x K grid holding the codebook; no training windows.
+      som::SomConfig config;
+      config.rows = 1;
+      config.cols = static_cast<int>(s.codebook.cols());
+      datasets::StoredSom m{.name = name,
+                            .config = config,
+                            .map = som::SomMap(config.grid(), s.codebook),
+                            .feature_names = names,
+                            .zscore_mean = s.mean.cast<double>(),
+                            .zscore_std = s.stddev.cast<double>(),
+                            .windows = MatrixXf(s.codebook.rows(), 0),
+                            .window_trial = {},
+                            .window_start = {},
+                            .window_phase = {},
+                            .window_action = {},
+                            .window_grasp = {},
+                            .history = {}};
+      return m;
     };
-    write_map("arm", p.arm, arm);
-    write_map("hand", p.hand, hand);
-    som.Close();
+    datasets::WriteSomFile(Path("som") / "som.h5",
+                           {stored("arm", p.arm, arm), stored("hand", p.hand, hand)});
     std::ofstream(Path("grid.json")) << R"({"seed": 3, "runs": [
         {"name": "A", "units": 40, "spectral_radius": 0.9, "leak": 0.5, "lambda": 1e-4},
         {"name": "B", "units": 20, "spectral_radius": 0.95, "leak": 0.3, "lambda": 1e-6}]})";
