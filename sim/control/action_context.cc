@@ -1,7 +1,6 @@
 #include "sim/control/action_context.h"
 
 #include <cmath>
-#include <numbers>
 
 #include "core/common/check.h"
 #include "sim/control/eat_action.h"
@@ -45,19 +44,8 @@ Eigen::Isometry3d PoseAt(const Eigen::Vector3d& p_W, const Eigen::Matrix3d& R_W)
   return X;
 }
 
-Eigen::Matrix3d TiltedPalm(double tilt_deg) {
-  Eigen::Matrix3d R0;
-  R0.col(0) = Eigen::Vector3d::UnitX();
-  R0.col(2) = Eigen::Vector3d::UnitY();
-  R0.col(1) = R0.col(2).cross(R0.col(0));
-  return Eigen::AngleAxisd(-tilt_deg * std::numbers::pi / 180.0, Eigen::Vector3d::UnitX()) * R0;
-}
-
-Eigen::Vector3d GraspPointInPalm(const ObjectSpec& object, GraspKind grasp) {
-  // The geometry of the NICO hand model (sim/model): the pinch point of
-  // SynergyFor(kPrecision), and the hollow between palm centre and finger bases.
-  if (grasp == GraspKind::kPrecision) return Eigen::Vector3d(0.043, -0.015, 0.030);
-  return Eigen::Vector3d(0.028, 0.0, 0.5 * object.grasp_width_m + 0.004);
+GraspType GraspTypeOf(GraspKind grasp) {
+  return grasp == GraspKind::kPrecision ? GraspType::kPrecision : GraspType::kPower;
 }
 
 Synergy GraspPreshape(GraspKind grasp) {
@@ -70,7 +58,7 @@ Synergy GraspPreshape(GraspKind grasp) {
 
 Eigen::Isometry3d GraspPoseAtTilt(const ActionContext& context, double tilt_deg) {
   const Eigen::Matrix3d R = TiltedPalm(tilt_deg);
-  const Eigen::Vector3d p_TO = GraspPointInPalm(*context.object, context.plan.grasp);
+  const Eigen::Vector3d p_TO = GraspPointInPalm(*context.object, GraspTypeOf(context.plan.grasp));
   return PoseAt(context.X_WO.translation() - R * p_TO, R);
 }
 

@@ -9,6 +9,7 @@
 
 #include "sim/control/action.h"
 #include "sim/control/trial_plan.h"
+#include "sim/world/grasp.h"
 #include "sim/world/objects.h"
 
 namespace nicobench::sim {
@@ -34,15 +35,8 @@ struct ActionContext {
   Synergy grasp_closed{};
 };
 
-// The palm orientation the NICO arm reaches best over the table: fingers (x_T) forward,
-// the palm normal (z_T) facing +y_W (the robot's left) and tilted down by `tilt_deg`
-// about x_W (0: facing left, 90: facing down). The IK leaves the rotation about the
-// normal free, so only the normal matters.
-Eigen::Matrix3d TiltedPalm(double tilt_deg);
-
-// Where the object's centre sits in the palm TCP frame for a grasp [m]: in the palm's
-// hollow for Power, at the thumb-index pinch point for Precision.
-Eigen::Vector3d GraspPointInPalm(const ObjectSpec& object, GraspKind grasp);
+// The grasp type of a Pick, Eat or Place grasp label (Power or Precision).
+GraspType GraspTypeOf(GraspKind grasp);
 
 // The open hand before a grasp: open for Power; for Precision the thumb already opposed
 // and the fingers other than the index curled away.

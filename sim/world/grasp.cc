@@ -3,19 +3,14 @@
 #include <cmath>
 
 namespace nicobench::sim {
-namespace {
 
-// Palm TCP orientation: fingers (x_T) forward, palm normal (z_T) facing +y_W tilted down
-// by `tilt` about the x axis.
-Eigen::Matrix3d PalmOrientation(double tilt_deg) {
+Eigen::Matrix3d TiltedPalm(double tilt_deg) {
   Eigen::Matrix3d R0;
   R0.col(0) = Eigen::Vector3d::UnitX();
   R0.col(2) = Eigen::Vector3d::UnitY();
   R0.col(1) = R0.col(2).cross(R0.col(0));
   return Eigen::AngleAxisd(-tilt_deg * M_PI / 180.0, Eigen::Vector3d::UnitX()) * R0;
 }
-
-}  // namespace
 
 Eigen::Vector3d GraspPointInPalm(const ObjectSpec& object, GraspType type) {
   if (type == GraspType::kPrecision) {
@@ -43,7 +38,7 @@ GraspPlan PlanGrasp(const RobotModel& model, const ObjectSpec& object,
   ik.free_rotation_about_z = true;
   const Eigen::Vector3d p_T_object = GraspPointInPalm(object, type);
   for (double tilt : options.tilts_deg) {
-    const Eigen::Matrix3d R = PalmOrientation(tilt);
+    const Eigen::Matrix3d R = TiltedPalm(tilt);
     plan.tilt_deg = tilt;
     plan.X_WT_grasp.linear() = R;
     Eigen::Vector3d p_W_object = X_WO.translation();

@@ -45,6 +45,12 @@ struct GraspPlan {
   Synergy closed;    // the commanded grasp (fingers stop on the object)
 };
 
+// The palm orientation the NICO arm reaches best over the table: fingers (x_T) forward,
+// the palm normal (z_T) facing +y_W (the robot's left) and tilted down by `tilt_deg`
+// about x_W (0: facing left, 90: facing down). The IK leaves the rotation about the
+// normal free, so only the normal matters.
+Eigen::Matrix3d TiltedPalm(double tilt_deg);
+
 // Where the object's centre sits in the palm TCP frame for a grasp type (m): in the
 // palm's hollow for Power, between the thumb and index tips for Precision.
 Eigen::Vector3d GraspPointInPalm(const ObjectSpec& object, GraspType type);
