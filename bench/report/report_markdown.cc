@@ -70,7 +70,7 @@ std::string Format(const json* value, Kind kind) {
       return buffer;
     default:
       // Large rates read better as grouped integers than in exponent form.
-      if (std::abs(v) >= 1e4 && std::abs(v) < 1e15) return Grouped(std::llround(v));
+      if (std::abs(v) >= 1e3 && std::abs(v) < 1e15) return Grouped(std::llround(v));
       std::snprintf(buffer, sizeof(buffer), "%.4g", v);
       return buffer;
   }
@@ -408,7 +408,8 @@ class Writer {
           field(1, "repetitions") ? field(1, "repetitions") : field(2, "repetitions");
       out_ << "| " << stage << " | " << Format(unit, Kind::kText) << " | "
            << Format(field(1, "value"), Kind::kNumber) << " | "
-           << Format(field(2, "value"), Kind::kNumber) << " | " << speedup_text << "x | "
+           << Format(field(2, "value"), Kind::kNumber) << " | "
+           << (speedup_text == "-" ? speedup_text : speedup_text + "x") << " | "
            << Format(reps, Kind::kCount) << " |\n";
     }
     out_ << "\n";

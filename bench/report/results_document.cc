@@ -110,7 +110,7 @@ const std::vector<ResultsKey>& ResultsKeys() {
        "ctx-all accuracy on this trial (paper 100 %)"},
       {"single_trial.unique_neurons", "integer", "neurons",
        "distinct A-SOM BMUs visited (paper 46)"},
-      {"throughput", "array", "", "one entry per stage and thread count (bench)"},
+      {"throughput", "array", "", "one entry per stage and thread count (bench, reproduce)"},
       {"throughput[].stage", "string", "", "stage or kernel name, e.g. generate, som_bmu"},
       {"throughput[].threads", "integer", "", "1 or 2"},
       {"throughput[].unit", "string", "", "what value counts, e.g. frames/s, samples/s"},

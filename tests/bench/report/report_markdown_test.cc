@@ -43,6 +43,15 @@ TEST(ReportMarkdownTest, FullResultsGivePaperOursDifference) {
   EXPECT_TRUE(Contains(md, "not rendered (`figures/a_som_phase.png` missing)")) << md;
 }
 
+TEST(ReportMarkdownTest, StageMeasuredAtOneThreadHasNoSpeedup) {
+  nlohmann::json results = Fixture();
+  results["throughput"].push_back(
+      {{"stage", "snapshots"}, {"threads", 1}, {"unit", "frames/s"}, {"value", 1449.2},
+       {"repetitions", 3}});
+  const std::string md = RenderReportMarkdown(results, "figures");
+  EXPECT_TRUE(Contains(md, "| snapshots | frames/s | 1,449 | - | - | 3 |")) << md;
+}
+
 TEST(ReportMarkdownTest, EmptyResultsRenderNotRunEverywhere) {
   const std::string md = RenderReportMarkdown(nlohmann::json::object(), "figures");
   for (const char* section :
