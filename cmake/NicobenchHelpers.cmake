@@ -1,6 +1,11 @@
 # Shared settings for the project's own targets (never applied to dependencies).
 function(nicobench_target_defaults target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+  if(NICOBENCH_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 reports false "may be used uninitialized" inside std::regex and std::function
+    # once the sanitizers instrument them.
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
   if(NICOBENCH_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
     target_compile_options(${target} PRIVATE -march=${NICOBENCH_ARCH})
   endif()
