@@ -56,7 +56,9 @@ TEST(StateCollectionTest, LockstepStatesEqualStepByStepStates) {
       for (int i = 0; i < 23; ++i) {
         const MatrixXf alone = StatesStepByStep(r, s.inputs[i]);
         ASSERT_EQ(lockstep[i].cols(), alone.cols());
-        EXPECT_EQ(0, std::memcmp(lockstep[i].data(), alone.data(), alone.size() * sizeof(float)))
+        // memcmp must not see the null data of an empty matrix.
+        EXPECT_TRUE(alone.size() == 0 ||
+                    std::memcmp(lockstep[i].data(), alone.data(), alone.size() * sizeof(float)) == 0)
             << "units " << units << " batch " << batch << " trial " << i;
       }
     }
