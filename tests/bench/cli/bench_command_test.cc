@@ -17,6 +17,7 @@
 #include "datasets/dataset_io.h"
 #include "datasets/schema.h"
 #include "tests/bench/cli/run_nicobench.h"
+#include "tests/bench/cli/synthetic_dataset.h"
 #include "tests/datasets/test_directory.h"
 
 namespace nicobench {
@@ -24,60 +25,7 @@ namespace {
 
 using nicobench::test::CommandResult;
 using nicobench::test::RunNicobench;
-
-// Candidates are noisy copies of latent signals (3 arm, 2 hand, 1 context), so the feature
-// selection keeps arm and hand features; 5 trials per action of 40..79 frames.
-void WriteSyntheticDataset(const std::filesystem::path& path, int trials, bool renderable = false) {
-  DatasetMetadata metadata;
-  metadata.seed = 5;
-  metadata.object_names = {"cube_small", "sphere_small"};
-  metadata.trials_requested = trials;
-  DatasetWriter writer(path, metadata);
-  std::vector<int> latent_of(kColumnCount, -1);
-  int arm = 0, hand = 0;
-  for (int c : Stage1Candidates()) {
-    const FeatureSide side = SideOf(Columns()[c].group);
-    if (side == FeatureSide::kArm) latent_of[c] = arm++ % 3;
-    if (side == FeatureSide::kHand) latent_of[c] = 3 + hand++ % 2;
-    if (side == FeatureSide::kContext) latent_of[c] = 5;
-  }
-  for (int t = 0; t < trials; ++t) {
-    TrialRecord trial;
-    trial.index = t;
-    trial.action = t % 7;
-    trial.grasp = trial.action <= 2 ? t % 2 : trial.action - 1;
-    trial.object = t % 2;
-    trial.seed = static_cast<std::uint64_t>(t);
-    const int length = 40 + (t * 13) % 40;
-    Rng rng(7, static_cast<std::uint64_t>(t));
-    RowMatrixXf frames(length, kColumnCount);
-    std::vector<std::int32_t> phases(length);
-    for (int f = 0; f < length; ++f) {
-      double latent[6];
-      for (double& l : latent) l = rng.Normal();
-      for (int c = 0; c < kColumnCount; ++c) {
-        frames(f, c) = static_cast<float>(
-            latent_of[c] >= 0 ? (0.5 + 0.01 * c) * latent[latent_of[c]] + 0.02 * rng.Normal()
-                              : 0.1 * rng.Normal());
-      }
-      phases[f] = f < length / 2 ? 0 : 1;
-      frames(f, col::kTrial) = static_cast<float>(t);
-      frames(f, col::kFrame) = static_cast<float>(f);
-      frames(f, col::kTime) = static_cast<float>(f / 60.0);
-      frames(f, col::kAction) = static_cast<float>(trial.action);
-      frames(f, col::kGrasp) = static_cast<float>(trial.grasp);
-      frames(f, col::kPhase) = static_cast<float>(phases[f]);
-      if (renderable) {  // a unit object quaternion (w, x, y, z), object on the table
-        for (int k = 0; k < 4; ++k) frames(f, col::kObjQuat + k) = k == 0 ? 1.0f : 0.0f;
-        frames(f, col::kObjPos) = 0.35f;
-        frames(f, col::kObjPos + 1) = -0.1f;
-        frames(f, col::kObjPos + 2) = 0.6f;
-      }
-    }
-    writer.AppendTrial(trial, frames, phases);
-  }
-  writer.Finish();
-}
+using nicobench::test::WriteSyntheticDataset;
 
 nlohmann::json ReadJson(const std::filesystem::path& path) {
   std::ifstream in(path);
@@ -88,7 +36,7 @@ nlohmann::json ReadJson(const std::filesystem::path& path) {
 class BenchCommandTest : public testing::TempDirTest {};
 
 TEST_F(BenchCommandTest, WritesThroughputAndScalingForBothThreadCounts) {
-  WriteSyntheticDataset(Path("data.h5"), 35);
+  WriteSyntheticDataset(Path("data.h5"), 35, 0.1);
   const CommandResult run =
       RunNicobench("bench --dataset " + Path("data.h5").string() +
                    " --repetitions 1 --threads-list 1,2 --stages correlation,som,som_bmu,esn,ridge"
@@ -126,7 +74,7 @@ TEST_F(BenchCommandTest, WritesThroughputAndScalingForBothThreadCounts) {
 }
 
 TEST_F(BenchCommandTest, IntoMergesIntoAnExistingResultsJson) {
-  WriteSyntheticDataset(Path("data.h5"), 14);
+  WriteSyntheticDataset(Path("data.h5"), 14, 0.1);
   {
     std::ofstream out(Path("results.json"));
     out << R"({"meta": {"seed": 9}, "features": {"arm": 3}, "scaling": {"old": 1.5}})";
@@ -146,7 +94,7 @@ TEST_F(BenchCommandTest, IntoMergesIntoAnExistingResultsJson) {
 }
 
 TEST_F(BenchCommandTest, SnapshotsAreMeasuredAtOneThreadOrSkipped) {
-  WriteSyntheticDataset(Path("data.h5"), 7, /*renderable=*/true);
+  WriteSyntheticDataset(Path("data.h5"), 7, 0.1, /*renderable=*/true);
   const CommandResult run =
       RunNicobench("bench --dataset " + Path("data.h5").string() +
                    " --repetitions 1 --stages snapshots --out " + Path("out").string());
@@ -165,7 +113,7 @@ TEST_F(BenchCommandTest, SnapshotsAreMeasuredAtOneThreadOrSkipped) {
 }
 
 TEST_F(BenchCommandTest, BadStageIsAnError) {
-  WriteSyntheticDataset(Path("data.h5"), 7);
+  WriteSyntheticDataset(Path("data.h5"), 7, 0.1);
   const CommandResult run =
       RunNicobench("bench --dataset " + Path("data.h5").string() +
                    " --stages correlation,warp --out " + Path("out").string());
@@ -177,7 +125,7 @@ TEST_F(BenchCommandTest, BadStageIsAnError) {
 }
 
 TEST_F(BenchCommandTest, BadThreadsListAndMissingDatasetAreErrors) {
-  WriteSyntheticDataset(Path("data.h5"), 7);
+  WriteSyntheticDataset(Path("data.h5"), 7, 0.1);
   const CommandResult threads =
       RunNicobench("bench --dataset " + Path("data.h5").string() + " --threads-list 1,zero --out " +
                    Path("out").string());

@@ -17,60 +17,14 @@
 #include "datasets/dataset_io.h"
 #include "datasets/schema.h"
 #include "tests/bench/cli/run_nicobench.h"
+#include "tests/bench/cli/synthetic_dataset.h"
 
 namespace nicobench {
 namespace {
 
 using nicobench::test::CommandResult;
 using nicobench::test::RunNicobench;
-
-// Candidates are noisy copies of latent signals: arm columns of 3 signals, hand columns
-// of 2, context columns of 1 (independent), so tau = 0.7 keeps 3 arm, 2 hand, 1 context.
-void WriteSyntheticDataset(const std::filesystem::path& path, int trials) {
-  DatasetMetadata metadata;
-  metadata.seed = 5;
-  metadata.object_names = {"cube_small", "sphere_small"};
-  metadata.trials_requested = trials;
-  DatasetWriter writer(path, metadata);
-  std::vector<int> latent_of(kColumnCount, -1);
-  int arm = 0, hand = 0;
-  for (int c : Stage1Candidates()) {
-    const FeatureSide side = SideOf(Columns()[c].group);
-    if (side == FeatureSide::kArm) latent_of[c] = arm++ % 3;
-    if (side == FeatureSide::kHand) latent_of[c] = 3 + hand++ % 2;
-    if (side == FeatureSide::kContext) latent_of[c] = 5;
-  }
-  for (int t = 0; t < trials; ++t) {
-    TrialRecord trial;
-    trial.index = t;
-    trial.action = t % 7;
-    trial.grasp = trial.action <= 2 ? t % 2 : trial.action - 1;
-    trial.object = t % 2;
-    trial.seed = static_cast<std::uint64_t>(t);
-    const int length = 40 + (t * 13) % 40;
-    Rng rng(7, static_cast<std::uint64_t>(t));
-    RowMatrixXf frames(length, kColumnCount);
-    std::vector<std::int32_t> phases(length);
-    for (int f = 0; f < length; ++f) {
-      double latent[6];
-      for (double& l : latent) l = rng.Normal();
-      for (int c = 0; c < kColumnCount; ++c) {
-        frames(f, c) = static_cast<float>(
-            latent_of[c] >= 0 ? (0.5 + 0.01 * c) * latent[latent_of[c]] + 0.02 * rng.Normal()
-                              : rng.Normal());
-      }
-      phases[f] = f < length / 2 ? 0 : 1;
-      frames(f, col::kTrial) = static_cast<float>(t);
-      frames(f, col::kFrame) = static_cast<float>(f);
-      frames(f, col::kTime) = static_cast<float>(f / 60.0);
-      frames(f, col::kAction) = static_cast<float>(trial.action);
-      frames(f, col::kGrasp) = static_cast<float>(trial.grasp);
-      frames(f, col::kPhase) = static_cast<float>(phases[f]);
-    }
-    writer.AppendTrial(trial, frames, phases);
-  }
-  writer.Finish();
-}
+using nicobench::test::WriteSyntheticDataset;
 
 class FeaturesCommandTest : public ::testing::Test {
  protected:
@@ -88,7 +42,7 @@ class FeaturesCommandTest : public ::testing::Test {
 };
 
 TEST_F(FeaturesCommandTest, WritesFeaturesJsonAndDendrogram) {
-  WriteSyntheticDataset(dir_ / "data.h5", 70);
+  WriteSyntheticDataset(dir_ / "data.h5", 70, 1.0);
   const CommandResult run = RunNicobench("features --dataset " + (dir_ / "data.h5").string() +
                                          " --out " + (dir_ / "out").string() + " --threads 2");
   ASSERT_EQ(run.exit_code, 0) << run.output;
@@ -126,7 +80,7 @@ TEST_F(FeaturesCommandTest, MissingDatasetIsAnError) {
 }
 
 TEST_F(FeaturesCommandTest, BadTauIsAnError) {
-  WriteSyntheticDataset(dir_ / "data.h5", 7);
+  WriteSyntheticDataset(dir_ / "data.h5", 7, 1.0);
   const CommandResult run = RunNicobench("features --dataset " + (dir_ / "data.h5").string() +
                                          " --out " + (dir_ / "out").string() + " --tau -1");
   EXPECT_EQ(run.exit_code, 2) << run.output;
