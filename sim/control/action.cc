@@ -112,7 +112,12 @@ void ActionRunner::Enter(int index, double time, const ControlCommand& from) {
 
   bow_offset_.setZero();
   if (spec.arm.lateral_bow_ratio != 0.0 && spec.arm.duration > 0.0) {
-    const Eigen::Vector3d chord = X_W_end.translation() - from.X_WT.translation();
+    // With a via point the bow curves the transport to it, as the arc does; the approach
+    // from the via point to the goal stays straight, so the hand homes in along its
+    // approach axis (the slow final phase of a human reach, Jeannerod 1984).
+    const Eigen::Vector3d bow_end = via_time_ > 0.0 ? Eigen::Vector3d(spec.arm.via.translation())
+                                                     : X_W_end.translation();
+    const Eigen::Vector3d chord = bow_end - from.X_WT.translation();
     Eigen::Vector3d side = Eigen::Vector3d::UnitZ().cross(chord);
     side.z() = 0.0;
     if (side.norm() > 1e-9) {
@@ -146,7 +151,7 @@ ControlCommand ActionRunner::CommandAt(double t) const {
         command.X_WT.linear();
   }
   if (!bow_offset_.isZero()) {
-    const double s_bow = MinJerk(tau / spec.arm.duration);
+    const double s_bow = MinJerk(tau / arc_duration);
     command.X_WT.translation() += 4.0 * s_bow * (1.0 - s_bow) * bow_offset_;
   }
   if (hand_synchronous_) {

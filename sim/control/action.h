@@ -114,7 +114,7 @@ struct SensedState {
   Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();  // measured palm TCP pose
   Eigen::Vector3d p_WO = Eigen::Vector3d::Zero();          // object centre [m]
   bool object_contact = false;                             // any hand link touches the object
-  bool grasp_contact = false;  // the thumb and an opposing finger both touch it
+  bool grasp_contact = false;  // HandContacts::grasp(), or pinch() for a precision grasp
   // Per synergy channel (SynergyChannel order): its digit touches the object (the thumb
   // for both thumb channels, the middle or pinky finger for finger closure).
   std::array<bool, kSynergyChannelCount> channel_contact{};

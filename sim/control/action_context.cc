@@ -128,6 +128,13 @@ void ApplySynergyTiming(const SynergyTimingOptions& options, const TrialPlan& pl
     HandMotion motion = HandMotion::kOther;
     if (phase.label == Phase::kPreshape) {
       motion = HandMotion::kPreshape;
+      // The thumb's opposition belongs to the closing, which it leads: during the reach
+      // the thumb stays abducted, so the grip aperture is wider than the object (the
+      // maximum grip aperture exceeds the object's width, Jeannerod 1984) and the thumb
+      // does not sweep a small or tall object over on the final approach.
+      if (plan.grasp == GraspKind::kPrecision) {
+        phase.hand.target.thumb_rotation = SynergyFor(HandConfiguration::kOpen).thumb_rotation;
+      }
     } else if (phase.label == Phase::kClosing) {
       motion = plan.grasp == GraspKind::kPrecision ? HandMotion::kPrecisionClosing
                                                    : HandMotion::kPowerClosing;

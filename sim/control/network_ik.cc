@@ -109,19 +109,34 @@ IkResult NetworkIkSolver::Solve(const Eigen::Isometry3d& X_WT_target, const ArmV
                            : Eigen::Matrix3d(Align(R_start.col(2), X_WT_target.linear().col(2)) *
                                              R_start);
   }
+  const IkResult network = Evaluate(X_WT_target, Clamp(model_, EvaluateIkNetwork(network_, X_query)),
+                                     options);
+  if (network.converged || !options_.refine) return network;
+  // Refinement starts from the better of the network's answer and q_start. Along a path
+  // q_start is the last frame's solution, a few millimetres away, while the network errs
+  // by about 2 cm: starting there keeps consecutive frames on one branch and converges in
+  // the path's few iterations. SolveIk's first attempt only accepts improving steps, so
+  // the refined pose is never worse than its start.
+  const IkResult warm = Evaluate(X_WT_target, Clamp(model_, q_start), options);
+  const double weight = options.orientation_weight;
+  const bool warm_better = warm.position_error_m + weight * warm.orientation_error_rad <
+                           network.position_error_m + weight * network.orientation_error_rad;
+  return SolveIk(model_, X_WT_target, warm_better ? warm.q : network.q, options);
+}
+
+IkResult NetworkIkSolver::Evaluate(const Eigen::Isometry3d& X_WT_target, const ArmVector& q,
+                                   const IkOptions& options) const {
+  const bool position_only = options.orientation_weight == 0.0;
   IkResult result;
-  result.q = Clamp(model_, EvaluateIkNetwork(network_, X_query));
-  const Eigen::Isometry3d X = TcpPose(model_, result.q, options.q_finger, Tcp::kPalm);
+  result.q = q;
+  const Eigen::Isometry3d X = TcpPose(model_, q, options.q_finger, Tcp::kPalm);
   result.position_error_m = (X_WT_target.translation() - X.translation()).norm();
   result.orientation_error_rad =
       options.free_rotation_about_z ? NormalAngle(X_WT_target.linear(), X.linear())
                                     : RotationError(X_WT_target.linear(), X.linear()).norm();
   result.converged = result.position_error_m < options.position_tolerance_m &&
                      (position_only || result.orientation_error_rad < options.orientation_tolerance_rad);
-  if (result.converged || !options_.refine) return result;
-  // SolveIk's first attempt starts at the network's answer and only accepts improving
-  // steps, so the refined pose is never worse than the network's.
-  return SolveIk(model_, X_WT_target, result.q, options);
+  return result;
 }
 
 }  // namespace nicobench::sim

@@ -82,6 +82,10 @@ class NetworkIkSolver final : public IkSolver {
   const IkNetwork& network() const { return network_; }
 
  private:
+  // The palm pose errors of q against the target, as SolveIk measures them.
+  IkResult Evaluate(const Eigen::Isometry3d& X_WT_target, const ArmVector& q,
+                    const IkOptions& options) const;
+
   const RobotModel& model_;
   IkNetwork network_;
   NetworkIkOptions options_;

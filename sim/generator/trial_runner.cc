@@ -272,7 +272,8 @@ AttemptOutcome TrialRunner::RunAttempt(const TrialPlan& plan, TrialResult* resul
     sensed.p_WO = world.ObjectPose().translation();
     const HandContacts& contacts = world.HandObjectContacts();
     sensed.object_contact = contacts.any();
-    sensed.grasp_contact = contacts.grasp();
+    sensed.grasp_contact =
+        plan.grasp == GraspKind::kPrecision ? contacts.pinch() : contacts.grasp();
     sensed.channel_contact = {contacts.touches(HandPart::kThumb),
                               contacts.touches(HandPart::kThumb),
                               contacts.touches(HandPart::kIndex),

@@ -52,9 +52,9 @@ struct TrialRunnerOptions {
   // (LoadOrTrainIkNetwork; relative paths from the working directory).
   std::shared_ptr<const IkNetwork> ik_network;
   std::filesystem::path ik_network_cache = "datasets/generated/ik_network.h5";
-  // Refine the network's answer with SolveIk, warm-started from it, whenever it misses
-  // the tolerance of the solve (planning: SolveIk's 0.2 mm / 2 mrad; path frames: the
-  // same, with 12 iterations). Off = the raw network: a frame or waypoint it misses by
+  // Refine the network's answer with SolveIk whenever it misses the tolerance of the
+  // solve (planning: SolveIk's 0.2 mm / 2 mrad; path frames: the same, with 12
+  // iterations), starting from the better of the network's answer and the warm start. Off = the raw network: a frame or waypoint it misses by
   // more than ik_path_tolerance_* is an unreachable target (retried, counted).
   bool ik_network_refine = true;
 };

@@ -7,8 +7,8 @@
 namespace nicobench::sim {
 
 // Hand parts that can touch the object.
-enum class HandPart { kPalm, kThumb, kIndex, kMiddle, kPinky };
-inline constexpr int kNumHandParts = 5;
+enum class HandPart { kPalm, kThumb, kIndex, kMiddle, kPinky, kWrist };
+inline constexpr int kNumHandParts = 6;
 
 struct HandContacts {
   std::array<bool, kNumHandParts> part{};  // indexed by HandPart
@@ -21,6 +21,10 @@ struct HandContacts {
     return touches(HandPart::kThumb) &&
            (touches(HandPart::kIndex) || touches(HandPart::kMiddle) || touches(HandPart::kPinky));
   }
+  // A pinch: the pads of the thumb and the index finger both touch the object (the
+  // precision grip's opposition, Napier 1956); a curled middle finger under a thin object
+  // does not make one.
+  bool pinch() const { return touches(HandPart::kThumb) && touches(HandPart::kIndex); }
 };
 
 }  // namespace nicobench::sim

@@ -123,8 +123,11 @@ std::vector<ObjectSpec> BuildObjects() {
   std::vector<ObjectSpec> objects;
   // Sizes fit the NICO hand (palm 5 cm wide, fingers 4.8 cm long): small ~3 cm,
   // medium ~4.5 cm, large ~6 cm across. Masses are those of plastic or wooden toys.
+  // Precision only: the power synergy's fingers close above the equator of a 3.2 cm ball
+  // and squeeze it out (27 of 38 power attempts failed in simulation); people, too, pick
+  // a ball this small with the finger tips (Feix et al. 2014, IEEE Trans. Haptics 7(3)).
   objects.push_back(
-      MakeObject("sphere_small", S::kSphere, Z::kSmall, {Sphere(0.016)}, 0.04, 0.9, true, true));
+      MakeObject("sphere_small", S::kSphere, Z::kSmall, {Sphere(0.016)}, 0.04, 0.9, false, true));
   objects.push_back(
       MakeObject("sphere_medium", S::kSphere, Z::kMedium, {Sphere(0.022)}, 0.08, 0.9, true, true));
   objects.push_back(

@@ -253,6 +253,10 @@ World::World(const RobotModel& model, const WorldOptions& options)
   // Which hand part each link belongs to (palm, or the finger whose chain it is on).
   d.hand_part_of_link.assign(model.num_links(), -1);
   d.hand_part_of_link[model.palm_link()] = static_cast<int>(HandPart::kPalm);
+  // The wrist link (between wrist_z and wrist_x) is the hand's base: a flat-hand push of
+  // a large object leads with it, and that touch is a touch of the hand.
+  d.hand_part_of_link[model.joints()[model.arm_joints()[kNumArmJoints - 1]].parent_link] =
+      static_cast<int>(HandPart::kWrist);
   for (int i = 0; i < kNumFingerJoints; ++i) {
     const std::string_view name = kFingerJointNames[i];
     HandPart part = HandPart::kThumb;

@@ -166,6 +166,29 @@ TEST(NetworkIk, SolverAgreesWithDlsAndForwardKinematics) {
   EXPECT_GE(refined_converged, 95);
 }
 
+// Along a path the warm start (the last frame's solution) lies millimetres from the next
+// target while the network errs by centimetres: refinement starts there, so a path's
+// few iterations converge and consecutive frames stay on one branch.
+TEST(NetworkIk, RefinementStartsFromTheWarmStartWhenItIsCloser) {
+  const RobotModel& model = DefaultRobotModel();
+  const NetworkIkSolver refined(model, SmallNetwork().network, {.refine = true});
+  IkOptions path;
+  path.free_rotation_about_z = true;
+  path.max_iterations = 12;
+  path.restarts = 0;
+  int converged = 0, poses = 0;
+  for (const auto& [q_true, X] : FreshPoses(50)) {
+    ArmVector q_near = q_true;
+    q_near[0] += 0.01;  // about 0.01 rad from the answer: the previous frame's solution
+    q_near = q_near.cwiseMin(model.arm_upper()).cwiseMax(model.arm_lower());
+    const IkResult r = refined.Solve(X, q_near, path);
+    ++poses;
+    converged += r.converged;
+    EXPECT_LT((r.q - q_true).norm(), 0.05) << "left the warm start's branch";
+  }
+  EXPECT_GE(converged, poses - 1);
+}
+
 TEST(NetworkIk, MethodNames) {
   EXPECT_EQ(ParseIkMethod("network", "ik"), IkMethod::kNetwork);
   EXPECT_EQ(ParseIkMethod(IkMethodName(IkMethod::kDls), "ik"), IkMethod::kDls);

@@ -76,5 +76,29 @@ TEST(ReachVariabilityTest, BowedSegmentDeviatesSidewaysAndKeepsItsEnds) {
               1e-12);
 }
 
+TEST(ReachVariabilityTest, WithAViaPointOnlyTheTransportBowsAndTheApproachIsStraight) {
+  ActionScript script;
+  PhaseSpec reach;
+  reach.label = Phase::kMoveToGrasp;
+  reach.arm.mode = ArmGoal::Mode::kAbsolute;
+  reach.arm.pose.translation() = Eigen::Vector3d(0.3, 0.0, -0.05);
+  reach.arm.has_via = true;
+  reach.arm.via.translation() = Eigen::Vector3d(0.3, 0.0, 0.0);
+  reach.arm.via_fraction = 0.6;
+  reach.arm.duration = 1.0;
+  reach.arm.lateral_bow_ratio = 0.05;
+  script.phases.push_back(reach);
+  ActionRunner runner(script, Eigen::Isometry3d::Identity(), Synergy{});
+  // Transport: the bow peaks half way to the via point, 0.05 x 0.3 m sideways.
+  EXPECT_NEAR(runner.CommandAt(0.3).X_WT.translation().y(), 0.05 * 0.3, 1e-9);
+  EXPECT_NEAR(runner.CommandAt(0.6).X_WT.translation().y(), 0.0, 1e-12);
+  // Approach: on the line from the via point to the goal.
+  for (double t : {0.7, 0.8, 0.9, 1.0}) {
+    const Eigen::Vector3d p = runner.CommandAt(t).X_WT.translation();
+    EXPECT_NEAR(p.x(), 0.3, 1e-12) << t;
+    EXPECT_NEAR(p.y(), 0.0, 1e-12) << t;
+  }
+}
+
 }  // namespace
 }  // namespace nicobench::sim

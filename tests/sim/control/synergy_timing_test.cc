@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "sim/control/action.h"
+#include "sim/control/action_context.h"
 #include "sim/control/min_jerk.h"
 
 namespace nicobench::sim {
@@ -116,6 +117,34 @@ TEST(SynergyTimingTest, ClosingChannelStopsWhenItsDigitTouches) {
   EXPECT_LT(end.index_closure, kPower.index_closure);
   EXPECT_DOUBLE_EQ(end.finger_closure, kPower.finger_closure);
   EXPECT_DOUBLE_EQ(end.thumb_rotation, kPower.thumb_rotation);
+}
+
+// With asynchronous synergies the precision pre-shape keeps the thumb abducted (the
+// opposition is the closing's first movement); power pre-shapes and the synchronous hand
+// are unchanged.
+TEST(SynergyTimingTest, PrecisionPreshapeLeavesTheThumbOpposedToTheClosing) {
+  for (GraspKind grasp : {GraspKind::kPrecision, GraspKind::kPower}) {
+    for (bool enabled : {true, false}) {
+      ActionScript script;
+      PhaseSpec preshape;
+      preshape.label = Phase::kPreshape;
+      preshape.hand.keep = false;
+      preshape.hand.target = GraspPreshape(grasp);
+      preshape.hand.duration = 0.6;
+      script.phases.push_back(preshape);
+      TrialPlan plan;
+      plan.grasp = grasp;
+      SynergyTimingOptions options;
+      options.enabled = enabled;
+      ApplySynergyTiming(options, plan, &script);
+      const double thumb = script.phases[0].hand.target.thumb_rotation;
+      if (enabled && grasp == GraspKind::kPrecision) {
+        EXPECT_EQ(thumb, kOpen.thumb_rotation);
+      } else {
+        EXPECT_EQ(thumb, GraspPreshape(grasp).thumb_rotation);
+      }
+    }
+  }
 }
 
 }  // namespace

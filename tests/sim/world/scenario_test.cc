@@ -51,5 +51,17 @@ TEST(HandContacts, GraspNeedsTheThumbAndAnOpposingFinger) {
   }
 }
 
+TEST(HandContacts, PinchNeedsTheThumbAndTheIndex) {
+  HandContacts c;
+  c.part[static_cast<int>(HandPart::kThumb)] = true;
+  c.part[static_cast<int>(HandPart::kMiddle)] = true;
+  EXPECT_TRUE(c.grasp());
+  EXPECT_FALSE(c.pinch());
+  c.part[static_cast<int>(HandPart::kIndex)] = true;
+  EXPECT_TRUE(c.pinch());
+  c.part[static_cast<int>(HandPart::kThumb)] = false;
+  EXPECT_FALSE(c.pinch());
+}
+
 }  // namespace
 }  // namespace nicobench::sim

@@ -211,6 +211,20 @@ TEST(World, EveryObjectRestsOnTheTable) {
   }
 }
 
+TEST(World, TheWristTouchingTheObjectIsAHandContact) {
+  const RobotModel& model = DefaultRobotModel();
+  World world(model);
+  world.Reset(HomeConfiguration(), Open());
+  // The wrist link: between wrist_z and wrist_x, the hand's base.
+  const int wrist = model.joints()[model.arm_joints()[kNumArmJoints - 1]].parent_link;
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = world.LinkPose(wrist).translation();
+  world.PlaceObject(ObjectByName("sphere_large"), X);
+  world.Step();
+  EXPECT_TRUE(world.HandObjectContacts().touches(HandPart::kWrist));
+  EXPECT_TRUE(world.HandObjectContacts().any());
+}
+
 TEST(World, AFaultIsDetectedLatchedAndClearedByReset) {
   WorldOptions options;
   options.fault_max_speed = 0.05;  // any real motion counts as a "blow-up"
