@@ -1,10 +1,10 @@
 #include "sim/generator/simulator_options.h"
 
-#include <fstream>
 #include <set>
 #include <sstream>
 
 #include "core/common/check.h"
+#include "core/common/input_file.h"
 
 namespace nicobench::sim {
 namespace {
@@ -217,11 +217,10 @@ SimulatorOptions SimulatorOptionsFromJson(const nlohmann::json& json, const std:
 }
 
 SimulatorOptions LoadSimulatorOptions(const std::string& path) {
-  std::ifstream in(path);
-  NB_THROW_UNLESS(in.good(), path << ": cannot open the simulator options file");
+  const std::string text = ReadInputFile(path, "a simulator options file (JSON)");
   Json json;
   try {
-    json = Json::parse(in);
+    json = Json::parse(text);
   } catch (const Json::parse_error& e) {
     NB_THROW_UNLESS(false, path << ": expected JSON (" << e.what() << ")");
   }

@@ -4,12 +4,12 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
-#include <fstream>
 #include <mutex>
 #include <sstream>
 #include <utility>
 
 #include "core/common/check.h"
+#include "core/common/input_file.h"
 
 #ifndef NICOBENCH_SOURCE_DIR
 #error "NICOBENCH_SOURCE_DIR must be defined by the build"
@@ -109,11 +109,7 @@ std::string_view TcpName(Tcp tcp) {
 }
 
 RobotModel RobotModel::Load(const std::filesystem::path& urdf_path) {
-  std::ifstream in(urdf_path, std::ios::binary);
-  NB_THROW_UNLESS(in.good(), urdf_path.string() << ": cannot open the URDF file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return FromUrdfString(text.str(), urdf_path.string());
+  return FromUrdfString(ReadInputFile(urdf_path, "a URDF file"), urdf_path.string());
 }
 
 RobotModel RobotModel::FromUrdfString(std::string_view xml, std::string source_name) {
