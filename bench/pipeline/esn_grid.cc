@@ -120,7 +120,8 @@ EsnGrid ParseEsnGrid(const json& j, std::string_view file) {
   RejectUnknownKeys(
       j,
       {"description", "seed", "stride", "warmup_steps", "train_fraction", "batch_size",
-       "readout_bias", "input_scaling", "connectivity", "contexts", "single_trial_run", "runs"},
+       "readout_bias", "input_scaling", "connectivity", "contexts", "single_trial_run", "runs",
+       "maps", "som_input"},
       file, "");
   EsnGrid g;
   if (j.contains("description")) {
@@ -157,6 +158,17 @@ EsnGrid ParseEsnGrid(const json& j, std::string_view file) {
                                                                   << "' is used twice");
   }
   g.single_trial_run = SingleTrialRun(j, g.runs, file);
+  for (const char* key : {"maps", "som_input"}) {
+    if (!j.contains(key)) continue;
+    NB_THROW_UNLESS(j[key].is_string(), file << ": " << key << ": expected a string, got "
+                                             << j[key].dump());
+    const std::string where = std::string(file) + ": " + key;
+    if (std::string(key) == "maps") {
+      g.input.maps = esn::ParseMapSet(j[key].get<std::string>(), where);
+    } else {
+      g.input.som_input = esn::ParseSomInput(j[key].get<std::string>(), where);
+    }
+  }
   return g;
 }
 
@@ -186,16 +198,22 @@ json EsnGridToJson(const EsnGrid& g) {
   }
   json contexts = json::array();
   for (esn::Context c : g.contexts) contexts.push_back(std::string(esn::ContextName(c)));
-  return {{"description", g.description},
-          {"seed", g.seed},
-          {"stride", g.stride},
-          {"warmup_steps", g.warmup_steps},
-          {"train_fraction", g.train_fraction},
-          {"batch_size", g.batch_size},
-          {"readout_bias", g.readout_bias},
-          {"contexts", contexts},
-          {"single_trial_run", g.single_trial_run},
-          {"runs", runs}};
+  json out = {{"description", g.description},
+              {"seed", g.seed},
+              {"stride", g.stride},
+              {"warmup_steps", g.warmup_steps},
+              {"train_fraction", g.train_fraction},
+              {"batch_size", g.batch_size},
+              {"readout_bias", g.readout_bias},
+              {"contexts", contexts},
+              {"single_trial_run", g.single_trial_run},
+              {"runs", runs}};
+  // Ablation keys only when set, so the paper's grid writes the same file as before.
+  if (!g.input.IsDefault()) {
+    out["maps"] = std::string(esn::MapSetName(g.input.maps));
+    out["som_input"] = std::string(esn::SomInputName(g.input.som_input));
+  }
+  return out;
 }
 
 }  // namespace nicobench::pipeline

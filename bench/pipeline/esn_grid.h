@@ -10,6 +10,9 @@
 //   default: the first run with 300 units, else the first run),
 //   runs: list of {name, units, spectral_radius, leak, lambda [, input_scaling,
 //   connectivity]} with unique names.
+//   Ablations (core/esn/esn_inputs.h): maps (both / arm / hand / combined, "both"),
+//   som_input (bmu_weights / raw_features / bmu_one_hot, "bmu_weights"); written back
+//   only when one differs from its default.
 #pragma once
 
 #include <cstdint>
@@ -41,6 +44,8 @@ struct EsnGrid {
   std::vector<esn::Context> contexts;
   std::string single_trial_run;
   std::vector<EsnRunSpec> runs;
+  // The SOM part of the ESN input (default: both maps' BMU weight vectors, the paper).
+  esn::InputVariant input;
 };
 
 // @param file  named in error messages. @throws InputError naming the file and the key.

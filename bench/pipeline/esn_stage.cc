@@ -232,7 +232,7 @@ SingleTrialAnalysis AnalyseSingleTrial(const EsnStageResult& result, const Encod
 EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
                            const esn::SomCodebook& arm, const esn::SomCodebook& hand,
                            const EsnGrid& grid, const Parallelism& parallelism,
-                           bool show_progress) {
+                           bool show_progress, const esn::SomCodebook* combined) {
   const StageClock::time_point start = StageClock::now();
   NB_THROW_UNLESS(!trials.empty(), "esn: the dataset has no trials");
   EsnStageResult result;
@@ -244,7 +244,10 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
                                        << result.split.train.size() << " training and "
                                        << result.split.test.size() << " test trials");
   result.distance = esn::FitDistanceNormaliser(trials, result.split.train);
-  const esn::InputEncoder encoder(arm, hand, result.distance);
+  NB_THROW_UNLESS(grid.input.maps != esn::MapSet::kCombined || combined != nullptr,
+                  "esn: maps 'combined': expected a combined SOM (som.combined), got none");
+  const esn::InputEncoder encoder(arm, hand, result.distance, grid.input,
+                                  combined != nullptr ? *combined : esn::SomCodebook{});
   result.arm_dims = arm.dims();
   result.hand_dims = hand.dims();
 
@@ -403,6 +406,7 @@ EsnInputs MakeEsnInputs(const Dataset& dataset, const FeatureSets& sets, const S
   inputs.trials = ExtractDatasetTrialSteps(dataset, inputs.layout, stride);
   inputs.arm = som.arm_codebook;
   inputs.hand = som.hand_codebook;
+  inputs.combined = som.combined_codebook;
   return inputs;
 }
 
@@ -410,7 +414,8 @@ EsnArtifacts EsnStage::Run(const EsnInputs& inputs, const EsnGrid& grid,
                            const Parallelism& parallelism, bool show_progress) const {
   return EsnArtifacts{
       grid, inputs.layout,
-      RunEsnStage(inputs.trials, inputs.arm, inputs.hand, grid, parallelism, show_progress),
+      RunEsnStage(inputs.trials, inputs.arm, inputs.hand, grid, parallelism, show_progress,
+                  inputs.combined.codebook.size() > 0 ? &inputs.combined : nullptr),
       parallelism.num_threads()};
 }
 

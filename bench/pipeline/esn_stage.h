@@ -102,12 +102,13 @@ struct EsnStageResult {
   double seconds_total = 0.0;
 };
 
+// `combined` (may be null) is the combined map, needed when grid.input.maps is kCombined.
 // @throws InputError if there are no trials, dimensions disagree with the SOMs, or the
 // split leaves no training or no test trial.
 EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
                            const esn::SomCodebook& arm, const esn::SomCodebook& hand,
                            const EsnGrid& grid, const Parallelism& parallelism,
-                           bool show_progress = true);
+                           bool show_progress = true, const esn::SomCodebook* combined = nullptr);
 
 // esn.json: grid settings, split sizes, input layout, every run (parameters, dims, steps,
 // PRA, delays, confusion, timings) and the single-trial analysis.
@@ -120,6 +121,7 @@ struct EsnInputs {
   EsnColumnLayout layout;
   std::vector<esn::RawTrialSteps> trials;
   esn::SomCodebook arm, hand;
+  esn::SomCodebook combined;  // empty unless the SOM stage trained a combined map
 };
 
 // The steps of every trial of `dataset` at `stride`, with the layout of the feature sets and

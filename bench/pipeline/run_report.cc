@@ -103,7 +103,8 @@ void RedrawRun(const fs::path& run_dir, const Parallelism& parallelism) {
     SomStageResult maps{MapFromFile(datasets::ReadSomFileMap(som_h5, "arm"), parallelism),
                         MapFromFile(datasets::ReadSomFileMap(som_h5, "hand"), parallelism),
                         {},
-                        0.0};
+                        0.0,
+                        {}};
     arm_rows = maps.arm.config.rows;
     arm_cols = maps.arm.config.cols;
     DrawSomFigures(maps, figures);

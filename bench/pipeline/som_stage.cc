@@ -112,8 +112,15 @@ SomStageResult RunSomStage(const SomInputs& inputs, const SomStageOptions& optio
         som::RunGridSearch(inputs.arm, labels, options.arm_grid_search, arm.config, parallelism);
     grid_search_seconds = SecondsSince(start);
   }
+  std::optional<TrainedMap> combined;
+  if (options.combined_rows > 0 && options.combined_cols > 0) {
+    MatrixXf both(inputs.arm.rows() + inputs.hand.rows(), inputs.arm.cols());
+    both << inputs.arm, inputs.hand;
+    combined = TrainSomMap("combined", both, options.combined_rows, options.combined_cols,
+                           options, labels, parallelism);
+  }
   return SomStageResult{std::move(arm), std::move(hand), std::move(grid_search),
-                        grid_search_seconds};
+                        grid_search_seconds, std::move(combined)};
 }
 
 nlohmann::json GridSearchRowJson(const som::GridSearchRow& row) {
@@ -130,13 +137,15 @@ nlohmann::json GridSearchRowJson(const som::GridSearchRow& row) {
 nlohmann::json SomStageToJson(const SomStageResult& result, const SomStageOptions& options) {
   nlohmann::json search = nlohmann::json::array();
   for (const som::GridSearchRow& row : result.grid_search) search.push_back(GridSearchRowJson(row));
-  return {{"format", "nicobench.som"},
-          {"format_version", 1},
-          {"seed", options.seed},
-          {"arm", TrainedMapJson(result.arm)},
-          {"hand", TrainedMapJson(result.hand)},
-          {"grid_search", search},
-          {"grid_search_seconds", result.grid_search_seconds}};
+  nlohmann::json out = {{"format", "nicobench.som"},
+                        {"format_version", 1},
+                        {"seed", options.seed},
+                        {"arm", TrainedMapJson(result.arm)},
+                        {"hand", TrainedMapJson(result.hand)},
+                        {"grid_search", search},
+                        {"grid_search_seconds", result.grid_search_seconds}};
+  if (result.combined) out["combined"] = TrainedMapJson(*result.combined);
+  return out;
 }
 
 void WriteSomOutputs(const SomStageResult& result, const SomInputs& inputs, const FeatureSets& sets,
@@ -167,11 +176,22 @@ SomArtifacts SomStage::Run(const FeatureArtifacts& features, const SomStageOptio
                            const Parallelism& parallelism) const {
   const SomInputs& inputs = features.som_inputs;
   NB_DEMAND(inputs.arm_standardizer.has_value() && inputs.hand_standardizer.has_value());
-  SomArtifacts out{config, RunSomStage(inputs, config, parallelism), {}, {}};
+  SomArtifacts out{config, RunSomStage(inputs, config, parallelism), {}, {}, {}};
   out.arm_codebook = CodebookOf(out.maps.arm.trained.map, inputs.arm_standardizer->mean(),
                                 inputs.arm_standardizer->stddev());
   out.hand_codebook = CodebookOf(out.maps.hand.trained.map, inputs.hand_standardizer->mean(),
                                  inputs.hand_standardizer->stddev());
+  if (out.maps.combined) {
+    const auto concat = [](const VectorXd& a, const VectorXd& b) {
+      VectorXd v(a.size() + b.size());
+      v << a, b;
+      return v;
+    };
+    out.combined_codebook = CodebookOf(
+        out.maps.combined->trained.map,
+        concat(inputs.arm_standardizer->mean(), inputs.hand_standardizer->mean()),
+        concat(inputs.arm_standardizer->stddev(), inputs.hand_standardizer->stddev()));
+  }
   return out;
 }
 

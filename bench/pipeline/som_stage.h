@@ -6,6 +6,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -29,6 +30,9 @@ struct SomStageOptions {
   // A-SOM sizes of the grid search (empty: none).
   std::vector<std::pair<int, int>> arm_grid_search;
   std::uint64_t seed = 0;
+  // > 0: also train one "combined" map on the concatenated arm + hand windows (rows: arm
+  // features, then hand features, each z-scored with its own set's statistics).
+  int combined_rows = 0, combined_cols = 0;
 };
 
 struct TrainedMap {
@@ -43,6 +47,7 @@ struct SomStageResult {
   TrainedMap arm, hand;
   std::vector<som::GridSearchRow> grid_search;
   double grid_search_seconds = 0.0;
+  std::optional<TrainedMap> combined;  // when the options ask for it
 };
 
 // One map trained as the stage trains it (DefaultSomConfig of the size, the options' epochs,
@@ -81,6 +86,7 @@ struct SomArtifacts {
   SomStageOptions config;
   SomStageResult maps;
   esn::SomCodebook arm_codebook, hand_codebook;
+  esn::SomCodebook combined_codebook;  // empty without a combined map
 
   // `dir`/som.h5 and `dir`/som.json (WriteSomOutputs), atomically; som.h5 reads back with
   // datasets::ReadSomFileMap.

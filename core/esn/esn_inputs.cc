@@ -33,6 +33,50 @@ Context ParseContext(std::string_view name, std::string_view where) {
   return Context::kNone;
 }
 
+std::string_view MapSetName(MapSet maps) {
+  switch (maps) {
+    case MapSet::kBoth:
+      return "both";
+    case MapSet::kArm:
+      return "arm";
+    case MapSet::kHand:
+      return "hand";
+    case MapSet::kCombined:
+      return "combined";
+  }
+  return "?";
+}
+
+std::string_view SomInputName(SomInput input) {
+  switch (input) {
+    case SomInput::kBmuWeights:
+      return "bmu_weights";
+    case SomInput::kRawFeatures:
+      return "raw_features";
+    case SomInput::kBmuOneHot:
+      return "bmu_one_hot";
+  }
+  return "?";
+}
+
+MapSet ParseMapSet(std::string_view name, std::string_view where) {
+  for (MapSet m : {MapSet::kBoth, MapSet::kArm, MapSet::kHand, MapSet::kCombined}) {
+    if (MapSetName(m) == name) return m;
+  }
+  NB_THROW_UNLESS(false,
+                  where << ": expected one of both, arm, hand, combined, got '" << name << "'");
+  return MapSet::kBoth;
+}
+
+SomInput ParseSomInput(std::string_view name, std::string_view where) {
+  for (SomInput i : {SomInput::kBmuWeights, SomInput::kRawFeatures, SomInput::kBmuOneHot}) {
+    if (SomInputName(i) == name) return i;
+  }
+  NB_THROW_UNLESS(false, where << ": expected one of bmu_weights, raw_features, bmu_one_hot, got '"
+                               << name << "'");
+  return SomInput::kBmuWeights;
+}
+
 bool UsesAction(Context c) { return c != Context::kNone; }
 bool UsesDistance(Context c) { return c == Context::kDistance || c == Context::kAll; }
 bool UsesContact(Context c) { return c == Context::kAll; }
@@ -104,11 +148,43 @@ DistanceNormaliser FitDistanceNormaliser(std::span<const RawTrialSteps> trials,
 }
 
 InputEncoder::InputEncoder(SomCodebook arm, SomCodebook hand, DistanceNormaliser distance)
-    : arm_(std::move(arm)), hand_(std::move(hand)), distance_(distance) {
+    : InputEncoder(std::move(arm), std::move(hand), distance, InputVariant{}) {}
+
+InputEncoder::InputEncoder(SomCodebook arm, SomCodebook hand, DistanceNormaliser distance,
+                           InputVariant variant, SomCodebook combined)
+    : arm_(std::move(arm)),
+      hand_(std::move(hand)),
+      distance_(distance),
+      variant_(variant),
+      combined_(std::move(combined)) {
   ValidateSomCodebook(arm_, "A-SOM");
   ValidateSomCodebook(hand_, "H-SOM");
   NB_THROW_UNLESS(distance_.stddev > 0.0f && std::isfinite(distance_.mean),
                   "distance normaliser: expected a finite mean and stddev > 0");
+  if (variant_.maps == MapSet::kCombined) {
+    ValidateSomCodebook(combined_, "combined SOM");
+    NB_THROW_UNLESS(combined_.dims() == arm_.dims() + hand_.dims(),
+                    "combined SOM: expected " << arm_.dims() + hand_.dims()
+                                              << " features (arm + hand), got "
+                                              << combined_.dims());
+  }
+}
+
+int InputEncoder::bmu_dims() const {
+  const bool one_hot = variant_.som_input == SomInput::kBmuOneHot;
+  const int arm = one_hot ? arm_.neurons() : arm_.dims();
+  const int hand = one_hot ? hand_.neurons() : hand_.dims();
+  switch (variant_.maps) {
+    case MapSet::kArm:
+      return arm;
+    case MapSet::kHand:
+      return hand;
+    case MapSet::kCombined:
+      return one_hot ? combined_.neurons() : arm_.dims() + hand_.dims();
+    case MapSet::kBoth:
+      break;
+  }
+  return arm + hand;
 }
 
 namespace {
@@ -130,11 +206,17 @@ void InputEncoder::FindBmus(const float* arm_raw, const float* hand_raw, int* ar
 
 void InputEncoder::WriteInput(Context context, int arm_bmu, int hand_bmu, int action,
                               float distance_raw, float contact, float* u) const {
+  NB_DEMAND(variant_.IsDefault());
   const int da = arm_.dims();
   const int dh = hand_.dims();
   std::copy_n(arm_.codebook.data() + static_cast<long>(arm_bmu) * da, da, u);
   std::copy_n(hand_.codebook.data() + static_cast<long>(hand_bmu) * dh, dh, u + da);
-  int row = da + dh;
+  WriteContext(context, action, distance_raw, contact, u + da + dh);
+}
+
+void InputEncoder::WriteContext(Context context, int action, float distance_raw, float contact,
+                                float* u) const {
+  int row = 0;
   if (UsesAction(context)) {
     NB_DEMAND(action >= 0 && action < kActionCount);
     for (int a = 0; a < kActionCount; ++a) u[row + a] = a == action ? 1.0f : 0.0f;
@@ -176,14 +258,86 @@ EncodedTrial EncodeTrial(const InputEncoder& encoder, const RawTrialSteps& trial
     encoder.FindBmus(trial.arm.col(t).data(), trial.hand.col(t).data(), &out.arm_bmu[t],
                      &out.hand_bmu[t]);
   }
+  const InputVariant& variant = encoder.variant();
+  const int da = encoder.arm().dims(), dh = encoder.hand().dims();
+  if (variant.som_input == SomInput::kRawFeatures) out.z_features.resize(da + dh, steps);
+  for (int t = 0; t < out.z_features.cols(); ++t) {
+    for (int k = 0; k < da; ++k) {
+      out.z_features(k, t) = (trial.arm(k, t) - encoder.arm().mean[k]) / encoder.arm().stddev[k];
+    }
+    for (int k = 0; k < dh; ++k) {
+      out.z_features(da + k, t) =
+          (trial.hand(k, t) - encoder.hand().mean[k]) / encoder.hand().stddev[k];
+    }
+  }
+  if (variant.maps == MapSet::kCombined && variant.som_input != SomInput::kRawFeatures) {
+    // The combined map's own statistics, over the concatenated raw features.
+    const SomCodebook& c = encoder.combined();
+    VectorXf z(da + dh);
+    out.combined_bmu.resize(steps);
+    for (int t = 0; t < steps; ++t) {
+      for (int k = 0; k < da + dh; ++k) {
+        const float raw = k < da ? trial.arm(k, t) : trial.hand(k - da, t);
+        z[k] = (raw - c.mean[k]) / c.stddev[k];
+      }
+      out.combined_bmu[t] = FindBmu(c, z.data());
+    }
+  }
   return out;
 }
 
+namespace {
+
+// The SOM part of one step's u(t) [encoder.bmu_dims()] for any InputVariant.
+void WriteSomPart(const InputEncoder& encoder, const EncodedTrial& trial, int t, float* u) {
+  const InputVariant& v = encoder.variant();
+  const bool arm = v.maps == MapSet::kBoth || v.maps == MapSet::kArm;
+  const bool hand = v.maps == MapSet::kBoth || v.maps == MapSet::kHand;
+  const int da = encoder.arm().dims(), dh = encoder.hand().dims();
+  int row = 0;
+  auto weights = [&](const SomCodebook& som, int bmu) {
+    std::copy_n(som.codebook.data() + static_cast<long>(bmu) * som.dims(), som.dims(), u + row);
+    row += som.dims();
+  };
+  auto one_hot = [&](const SomCodebook& som, int bmu) {
+    std::fill_n(u + row, som.neurons(), 0.0f);
+    u[row + bmu] = 1.0f;
+    row += som.neurons();
+  };
+  switch (v.som_input) {
+    case SomInput::kBmuWeights:
+      if (v.maps == MapSet::kCombined) weights(encoder.combined(), trial.combined_bmu[t]);
+      if (arm) weights(encoder.arm(), trial.arm_bmu[t]);
+      if (hand) weights(encoder.hand(), trial.hand_bmu[t]);
+      break;
+    case SomInput::kBmuOneHot:
+      if (v.maps == MapSet::kCombined) one_hot(encoder.combined(), trial.combined_bmu[t]);
+      if (arm) one_hot(encoder.arm(), trial.arm_bmu[t]);
+      if (hand) one_hot(encoder.hand(), trial.hand_bmu[t]);
+      break;
+    case SomInput::kRawFeatures:
+      // No map at all: the combined map's inputs are the arm and hand rows together.
+      if (arm || v.maps == MapSet::kCombined) {
+        for (int k = 0; k < da; ++k) u[row++] = trial.z_features(k, t);
+      }
+      if (hand || v.maps == MapSet::kCombined) {
+        for (int k = 0; k < dh; ++k) u[row++] = trial.z_features(da + k, t);
+      }
+      break;
+  }
+  NB_DEMAND(row == encoder.bmu_dims());
+}
+
+}  // namespace
+
 MatrixXf BuildInputs(const InputEncoder& encoder, const EncodedTrial& trial, Context context) {
   MatrixXf u(encoder.dims(context), trial.steps());
+  const int som_rows = encoder.bmu_dims();
   for (int t = 0; t < trial.steps(); ++t) {
-    encoder.WriteInput(context, trial.arm_bmu[t], trial.hand_bmu[t], trial.action,
-                       trial.distance[t], trial.contact[t], u.col(t).data());
+    float* column = u.col(t).data();
+    WriteSomPart(encoder, trial, t, column);
+    encoder.WriteContext(context, trial.action, trial.distance[t], trial.contact[t],
+                         column + som_rows);
   }
   return u;
 }

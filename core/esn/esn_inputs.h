@@ -13,6 +13,20 @@
 //   ctx-all:            + 1 row, object contact flag (0 or 1)
 // With the paper's 13 + 9 features: ctx-no 22, ctx-act 29, ctx-dst 30, ctx-all 31 dims.
 // Contexts are cumulative as in the paper (ctx-dst includes the action one-hot).
+//
+// Ablations (InputVariant; the default is the paper's input above) replace the first
+// block, the SOM part, and keep the context rows after it:
+//   maps:      kBoth (A-SOM then H-SOM), kArm (A-SOM only), kHand (H-SOM only), kCombined
+//              (one SOM on the concatenated arm + hand features, z-scored with its stats)
+//   som_input: kBmuWeights  the BMU weight vector of each map used (d_A, d_H, d_A + d_H)
+//              kRawFeatures the step's raw features z-scored with the map's training
+//                           statistics, no BMU at all (d_A, d_H, d_A + d_H: the same size
+//                           as kBmuWeights; kCombined gives the same rows as kBoth)
+//              kBmuOneHot   a one-hot of each map's BMU index (K_A, K_H, K_A + K_H, K_C
+//                           rows: the neuron counts)
+// Paper maps (13-D 35x35, 9-D 18x18, combined 22-D 39x39), ctx-no: weights or raw 22 (both,
+// combined), 13 (arm), 9 (hand); one-hot 1,549 (both), 1,225 (arm), 324 (hand), 1,521
+// (combined).
 #pragma once
 
 #include <span>
@@ -42,6 +56,22 @@ bool UsesDistance(Context context);
 bool UsesContact(Context context);
 // Rows the context adds after the BMU vectors: 0, 7, 8, 9.
 int ContextExtraDims(Context context);
+
+enum class MapSet { kBoth, kArm, kHand, kCombined };
+enum class SomInput { kBmuWeights, kRawFeatures, kBmuOneHot };
+// "both", "arm", "hand", "combined"; "bmu_weights", "raw_features", "bmu_one_hot".
+std::string_view MapSetName(MapSet maps);
+std::string_view SomInputName(SomInput input);
+// @throws InputError naming `where` for another name.
+MapSet ParseMapSet(std::string_view name, std::string_view where);
+SomInput ParseSomInput(std::string_view name, std::string_view where);
+
+// Which SOM part drives the reservoir (the file comment's table).
+struct InputVariant {
+  MapSet maps = MapSet::kBoth;
+  SomInput som_input = SomInput::kBmuWeights;
+  bool IsDefault() const { return maps == MapSet::kBoth && som_input == SomInput::kBmuWeights; }
+};
 
 // One SOM as the ESN sees it: plain data, no training state.
 struct SomCodebook {
@@ -91,24 +121,37 @@ class InputEncoder {
  public:
   // @throws InputError on invalid codebooks.
   InputEncoder(SomCodebook arm, SomCodebook hand, DistanceNormaliser distance);
+  // An ablation's encoder; `combined` is used (and must be valid, with d_A + d_H rows and
+  // the concatenated statistics) only with MapSet::kCombined.
+  // @throws InputError on invalid codebooks.
+  InputEncoder(SomCodebook arm, SomCodebook hand, DistanceNormaliser distance,
+               InputVariant variant, SomCodebook combined = {});
 
   const SomCodebook& arm() const { return arm_; }
   const SomCodebook& hand() const { return hand_; }
   const DistanceNormaliser& distance() const { return distance_; }
-  int bmu_dims() const { return arm_.dims() + hand_.dims(); }
+  const SomCodebook& combined() const { return combined_; }
+  const InputVariant& variant() const { return variant_; }
+  // Rows of the SOM part of u(t) (the file comment's table).
+  int bmu_dims() const;
   int dims(Context context) const { return bmu_dims() + ContextExtraDims(context); }
 
   // BMUs of one step from raw features (z-scored here with each SOM's statistics).
   void FindBmus(const float* arm_raw, const float* hand_raw, int* arm_bmu, int* hand_bmu) const;
   // Writes one step's input u(t) [dims(context)] (layout in the file comment).
-  // @pre 0 <= action < 7 when the context uses it.
+  // @pre 0 <= action < 7 when the context uses it; the default InputVariant.
   void WriteInput(Context context, int arm_bmu, int hand_bmu, int action, float distance_raw,
                   float contact, float* u) const;
+  // The context rows alone, [ContextExtraDims(context)].
+  void WriteContext(Context context, int action, float distance_raw, float contact,
+                    float* u) const;
 
  private:
   SomCodebook arm_;
   SomCodebook hand_;
   DistanceNormaliser distance_;
+  InputVariant variant_;
+  SomCodebook combined_;
 };
 
 // A trial ready for the reservoir: BMUs of every step (shared by all contexts) and labels.
@@ -121,6 +164,10 @@ struct EncodedTrial {
   std::vector<int> hand_bmu;  // [steps]
   VectorXf distance;          // [steps] raw
   VectorXf contact;           // [steps]
+  // Ablations only (else empty): the combined map's BMUs (MapSet::kCombined), and the
+  // z-scored raw features, arm rows then hand rows (SomInput::kRawFeatures).
+  std::vector<int> combined_bmu;  // [steps]
+  MatrixXf z_features;            // [d_A + d_H x steps]
   int steps() const { return static_cast<int>(frame.size()); }
 };
 

@@ -1,6 +1,7 @@
 # Tests of core/esn (nicobench_add_test).
 nicobench_add_test(core_esn_test
   SOURCES
+    esn_input_variant_test.cc
     esn_inputs_test.cc
     fixed_order_product_test.cc
     phase_evaluation_test.cc
