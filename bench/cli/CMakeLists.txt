@@ -10,8 +10,9 @@ add_executable(nicobench
   reproduce_command.cc
   snapshot_command.cc
   som_command.cc
+  study_command.cc
   subcommands.cc)
 nicobench_target_defaults(nicobench)
 target_link_libraries(nicobench PRIVATE
   nicobench::core nicobench::datasets nicobench::sim nicobench::pipeline nicobench::report
-  nicobench::render nlohmann_json::nlohmann_json CLI11::CLI11)
+  nicobench::render nicobench::study nlohmann_json::nlohmann_json CLI11::CLI11)

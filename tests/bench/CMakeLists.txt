@@ -15,6 +15,7 @@ nicobench_add_test(bench_pipeline_test
     pipeline/reproduce_config_test.cc
   LIBS nicobench::pipeline)
 add_subdirectory(report)
+add_subdirectory(study)
 
 nicobench_add_test(bench_features_command_test
   SOURCES cli/features_command_test.cc
@@ -69,3 +70,10 @@ nicobench_add_test(bench_cli_edge_values_test
   LIBS nicobench::core)
 target_compile_definitions(bench_cli_edge_values_test PRIVATE NICOBENCH_BINARY="$<TARGET_FILE:nicobench>")
 add_dependencies(bench_cli_edge_values_test nicobench)
+
+# nicobench study: the small study end to end, with two resumes.
+add_test(NAME e2e.study_small
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/study_small_e2e.sh
+                 $<TARGET_FILE:nicobench> ${PROJECT_BINARY_DIR}/e2e-study-small
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(e2e.study_small PROPERTIES TIMEOUT 900 LABELS e2e RUN_SERIAL TRUE)
