@@ -1,5 +1,7 @@
 #include "bench/study/study_analysis.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -78,11 +80,12 @@ std::vector<Figure> Figures(const StudyDescription& d) {
   std::vector<Figure> out;
   const report::PaperValues& paper = report::Paper();
   const char* metric_names[] = {"active", "phase_purity", "action_purity", "grasp_purity"};
+  const char* shown[] = {"active", "phase purity", "action purity", "grasp purity"};
   for (const report::PaperSomRow& row : paper.som) {
     const double values[] = {row.active, row.phase_purity, row.action_purity, row.grasp_purity};
     for (int k = 0; k < 4; ++k) {
       out.push_back({"Table 1", std::string(row.map == std::string("arm") ? "A-SOM " : "H-SOM ") +
-                                    metric_names[k],
+                                    shown[k],
                      std::string("table1/") + row.map + "/" + metric_names[k], values[k]});
     }
   }
@@ -113,7 +116,7 @@ bool Has(const StudyDescription& d, Ablation a) {
   return std::find(d.ablations.begin(), d.ablations.end(), a) != d.ablations.end();
 }
 
-std::vector<Claim> Claims(const StudyDescription& d, const StudyAxes& axes) {
+std::vector<Claim> Claims(const StudyDescription& d) {
   std::vector<Claim> out;
   auto gain = [](const std::string& run) {
     return Difference(Metric("grid/" + run + "/ctx-all"), Metric("grid/" + run + "/ctx-no"));
@@ -164,9 +167,11 @@ std::vector<Claim> Claims(const StudyDescription& d, const StudyAxes& axes) {
       for (const char* map : {"arm", "hand"}) {
         for (const char* metric : {"active", "phase_purity", "action_purity", "grasp_purity"}) {
           const std::string key = std::string("table1/") + map + "/" + metric;
+          std::string shown_metric = metric;
+          std::replace(shown_metric.begin(), shown_metric.end(), '_', ' ');
           out.push_back({p.number, std::string(p.id) + "/" + key, p.title,
                          std::string(p.comparison) + ", " +
-                             (map == std::string("arm") ? "A-SOM " : "H-SOM ") + metric,
+                             (map == std::string("arm") ? "A-SOM " : "H-SOM ") + shown_metric,
                          false, Metric("ablation/online/" + key), Metric(key)});
         }
       }
@@ -179,7 +184,6 @@ std::vector<Claim> Claims(const StudyDescription& d, const StudyAxes& axes) {
                      a, b});
     }
   }
-  (void)axes;
   return out;
 }
 
@@ -248,7 +252,7 @@ json AnalyseStudy(const StudyDescription& d, const StudyAxes& axes) {
     figures.push_back(j);
   }
   json claims = json::array();
-  for (const Claim& c : Claims(d, axes)) {
+  for (const Claim& c : Claims(d)) {
     claims.push_back({{"claim", c.number},
                       {"id", c.id},
                       {"title", c.title},

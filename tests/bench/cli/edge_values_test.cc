@@ -38,7 +38,7 @@ TEST_P(EdgeValuesTest, IsRefusedWithOneLineAndExitTwo) {
 const std::string kHelp = " (see 'nicobench --help')";
 const std::string kSubcommands =
     "expected a subcommand (generate, features, som, esn, snapshot, bench, compare, reproduce, "
-    "report; "
+    "study, report; "
     "see 'nicobench --help')";
 
 INSTANTIATE_TEST_SUITE_P(
@@ -76,7 +76,13 @@ INSTANTIATE_TEST_SUITE_P(
         EdgeCase{"som --dataset d.h5 --features f --out o --arm 65536x65536",
                  "error: --arm: expected an integer in [1, 200], got '65536'" + kHelp},
         EdgeCase{"reproduce --trials 6",
-                 "error: --trials: expected an integer in [7, 1000000], got '6'" + kHelp}));
+                 "error: --trials: expected an integer in [7, 1000000], got '6'" + kHelp},
+        EdgeCase{"study --seeds 0",
+                 "error: --seeds: expected an integer in [1, 100], got '0'" + kHelp},
+        EdgeCase{"study --seeds 3 --preset small --ablations raw,pca --out o",
+                 "error: --ablations: expected all, none or a comma-separated list of combined, "
+                 "raw, one_hot, arm_only, hand_only, online, no_bias, got 'pca'"},
+        EdgeCase{"study --preset huge", "error: --preset: huge not in {paper,small}" + kHelp}));
 
 class EarlyValidationTest : public ::testing::Test {
  protected:
