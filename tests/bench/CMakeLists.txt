@@ -13,6 +13,7 @@ nicobench_add_test(bench_pipeline_test
   SOURCES
     pipeline/feature_stage_test.cc
     pipeline/reproduce_config_test.cc
+    pipeline/som_stage_test.cc
   LIBS nicobench::pipeline)
 add_subdirectory(report)
 add_subdirectory(study)

@@ -46,6 +46,40 @@ TEST(EsnStageTest, RunsTheGridOnSyntheticTrials) {
   EXPECT_EQ(j["single_trial"]["trial"], st.trial_id);
 }
 
+// The ablations' inputs through the stage: removing the SOM (raw features) keeps the
+// d_A + d_H rows, one-hot BMUs give one row per neuron, a single map its own rows; the
+// grid file keys name them, and a combined map must be given.
+TEST(EsnStageTest, InputAblationsChangeTheInputDimensionAsDocumented) {
+  const esn::testing::SyntheticProblem p = esn::testing::MakeSyntheticProblem(70, 9);
+  const int da = p.arm.dims(), dh = p.hand.dims();
+  struct Case {
+    const char* maps;
+    const char* som_input;
+    int dims;  // ctx-no
+  };
+  const Case cases[] = {{"both", "raw_features", da + dh},
+                        {"both", "bmu_one_hot", p.arm.neurons() + p.hand.neurons()},
+                        {"arm", "bmu_weights", da},
+                        {"hand", "raw_features", dh}};
+  for (const Case& c : cases) {
+    nlohmann::json j = nlohmann::json::parse(R"({"seed": 4, "contexts": ["ctx-no", "ctx-all"],
+        "runs": [{"name": "S", "units": 20, "spectral_radius": 0.9, "leak": 0.5, "lambda": 1e-4}]})");
+    j["maps"] = c.maps;
+    j["som_input"] = c.som_input;
+    const EsnGrid grid = ParseEsnGrid(j, "test");
+    EXPECT_EQ(EsnGridToJson(grid)["som_input"], c.som_input);
+    const EsnStageResult r = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false);
+    ASSERT_EQ(r.runs.size(), 2u);
+    EXPECT_EQ(r.runs[0].dims, c.dims) << c.maps << " " << c.som_input;
+    EXPECT_EQ(r.runs[1].dims, c.dims + 9);
+    EXPECT_GT(r.runs[1].evaluation.pra, 0.0);
+  }
+  EXPECT_FALSE(EsnGridToJson(SmallGrid()).contains("maps"));
+  EsnGrid combined = SmallGrid();
+  combined.input.maps = esn::MapSet::kCombined;
+  EXPECT_THROW(RunEsnStage(p.trials, p.arm, p.hand, combined, Parallelism(1), false), InputError);
+}
+
 TEST(EsnStageTest, ExtractsSubsampledSteps) {
   MatrixXf frames(4, 12);
   for (int f = 0; f < 12; ++f) frames.col(f) << f, 10 * f, 0.5f, f % 2;
