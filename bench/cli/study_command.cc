@@ -72,7 +72,7 @@ void AddStudyCommand(CLI::App& app, CommandContext& /*context*/) {
       ->capture_default_str();
   sub->add_option("--config", o->config, "JSON config file, as for reproduce (base seed: seed)");
   sub->add_option("--out", o->out,
-                  "output directory (default results/studies/<preset>-s<seed>-k<K>-<hash>/); "
+                  "output directory (default results/studies/<preset>-s<seed>-k<K>/); "
                   "finished seeds in it are reused");
   sub->add_option("--threads", o->threads, "threads and generator workers (0 = all cores)")
       ->check(IntegerIn(0, pipeline::limits::kMaxThreads))

@@ -28,17 +28,6 @@ using json = nlohmann::json;
 
 namespace {
 
-std::string Fnv1aHex(const std::string& text) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 0x100000001b3ull;
-  }
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
-  return buffer;
-}
-
 json AblationNames(const std::vector<Ablation>& ablations) {
   json out = json::array();
   for (Ablation a : ablations) out.push_back(std::string(AblationName(a)));
@@ -117,10 +106,9 @@ std::vector<UnitSeeds> Units(std::uint64_t base, int k) {
 }  // namespace
 
 fs::path DefaultStudyDir(const StudyOptions& o) {
-  const json key = {{"config", o.config.ToJson()}, {"ablations", AblationNames(o.ablations)}};
-  return fs::path("results/studies") /
-         (o.config.preset + "-s" + std::to_string(o.config.seed) + "-k" +
-          std::to_string(o.seeds) + "-" + Fnv1aHex(key.dump()).substr(0, 8));
+  // Units of another configuration in it are not reused (their key differs): rerun.
+  return fs::path("results/studies") / (o.config.preset + "-s" + std::to_string(o.config.seed) +
+                                        "-k" + std::to_string(o.seeds));
 }
 
 json RunStudy(const StudyOptions& options) {

@@ -30,7 +30,7 @@ struct StudyOptions {
   pipeline::ReproduceConfig config;  // base seed = config.seed
   int seeds = 5;
   std::vector<Ablation> ablations{std::begin(kAllAblations), std::end(kAllAblations)};
-  std::filesystem::path out_dir;  // empty: results/studies/<preset>-s<seed>-k<K>-<hash>/
+  std::filesystem::path out_dir;  // empty: results/studies/<preset>-s<seed>-k<K>/
   int threads = 0;
   bool progress = true;
   // Stop after this many units were run (not read back), as if interrupted; 0: no limit.
