@@ -257,6 +257,9 @@ DatasetHeader ReadHeader(const h5::File& file) {
 
   const auto start = h5::Read1D<std::int64_t>(file, "/trials/start");
   const size_t n = start.size();
+  // Every stage needs frames; a file without trials is refused here, naming the file,
+  // rather than deep inside a stage that cannot say which file it was.
+  NB_THROW_UNLESS(n > 0, file.Where("/trials") << ": expected at least 1 trial, got 0");
   const auto length = ReadTrialColumn<std::int64_t>(file, "/trials/length", n);
   const auto index = ReadTrialColumn<std::int64_t>(file, "/trials/index", n);
   const auto action = ReadTrialColumn<std::int32_t>(file, "/trials/action", n);

@@ -21,6 +21,7 @@
 #include "bench/report/results_document.h"
 #include "core/common/check.h"
 #include "core/common/output_file.h"
+#include "core/common/run_directory.h"
 #include "datasets/dataset_io.h"
 
 namespace nicobench::cli {
@@ -86,6 +87,8 @@ void RunBench(const BenchArgs& args) {
   nlohmann::json document = args.into.empty() ? nlohmann::json::object() : ReadInto(args.into);
   NB_THROW_UNLESS(std::filesystem::is_regular_file(args.dataset),
                   "--dataset: expected an existing dataset file, got '" << args.dataset << "'");
+  // The output is checked before the work, not after it.
+  if (!args.out.empty()) RequireDirectoryOrAbsent(args.out, "--out");
 
   const Dataset dataset = ReadDataset(args.dataset);
   config.seed = args.seed.value_or(dataset.header.seed);

@@ -13,6 +13,7 @@
 
 #include "bench/pipeline/stopwatch.h"
 #include "core/common/check.h"
+#include "core/common/interrupt_cleanup.h"
 #include "core/common/parallelism.h"
 #include "core/esn/reservoir.h"
 #include "core/esn/ridge_readout.h"
@@ -107,6 +108,8 @@ BenchSpec GenerateSpec(const StageBenchInputs& in) {
             const std::filesystem::path scratch =
                 std::filesystem::temp_directory_path() /
                 ("nicobench_bench_generate_" + std::to_string(getpid()) + ".h5");
+            // An interrupt after the dataset's rename removes the finished scratch too.
+            const ScopedTemporaryPath scratch_registration(scratch);
             sim::GenerateOptions generate;
             generate.trials = kGenerateTrials;
             generate.seed = seed;

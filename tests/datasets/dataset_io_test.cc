@@ -197,6 +197,15 @@ TEST_F(DatasetIoTest, WriterRejectsBadTrials) {
                  "generation_stats: expected a JSON object");
 }
 
+TEST_F(DatasetIoTest, AFileWithoutTrialsIsRefusedNamingTheFile) {
+  const auto path = Path("empty.h5");
+  DatasetWriter writer(path, Metadata(3));
+  writer.Finish("{}");
+  ExpectContains(testing::InputErrorOf([&] { ReadDataset(path); }),
+                 "empty.h5: /trials: expected at least 1 trial, got 0");
+  ExpectContains(testing::InputErrorOf([&] { ReadDatasetHeader(path); }), "empty.h5");
+}
+
 TEST_F(DatasetIoTest, TruncatedFileIsRejected) {
   const auto path = Path("full.h5");
   WriteFile(path, 14);
@@ -395,6 +404,8 @@ TEST_F(DatasetIoTest, MergeOfThreeShardsEqualsTheUnshardedFile) {
     DatasetMetadata other = Metadata(kTrials, {1, 3});
     other.seed = 99;
     DatasetWriter writer(Path("other.h5"), other);
+    const SyntheticTrial trial = MakeTrial(1, 99);
+    writer.AppendTrial(trial.record, trial.frames, trial.phases);
     writer.Finish();
   }
   ExpectContains(testing::InputErrorOf([&] {

@@ -1,6 +1,7 @@
-// Runs the real nicobench binary and interrupts it: SIGINT and SIGTERM mid-generate leave
-// no temporary file and exit 130 / 143; outputs and inputs that are not regular files
-// are refused with what they are.
+// Runs the real nicobench binary and interrupts it: SIGINT and SIGTERM mid-generate and
+// mid-reproduce leave no temporary file (and no stale results.json) and exit 130 / 143;
+// a damaged cached dataset is set aside and regenerated; outputs and inputs that are not
+// regular files are refused with what they are.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -10,6 +11,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -49,11 +51,13 @@ class InterruptTest : public ::testing::Test {
     return pid;
   }
 
-  // Waits until a hidden temporary file appears in dir_ (the run is mid-write).
-  bool WaitForTemporary(std::chrono::seconds limit) const {
+  // Waits until a hidden temporary file appears in `dir` (the run is mid-write).
+  bool WaitForTemporary(std::chrono::seconds limit) const { return WaitForTemporary(dir_, limit); }
+  static bool WaitForTemporary(const fs::path& dir, std::chrono::seconds limit) {
     const auto end = std::chrono::steady_clock::now() + limit;
     while (std::chrono::steady_clock::now() < end) {
-      for (const auto& entry : fs::directory_iterator(dir_)) {
+      std::error_code ignored;
+      for (const auto& entry : fs::directory_iterator(dir, ignored)) {
         if (entry.path().filename().string().find(".tmp-") != std::string::npos) return true;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -67,6 +71,43 @@ class InterruptTest : public ::testing::Test {
       names.push_back(entry.path().filename().string());
     }
     return names;
+  }
+
+  // Files under `dir` (recursively) whose name holds `part`.
+  static std::vector<std::string> FilesNamed(const fs::path& dir, const std::string& part) {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+      const std::string name = entry.path().filename().string();
+      if (name.find(part) != std::string::npos) names.push_back(entry.path().string());
+    }
+    return names;
+  }
+
+  // A finished small run in dir_/run, then a rerun with another seed interrupted while it
+  // writes its dataset: the old results.json and report.md are gone (they would describe
+  // the old seed), and nothing temporary or locked is left.
+  void InterruptReproduce(int signal_number) {
+    const fs::path run = dir_ / "run";
+    const std::string common = "reproduce --preset small --no-snapshots --no-reuse --threads 2 ";
+    const CommandResult first =
+        RunNicobench(common + "--trials 35 --seed 424201 --out " + run.string());
+    ASSERT_EQ(first.exit_code, 0) << first.output;
+    ASSERT_TRUE(fs::exists(run / "results.json"));
+    const pid_t pid = Start({"reproduce", "--preset", "small", "--no-snapshots", "--no-reuse",
+                             "--threads", "2", "--trials", "400", "--seed", "424202", "--out",
+                             run.string()});
+    ASSERT_TRUE(WaitForTemporary(run, std::chrono::seconds(60)));
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    ::kill(pid, signal_number);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 128 + signal_number);
+    EXPECT_FALSE(fs::exists(run / "results.json"));
+    EXPECT_FALSE(fs::exists(run / "report.md"));
+    EXPECT_FALSE(fs::exists(run / ".nicobench.lock"));
+    const std::vector<std::string> temporaries = FilesNamed(run, ".tmp-");
+    EXPECT_TRUE(temporaries.empty()) << temporaries.front();
   }
 
   void InterruptGenerate(int signal_number) {
@@ -91,6 +132,48 @@ TEST_F(InterruptTest, SigintMidGenerateLeavesNoTemporaryFileAndExits130) {
 
 TEST_F(InterruptTest, SigtermMidGenerateLeavesNoTemporaryFileAndExits143) {
   InterruptGenerate(SIGTERM);
+}
+
+TEST_F(InterruptTest, SigintMidReproduceLeavesNoTemporaryFileAndNoStaleResults) {
+  InterruptReproduce(SIGINT);
+}
+
+TEST_F(InterruptTest, SigtermMidReproduceLeavesNoTemporaryFileAndNoStaleResults) {
+  InterruptReproduce(SIGTERM);
+}
+
+TEST_F(InterruptTest, ADamagedCachedDatasetIsSetAsideAndRegenerated) {
+  // A seed no other test uses: its cache file is this test's own.
+  const std::string args = "reproduce --preset small --no-snapshots --threads 2 --trials 35 "
+                           "--seed 424203 --out ";
+  CommandResult run = RunNicobench(args + (dir_ / "a").string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::vector<std::string> cached = FilesNamed("datasets/generated", "dataset-35-s424203-");
+  // reproduce caches only what a clean git checkout of sim/, datasets/ and core/common/ made.
+  if (cached.empty()) GTEST_SKIP() << "dataset cache off: source tree modified or not a git checkout";
+  ASSERT_EQ(cached.size(), 1u);
+  const fs::path cache = cached.front();
+  fs::resize_file(cache, fs::file_size(cache) / 2);
+  run = RunNicobench(args + (dir_ / "b").string());
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("cached dataset is damaged"), std::string::npos) << run.output;
+  EXPECT_TRUE(fs::exists(cache.string() + ".broken"));
+  run = RunNicobench(args + (dir_ / "c").string());  // the regenerated cache is reused
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(run.output.find("cached dataset is damaged"), std::string::npos) << run.output;
+  fs::remove(cache);
+  fs::remove(cache.string() + ".broken");
+}
+
+TEST_F(InterruptTest, BenchRefusesAFileAsOutputDirectoryBeforeAnyWork) {
+  const fs::path file = dir_ / "taken";
+  { std::ofstream(file) << "x"; }
+  const CommandResult run =
+      RunNicobench("bench --dataset " + file.string() + " --out " + file.string());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("error: --out: is a regular file, expected a directory"),
+            std::string::npos)
+      << run.output;
 }
 
 TEST_F(InterruptTest, ADeviceAsOutputIsRefusedAndLeftAlone) {
