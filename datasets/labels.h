@@ -1,7 +1,8 @@
 // Label vocabularies (fixed in datasets/FORMAT.md): the 7 actions, the 27 phases,
 // the 6 grasps, each action's phase sequence and the grasps each action may use. Label
 // arrays in dataset files hold 0-based indices into these lists. Object names come from
-// the simulator (sim/world/objects) and travel with the data.
+// the simulator (sim/world/objects) and travel with the data. The counts (kActionCount,
+// kPhaseCount, kGraspCount) come from core/common/label_counts.h.
 #pragma once
 
 #include <array>
@@ -9,11 +10,9 @@
 #include <string_view>
 #include <vector>
 
-namespace nicobench {
+#include "core/common/label_counts.h"
 
-inline constexpr int kActionCount = 7;
-inline constexpr int kPhaseCount = 27;
-inline constexpr int kGraspCount = 6;
+namespace nicobench {
 
 enum class Action { kPick = 0, kEat, kPlace, kPush, kTap, kPoint, kWave };
 enum class Grasp { kPower = 0, kPrecision, kPush, kTap, kPoint, kWave };

@@ -149,7 +149,7 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
   options.warmup_steps = grid.warmup_steps;
   options.batch_size = grid.batch_size;
   t0 = StageClock::now();
-  esn::RidgeAccumulator acc = esn::CollectRidgeStatistics(reservoir, train, esn::kPhaseCount,
+  esn::RidgeAccumulator acc = esn::CollectRidgeStatistics(reservoir, train, kPhaseCount,
                                                           grid.readout_bias, options, parallelism);
   run.seconds_train = SecondsSince(t0);
   run.train_steps = acc.samples();
@@ -160,7 +160,7 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
   run.test_predictions =
       TestPredictions(esn::PredictLockstep(reservoir, readout, test, options, parallelism), encoded,
                       split, grid.warmup_steps);
-  run.evaluation = esn::EvaluatePhases(run.test_predictions, esn::kPhaseCount);
+  run.evaluation = esn::EvaluatePhases(run.test_predictions, kPhaseCount);
   run.test_steps = run.evaluation.scored_steps;
   run.seconds_test = SecondsSince(t0);
   run.w_res = w_res;
@@ -174,13 +174,13 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
 // neurons of `bmus` in order; rows of neurons that won nothing are 0.
 MatrixXd PhaseDistributions(const EncodedTrials& encoded, const std::vector<int>& train, bool arm,
                             int neurons, const std::vector<int>& bmus) {
-  MatrixXd histogram = MatrixXd::Zero(neurons, esn::kPhaseCount);
+  MatrixXd histogram = MatrixXd::Zero(neurons, kPhaseCount);
   for (int i : train) {
     const esn::EncodedTrial& e = encoded.trials[i];
     const std::vector<int>& won = arm ? e.arm_bmu : e.hand_bmu;
     for (int s = 0; s < e.steps(); ++s) histogram(won[s], e.phase[s]) += 1.0;
   }
-  MatrixXd out = MatrixXd::Zero(static_cast<Eigen::Index>(bmus.size()), esn::kPhaseCount);
+  MatrixXd out = MatrixXd::Zero(static_cast<Eigen::Index>(bmus.size()), kPhaseCount);
   for (std::size_t s = 0; s < bmus.size(); ++s) {
     const double total = histogram.row(bmus[s]).sum();
     if (total > 0) out.row(static_cast<Eigen::Index>(s)) = histogram.row(bmus[s]) / total;

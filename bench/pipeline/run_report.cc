@@ -7,6 +7,7 @@
 #include "bench/report/report_markdown.h"
 #include "bench/report/results_document.h"
 #include "core/common/check.h"
+#include "core/esn/context.h"
 #include "datasets/labels.h"
 #include "datasets/som_file.h"
 
@@ -54,8 +55,8 @@ void DrawSingleTrialFigures(const SingleTrialAnalysis& t, int arm_rows, int arm_
 
   report::PhaseTimelineFigure timeline;
   timeline.ground_truth = t.truth;
-  if (!t.ctx_no.empty()) timeline.predictions.push_back({"ctx-no", t.ctx_no});
-  if (!t.ctx_all.empty()) timeline.predictions.push_back({"ctx-all", t.ctx_all});
+  if (!t.ctx_no.empty()) timeline.predictions.push_back({std::string(esn::ContextName(esn::Context::kNone)), t.ctx_no});
+  if (!t.ctx_all.empty()) timeline.predictions.push_back({std::string(esn::ContextName(esn::Context::kAll)), t.ctx_all});
   timeline.arm_distribution = t.arm_distribution;
   timeline.hand_distribution = t.hand_distribution;
   timeline.phase_names = PhaseNameList();
@@ -81,8 +82,8 @@ SingleTrialAnalysis SingleTrialFromJson(const nlohmann::json& j) {
     t.ctx_no_accuracy = j.at("ctx_no_accuracy").get<double>();
     t.ctx_all_accuracy = j.at("ctx_all_accuracy").get<double>();
     t.unique_arm_neurons = j.at("unique_neurons").get<int>();
-    t.arm_distribution = MatrixFromRows(j.at("arm_distribution"), esn::kPhaseCount);
-    t.hand_distribution = MatrixFromRows(j.at("hand_distribution"), esn::kPhaseCount);
+    t.arm_distribution = MatrixFromRows(j.at("arm_distribution"), kPhaseCount);
+    t.hand_distribution = MatrixFromRows(j.at("hand_distribution"), kPhaseCount);
   } catch (const nlohmann::json::exception& e) {
     NB_THROW_UNLESS(false, "single_trial: " << e.what());
   }

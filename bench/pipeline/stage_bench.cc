@@ -94,7 +94,7 @@ esn::RidgeAccumulator RidgeStatistics(const StageBenchInputs& in, const Parallel
   esn::LockstepOptions options;
   options.warmup_steps = in.grid.warmup_steps;
   esn::RidgeAccumulator statistics = esn::CollectRidgeStatistics(
-      reservoir, refs, esn::kPhaseCount, in.grid.readout_bias, options, all);
+      reservoir, refs, kPhaseCount, in.grid.readout_bias, options, all);
   statistics.Flush();
   NB_THROW_UNLESS(statistics.samples() > 0,
                   "dataset: expected trials longer than the ESN warm-up for the ridge stage");
@@ -173,7 +173,7 @@ BenchSpec RidgeSpec(const StageBenchInputs& in, const Parallelism& all) {
             const esn::RidgeReadout readout = esn::SolveRidge(copy, lambda);
             const double seconds = SecondsSince(start);
             NB_DEMAND(readout.w_out().allFinite());
-            return Timed{RidgeSolveFlops(copy.features(), esn::kPhaseCount) / 1e9, seconds};
+            return Timed{RidgeSolveFlops(copy.features(), kPhaseCount) / 1e9, seconds};
           }};
 }
 
@@ -350,7 +350,7 @@ nlohmann::json StageBenchConfig(const StageBenchInputs& in) {
 StageBenchResult RunStageBench(const StageBenchInputs& in, const StageBenchOptions& options) {
   NB_THROW_UNLESS(options.repetitions >= 1,
                   "repetitions: expected at least 1, got " << options.repetitions);
-  NB_THROW_UNLESS(!options.threads_list.empty(), "thread counts: expected at least one");
+  NB_THROW_UNLESS(!options.threads_list.empty(), "threads_list: expected at least one thread count");
   NB_DEMAND(in.dataset && in.features && in.som && in.esn);
   NB_THROW_UNLESS(in.dataset->frames.rows() >= 2,
                   "dataset: expected at least 2 frames, got " << in.dataset->frames.rows());

@@ -46,10 +46,10 @@ const nlohmann::json& PaperAsResults() {
     r["esn"]["test_trials"] = d.test_trials;
     r["esn"]["runs"] = nlohmann::json::array();
     for (const PaperEsnRun& run : p.esn_runs) {
-      for (std::size_t c = 0; c < kContexts.size(); ++c) {
+      for (std::size_t c = 0; c < esn::kContextNames.size(); ++c) {
         nlohmann::json entry = {{"run", run.run},          {"N", run.n},
                                 {"rho", run.rho},          {"alpha", run.alpha},
-                                {"lambda", run.lambda},    {"context", kContexts[c]},
+                                {"lambda", run.lambda},    {"context", esn::kContextNames[c]},
                                 {"dims", kContextDims[c]}, {"pra", run.pra[c]}};
         entry["train_steps"] = d.esn_train_steps;
         r["esn"]["runs"].push_back(entry);

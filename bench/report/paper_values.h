@@ -8,10 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "core/esn/context.h"
+
 namespace nicobench::report {
 
-// The four ESN input configurations, accumulatively extended, and their input dims.
-inline constexpr std::array<const char*, 4> kContexts = {"ctx-no", "ctx-act", "ctx-dst", "ctx-all"};
+// The paper's input dims of the four ESN contexts (esn::kContextNames order).
 inline constexpr std::array<int, 4> kContextDims = {22, 29, 30, 31};
 
 struct PaperSomRow {  // Table 1
@@ -30,7 +31,7 @@ struct PaperEsnRun {  // Table 3 (R5 is Table 2)
   double rho;
   double alpha;
   double lambda;
-  std::array<double, 4> pra;  // in kContexts order
+  std::array<double, 4> pra;  // in esn::kContextNames order
 };
 
 struct PaperDataset {

@@ -299,18 +299,18 @@ class Writer {
     ComparisonHeader();
     ComparisonRow("training trials", "esn.train_trials", Kind::kCount);
     ComparisonRow("test trials", "esn.test_trials", Kind::kCount);
-    ComparisonRow("training steps after warm-up", RunPath("R5", "ctx-no", "train_steps"),
+    ComparisonRow("training steps after warm-up", RunPath("R5", esn::kContextNames[0], "train_steps"),
                   Kind::kCount);
     out_ << "\nTable 2: PRA of R5 (N = 300, rho = 0.99, alpha = 0.50, lambda = 1e-4) per "
             "context.\n\n"
          << "| config | dims | paper PRA | our PRA | difference | paper gain | our gain |\n"
          << "|---|---:|---:|---:|---:|---:|---:|\n";
-    const json* paper_base = PaperValue(RunPath("R5", "ctx-no", "pra"));
-    const json* ours_base = Ours(RunPath("R5", "ctx-no", "pra"));
-    for (std::size_t c = 0; c < kContexts.size(); ++c) {
-      const json* paper = PaperValue(RunPath("R5", kContexts[c], "pra"));
-      const json* ours = Ours(RunPath("R5", kContexts[c], "pra"));
-      out_ << "| " << kContexts[c] << " | " << kContextDims[c] << "D | "
+    const json* paper_base = PaperValue(RunPath("R5", esn::kContextNames[0], "pra"));
+    const json* ours_base = Ours(RunPath("R5", esn::kContextNames[0], "pra"));
+    for (std::size_t c = 0; c < esn::kContextNames.size(); ++c) {
+      const json* paper = PaperValue(RunPath("R5", esn::kContextNames[c], "pra"));
+      const json* ours = Ours(RunPath("R5", esn::kContextNames[c], "pra"));
+      out_ << "| " << esn::kContextNames[c] << " | " << kContextDims[c] << "D | "
            << Format(paper, Kind::kPercent) << " | " << Format(ours, Kind::kPercent) << " | "
            << Difference(paper, ours, Kind::kPercent) << " | "
            << (c == 0 ? "-" : Difference(paper_base, paper, Kind::kPercent)) << " | "
@@ -324,7 +324,7 @@ class Writer {
       std::snprintf(head, sizeof(head), "| %s | %d | %.2f | %.2f | %.0e |", run.run, run.n, run.rho,
                     run.alpha, run.lambda);
       out_ << head;
-      for (const char* context : kContexts) {
+      for (const char* context : esn::kContextNames) {
         const json* paper = PaperValue(RunPath(run.run, context, "pra"));
         const json* ours = Ours(RunPath(run.run, context, "pra"));
         out_ << " " << Format(paper, Kind::kPercent) << " / " << Format(ours, Kind::kPercent);
@@ -489,7 +489,7 @@ std::vector<std::filesystem::path> RenderResultsFigures(const json& results,
     chart.y_max = 100.0;
     chart.value_labels = run_names.size() <= 5;
     double lowest = 100.0;
-    for (const char* const& context : kContexts) {
+    for (const char* const& context : esn::kContextNames) {
       for (int source = 0; source < 2; ++source) {
         const json& doc = source == 0 ? results : PaperAsResults();
         std::vector<double> values;
@@ -503,7 +503,7 @@ std::vector<std::filesystem::path> RenderResultsFigures(const json& results,
         chart.series_names.push_back(std::string(context) + (source == 0 ? " ours" : " paper"));
         chart.values.push_back(values);
         // Tableau pairs: ours in the strong colour, the paper's in its light partner.
-        const int c = static_cast<int>(&context - &kContexts[0]);
+        const int c = static_cast<int>(&context - &esn::kContextNames[0]);
         chart.series_colors.push_back(PhasePalette()[2 * c + source]);
         for (double v : values) {
           if (v > 0.0) lowest = std::min(lowest, v);

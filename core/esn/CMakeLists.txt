@@ -1,5 +1,6 @@
 # core/esn: sources are listed here with target_sources(nicobench_core PRIVATE ...).
 target_sources(nicobench_core PRIVATE
+  context.cc
   esn_inputs.cc
   fixed_order_product.cc
   phase_evaluation.cc

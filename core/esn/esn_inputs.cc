@@ -10,37 +10,6 @@
 
 namespace nicobench::esn {
 
-std::string_view ContextName(Context context) {
-  switch (context) {
-    case Context::kNone:
-      return "ctx-no";
-    case Context::kAction:
-      return "ctx-act";
-    case Context::kDistance:
-      return "ctx-dst";
-    case Context::kAll:
-      return "ctx-all";
-  }
-  return "ctx-?";
-}
-
-Context ParseContext(std::string_view name, std::string_view where) {
-  for (Context c : kAllContexts) {
-    if (ContextName(c) == name) return c;
-  }
-  NB_THROW_UNLESS(
-      false, where << ": expected one of ctx-no, ctx-act, ctx-dst, ctx-all, got '" << name << "'");
-  return Context::kNone;
-}
-
-bool UsesAction(Context c) { return c != Context::kNone; }
-bool UsesDistance(Context c) { return c == Context::kDistance || c == Context::kAll; }
-bool UsesContact(Context c) { return c == Context::kAll; }
-
-int ContextExtraDims(Context c) {
-  return (UsesAction(c) ? kActionCount : 0) + (UsesDistance(c) ? 1 : 0) + (UsesContact(c) ? 1 : 0);
-}
-
 void ValidateSomCodebook(const SomCodebook& som, std::string_view name) {
   NB_THROW_UNLESS(som.codebook.rows() > 0 && som.codebook.cols() > 0,
                   name << ": codebook: expected a non-empty [d x K] matrix, got "

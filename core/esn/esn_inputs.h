@@ -21,27 +21,13 @@
 #include <vector>
 
 #include "core/common/eigen_types.h"
+#include "core/common/label_counts.h"
+#include "core/esn/context.h"
 
 namespace nicobench::esn {
 
-inline constexpr int kActionCount = 7;
-inline constexpr int kPhaseCount = 27;
 inline constexpr int kDefaultStride = 5;
 inline constexpr int kDefaultWarmupSteps = 5;
-
-enum class Context { kNone, kAction, kDistance, kAll };
-
-// "ctx-no", "ctx-act", "ctx-dst", "ctx-all".
-std::string_view ContextName(Context context);
-// @throws InputError naming `where` unless name is one of the four names.
-Context ParseContext(std::string_view name, std::string_view where);
-inline constexpr Context kAllContexts[] = {Context::kNone, Context::kAction, Context::kDistance,
-                                           Context::kAll};
-bool UsesAction(Context context);
-bool UsesDistance(Context context);
-bool UsesContact(Context context);
-// Rows the context adds after the BMU vectors: 0, 7, 8, 9.
-int ContextExtraDims(Context context);
 
 // One SOM as the ESN sees it: plain data, no training state.
 struct SomCodebook {

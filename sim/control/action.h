@@ -41,6 +41,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/common/label_counts.h"
 #include "sim/control/hand_synergy.h"
 #include "sim/control/min_jerk.h"
 #include "sim/control/synergy_timing.h"
@@ -78,16 +79,16 @@ enum class Phase : int {
   kWave,
   kLowerArm,
 };
-inline constexpr int kPhaseCount = 27;
+static_assert(static_cast<int>(Phase::kLowerArm) + 1 == kPhaseCount);
 
 // The 7 actions, in vocabulary order.
 enum class ActionKind : int { kPick = 0, kEat, kPlace, kPush, kTap, kPoint, kWave };
-inline constexpr int kActionCount = 7;
+static_assert(static_cast<int>(ActionKind::kWave) + 1 == kActionCount);
 
 // Grasp labels (vocabulary order): pick/eat/place use kPower or kPrecision, the other
 // actions their own dedicated hand configuration.
 enum class GraspKind : int { kPower = 0, kPrecision, kPush, kTap, kPoint, kWave };
-inline constexpr int kGraspCount = 6;
+static_assert(static_cast<int>(GraspKind::kWave) + 1 == kGraspCount);
 
 std::string_view PhaseName(Phase phase);
 std::string_view ActionName(ActionKind action);

@@ -33,7 +33,7 @@ TEST_F(EsnModelFileTest, RoundTripPredictsTheSame) {
   c.run_index = 3;
   const esn::Reservoir r = esn::Reservoir::Create(c, enc.dims(esn::Context::kAll));
   esn::RidgeAccumulator acc =
-      esn::CollectRidgeStatistics(r, refs, esn::kPhaseCount, true, {}, Parallelism(1));
+      esn::CollectRidgeStatistics(r, refs, kPhaseCount, true, {}, Parallelism(1));
   const esn::RidgeReadout readout = esn::SolveRidge(acc, 1e-4);
   const auto predicted = esn::PredictLockstep(r, readout, refs, {}, Parallelism(1));
 
