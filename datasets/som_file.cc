@@ -55,13 +55,13 @@ void WriteOne(h5::File& file, const StoredSom& s) {
   h5::Write1D(file, g + "/window_grasp", s.window_grasp);
   std::vector<double> qe, te, sigma, alpha;
   for (const som::EpochStats& e : s.history) {
-    qe.push_back(e.quantisation_error);
+    qe.push_back(e.quantization_error);
     te.push_back(e.topographic_error);
     sigma.push_back(e.sigma);
     alpha.push_back(e.alpha);
   }
   file.CreateGroup(g + "/history");
-  h5::Write1D(file, g + "/history/quantisation_error", qe);
+  h5::Write1D(file, g + "/history/quantization_error", qe);
   h5::Write1D(file, g + "/history/topographic_error", te);
   h5::Write1D(file, g + "/history/sigma", sigma);
   h5::Write1D(file, g + "/history/alpha", alpha);
@@ -137,7 +137,11 @@ StoredSom ReadOne(const h5::File& file, const std::string& name) {
   s.window_phase = h5::Read1D<std::int32_t>(file, g + "/window_phase");
   s.window_action = h5::Read1D<std::int32_t>(file, g + "/window_action");
   s.window_grasp = h5::Read1D<std::int32_t>(file, g + "/window_grasp");
-  const std::vector<double> qe = h5::Read1D<double>(file, g + "/history/quantisation_error");
+  // Older maps spell the key "quantisation_error"; both spellings are read.
+  const std::string qe_path = file.Exists(g + "/history/quantization_error")
+                                  ? g + "/history/quantization_error"
+                                  : g + "/history/quantisation_error";
+  const std::vector<double> qe = h5::Read1D<double>(file, qe_path);
   const std::vector<double> te = h5::Read1D<double>(file, g + "/history/topographic_error");
   const std::vector<double> sigma = h5::Read1D<double>(file, g + "/history/sigma");
   const std::vector<double> alpha = h5::Read1D<double>(file, g + "/history/alpha");

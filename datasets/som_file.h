@@ -8,7 +8,7 @@
 //   zscore_std    float64 [d]
 //   windows       float32 [n, d]          the normalised training windows
 //   window_trial, window_start, window_phase, window_action, window_grasp  int32 [n]
-//   history/{quantisation_error, topographic_error, sigma, alpha}  float64 [epochs]
+//   history/{quantization_error, topographic_error, sigma, alpha}  float64 [epochs]
 //   attributes: rows, cols, dimension, topology, algorithm, initialisation, epochs,
 //     alpha_start, alpha_end, alpha_schedule, sigma_start, sigma_end, sigma_schedule,
 //     neighbourhood_cutoff, seed

@@ -75,9 +75,9 @@ void RunSom(const SomOptions& o) {
   for (const pipeline::TrainedMap* m : {&result.arm, &result.hand}) {
     const metrics::SomReport& r = m->report;
     std::printf("%-5s %3dx%-3d %7.1f%% %7.1f%% %7.1f%% %7.1f%% %8.3f %8.3f %8.2f\n",
-                m->name.c_str(), m->config.rows, m->config.cols, 100 * r.utilisation,
+                m->name.c_str(), m->config.rows, m->config.cols, 100 * r.active,
                 100 * r.phase_purity, 100 * r.action_purity, 100 * r.grasp_purity,
-                r.quantisation_error, r.topographic_error, m->train_seconds);
+                r.quantization_error, r.topographic_error, m->train_seconds);
   }
   if (!result.grid_search.empty()) std::cout << "\n" << som::GridSearchTable(result.grid_search);
   std::cout << "som: wrote " << (out / "som.h5").string() << " and " << (out / "som.json").string()

@@ -19,7 +19,7 @@ nlohmann::json TrainedMapJson(const TrainedMap& m) {
     history.push_back({{"epoch", e.epoch},
                        {"sigma", e.sigma},
                        {"alpha", e.alpha},
-                       {"quantization_error", e.quantisation_error},
+                       {"quantization_error", e.quantization_error},
                        {"topographic_error", e.topographic_error}});
   }
   return {{"rows", m.config.rows},
@@ -32,11 +32,11 @@ nlohmann::json TrainedMapJson(const TrainedMap& m) {
           {"seed", m.config.seed},
           {"neurons", r.neurons},
           {"active_neurons", r.active_neurons},
-          {"active", r.utilisation},
+          {"active", r.active},
           {"phase_purity", r.phase_purity},
           {"action_purity", r.action_purity},
           {"grasp_purity", r.grasp_purity},
-          {"quantization_error", r.quantisation_error},
+          {"quantization_error", r.quantization_error},
           {"topographic_error", r.topographic_error},
           {"train_seconds", m.train_seconds},
           {"history", history}};
@@ -119,11 +119,11 @@ SomStageResult RunSomStage(const SomInputs& inputs, const SomStageOptions& optio
 nlohmann::json GridSearchRowJson(const som::GridSearchRow& row) {
   return {{"rows", row.rows},
           {"cols", row.cols},
-          {"active", row.utilisation},
+          {"active", row.active},
           {"phase_purity", row.phase_purity},
           {"action_purity", row.action_purity},
           {"grasp_purity", row.grasp_purity},
-          {"quantization_error", row.quantisation_error},
+          {"quantization_error", row.quantization_error},
           {"topographic_error", row.topographic_error}};
 }
 
@@ -220,7 +220,7 @@ void DrawSomFigures(const SomStageResult& result, const std::filesystem::path& f
   }
 
   report::LineChartFigure training;
-  training.title = "SOM training: quantisation and topographic error per epoch";
+  training.title = "SOM training: quantization and topographic error per epoch";
   training.x_label = "epoch";
   training.y_label = "QE (z-score units) / TE (fraction)";
   for (const TrainedMap* m : {&result.arm, &result.hand}) {
@@ -228,7 +228,7 @@ void DrawSomFigures(const SomStageResult& result, const std::filesystem::path& f
     report::LineSeries te{(m->name == "arm" ? "A-SOM TE" : "H-SOM TE"), {}, {}};
     for (const som::EpochStats& e : m->trained.history) {
       qe.x.push_back(e.epoch + 1);
-      qe.y.push_back(e.quantisation_error);
+      qe.y.push_back(e.quantization_error);
       te.x.push_back(e.epoch + 1);
       te.y.push_back(e.topographic_error);
     }

@@ -1,6 +1,6 @@
 // The SOM stage of the pipeline (paper Sec. 3): trains the A-SOM on the arm windows and the
 // H-SOM on the hand windows (batch trainer, DefaultSomConfig schedules), evaluates both
-// (utilisation, phase/action/grasp purity, QE, TE), runs the A-SOM grid search, and writes
+// (active share, phase/action/grasp purity, QE, TE), runs the A-SOM grid search, and writes
 // som.h5 (datasets/som_file.h), som.json and the map figures. SomStage is the stage object:
 // FeatureArtifacts -> SomArtifacts.
 #pragma once

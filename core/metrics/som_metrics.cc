@@ -23,7 +23,7 @@ VectorXi BmuHitCounts(std::span<const int> bmu, int num_neurons) {
   return hits;
 }
 
-double NeuronUtilisation(std::span<const int> bmu, int num_neurons) {
+double ActiveFraction(std::span<const int> bmu, int num_neurons) {
   const VectorXi hits = BmuHitCounts(bmu, num_neurons);
   return static_cast<double>((hits.array() > 0).count()) / num_neurons;
 }
@@ -75,7 +75,7 @@ double MeanPurity(const Eigen::MatrixXi& counts) {
   return active > 0 ? sum / active : 0.0;
 }
 
-double QuantisationError(const som::BmuResult& bmus) {
+double QuantizationError(const som::BmuResult& bmus) {
   if (bmus.distance.size() == 0) return 0.0;
   return bmus.distance.cast<double>().mean();
 }
@@ -128,7 +128,7 @@ SomReport EvaluateSom(const som::SomMap& map, const som::BmuResult& bmus,
   report.neurons = k;
   report.hits = BmuHitCounts(bmu, k);
   report.active_neurons = static_cast<int>((report.hits.array() > 0).count());
-  report.utilisation = static_cast<double>(report.active_neurons) / k;
+  report.active = static_cast<double>(report.active_neurons) / k;
   report.phase_counts = NeuronLabelCounts(bmu, labels.phase, k, labels.num_phases);
   report.action_counts = NeuronLabelCounts(bmu, labels.action, k, labels.num_actions);
   report.grasp_counts = NeuronLabelCounts(bmu, labels.grasp, k, labels.num_grasps);
@@ -138,7 +138,7 @@ SomReport EvaluateSom(const som::SomMap& map, const som::BmuResult& bmus,
   report.phase_purity = MeanPurity(report.phase_counts);
   report.action_purity = MeanPurity(report.action_counts);
   report.grasp_purity = MeanPurity(report.grasp_counts);
-  report.quantisation_error = QuantisationError(bmus);
+  report.quantization_error = QuantizationError(bmus);
   report.topographic_error = k >= 2 ? TopographicError(map.grid(), bmus) : 0.0;
   report.u_matrix = UMatrix(map);
   return report;

@@ -2,11 +2,11 @@
 // from BMU assignments of the training windows.
 //
 // Definitions (paper Sec. 3, "To quantify map organisation"):
-//   utilisation        share of neurons that are the BMU of at least one sample;
+//   active             share of neurons that are the BMU of at least one sample;
 //   purity (per kind)  for each active neuron, the share of its samples carrying its
 //                      dominant label (ties: lowest label index), averaged over active
 //                      neurons (unweighted);
-//   quantisation error mean Euclidean distance from each sample to its BMU;
+//   quantization error mean Euclidean distance from each sample to its BMU;
 //   topographic error  share of samples whose BMU and second BMU are not grid
 //                      neighbours (8 cells rectangular, 6 hexagonal).
 // All shares are fractions in [0, 1].
@@ -27,7 +27,7 @@ namespace nicobench::metrics {
 VectorXi BmuHitCounts(std::span<const int> bmu, int num_neurons);
 
 // Share of neurons with at least one sample. @throws InputError when num_neurons < 1.
-double NeuronUtilisation(std::span<const int> bmu, int num_neurons);
+double ActiveFraction(std::span<const int> bmu, int num_neurons);
 
 // Per-neuron label histogram: counts(k, l) = samples with BMU k and label l,
 // [num_neurons x num_labels].
@@ -47,7 +47,7 @@ DominantLabels DominantLabelsOf(const Eigen::MatrixXi& counts);
 double MeanPurity(const Eigen::MatrixXi& counts);
 
 // Mean of bmus.distance; 0 for no samples.
-double QuantisationError(const som::BmuResult& bmus);
+double QuantizationError(const som::BmuResult& bmus);
 
 // @throws InputError when bmus.second is empty but bmus.bmu is not (needs K >= 2).
 double TopographicError(const som::SomGrid& grid, const som::BmuResult& bmus);
@@ -70,11 +70,11 @@ struct SampleLabels {
 struct SomReport {
   int neurons = 0;
   int active_neurons = 0;
-  double utilisation = 0;
+  double active = 0;  // share of neurons that are the BMU of >= 1 sample
   double phase_purity = 0;
   double action_purity = 0;
   double grasp_purity = 0;
-  double quantisation_error = 0;
+  double quantization_error = 0;
   double topographic_error = 0;
   Eigen::MatrixXi phase_counts;   // [K x num_phases]
   Eigen::MatrixXi action_counts;  // [K x num_actions]

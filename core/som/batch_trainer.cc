@@ -104,7 +104,7 @@ TrainedSom BatchTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& pa
     EpochStats stats;
     stats.epoch = epoch;
     stats.sigma = sigma;
-    stats.quantisation_error = metrics::QuantisationError(view);
+    stats.quantization_error = metrics::QuantizationError(view);
     stats.topographic_error = second ? metrics::TopographicError(grid, view) : 0.0;
     result.history.push_back(stats);
   };

@@ -27,11 +27,11 @@ std::vector<GridSearchRow> RunGridSearch(ConstRef<MatrixXf> samples,
     GridSearchRow row;
     row.rows = rows;
     row.cols = cols;
-    row.utilisation = report.utilisation;
+    row.active = report.active;
     row.phase_purity = report.phase_purity;
     row.action_purity = report.action_purity;
     row.grasp_purity = report.grasp_purity;
-    row.quantisation_error = report.quantisation_error;
+    row.quantization_error = report.quantization_error;
     row.topographic_error = report.topographic_error;
     table.push_back(row);
   }
@@ -47,8 +47,8 @@ std::string GridSearchTable(const std::vector<GridSearchRow>& rows) {
     const double gain = rows.empty() ? 0 : 100.0 * (row.phase_purity - rows.front().phase_purity);
     std::snprintf(line, sizeof(line),
                   "| %dx%d | %.1f%% | %.1f%% | %.1f%% | %.1f%% | %.3f | %.3f | %+.1f |\n", row.rows,
-                  row.cols, 100 * row.utilisation, 100 * row.phase_purity, 100 * row.action_purity,
-                  100 * row.grasp_purity, row.quantisation_error, row.topographic_error, gain);
+                  row.cols, 100 * row.active, 100 * row.phase_purity, 100 * row.action_purity,
+                  100 * row.grasp_purity, row.quantization_error, row.topographic_error, gain);
     out << line;
   }
   return out.str();

@@ -1,5 +1,5 @@
 // The grid search behind the choice of map sizes (paper Sec. 3: growing the A-SOM from
-// 25x25 to 35x35 gained 5.5 points of phase purity at 90 % utilisation).
+// 25x25 to 35x35 gained 5.5 points of phase purity at 90 % active neurons).
 #pragma once
 
 #include <string>
@@ -16,11 +16,11 @@ namespace nicobench::som {
 struct GridSearchRow {
   int rows = 0;
   int cols = 0;
-  double utilisation = 0;
+  double active = 0;  // share of neurons that are the BMU of >= 1 sample
   double phase_purity = 0;
   double action_purity = 0;
   double grasp_purity = 0;
-  double quantisation_error = 0;
+  double quantization_error = 0;
   double topographic_error = 0;
 };
 
@@ -33,7 +33,7 @@ std::vector<GridSearchRow> RunGridSearch(ConstRef<MatrixXf> samples,
                                          const std::vector<std::pair<int, int>>& sizes,
                                          const SomConfig& base, const Parallelism& parallelism);
 
-// A Markdown table: grid, utilisation, phase/action/grasp purity (%), QE, TE, and the
+// A Markdown table: grid, active share, phase/action/grasp purity (%), QE, TE, and the
 // phase-purity gain in points over the first row.
 std::string GridSearchTable(const std::vector<GridSearchRow>& rows);
 

@@ -29,7 +29,7 @@ EpochStats EvaluateEpoch(const SomMap& map, ConstRef<MatrixXf> samples,
                          const Parallelism& parallelism) {
   const BmuResult bmus = FindBmus(map, samples, parallelism, true);
   EpochStats stats;
-  stats.quantisation_error = metrics::QuantisationError(bmus);
+  stats.quantization_error = metrics::QuantizationError(bmus);
   stats.topographic_error = metrics::TopographicError(map.grid(), bmus);
   return stats;
 }

@@ -29,7 +29,7 @@ struct EpochStats {
   int epoch = 0;                  // 0-based
   double sigma = 0;               // neighbourhood width used (at the epoch's end, online)
   double alpha = 0;               // learning rate at the epoch's end (0 for batch)
-  double quantisation_error = 0;  // mean ||x - w_bmu||
+  double quantization_error = 0;  // mean ||x - w_bmu||
   double topographic_error = 0;   // share of samples whose BMU and 2nd BMU are not neighbours
 };
 

@@ -70,7 +70,7 @@ TEST_F(SomFileTest, RoundTripKeepsEverythingAndTheBmus) {
     EXPECT_EQ(b.config.alpha.kind, a.config.alpha.kind);
     EXPECT_EQ(b.config.algorithm, a.config.algorithm);
     ASSERT_EQ(b.history.size(), a.history.size());
-    EXPECT_EQ(b.history.back().quantisation_error, a.history.back().quantisation_error);
+    EXPECT_EQ(b.history.back().quantization_error, a.history.back().quantization_error);
     // Mapping new data with the loaded map gives the same BMUs.
     const MatrixXf fresh = Data(a.map.dimension(), 500, 99 + m);
     const som::BmuResult before = som::FindBmus(a.map, fresh, Parallelism(1));

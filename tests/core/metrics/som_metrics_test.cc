@@ -16,9 +16,9 @@ namespace {
 const std::vector<int> kBmu = {0, 0, 1, 3, 0, 1, 3};
 const std::vector<int> kPhase = {2, 2, 1, 4, 5, 1, 0};
 
-TEST(SomMetricsTest, UtilisationCountsNeuronsWithSamples) {
-  EXPECT_DOUBLE_EQ(NeuronUtilisation(kBmu, 4), 0.75);
-  EXPECT_DOUBLE_EQ(NeuronUtilisation(kBmu, 10), 0.3);
+TEST(SomMetricsTest, ActiveFractionCountsNeuronsWithSamples) {
+  EXPECT_DOUBLE_EQ(ActiveFraction(kBmu, 4), 0.75);
+  EXPECT_DOUBLE_EQ(ActiveFraction(kBmu, 10), 0.3);
   EXPECT_EQ(BmuHitCounts(kBmu, 4), (VectorXi(4) << 3, 2, 0, 2).finished());
 }
 
@@ -37,12 +37,12 @@ TEST(SomMetricsTest, PurityMatchesHandComputedValues) {
   EXPECT_DOUBLE_EQ(MeanPurity(counts), (2.0 / 3.0 + 1.0 + 0.5) / 3.0);
 }
 
-TEST(SomMetricsTest, QuantisationErrorIsTheMeanDistance) {
+TEST(SomMetricsTest, QuantizationErrorIsTheMeanDistance) {
   som::BmuResult bmus;
   bmus.bmu = VectorXi::Zero(4);
   bmus.distance = (VectorXf(4) << 1, 2, 3, 6).finished();
-  EXPECT_DOUBLE_EQ(QuantisationError(bmus), 3.0);
-  EXPECT_DOUBLE_EQ(QuantisationError(som::BmuResult{}), 0.0);
+  EXPECT_DOUBLE_EQ(QuantizationError(bmus), 3.0);
+  EXPECT_DOUBLE_EQ(QuantizationError(som::BmuResult{}), 0.0);
 }
 
 TEST(SomMetricsTest, TopographicErrorOnRectangularAndHexagonalGrids) {
@@ -87,11 +87,11 @@ TEST(SomMetricsTest, EvaluateSomCombinesEverything) {
   const std::vector<int> grasp = {0, 0, 0, 0, 0};
   const SomReport report = EvaluateSom(map, x, SampleLabels{phase, action, grasp}, Parallelism(1));
   EXPECT_EQ(report.active_neurons, 3);
-  EXPECT_DOUBLE_EQ(report.utilisation, 0.75);
+  EXPECT_DOUBLE_EQ(report.active, 0.75);
   EXPECT_DOUBLE_EQ(report.phase_purity, (1.0 + 1.0 + 0.5) / 3);
   EXPECT_DOUBLE_EQ(report.action_purity, (0.5 + 1.0 + 1.0) / 3);
   EXPECT_DOUBLE_EQ(report.grasp_purity, 1.0);
-  EXPECT_DOUBLE_EQ(report.quantisation_error, 1.0);
+  EXPECT_DOUBLE_EQ(report.quantization_error, 1.0);
   EXPECT_EQ(report.dominant_phase.label(2), -1);
   EXPECT_EQ(report.phase_counts.rows(), 4);
   EXPECT_EQ(report.phase_counts.cols(), 27);
@@ -102,7 +102,7 @@ TEST(SomMetricsTest, BadLabelsAreInputErrors) {
   EXPECT_THROW(NeuronLabelCounts(kBmu, std::vector<int>{1, 2}, 4, 6), InputError);
   EXPECT_THROW(NeuronLabelCounts(kBmu, kPhase, 4, 5), InputError);  // label 5 >= 5
   EXPECT_THROW(NeuronLabelCounts(kBmu, kPhase, 3, 6), InputError);  // bmu 3 >= 3
-  EXPECT_THROW(NeuronUtilisation(kBmu, 0), InputError);
+  EXPECT_THROW(ActiveFraction(kBmu, 0), InputError);
 }
 
 }  // namespace

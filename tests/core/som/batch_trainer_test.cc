@@ -72,12 +72,12 @@ TEST(BatchTrainerTest, OneAndTwoThreadsGiveIdenticalCodebooks) {
   EXPECT_EQ(one.map.codebook(), two.map.codebook());
   ASSERT_EQ(one.history.size(), two.history.size());
   for (std::size_t e = 0; e < one.history.size(); ++e) {
-    EXPECT_EQ(one.history[e].quantisation_error, two.history[e].quantisation_error);
+    EXPECT_EQ(one.history[e].quantization_error, two.history[e].quantization_error);
     EXPECT_EQ(one.history[e].topographic_error, two.history[e].topographic_error);
   }
 }
 
-TEST(BatchTrainerTest, OnlineAndBatchReachComparableQuantisationError) {
+TEST(BatchTrainerTest, OnlineAndBatchReachComparableQuantizationError) {
   const MatrixXf x = testing::GaussianBlobs(3000, 5, 6, 4);
   for (const Initialisation init : {Initialisation::kPca, Initialisation::kRandomSamples}) {
     SomConfig config = DefaultSomConfig(10, 10, Algorithm::kBatch);
@@ -85,8 +85,8 @@ TEST(BatchTrainerTest, OnlineAndBatchReachComparableQuantisationError) {
     const TrainedSom batch = BatchTrainer(config).Train(x, Parallelism(2));
     config.algorithm = Algorithm::kOnline;
     const TrainedSom online = OnlineTrainer(config).Train(x, Parallelism(2));
-    const double qe_batch = batch.history.back().quantisation_error;
-    const double qe_online = online.history.back().quantisation_error;
+    const double qe_batch = batch.history.back().quantization_error;
+    const double qe_online = online.history.back().quantization_error;
     EXPECT_NEAR(qe_batch / qe_online, 1.0, 0.15) << qe_batch << " vs " << qe_online;
     // Both beat the trivial one-neuron map (QE of the mean) by far.
     const double qe_mean = (x.colwise() - x.rowwise().mean()).colwise().norm().mean();
@@ -104,7 +104,7 @@ TEST(BatchTrainerTest, HistoryHasOneEntryPerEpochAndEndsAtTheFinalMap) {
   EXPECT_NEAR(trained.history.front().sigma, 3.0, 1e-12);
   EXPECT_NEAR(trained.history.back().sigma, 1.0, 1e-12);
   const EpochStats direct = EvaluateEpoch(trained.map, x, Parallelism(2));
-  EXPECT_DOUBLE_EQ(direct.quantisation_error, trained.history.back().quantisation_error);
+  EXPECT_DOUBLE_EQ(direct.quantization_error, trained.history.back().quantization_error);
   EXPECT_DOUBLE_EQ(direct.topographic_error, trained.history.back().topographic_error);
   config.record_history = false;
   const TrainedSom quiet = BatchTrainer(config).Train(x, Parallelism(1));

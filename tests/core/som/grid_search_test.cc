@@ -27,12 +27,12 @@ TEST(GridSearchTest, TrainsEverySizeAndTabulates) {
   EXPECT_EQ(rows[1].rows, 6);
   EXPECT_EQ(rows[1].cols, 6);
   for (const GridSearchRow& row : rows) {
-    EXPECT_GT(row.utilisation, 0.0);
-    EXPECT_LE(row.utilisation, 1.0);
+    EXPECT_GT(row.active, 0.0);
+    EXPECT_LE(row.active, 1.0);
     EXPECT_DOUBLE_EQ(row.grasp_purity, 1.0);  // a single grasp label
   }
   EXPECT_GE(rows[1].phase_purity, rows[0].phase_purity);
-  EXPECT_LT(rows[1].quantisation_error, rows[0].quantisation_error);
+  EXPECT_LT(rows[1].quantization_error, rows[0].quantization_error);
   const std::string table = GridSearchTable(rows);
   EXPECT_NE(table.find("| 6x6 |"), std::string::npos) << table;
   EXPECT_NE(table.find("+0.0 |"), std::string::npos) << table;

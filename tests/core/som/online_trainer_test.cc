@@ -30,7 +30,7 @@ TEST(OnlineTrainerTest, OneDimensionalMapOfALineComesOutOrdered) {
   ASSERT_EQ(trained.history.size(), 10u);
   EXPECT_EQ(trained.history.back().topographic_error, 0.0);
   // 20 neurons evenly on a segment of length 2: mean distance ~ 2 / 20 / 4.
-  EXPECT_LT(trained.history.back().quantisation_error, 0.05);
+  EXPECT_LT(trained.history.back().quantization_error, 0.05);
 }
 
 TEST(OnlineTrainerTest, HistoryTracksTheEpochs) {
@@ -40,11 +40,11 @@ TEST(OnlineTrainerTest, HistoryTracksTheEpochs) {
   const TrainedSom trained = OnlineTrainer(config).Train(x, Parallelism(2));
   ASSERT_EQ(trained.history.size(), 5u);
   for (int e = 0; e < 5; ++e) EXPECT_EQ(trained.history[e].epoch, e);
-  EXPECT_LT(trained.history.back().quantisation_error, trained.history.front().quantisation_error);
+  EXPECT_LT(trained.history.back().quantization_error, trained.history.front().quantization_error);
   EXPECT_NEAR(trained.history.back().sigma, 1.0, 1e-9);
   EXPECT_NEAR(trained.history.back().alpha, 0.01, 1e-9);
   const EpochStats direct = EvaluateEpoch(trained.map, x, Parallelism(1));
-  EXPECT_DOUBLE_EQ(direct.quantisation_error, trained.history.back().quantisation_error);
+  EXPECT_DOUBLE_EQ(direct.quantization_error, trained.history.back().quantization_error);
   EXPECT_DOUBLE_EQ(direct.topographic_error, trained.history.back().topographic_error);
 }
 
@@ -69,7 +69,7 @@ TEST(OnlineTrainerTest, HexagonalGridAndLinearSchedulesTrain) {
   config.sigma.kind = Schedule::Kind::kLinear;
   const TrainedSom trained = OnlineTrainer(config).Train(x, Parallelism(1));
   EXPECT_TRUE(trained.map.codebook().allFinite());
-  EXPECT_LT(trained.history.back().quantisation_error, 0.4);
+  EXPECT_LT(trained.history.back().quantization_error, 0.4);
 }
 
 TEST(OnlineTrainerTest, BadInputIsAnInputError) {
