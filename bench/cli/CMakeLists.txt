@@ -1,6 +1,7 @@
 add_executable(nicobench
   bench_command.cc
   compare_command.cc
+  field_options.cc
   esn_command.cc
   features_command.cc
   generate_command.cc

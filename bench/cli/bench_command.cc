@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/cli/field_options.h"
 #include "bench/cli/option_checks.h"
 #include "bench/cli/subcommand.h"
 #include "bench/pipeline/reproduce_config.h"
@@ -158,7 +159,13 @@ void AddBenchCommand(CLI::App& app, CommandContext& /*context*/) {
                   "merge the measurements into this existing results.json instead");
   sub->add_option("--seed", args->seed, "seed (default: the dataset's seed)")
       ->check(IntegerIn(0, pipeline::limits::kMaxSeed));
-  sub->callback([args] { RunBench(*args); });
+  sub->callback([args] {
+    WithFieldOptions({{"preset", "--preset"},
+                      {"repetitions", "--repetitions"},
+                      {"threads_list", "--threads-list"},
+                      {"stages", "--stages"}},
+                     [&] { RunBench(*args); });
+  });
 }
 
 }  // namespace nicobench::cli

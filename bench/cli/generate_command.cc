@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/cli/field_options.h"
 #include "bench/cli/option_checks.h"
 #include "bench/cli/subcommand.h"
 #include "bench/pipeline/reproduce_config.h"
@@ -142,7 +143,13 @@ void AddGenerateCommand(CLI::App& app, CommandContext& /*context*/) {
                   "datasets/generated/ik_network.h5)");
   sub->add_flag("--ik-no-refine", args->ik_no_refine,
                 "use the raw network, without DLS refinement (for measuring it)");
-  sub->callback([args] { RunGenerate(*args); });
+  sub->callback([args] {
+    WithFieldOptions({{"trials", "--trials"},
+                      {"workers", "--threads"},
+                      {"shard", "--shard"},
+                      {"disable", "--disable"}},
+                     [&] { RunGenerate(*args); });
+  });
 }
 
 }  // namespace nicobench::cli

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <optional>
 
+#include "bench/cli/field_options.h"
 #include "bench/cli/option_checks.h"
 #include "bench/cli/subcommand.h"
 #include "bench/pipeline/reproduce_config.h"
@@ -103,7 +104,7 @@ void AddReproduceCommand(CLI::App& app, CommandContext& /*context*/) {
       ->capture_default_str();
   sub->add_flag("--no-reuse", o->no_reuse, "always regenerate the dataset");
   sub->add_flag("--no-snapshots", o->no_snapshots, "skip the EGL contact sheets");
-  sub->callback([o] { RunReproduceCommand(*o); });
+  sub->callback([o] { WithFieldOptions({{"preset", "--preset"}}, [&] { RunReproduceCommand(*o); }); });
 }
 
 }  // namespace nicobench::cli

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/cli/field_options.h"
 #include "bench/cli/subcommand.h"
 #include "core/common/build_info.h"
 #include "core/common/check.h"
@@ -186,7 +187,11 @@ void AddSnapshotCommand(CLI::App& app, CommandContext& context) {
   sub->add_flag("--sheet", args->sheet,
                 "write one labelled contact sheet of the trial's phase-start frames");
   sub->add_option("--out", args->out, "output directory")->required();
-  sub->callback([args] { RunSnapshot(*args); });
+  sub->callback([args] {
+    WithFieldOptions(
+        {{"trial", "--trial"}, {"frames", "--frames"}, {"camera", "--camera"}, {"size", "--size"}},
+        [&] { RunSnapshot(*args); });
+  });
 }
 
 }  // namespace nicobench::cli

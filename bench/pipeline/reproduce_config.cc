@@ -71,7 +71,7 @@ nlohmann::json ReproduceConfig::ToJson() const {
 ReproduceConfig PresetConfig(const std::string& name) {
   ReproduceConfig config;
   if (name == "paper") return config;
-  NB_THROW_UNLESS(name == "small", "--preset: expected 'paper' or 'small', got '" << name << "'");
+  NB_THROW_UNLESS(name == "small", "preset: expected 'paper' or 'small', got '" << name << "'");
   // A few minutes end to end: enough trials for every action, object and grasp, smaller
   // maps, and the reduced ESN grid.
   config.preset = "small";

@@ -157,8 +157,8 @@ std::string GenerationStats::FileJson() const {
 std::pair<std::int64_t, std::int64_t> ShardRange(std::int64_t trials, const ShardSpec& shard) {
   NB_THROW_UNLESS(
       shard.count >= 1 && shard.index >= 0 && shard.index < shard.count,
-      "--shard: expected I/K with 0 <= I < K, got " << shard.index << "/" << shard.count);
-  NB_THROW_UNLESS(trials >= shard.count, "--shard: expected at least one trial per shard, got "
+      "shard: expected I/K with 0 <= I < K, got " << shard.index << "/" << shard.count);
+  NB_THROW_UNLESS(trials >= shard.count, "shard: expected at least one trial per shard, got "
                                              << trials << " trials for " << shard.count
                                              << " shards");
   return {trials * shard.index / shard.count, trials * (shard.index + 1) / shard.count};
@@ -167,7 +167,7 @@ std::pair<std::int64_t, std::int64_t> ShardRange(std::int64_t trials, const Shar
 GenerationStats GenerateTrials(const RobotModel& model, const GenerateOptions& options,
                                std::int64_t begin, std::int64_t end,
                                const std::function<void(TrialResult&&)>& sink) {
-  NB_THROW_UNLESS(options.workers >= 1, "--threads: expected >= 1, got " << options.workers);
+  NB_THROW_UNLESS(options.workers >= 1, "workers: expected >= 1, got " << options.workers);
   NB_DEMAND(begin <= end);
   const auto start_time = std::chrono::steady_clock::now();
   GenerationStats stats;
@@ -318,8 +318,8 @@ std::string AttachIkNetwork(const RobotModel& model, TrialRunnerOptions* runner,
 
 GenerationStats GenerateDataset(const RobotModel& model, const GenerateOptions& options,
                                 const std::filesystem::path& out) {
-  NB_THROW_UNLESS(options.trials >= 1, "--trials: expected >= 1, got " << options.trials);
-  NB_THROW_UNLESS(options.workers >= 1, "--threads: expected >= 1, got " << options.workers);
+  NB_THROW_UNLESS(options.trials >= 1, "trials: expected >= 1, got " << options.trials);
+  NB_THROW_UNLESS(options.workers >= 1, "workers: expected >= 1, got " << options.workers);
   const auto [begin, end] = ShardRange(options.trials, options.shard);
 
   DatasetMetadata metadata;

@@ -64,7 +64,7 @@ const std::vector<std::string>& MechanismNames();
 // Switches one mechanism on or off.
 // @throws InputError "<source>: expected one of ..., got '<name>'" for an unknown name.
 void SetMechanismEnabled(SimulatorOptions* options, std::string_view name, bool enabled,
-                         const std::string& source = "--disable");
+                         const std::string& source = "disable");
 bool MechanismEnabled(const SimulatorOptions& options, std::string_view name);
 
 // The actions' IK: kNetwork when learned_ik is on, else kDls.
@@ -75,7 +75,7 @@ SimulatorOptions AllMechanismsOff();
 
 // Applies a comma-separated list of mechanism names to switch off ("" does nothing).
 void DisableMechanisms(SimulatorOptions* options, const std::string& list,
-                       const std::string& source = "--disable");
+                       const std::string& source = "disable");
 
 nlohmann::ordered_json SimulatorOptionsToJson(const SimulatorOptions& options);
 

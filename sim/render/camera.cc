@@ -87,7 +87,7 @@ Camera NamedCamera(std::string_view name, const Eigen::Vector3d& target, double 
   } else {
     std::string valid;
     for (const std::string& n : CameraNames()) valid += (valid.empty() ? "" : ", ") + n;
-    NB_THROW_UNLESS(false, "--camera: expected one of " << valid << ", got '" << name << "'");
+    NB_THROW_UNLESS(false, "camera: expected one of " << valid << ", got '" << name << "'");
   }
   return Camera::LookAt(target + distance * direction.normalized(), target);
 }

@@ -50,7 +50,7 @@ std::vector<int> PhaseStartFrames(std::span<const std::int32_t> phases) {
 
 std::vector<int> SelectFrames(std::string_view spec, std::span<const std::int32_t> phases) {
   const int length = static_cast<int>(phases.size());
-  NB_THROW_UNLESS(length > 0, "--frames: the trial has no frames");
+  NB_THROW_UNLESS(length > 0, "frames: the trial has no frames");
   if (spec == "all") {
     std::vector<int> all(static_cast<std::size_t>(length));
     for (int k = 0; k < length; ++k) all[static_cast<std::size_t>(k)] = k;
@@ -66,10 +66,10 @@ std::vector<int> SelectFrames(std::string_view spec, std::span<const std::int32_
     const auto [end, error] = std::from_chars(item.data(), item.data() + item.size(), value);
     NB_THROW_UNLESS(
         !item.empty() && error == std::errc() && end == item.data() + item.size() && value >= 0,
-        "--frames: expected 'all', 'phase-starts' or a comma-separated list of frame numbers >= 0, "
+        "frames: expected 'all', 'phase-starts' or a comma-separated list of frame numbers >= 0, "
         "got '"
             << spec << "'");
-    NB_THROW_UNLESS(value < length, "--frames: frame " << value << " is outside the trial ("
+    NB_THROW_UNLESS(value < length, "frames: frame " << value << " is outside the trial ("
                                                        << length << " frames: 0.." << length - 1
                                                        << ")");
     frames.push_back(value);

@@ -28,7 +28,7 @@ std::vector<int> PhaseStartFrames(std::span<const std::int32_t> phases);
 //   "all"            every frame
 //   "phase-starts"   PhaseStartFrames
 //   "3,10,42"        the listed offsets, in the given order
-// @throws InputError ("--frames: expected ..., got ...") for anything else, a negative
+// @throws InputError ("frames: expected ..., got ...") for anything else, a negative
 // number, or an offset >= the trial's length (naming the length).
 std::vector<int> SelectFrames(std::string_view spec, std::span<const std::int32_t> phases);
 

@@ -272,7 +272,7 @@ void OffscreenRenderer::AllocateFramebuffers() {
   glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
   NB_THROW_UNLESS(options_.width >= 1 && options_.height >= 1 && options_.width <= max_size &&
                       options_.height <= max_size,
-                  "--size: expected width and height in 1.."
+                  "size: expected width and height in 1.."
                       << max_size << " pixels, got " << options_.width << "x" << options_.height);
   const GLsizei w = options_.width;
   const GLsizei h = options_.height;

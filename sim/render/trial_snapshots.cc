@@ -35,7 +35,7 @@ std::int64_t FindTrial(const Dataset& dataset, std::int64_t trial_index,
   for (std::size_t i = 0; i < trials.size(); ++i) {
     if (trials[i].index == trial_index) return static_cast<std::int64_t>(i);
   }
-  NB_THROW_UNLESS(false, "--trial: expected a trial index of "
+  NB_THROW_UNLESS(false, "trial: expected a trial index of "
                              << dataset_name << " (" << trials.front().index << ".."
                              << trials.back().index << "), got " << trial_index);
   return -1;

@@ -69,3 +69,6 @@ nicobench_add_test(bench_cli_edge_values_test
   LIBS nicobench::core)
 target_compile_definitions(bench_cli_edge_values_test PRIVATE NICOBENCH_BINARY="$<TARGET_FILE:nicobench>")
 add_dependencies(bench_cli_edge_values_test nicobench)
+nicobench_add_test(bench_cli_field_options_test
+  SOURCES cli/field_options_test.cc ${PROJECT_SOURCE_DIR}/bench/cli/field_options.cc
+  LIBS nicobench::core)

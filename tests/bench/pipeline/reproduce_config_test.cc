@@ -56,7 +56,7 @@ TEST(ReproduceConfigTest, BadInputNamesFileAndKey) {
   EXPECT_EQ(ErrorOf(R"({"esn": {"stirde": 5}})"), "cfg.json: esn.stirde: unknown key");
   EXPECT_EQ(ErrorOf(R"({"trials": "many"})"),
             "cfg.json: trials: expected an integer, got \"many\"");
-  EXPECT_EQ(ErrorOf(R"({"preset": "huge"})"), "--preset: expected 'paper' or 'small', got 'huge'");
+  EXPECT_EQ(ErrorOf(R"({"preset": "huge"})"), "preset: expected 'paper' or 'small', got 'huge'");
   EXPECT_NE(ErrorOf("{not json").find("cfg.json: not valid JSON"), std::string::npos);
   EXPECT_EQ(ErrorOf(R"([1, 2])"), "cfg.json: top level: expected a JSON object, got array");
   EXPECT_EQ(ErrorOf(R"({"som": {"arm_grid_search": []}})"),

@@ -55,7 +55,7 @@ TEST(CameraTest, BadNamesAndPointsAreInputErrors) {
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("--camera"), std::string::npos) << what;
+    EXPECT_NE(what.find("camera: expected"), std::string::npos) << what;
     EXPECT_NE(what.find("over-the-shoulder"), std::string::npos) << what;
     EXPECT_NE(what.find("rear"), std::string::npos) << what;
   }
