@@ -2,11 +2,10 @@
 
 #include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 
+#include "core/common/git_info.h"
 #include "core/common/parallelism.h"
 
 #ifndef NICOBENCH_SOURCE_DIR
@@ -15,42 +14,22 @@
 
 namespace nicobench {
 
-namespace {
-std::string RunCommand(const std::string& command) {
-  std::string output;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return output;
-  std::array<char, 256> buffer;
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
-  if (pclose(pipe) != 0) return "";
-  while (!output.empty() && (output.back() == '\n' || output.back() == ' ')) output.pop_back();
-  return output;
-}
-}  // namespace
-
 const std::string& GitCommit() {
-  static const std::string commit = [] {
-    const std::string git = "git -C '" NICOBENCH_SOURCE_DIR "' ";
-    std::string hash = RunCommand(git + "rev-parse HEAD 2>/dev/null");
-    if (hash.empty()) return std::string("unknown");
-    const std::string status = RunCommand(git + "status --porcelain --untracked-files=no 2>/dev/null");
-    return status.empty() ? hash : hash + "-dirty";
-  }();
+  static const std::string commit = git_info::kCommit;
   return commit;
 }
 
 std::string SourceTreeHash(const std::vector<std::string>& paths) {
-  const std::string git = "git -C '" NICOBENCH_SOURCE_DIR "' ";
-  std::string joined, quoted;
+  std::string joined;
   for (const std::string& path : paths) {
-    const std::string hash = RunCommand(git + "rev-parse 'HEAD:" + path + "' 2>/dev/null");
+    std::string hash;
+    for (const git_info::SourceTree& tree : git_info::kSourceTrees) {
+      if (path == tree.path) hash = tree.hash;
+    }
     if (hash.empty()) return "";
     joined += hash + " ";
-    quoted += " '" + path + "'";
   }
-  const std::string status =
-      RunCommand(git + "status --porcelain --untracked-files=no --" + quoted + " 2>/dev/null");
-  return status.empty() ? joined : "";
+  return joined;
 }
 
 std::string MachineDescription() {

@@ -7,13 +7,16 @@
 
 namespace nicobench {
 
-// The git commit of the source tree ("<40 hex>", with "-dirty" when there are uncommitted
-// changes), or "unknown" outside a git checkout. Computed once per process.
+// The git commit of the source tree this binary was built from ("<40 hex>", with "-dirty"
+// when it had uncommitted changes), or "unknown" outside a git checkout. Recorded by CMake
+// when configuring and before every build (cmake/NicobenchGitInfo.cmake), never asked of
+// git at run time.
 const std::string& GitCommit();
 
-// The git tree hashes of `paths` (directories relative to the source root) at HEAD,
-// joined, or "" when any of them has uncommitted changes or git is unavailable. Names the
-// code a cached artefact (a generated dataset) was made by.
+// The git tree hashes at HEAD of `paths` (directories relative to the source root, among
+// those CMake records: sim, datasets, core/common) at build time, joined, or "" when any of
+// them had uncommitted changes, is not recorded, or git was unavailable. Names the code a
+// cached artefact (a generated dataset) was made by.
 std::string SourceTreeHash(const std::vector<std::string>& paths);
 
 // Data that ships with nicobench (the ESN grid files, the URDF), given relative to the

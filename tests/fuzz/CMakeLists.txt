@@ -37,6 +37,8 @@ add_library(nicobench_fuzz_common STATIC
   ${src}/core/common/random.cc)
 nicobench_target_defaults(nicobench_fuzz_common)
 target_compile_definitions(nicobench_fuzz_common PRIVATE NICOBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(nicobench_fuzz_common nicobench_git_info)
+target_include_directories(nicobench_fuzz_common PRIVATE ${NICOBENCH_GENERATED_DIR})
 target_link_libraries(nicobench_fuzz_common PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
                       nlohmann_json::nlohmann_json)
 
