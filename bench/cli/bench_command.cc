@@ -20,6 +20,7 @@
 #include "bench/pipeline/stage_configs.h"
 #include "bench/pipeline/stopwatch.h"
 #include "bench/report/results_document.h"
+#include "bench/report/results_schema.h"
 #include "core/common/check.h"
 #include "core/common/output_file.h"
 #include "datasets/dataset_io.h"
@@ -49,11 +50,11 @@ std::string CompactUtc() {
   return stamp;
 }
 
-// `document` with the measurements' three sections.
+// `document` with the measurements' three sections (its other keys kept as they are).
 void PutMeasurements(const pipeline::StageBenchResult& result, nlohmann::json* document) {
-  (*document)["throughput"] = pipeline::ThroughputToJson(result);
-  (*document)["scaling"] = pipeline::ScalingToJson(result);
-  (*document)["throughput_config"] = result.config;
+  report::Results measured;
+  pipeline::PutMeasurements(result, &measured);
+  for (const auto& [key, section] : report::ToJson(measured).items()) (*document)[key] = section;
 }
 
 // The existing results.json of --into, checked before any work is done.

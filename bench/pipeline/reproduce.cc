@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -11,6 +12,7 @@
 #include "bench/pipeline/stage_configs.h"
 #include "bench/pipeline/stopwatch.h"
 #include "bench/report/results_document.h"
+#include "bench/report/results_schema.h"
 #include "core/common/build_info.h"
 #include "core/common/check.h"
 #include "core/common/run_directory.h"
@@ -53,7 +55,7 @@ std::string DefaultRunName() {
 // Prints "[k/7] stage ... done in s" lines: one line per stage, whatever the terminal.
 class StageLog {
  public:
-  explicit StageLog(nlohmann::json* seconds) : seconds_(seconds) {}
+  explicit StageLog(std::map<std::string, double>* seconds) : seconds_(seconds) {}
   void Begin(const std::string& stage, const std::string& what) {
     ++index_;
     stage_ = stage;
@@ -70,30 +72,34 @@ class StageLog {
   }
 
  private:
-  nlohmann::json* seconds_;
+  std::map<std::string, double>* seconds_;
   int index_ = 0;
   std::string stage_;
   StageClock::time_point start_;
 };
 
-nlohmann::json DatasetSection(const Dataset& dataset, const fs::path& path, bool reused) {
+report::DatasetSection DatasetSectionOf(const Dataset& dataset, const fs::path& path,
+                                        bool reused) {
   const DatasetHeader& h = dataset.header;
   const std::int64_t frames = dataset.frames.rows();
   const std::int64_t trials = h.trial_count();
   nlohmann::json stats = nlohmann::json::object();
   if (!h.generation_stats.empty()) stats = nlohmann::json::parse(h.generation_stats);
   const double seconds = stats.value("wall_seconds", 0.0);
-  return {{"trials", trials},
-          {"frames", frames},
-          {"variables", kColumnCount},
-          {"actions", static_cast<int>(h.action_names.size())},
-          {"phases", static_cast<int>(h.phase_names.size())},
-          {"mean_frames_per_trial", trials > 0 ? static_cast<double>(frames) / trials : 0.0},
-          {"generation_seconds", seconds},
-          {"frames_per_second", seconds > 0 ? frames / seconds : 0.0},
-          {"retries_by_cause", stats.value("retries", nlohmann::json::object())},
-          {"file", path.string()},
-          {"reused", reused}};
+  report::DatasetSection section;
+  section.trials = trials;
+  section.frames = frames;
+  section.variables = kColumnCount;
+  section.actions = static_cast<int>(h.action_names.size());
+  section.phases = static_cast<int>(h.phase_names.size());
+  section.mean_frames_per_trial = trials > 0 ? static_cast<double>(frames) / trials : 0.0;
+  section.generation_seconds = seconds;
+  section.frames_per_second = seconds > 0 ? frames / seconds : 0.0;
+  section.retries_by_cause =
+      stats.value("retries", nlohmann::json::object()).get<std::map<std::string, std::int64_t>>();
+  section.file = path.string();
+  section.reused = reused;
+  return section;
 }
 
 std::vector<std::string> Names(const FeatureAnalysis& a, const std::vector<int>& indices) {
@@ -102,77 +108,95 @@ std::vector<std::string> Names(const FeatureAnalysis& a, const std::vector<int>&
   return names;
 }
 
-nlohmann::json FeaturesSection(const FeatureArtifacts& f) {
+report::FeaturesSection FeaturesSectionOf(const FeatureArtifacts& f) {
   const FeatureAnalysis& analysis = f.analysis;
   const features::FeatureSelection& selection = analysis.selection;
-  return {{"candidates", static_cast<int>(analysis.candidate_columns.size())},
-          {"selected", static_cast<int>(selection.arm.size() + selection.hand.size())},
-          {"arm", static_cast<int>(selection.arm.size())},
-          {"hand", static_cast<int>(selection.hand.size())},
-          {"context", static_cast<int>(selection.context.size())},
-          {"clusters", static_cast<int>(selection.clusters.size())},
-          {"tau", selection.tau},
-          {"candidate_names", analysis.candidate_names},
-          {"selected_names", Names(analysis, selection.selected)},
-          {"arm_names", Names(analysis, selection.arm)},
-          {"hand_names", Names(analysis, selection.hand)},
-          {"selection", FeatureSelectionModeName(f.config.selection)},
-          {"som_arm_names", f.sets.arm_names},
-          {"som_hand_names", f.sets.hand_names}};
+  report::FeaturesSection section;
+  section.candidates = static_cast<int>(analysis.candidate_columns.size());
+  section.selected = static_cast<int>(selection.arm.size() + selection.hand.size());
+  section.arm = static_cast<int>(selection.arm.size());
+  section.hand = static_cast<int>(selection.hand.size());
+  section.context = static_cast<int>(selection.context.size());
+  section.clusters = static_cast<int>(selection.clusters.size());
+  section.tau = selection.tau;
+  section.candidate_names = analysis.candidate_names;
+  section.selected_names = Names(analysis, selection.selected);
+  section.arm_names = Names(analysis, selection.arm);
+  section.hand_names = Names(analysis, selection.hand);
+  section.selection = FeatureSelectionModeName(f.config.selection);
+  section.som_arm_names = f.sets.arm_names;
+  section.som_hand_names = f.sets.hand_names;
+  return section;
 }
 
-nlohmann::json WindowsSection(const FeatureArtifacts& f) {
+report::WindowsSection WindowsSectionOf(const FeatureArtifacts& f) {
   const windowing::Windows& windows = f.som_inputs.windows;
   const std::int64_t actions_present =
       std::max<std::int64_t>(1, std::set<int>(windows.action.begin(), windows.action.end()).size());
-  return {{"per_action", windows.size() / actions_present},
-          {"total", windows.size()},
-          {"before_stratification", f.som_inputs.windows_before_stratification},
-          {"length", f.config.windows.width},
-          {"stride", f.config.windows.stride}};
+  report::WindowsSection section;
+  section.per_action = windows.size() / actions_present;
+  section.total = windows.size();
+  section.before_stratification = f.som_inputs.windows_before_stratification;
+  section.length = f.config.windows.width;
+  section.stride = f.config.windows.stride;
+  return section;
 }
 
-// results.json's map section: som.json's map without its configuration and history.
-nlohmann::json SomMapSection(const TrainedMap& m) {
-  const nlohmann::json map = TrainedMapJson(m);
-  nlohmann::json section = nlohmann::json::object();
-  for (const char* key : {"rows", "cols", "active", "phase_purity", "action_purity",
-                          "grasp_purity", "quantization_error", "topographic_error",
-                          "train_seconds"}) {
-    section[key] = map.at(key);
+report::SomMapSection GridSearchSectionOf(const som::GridSearchRow& row) {
+  report::SomMapSection section;
+  section.rows = row.rows;
+  section.cols = row.cols;
+  section.active = row.active;
+  section.phase_purity = row.phase_purity;
+  section.action_purity = row.action_purity;
+  section.grasp_purity = row.grasp_purity;
+  section.quantization_error = row.quantization_error;
+  section.topographic_error = row.topographic_error;
+  return section;
+}
+
+// results.json's map: som.json's map without its configuration and history.
+report::SomMapSection SomMapSectionOf(const TrainedMap& m) {
+  const metrics::SomReport& r = m.report;
+  report::SomMapSection section = GridSearchSectionOf(
+      {m.config.rows, m.config.cols, r.active, r.phase_purity, r.action_purity, r.grasp_purity,
+       r.quantization_error, r.topographic_error});
+  section.train_seconds = m.train_seconds;
+  return section;
+}
+
+report::SomSection SomSectionOf(const SomArtifacts& som) {
+  report::SomSection section;
+  section.arm = SomMapSectionOf(som.maps.arm);
+  section.hand = SomMapSectionOf(som.maps.hand);
+  section.grid_search.emplace();
+  for (const som::GridSearchRow& row : som.maps.grid_search) {
+    section.grid_search->push_back(GridSearchSectionOf(row));
+    section.grid_search->back().map = "arm";
   }
   return section;
 }
 
-nlohmann::json SomSection(const SomArtifacts& som) {
-  nlohmann::json search = nlohmann::json::array();
-  for (const som::GridSearchRow& row : som.maps.grid_search) {
-    search.push_back(GridSearchRowJson(row));
-    search.back()["map"] = "arm";
-  }
-  return {{"arm", SomMapSection(som.maps.arm)},
-          {"hand", SomMapSection(som.maps.hand)},
-          {"grid_search", search}};
-}
-
-nlohmann::json EsnSection(const EsnStageResult& esn) {
-  nlohmann::json runs = nlohmann::json::array();
+report::EsnSection EsnSectionOf(const EsnStageResult& esn) {
+  report::EsnSection section;
+  section.train_trials = static_cast<int>(esn.split.train.size());
+  section.test_trials = static_cast<int>(esn.split.test.size());
+  section.runs.emplace();
   for (const EsnRunResult& r : esn.runs) {
-    runs.push_back({{"run", r.run},
-                    {"N", r.reservoir.units},
-                    {"rho", r.reservoir.spectral_radius},
-                    {"alpha", r.reservoir.leak},
-                    {"lambda", r.lambda},
-                    {"context", std::string(esn::ContextName(r.context))},
-                    {"dims", r.dims},
-                    {"train_steps", r.train_steps},
-                    {"test_steps", r.test_steps},
-                    {"pra", r.evaluation.pra},
-                    {"seconds", r.seconds}});
+    report::EsnRunEntry& run = section.runs->emplace_back();
+    run.run = r.run;
+    run.N = r.reservoir.units;
+    run.rho = r.reservoir.spectral_radius;
+    run.alpha = r.reservoir.leak;
+    run.lambda = r.lambda;
+    run.context = std::string(esn::ContextName(r.context));
+    run.dims = r.dims;
+    run.train_steps = r.train_steps;
+    run.test_steps = r.test_steps;
+    run.pra = r.evaluation.pra;
+    run.seconds = r.seconds;
   }
-  return {{"train_trials", static_cast<int>(esn.split.train.size())},
-          {"test_trials", static_cast<int>(esn.split.test.size())},
-          {"runs", runs}};
+  return section;
 }
 
 double BestPra(const EsnStageResult& esn) {
@@ -181,7 +205,7 @@ double BestPra(const EsnStageResult& esn) {
   return best;
 }
 
-nlohmann::json SingleTrialSection(const SingleTrialAnalysis& single) {
+report::SingleTrialSection SingleTrialSectionOf(const SingleTrialAnalysis& single) {
   auto correct = [&](const std::vector<int>& predicted) {
     int n = 0;
     for (std::size_t i = 0; i < predicted.size() && i < single.truth.size(); ++i) {
@@ -189,16 +213,18 @@ nlohmann::json SingleTrialSection(const SingleTrialAnalysis& single) {
     }
     return n;
   };
-  return {{"trial", single.trial_id},
-          {"action", std::string(ActionNames()[single.action])},
-          {"run", single.run},
-          {"steps", single.steps},
-          {"evaluated_steps", static_cast<int>(single.truth.size())},
-          {"ctx_no_correct", correct(single.ctx_no)},
-          {"ctx_all_correct", correct(single.ctx_all)},
-          {"ctx_no_accuracy", std::max(0.0, single.ctx_no_accuracy)},
-          {"ctx_all_accuracy", std::max(0.0, single.ctx_all_accuracy)},
-          {"unique_neurons", single.unique_arm_neurons}};
+  report::SingleTrialSection section;
+  section.trial = single.trial_id;
+  section.action = std::string(ActionNames()[single.action]);
+  section.run = single.run;
+  section.steps = single.steps;
+  section.evaluated_steps = static_cast<int>(single.truth.size());
+  section.ctx_no_correct = correct(single.ctx_no);
+  section.ctx_all_correct = correct(single.ctx_all);
+  section.ctx_no_accuracy = std::max(0.0, single.ctx_no_accuracy);
+  section.ctx_all_accuracy = std::max(0.0, single.ctx_all_accuracy);
+  section.unique_neurons = single.unique_arm_neurons;
+  return section;
 }
 
 // The dataset of the configuration: the cached one when the same configuration and code
@@ -254,26 +280,25 @@ std::string WriteSnapshots(const ReproduceConfig& config, const Dataset& dataset
 // `throughput`, `scaling` and `throughput_config` of the run: the stages timed on the run's
 // own artifacts, at 1 and 2 threads.
 std::string MeasureThroughput(const ReproduceConfig& config, const StageBenchInputs& inputs,
-                              bool progress, nlohmann::json* results) {
+                              bool progress, report::Results* results) {
   if (!config.bench) return "disabled by the configuration";
   StageBenchOptions bench;
   bench.threads_list = {1, 2};
   bench.repetitions = config.bench_repetitions;
   bench.show_progress = progress;
   const StageBenchResult measured = RunStageBench(inputs, bench);
-  (*results)["throughput"] = ThroughputToJson(measured);
-  (*results)["scaling"] = ScalingToJson(measured);
-  (*results)["throughput_config"] = measured.config;
+  PutMeasurements(measured, results);
   std::cerr << StageBenchTable(measured, bench.threads_list);
   return std::to_string(measured.throughput.size()) + " measurements";
 }
 
-// results.json (atomically), then every figure and report.md drawn from the run's files.
-void WriteReport(const report::RunMeta& meta, const fs::path& out, const Parallelism& parallelism,
-                 nlohmann::json* results) {
-  report::WriteResultsJson(out / "results.json", *results, meta);
+// results.json (atomically), then every figure and report.md drawn from the run's files;
+// returns results.json as written.
+nlohmann::json WriteReport(const report::RunMeta& meta, const fs::path& out,
+                           const Parallelism& parallelism, const report::Results& results) {
+  report::WriteResultsJson(out / "results.json", report::ToJson(results), meta);
   RedrawRun(out, parallelism);
-  *results = report::ReadJsonFile(out / "results.json");
+  return report::ReadJsonFile(out / "results.json");
 }
 
 // results/latest -> the newest run (relative link when the run is under results/).
@@ -321,15 +346,15 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   std::cerr << "reproduce: preset " << config.preset << ", " << config.trials << " trials, seed "
             << config.seed << ", " << parallelism.num_threads() << " threads -> " << out.string()
             << "\n";
-  nlohmann::json results = nlohmann::json::object();
-  nlohmann::json stage_seconds = nlohmann::json::object();
+  report::Results results;
+  std::map<std::string, double>& stage_seconds = results.stage_seconds.emplace();
   StageLog log(&stage_seconds);
 
   log.Begin("generate", std::to_string(config.trials) + " trials");
   bool reused = false;
   const fs::path dataset_path = ProduceDataset(options, out, parallelism, &reused);
   const Dataset dataset = ReadDataset(dataset_path);
-  results["dataset"] = DatasetSection(dataset, dataset_path, reused);
+  results.dataset = DatasetSectionOf(dataset, dataset_path, reused);
   log.End(std::to_string(dataset.frames.rows()) + " frames" +
           (reused ? ", reused " + dataset_path.string() : ""));
   const nlohmann::json provenance = {{"dataset", dataset_path.string()},
@@ -339,8 +364,8 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   const FeatureArtifacts features =
       FeatureStage().Run(dataset, FeatureStageConfigOf(config), parallelism);
   features.Write(out / "features", dataset_path.string(), dataset.header);
-  results["features"] = FeaturesSection(features);
-  results["windows"] = WindowsSection(features);
+  results.features = FeaturesSectionOf(features);
+  results.windows = WindowsSectionOf(features);
   log.End(std::to_string(features.sets.arm_names.size()) + " arm + " +
           std::to_string(features.sets.hand_names.size()) + " hand features, " +
           std::to_string(features.som_inputs.windows.size()) + " windows");
@@ -348,7 +373,7 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   log.Begin("som", "A-SOM, H-SOM and the A-SOM grid search");
   const SomArtifacts som = SomStage().Run(features, SomStageConfigOf(config), parallelism);
   som.Write(out / "som", features, provenance);
-  results["som"] = SomSection(som);
+  results.som = SomSectionOf(som);
   log.End("phase purity arm " + std::to_string(som.maps.arm.report.phase_purity) + ", hand " +
           std::to_string(som.maps.hand.report.phase_purity));
 
@@ -357,9 +382,9 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   const EsnInputs esn_inputs = MakeEsnInputs(dataset, features.sets, som, grid.stride);
   const EsnArtifacts esn = EsnStage().Run(esn_inputs, grid, parallelism, options.progress);
   esn.Write(out / "esn", provenance, /*models=*/true);
-  results["esn"] = EsnSection(esn.result);
+  results.esn = EsnSectionOf(esn.result);
   if (esn.result.single_trial.present) {
-    results["single_trial"] = SingleTrialSection(esn.result.single_trial);
+    results.single_trial = SingleTrialSectionOf(esn.result.single_trial);
   }
   log.End("best PRA " + std::to_string(BestPra(esn.result)));
 
@@ -375,13 +400,12 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   log.End(WriteSnapshots(config, dataset, out));
 
   log.Begin("report", "results.json, report.md, figures");
-  results["stage_seconds"] = stage_seconds;
   report::RunMeta meta{config.seed, parallelism.num_threads(), config.ToJson(),
                        SecondsSince(run_start)};
-  WriteReport(meta, out, parallelism, &results);
+  const nlohmann::json written = WriteReport(meta, out, parallelism, results);
   log.End("wrote " + (out / "results.json").string());
   LinkLatest(out);
-  return results;
+  return written;
 }
 
 }  // namespace nicobench::pipeline

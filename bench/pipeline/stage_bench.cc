@@ -328,23 +328,23 @@ std::vector<std::string> OrderedBenchStages(const std::vector<std::string>& stag
 
 double RidgeSolveFlops(double n, double c) { return n * n * n / 3.0 + 2.0 * n * n * c; }
 
-nlohmann::json StageBenchConfig(const StageBenchInputs& in) {
+report::ThroughputConfig StageBenchConfig(const StageBenchInputs& in) {
   const FeatureStageConfig& f = in.features->config;
   const SomStageOptions& s = in.som->config;
   const EsnGrid one = SingleRunGrid(in.grid);
   const EsnRunSpec& largest = LargestRun(in.grid);
-  return {{"tau", f.tau},
-          {"windows", {{"length", f.windows.width}, {"stride", f.windows.stride}}},
-          {"som",
-           {{"arm", {{"rows", s.arm_rows}, {"cols", s.arm_cols}}},
-            {"hand", {{"rows", s.hand_rows}, {"cols", s.hand_cols}}},
-            {"epochs", s.epochs}}},
-          {"esn",
-           {{"run", one.runs.front().name},
-            {"context", std::string(esn::ContextName(one.contexts.front()))},
-            {"stride", one.stride},
-            {"warmup_steps", one.warmup_steps}}},
-          {"ridge", {{"run", largest.name}, {"N", largest.reservoir.units}}}};
+  report::ThroughputConfig config;
+  config.tau = f.tau;
+  config.windows = {.length = f.windows.width, .stride = f.windows.stride};
+  config.som = {.arm = report::ThroughputConfig::Grid{s.arm_rows, s.arm_cols},
+                .hand = report::ThroughputConfig::Grid{s.hand_rows, s.hand_cols},
+                .epochs = s.epochs};
+  config.esn = {.run = one.runs.front().name,
+                .context = std::string(esn::ContextName(one.contexts.front())),
+                .stride = one.stride,
+                .warmup_steps = one.warmup_steps};
+  config.ridge = {.run = largest.name, .N = largest.reservoir.units};
+  return config;
 }
 
 StageBenchResult RunStageBench(const StageBenchInputs& in, const StageBenchOptions& options) {
@@ -397,24 +397,19 @@ StageBenchResult RunStageBench(const StageBenchInputs& in, const StageBenchOptio
   return result;
 }
 
-nlohmann::json ThroughputToJson(const StageBenchResult& result) {
-  nlohmann::json entries = nlohmann::json::array();
+void PutMeasurements(const StageBenchResult& result, report::Results* results) {
+  std::vector<report::ThroughputEntry>& entries = results->throughput.emplace();
   for (const StageMeasurement& m : result.throughput) {
-    entries.push_back({{"stage", m.stage},
-                       {"threads", m.threads},
-                       {"unit", m.unit},
-                       {"value", m.value},
-                       {"repetitions", static_cast<int>(m.values.size())},
-                       {"values", m.values},
-                       {"seconds", m.seconds}});
+    entries.push_back({.stage = m.stage,
+                       .threads = m.threads,
+                       .unit = m.unit,
+                       .value = m.value,
+                       .repetitions = static_cast<int>(m.values.size()),
+                       .values = m.values,
+                       .seconds = m.seconds});
   }
-  return entries;
-}
-
-nlohmann::json ScalingToJson(const StageBenchResult& result) {
-  nlohmann::json scaling = nlohmann::json::object();
-  for (const auto& [stage, value] : result.scaling) scaling[stage] = value;
-  return scaling;
+  results->scaling = result.scaling;
+  results->throughput_config = result.config;
 }
 
 std::string StageBenchTable(const StageBenchResult& result, const std::vector<int>& threads_list) {

@@ -41,6 +41,7 @@
 #include "bench/pipeline/esn_stage.h"
 #include "bench/pipeline/feature_stage.h"
 #include "bench/pipeline/som_stage.h"
+#include "bench/report/results_schema.h"
 #include "datasets/dataset_io.h"
 
 namespace nicobench::pipeline {
@@ -84,7 +85,7 @@ struct StageBenchResult {
   std::vector<StageMeasurement> throughput;    // stage order, then thread-list order
   std::map<std::string, double> scaling;       // stage -> value(2 threads) / value(1 thread)
   std::map<std::string, std::string> skipped;  // stage -> why it did not run
-  nlohmann::json config;                       // StageBenchConfig of the inputs
+  report::ThroughputConfig config;             // StageBenchConfig of the inputs
   double setup_seconds = 0.0;
 };
 
@@ -95,16 +96,15 @@ double RidgeSolveFlops(double n, double c);
 // The configuration the measurements run with, read from the artifacts they time:
 // {tau, windows: {length, stride}, som: {arm: {rows, cols}, hand: {rows, cols}, epochs},
 //  esn: {run, context, stride, warmup_steps}, ridge: {run, N}}.
-nlohmann::json StageBenchConfig(const StageBenchInputs& inputs);
+report::ThroughputConfig StageBenchConfig(const StageBenchInputs& inputs);
 
 // Runs the measurements of `options` on `inputs`.
 // @throws InputError for bad options or inputs the stages cannot use.
 StageBenchResult RunStageBench(const StageBenchInputs& inputs, const StageBenchOptions& options);
 
-// results.json's `throughput` array ({stage, threads, unit, value, repetitions}).
-nlohmann::json ThroughputToJson(const StageBenchResult& result);
-// results.json's `scaling` object ({stage: speed-up}).
-nlohmann::json ScalingToJson(const StageBenchResult& result);
+// Sets results.json's `throughput` (one entry per measurement: stage, threads, unit, value,
+// repetitions, values, seconds), `scaling` ({stage: speed-up}) and `throughput_config`.
+void PutMeasurements(const StageBenchResult& result, report::Results* results);
 
 // The table printed by `nicobench bench`: stage, unit, one column per thread count,
 // speed-up.

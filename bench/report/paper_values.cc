@@ -20,52 +20,66 @@ const PaperValues& Paper() {
   return values;
 }
 
-const nlohmann::json& PaperAsResults() {
-  static const nlohmann::json results = [] {
+const Results& PaperResults() {
+  static const Results results = [] {
     const PaperValues& p = Paper();
     const PaperDataset& d = p.dataset;
-    nlohmann::json r;
-    r["dataset"] = {{"trials", d.trials},       {"frames", d.frames},
-                    {"variables", d.variables}, {"actions", d.actions},
-                    {"phases", d.phases},       {"mean_frames_per_trial", d.mean_frames_per_trial}};
-    r["features"] = {{"candidates", d.candidates},
-                     {"selected", d.selected},
-                     {"arm", d.arm_features},
-                     {"hand", d.hand_features},
-                     {"tau", d.tau}};
-    r["windows"] = {{"per_action", d.windows_per_action}, {"total", d.windows_total}};
+    Results r;
+    r.dataset = DatasetSection{.trials = d.trials,
+                               .frames = d.frames,
+                               .variables = d.variables,
+                               .actions = d.actions,
+                               .phases = d.phases,
+                               .mean_frames_per_trial = d.mean_frames_per_trial};
+    r.features = FeaturesSection{.candidates = d.candidates,
+                                 .selected = d.selected,
+                                 .arm = d.arm_features,
+                                 .hand = d.hand_features,
+                                 .tau = d.tau};
+    r.windows = WindowsSection{.per_action = d.windows_per_action, .total = d.windows_total};
+    SomSection& som = r.som.emplace();
     for (const PaperSomRow& row : p.som) {
-      r["som"][row.map] = {{"rows", row.rows},
-                           {"cols", row.cols},
-                           {"active", row.active},
-                           {"phase_purity", row.phase_purity},
-                           {"action_purity", row.action_purity},
-                           {"grasp_purity", row.grasp_purity}};
+      (std::string(row.map) == "arm" ? som.arm : som.hand) =
+          SomMapSection{.rows = row.rows,
+                        .cols = row.cols,
+                        .active = row.active,
+                        .phase_purity = row.phase_purity,
+                        .action_purity = row.action_purity,
+                        .grasp_purity = row.grasp_purity};
     }
-    r["esn"]["train_trials"] = d.train_trials;
-    r["esn"]["test_trials"] = d.test_trials;
-    r["esn"]["runs"] = nlohmann::json::array();
+    EsnSection& esn = r.esn.emplace();
+    esn.train_trials = d.train_trials;
+    esn.test_trials = d.test_trials;
+    esn.runs.emplace();
     for (const PaperEsnRun& run : p.esn_runs) {
       for (std::size_t c = 0; c < esn::kContextNames.size(); ++c) {
-        nlohmann::json entry = {{"run", run.run},          {"N", run.n},
-                                {"rho", run.rho},          {"alpha", run.alpha},
-                                {"lambda", run.lambda},    {"context", esn::kContextNames[c]},
-                                {"dims", kContextDims[c]}, {"pra", run.pra[c]}};
-        entry["train_steps"] = d.esn_train_steps;
-        r["esn"]["runs"].push_back(entry);
+        esn.runs->push_back({.run = run.run,
+                             .N = run.n,
+                             .rho = run.rho,
+                             .alpha = run.alpha,
+                             .lambda = run.lambda,
+                             .context = esn::kContextNames[c],
+                             .dims = kContextDims[c],
+                             .train_steps = d.esn_train_steps,
+                             .pra = run.pra[c]});
       }
     }
     const PaperSingleTrial& t = p.single_trial;
-    r["single_trial"] = {{"action", t.action},
-                         {"steps", t.steps},
-                         {"evaluated_steps", t.evaluated_steps},
-                         {"ctx_no_correct", t.ctx_no_correct},
-                         {"ctx_all_correct", t.ctx_all_correct},
-                         {"ctx_no_accuracy", t.ctx_no_accuracy},
-                         {"ctx_all_accuracy", t.ctx_all_accuracy},
-                         {"unique_neurons", t.unique_neurons}};
+    r.single_trial = SingleTrialSection{.action = t.action,
+                                        .steps = t.steps,
+                                        .evaluated_steps = t.evaluated_steps,
+                                        .ctx_no_correct = t.ctx_no_correct,
+                                        .ctx_all_correct = t.ctx_all_correct,
+                                        .ctx_no_accuracy = t.ctx_no_accuracy,
+                                        .ctx_all_accuracy = t.ctx_all_accuracy,
+                                        .unique_neurons = t.unique_neurons};
     return r;
   }();
+  return results;
+}
+
+const nlohmann::json& PaperAsResults() {
+  static const nlohmann::json results = ToJson(PaperResults());
   return results;
 }
 

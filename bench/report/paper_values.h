@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/report/results_schema.h"
 #include "core/esn/context.h"
 
 namespace nicobench::report {
@@ -74,7 +75,9 @@ struct PaperValues {
 const PaperValues& Paper();
 
 // The paper's values laid out as a results.json (same keys, the subset the paper reports),
-// so report.md and `compare` can address paper and run with the same paths.
+// so report.md can set paper and run side by side field by field.
+const Results& PaperResults();
+// The same as JSON, addressable with the json_path syntax.
 const nlohmann::json& PaperAsResults();
 
 }  // namespace nicobench::report

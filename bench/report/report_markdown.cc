@@ -7,9 +7,9 @@
 #include <sstream>
 
 #include "bench/report/figures_charts.h"
-#include "bench/report/json_path.h"
 #include "bench/report/palette.h"
 #include "bench/report/paper_values.h"
+#include "bench/report/results_schema.h"
 #include "core/common/check.h"
 #include "core/common/output_file.h"
 
@@ -27,12 +27,35 @@ enum class Kind {
   kText,
 };
 
-const json* Lookup(const json& root, const std::string& path) {
-  try {
-    return FindJsonPath(root, path);
-  } catch (const InputError&) {
-    return nullptr;  // ambiguous: treat as absent rather than crash the report
+// A field as JSON (null when empty), so that one formatter serves every field type.
+template <typename T>
+json Value(const Field<T>& field) {
+  return field.has_value() ? json(*field) : json();
+}
+
+// `field` of `section`, or null.
+template <typename S, typename T>
+json Value(const Field<S>& section, Field<T> S::*field) {
+  return section.has_value() ? Value((*section).*field) : json();
+}
+
+// The one entry of `runs` with this run and context; nullptr when there is none or several.
+const EsnRunEntry* FindRun(const Results& results, const std::string& run,
+                           const std::string& context) {
+  if (!results.esn || !results.esn->runs) return nullptr;
+  const EsnRunEntry* found = nullptr;
+  for (const EsnRunEntry& entry : *results.esn->runs) {
+    if (entry.run != run || entry.context != context) continue;
+    if (found != nullptr) return nullptr;  // ambiguous: treat as absent
+    found = &entry;
   }
+  return found;
+}
+
+json RunValue(const Results& results, const std::string& run, const std::string& context,
+              Field<double> EsnRunEntry::*field) {
+  const EsnRunEntry* entry = FindRun(results, run, context);
+  return entry != nullptr ? Value(entry->*field) : json();
 }
 
 bool IsNumber(const json* value) { return value != nullptr && value->is_number(); }
@@ -63,6 +86,7 @@ std::string Format(const json* value, Kind kind) {
     case Kind::kCount:
       if (value->is_number_integer() || value->is_number_unsigned())
         return Grouped(value->get<long long>());
+      if (std::abs(v) < 1e15 && v == std::floor(v)) return Grouped(std::llround(v));
       std::snprintf(buffer, sizeof(buffer), "%.1f", v);
       return buffer;
     case Kind::kSeconds:
@@ -95,8 +119,8 @@ std::string Difference(const json* paper, const json* ours, Kind kind) {
 
 class Writer {
  public:
-  Writer(const json& results, const std::filesystem::path& figures_dir, std::string link)
-      : results_(results), figures_dir_(figures_dir), link_(std::move(link)) {}
+  Writer(Results results, const std::filesystem::path& figures_dir, std::string link)
+      : ours_(std::move(results)), figures_dir_(figures_dir), link_(std::move(link)) {}
 
   std::string Render() {
     Header();
@@ -111,12 +135,6 @@ class Writer {
   }
 
  private:
-  const json* Ours(const std::string& path) const { return Lookup(results_, path); }
-  const json* PaperValue(const std::string& path) const { return Lookup(PaperAsResults(), path); }
-  bool Ran(const char* section) const {
-    return results_.is_object() && results_.contains(section) && !results_[section].is_null();
-  }
-
   void NotRun(const char* stage) {
     out_ << "_not run_ (no `" << stage << "` section in results.json)\n\n";
   }
@@ -124,15 +142,18 @@ class Writer {
   void ComparisonHeader() {
     out_ << "| quantity | paper | ours | difference |\n|---|---:|---:|---:|\n";
   }
-  void ComparisonRow(const std::string& label, const std::string& path, Kind kind,
-                     const std::string& paper_path = "") {
-    const json* paper = PaperValue(paper_path.empty() ? path : paper_path);
-    const json* ours = Ours(path);
-    out_ << "| " << label << " | " << Format(paper, kind) << " | " << Format(ours, kind) << " | "
-         << Difference(paper, ours, kind) << " |\n";
+  void ComparisonRow(const std::string& label, const json& paper, const json& ours, Kind kind) {
+    out_ << "| " << label << " | " << Format(&paper, kind) << " | " << Format(&ours, kind)
+         << " | " << Difference(&paper, &ours, kind) << " |\n";
   }
-  void OursRow(const std::string& label, const std::string& path, Kind kind) {
-    out_ << "| " << label << " | - | " << Format(Ours(path), kind) << " | - |\n";
+  // The row of one field of a section, paper beside ours.
+  template <typename S, typename T>
+  void ComparisonRow(const std::string& label, Field<S> Results::*section, Field<T> S::*field,
+                     Kind kind) {
+    ComparisonRow(label, Value(PaperResults().*section, field), Value(ours_.*section, field), kind);
+  }
+  void OursRow(const std::string& label, const json& ours, Kind kind) {
+    out_ << "| " << label << " | - | " << Format(&ours, kind) << " | - |\n";
   }
 
   void Figures(const char* section) {
@@ -153,21 +174,24 @@ class Writer {
             "Discovery in a Humanoid Robot via Self-Organising Maps for Phase Recognition\"; its "
             "numbers are set beside ours (percentages as %, differences in percentage points, "
             "pp).\n\n";
-    if (!Ran("meta")) {
+    if (!ours_.meta) {
       out_ << "_no `meta` section: run provenance unknown_\n\n";
       return;
     }
+    const MetaSection& meta = *ours_.meta;
     out_ << "| run | |\n|---|---|\n";
-    const std::pair<const char*, const char*> rows[] = {{"commit", "meta.git_commit"},
-                                                        {"seed", "meta.seed"},
-                                                        {"threads", "meta.threads"},
-                                                        {"machine", "meta.machine"},
-                                                        {"created (UTC)", "meta.created_utc"}};
-    for (const auto& [label, path] : rows)
-      out_ << "| " << label << " | " << Format(Ours(path), Kind::kText) << " |\n";
-    out_ << "| wall time | " << Format(Ours("meta.wall_seconds"), Kind::kSeconds) << " |\n";
-    if (const json* config = Ours("meta.config"); config != nullptr && !config->is_null()) {
-      out_ << "| config | `" << (config->is_string() ? config->get<std::string>() : config->dump())
+    const std::pair<const char*, json> rows[] = {{"commit", Value(meta.git_commit)},
+                                                 {"seed", Value(meta.seed)},
+                                                 {"threads", Value(meta.threads)},
+                                                 {"machine", Value(meta.machine)},
+                                                 {"created (UTC)", Value(meta.created_utc)}};
+    for (const auto& [label, value] : rows)
+      out_ << "| " << label << " | " << Format(&value, Kind::kText) << " |\n";
+    const json wall = Value(meta.wall_seconds);
+    out_ << "| wall time | " << Format(&wall, Kind::kSeconds) << " |\n";
+    if (meta.config.has_value() && !meta.config->is_null()) {
+      const json& config = *meta.config;
+      out_ << "| config | `" << (config.is_string() ? config.get<std::string>() : config.dump())
            << "` |\n";
     }
     out_ << "\n";
@@ -175,59 +199,67 @@ class Writer {
 
   void Dataset() {
     out_ << "## Dataset\n\n";
-    if (!Ran("dataset")) return NotRun("dataset");
+    if (!ours_.dataset) return NotRun("dataset");
+    using S = DatasetSection;
+    constexpr auto kSection = &Results::dataset;
     ComparisonHeader();
-    ComparisonRow("trials", "dataset.trials", Kind::kCount);
-    ComparisonRow("frames", "dataset.frames", Kind::kCount);
-    ComparisonRow("mean frames per trial", "dataset.mean_frames_per_trial", Kind::kCount);
-    ComparisonRow("variables per frame", "dataset.variables", Kind::kCount);
-    ComparisonRow("actions", "dataset.actions", Kind::kCount);
-    ComparisonRow("phase labels", "dataset.phases", Kind::kCount);
-    OursRow("generation time", "dataset.generation_seconds", Kind::kSeconds);
-    OursRow("simulated frames per second", "dataset.frames_per_second", Kind::kNumber);
+    ComparisonRow("trials", kSection, &S::trials, Kind::kCount);
+    ComparisonRow("frames", kSection, &S::frames, Kind::kCount);
+    ComparisonRow("mean frames per trial", kSection, &S::mean_frames_per_trial, Kind::kCount);
+    ComparisonRow("variables per frame", kSection, &S::variables, Kind::kCount);
+    ComparisonRow("actions", kSection, &S::actions, Kind::kCount);
+    ComparisonRow("phase labels", kSection, &S::phases, Kind::kCount);
+    OursRow("generation time", Value(ours_.dataset->generation_seconds), Kind::kSeconds);
+    OursRow("simulated frames per second", Value(ours_.dataset->frames_per_second),
+            Kind::kNumber);
     out_ << "\n";
-    const json* retries = Ours("dataset.retries_by_cause");
-    if (retries != nullptr && retries->is_object() && !retries->empty()) {
+    const auto& retries = ours_.dataset->retries_by_cause;
+    if (retries.has_value() && !retries->empty()) {
       out_ << "Retried trials by cause: ";
       bool first = true;
-      for (const auto& [cause, count] : retries->items()) {
-        out_ << (first ? "" : ", ") << cause << " " << Format(&count, Kind::kCount);
+      for (const auto& [cause, count] : *retries) {
+        const json value = count;
+        out_ << (first ? "" : ", ") << cause << " " << Format(&value, Kind::kCount);
         first = false;
       }
       out_ << ".\n\n";
-    } else if (retries != nullptr) {
+    } else if (retries.has_value()) {
       out_ << "No trial needed a retry.\n\n";
     }
   }
 
   void Features() {
     out_ << "## Feature selection and windows\n\n";
-    if (!Ran("features") && !Ran("windows")) return NotRun("features");
+    if (!ours_.features && !ours_.windows) return NotRun("features");
+    using F = FeaturesSection;
+    using W = WindowsSection;
     ComparisonHeader();
-    ComparisonRow("candidate features (after Stage-1 exclusion)", "features.candidates",
-                  Kind::kCount);
-    ComparisonRow("cut height tau", "features.tau", Kind::kNumber);
-    ComparisonRow("features kept by our cut", "features.selected", Kind::kCount);
-    ComparisonRow("arm features kept by our cut", "features.arm", Kind::kCount);
-    ComparisonRow("hand features kept by our cut", "features.hand", Kind::kCount);
-    ComparisonRow("windows per action", "windows.per_action", Kind::kCount);
-    ComparisonRow("windows in total", "windows.total", Kind::kCount);
+    ComparisonRow("candidate features (after Stage-1 exclusion)", &Results::features,
+                  &F::candidates, Kind::kCount);
+    ComparisonRow("cut height tau", &Results::features, &F::tau, Kind::kNumber);
+    ComparisonRow("features kept by our cut", &Results::features, &F::selected, Kind::kCount);
+    ComparisonRow("arm features kept by our cut", &Results::features, &F::arm, Kind::kCount);
+    ComparisonRow("hand features kept by our cut", &Results::features, &F::hand, Kind::kCount);
+    ComparisonRow("windows per action", &Results::windows, &W::per_action, Kind::kCount);
+    ComparisonRow("windows in total", &Results::windows, &W::total, Kind::kCount);
     out_ << "\n";
-    if (const json* selection = Ours("features.selection"); selection && selection->is_string()) {
-      out_ << "The SOMs and ESNs use the `" << selection->get<std::string>()
+    if (!ours_.features) return Figures("features");
+    const FeaturesSection& features = *ours_.features;
+    if (features.selection.has_value()) {
+      out_ << "The SOMs and ESNs use the `" << *features.selection
            << "` selection (`cut`: our cut at tau; `paper`: the paper's 22 features, "
               "datasets/FORMAT.md).\n\n";
     }
-    for (const auto& [label, path] :
-         {std::pair<const char*, const char*>{"Arm features kept by our cut", "features.arm_names"},
-          {"Hand features kept by our cut", "features.hand_names"},
-          {"A-SOM input", "features.som_arm_names"},
-          {"H-SOM input", "features.som_hand_names"}}) {
-      const json* names = Ours(path);
-      if (names == nullptr || !names->is_array()) continue;
+    for (const auto& [label, names] :
+         {std::pair<const char*, const Field<std::vector<std::string>>*>{
+              "Arm features kept by our cut", &features.arm_names},
+          {"Hand features kept by our cut", &features.hand_names},
+          {"A-SOM input", &features.som_arm_names},
+          {"H-SOM input", &features.som_hand_names}}) {
+      if (!names->has_value()) continue;
       out_ << label << ": ";
-      for (std::size_t i = 0; i < names->size(); ++i)
-        out_ << (i ? ", " : "") << "`" << Format(&(*names)[i], Kind::kText) << "`";
+      for (std::size_t i = 0; i < (*names)->size(); ++i)
+        out_ << (i ? ", " : "") << "`" << (**names)[i] << "`";
       out_ << ".\n\n";
     }
     Figures("features");
@@ -235,123 +267,127 @@ class Writer {
 
   void Som() {
     out_ << "## Self-Organising Maps (paper Table 1)\n\n";
-    if (!Ran("som")) return NotRun("som");
+    if (!ours_.som) return NotRun("som");
     out_ << "| SOM | quantity | paper | ours | difference |\n|---|---|---:|---:|---:|\n";
-    for (const char* map : {"arm", "hand"}) {
-      const std::string base = std::string("som.") + map + ".";
-      const char* name = std::string(map) == "arm" ? "A-SOM" : "H-SOM";
-      auto grid = [](const json* rows, const json* cols) {
-        return IsNumber(rows) && IsNumber(cols)
-                   ? Format(rows, Kind::kCount) + " x " + Format(cols, Kind::kCount)
+    const Field<SomMapSection> SomSection::*maps[] = {&SomSection::arm, &SomSection::hand};
+    for (const auto map : maps) {
+      const char* name = map == &SomSection::arm ? "A-SOM" : "H-SOM";
+      const Field<SomMapSection>& paper = (*PaperResults().som).*map;
+      const Field<SomMapSection>& ours = (*ours_.som).*map;
+      auto grid = [](const Field<SomMapSection>& m) {
+        const json rows = Value(m, &SomMapSection::rows);
+        const json cols = Value(m, &SomMapSection::cols);
+        return IsNumber(&rows) && IsNumber(&cols)
+                   ? Format(&rows, Kind::kCount) + " x " + Format(&cols, Kind::kCount)
                    : std::string("-");
       };
-      out_ << "| " << name << " | grid | "
-           << grid(PaperValue(base + "rows"), PaperValue(base + "cols")) << " | "
-           << grid(Ours(base + "rows"), Ours(base + "cols")) << " | |\n";
-      const std::pair<const char*, const char*> metrics[] = {{"active neurons", "active"},
-                                                             {"phase purity", "phase_purity"},
-                                                             {"action purity", "action_purity"},
-                                                             {"grasp purity", "grasp_purity"}};
-      for (const auto& [label, key] : metrics) {
-        const json* paper = PaperValue(base + key);
-        const json* ours = Ours(base + key);
-        out_ << "| " << name << " | " << label << " | " << Format(paper, Kind::kPercent) << " | "
-             << Format(ours, Kind::kPercent) << " | " << Difference(paper, ours, Kind::kPercent)
+      out_ << "| " << name << " | grid | " << grid(paper) << " | " << grid(ours) << " | |\n";
+      const std::pair<const char*, Field<double> SomMapSection::*> metrics[] = {
+          {"active neurons", &SomMapSection::active},
+          {"phase purity", &SomMapSection::phase_purity},
+          {"action purity", &SomMapSection::action_purity},
+          {"grasp purity", &SomMapSection::grasp_purity}};
+      for (const auto& [label, field] : metrics) {
+        const json p = Value(paper, field);
+        const json o = Value(ours, field);
+        out_ << "| " << name << " | " << label << " | " << Format(&p, Kind::kPercent) << " | "
+             << Format(&o, Kind::kPercent) << " | " << Difference(&p, &o, Kind::kPercent)
              << " |\n";
       }
-      out_ << "| " << name << " | quantization error | - | "
-           << Format(Ours(base + "quantization_error"), Kind::kNumber) << " | |\n";
-      out_ << "| " << name << " | topographic error | - | "
-           << Format(Ours(base + "topographic_error"), Kind::kPercent) << " | |\n";
-      out_ << "| " << name << " | training time | - | "
-           << Format(Ours(base + "train_seconds"), Kind::kSeconds) << " | |\n";
+      const json qe = Value(ours, &SomMapSection::quantization_error);
+      const json te = Value(ours, &SomMapSection::topographic_error);
+      const json seconds = Value(ours, &SomMapSection::train_seconds);
+      out_ << "| " << name << " | quantization error | - | " << Format(&qe, Kind::kNumber)
+           << " | |\n";
+      out_ << "| " << name << " | topographic error | - | " << Format(&te, Kind::kPercent)
+           << " | |\n";
+      out_ << "| " << name << " | training time | - | " << Format(&seconds, Kind::kSeconds)
+           << " | |\n";
     }
     out_ << "\n";
-    const json* search = Ours("som.grid_search");
-    if (search != nullptr && search->is_array() && !search->empty()) {
+    const auto& search = ours_.som->grid_search;
+    if (search.has_value() && !search->empty()) {
       out_ << "Grid search:\n\n| map | grid | active | phase | action | grasp | QE | TE "
               "|\n|---|---|---:|---:|---:|---:|---:|---:|\n";
-      for (const json& entry : *search) {
-        auto field = [&](const char* key) {
-          return entry.is_object() && entry.contains(key) ? &entry[key] : nullptr;
-        };
-        out_ << "| " << Format(field("map"), Kind::kText) << " | "
-             << Format(field("rows"), Kind::kCount) << " x " << Format(field("cols"), Kind::kCount)
-             << " | " << Format(field("active"), Kind::kPercent) << " | "
-             << Format(field("phase_purity"), Kind::kPercent) << " | "
-             << Format(field("action_purity"), Kind::kPercent) << " | "
-             << Format(field("grasp_purity"), Kind::kPercent) << " | "
-             << Format(field("quantization_error"), Kind::kNumber) << " | "
-             << Format(field("topographic_error"), Kind::kPercent) << " |\n";
+      for (const SomMapSection& entry : *search) {
+        const json cells[] = {Value(entry.map),           Value(entry.rows),
+                              Value(entry.cols),          Value(entry.active),
+                              Value(entry.phase_purity),  Value(entry.action_purity),
+                              Value(entry.grasp_purity),  Value(entry.quantization_error),
+                              Value(entry.topographic_error)};
+        out_ << "| " << Format(&cells[0], Kind::kText) << " | " << Format(&cells[1], Kind::kCount)
+             << " x " << Format(&cells[2], Kind::kCount) << " | "
+             << Format(&cells[3], Kind::kPercent) << " | " << Format(&cells[4], Kind::kPercent)
+             << " | " << Format(&cells[5], Kind::kPercent) << " | "
+             << Format(&cells[6], Kind::kPercent) << " | " << Format(&cells[7], Kind::kNumber)
+             << " | " << Format(&cells[8], Kind::kPercent) << " |\n";
       }
       out_ << "\n";
     }
     Figures("som");
   }
 
-  std::string RunPath(const std::string& run, const char* context, const char* key) const {
-    return "esn.runs[run=" + run + ",context=" + context + "]." + key;
-  }
-
   void Esn() {
     out_ << "## Phase recognition with the ESN (paper Tables 2 and 3)\n\n";
-    if (!Ran("esn")) return NotRun("esn");
+    if (!ours_.esn) return NotRun("esn");
+    const std::string base = esn::kContextNames[0];
     ComparisonHeader();
-    ComparisonRow("training trials", "esn.train_trials", Kind::kCount);
-    ComparisonRow("test trials", "esn.test_trials", Kind::kCount);
-    ComparisonRow("training steps after warm-up", RunPath("R5", esn::kContextNames[0], "train_steps"),
+    ComparisonRow("training trials", &Results::esn, &EsnSection::train_trials, Kind::kCount);
+    ComparisonRow("test trials", &Results::esn, &EsnSection::test_trials, Kind::kCount);
+    auto train_steps = [&](const Results& results) {
+      const EsnRunEntry* entry = FindRun(results, "R5", base);
+      return entry != nullptr ? Value(entry->train_steps) : json();
+    };
+    ComparisonRow("training steps after warm-up", train_steps(PaperResults()), train_steps(ours_),
                   Kind::kCount);
     out_ << "\nTable 2: PRA of R5 (N = 300, rho = 0.99, alpha = 0.50, lambda = 1e-4) per "
             "context.\n\n"
          << "| config | dims | paper PRA | our PRA | difference | paper gain | our gain |\n"
          << "|---|---:|---:|---:|---:|---:|---:|\n";
-    const json* paper_base = PaperValue(RunPath("R5", esn::kContextNames[0], "pra"));
-    const json* ours_base = Ours(RunPath("R5", esn::kContextNames[0], "pra"));
+    const json paper_base = RunValue(PaperResults(), "R5", base, &EsnRunEntry::pra);
+    const json ours_base = RunValue(ours_, "R5", base, &EsnRunEntry::pra);
     for (std::size_t c = 0; c < esn::kContextNames.size(); ++c) {
-      const json* paper = PaperValue(RunPath("R5", esn::kContextNames[c], "pra"));
-      const json* ours = Ours(RunPath("R5", esn::kContextNames[c], "pra"));
+      const json paper = RunValue(PaperResults(), "R5", esn::kContextNames[c], &EsnRunEntry::pra);
+      const json ours = RunValue(ours_, "R5", esn::kContextNames[c], &EsnRunEntry::pra);
       out_ << "| " << esn::kContextNames[c] << " | " << kContextDims[c] << "D | "
-           << Format(paper, Kind::kPercent) << " | " << Format(ours, Kind::kPercent) << " | "
-           << Difference(paper, ours, Kind::kPercent) << " | "
-           << (c == 0 ? "-" : Difference(paper_base, paper, Kind::kPercent)) << " | "
-           << (c == 0 ? "-" : Difference(ours_base, ours, Kind::kPercent)) << " |\n";
+           << Format(&paper, Kind::kPercent) << " | " << Format(&ours, Kind::kPercent) << " | "
+           << Difference(&paper, &ours, Kind::kPercent) << " | "
+           << (c == 0 ? "-" : Difference(&paper_base, &paper, Kind::kPercent)) << " | "
+           << (c == 0 ? "-" : Difference(&ours_base, &ours, Kind::kPercent)) << " |\n";
     }
     out_ << "\nTable 3: PRA per reservoir configuration, paper / ours (difference in pp).\n\n"
          << "| run | N | rho | alpha | lambda | ctx-no | ctx-act | ctx-dst | ctx-all |\n"
          << "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-    for (const PaperEsnRun& run : Paper().esn_runs) {
+    for (const PaperEsnRun& run : report::Paper().esn_runs) {
       char head[160];
       std::snprintf(head, sizeof(head), "| %s | %d | %.2f | %.2f | %.0e |", run.run, run.n, run.rho,
                     run.alpha, run.lambda);
       out_ << head;
       for (const char* context : esn::kContextNames) {
-        const json* paper = PaperValue(RunPath(run.run, context, "pra"));
-        const json* ours = Ours(RunPath(run.run, context, "pra"));
-        out_ << " " << Format(paper, Kind::kPercent) << " / " << Format(ours, Kind::kPercent);
-        if (IsNumber(ours)) out_ << " (" << Difference(paper, ours, Kind::kPercent) << ")";
+        const json paper = RunValue(PaperResults(), run.run, context, &EsnRunEntry::pra);
+        const json ours = RunValue(ours_, run.run, context, &EsnRunEntry::pra);
+        out_ << " " << Format(&paper, Kind::kPercent) << " / " << Format(&ours, Kind::kPercent);
+        if (IsNumber(&ours)) out_ << " (" << Difference(&paper, &ours, Kind::kPercent) << ")";
         out_ << " |";
       }
       out_ << "\n";
     }
-    const json* runs = Ours("esn.runs");
-    if (runs != nullptr && runs->is_array() && !runs->empty()) {
+    const auto& runs = ours_.esn->runs;
+    if (runs.has_value() && !runs->empty()) {
       out_ << "\nAll our runs:\n\n| run | N | rho | alpha | lambda | context | dims | train steps "
               "| test steps | PRA | time |\n"
            << "|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|\n";
-      for (const json& run : *runs) {
-        auto field = [&](const char* key) {
-          return run.is_object() && run.contains(key) ? &run[key] : nullptr;
-        };
-        out_ << "| " << Format(field("run"), Kind::kText) << " | "
-             << Format(field("N"), Kind::kCount) << " | " << Format(field("rho"), Kind::kNumber)
-             << " | " << Format(field("alpha"), Kind::kNumber) << " | "
-             << Format(field("lambda"), Kind::kNumber) << " | "
-             << Format(field("context"), Kind::kText) << " | "
-             << Format(field("dims"), Kind::kCount) << " | "
-             << Format(field("train_steps"), Kind::kCount) << " | "
-             << Format(field("test_steps"), Kind::kCount) << " | "
-             << Format(field("pra"), Kind::kPercent) << " | "
-             << Format(field("seconds"), Kind::kSeconds) << " |\n";
+      for (const EsnRunEntry& run : *runs) {
+        const std::pair<json, Kind> cells[] = {
+            {Value(run.run), Kind::kText},           {Value(run.N), Kind::kCount},
+            {Value(run.rho), Kind::kNumber},         {Value(run.alpha), Kind::kNumber},
+            {Value(run.lambda), Kind::kNumber},      {Value(run.context), Kind::kText},
+            {Value(run.dims), Kind::kCount},         {Value(run.train_steps), Kind::kCount},
+            {Value(run.test_steps), Kind::kCount},   {Value(run.pra), Kind::kPercent},
+            {Value(run.seconds), Kind::kSeconds}};
+        out_ << "|";
+        for (const auto& [value, kind] : cells) out_ << " " << Format(&value, kind) << " |";
+        out_ << "\n";
       }
     }
     out_ << "\n";
@@ -360,38 +396,39 @@ class Writer {
 
   void SingleTrial() {
     out_ << "## Single-trial analysis (paper Figs. 4 and 5)\n\n";
-    if (!Ran("single_trial")) return NotRun("single_trial");
+    if (!ours_.single_trial) return NotRun("single_trial");
+    using S = SingleTrialSection;
+    constexpr auto kSection = &Results::single_trial;
     ComparisonHeader();
-    out_ << "| trial index | - | " << Format(Ours("single_trial.trial"), Kind::kCount)
-         << " | - |\n";
-    out_ << "| action | " << Format(PaperValue("single_trial.action"), Kind::kText) << " | "
-         << Format(Ours("single_trial.action"), Kind::kText) << " | |\n";
-    ComparisonRow("timesteps on the A-SOM", "single_trial.steps", Kind::kCount);
-    ComparisonRow("unique A-SOM neurons visited", "single_trial.unique_neurons", Kind::kCount);
-    ComparisonRow("steps scored", "single_trial.evaluated_steps", Kind::kCount);
-    ComparisonRow("ctx-no correct steps", "single_trial.ctx_no_correct", Kind::kCount);
-    ComparisonRow("ctx-no accuracy", "single_trial.ctx_no_accuracy", Kind::kPercent);
-    ComparisonRow("ctx-all correct steps", "single_trial.ctx_all_correct", Kind::kCount);
-    ComparisonRow("ctx-all accuracy", "single_trial.ctx_all_accuracy", Kind::kPercent);
+    const json trial = Value(ours_.single_trial->trial);
+    out_ << "| trial index | - | " << Format(&trial, Kind::kCount) << " | - |\n";
+    const json paper_action = Value(PaperResults().single_trial, &S::action);
+    const json ours_action = Value(ours_.single_trial->action);
+    out_ << "| action | " << Format(&paper_action, Kind::kText) << " | "
+         << Format(&ours_action, Kind::kText) << " | |\n";
+    ComparisonRow("timesteps on the A-SOM", kSection, &S::steps, Kind::kCount);
+    ComparisonRow("unique A-SOM neurons visited", kSection, &S::unique_neurons, Kind::kCount);
+    ComparisonRow("steps scored", kSection, &S::evaluated_steps, Kind::kCount);
+    ComparisonRow("ctx-no correct steps", kSection, &S::ctx_no_correct, Kind::kCount);
+    ComparisonRow("ctx-no accuracy", kSection, &S::ctx_no_accuracy, Kind::kPercent);
+    ComparisonRow("ctx-all correct steps", kSection, &S::ctx_all_correct, Kind::kCount);
+    ComparisonRow("ctx-all accuracy", kSection, &S::ctx_all_accuracy, Kind::kPercent);
     out_ << "\n";
     Figures("single_trial");
   }
 
   void Throughput() {
     out_ << "## Throughput and scaling\n\n";
-    const json* entries = Ours("throughput");
-    if (entries == nullptr || !entries->is_array() || entries->empty()) return NotRun("throughput");
+    if (!ours_.throughput || ours_.throughput->empty()) return NotRun("throughput");
     // Columns: the thread counts measured, in the order they were measured.
     std::vector<std::string> stages;
     std::vector<int> thread_list;
-    std::map<std::string, std::map<int, const json*>> by_stage;
-    for (const json& entry : *entries) {
-      if (!entry.is_object() || !entry.contains("stage") || !entry["stage"].is_string()) continue;
-      const std::string stage = entry["stage"].get<std::string>();
+    std::map<std::string, std::map<int, const ThroughputEntry*>> by_stage;
+    for (const ThroughputEntry& entry : *ours_.throughput) {
+      if (!entry.stage) continue;
+      const std::string& stage = *entry.stage;
       if (!by_stage.count(stage)) stages.push_back(stage);
-      const int threads = entry.contains("threads") && entry["threads"].is_number_integer()
-                              ? entry["threads"].get<int>()
-                              : 0;
+      const int threads = entry.threads.value_or(0);
       if (std::find(thread_list.begin(), thread_list.end(), threads) == thread_list.end()) {
         thread_list.push_back(threads);
       }
@@ -403,21 +440,21 @@ class Writer {
     for (std::size_t i = 0; i < thread_list.size(); ++i) out_ << "---:|";
     out_ << "---:|---:|\n";
     for (const std::string& stage : stages) {
-      const std::map<int, const json*>& measured = by_stage[stage];
-      auto field = [&](int threads, const char* key) -> const json* {
-        const auto it = measured.find(threads);
-        return it != measured.end() && it->second->contains(key) ? &(*it->second)[key] : nullptr;
-      };
-      const json& first = *measured.begin()->second;
-      out_ << "| " << stage << " | "
-           << Format(first.contains("unit") ? &first["unit"] : nullptr, Kind::kText) << " |";
-      for (const int t : thread_list)
-        out_ << " " << Format(field(t, "value"), Kind::kNumber) << " |";
-      const json* speedup = Ours("scaling." + stage);
-      const std::string speedup_text = Format(speedup, Kind::kNumber);
+      const std::map<int, const ThroughputEntry*>& measured = by_stage[stage];
+      const ThroughputEntry& first = *measured.begin()->second;
+      const json unit = Value(first.unit);
+      out_ << "| " << stage << " | " << Format(&unit, Kind::kText) << " |";
+      for (const int t : thread_list) {
+        const auto it = measured.find(t);
+        const json value = it != measured.end() ? Value(it->second->value) : json();
+        out_ << " " << Format(&value, Kind::kNumber) << " |";
+      }
+      json speedup;
+      if (ours_.scaling && ours_.scaling->count(stage)) speedup = ours_.scaling->at(stage);
+      const std::string speedup_text = Format(&speedup, Kind::kNumber);
+      const json repetitions = Value(first.repetitions);
       out_ << " " << (speedup_text == "-" ? speedup_text : speedup_text + "x") << " | "
-           << Format(first.contains("repetitions") ? &first["repetitions"] : nullptr, Kind::kCount)
-           << " |\n";
+           << Format(&repetitions, Kind::kCount) << " |\n";
     }
     out_ << "\n";
     Figures("throughput");
@@ -425,20 +462,19 @@ class Writer {
 
   void StageSeconds() {
     out_ << "## Stage times\n\n";
-    const json* stages = Ours("stage_seconds");
-    if (stages == nullptr || !stages->is_object() || stages->empty())
-      return NotRun("stage_seconds");
+    if (!ours_.stage_seconds || ours_.stage_seconds->empty()) return NotRun("stage_seconds");
     out_ << "| stage | wall time |\n|---|---:|\n";
     double total = 0.0;
-    for (const auto& [stage, seconds] : stages->items()) {
-      out_ << "| " << stage << " | " << Format(&seconds, Kind::kSeconds) << " |\n";
-      if (seconds.is_number()) total += seconds.get<double>();
+    for (const auto& [stage, seconds] : *ours_.stage_seconds) {
+      const json value = seconds;
+      out_ << "| " << stage << " | " << Format(&value, Kind::kSeconds) << " |\n";
+      total += seconds;
     }
     const json total_json = total;
     out_ << "| **sum** | " << Format(&total_json, Kind::kSeconds) << " |\n\n";
   }
 
-  const json& results_;
+  const Results ours_;
   std::filesystem::path figures_dir_;
   std::string link_;
   std::ostringstream out_;
@@ -466,21 +502,20 @@ const std::vector<ReportFigure>& ReportFigures() {
 
 std::string RenderReportMarkdown(const json& results, const std::filesystem::path& figures_dir,
                                  const std::string& figures_link) {
-  return Writer(results, figures_dir, figures_link).Render();
+  return Writer(FromJson<Results>(results), figures_dir, figures_link).Render();
 }
 
-std::vector<std::filesystem::path> RenderResultsFigures(const json& results,
+std::vector<std::filesystem::path> RenderResultsFigures(const json& document,
                                                         const std::filesystem::path& figures_dir) {
+  const Results results = FromJson<Results>(document);
   std::vector<std::filesystem::path> written;
   // PRA per run (groups) and context: ours and, where the paper has the run, the paper's.
-  const json* runs = Lookup(results, "esn.runs");
-  if (runs != nullptr && runs->is_array() && !runs->empty()) {
+  if (results.esn && results.esn->runs && !results.esn->runs->empty()) {
     std::vector<std::string> run_names;
-    for (const json& run : *runs) {
-      if (!run.is_object() || !run.contains("run") || !run["run"].is_string()) continue;
-      const std::string name = run["run"].get<std::string>();
-      if (std::find(run_names.begin(), run_names.end(), name) == run_names.end())
-        run_names.push_back(name);
+    for (const EsnRunEntry& run : *results.esn->runs) {
+      if (!run.run) continue;
+      if (std::find(run_names.begin(), run_names.end(), *run.run) == run_names.end())
+        run_names.push_back(*run.run);
     }
     BarChartFigure chart;
     chart.title = "Phase recognition accuracy per run and context";
@@ -489,21 +524,21 @@ std::vector<std::filesystem::path> RenderResultsFigures(const json& results,
     chart.y_max = 100.0;
     chart.value_labels = run_names.size() <= 5;
     double lowest = 100.0;
-    for (const char* const& context : esn::kContextNames) {
+    for (std::size_t c = 0; c < esn::kContextNames.size(); ++c) {
+      const char* context = esn::kContextNames[c];
       for (int source = 0; source < 2; ++source) {
-        const json& doc = source == 0 ? results : PaperAsResults();
+        const Results& doc = source == 0 ? results : PaperResults();
         std::vector<double> values;
         bool any = false;
         for (const std::string& run : run_names) {
-          const json* pra = Lookup(doc, "esn.runs[run=" + run + ",context=" + context + "].pra");
-          values.push_back(IsNumber(pra) ? 100.0 * pra->get<double>() : 0.0);
-          any = any || IsNumber(pra);
+          const json pra = RunValue(doc, run, context, &EsnRunEntry::pra);
+          values.push_back(IsNumber(&pra) ? 100.0 * pra.get<double>() : 0.0);
+          any = any || IsNumber(&pra);
         }
         if (!any) continue;
         chart.series_names.push_back(std::string(context) + (source == 0 ? " ours" : " paper"));
         chart.values.push_back(values);
         // Tableau pairs: ours in the strong colour, the paper's in its light partner.
-        const int c = static_cast<int>(&context - &esn::kContextNames[0]);
         chart.series_colors.push_back(PhasePalette()[2 * c + source]);
         for (double v : values) {
           if (v > 0.0) lowest = std::min(lowest, v);
@@ -518,24 +553,20 @@ std::vector<std::filesystem::path> RenderResultsFigures(const json& results,
       written.push_back(figures_dir / "esn_pra.png");
     }
   }
-  const json* scaling = Lookup(results, "scaling");
-  if (scaling != nullptr && scaling->is_object() && !scaling->empty()) {
+  if (results.scaling && !results.scaling->empty()) {
     BarChartFigure chart;
     chart.title = "Speed-up at 2 threads over 1 thread";
     chart.y_label = "throughput ratio";
     chart.series_names = {"1 thread", "2 threads"};
     chart.values = {{}, {}};
     chart.value_decimals = 2;
-    for (const auto& [stage, value] : scaling->items()) {
-      if (!value.is_number()) continue;
+    for (const auto& [stage, value] : *results.scaling) {
       chart.groups.push_back(stage);
       chart.values[0].push_back(1.0);
-      chart.values[1].push_back(value.get<double>());
+      chart.values[1].push_back(value);
     }
-    if (!chart.groups.empty()) {
-      DrawBarChart(chart, figures_dir / "scaling.png");
-      written.push_back(figures_dir / "scaling.png");
-    }
+    DrawBarChart(chart, figures_dir / "scaling.png");
+    written.push_back(figures_dir / "scaling.png");
   }
   return written;
 }

@@ -10,6 +10,7 @@
 
 #include "bench/pipeline/stage_bench.h"
 #include "bench/report/results_document.h"
+#include "bench/report/results_schema.h"
 
 namespace nicobench::report {
 namespace {
@@ -22,6 +23,13 @@ TEST(ReproduceSmallResults, HoldEveryDocumentedKey) {
   std::string all;
   for (const std::string& key : missing) all += " " + key;
   EXPECT_TRUE(missing.empty()) << "missing:" << all;
+}
+
+// The schema in code covers every key the run wrote: reading and writing again gives the
+// file's text.
+TEST(ReproduceSmallResults, RoundTripThroughTheSchema) {
+  const nlohmann::json results = ReadJsonFile(kRun / "results.json");
+  EXPECT_EQ(ToJson(FromJson<Results>(results)).dump(2), results.dump(2));
 }
 
 TEST(ReproduceSmallResults, AreValid) {

@@ -10,4 +10,5 @@ nicobench_add_test(bench_report_test
     paper_values_test.cc
     report_markdown_test.cc
     results_document_test.cc
+    results_schema_test.cc
   LIBS nicobench::report)
