@@ -12,7 +12,7 @@
 #pragma once
 
 #include <filesystem>
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include "bench/pipeline/esn_stage.h"
 #include "core/common/parallelism.h"

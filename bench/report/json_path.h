@@ -7,7 +7,7 @@
 //   /som/arm/phase_purity                     a JSON pointer (RFC 6901) also works
 #pragma once
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <string_view>
 

@@ -1,6 +1,7 @@
 #include "bench/pipeline/feature_stage.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <filesystem>
