@@ -1,5 +1,6 @@
 # Shared settings for the project's own targets (never applied to dependencies).
 function(nicobench_target_defaults target)
+  set_property(GLOBAL APPEND PROPERTY NICOBENCH_TARGETS ${target})  # for precompiled headers
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
   if(NICOBENCH_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # GCC 12 reports false "may be used uninitialized" inside std::regex and std::function
