@@ -54,7 +54,8 @@ std::string CompactUtc() {
 void PutMeasurements(const pipeline::StageBenchResult& result, nlohmann::json* document) {
   report::Results measured;
   pipeline::PutMeasurements(result, &measured);
-  for (const auto& [key, section] : report::ToJson(measured).items()) (*document)[key] = section;
+  const nlohmann::json sections = report::ToJson(measured);
+  for (const auto& [key, section] : sections.items()) (*document)[key] = section;
 }
 
 // The existing results.json of --into, checked before any work is done.
