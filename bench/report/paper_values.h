@@ -4,14 +4,16 @@
 #pragma once
 
 #include <array>
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
+#include "bench/report/results_schema.h"
+#include "core/esn/context.h"
+
 namespace nicobench::report {
 
-// The four ESN input configurations, accumulatively extended, and their input dims.
-inline constexpr std::array<const char*, 4> kContexts = {"ctx-no", "ctx-act", "ctx-dst", "ctx-all"};
+// The paper's input dims of the four ESN contexts (esn::kContextNames order).
 inline constexpr std::array<int, 4> kContextDims = {22, 29, 30, 31};
 
 struct PaperSomRow {  // Table 1
@@ -30,7 +32,7 @@ struct PaperEsnRun {  // Table 3 (R5 is Table 2)
   double rho;
   double alpha;
   double lambda;
-  std::array<double, 4> pra;  // in kContexts order
+  std::array<double, 4> pra;  // in esn::kContextNames order
 };
 
 struct PaperDataset {
@@ -73,7 +75,9 @@ struct PaperValues {
 const PaperValues& Paper();
 
 // The paper's values laid out as a results.json (same keys, the subset the paper reports),
-// so report.md and `compare` can address paper and run with the same paths.
+// so report.md can set paper and run side by side field by field.
+const Results& PaperResults();
+// The same as JSON, addressable with the json_path syntax.
 const nlohmann::json& PaperAsResults();
 
 }  // namespace nicobench::report

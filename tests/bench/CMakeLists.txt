@@ -78,3 +78,6 @@ add_test(NAME e2e.study_small
                  $<TARGET_FILE:nicobench> ${PROJECT_BINARY_DIR}/e2e-study-small
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(e2e.study_small PROPERTIES TIMEOUT 900 LABELS e2e RUN_SERIAL TRUE)
+nicobench_add_test(bench_cli_field_options_test
+  SOURCES cli/field_options_test.cc ${PROJECT_SOURCE_DIR}/bench/cli/field_options.cc
+  LIBS nicobench::core)
