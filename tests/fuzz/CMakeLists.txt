@@ -41,12 +41,15 @@ add_dependencies(nicobench_fuzz_common nicobench_git_info)
 target_include_directories(nicobench_fuzz_common PRIVATE ${NICOBENCH_GENERATED_DIR})
 target_link_libraries(nicobench_fuzz_common PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
                       nlohmann_json::nlohmann_json)
+target_include_directories(nicobench_fuzz_common PRIVATE ${NICOBENCH_GENERATED_DIR})
+add_dependencies(nicobench_fuzz_common nicobench_git_info)
 
 set(NICOBENCH_FUZZ_SOURCES_dataset_reader
   ${src}/datasets/dataset_io.cc ${src}/datasets/hdf5_file.cc ${src}/datasets/labels.cc
   ${src}/datasets/schema.cc)
 set(NICOBENCH_FUZZ_SOURCES_config_reader
-  ${src}/bench/pipeline/config_reader.cc ${src}/bench/pipeline/reproduce_config.cc)
+  ${src}/bench/pipeline/config_reader.cc ${src}/bench/pipeline/reproduce_config.cc
+  ${src}/sim/generator/simulator_options.cc)
 set(NICOBENCH_FUZZ_SOURCES_esn_grid_reader ${src}/bench/pipeline/esn_grid.cc)
 set(NICOBENCH_FUZZ_SOURCES_results_reader
   ${src}/bench/report/compare.cc ${src}/bench/report/json_path.cc
@@ -59,6 +62,8 @@ foreach(name IN LISTS NICOBENCH_FUZZ_TARGETS)
   target_link_libraries(fuzz_${name} PRIVATE nicobench_fuzz_common)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# reproduce_config.cc sees the dataset types through feature_stage.h (declarations only).
+target_include_directories(fuzz_config_reader PRIVATE ${HDF5_INCLUDE_DIRS})
 target_include_directories(fuzz_dataset_reader PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(fuzz_dataset_reader PRIVATE ${HDF5_DEFINITIONS})
 target_link_libraries(fuzz_dataset_reader PRIVATE ${HDF5_C_LIBRARIES})
