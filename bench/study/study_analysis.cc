@@ -9,6 +9,7 @@
 
 #include "bench/report/paper_values.h"
 #include "core/common/check.h"
+#include "core/esn/context.h"
 #include "core/stats/paired_test.h"
 #include "core/stats/sample_summary.h"
 
@@ -94,12 +95,12 @@ std::vector<Figure> Figures(const StudyDescription& d) {
     for (const report::PaperEsnRun& p : paper.esn_runs) {
       if (p.run == run) pra = p.pra;
     }
-    for (std::size_t c = 0; c < report::kContexts.size(); ++c) {
+    for (std::size_t c = 0; c < esn::kContextNames.size(); ++c) {
       std::optional<double> value;
       if (pra) value = (*pra)[c];
       out.push_back({run == "R5" ? "Tables 2-3" : "Table 3",
-                     run + " " + report::kContexts[c] + " PRA",
-                     "grid/" + run + "/" + report::kContexts[c], value});
+                     run + " " + esn::kContextNames[c] + " PRA",
+                     "grid/" + run + "/" + esn::kContextNames[c], value});
     }
   }
   return out;
