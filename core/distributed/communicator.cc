@@ -1,0 +1,211 @@
+#include "core/distributed/communicator.h"
+
+#include <cstdlib>
+#include <iostream>
+#include <limits>
+#include <type_traits>
+
+#include "core/common/check.h"
+
+#ifdef NICOBENCH_HAVE_MPI
+// The C API only: the deprecated C++ bindings would need libmpi_cxx.
+#define OMPI_SKIP_MPICXX 1
+#define MPICH_SKIP_MPICXX 1
+#include <mpi.h>
+#endif
+
+namespace nicobench {
+namespace {
+
+#ifdef NICOBENCH_HAVE_MPI
+void FinalizeMpi() {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (!finalized) MPI_Finalize();
+}
+
+// Sizes of our messages fit an int (MPI's count type): a partial is a few MB at most.
+int CountOf(std::size_t n) {
+  NB_DEMAND(n <= static_cast<std::size_t>(std::numeric_limits<int>::max()));
+  return static_cast<int>(n);
+}
+
+// Every rank's `local` values concatenated in rank order on rank 0 (empty elsewhere).
+template <typename T>
+std::vector<T> GatherVarying(std::span<const T> local, MPI_Datatype type, int rank, int size) {
+  const int n = CountOf(local.size());
+  std::vector<int> counts(rank == 0 ? size : 0), offsets(rank == 0 ? size : 0);
+  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::vector<T> all;
+  if (rank == 0) {
+    std::size_t total = 0;
+    for (int r = 0; r < size; ++r) {
+      offsets[r] = CountOf(total);
+      total += static_cast<std::size_t>(counts[r]);
+    }
+    all.resize(total);
+  }
+  MPI_Gatherv(local.data(), n, type, all.data(), counts.data(), offsets.data(), type, 0,
+              MPI_COMM_WORLD);
+  return all;
+}
+#endif
+
+// Rank 0's fold of `size` equal-length vectors laid end to end, in rank order.
+template <typename T>
+void FoldInto(const std::vector<T>& all, std::span<T> out, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) out[i] = all[i];
+  for (std::size_t offset = n; offset < all.size(); offset += n) {
+    for (std::size_t i = 0; i < n; ++i) out[i] += all[offset + i];
+  }
+}
+
+template <typename T>
+void OrderedSumImpl(std::span<T> values, [[maybe_unused]] int rank, int size) {
+  if (size == 1) return;
+#ifdef NICOBENCH_HAVE_MPI
+  const MPI_Datatype type = std::is_same_v<T, double> ? MPI_DOUBLE : MPI_INT64_T;
+  const std::vector<T> all =
+      GatherVarying(std::span<const T>(values.data(), values.size()), type, rank, size);
+  if (rank == 0) {
+    NB_DEMAND(all.size() == values.size() * static_cast<std::size_t>(size));
+    FoldInto(all, values, values.size());
+  }
+  MPI_Bcast(values.data(), CountOf(values.size()), type, 0, MPI_COMM_WORLD);
+#endif
+}
+
+}  // namespace
+
+bool LaunchedByMpi() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE", "PMI_RANK"}) {
+    if (std::getenv(name) != nullptr) return true;
+  }
+  return false;
+}
+
+bool Communicator::BuiltWithMpi() {
+#ifdef NICOBENCH_HAVE_MPI
+  return true;
+#else
+  return false;
+#endif
+}
+
+const Communicator& Communicator::World() {
+  static const Communicator world = [] {
+#ifdef NICOBENCH_HAVE_MPI
+    if (LaunchedByMpi()) {
+      // Only the main thread calls MPI; OpenMP threads never do.
+      int provided = 0;
+      MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+      std::atexit(FinalizeMpi);
+      int rank = 0, size = 1;
+      MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+      MPI_Comm_size(MPI_COMM_WORLD, &size);
+      return Communicator(rank, size);
+    }
+#endif
+    return Communicator(0, 1);
+  }();
+  return world;
+}
+
+void Communicator::OrderedSum(std::span<double> values) const {
+  OrderedSumImpl(values, rank_, size_);
+}
+
+void Communicator::OrderedSum(std::span<std::int64_t> values) const {
+  OrderedSumImpl(values, rank_, size_);
+}
+
+void Communicator::OrderedBlockSum(std::span<const double> local_blocks, std::int64_t block_size,
+                                   std::span<double> sum) const {
+  const auto n = static_cast<std::size_t>(block_size);
+  NB_DEMAND(block_size >= 1 && sum.size() == n && local_blocks.size() % n == 0);
+  std::vector<double> all;
+#ifdef NICOBENCH_HAVE_MPI
+  if (size_ > 1) all = GatherVarying(local_blocks, MPI_DOUBLE, rank_, size_);
+#endif
+  if (size_ == 1) all.assign(local_blocks.begin(), local_blocks.end());
+  if (rank_ == 0) {
+    NB_DEMAND(!all.empty());
+    FoldInto(all, sum, n);
+  }
+  Broadcast(sum, 0);
+}
+
+std::vector<std::string> Communicator::GatherToRoot(const std::string& local) const {
+  if (size_ == 1) return {local};
+  std::vector<std::string> parts;
+#ifdef NICOBENCH_HAVE_MPI
+  const int n = CountOf(local.size());
+  std::vector<int> counts(is_root() ? size_ : 0), offsets(is_root() ? size_ : 0);
+  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::string all;
+  if (is_root()) {
+    std::size_t total = 0;
+    for (int r = 0; r < size_; ++r) {
+      offsets[r] = CountOf(total);
+      total += static_cast<std::size_t>(counts[r]);
+    }
+    all.resize(total);
+  }
+  MPI_Gatherv(local.data(), n, MPI_CHAR, all.data(), counts.data(), offsets.data(), MPI_CHAR, 0,
+              MPI_COMM_WORLD);
+  if (is_root()) {
+    for (int r = 0; r < size_; ++r) parts.push_back(all.substr(offsets[r], counts[r]));
+  }
+#endif
+  return parts;
+}
+
+void Communicator::Broadcast([[maybe_unused]] std::span<double> values,
+                             [[maybe_unused]] int root) const {
+#ifdef NICOBENCH_HAVE_MPI
+  if (size_ > 1) MPI_Bcast(values.data(), CountOf(values.size()), MPI_DOUBLE, root, MPI_COMM_WORLD);
+#endif
+}
+
+void Communicator::Broadcast([[maybe_unused]] std::string* bytes, [[maybe_unused]] int root) const {
+#ifdef NICOBENCH_HAVE_MPI
+  if (size_ == 1) return;
+  std::uint64_t n = bytes->size();
+  MPI_Bcast(&n, 1, MPI_UINT64_T, root, MPI_COMM_WORLD);
+  bytes->resize(n);
+  MPI_Bcast(bytes->data(), CountOf(n), MPI_CHAR, root, MPI_COMM_WORLD);
+#endif
+}
+
+bool Communicator::AllTrue(bool local) const {
+  int value = local ? 1 : 0;
+#ifdef NICOBENCH_HAVE_MPI
+  if (size_ > 1) MPI_Allreduce(MPI_IN_PLACE, &value, 1, MPI_INT, MPI_LAND, MPI_COMM_WORLD);
+#endif
+  return value != 0;
+}
+
+void Communicator::Barrier() const {
+#ifdef NICOBENCH_HAVE_MPI
+  if (size_ > 1) MPI_Barrier(MPI_COMM_WORLD);
+#endif
+}
+
+void Communicator::Abort(const std::string& message, int exit_code) const {
+  if (size_ > 1) {
+    std::cerr << "error: rank " << rank_ << ": " << message << std::endl;
+#ifdef NICOBENCH_HAVE_MPI
+    MPI_Abort(MPI_COMM_WORLD, exit_code);
+#endif
+  } else {
+    std::cerr << "error: " << message << std::endl;
+  }
+  std::exit(exit_code);
+}
+
+std::pair<std::int64_t, std::int64_t> ContiguousRange(std::int64_t count, int rank, int size) {
+  NB_DEMAND(count >= 0 && size >= 1 && rank >= 0 && rank < size);
+  return {count * rank / size, count * (rank + 1) / size};
+}
+
+}  // namespace nicobench

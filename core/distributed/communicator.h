@@ -1,0 +1,82 @@
+// The ranks of a data-parallel run: a thin wrapper over MPI_COMM_WORLD when nicobench is
+// built with MPI (NICOBENCH_MPI) and started by a launcher (mpirun, srun), and a single
+// rank otherwise. Without a launcher MPI is never initialised, so a plain run of an MPI
+// build behaves exactly as the single-process build.
+//
+//   const Communicator& world = Communicator::World();
+//   auto [begin, end] = ContiguousRange(blocks, world.rank(), world.size());
+//   ... partials of blocks [begin, end), one after another ...
+//   world.OrderedBlockSum(partials, block_size, sum);   // same bits for any rank count
+//
+// Every collective must be called by all ranks in the same order. Sums are never left to
+// MPI_Reduce (whose order is unspecified): partials are gathered to rank 0, added there in
+// a fixed order and broadcast, so the result does not depend on timing or rank count.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace nicobench {
+
+class Communicator {
+ public:
+  // The world of this process, initialised on first call (MPI_Init_thread when built with
+  // MPI and started by a launcher; a single rank otherwise). MPI_Finalize runs at exit.
+  static const Communicator& World();
+
+  // True when this binary was built with MPI (a launcher can give it more than one rank).
+  static bool BuiltWithMpi();
+
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  bool is_root() const { return rank_ == 0; }
+  bool distributed() const { return size_ > 1; }
+
+  // Element-wise sum of every rank's `values` (same length on every rank), added on rank 0
+  // in rank order (((v0 + v1) + v2) + ...) and broadcast: every rank gets the same bits.
+  void OrderedSum(std::span<double> values) const;
+  void OrderedSum(std::span<std::int64_t> values) const;
+
+  // Fold of blocks in global block order. `local_blocks` holds this rank's blocks of
+  // `block_size` values one after another; the ranks' blocks, concatenated in rank order,
+  // are the global sequence b_0, b_1, ... . `sum` (block_size values, every rank) receives
+  // ((b_0 + b_1) + b_2) + ..., which is what one process folding the same blocks gets, bit
+  // for bit, whatever the rank count. A rank may hold no blocks. At least one block overall.
+  void OrderedBlockSum(std::span<const double> local_blocks, std::int64_t block_size,
+                       std::span<double> sum) const;
+
+  // Every rank's bytes, on rank 0 in rank order (empty vector on the other ranks).
+  std::vector<std::string> GatherToRoot(const std::string& local) const;
+
+  // Rank `root`'s values or bytes replace every other rank's.
+  void Broadcast(std::span<double> values, int root = 0) const;
+  void Broadcast(std::string* bytes, int root = 0) const;
+
+  // The logical AND of every rank's flag (e.g. "my shard file is readable"), on every rank.
+  bool AllTrue(bool local) const;
+
+  void Barrier() const;
+
+  // Prints "error: rank R: <message>" (just "error: <message>" on a single rank) to stderr
+  // and ends the whole job with `exit_code`: MPI_Abort, whose SIGTERM to the other ranks
+  // lets their interrupt handlers remove temporary files; plain exit on a single rank.
+  [[noreturn]] void Abort(const std::string& message, int exit_code) const;
+
+ private:
+  Communicator(int rank, int size) : rank_(rank), size_(size) {}
+  int rank_ = 0;
+  int size_ = 1;
+};
+
+// The contiguous share [begin, end) of `count` items for `rank` of `size`: the same split
+// as `generate --shard rank/size` (count * rank / size .. count * (rank + 1) / size).
+std::pair<std::int64_t, std::int64_t> ContiguousRange(std::int64_t count, int rank, int size);
+
+// True when the process was started by an MPI launcher (mpirun, srun with PMI or PMIx):
+// the environment variables they set (OMPI_COMM_WORLD_SIZE, PMIX_RANK, PMI_SIZE).
+bool LaunchedByMpi();
+
+}  // namespace nicobench
