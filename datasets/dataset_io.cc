@@ -195,8 +195,28 @@ std::vector<std::string> Stage1ReasonList() {
   return reasons;
 }
 
+// A virtual /frames or /labels/phase reads a missing source file as zeros, silently:
+// refuse the view unless every source opens as an HDF5 file. Relative names are looked up
+// beside the view, as HDF5 does.
+void CheckVirtualSources(const h5::File& file) {
+  for (const char* path : {"/frames", "/labels/phase"}) {
+    if (!file.Exists(path)) continue;
+    for (const std::string& name : h5::VirtualSourceFiles(file, path)) {
+      const std::filesystem::path source =
+          std::filesystem::path(name).is_absolute() ? std::filesystem::path(name)
+                                                    : file.path().parent_path() / name;
+      NB_THROW_UNLESS(std::filesystem::exists(source),
+                      file.Where(path) << ": virtual dataset source '" << name
+                                       << "': expected the shard file at " << source.string()
+                                       << ", got no such file");
+      h5::File::OpenReadOnly(source);
+    }
+  }
+}
+
 DatasetHeader ReadHeader(const h5::File& file) {
   DatasetHeader header;
+  CheckVirtualSources(file);
   NB_THROW_UNLESS(h5::HasAttribute(file, "/", "format_version"),
                   file.name() << ": not a nicobench dataset (no root attribute format_version)");
   const std::int64_t version = h5::ReadIntAttribute(file, "/", "format_version");
@@ -298,6 +318,59 @@ DatasetHeader ReadHeader(const h5::File& file) {
   return header;
 }
 
+// The trial table, the name lists and the root attributes: everything but /frames and
+// /labels/phase.
+void WriteTablesAndAttributes(h5::File& file, const DatasetMetadata& metadata,
+                              const std::vector<TrialRecord>& trials, const nlohmann::json& stats) {
+  const size_t n = trials.size();
+  std::vector<std::int64_t> index(n), start(n), length(n);
+  std::vector<std::int32_t> action(n), object(n), grasp(n), retries(n);
+  std::vector<std::uint64_t> seed(n);
+  for (size_t t = 0; t < n; ++t) {
+    index[t] = trials[t].index;
+    start[t] = trials[t].start;
+    length[t] = trials[t].length;
+    action[t] = trials[t].action;
+    object[t] = trials[t].object;
+    grasp[t] = trials[t].grasp;
+    retries[t] = trials[t].retries;
+    seed[t] = trials[t].seed;
+  }
+  h5::Write1D(file, "/trials/index", index);
+  h5::Write1D(file, "/trials/start", start);
+  h5::Write1D(file, "/trials/length", length);
+  h5::Write1D(file, "/trials/action", action);
+  h5::Write1D(file, "/trials/object", object);
+  h5::Write1D(file, "/trials/grasp", grasp);
+  h5::Write1D(file, "/trials/seed", seed);
+  h5::Write1D(file, "/trials/retries", retries);
+
+  h5::WriteStrings(file, "/columns", ColumnNames());
+  h5::WriteStrings(file, "/column_groups", GroupNameList());
+  h5::WriteStrings(file, "/column_units", UnitList());
+  h5::WriteStrings(file, "/column_stage1_reason", Stage1ReasonList());
+
+  h5::WriteStringAttribute(file, "/", "format", kFormatName);
+  h5::WriteIntAttribute(file, "/", "format_version", kDatasetFormatVersion);
+  h5::WriteDoubleAttribute(file, "/", "frame_rate", metadata.frame_rate);
+  h5::WriteUint64Attribute(file, "/", "seed", metadata.seed);
+  h5::WriteStringAttribute(file, "/", "generator_commit", metadata.generator_commit);
+  h5::WriteStringAttribute(file, "/", "created_utc", UtcNow());
+  h5::WriteIntAttribute(file, "/", "trials_requested", metadata.trials_requested);
+  h5::WriteIntAttribute(file, "/", "shard_index", metadata.shard.index);
+  h5::WriteIntAttribute(file, "/", "shard_count", metadata.shard.count);
+  h5::WriteStringAttribute(file, "/", "generation_stats", stats.dump());
+  if (!metadata.simulator_options.empty()) {
+    h5::WriteStringAttribute(file, "/", "simulator_options", metadata.simulator_options);
+  }
+  h5::WriteStringAttribute(file, "/", "ik", metadata.ik);
+  h5::WriteStringAttribute(file, "/", "ik_network_hash", metadata.ik_network_hash);
+  h5::WriteStringListAttribute(file, "/", "action_names", ActionNameList());
+  h5::WriteStringListAttribute(file, "/", "phase_names", PhaseNameList());
+  h5::WriteStringListAttribute(file, "/", "grasp_names", GraspNameList());
+  h5::WriteStringListAttribute(file, "/", "object_names", metadata.object_names);
+}
+
 }  // namespace
 
 // -----------------------------------------------------------------------------------------
@@ -369,53 +442,7 @@ void DatasetWriter::Finish(const std::string& generation_stats) {
   const nlohmann::json stats = ParseStats(generation_stats, name_);
   h5::File& file = *file_;
 
-  const size_t n = trials_.size();
-  std::vector<std::int64_t> index(n), start(n), length(n);
-  std::vector<std::int32_t> action(n), object(n), grasp(n), retries(n);
-  std::vector<std::uint64_t> seed(n);
-  for (size_t t = 0; t < n; ++t) {
-    index[t] = trials_[t].index;
-    start[t] = trials_[t].start;
-    length[t] = trials_[t].length;
-    action[t] = trials_[t].action;
-    object[t] = trials_[t].object;
-    grasp[t] = trials_[t].grasp;
-    retries[t] = trials_[t].retries;
-    seed[t] = trials_[t].seed;
-  }
-  h5::Write1D(file, "/trials/index", index);
-  h5::Write1D(file, "/trials/start", start);
-  h5::Write1D(file, "/trials/length", length);
-  h5::Write1D(file, "/trials/action", action);
-  h5::Write1D(file, "/trials/object", object);
-  h5::Write1D(file, "/trials/grasp", grasp);
-  h5::Write1D(file, "/trials/seed", seed);
-  h5::Write1D(file, "/trials/retries", retries);
-
-  h5::WriteStrings(file, "/columns", ColumnNames());
-  h5::WriteStrings(file, "/column_groups", GroupNameList());
-  h5::WriteStrings(file, "/column_units", UnitList());
-  h5::WriteStrings(file, "/column_stage1_reason", Stage1ReasonList());
-
-  h5::WriteStringAttribute(file, "/", "format", kFormatName);
-  h5::WriteIntAttribute(file, "/", "format_version", kDatasetFormatVersion);
-  h5::WriteDoubleAttribute(file, "/", "frame_rate", metadata_.frame_rate);
-  h5::WriteUint64Attribute(file, "/", "seed", metadata_.seed);
-  h5::WriteStringAttribute(file, "/", "generator_commit", metadata_.generator_commit);
-  h5::WriteStringAttribute(file, "/", "created_utc", UtcNow());
-  h5::WriteIntAttribute(file, "/", "trials_requested", metadata_.trials_requested);
-  h5::WriteIntAttribute(file, "/", "shard_index", metadata_.shard.index);
-  h5::WriteIntAttribute(file, "/", "shard_count", metadata_.shard.count);
-  h5::WriteStringAttribute(file, "/", "generation_stats", stats.dump());
-  if (!metadata_.simulator_options.empty()) {
-    h5::WriteStringAttribute(file, "/", "simulator_options", metadata_.simulator_options);
-  }
-  h5::WriteStringAttribute(file, "/", "ik", metadata_.ik);
-  h5::WriteStringAttribute(file, "/", "ik_network_hash", metadata_.ik_network_hash);
-  h5::WriteStringListAttribute(file, "/", "action_names", ActionNameList());
-  h5::WriteStringListAttribute(file, "/", "phase_names", PhaseNameList());
-  h5::WriteStringListAttribute(file, "/", "grasp_names", GraspNameList());
-  h5::WriteStringListAttribute(file, "/", "object_names", metadata_.object_names);
+  WriteTablesAndAttributes(file, metadata_, trials_, stats);
 
   phases_.reset();
   frames_.reset();
@@ -456,11 +483,31 @@ Dataset ReadDataset(const std::filesystem::path& path) {
 // -----------------------------------------------------------------------------------------
 // Merging shards
 
-void MergeDatasets(const std::vector<std::filesystem::path>& inputs,
-                   const std::filesystem::path& output) {
-  NB_THROW_UNLESS(!inputs.empty(), output.string() << ": merge: expected at least one shard file");
+namespace {
+
+// A trial of the merged file and where it comes from.
+struct MergeSource {
+  std::int64_t index;
+  int file;
+  const TrialRecord* trial;
+};
+
+// The checked shard files of a merge, their trials in trial-index order, the summed
+// generation_stats and the merged file's metadata.
+struct MergePlan {
   std::vector<h5::File> files;
   std::vector<DatasetHeader> headers;
+  std::vector<MergeSource> order;
+  nlohmann::json stats;
+  DatasetMetadata metadata;
+};
+
+MergePlan PlanMerge(const std::vector<std::filesystem::path>& inputs,
+                    const std::filesystem::path& output) {
+  MergePlan plan;
+  std::vector<h5::File>& files = plan.files;
+  std::vector<DatasetHeader>& headers = plan.headers;
+  NB_THROW_UNLESS(!inputs.empty(), output.string() << ": merge: expected at least one shard file");
   for (const auto& input : inputs) {
     files.push_back(h5::File::OpenReadOnly(input));
     headers.push_back(ReadHeader(files.back()));
@@ -502,19 +549,14 @@ void MergeDatasets(const std::vector<std::filesystem::path>& inputs,
   }
   // K files with distinct indices in [0, K) cover every shard exactly once.
 
-  struct Source {
-    std::int64_t index;
-    int file;
-    const TrialRecord* trial;
-  };
-  std::vector<Source> order;
+  std::vector<MergeSource>& order = plan.order;
   for (size_t i = 0; i < headers.size(); ++i) {
     for (const auto& trial : headers[i].trials) {
       order.push_back({trial.index, static_cast<int>(i), &trial});
     }
   }
   std::sort(order.begin(), order.end(),
-            [](const Source& a, const Source& b) { return a.index < b.index; });
+            [](const MergeSource& a, const MergeSource& b) { return a.index < b.index; });
   for (size_t k = 1; k < order.size(); ++k) {
     NB_THROW_UNLESS(order[k].index != order[k - 1].index,
                     inputs[order[k].file].string()
@@ -522,11 +564,12 @@ void MergeDatasets(const std::vector<std::filesystem::path>& inputs,
                         << inputs[order[k - 1].file].string());
   }
 
-  nlohmann::json stats = nlohmann::json::object();
+  nlohmann::json& stats = plan.stats;
+  stats = nlohmann::json::object();
   for (const auto& h : headers) AddStats(stats, ParseStats(h.generation_stats, output.string()));
   stats["merged_shards"] = shard_count;
 
-  DatasetMetadata metadata;
+  DatasetMetadata& metadata = plan.metadata;
   metadata.seed = first.seed;
   metadata.object_names = first.object_names;
   metadata.trials_requested = first.trials_requested;
@@ -535,18 +578,75 @@ void MergeDatasets(const std::vector<std::filesystem::path>& inputs,
   metadata.simulator_options = first.simulator_options;
   metadata.ik = first.ik;
   metadata.ik_network_hash = first.ik_network_hash;
-  DatasetWriter writer(output, metadata);
+  return plan;
+}
+
+}  // namespace
+
+void MergeDatasets(const std::vector<std::filesystem::path>& inputs,
+                   const std::filesystem::path& output) {
+  MergePlan plan = PlanMerge(inputs, output);
+  DatasetWriter writer(output, plan.metadata);
   RowMatrixXf frames;
   std::vector<std::int32_t> phases;
-  for (const Source& source : order) {
+  for (const MergeSource& source : plan.order) {
     const TrialRecord& trial = *source.trial;
     frames.resize(trial.length, kColumnCount);
     phases.resize(static_cast<size_t>(trial.length));
-    h5::ReadRows(files[source.file], "/frames", trial.start, trial.length, frames.data());
-    h5::ReadRows(files[source.file], "/labels/phase", trial.start, trial.length, phases.data());
+    h5::ReadRows(plan.files[source.file], "/frames", trial.start, trial.length, frames.data());
+    h5::ReadRows(plan.files[source.file], "/labels/phase", trial.start, trial.length,
+                 phases.data());
     writer.AppendTrial(trial, frames, phases);
   }
-  writer.Finish(stats.dump());
+  writer.Finish(plan.stats.dump());
+}
+
+void MergeDatasetsVirtual(const std::vector<std::filesystem::path>& inputs,
+                          const std::filesystem::path& output) {
+  MergePlan plan = PlanMerge(inputs, output);
+  // The view maps whole shards one after another, so each shard's trials must be one run
+  // of the merged order (true of --shard, whose shards are contiguous ranges).
+  std::vector<int> shard_order;
+  std::vector<TrialRecord> trials;
+  std::int64_t next_start = 0;
+  for (const MergeSource& source : plan.order) {
+    if (shard_order.empty() || shard_order.back() != source.file) {
+      for (int seen : shard_order) {
+        NB_THROW_UNLESS(seen != source.file,
+                        inputs[source.file].string()
+                            << ": virtual merge: expected the shard's trials to be contiguous in "
+                               "trial order, got trial "
+                            << source.index << " after trials of other shards");
+      }
+      shard_order.push_back(source.file);
+    }
+    TrialRecord trial = *source.trial;
+    trial.start = next_start;
+    next_start += trial.length;
+    trials.push_back(trial);
+  }
+  // Source names relative to the view's folder, so that the folder can move as a whole.
+  const std::filesystem::path folder =
+      std::filesystem::absolute(output).lexically_normal().parent_path();
+  std::vector<h5::VirtualSource> frames, phases;
+  for (int f : shard_order) {
+    const std::string name =
+        std::filesystem::absolute(inputs[f]).lexically_normal().lexically_relative(folder).string();
+    const auto rows = static_cast<hsize_t>(plan.headers[f].frame_count);
+    frames.push_back({name, "/frames", rows});
+    phases.push_back({name, "/labels/phase", rows});
+  }
+  plan.stats["virtual"] = true;
+
+  OutputFile out(output);
+  {
+    h5::File file = h5::File::Create(out.temp_path(), output.string());
+    h5::WriteVirtualRows(file, "/frames", h5::Element::kFloat32, kColumnCount, frames);
+    h5::WriteVirtualRows(file, "/labels/phase", h5::Element::kInt32, 0, phases);
+    WriteTablesAndAttributes(file, plan.metadata, trials, plan.stats);
+    file.Close();
+  }
+  out.Commit();
 }
 
 }  // namespace nicobench

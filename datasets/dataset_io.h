@@ -168,4 +168,13 @@ Dataset ReadDataset(const std::filesystem::path& path);
 void MergeDatasets(const std::vector<std::filesystem::path>& inputs,
                    const std::filesystem::path& output);
 
+// The same checks, but `output` copies no frames: its /frames and /labels/phase are HDF5
+// virtual datasets (VDS, HDF5 1.10) mapping the shards' arrays one shard after another, and
+// its trial table, names and attributes are those of the byte-copy merge. ReadDataset and
+// h5py read it like a merged file while the shard files stay where they are (relative
+// names, looked up beside `output`). generation_stats gains "virtual": true.
+// @throws InputError as MergeDatasets, or if a shard's trials are not one contiguous run.
+void MergeDatasetsVirtual(const std::vector<std::filesystem::path>& inputs,
+                          const std::filesystem::path& output);
+
 }  // namespace nicobench

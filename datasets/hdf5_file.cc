@@ -625,4 +625,51 @@ std::vector<std::string> ReadStringListAttribute(const File& file, std::string_v
   return ReadStringsAttribute(file, object_path, name, false);
 }
 
+// ---------------------------------------------------------------------------------------
+// Virtual datasets
+
+void WriteVirtualRows(File& file, std::string_view path, Element element, hsize_t cols,
+                      const std::vector<VirtualSource>& sources) {
+  hsize_t total = 0;
+  for (const VirtualSource& source : sources) total += source.rows;
+  const int rank = cols == 0 ? 1 : 2;
+  const hsize_t dims[2] = {total, cols};
+  const DataspaceId space(H5Screate_simple(rank, dims, nullptr));
+  PropertyListId dcpl = DatasetCreation();
+  hsize_t offset = 0;
+  for (const VirtualSource& source : sources) {
+    const hsize_t source_dims[2] = {source.rows, cols};
+    const DataspaceId source_space(H5Screate_simple(rank, source_dims, nullptr));
+    const hsize_t start[2] = {offset, 0};
+    H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, source_dims, nullptr);
+    NB_THROW_UNLESS(H5Pset_virtual(dcpl.get(), space.get(), source.file.c_str(),
+                                   source.dataset.c_str(), source_space.get()) >= 0,
+                    WithDetail(file.Where(path) + ": cannot map " + source.file));
+    offset += source.rows;
+  }
+  H5Sselect_all(space.get());
+  const PropertyListId lcpl = IntermediateGroups();
+  const DatasetId dataset(H5Dcreate2(file.id(), std::string(path).c_str(), FileType(element),
+                                     space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT));
+  NB_THROW_UNLESS(dataset.valid(), WithDetail(file.Where(path) + ": cannot create dataset"));
+}
+
+std::vector<std::string> VirtualSourceFiles(const File& file, std::string_view path) {
+  const DatasetId dataset = file.OpenDataset(path);
+  const PropertyListId dcpl(H5Dget_create_plist(dataset.get()));
+  std::vector<std::string> names;
+  if (H5Pget_layout(dcpl.get()) != H5D_VIRTUAL) return names;
+  size_t count = 0;
+  H5Pget_virtual_count(dcpl.get(), &count);
+  for (size_t i = 0; i < count; ++i) {
+    const ssize_t length = H5Pget_virtual_filename(dcpl.get(), i, nullptr, 0);
+    NB_THROW_UNLESS(length >= 0, WithDetail(file.Where(path) + ": unreadable virtual mapping"));
+    std::string name(static_cast<size_t>(length) + 1, '\0');
+    H5Pget_virtual_filename(dcpl.get(), i, name.data(), name.size());
+    name.resize(static_cast<size_t>(length));
+    names.push_back(std::move(name));
+  }
+  return names;
+}
+
 }  // namespace nicobench::h5

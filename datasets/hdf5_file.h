@@ -240,6 +240,21 @@ class AppendableArray {
   DatasetId dataset_;
 };
 
+// Virtual datasets (HDF5 1.10 VDS): a dataset whose rows are other files' datasets, read
+// through HDF5 as if they were stored here. `file` names the source as written into the
+// mapping; a relative name is looked up beside the virtual file first (HDF5's rule).
+struct VirtualSource {
+  std::string file;
+  std::string dataset;  // "/frames"
+  hsize_t rows = 0;     // the source's rows, mapped one source after another
+};
+// Creates `path` [sum of rows, cols] (cols == 0: 1-D [sum of rows]) of `element`, rows of the
+// sources in order. The sources need not exist yet. @pre `path` does not exist.
+void WriteVirtualRows(File& file, std::string_view path, Element element, hsize_t cols,
+                      const std::vector<VirtualSource>& sources);
+// The source file names of a virtual dataset as stored (empty: `path` is not virtual).
+std::vector<std::string> VirtualSourceFiles(const File& file, std::string_view path);
+
 // Variable-length UTF-8 string lists (h5py: an array of `str` after .asstr(), or of
 // bytes/str objects depending on the h5py version; attributes come back as `str`).
 void WriteStrings(File& file, std::string_view path, const std::vector<std::string>& values);

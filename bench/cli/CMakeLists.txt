@@ -16,4 +16,5 @@ add_executable(nicobench
 nicobench_target_defaults(nicobench)
 target_link_libraries(nicobench PRIVATE
   nicobench::core nicobench::datasets nicobench::sim nicobench::pipeline nicobench::report
-  nicobench::render nicobench::study nlohmann_json::nlohmann_json CLI11::CLI11)
+  nicobench::render nicobench::study nicobench::distributed nlohmann_json::nlohmann_json
+  CLI11::CLI11)

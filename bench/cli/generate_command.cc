@@ -3,7 +3,10 @@
 //   nicobench generate --trials 4200 --seed 1 --threads 2 --out data/nico.h5
 //   nicobench generate --trials 4200 --seed 1 --shard 0/3 --out shard0.h5   (and 1/3, 2/3)
 //   nicobench generate --merge data/nico.h5 shard0.h5 shard1.h5 shard2.h5
+//   nicobench generate --merge --virtual data/nico.h5 shard0.h5 shard1.h5 shard2.h5  (no copy)
 //   nicobench generate ... --simulator sim.json --disable synergy_timing,reach_variability
+//   mpirun -n 3 nicobench generate --trials 4200 --out data/nico.h5 [--virtual]
+//     (rank r generates shard r/3 into data/nico.shard-r-of-3.h5, rank 0 merges them)
 #include <charconv>
 #include <iostream>
 #include <string>
@@ -15,6 +18,7 @@
 #include "bench/pipeline/reproduce_config.h"
 #include "core/common/check.h"
 #include "core/common/parallelism.h"
+#include "core/distributed/communicator.h"
 #include "datasets/dataset_io.h"
 #include "sim/control/ik_network_cache.h"
 #include "sim/generator/generator.h"
@@ -30,6 +34,7 @@ struct GenerateArgs {
   std::string out;
   std::string shard;
   std::vector<std::string> merge;
+  bool virtual_merge = false;  // --virtual: an HDF5 virtual dataset view, no frame copied
   bool quiet = false;
   std::string simulator;  // simulator options file
   std::string disable;    // mechanisms switched off
@@ -58,6 +63,41 @@ ShardSpec ParseShard(const std::string& text) {
   return spec;
 }
 
+// The shard file of rank `rank` of `size` beside `out`: data/nico.h5 -> data/nico.shard-1-of-3.h5.
+std::filesystem::path RankShardPath(const std::filesystem::path& out, int rank, int size) {
+  std::filesystem::path path = out;
+  path.replace_filename(out.stem().string() + ".shard-" + std::to_string(rank) + "-of-" +
+                        std::to_string(size) + out.extension().string());
+  return path;
+}
+
+void AttachRankIkNetwork(const sim::RobotModel& model, sim::GenerateOptions* options) {
+  const std::string line = sim::AttachIkNetwork(model, &options->runner,
+                                                options->runner.ik_network_cache,
+                                                Parallelism(options->workers));
+  if (options->progress) std::cerr << "generate: " << line << "\n";
+}
+
+// After every rank wrote its shard: rank 0 joins them into `out`, copying the frames
+// (then the shard files are removed) or mapping them as a virtual dataset (they stay).
+void MergeRankShards(const Communicator& world, const std::filesystem::path& out,
+                     bool virtual_merge) {
+  world.Barrier();
+  if (!world.is_root()) return;
+  std::vector<std::filesystem::path> shards;
+  for (int r = 0; r < world.size(); ++r) shards.push_back(RankShardPath(out, r, world.size()));
+  if (virtual_merge) {
+    MergeDatasetsVirtual(shards, out);
+  } else {
+    MergeDatasets(shards, out);
+    for (const auto& shard : shards) std::filesystem::remove(shard);
+  }
+  const DatasetHeader header = ReadDatasetHeader(out);
+  std::cout << (virtual_merge ? "mapped " : "merged ") << shards.size() << " rank shards into "
+            << out.string() << ": " << header.trial_count() << " trials, " << header.frame_count
+            << " frames\n";
+}
+
 void RunGenerate(const GenerateArgs& args) {
   if (args.mechanisms) {
     for (const std::string& name : sim::MechanismNames()) std::cout << name << "\n";
@@ -69,29 +109,55 @@ void RunGenerate(const GenerateArgs& args) {
         "--merge: expected OUT and at least one shard file, got " << args.merge.size() << " paths");
     const std::filesystem::path out = args.merge.front();
     const std::vector<std::filesystem::path> inputs(args.merge.begin() + 1, args.merge.end());
-    MergeDatasets(inputs, out);
+    if (args.virtual_merge) {
+      MergeDatasetsVirtual(inputs, out);
+    } else {
+      MergeDatasets(inputs, out);
+    }
     const DatasetHeader header = ReadDatasetHeader(out);
-    std::cout << "merged " << inputs.size() << " shards into " << out.string() << ": "
+    std::cout << (args.virtual_merge ? "mapped " : "merged ") << inputs.size()
+              << " shards into " << out.string() << ": "
               << header.trial_count() << " trials, " << header.frame_count << " frames\n";
     return;
   }
   NB_THROW_UNLESS(!args.out.empty(), "--out: expected the output file (or use --merge)");
+  const Communicator& world = Communicator::World();
+  NB_THROW_UNLESS(!world.distributed() || args.shard.empty(),
+                  "--shard: expected no --shard under mpirun (rank r of K generates shard r/K)");
+  NB_THROW_UNLESS(world.distributed() || !args.virtual_merge,
+                  "--virtual: expected --merge, or a run under mpirun");
   sim::GenerateOptions options;
   options.trials = args.trials;
   options.seed = args.seed;
   options.workers = Parallelism(args.threads).num_threads();
   options.progress = !args.quiet;
   if (!args.shard.empty()) options.shard = ParseShard(args.shard);
+  std::filesystem::path out = args.out;
+  if (world.distributed()) {
+    options.shard = {world.rank(), world.size()};
+    out = RankShardPath(args.out, world.rank(), world.size());
+    options.progress = options.progress && world.is_root();
+  }
   if (!args.simulator.empty()) options.runner.simulator = sim::LoadSimulatorOptions(args.simulator);
   sim::DisableMechanisms(&options.runner.simulator, args.disable);
   const sim::RobotModel& model = sim::DefaultRobotModel();
   options.runner.ik_network_refine = !args.ik_no_refine;
   if (!args.ik_model.empty()) options.runner.ik_network_cache = args.ik_model;
-  const sim::GenerationStats stats = sim::GenerateDataset(model, options, args.out);
+  if (world.distributed() && sim::IkMethodOf(options.runner.simulator) == sim::IkMethod::kNetwork) {
+    // Rank 0 trains the IK network's cache if it is missing or stale, the others then load it.
+    if (world.is_root()) AttachRankIkNetwork(model, &options);
+    world.Barrier();
+    if (!world.is_root()) AttachRankIkNetwork(model, &options);
+  }
+  const sim::GenerationStats stats = sim::GenerateDataset(model, options, out);
+  if (world.distributed()) {
+    MergeRankShards(world, args.out, args.virtual_merge);
+    if (!world.is_root()) return;
+  }
 
   std::cout << "generated " << stats.trials << " trials, " << stats.frames << " frames ("
             << (stats.trials > 0 ? static_cast<double>(stats.frames) / stats.trials : 0.0)
-            << " per trial) into " << args.out << "\n";
+            << " per trial) into " << out.string() << "\n";
   std::cout << "retries:";
   for (int c = 1; c < sim::kFailureCauseCount; ++c) {
     std::cout << " " << sim::FailureCauseName(static_cast<sim::FailureCause>(c)) << "="
@@ -133,6 +199,9 @@ void AddGenerateCommand(CLI::App& app, CommandContext& /*context*/) {
       ->excludes(trials)
       ->excludes(seed)
       ->excludes(out);
+  sub->add_flag("--virtual", args->virtual_merge,
+                "with --merge (or under mpirun): write an HDF5 virtual dataset over the shard "
+                "files instead of copying their frames");
   sub->add_flag("--quiet", args->quiet, "no progress line");
   sub->add_option("--simulator", args->simulator, "simulator options JSON (mechanisms, parameters)");
   sub->add_option("--disable", args->disable,

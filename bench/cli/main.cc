@@ -9,10 +9,19 @@
 #include "core/common/build_info.h"
 #include "core/common/check.h"
 #include "core/common/interrupt_cleanup.h"
+#include "core/distributed/communicator.h"
 
 int main(int argc, char** argv) {
   // Ctrl-C, kill and a closed terminal remove temporary files and end workers.
   nicobench::InstallInterruptHandlers();
+  // Under mpirun or srun: MPI starts here, before any worker process forks. A rank that
+  // fails ends the whole job (Abort), so that no rank waits for it forever.
+  const nicobench::Communicator& world = nicobench::Communicator::World();
+  const auto fail = [&world](const std::string& message, int code) {
+    if (world.distributed()) world.Abort(message, code);
+    std::cerr << "error: " << message << "\n";
+    return code;
+  };
   CLI::App app{
       "nicobench: a benchmark suite that rebuilds, headless and end to end, SOM + ESN motion\n"
       "phase recognition on a simulated NICO humanoid (Gregor & Farkas).\n"
@@ -50,17 +59,15 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "error: " << e.what() << " (see 'nicobench --help')\n";
-    return 2;
+    return fail(std::string(e.what()) + " (see 'nicobench --help')", 2);
   } catch (const nicobench::InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
+    return fail(e.what(), 2);
   } catch (const nicobench::InternalError& e) {
+    if (world.distributed()) world.Abort(e.what(), 3);
     std::cerr << e.what() << "\n";
     return 3;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
+    return fail(e.what(), 1);
   }
   return context.exit_code;
 }

@@ -414,6 +414,87 @@ TEST_F(DatasetIoTest, MergeOfThreeShardsEqualsTheUnshardedFile) {
                  "seed: expected 1234, got 99");
 }
 
+// Shard I of K holding the contiguous trials [N I / K, N (I + 1) / K), as `generate --shard`.
+void WriteContiguousShard(const std::filesystem::path& path, std::int64_t trials, ShardSpec shard) {
+  DatasetWriter writer(path, Metadata(trials, shard));
+  for (std::int64_t t = trials * shard.index / shard.count;
+       t < trials * (shard.index + 1) / shard.count; ++t) {
+    const SyntheticTrial trial = MakeTrial(t, 1234);
+    writer.AppendTrial(trial.record, trial.frames, trial.phases);
+  }
+  writer.Finish(R"({"retries": {"nan": 1}})");
+}
+
+TEST_F(DatasetIoTest, VirtualMergeReadsLikeTheByteCopyMerge) {
+  constexpr int kTrials = 10;
+  std::vector<std::filesystem::path> shards;
+  for (int s : {1, 0, 2}) {  // any order
+    shards.push_back(Path("shard" + std::to_string(s) + ".h5"));
+    WriteContiguousShard(shards.back(), kTrials, {s, 3});
+  }
+  MergeDatasets(shards, Path("merged.h5"));
+  std::filesystem::create_directories(Path("view"));
+  MergeDatasetsVirtual(shards, Path("view/virtual.h5"));
+  const Dataset merged = ReadDataset(Path("merged.h5"));
+  const Dataset view = ReadDataset(Path("view/virtual.h5"));
+  EXPECT_EQ(view.header.trials, merged.header.trials);
+  EXPECT_EQ(view.header.frame_count, merged.header.frame_count);
+  ASSERT_EQ(view.frames.rows(), merged.frames.rows());
+  EXPECT_EQ(
+      std::memcmp(view.frames.data(), merged.frames.data(), merged.frames.size() * sizeof(float)),
+      0);
+  EXPECT_EQ(view.phases, merged.phases);
+  EXPECT_EQ(view.header.shard, (ShardSpec{0, 1}));
+  EXPECT_EQ(view.header.seed, merged.header.seed);
+  EXPECT_EQ(view.header.object_names, merged.header.object_names);
+  ExpectContains(view.header.generation_stats, "\"nan\":3");
+  ExpectContains(view.header.generation_stats, "\"virtual\":true");
+  // The view holds no frames, only the mapping to the shards (named relative to its folder).
+  {
+    const h5::File file = h5::File::OpenReadOnly(Path("view/virtual.h5"));
+    EXPECT_EQ(h5::VirtualSourceFiles(file, "/frames"),
+              (std::vector<std::string>{"../shard0.h5", "../shard1.h5", "../shard2.h5"}));
+    const h5::File copy = h5::File::OpenReadOnly(Path("merged.h5"));
+    EXPECT_TRUE(h5::VirtualSourceFiles(copy, "/frames").empty());
+  }
+  EXPECT_LT(std::filesystem::file_size(Path("view/virtual.h5")),
+            std::filesystem::file_size(Path("merged.h5")));
+
+  // Interleaved shards cannot be one view of whole shards.
+  std::vector<std::filesystem::path> interleaved;
+  for (int s : {0, 1}) {
+    interleaved.push_back(Path("interleaved" + std::to_string(s) + ".h5"));
+    WriteFile(interleaved.back(), kTrials, {s, 2});
+  }
+  ExpectContains(testing::InputErrorOf([&] {
+                   MergeDatasetsVirtual(interleaved, Path("bad.h5"));
+                 }),
+                 "interleaved0.h5: virtual merge: expected the shard's trials to be contiguous");
+  EXPECT_FALSE(std::filesystem::exists(Path("bad.h5")));
+  // Read from another working directory, the shards are found beside the view.
+  {
+    const std::filesystem::path here = std::filesystem::current_path();
+    // From here "../shard0.h5" would be deep/shard0.h5, which does not exist.
+    std::filesystem::create_directories(Path("deep/er"));
+    const std::filesystem::path view = std::filesystem::absolute(Path("view/virtual.h5"));
+    std::filesystem::current_path(Path("deep/er"));
+    const Dataset elsewhere = ReadDataset(view);
+    std::filesystem::current_path(here);
+    EXPECT_EQ(elsewhere.phases, merged.phases);
+  }
+  // A view without its shard refuses to read (HDF5 would give zeros for the missing rows).
+  std::filesystem::remove(Path("shard1.h5"));
+  ExpectContains(testing::InputErrorOf([&] { ReadDatasetHeader(Path("view/virtual.h5")); }),
+                 "virtual.h5: /frames: virtual dataset source '../shard1.h5': expected the shard "
+                 "file at");
+  ExpectContains(testing::InputErrorOf([&] { ReadDataset(Path("view/virtual.h5")); }),
+                 "got no such file");
+  // A damaged shard (not HDF5) is named.
+  { std::ofstream(Path("shard1.h5")) << "not hdf5"; }
+  ExpectContains(testing::InputErrorOf([&] { ReadDataset(Path("view/virtual.h5")); }),
+                 "shard1.h5");
+}
+
 TEST_F(DatasetIoTest, H5pyReadsTheFileWithNumpyTypesAndStr) {
   // Debian's interpreter, where python3-h5py installs (a pyenv python3 on PATH lacks it).
   const std::string python =
