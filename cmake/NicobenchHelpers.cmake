@@ -50,24 +50,30 @@ function(nicobench_add_benchmark name)
 endfunction()
 
 # nicobench_add_mpi_test(NAME RANKS n COMMAND cmd args... [TIMEOUT s])
+# nicobench_add_mpi_test(NAME SCRIPT COMMAND cmd args... [TIMEOUT s])
 # A ctest entry that runs COMMAND under `mpirun --oversubscribe -n RANKS` on this machine
-# (loopback). OpenMPI refuses to start as root unless told twice, so the two
+# (loopback), or, with SCRIPT, a script that starts mpirun itself: the environment
+# variable NICOBENCH_MPIRUN holds "mpirun --oversubscribe". OpenMPI refuses to start as root unless told twice, so the two
 # OMPI_ALLOW_RUN_AS_ROOT variables are set (containers and CI often run as root).
 # NICOBENCH_EXPECT_RANKS tells a test how many ranks it must see. Without MPI the entry
 # reports itself skipped, with the reason.
 function(nicobench_add_mpi_test name)
-  cmake_parse_arguments(ARG "" "RANKS;TIMEOUT" "COMMAND;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "SCRIPT" "RANKS;TIMEOUT" "COMMAND;LABELS" ${ARGN})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
   if(NICOBENCH_HAVE_MPI)
-    add_test(NAME ${name}
-             COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${ARG_RANKS}
-                     ${MPIEXEC_PREFLAGS} ${ARG_COMMAND}
-             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    if(ARG_SCRIPT)
+      add_test(NAME ${name} COMMAND ${ARG_COMMAND} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    else()
+      add_test(NAME ${name}
+               COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${ARG_RANKS}
+                       ${MPIEXEC_PREFLAGS} ${ARG_COMMAND}
+               WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    endif()
     # vader's single-copy path needs ptrace rights that containers often lack.
     set_tests_properties(${name} PROPERTIES ENVIRONMENT
-      "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_rmaps_base_oversubscribe=1;NICOBENCH_EXPECT_RANKS=${ARG_RANKS}")
+      "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;NICOBENCH_EXPECT_RANKS=${ARG_RANKS};NICOBENCH_MPIRUN=${MPIEXEC_EXECUTABLE} --oversubscribe")
   else()
     add_test(NAME ${name}
              COMMAND sh -c "echo 'skipped: nicobench was built without MPI (NICOBENCH_MPI; install libopenmpi-dev and openmpi-bin)'; exit 77")

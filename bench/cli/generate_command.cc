@@ -151,8 +151,9 @@ void RunGenerate(const GenerateArgs& args) {
   }
   const sim::GenerationStats stats = sim::GenerateDataset(model, options, out);
   if (world.distributed()) {
+    // The merged file's generation_stats sum the ranks' statistics.
     MergeRankShards(world, args.out, args.virtual_merge);
-    if (!world.is_root()) return;
+    return;
   }
 
   std::cout << "generated " << stats.trials << " trials, " << stats.frames << " frames ("

@@ -81,3 +81,8 @@ set_tests_properties(e2e.study_small PROPERTIES TIMEOUT 900 LABELS e2e RUN_SERIA
 nicobench_add_test(bench_cli_field_options_test
   SOURCES cli/field_options_test.cc ${PROJECT_SOURCE_DIR}/bench/cli/field_options.cc
   LIBS nicobench::core)
+
+# The stages under mpirun on 2 and 3 ranks against one process.
+nicobench_add_mpi_test(mpi.generate SCRIPT TIMEOUT 300
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/mpi_generate_e2e.sh
+          $<TARGET_FILE:nicobench> ${PROJECT_BINARY_DIR}/mpi-generate)
