@@ -480,6 +480,36 @@ Dataset ReadDataset(const std::filesystem::path& path) {
   return data;
 }
 
+DatasetRows ReadDatasetRows(const std::filesystem::path& path, std::int64_t begin,
+                            std::int64_t end) {
+  const h5::File file = h5::File::OpenReadOnly(path);
+  DatasetRows part;
+  part.header = ReadHeader(file);
+  NB_THROW_UNLESS(0 <= begin && begin <= end && end <= part.header.frame_count,
+                  file.Where("/frames") << ": expected rows [" << begin << ", " << end
+                                        << ") within " << part.header.frame_count << " rows");
+  const auto rows = static_cast<hsize_t>(end - begin);
+  part.first_row = begin;
+  part.frames.resize(static_cast<Eigen::Index>(rows), kColumnCount);
+  std::vector<std::int32_t> phases(rows);
+  h5::ReadRows(file, "/frames", static_cast<hsize_t>(begin), rows, part.frames.data());
+  h5::ReadRows(file, "/labels/phase", static_cast<hsize_t>(begin), rows, phases.data());
+  part.phases =
+      Eigen::Map<const Eigen::VectorXi>(phases.data(), static_cast<Eigen::Index>(phases.size()));
+  for (const TrialRecord& trial : part.header.trials) {
+    if (trial.start < begin || trial.start + trial.length > end) continue;
+    const std::int64_t local = trial.start - begin;
+    std::string problem =
+        CheckTrialLabels(trial, static_cast<std::int64_t>(part.header.object_names.size()),
+                         phases.data() + local, trial.length);
+    NB_THROW_UNLESS(problem.empty(), file.Where("/labels/phase") << ": " << problem);
+    problem = CheckTrialRows(trial, part.frames.data() + local * kColumnCount,
+                             phases.data() + local, trial.length, trial.start);
+    NB_THROW_UNLESS(problem.empty(), file.Where("/frames") << ": " << problem);
+  }
+  return part;
+}
+
 // -----------------------------------------------------------------------------------------
 // Merging shards
 

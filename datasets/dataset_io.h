@@ -161,6 +161,27 @@ DatasetHeader ReadDatasetHeader(const std::filesystem::path& path);
 // the trial table and /labels/phase).
 Dataset ReadDataset(const std::filesystem::path& path);
 
+// Rows [first_row, first_row + frames.rows()) of a dataset's /frames and /labels/phase, with
+// the whole header (every trial's record): what one rank of a distributed run holds.
+struct DatasetRows {
+  DatasetHeader header;
+  std::int64_t first_row = 0;
+  RowMatrixXf frames;      // [rows x 108]
+  Eigen::VectorXi phases;  // [rows]
+
+  // The rows as [108 x rows], one frame per column (row r of the file is column
+  // r - first_row).
+  Eigen::Map<const MatrixXf> FrameColumns() const {
+    return Eigen::Map<const MatrixXf>(frames.data(), frames.cols(), frames.rows());
+  }
+};
+
+// Reads the header and rows [begin, end) only (a hyperslab: the other rows are never read),
+// validated as ReadDataset validates them, for the trials that lie wholly inside.
+// @throws InputError as ReadDataset, or if 0 <= begin <= end <= frame_count fails.
+DatasetRows ReadDatasetRows(const std::filesystem::path& path, std::int64_t begin,
+                            std::int64_t end);
+
 // Joins shard files (same format, seed, names, generator commit, trials_requested; shard
 // specs covering 0..K-1 exactly once) into `output`, trials ordered by trial index.
 // generation_stats are merged by adding numbers key by key. Streams: holds one trial at a

@@ -3,19 +3,24 @@
 // Stage-1 candidates, |Pearson r| over all frames, Ward linkage, cut at tau, one
 // representative per cluster; then windows, stratifies and z-scores the selected arm and
 // hand features as the SOM stage will. Writes DIR/features.json and DIR/dendrogram.png.
+// Under mpirun each rank reads only its rows of the dataset (bench/pipeline/
+// distributed_features.h) and rank 0 writes the same files as one process.
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "bench/cli/option_checks.h"
 #include "bench/cli/subcommand.h"
 #include "bench/pipeline/reproduce_config.h"
+#include "bench/pipeline/distributed_features.h"
 #include "bench/pipeline/feature_stage.h"
 #include "core/common/check.h"
+#include "core/distributed/communicator.h"
 #include "datasets/dataset_io.h"
 
 namespace nicobench::cli {
@@ -37,28 +42,53 @@ std::string Join(const std::vector<std::string>& names) {
   return text.empty() ? "(none)" : text;
 }
 
+// The dataset as this process holds it: all of it, or one rank's rows.
+struct HeldDataset {
+  std::optional<Dataset> whole;
+  DatasetRows part;
+  pipeline::RankRows plan;
+  const DatasetHeader& header() const { return whole ? whole->header : part.header; }
+};
+
 void RunFeatures(const FeaturesOptions& options) {
   const Parallelism parallelism(options.threads);
-  const Dataset dataset = ReadDataset(options.dataset);
+  const Communicator& world = Communicator::World();
+  HeldDataset dataset;
+  pipeline::FeatureAnalysis analysis;
+  pipeline::CommunicationVolume volume;
+  if (world.distributed()) {
+    dataset.plan = pipeline::PlanRankRows(ReadDatasetHeader(options.dataset), world.rank(),
+                                          world.size());
+    dataset.part = ReadDatasetRows(options.dataset, dataset.plan.begin, dataset.plan.read_end);
+    analysis = pipeline::AnalyseFeaturesDistributed(dataset.part, dataset.plan, options.tau,
+                                                    parallelism, world, &volume);
+  } else {
+    dataset.whole = ReadDataset(options.dataset);
+    analysis = pipeline::AnalyseFeatures(dataset.whole->FrameColumns(), options.tau, parallelism);
+  }
+  const DatasetHeader& header = dataset.header();
   const std::filesystem::path out_dir(options.out);
+  // Only rank 0 prints and writes.
+  std::ostringstream discard;
+  std::ostream& log = world.is_root() ? std::cout : discard;
 
-  const pipeline::FeatureAnalysis analysis =
-      pipeline::AnalyseFeatures(dataset.FrameColumns(), options.tau, parallelism);
   const features::FeatureSelection& s = analysis.selection;
-  std::cout << "features: " << analysis.candidate_columns.size() << " candidates over "
-            << analysis.correlation.frames << " frames (" << dataset.header.trial_count()
-            << " trials); correlation " << analysis.correlation_seconds << " s on "
-            << parallelism.num_threads() << " threads\n";
+  log << "features: " << analysis.candidate_columns.size() << " candidates over "
+      << analysis.correlation.frames << " frames (" << header.trial_count()
+      << " trials); correlation " << analysis.correlation_seconds << " s on "
+      << parallelism.num_threads() << " threads";
+  if (world.distributed()) log << " x " << world.size() << " ranks";
+  log << "\n";
   for (std::size_t i = 0; i < analysis.correlation.constant.size(); ++i) {
     if (analysis.correlation.constant[i]) {
-      std::cout << "features: note: " << analysis.candidate_names[i]
+      log << "features: note: " << analysis.candidate_names[i]
                 << " is constant over all frames (r = 0 to all, never selected)\n";
     }
   }
   const pipeline::FeatureSets sets = pipeline::FeatureSetsOf(analysis);
   std::vector<std::string> context_names;
   for (int c : s.context) context_names.push_back(analysis.candidate_names[c]);
-  std::cout << "features: tau " << s.tau << " -> " << s.clusters.size() << " clusters, "
+  log << "features: tau " << s.tau << " -> " << s.clusters.size() << " clusters, "
             << s.selected.size() << " selected: " << s.arm.size() << " arm, " << s.hand.size()
             << " hand, " << s.context.size() << " context\n"
             << "  arm:     " << Join(sets.arm_names) << "\n"
@@ -68,24 +98,36 @@ void RunFeatures(const FeaturesOptions& options) {
   // Windowing summary for the SOM stage; a selection without an arm or hand set, or a
   // dataset too short for one window, still gets its features.json.
   const windowing::WindowParams params{options.window, options.stride};
-  const std::uint64_t seed = options.seed.value_or(dataset.header.seed);
+  const std::uint64_t seed = options.seed.value_or(header.seed);
   std::unique_ptr<pipeline::SomInputs> som_inputs;
   try {
-    som_inputs = std::make_unique<pipeline::SomInputs>(
-        pipeline::PrepareSomInputs(dataset, sets, params, seed, parallelism));
+    if (world.distributed()) {
+      std::optional<pipeline::SomInputs> gathered = pipeline::PrepareSomInputsDistributed(
+          dataset.part, dataset.plan, sets, params, seed, parallelism, world, &volume);
+      if (!world.is_root()) return;
+      som_inputs = std::make_unique<pipeline::SomInputs>(std::move(*gathered));
+    } else {
+      som_inputs = std::make_unique<pipeline::SomInputs>(
+          pipeline::PrepareSomInputs(*dataset.whole, sets, params, seed, parallelism));
+    }
     const Eigen::Index kept = som_inputs->windows.size();
-    std::cout << "windowing: W " << params.width << ", S " << params.stride << ": "
+    log << "windowing: W " << params.width << ", S " << params.stride << ": "
               << som_inputs->windows_before_stratification << " windows; stratified to " << kept
               << " ("
               << kept / std::max<Eigen::Index>(
                             1, static_cast<Eigen::Index>(som_inputs->windows_per_action.size()))
               << " per action present), z-scored per arm and hand set\n";
   } catch (const InputError& e) {
-    std::cout << "windowing: skipped: " << e.what() << "\n";
+    if (!world.is_root()) return;
+    log << "windowing: skipped: " << e.what() << "\n";
+  }
+  if (world.distributed()) {
+    log << "mpi: rank 0 sent and received " << volume.bytes << " bytes in "
+        << volume.seconds << " s of collectives\n";
   }
 
   const nlohmann::json doc = pipeline::FeatureAnalysisToJson(
-      analysis, options.dataset, dataset.header, som_inputs.get(), params, seed);
+      analysis, options.dataset, header, som_inputs.get(), params, seed);
   pipeline::WriteFeaturesJson(doc, out_dir / "features.json");
 
   pipeline::DrawFeatureDendrogram(doc, out_dir / "dendrogram.png");

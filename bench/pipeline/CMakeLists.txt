@@ -1,6 +1,7 @@
 # nicobench::pipeline - the stages tied together for 'reproduce' and 'bench'.
 add_library(nicobench_pipeline STATIC
   config_reader.cc
+  distributed_features.cc
   esn_grid.cc
   esn_stage.cc
   feature_stage.cc
@@ -12,7 +13,8 @@ add_library(nicobench_pipeline STATIC
   stage_configs.cc)
 add_library(nicobench::pipeline ALIAS nicobench_pipeline)
 nicobench_target_defaults(nicobench_pipeline)
-target_link_libraries(nicobench_pipeline PUBLIC nicobench::core nlohmann_json::nlohmann_json)
+target_link_libraries(nicobench_pipeline PUBLIC nicobench::core nicobench::distributed
+  nlohmann_json::nlohmann_json)
 target_link_libraries(nicobench_pipeline PUBLIC nicobench::datasets nicobench::sim nicobench::render
   nicobench::report)
 # Google Benchmark times the stages (stage_bench.cc).

@@ -116,11 +116,7 @@ std::vector<int> FeatureAnalysis::ContextColumns() const {
   return ColumnsOf(*this, selection.context);
 }
 
-FeatureAnalysis AnalyseFeatures(ConstRef<MatrixXf> frames, double tau,
-                                const Parallelism& parallelism) {
-  NB_THROW_UNLESS(frames.rows() == kColumnCount, "features: frames: expected " << kColumnCount
-                                                                               << " variables, got "
-                                                                               << frames.rows());
+FeatureAnalysis FeatureCandidates(const Parallelism& parallelism) {
   FeatureAnalysis analysis;
   analysis.threads = parallelism.num_threads();
   analysis.candidate_columns = Stage1Candidates();
@@ -129,19 +125,31 @@ FeatureAnalysis AnalyseFeatures(ConstRef<MatrixXf> frames, double tau,
     analysis.candidate_names.push_back(info.name);
     analysis.candidate_sides.push_back(CoreSide(SideOf(info.group)));
   }
+  return analysis;
+}
 
-  auto start = StageClock::now();
+void ClusterAndSelect(FeatureAnalysis* analysis, double tau) {
+  const auto start = StageClock::now();
+  analysis->linkage =
+      features::WardLinkage(features::CorrelationDistance(analysis->correlation.r));
+  analysis->linkage_seconds = SecondsSince(start);
+  analysis->leaf_order = features::LeafOrder(analysis->linkage);
+  analysis->selection = features::SelectFeatures(
+      analysis->linkage, features::AbsoluteCorrelation(analysis->correlation.r),
+      analysis->candidate_sides, tau, analysis->correlation.constant);
+}
+
+FeatureAnalysis AnalyseFeatures(ConstRef<MatrixXf> frames, double tau,
+                                const Parallelism& parallelism) {
+  NB_THROW_UNLESS(frames.rows() == kColumnCount, "features: frames: expected " << kColumnCount
+                                                                               << " variables, got "
+                                                                               << frames.rows());
+  FeatureAnalysis analysis = FeatureCandidates(parallelism);
+  const auto start = StageClock::now();
   analysis.correlation =
       features::PearsonCorrelation(frames, analysis.candidate_columns, parallelism);
   analysis.correlation_seconds = SecondsSince(start);
-
-  start = StageClock::now();
-  analysis.linkage = features::WardLinkage(features::CorrelationDistance(analysis.correlation.r));
-  analysis.linkage_seconds = SecondsSince(start);
-  analysis.leaf_order = features::LeafOrder(analysis.linkage);
-  analysis.selection = features::SelectFeatures(
-      analysis.linkage, features::AbsoluteCorrelation(analysis.correlation.r),
-      analysis.candidate_sides, tau, analysis.correlation.constant);
+  ClusterAndSelect(&analysis, tau);
   return analysis;
 }
 
@@ -155,34 +163,36 @@ FeatureSets FeatureSetsOf(const FeatureAnalysis& analysis) {
   return sets;
 }
 
-SomInputs PrepareSomInputs(const Dataset& dataset, const FeatureSets& sets,
-                           const windowing::WindowParams& params, std::uint64_t seed,
-                           const Parallelism& parallelism) {
+windowing::Windows WindowTrials(ConstRef<MatrixXf> frames, std::span<const std::int32_t> phases,
+                                std::int64_t first_row, std::span<const TrialRecord> trials,
+                                std::int32_t first_trial, const FeatureSets& sets,
+                                const windowing::WindowParams& params,
+                                const Parallelism& parallelism) {
   NB_THROW_UNLESS(!sets.arm_columns.empty(), "som inputs: arm features: expected at least 1");
   NB_THROW_UNLESS(!sets.hand_columns.empty(), "som inputs: hand features: expected at least 1");
   std::vector<int> rows = sets.arm_columns;
   rows.insert(rows.end(), sets.hand_columns.begin(), sets.hand_columns.end());
 
-  const DatasetHeader& header = dataset.header;
-  const auto n_frames = static_cast<std::size_t>(dataset.frames.rows());
+  const auto n_frames = static_cast<std::size_t>(frames.cols());
   std::vector<std::int64_t> starts, lengths;
   std::vector<std::int32_t> action(n_frames), grasp(n_frames);
-  for (const TrialRecord& trial : header.trials) {
-    starts.push_back(trial.start);
+  for (const TrialRecord& trial : trials) {
+    const std::int64_t start = trial.start - first_row;
+    starts.push_back(start);
     lengths.push_back(trial.length);
-    NB_THROW_UNLESS(
-        trial.start >= 0 && trial.start + trial.length <= static_cast<std::int64_t>(n_frames),
-        "som inputs: trial " << trial.index << ": frames outside the dataset");
-    std::fill(action.begin() + trial.start, action.begin() + trial.start + trial.length,
-              trial.action);
-    std::fill(grasp.begin() + trial.start, grasp.begin() + trial.start + trial.length, trial.grasp);
+    NB_THROW_UNLESS(start >= 0 && start + trial.length <= static_cast<std::int64_t>(n_frames),
+                    "som inputs: trial " << trial.index << ": frames outside the dataset");
+    std::fill(action.begin() + start, action.begin() + start + trial.length, trial.action);
+    std::fill(grasp.begin() + start, grasp.begin() + start + trial.length, trial.grasp);
   }
-  static_assert(std::is_same_v<Eigen::VectorXi::Scalar, std::int32_t>);
-  const std::span<const std::int32_t> phase(dataset.phases.data(),
-                                            static_cast<std::size_t>(dataset.phases.size()));
+  windowing::Windows windows = windowing::MakeWindows(frames, rows, {starts, lengths},
+                                                      {phases, action, grasp}, params, parallelism);
+  for (std::int32_t& t : windows.trial) t += first_trial;
+  return windows;
+}
 
-  windowing::Windows all = windowing::MakeWindows(dataset.FrameColumns(), rows, {starts, lengths},
-                                                  {phase, action, grasp}, params, parallelism);
+SomInputs SomInputsFromWindows(windowing::Windows all, const FeatureSets& sets,
+                               const windowing::WindowParams& params, std::uint64_t seed) {
   NB_THROW_UNLESS(all.size() > 0, "som inputs: expected at least one trial of "
                                       << params.width << " frames or more, got none");
   SomInputs inputs;
@@ -205,6 +215,17 @@ SomInputs PrepareSomInputs(const Dataset& dataset, const FeatureSets& sets,
   inputs.arm = inputs.arm_standardizer->Transform(inputs.windows.features.topRows(n_arm));
   inputs.hand = inputs.hand_standardizer->Transform(inputs.windows.features.bottomRows(n_hand));
   return inputs;
+}
+
+SomInputs PrepareSomInputs(const Dataset& dataset, const FeatureSets& sets,
+                           const windowing::WindowParams& params, std::uint64_t seed,
+                           const Parallelism& parallelism) {
+  static_assert(std::is_same_v<Eigen::VectorXi::Scalar, std::int32_t>);
+  const std::span<const std::int32_t> phase(dataset.phases.data(),
+                                            static_cast<std::size_t>(dataset.phases.size()));
+  return SomInputsFromWindows(WindowTrials(dataset.FrameColumns(), phase, 0, dataset.header.trials,
+                                           0, sets, params, parallelism),
+                              sets, params, seed);
 }
 
 nlohmann::json FeatureAnalysisToJson(const FeatureAnalysis& analysis, const std::string& dataset,

@@ -22,6 +22,7 @@
 #include <filesystem>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,12 @@ struct FeatureAnalysis {
 FeatureAnalysis AnalyseFeatures(ConstRef<MatrixXf> frames, double tau,
                                 const Parallelism& parallelism);
 
+// The halves of AnalyseFeatures around the correlation: the Stage-1 candidates (names,
+// sides, no correlation yet); then, once `correlation` is set, linkage, leaf order and the
+// selection at tau.
+FeatureAnalysis FeatureCandidates(const Parallelism& parallelism);
+void ClusterAndSelect(FeatureAnalysis* analysis, double tau);
+
 // The selected feature sets, as later stages need them.
 struct FeatureSets {
   double tau = 0.0;
@@ -90,6 +97,19 @@ struct SomInputs {
 SomInputs PrepareSomInputs(const Dataset& dataset, const FeatureSets& sets,
                            const windowing::WindowParams& params, std::uint64_t seed,
                            const Parallelism& parallelism);
+
+// The two halves of PrepareSomInputs, for ranks that hold some of the trials' frames.
+// WindowTrials windows `trials` (records of the whole file; their frames are the columns
+// trial.start - first_row of `frames`, with `phases` per column) and numbers their windows'
+// trial field from `first_trial` (the position of trials[0] in the trial table).
+// SomInputsFromWindows stratifies and z-scores the windows of all trials, in trial order.
+windowing::Windows WindowTrials(ConstRef<MatrixXf> frames, std::span<const std::int32_t> phases,
+                                std::int64_t first_row, std::span<const TrialRecord> trials,
+                                std::int32_t first_trial, const FeatureSets& sets,
+                                const windowing::WindowParams& params,
+                                const Parallelism& parallelism);
+SomInputs SomInputsFromWindows(windowing::Windows all, const FeatureSets& sets,
+                               const windowing::WindowParams& params, std::uint64_t seed);
 
 // The features.json document; `windowing` may be null (no "windowing" key).
 nlohmann::json FeatureAnalysisToJson(const FeatureAnalysis& analysis, const std::string& dataset,

@@ -23,7 +23,13 @@ CorrelationResult PearsonCorrelation(ConstRef<MatrixXf> frames, std::span<const 
   }
   const Moments total = ComputeMoments(frames, candidate_rows, parallelism, "correlation");
   NB_DEMAND(total.n == n);
+  return CorrelationFromMoments(total);
+}
 
+CorrelationResult CorrelationFromMoments(const Moments& total) {
+  const Eigen::Index d = total.mean.size();
+  const std::int64_t n = total.n;
+  NB_THROW_UNLESS(n >= 2, "correlation: frames: expected at least 2, got " << n);
   CorrelationResult result;
   result.frames = n;
   result.mean = total.mean;

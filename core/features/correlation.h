@@ -10,6 +10,7 @@
 
 #include "core/common/eigen_types.h"
 #include "core/common/parallelism.h"
+#include "core/features/moments.h"
 
 namespace nicobench::features {
 
@@ -40,6 +41,10 @@ struct CorrelationResult {
 //         candidate position and row).
 CorrelationResult PearsonCorrelation(ConstRef<MatrixXf> frames, std::span<const int> candidate_rows,
                                      const Parallelism& parallelism);
+
+// The correlation from the moments of the candidates over all frames (the second half of
+// PearsonCorrelation). @throws InputError when there are fewer than 2 frames.
+CorrelationResult CorrelationFromMoments(const Moments& total);
 
 // |r| element-wise: the similarity matrix R in [0, 1]^{D x D} of the paper.
 MatrixXd AbsoluteCorrelation(ConstRef<MatrixXd> r);

@@ -41,9 +41,8 @@ namespace {
 // Frames per block: a [D x kBlock] double block of 57 candidates is 233 KiB and stays in
 // L2 between its conversion, centring and the rank-k update.
 constexpr Eigen::Index kBlockFrames = 512;
-// Frames per chunk, the unit of parallel work. Fixed (not derived from the thread count)
-// so that the merge order, and therefore every rounding, is the same on 1 or 2 threads.
-constexpr Eigen::Index kChunkFrames = 64 * kBlockFrames;
+constexpr Eigen::Index kChunkFrames = kMomentChunkFrames;
+static_assert(kChunkFrames % kBlockFrames == 0);
 
 bool IsContiguous(std::span<const int> rows) {
   for (std::size_t d = 1; d < rows.size(); ++d) {
@@ -99,8 +98,8 @@ void AccumulateChunk(ConstRef<MatrixXf> frames, std::span<const int> rows, bool 
 
 }  // namespace
 
-Moments ComputeMoments(ConstRef<MatrixXf> frames, std::span<const int> rows,
-                       const Parallelism& parallelism, const std::string& what) {
+std::vector<Moments> ComputeChunkMoments(ConstRef<MatrixXf> frames, std::span<const int> rows,
+                                         const Parallelism& parallelism, const std::string& what) {
   const Eigen::Index d = static_cast<Eigen::Index>(rows.size());
   const Eigen::Index n = frames.cols();
   const bool contiguous = IsContiguous(rows);
@@ -117,13 +116,24 @@ Moments ComputeMoments(ConstRef<MatrixXf> frames, std::span<const int> rows,
                       partial[static_cast<std::size_t>(c)]);
     }
   }
-  // Merge in chunk order: the same sequence of roundings whatever the thread count.
-  Moments total(d);
   for (const Moments& part : partial) {
     if (!part.finite) ThrowNonFinite(frames, rows, what);
-    total.Merge(part);
   }
-  NB_DEMAND(total.n == n);
+  return partial;
+}
+
+Moments MergeChunkMoments(std::span<const Moments> chunks, Eigen::Index d) {
+  // Merge in chunk order: the same sequence of roundings whatever the thread count.
+  Moments total(d);
+  for (const Moments& part : chunks) total.Merge(part);
+  return total;
+}
+
+Moments ComputeMoments(ConstRef<MatrixXf> frames, std::span<const int> rows,
+                       const Parallelism& parallelism, const std::string& what) {
+  const std::vector<Moments> chunks = ComputeChunkMoments(frames, rows, parallelism, what);
+  Moments total = MergeChunkMoments(chunks, static_cast<Eigen::Index>(rows.size()));
+  NB_DEMAND(total.n == frames.cols());
   return total;
 }
 

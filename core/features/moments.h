@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "core/common/eigen_types.h"
 #include "core/common/parallelism.h"
@@ -34,10 +35,24 @@ struct Moments {
   void Merge(const Moments& other);
 };
 
+// Frames per chunk: the unit of parallel work whose partials are merged in chunk order.
+// Fixed (not derived from the thread count) so that every rounding is the same on 1 or 2
+// threads, and on any number of ranks that each hold whole chunks.
+inline constexpr Eigen::Index kMomentChunkFrames = 64 * 512;
+
 // Moments of the rows `rows` of `columns` [variables x n] over all its columns.
 // @param what  names the data in error messages ("correlation", "som samples").
 // @throws InputError naming the first non-finite value (its row position and column).
 Moments ComputeMoments(ConstRef<MatrixXf> columns, std::span<const int> rows,
                        const Parallelism& parallelism, const std::string& what);
+
+// The two halves of ComputeMoments: the unmerged moments of each chunk of
+// kMomentChunkFrames columns (the last one may be shorter), in chunk order; and their merge
+// in that order. ComputeMoments(x) == MergeChunkMoments(ComputeChunkMoments(x)), bit for bit,
+// and so is the merge of the chunk lists of consecutive column ranges that start on chunk
+// boundaries, concatenated in order. @throws InputError as ComputeMoments.
+std::vector<Moments> ComputeChunkMoments(ConstRef<MatrixXf> columns, std::span<const int> rows,
+                                         const Parallelism& parallelism, const std::string& what);
+Moments MergeChunkMoments(std::span<const Moments> chunks, Eigen::Index d);
 
 }  // namespace nicobench::features

@@ -86,3 +86,9 @@ nicobench_add_test(bench_cli_field_options_test
 nicobench_add_mpi_test(mpi.generate SCRIPT TIMEOUT 300
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/mpi_generate_e2e.sh
           $<TARGET_FILE:nicobench> ${PROJECT_BINARY_DIR}/mpi-generate)
+# On the small preset's dataset, after e2e.reproduce_small wrote it.
+nicobench_add_mpi_test(mpi.features SCRIPT TIMEOUT 300
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/mpi_features_e2e.sh
+          $<TARGET_FILE:nicobench> ${PROJECT_BINARY_DIR}/e2e-small/dataset.h5
+          ${PROJECT_BINARY_DIR}/mpi-features)
+set_tests_properties(mpi.features PROPERTIES FIXTURES_REQUIRED small_run)

@@ -1,0 +1,207 @@
+#include "bench/pipeline/distributed_features.h"
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "bench/pipeline/stopwatch.h"
+#include "core/common/check.h"
+#include "core/features/moments.h"
+
+namespace nicobench::pipeline {
+namespace {
+
+// Plain bytes of trivially copyable values, appended and read back in the same order.
+class ByteWriter {
+ public:
+  template <typename T>
+  void Put(const T* values, std::size_t n) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    const auto* bytes = reinterpret_cast<const char*>(values);
+    data_.append(bytes, n * sizeof(T));
+  }
+  template <typename T>
+  void Put(const T& value) {
+    Put(&value, 1);
+  }
+  std::string& data() { return data_; }
+
+ private:
+  std::string data_;
+};
+
+class ByteReader {
+ public:
+  explicit ByteReader(const std::string& data) : data_(data) {}
+  template <typename T>
+  void Get(T* values, std::size_t n) {
+    NB_DEMAND(offset_ + n * sizeof(T) <= data_.size());
+    std::memcpy(values, data_.data() + offset_, n * sizeof(T));
+    offset_ += n * sizeof(T);
+  }
+  template <typename T>
+  T Get() {
+    T value;
+    Get(&value, 1);
+    return value;
+  }
+  bool done() const { return offset_ == data_.size(); }
+
+ private:
+  const std::string& data_;
+  std::size_t offset_ = 0;
+};
+
+void PutMoments(ByteWriter& out, const features::Moments& m) {
+  out.Put(m.n);
+  out.Put(static_cast<std::uint8_t>(m.finite));
+  out.Put(m.mean.data(), static_cast<std::size_t>(m.mean.size()));
+  out.Put(m.m.data(), static_cast<std::size_t>(m.m.size()));
+  out.Put(m.min.data(), static_cast<std::size_t>(m.min.size()));
+  out.Put(m.max.data(), static_cast<std::size_t>(m.max.size()));
+}
+
+features::Moments GetMoments(ByteReader& in, Eigen::Index d) {
+  features::Moments m(d);
+  m.n = in.Get<std::int64_t>();
+  m.finite = in.Get<std::uint8_t>() != 0;
+  in.Get(m.mean.data(), static_cast<std::size_t>(d));
+  in.Get(m.m.data(), static_cast<std::size_t>(d * d));
+  in.Get(m.min.data(), static_cast<std::size_t>(d));
+  in.Get(m.max.data(), static_cast<std::size_t>(d));
+  return m;
+}
+
+void PutWindows(ByteWriter& out, const windowing::Windows& w) {
+  out.Put(static_cast<std::int64_t>(w.features.rows()));
+  out.Put(static_cast<std::int64_t>(w.size()));
+  out.Put(w.features.data(), static_cast<std::size_t>(w.features.size()));
+  for (const auto* labels : {&w.trial, &w.start, &w.phase, &w.action, &w.grasp}) {
+    out.Put(labels->data(), labels->size());
+  }
+}
+
+// Appends the windows in `in` to `all` (features and labels).
+void AppendWindows(ByteReader& in, windowing::Windows* all) {
+  const auto rows = in.Get<std::int64_t>();
+  const auto n = in.Get<std::int64_t>();
+  NB_DEMAND(all->features.rows() == rows || all->size() == 0);
+  const Eigen::Index before = all->size();
+  all->features.conservativeResize(rows, before + n);
+  in.Get(all->features.data() + before * rows, static_cast<std::size_t>(rows * n));
+  for (auto* labels : {&all->trial, &all->start, &all->phase, &all->action, &all->grasp}) {
+    labels->resize(static_cast<std::size_t>(before + n));
+    in.Get(labels->data() + before, static_cast<std::size_t>(n));
+  }
+}
+
+void Count(CommunicationVolume* volume, std::size_t bytes, StageClock::time_point start) {
+  if (volume == nullptr) return;
+  volume->bytes += static_cast<std::int64_t>(bytes);
+  volume->seconds += SecondsSince(start);
+}
+
+}  // namespace
+
+RankRows PlanRankRows(const DatasetHeader& header, int rank, int size) {
+  const std::int64_t n = header.frame_count;
+  const std::int64_t chunks = (n + features::kMomentChunkFrames - 1) / features::kMomentChunkFrames;
+  const auto [c0, c1] = ContiguousRange(chunks, rank, size);
+  RankRows plan;
+  plan.begin = std::min(n, c0 * features::kMomentChunkFrames);
+  plan.moments_end = std::min(n, c1 * features::kMomentChunkFrames);
+  plan.read_end = plan.moments_end;
+  const auto& trials = header.trials;
+  const auto starts_before = [&](std::int64_t row) {
+    return std::lower_bound(trials.begin(), trials.end(), row,
+                            [](const TrialRecord& t, std::int64_t r) { return t.start < r; }) -
+           trials.begin();
+  };
+  plan.first_trial = starts_before(plan.begin);
+  plan.end_trial = starts_before(plan.moments_end);
+  if (plan.end_trial > plan.first_trial) {
+    const TrialRecord& last = trials[static_cast<std::size_t>(plan.end_trial - 1)];
+    plan.read_end = std::max(plan.read_end, last.start + last.length);
+  }
+  return plan;
+}
+
+FeatureAnalysis AnalyseFeaturesDistributed(const DatasetRows& part, const RankRows& plan,
+                                           double tau, const Parallelism& parallelism,
+                                           const Communicator& world,
+                                           CommunicationVolume* volume) {
+  NB_DEMAND(part.first_row == plan.begin && part.frames.rows() == plan.read_end - plan.begin);
+  FeatureAnalysis analysis = FeatureCandidates(parallelism);
+  const auto d = static_cast<Eigen::Index>(analysis.candidate_columns.size());
+  const auto start = StageClock::now();
+  const std::vector<features::Moments> chunks = features::ComputeChunkMoments(
+      part.FrameColumns().leftCols(plan.moments_end - plan.begin), analysis.candidate_columns,
+      parallelism, "correlation");
+  ByteWriter local;
+  local.Put(static_cast<std::int64_t>(chunks.size()));
+  for (const features::Moments& m : chunks) PutMoments(local, m);
+
+  // Rank 0 merges every chunk in chunk order (ranks hold consecutive chunks) and sends the
+  // total back, so that every rank selects from the same bits.
+  const auto comm_start = StageClock::now();
+  const std::vector<std::string> parts = world.GatherToRoot(local.data());
+  std::string total_bytes;
+  if (world.is_root()) {
+    std::vector<features::Moments> all;
+    for (const std::string& bytes : parts) {
+      ByteReader in(bytes);
+      const auto count = in.Get<std::int64_t>();
+      for (std::int64_t c = 0; c < count; ++c) all.push_back(GetMoments(in, d));
+      NB_DEMAND(in.done());
+    }
+    const features::Moments total = features::MergeChunkMoments(all, d);
+    NB_DEMAND(total.n == part.header.frame_count);
+    ByteWriter out;
+    PutMoments(out, total);
+    total_bytes = std::move(out.data());
+  }
+  world.Broadcast(&total_bytes);
+  Count(volume, local.data().size() + total_bytes.size(), comm_start);
+  ByteReader in(total_bytes);
+  analysis.correlation = features::CorrelationFromMoments(GetMoments(in, d));
+  analysis.correlation_seconds = SecondsSince(start);
+  ClusterAndSelect(&analysis, tau);
+  return analysis;
+}
+
+std::optional<SomInputs> PrepareSomInputsDistributed(const DatasetRows& part, const RankRows& plan,
+                                                     const FeatureSets& sets,
+                                                     const windowing::WindowParams& params,
+                                                     std::uint64_t seed,
+                                                     const Parallelism& parallelism,
+                                                     const Communicator& world,
+                                                     CommunicationVolume* volume) {
+  static_assert(std::is_same_v<Eigen::VectorXi::Scalar, std::int32_t>);
+  const std::span<const std::int32_t> phases(part.phases.data(),
+                                             static_cast<std::size_t>(part.phases.size()));
+  const std::span<const TrialRecord> trials(
+      part.header.trials.data() + plan.first_trial,
+      static_cast<std::size_t>(plan.end_trial - plan.first_trial));
+  const windowing::Windows mine =
+      WindowTrials(part.FrameColumns(), phases, part.first_row, trials,
+                   static_cast<std::int32_t>(plan.first_trial), sets, params, parallelism);
+  ByteWriter local;
+  PutWindows(local, mine);
+  const auto comm_start = StageClock::now();
+  const std::vector<std::string> parts = world.GatherToRoot(local.data());
+  Count(volume, local.data().size(), comm_start);
+  if (!world.is_root()) return std::nullopt;
+  windowing::Windows all;
+  all.width = params.width;
+  all.stride = params.stride;
+  for (const std::string& bytes : parts) {
+    ByteReader in(bytes);
+    AppendWindows(in, &all);
+    NB_DEMAND(in.done());
+  }
+  return SomInputsFromWindows(std::move(all), sets, params, seed);
+}
+
+}  // namespace nicobench::pipeline

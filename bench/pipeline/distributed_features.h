@@ -1,0 +1,55 @@
+// The feature stage over MPI ranks (core/distributed/communicator.h). Every rank holds the
+// whole trial table; each reads only its rows of /frames:
+//   - the correlation's moments: rank r computes the chunk partials (kMomentChunkFrames
+//     frames each) of its contiguous share of chunks; rank 0 merges all of them in chunk
+//     order, exactly the merge one process does, so R, the linkage and the selection are
+//     the same bits as one process for any rank count;
+//   - the windows: rank r windows the trials that start in its rows (reading on to the end
+//     of its last trial); the windows (about 1/100 of the frames' bytes) go to rank 0 in
+//     trial order, where stratification and z-scores run as in one process: same bits.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+
+#include "bench/pipeline/feature_stage.h"
+#include "core/distributed/communicator.h"
+#include "datasets/dataset_io.h"
+
+namespace nicobench::pipeline {
+
+// What rank `rank` of `size` holds of a dataset of `header`.
+struct RankRows {
+  std::int64_t begin = 0;       // first row of its chunks (a multiple of kMomentChunkFrames)
+  std::int64_t moments_end = 0;  // end of its chunks' rows
+  std::int64_t read_end = 0;     // end of the rows it reads (its last trial's end, or more)
+  std::int64_t first_trial = 0;  // its trials: [first_trial, end_trial) of the table,
+  std::int64_t end_trial = 0;    // those that start in [begin, moments_end)
+};
+RankRows PlanRankRows(const DatasetHeader& header, int rank, int size);
+
+// Bytes a rank sent or received in the stage's collectives (for the measurements).
+struct CommunicationVolume {
+  std::int64_t bytes = 0;
+  double seconds = 0.0;
+};
+
+// AnalyseFeatures (same result, every rank) on a dataset read by rows.
+// @param part  rows [plan.begin, plan.read_end) of the dataset (ReadDatasetRows).
+FeatureAnalysis AnalyseFeaturesDistributed(const DatasetRows& part, const RankRows& plan,
+                                           double tau, const Parallelism& parallelism,
+                                           const Communicator& world,
+                                           CommunicationVolume* volume = nullptr);
+
+// PrepareSomInputs on rank 0 (nullopt on the others) from every rank's windows.
+// @throws InputError (on rank 0) as SomInputsFromWindows.
+std::optional<SomInputs> PrepareSomInputsDistributed(const DatasetRows& part, const RankRows& plan,
+                                                     const FeatureSets& sets,
+                                                     const windowing::WindowParams& params,
+                                                     std::uint64_t seed,
+                                                     const Parallelism& parallelism,
+                                                     const Communicator& world,
+                                                     CommunicationVolume* volume = nullptr);
+
+}  // namespace nicobench::pipeline
