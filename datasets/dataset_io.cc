@@ -197,14 +197,8 @@ std::vector<std::string> Stage1ReasonList() {
 
 DatasetHeader ReadHeader(const h5::File& file) {
   DatasetHeader header;
-  NB_THROW_UNLESS(h5::HasAttribute(file, "/", "format_version"),
-                  file.name() << ": not a nicobench dataset (no root attribute format_version)");
-  const std::int64_t version = h5::ReadIntAttribute(file, "/", "format_version");
-  NB_THROW_UNLESS(version == kDatasetFormatVersion,
-                  file.name() << ": format_version: expected " << kDatasetFormatVersion << ", got "
-                              << version << " (this nicobench reads version "
-                              << kDatasetFormatVersion << " only; see datasets/FORMAT.md)");
-  header.format_version = static_cast<int>(version);
+  h5::RequireFormat(file, kFormatName, kDatasetFormatVersion, "nicobench dataset");
+  header.format_version = kDatasetFormatVersion;
   header.frame_rate = h5::ReadDoubleAttribute(file, "/", "frame_rate");
   NB_THROW_UNLESS(header.frame_rate > 0, file.Where("/")
                                              << ": attribute 'frame_rate': expected > 0, got "

@@ -64,13 +64,7 @@ void WriteEsnModel(const std::filesystem::path& path, const EsnModel& m) {
 
 EsnModel ReadEsnModel(const std::filesystem::path& path) {
   const h5::File f = h5::File::OpenReadOnly(path);
-  NB_THROW_UNLESS(h5::HasAttribute(f, "/", "format") &&
-                      h5::ReadStringAttribute(f, "/", "format") == "nicobench-esn-model",
-                  path.string() << ": not a nicobench ESN model file (format attribute)");
-  const std::int64_t version = h5::ReadIntAttribute(f, "/", "format_version");
-  NB_THROW_UNLESS(version == kEsnModelFormatVersion, path.string() << ": format_version: expected "
-                                                                   << kEsnModelFormatVersion
-                                                                   << ", got " << version);
+  h5::RequireFormat(f, "nicobench-esn-model", kEsnModelFormatVersion, "nicobench ESN model file");
   EsnModel m;
   m.run = h5::ReadStringAttribute(f, "/", "run");
   m.context =

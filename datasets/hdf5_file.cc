@@ -137,11 +137,32 @@ std::string DescribeShape(const std::vector<hsize_t>& dims) {
   return out.str();
 }
 
-TypeId Utf8StringType() {
+// Fixed-length UTF-8 strings, null-padded, as wide as the longest value (at least 1 byte).
+// They are stored inline, so reading them never follows a global-heap reference: libhdf5
+// 1.10's global-heap reader crashes on damaged references (found by fuzzing) instead of
+// returning an error, so variable-length strings are neither written nor read.
+TypeId Utf8StringType(size_t width) {
   TypeId type(H5Tcopy(H5T_C_S1));
-  H5Tset_size(type.get(), H5T_VARIABLE);
+  H5Tset_size(type.get(), width > 0 ? width : 1);
+  H5Tset_strpad(type.get(), H5T_STR_NULLPAD);
   H5Tset_cset(type.get(), H5T_CSET_UTF8);
   return type;
+}
+
+// The values packed into one buffer of `type`'s width each, null-padded.
+std::vector<char> PackStrings(const std::vector<std::string>& values, hid_t type) {
+  const size_t width = H5Tget_size(type);
+  std::vector<char> buffer(width * std::max<size_t>(values.size(), 1), '\0');
+  for (size_t i = 0; i < values.size(); ++i) {
+    std::copy(values[i].begin(), values[i].end(), buffer.begin() + i * width);
+  }
+  return buffer;
+}
+
+size_t LongestLength(const std::vector<std::string>& values) {
+  size_t longest = 0;
+  for (const auto& value : values) longest = std::max(longest, value.size());
+  return longest;
 }
 
 // Link-creation property list that creates missing parent groups.
@@ -166,28 +187,26 @@ PropertyListId StrongCloseAccess() {
   return fapl;
 }
 
-// Reads strings stored either as variable-length or as fixed-length strings.
-std::vector<std::string> ReadStringData(hid_t type, hid_t space, size_t count,
-                                        const std::function<herr_t(hid_t, void*)>& read) {
-  std::vector<std::string> values;
+// Reads fixed-length strings; variable-length ones are refused (see Utf8StringType), with
+// `where` naming the object. Returns false when the read itself fails.
+bool ReadStringData(hid_t type, size_t count, const std::string& where,
+                    const std::function<herr_t(hid_t, void*)>& read,
+                    std::vector<std::string>& values) {
+  NB_THROW_UNLESS(H5Tis_variable_str(type) <= 0,
+                  where << ": expected fixed-length strings, got variable-length strings "
+                           "(not read: see datasets/FORMAT.md, Strings)");
+  values.clear();
+  if (count == 0) return true;
+  const TypeId memory(H5Tcopy(type));
+  const size_t width = H5Tget_size(type);
+  std::vector<char> buffer(width * count, '\0');
+  if (read(memory.get(), buffer.data()) < 0) return false;
   values.reserve(count);
-  if (count == 0) return values;
-  TypeId memory(H5Tcopy(type));
-  if (H5Tis_variable_str(type) > 0) {
-    std::vector<char*> pointers(count, nullptr);
-    if (read(memory.get(), pointers.data()) < 0) return {};
-    for (char* p : pointers) values.emplace_back(p != nullptr ? p : "");
-    H5Dvlen_reclaim(memory.get(), space, H5P_DEFAULT, pointers.data());
-  } else {
-    const size_t width = H5Tget_size(type);
-    std::vector<char> buffer(width * count, '\0');
-    if (read(memory.get(), buffer.data()) < 0) return {};
-    for (size_t i = 0; i < count; ++i) {
-      const char* begin = buffer.data() + i * width;
-      values.emplace_back(begin, strnlen(begin, width));
-    }
+  for (size_t i = 0; i < count; ++i) {
+    const char* begin = buffer.data() + i * width;
+    values.emplace_back(begin, strnlen(begin, width));
   }
-  return values;
+  return true;
 }
 
 }  // namespace
@@ -425,7 +444,7 @@ void AppendableArray::Append(const void* data, hsize_t count) {
 // Strings
 
 void WriteStrings(File& file, std::string_view path, const std::vector<std::string>& values) {
-  const TypeId type = Utf8StringType();
+  const TypeId type = Utf8StringType(LongestLength(values));
   const hsize_t dims[1] = {values.size()};
   const DataspaceId space(H5Screate_simple(1, dims, nullptr));
   const PropertyListId lcpl = IntermediateGroups();
@@ -434,11 +453,9 @@ void WriteStrings(File& file, std::string_view path, const std::vector<std::stri
                                      lcpl.get(), dcpl.get(), H5P_DEFAULT));
   NB_THROW_UNLESS(dataset.valid(), WithDetail(file.Where(path) + ": cannot create dataset"));
   if (values.empty()) return;
-  std::vector<const char*> pointers;
-  pointers.reserve(values.size());
-  for (const auto& value : values) pointers.push_back(value.c_str());
+  const std::vector<char> buffer = PackStrings(values, type.get());
   NB_THROW_UNLESS(
-      H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, pointers.data()) >= 0,
+      H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()) >= 0,
       WithDetail(file.Where(path) + ": write failed"));
 }
 
@@ -450,12 +467,13 @@ std::vector<std::string> ReadStrings(const File& file, std::string_view path) {
   NB_THROW_UNLESS(dims.size() == 1 && H5Tget_class(type.get()) == H5T_STRING,
                   file.Where(path) << ": expected 1-D string list, got " << DescribeShape(dims)
                                    << " " << DescribeType(type.get()));
-  bool ok = true;
-  auto values = ReadStringData(type.get(), space.get(), dims[0], [&](hid_t memory, void* out) {
-    const herr_t status = H5Dread(dataset.get(), memory, H5S_ALL, H5S_ALL, H5P_DEFAULT, out);
-    ok = status >= 0;
-    return status;
-  });
+  std::vector<std::string> values;
+  const bool ok = ReadStringData(
+      type.get(), dims[0], file.Where(path),
+      [&](hid_t memory, void* out) {
+        return H5Dread(dataset.get(), memory, H5S_ALL, H5S_ALL, H5P_DEFAULT, out);
+      },
+      values);
   NB_THROW_UNLESS(ok, WithDetail(file.Where(path) + ": read failed"));
   return values;
 }
@@ -541,12 +559,10 @@ std::vector<std::string> ReadStringsAttribute(const File& file, std::string_view
                       << ": expected " << (scalar ? "a string" : "a 1-D string list") << ", got "
                       << DescribeShape(a.dims) << " " << DescribeType(a.type.get()));
   const size_t count = static_cast<size_t>(H5Sget_simple_extent_npoints(a.space.get()));
-  bool ok = true;
-  auto values = ReadStringData(a.type.get(), a.space.get(), count, [&](hid_t memory, void* out) {
-    const herr_t status = H5Aread(a.attribute.get(), memory, out);
-    ok = status >= 0;
-    return status;
-  });
+  std::vector<std::string> values;
+  const bool ok = ReadStringData(
+      a.type.get(), count, AttributeWhere(file, object_path, name),
+      [&](hid_t memory, void* out) { return H5Aread(a.attribute.get(), memory, out); }, values);
   NB_THROW_UNLESS(ok, WithDetail(AttributeWhere(file, object_path, name) + ": cannot read"));
   return values;
 }
@@ -580,23 +596,19 @@ void WriteDoubleAttribute(File& file, std::string_view object_path, std::string_
 void WriteStringAttribute(File& file, std::string_view object_path, std::string_view name,
                           std::string_view value) {
   const DataspaceId space(H5Screate(H5S_SCALAR));
-  const TypeId type = Utf8StringType();
-  const std::string copy(value);
-  const char* pointer = copy.c_str();
-  WriteAttribute(file, object_path, name, type.get(), space.get(), &pointer);
+  const std::vector<std::string> values = {std::string(value)};
+  const TypeId type = Utf8StringType(value.size());
+  const std::vector<char> buffer = PackStrings(values, type.get());
+  WriteAttribute(file, object_path, name, type.get(), space.get(), buffer.data());
 }
 
 void WriteStringListAttribute(File& file, std::string_view object_path, std::string_view name,
                               const std::vector<std::string>& values) {
   const hsize_t dims[1] = {values.size()};
   const DataspaceId space(H5Screate_simple(1, dims, nullptr));
-  const TypeId type = Utf8StringType();
-  std::vector<const char*> pointers;
-  pointers.reserve(values.size());
-  for (const auto& value : values) pointers.push_back(value.c_str());
-  const char* empty = nullptr;
-  WriteAttribute(file, object_path, name, type.get(), space.get(),
-                 pointers.empty() ? static_cast<const void*>(&empty) : pointers.data());
+  const TypeId type = Utf8StringType(LongestLength(values));
+  const std::vector<char> buffer = PackStrings(values, type.get());
+  WriteAttribute(file, object_path, name, type.get(), space.get(), buffer.data());
 }
 
 std::int64_t ReadIntAttribute(const File& file, std::string_view object_path,
@@ -623,6 +635,20 @@ std::string ReadStringAttribute(const File& file, std::string_view object_path,
 std::vector<std::string> ReadStringListAttribute(const File& file, std::string_view object_path,
                                                  std::string_view name) {
   return ReadStringsAttribute(file, object_path, name, false);
+}
+
+void RequireFormat(const File& file, std::string_view format, std::int64_t version,
+                   std::string_view description) {
+  NB_THROW_UNLESS(HasAttribute(file, "/", "format_version"),
+                  file.name() << ": not a " << description << " (no root attribute format_version)");
+  const std::int64_t found = ReadIntAttribute(file, "/", "format_version");
+  NB_THROW_UNLESS(found == version, file.name() << ": format_version: expected " << version
+                                                << ", got " << found << " (this nicobench reads "
+                                                << "version " << version << " only)");
+  NB_THROW_UNLESS(HasAttribute(file, "/", "format") &&
+                      ReadStringAttribute(file, "/", "format") == format,
+                  file.name() << ": not a " << description << " (root attribute format: expected \""
+                              << format << "\")");
 }
 
 }  // namespace nicobench::h5

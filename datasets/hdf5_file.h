@@ -12,7 +12,8 @@
 //   RowMatrixXf w = h5::Read2D<float>(in, "/arm/weights");
 //
 // Arrays are row-major (C order, as h5py/numpy see them): a 2-D dataset [rows, cols]
-// stores row 0 first. Strings are variable-length UTF-8 (h5py returns `str`).
+// stores row 0 first. Strings are fixed-length UTF-8, null-padded (h5py returns `bytes`;
+// `.decode()` gives `str`); variable-length strings are refused when read (Utf8StringType).
 // The Debian HDF5 build is not thread-safe: use these from one thread at a time.
 #pragma once
 
@@ -268,5 +269,12 @@ std::string ReadStringAttribute(const File& file, std::string_view object_path,
                                 std::string_view name);
 std::vector<std::string> ReadStringListAttribute(const File& file, std::string_view object_path,
                                                  std::string_view name);
+
+// Checks the root attributes of a nicobench file: `format_version` == version first (an
+// older version may hold strings this code does not read), then `format` == format.
+// @throws InputError "FILE: format_version: expected V, got N (...)" or
+// "FILE: not a <description> (root attribute format: expected \"<format>\")".
+void RequireFormat(const File& file, std::string_view format, std::int64_t version,
+                   std::string_view description);
 
 }  // namespace nicobench::h5

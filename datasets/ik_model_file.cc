@@ -100,15 +100,15 @@ void WriteIkModel(const std::filesystem::path& path, const sim::TrainedIkNetwork
   out.Commit();
 }
 
+std::int64_t ReadIkModelFormatVersion(const std::filesystem::path& path) {
+  const h5::File f = h5::File::OpenReadOnly(path);
+  if (!h5::HasAttribute(f, "/", "format_version")) return -1;
+  return h5::ReadIntAttribute(f, "/", "format_version");
+}
+
 sim::TrainedIkNetwork ReadIkModel(const std::filesystem::path& path) {
   const h5::File f = h5::File::OpenReadOnly(path);
-  NB_THROW_UNLESS(h5::HasAttribute(f, "/", "format") &&
-                      h5::ReadStringAttribute(f, "/", "format") == kFormat,
-                  path.string() << ": not a nicobench IK network file (format attribute)");
-  const std::int64_t version = h5::ReadIntAttribute(f, "/", "format_version");
-  NB_THROW_UNLESS(version == kIkModelFormatVersion, path.string() << ": format_version: expected "
-                                                                  << kIkModelFormatVersion
-                                                                  << ", got " << version);
+  h5::RequireFormat(f, kFormat, kIkModelFormatVersion, "nicobench IK network file");
   sim::TrainedIkNetwork m;
   const std::int64_t layers = h5::ReadIntAttribute(f, "/", "layers");
   NB_THROW_UNLESS(layers >= 1 && layers <= 64,

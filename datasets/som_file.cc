@@ -184,14 +184,7 @@ void WriteSomFile(const std::filesystem::path& path, const std::vector<StoredSom
 
 std::vector<StoredSom> ReadSomFile(const std::filesystem::path& path) {
   const h5::File file = h5::File::OpenReadOnly(path);
-  const std::string format = h5::ReadStringAttribute(file, "/", "format");
-  NB_THROW_UNLESS(format == "nicobench-som", file.Where("/")
-                                                 << ": format: expected \"nicobench-som\", got \""
-                                                 << format << "\"");
-  const std::int64_t version = h5::ReadIntAttribute(file, "/", "format_version");
-  NB_THROW_UNLESS(version == kSomFormatVersion, file.Where("/")
-                                                    << ": format_version: expected "
-                                                    << kSomFormatVersion << ", got " << version);
+  h5::RequireFormat(file, "nicobench-som", kSomFormatVersion, "nicobench SOM file");
   std::vector<StoredSom> maps;
   for (const std::string& name : h5::ReadStringListAttribute(file, "/", "maps")) {
     maps.push_back(ReadOne(file, name));

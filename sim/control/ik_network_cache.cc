@@ -12,13 +12,18 @@ LoadedIkNetwork LoadOrTrainIkNetwork(const RobotModel& model, const IkTrainingOp
   LoadedIkNetwork loaded;
   if (std::filesystem::exists(cache_path)) {
     TrainedIkNetwork cached;
+    bool current_version = false;
     try {
-      cached = datasets::ReadIkModel(cache_path);
+      // A cache written by an older nicobench (another file format version) is stale, like
+      // one trained on other kinematics or options.
+      current_version =
+          datasets::ReadIkModelFormatVersion(cache_path) == datasets::kIkModelFormatVersion;
+      if (current_version) cached = datasets::ReadIkModel(cache_path);
     } catch (const InputError& e) {
       throw InputError(std::string(e.what()) +
                        " (the IK network cache is unreadable; delete it to retrain)");
     }
-    if (cached.kinematics_hash == IkKinematicsHash(model) &&
+    if (current_version && cached.kinematics_hash == IkKinematicsHash(model) &&
         DescribeIkTrainingOptions(cached.options) == DescribeIkTrainingOptions(options)) {
       loaded.model = std::move(cached);
       return loaded;

@@ -91,7 +91,7 @@ TEST_F(DatasetIoTest, WriteReadRoundTripIsBitExact) {
   WriteFile(path, kTrials);
   const Dataset data = ReadDataset(path);
   const DatasetHeader& h = data.header;
-  EXPECT_EQ(h.format_version, 1);
+  EXPECT_EQ(h.format_version, 2);
   EXPECT_EQ(h.frame_rate, 60.0);
   EXPECT_EQ(h.seed, 1234u);
   EXPECT_EQ(h.trials_requested, kTrials);
@@ -294,15 +294,15 @@ TEST_F(DatasetIoTest, FilesWithoutChecksumsStillRead) {
 }
 
 TEST_F(DatasetIoTest, WrongFormatVersionIsRejected) {
-  const auto path = Path("v2.h5");
+  const auto path = Path("v1.h5");
   WriteFile(path, 3);
   {
     h5::File file = h5::File::OpenReadWrite(path);
-    h5::WriteIntAttribute(file, "/", "format_version", 2);
+    h5::WriteIntAttribute(file, "/", "format_version", 1);
     file.Close();
   }
   const std::string error = testing::InputErrorOf([&] { ReadDataset(path); });
-  ExpectContains(error, path.string() + ": format_version: expected 1, got 2");
+  ExpectContains(error, path.string() + ": format_version: expected 2, got 1");
 }
 
 TEST_F(DatasetIoTest, StructuralDamageIsRejected) {
@@ -414,7 +414,7 @@ TEST_F(DatasetIoTest, MergeOfThreeShardsEqualsTheUnshardedFile) {
                  "seed: expected 1234, got 99");
 }
 
-TEST_F(DatasetIoTest, H5pyReadsTheFileWithNumpyTypesAndStr) {
+TEST_F(DatasetIoTest, H5pyReadsTheFileWithNumpyTypesAndUtf8Bytes) {
   // Debian's interpreter, where python3-h5py installs (a pyenv python3 on PATH lacks it).
   const std::string python =
       std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
@@ -445,15 +445,16 @@ check(len(cols) == 108 and cols[5] == 'phase' and isinstance(cols[0], str), 'col
 check(list(f['column_groups'].asstr()[:6]) == ['metadata'] * 6, 'groups')
 check(f['column_units'].asstr()[6] == 'deg', 'units')
 a = f.attrs
-check(int(a['format_version']) == 1, 'format_version')
+check(int(a['format_version']) == 2, 'format_version')
 check(float(a['frame_rate']) == 60.0, 'frame_rate')
 check(a['seed'].dtype == np.uint64 and int(a['seed']) == 1234, 'seed')
-check(isinstance(a['generator_commit'], str), 'commit is str: %r' % type(a['generator_commit']))
-check(isinstance(a['created_utc'], str), 'created_utc')
-names = list(a['phase_names'])
-check(len(names) == 27 and all(isinstance(x, str) for x in names), 'phase_names %r' % names[:2])
-check(list(a['action_names'])[6] == 'wave', 'action_names')
-check(len(a['object_names']) == 3 and isinstance(a['object_names'][0], str), 'object_names')
+check(isinstance(a['generator_commit'], bytes), 'commit is bytes: %r' % type(a['generator_commit']))
+check(a['generator_commit'].decode() == '0123456789abcdef0123456789abcdef01234567', 'commit')
+check(isinstance(a['created_utc'], bytes), 'created_utc')
+names = [x.decode() for x in a['phase_names']]
+check(len(names) == 27 and names[0] == 'preshape', 'phase_names %r' % names[:2])
+check(a['action_names'][6].decode() == 'wave', 'action_names')
+check(len(a['object_names']) == 3 and isinstance(a['object_names'][0], bytes), 'object_names')
 check(json.loads(a['generation_stats'])['retries']['nan'] == 1, 'generation_stats')
 fr = f['frames'][:]
 check(np.array_equal(fr[:, 5].astype(np.int32), f['labels/phase'][:]), 'phase column')

@@ -133,11 +133,44 @@ TEST_F(Hdf5FileTest, Utf8StringsAndAttributesRoundTrip) {
   EXPECT_TRUE(HasAttribute(file, "/", "seed"));
   EXPECT_FALSE(HasAttribute(file, "/", "nope"));
   EXPECT_FALSE(HasAttribute(file, "/missing", "seed"));
-  // Strings are variable-length UTF-8.
+  // Strings are fixed-length UTF-8, as wide as the longest value.
   const DatasetId dataset = file.OpenDataset("/names");
   const TypeId type(H5Dget_type(dataset.get()));
   EXPECT_EQ(H5Tget_cset(type.get()), H5T_CSET_UTF8);
-  EXPECT_GT(H5Tis_variable_str(type.get()), 0);
+  EXPECT_EQ(H5Tis_variable_str(type.get()), 0);
+  size_t longest = 0;
+  for (const auto& name : names) longest = std::max(longest, name.size());
+  EXPECT_EQ(H5Tget_size(type.get()), longest);
+}
+
+// Variable-length strings live in the global heap, whose reader in libhdf5 1.10 crashes on
+// damaged references; they are refused by type, before any of their data is read.
+TEST_F(Hdf5FileTest, VariableLengthStringsAreRefusedUnread) {
+  const auto path = Path("vlen.h5");
+  {
+    File file = File::Create(path, "vlen.h5");
+    TypeId type(H5Tcopy(H5T_C_S1));
+    H5Tset_size(type.get(), H5T_VARIABLE);
+    const DataspaceId scalar(H5Screate(H5S_SCALAR));
+    const char* text = "abc";
+    Id<H5Aclose> attribute(
+        H5Acreate2(file.id(), "text", type.get(), scalar.get(), H5P_DEFAULT, H5P_DEFAULT));
+    ASSERT_GE(H5Awrite(attribute.get(), type.get(), &text), 0);
+    const hsize_t dims[1] = {1};
+    const DataspaceId space(H5Screate_simple(1, dims, nullptr));
+    const DatasetId dataset(H5Dcreate2(file.id(), "/names", type.get(), space.get(), H5P_DEFAULT,
+                                       H5P_DEFAULT, H5P_DEFAULT));
+    ASSERT_GE(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &text), 0);
+    attribute.Reset();
+    file.Close();
+  }
+  const File file = File::OpenReadOnly(path, "vlen.h5");
+  EXPECT_EQ(testing::InputErrorOf([&] { ReadStringAttribute(file, "/", "text"); }),
+            "vlen.h5: /: attribute 'text': expected fixed-length strings, got variable-length "
+            "strings (not read: see datasets/FORMAT.md, Strings)");
+  EXPECT_EQ(testing::InputErrorOf([&] { ReadStrings(file, "/names"); }),
+            "vlen.h5: /names: expected fixed-length strings, got variable-length strings (not "
+            "read: see datasets/FORMAT.md, Strings)");
 }
 
 TEST_F(Hdf5FileTest, ErrorsNameTheFileTheObjectAndWhatWasExpected) {
@@ -161,7 +194,7 @@ TEST_F(Hdf5FileTest, ErrorsNameTheFileTheObjectAndWhatWasExpected) {
             "data.h5: /: attribute 'format_version': missing");
   EXPECT_EQ(testing::InputErrorOf([&] { ReadIntAttribute(file, "/", "text"); }),
             "data.h5: /: attribute 'text': expected scalar integer, got scalar "
-            "variable-length string");
+            "fixed-length string");
   EXPECT_EQ(testing::InputErrorOf([&] { ReadStringAttribute(file, "/frames/x", "a"); }),
             "data.h5: /frames/x: missing object");
 }

@@ -110,6 +110,16 @@ TEST_F(IkModelFileTest, CacheReusesAMatchingFileAndRetrainsAStaleOne) {
   const auto third = sim::LoadOrTrainIkNetwork(model, other, Path("cache/ik.h5"), Parallelism(1));
   EXPECT_TRUE(third.trained);
   EXPECT_EQ(ReadIkModel(Path("cache/ik.h5")).options.epochs, 3);
+  // A cache of another file format version (an older nicobench) is retrained, not refused.
+  {
+    h5::File f = h5::File::OpenReadWrite(Path("cache/ik.h5"));
+    h5::WriteIntAttribute(f, "/", "format_version", kIkModelFormatVersion - 1);
+    f.Close();
+  }
+  EXPECT_THROW(ReadIkModel(Path("cache/ik.h5")), InputError);
+  const auto fourth = sim::LoadOrTrainIkNetwork(model, other, Path("cache/ik.h5"), Parallelism(1));
+  EXPECT_TRUE(fourth.trained);
+  EXPECT_EQ(ReadIkModelFormatVersion(Path("cache/ik.h5")), kIkModelFormatVersion);
 }
 
 }  // namespace
