@@ -4,6 +4,8 @@ target_sources(nicobench_core PRIVATE
   fixed_order_product.cc
   phase_evaluation.cc
   phase_recognizer.cc
+  primitive_prediction.cc
+  primitive_stream.cc
   reservoir.cc
   ridge_readout.cc
   state_collection.cc)

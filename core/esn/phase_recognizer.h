@@ -48,6 +48,8 @@ class PhaseRecognizer {
   const PhaseEstimate& estimate() const { return estimate_; }
   Context context() const { return context_; }
   int frames_seen() const { return frame_; }
+  // The reservoir state column after the last step (reservoir.h layout), for other readouts.
+  const float* state_column() const { return column_.data(); }
 
  private:
   const Reservoir* reservoir_;

@@ -21,8 +21,21 @@ void RidgeAccumulator::Add(const float* x, int label) {
   double* col = pending_.col(pending_count_).data();
   for (int i = 0; i < units_; ++i) col[i] = x[i];
   if (bias_) col[units_] = 1.0;
+  if (pending_targets_.size() > 0) pending_targets_.col(pending_count_).setZero();
   // X^T Y with one-hot Y: the sample adds to its class column only.
   xty_.col(label) += pending_.col(pending_count_);
+  ++samples_;
+  if (++pending_count_ == pending_.cols()) Flush();
+}
+
+void RidgeAccumulator::AddTarget(const float* x, const float* y) {
+  // Targets are buffered beside the samples and added with one GEMM per block.
+  if (pending_targets_.size() == 0) pending_targets_ = MatrixXd::Zero(classes_, pending_.cols());
+  double* col = pending_.col(pending_count_).data();
+  for (int i = 0; i < units_; ++i) col[i] = x[i];
+  if (bias_) col[units_] = 1.0;
+  double* target = pending_targets_.col(pending_count_).data();
+  for (int c = 0; c < classes_; ++c) target[c] = y[c];
   ++samples_;
   if (++pending_count_ == pending_.cols()) Flush();
 }
@@ -30,6 +43,10 @@ void RidgeAccumulator::Add(const float* x, int label) {
 void RidgeAccumulator::Flush() {
   if (pending_count_ == 0) return;
   xtx_.selfadjointView<Eigen::Lower>().rankUpdate(pending_.leftCols(pending_count_));
+  if (pending_targets_.size() > 0) {
+    xty_.noalias() += pending_.leftCols(pending_count_) *
+                      pending_targets_.leftCols(pending_count_).transpose();
+  }
   pending_count_ = 0;
 }
 
@@ -55,9 +72,14 @@ RidgeReadout::RidgeReadout(int units, bool bias, MatrixXd w_out)
     packed_.col(padded_units).head(classes()) = w_out_.row(units).transpose().cast<float>();
 }
 
-void RidgeReadout::Predict(const float* z, int ldz, int n, float* scores, int* labels) const {
+void RidgeReadout::Outputs(const float* z, int ldz, int n, float* scores) const {
   const int m = padded_classes();
   FixedOrderProduct(packed_.data(), m, z, ldz, scores, m, m, static_cast<int>(packed_.cols()), n);
+}
+
+void RidgeReadout::Predict(const float* z, int ldz, int n, float* scores, int* labels) const {
+  const int m = padded_classes();
+  Outputs(z, ldz, n, scores);
   for (int j = 0; j < n; ++j) {
     const float* s = scores + static_cast<long>(j) * m;
     int best = 0;
@@ -92,6 +114,15 @@ RidgeReadout FitRidge(ConstRef<MatrixXf> x, const std::vector<int>& labels, int 
   RidgeAccumulator acc(static_cast<int>(x.cols()), classes, bias, 7);
   const MatrixXf xt = x.transpose();  // one sample per column
   for (Eigen::Index i = 0; i < x.rows(); ++i) acc.Add(xt.col(i).data(), labels[i]);
+  return SolveRidge(acc, lambda);
+}
+
+RidgeReadout FitRidgeVector(ConstRef<MatrixXf> x, ConstRef<MatrixXf> y, bool bias, double lambda) {
+  NB_DEMAND(y.rows() == x.rows() && y.cols() >= 1);
+  RidgeAccumulator acc(static_cast<int>(x.cols()), static_cast<int>(y.cols()), bias, 7);
+  const MatrixXf xt = x.transpose();
+  const MatrixXf yt = y.transpose();
+  for (Eigen::Index i = 0; i < x.rows(); ++i) acc.AddTarget(xt.col(i).data(), yt.col(i).data());
   return SolveRidge(acc, lambda);
 }
 

@@ -10,7 +10,7 @@
 //
 // X^T X is never formed from a stored X: samples are buffered in blocks of columns and
 // added with selfadjointView<Lower>().rankUpdate (a SYRK), X^T Y by adding each sample to
-// its class column. Accumulators are merged in a fixed order by the caller, so results do
+// its class column (one-hot labels) or, for vector targets, by one GEMM per block. Accumulators are merged in a fixed order by the caller, so results do
 // not depend on the thread count. Scores for Eq. 5 use a float copy of W_out and the
 // fixed-order product, so an online step and a batched step give the same argmax.
 #pragma once
@@ -29,6 +29,8 @@ class RidgeAccumulator {
 
   // Adds one sample: x [units] (float) with class `label` in [0, classes).
   void Add(const float* x, int label);
+  // Adds one sample with a continuous target row y [classes] (regression onto vectors).
+  void AddTarget(const float* x, const float* y);
   // Adds the pending block. Called by Merge and Solve; call before reading xtx().
   void Flush();
   // this += other (both flushed first). @pre same shape.
@@ -50,7 +52,8 @@ class RidgeAccumulator {
   bool bias_;
   MatrixXd xtx_;
   MatrixXd xty_;
-  MatrixXd pending_;  // [features x block]
+  MatrixXd pending_;          // [features x block]
+  MatrixXd pending_targets_;  // [classes x block], allocated by the first AddTarget
   int pending_count_ = 0;
   std::int64_t samples_ = 0;
 };
@@ -71,6 +74,9 @@ class RidgeReadout {
   // constant 1 in row Np = N rounded up to 8), leading dimension ldz: labels[j] = argmax,
   // ties to the lowest class. `scores` is a workspace of padded_classes() x n floats.
   void Predict(const float* z, int ldz, int n, float* scores, int* labels) const;
+  // The outputs W_out^T x alone (vector targets): scores [padded_classes() x n], the same
+  // bits as Predict's scores.
+  void Outputs(const float* z, int ldz, int n, float* scores) const;
   int padded_classes() const { return static_cast<int>(packed_.rows()); }
 
  private:
@@ -89,5 +95,7 @@ RidgeReadout SolveRidge(RidgeAccumulator& accumulator, double lambda);
 // [samples x N] and labels (via the accumulator).
 RidgeReadout FitRidge(ConstRef<MatrixXf> x, const std::vector<int>& labels, int classes, bool bias,
                       double lambda);
+// The same for vector targets y [samples x outputs].
+RidgeReadout FitRidgeVector(ConstRef<MatrixXf> x, ConstRef<MatrixXf> y, bool bias, double lambda);
 
 }  // namespace nicobench::esn

@@ -29,8 +29,10 @@ void ValidateSequences(const Reservoir& reservoir, std::span<const SequenceRef> 
   }
 }
 
+}  // namespace
+
 // Sequence indices longest first (ties by index), cut into kLockstepGroups contiguous groups.
-std::vector<std::vector<int>> PartitionIntoGroups(std::span<const SequenceRef> sequences,
+std::vector<std::vector<int>> LockstepGroups(std::span<const SequenceRef> sequences,
                                                   int batch_size) {
   NB_THROW_UNLESS(batch_size >= 1, "esn.batch_size: expected >= 1, got " << batch_size);
   std::vector<int> order(sequences.size());
@@ -48,8 +50,6 @@ std::vector<std::vector<int>> PartitionIntoGroups(std::span<const SequenceRef> s
   }
   return groups;
 }
-
-}  // namespace
 
 void RunLockstep(const Reservoir& reservoir, std::span<const SequenceRef> sequences,
                  std::span<const int> which, int batch_size, const LockstepVisitor& visit) {
@@ -88,7 +88,7 @@ RidgeAccumulator CollectRidgeStatistics(const Reservoir& reservoir,
                                         bool bias, const LockstepOptions& options,
                                         const Parallelism& parallelism) {
   ValidateSequences(reservoir, sequences, /*need_labels=*/true, classes);
-  const std::vector<std::vector<int>> groups = PartitionIntoGroups(sequences, options.batch_size);
+  const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
   std::vector<RidgeAccumulator> partial;
   partial.reserve(kLockstepGroups);
   for (int g = 0; g < kLockstepGroups; ++g) partial.emplace_back(reservoir.units(), classes, bias);
@@ -126,7 +126,7 @@ std::vector<std::vector<int>> PredictLockstep(const Reservoir& reservoir,
   for (std::size_t i = 0; i < sequences.size(); ++i) {
     result[i].assign(std::max(0, Steps(sequences[i]) - warmup), -1);
   }
-  const std::vector<std::vector<int>> groups = PartitionIntoGroups(sequences, options.batch_size);
+  const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
   const int stride = reservoir.column_stride();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
   for (int g = 0; g < kLockstepGroups; ++g) {
@@ -151,7 +151,7 @@ std::vector<MatrixXf> CollectStates(const Reservoir& reservoir,
   for (std::size_t i = 0; i < sequences.size(); ++i) {
     result[i].resize(reservoir.units(), Steps(sequences[i]));
   }
-  const std::vector<std::vector<int>> groups = PartitionIntoGroups(sequences, options.batch_size);
+  const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
   const int stride = reservoir.column_stride();
   const int n = reservoir.units();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())

@@ -43,6 +43,12 @@ struct SequenceRef {
 using LockstepVisitor =
     std::function<void(int step, int active, const float* z, const int* sequence_of_column)>;
 
+// Sequence indices longest first (ties by index), cut into kLockstepGroups contiguous
+// groups of whole batches: the unit of parallel work, merged in group order.
+// @throws InputError if batch_size < 1.
+std::vector<std::vector<int>> LockstepGroups(std::span<const SequenceRef> sequences,
+                                             int batch_size);
+
 // Runs the listed sequences (indices into `sequences`) batch by batch in the caller's
 // thread. Used by the functions below; exposed for tests and benchmarks.
 // @pre every inputs matrix has reservoir.input_dims() rows.

@@ -58,6 +58,38 @@ TEST(RidgeReadoutTest, BiasIsAConstantOneFeature) {
   EXPECT_LT((r.w_out() - DirectRidge(x1, p.y, 1e-3)).cwiseAbs().maxCoeff(), 1e-10);
 }
 
+// Continuous vector targets (the prediction readout), with and without bias, against the
+// QR solve; a label sample and its one-hot target row accumulate the same X^T Y.
+TEST(RidgeReadoutTest, VectorTargetsMatchDirectLeastSquares) {
+  const Problem p = MakeProblem(611, 10, 2);
+  Rng rng(4, 0);
+  MatrixXf y(611, 6);
+  for (int i = 0; i < y.size(); ++i) y.data()[i] = static_cast<float>(rng.Normal());
+  for (bool bias : {false, true}) {
+    MatrixXd x = p.x.cast<double>();
+    if (bias) {
+      x.conservativeResize(Eigen::NoChange, 11);
+      x.col(10).setOnes();
+    }
+    const RidgeReadout r = FitRidgeVector(p.x, y, bias, 0.5);
+    EXPECT_LT((r.w_out() - DirectRidge(x, y.cast<double>(), 0.5)).cwiseAbs().maxCoeff(), 1e-10);
+  }
+  RidgeAccumulator labels(10, 2, true, 5), targets(10, 2, true, 5);
+  const MatrixXf xt = p.x.transpose();
+  for (int i = 0; i < 23; ++i) {
+    labels.Add(xt.col(i).data(), p.labels[i]);
+    const float one_hot[2] = {p.labels[i] == 0 ? 1.0f : 0.0f, p.labels[i] == 1 ? 1.0f : 0.0f};
+    if (i % 2 == 0) {
+      targets.AddTarget(xt.col(i).data(), one_hot);
+    } else {
+      targets.Add(xt.col(i).data(), p.labels[i]);  // mixed in one block
+    }
+  }
+  labels.Flush();
+  targets.Flush();
+  EXPECT_LT((labels.xty() - targets.xty()).cwiseAbs().maxCoeff(), 1e-12);
+}
+
 TEST(RidgeReadoutTest, MergedAccumulatorsEqualOne) {
   const Problem p = MakeProblem(200, 6, 3);
   const MatrixXf xt = p.x.transpose();

@@ -1,0 +1,345 @@
+#include "core/esn/primitive_prediction.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "core/common/check.h"
+
+namespace nicobench::esn {
+namespace {
+
+int Steps(const SequenceRef& s) { return static_cast<int>(s.inputs->cols()); }
+
+double GridDistance(int a, int b, int width) {
+  const double dr = a / width - b / width;
+  const double dc = a % width - b % width;
+  return std::sqrt(dr * dr + dc * dc);
+}
+
+// Sums of one method's scores per horizon; merged in trial order.
+struct HorizonSums {
+  std::int64_t samples = 0, arm_hits = 0, hand_hits = 0, both_hits = 0, phase_hits = 0;
+  double arm_distance = 0.0, hand_distance = 0.0, squared_error = 0.0;
+
+  void Add(const HorizonSums& o) {
+    samples += o.samples;
+    arm_hits += o.arm_hits;
+    hand_hits += o.hand_hits;
+    both_hits += o.both_hits;
+    phase_hits += o.phase_hits;
+    arm_distance += o.arm_distance;
+    hand_distance += o.hand_distance;
+    squared_error += o.squared_error;
+  }
+};
+
+HorizonMetrics Finish(const HorizonSums& s, int horizon, int dims) {
+  HorizonMetrics m;
+  m.horizon = horizon;
+  m.samples = s.samples;
+  if (s.samples == 0) return m;
+  const double n = static_cast<double>(s.samples);
+  m.arm_top1 = s.arm_hits / n;
+  m.hand_top1 = s.hand_hits / n;
+  m.both_top1 = s.both_hits / n;
+  m.arm_grid_distance = s.arm_distance / n;
+  m.hand_grid_distance = s.hand_distance / n;
+  m.rmse = std::sqrt(s.squared_error / (n * dims));
+  m.phase_accuracy = s.phase_hits / n;
+  return m;
+}
+
+// The squared error of a predicted vector (arm part then hand part) against the true BMUs.
+double SquaredError(const float* predicted, const SomCodebook& arm, const SomCodebook& hand,
+                    int arm_true, int hand_true) {
+  double sum = 0.0;
+  for (int i = 0; i < arm.dims(); ++i) {
+    const double e = predicted[i] - arm.codebook(i, arm_true);
+    sum += e * e;
+  }
+  for (int i = 0; i < hand.dims(); ++i) {
+    const double e = predicted[arm.dims() + i] - hand.codebook(i, hand_true);
+    sum += e * e;
+  }
+  return sum;
+}
+
+}  // namespace
+
+RidgeAccumulator CollectPredictionStatistics(const Reservoir& reservoir,
+                                             std::span<const SequenceRef> sequences,
+                                             int target_dims, int horizon, bool bias,
+                                             const LockstepOptions& options,
+                                             const Parallelism& parallelism,
+                                             RidgeAccumulator* phase_statistics) {
+  NB_THROW_UNLESS(horizon >= 1, "prediction.horizon: expected >= 1, got " << horizon);
+  NB_THROW_UNLESS(target_dims >= 1 && target_dims <= reservoir.input_dims(),
+                  "prediction: target dims: expected 1.." << reservoir.input_dims() << ", got "
+                                                          << target_dims);
+  for (const SequenceRef& s : sequences) {
+    NB_THROW_UNLESS(s.inputs != nullptr && s.inputs->rows() == reservoir.input_dims(),
+                    "prediction: inputs: expected " << reservoir.input_dims() << " rows");
+    if (phase_statistics == nullptr) continue;
+    NB_THROW_UNLESS(s.labels != nullptr && s.labels->size() == static_cast<std::size_t>(s.inputs->cols()),
+                    "prediction: phase statistics: expected one label per step");
+    for (int label : *s.labels) {
+      NB_THROW_UNLESS(label >= 0 && label < phase_statistics->classes(),
+                      "prediction: label: expected 0.." << phase_statistics->classes() - 1
+                                                        << ", got " << label);
+    }
+  }
+  const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
+  const int outputs = target_dims * horizon;
+  std::vector<RidgeAccumulator> partial, partial_phase;
+  partial.reserve(kLockstepGroups);
+  for (int g = 0; g < kLockstepGroups; ++g) partial.emplace_back(reservoir.units(), outputs, bias);
+  if (phase_statistics != nullptr) {
+    NB_DEMAND(phase_statistics->units() == reservoir.units() && phase_statistics->samples() == 0);
+    for (int g = 0; g < kLockstepGroups; ++g) {
+      partial_phase.emplace_back(reservoir.units(), phase_statistics->classes(),
+                                 phase_statistics->bias());
+    }
+  }
+  const int stride = reservoir.column_stride();
+  const int warmup = options.warmup_steps;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
+  for (int g = 0; g < kLockstepGroups; ++g) {
+    RidgeAccumulator& acc = partial[g];
+    VectorXf target(outputs);
+    RunLockstep(reservoir, sequences, groups[g], options.batch_size,
+                [&](int t, int active, const float* z, const int* seq) {
+                  if (t < warmup) return;
+                  for (int j = 0; j < active; ++j) {
+                    if (!partial_phase.empty()) {
+                      partial_phase[g].Add(z + static_cast<long>(j) * stride,
+                                           (*sequences[seq[j]].labels)[t]);
+                    }
+                    const MatrixXf& u = *sequences[seq[j]].inputs;
+                    if (t + horizon >= u.cols()) continue;
+                    for (int h = 1; h <= horizon; ++h) {
+                      target.segment((h - 1) * target_dims, target_dims) =
+                          u.col(t + h).head(target_dims);
+                    }
+                    acc.AddTarget(z + static_cast<long>(j) * stride, target.data());
+                  }
+                });
+    acc.Flush();
+    if (!partial_phase.empty()) partial_phase[g].Flush();
+  }
+  RidgeAccumulator total = std::move(partial[0]);
+  for (int g = 1; g < kLockstepGroups; ++g) total.Merge(partial[g]);
+  for (int g = 0; g < static_cast<int>(partial_phase.size()); ++g) {
+    phase_statistics->Merge(partial_phase[g]);
+  }
+  return total;
+}
+
+PrimitivePredictor::PrimitivePredictor(RidgeReadout readout, const SomCodebook& arm,
+                                       const SomCodebook& hand, int horizon)
+    : readout_(std::move(readout)), arm_(&arm), hand_(&hand), horizon_(horizon) {
+  NB_THROW_UNLESS(horizon >= 1, "prediction.horizon: expected >= 1, got " << horizon);
+  NB_THROW_UNLESS(readout_.classes() == horizon * target_dims(),
+                  "prediction: readout: expected " << horizon * target_dims() << " outputs, got "
+                                                   << readout_.classes());
+}
+
+void PrimitivePredictor::Outputs(const float* z, int ldz, int n, float* out) const {
+  readout_.Outputs(z, ldz, n, out);
+}
+
+void PrimitivePredictor::NearestBmus(const float* block, int* arm_bmu, int* hand_bmu) const {
+  *arm_bmu = FindBmu(*arm_, block);
+  *hand_bmu = FindBmu(*hand_, block + arm_->dims());
+}
+
+std::vector<MatrixXf> PredictPrimitivesLockstep(
+    const Reservoir& reservoir, const PrimitivePredictor& predictor,
+    std::span<const SequenceRef> sequences, const LockstepOptions& options,
+    const Parallelism& parallelism, const RidgeReadout* phase_readout,
+    std::vector<std::vector<int>>* phases) {
+  NB_DEMAND((phase_readout == nullptr) == (phases == nullptr));
+  NB_THROW_UNLESS(predictor.readout().units() == reservoir.units(),
+                  "prediction: readout has " << predictor.readout().units()
+                                             << " units, reservoir " << reservoir.units());
+  const int warmup = options.warmup_steps;
+  const int rows = predictor.output_rows();
+  std::vector<MatrixXf> result(sequences.size());
+  for (std::size_t i = 0; i < sequences.size(); ++i) {
+    NB_THROW_UNLESS(sequences[i].inputs != nullptr &&
+                        sequences[i].inputs->rows() == reservoir.input_dims(),
+                    "prediction: sequence " << i << ": inputs: expected " << reservoir.input_dims()
+                                            << " rows");
+    result[i].resize(rows, std::max(0, Steps(sequences[i]) - warmup));
+  }
+  if (phases != nullptr) {
+    phases->assign(sequences.size(), {});
+    for (std::size_t i = 0; i < sequences.size(); ++i) {
+      (*phases)[i].assign(std::max(0, Steps(sequences[i]) - warmup), -1);
+    }
+  }
+  const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
+  const int stride = reservoir.column_stride();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
+  for (int g = 0; g < kLockstepGroups; ++g) {
+    MatrixXf out(rows, options.batch_size);
+    MatrixXf scores(phase_readout != nullptr ? phase_readout->padded_classes() : 1,
+                    options.batch_size);
+    std::vector<int> labels(options.batch_size);
+    RunLockstep(reservoir, sequences, groups[g], options.batch_size,
+                [&](int t, int active, const float* z, const int* seq) {
+                  if (t < warmup) return;
+                  predictor.Outputs(z, stride, active, out.data());
+                  for (int j = 0; j < active; ++j) result[seq[j]].col(t - warmup) = out.col(j);
+                  if (phase_readout == nullptr) return;
+                  phase_readout->Predict(z, stride, active, scores.data(), labels.data());
+                  for (int j = 0; j < active; ++j) (*phases)[seq[j]][t - warmup] = labels[j];
+                });
+  }
+  return result;
+}
+
+NeuronPhaseTable::NeuronPhaseTable(int arm_neurons, int hand_neurons, int phases)
+    : arm_(MatrixXd::Zero(arm_neurons, phases)), hand_(MatrixXd::Zero(hand_neurons, phases)) {}
+
+void NeuronPhaseTable::Add(int arm_bmu, int hand_bmu, int phase) {
+  NB_DEMAND(phase >= 0 && phase < arm_.cols());
+  arm_(arm_bmu, phase) += 1.0;
+  hand_(hand_bmu, phase) += 1.0;
+}
+
+int NeuronPhaseTable::Dominant(int arm_bmu, int hand_bmu) const {
+  const double a = arm_.row(arm_bmu).sum(), h = hand_.row(hand_bmu).sum();
+  if (a == 0.0 && h == 0.0) return -1;
+  int best = 0;
+  double best_score = -1.0;
+  for (int k = 0; k < arm_.cols(); ++k) {
+    const double score =
+        (a > 0.0 ? arm_(arm_bmu, k) / a : 0.0) + (h > 0.0 ? hand_(hand_bmu, k) / h : 0.0);
+    if (score > best_score) {
+      best_score = score;
+      best = k;
+    }
+  }
+  return best;
+}
+
+MarkovChain::MarkovChain(const std::vector<const std::vector<int>*>& sequences, int states,
+                         int max_horizon)
+    : states_(states), max_horizon_(max_horizon) {
+  NB_THROW_UNLESS(states >= 1 && max_horizon >= 1,
+                  "markov chain: expected >= 1 states and horizon, got " << states << ", "
+                                                                          << max_horizon);
+  // Sparse rows of transition counts: successors of each state.
+  std::vector<std::map<int, double>> counts(states);
+  for (const std::vector<int>* seq : sequences) {
+    for (std::size_t t = 0; t < seq->size(); ++t) {
+      const int s = (*seq)[t];
+      NB_THROW_UNLESS(s >= 0 && s < states,
+                      "markov chain: state: expected 0.." << states - 1 << ", got " << s);
+      if (t == 0) continue;
+      counts[(*seq)[t - 1]][s] += 1.0;
+      ++transitions_;
+    }
+  }
+  std::vector<std::vector<std::pair<int, double>>> rows(states);
+  for (int s = 0; s < states; ++s) {
+    double total = 0.0;
+    for (const auto& [to, c] : counts[s]) total += c;
+    if (total == 0.0) {
+      rows[s].push_back({s, 1.0});
+      continue;
+    }
+    for (const auto& [to, c] : counts[s]) rows[s].push_back({to, c / total});
+  }
+  // e_s T^h for every s by sparse propagation of the distribution (states with mass only).
+  table_.assign(static_cast<std::size_t>(states) * max_horizon, 0);
+  VectorXd p(states), next(states);
+  for (int s = 0; s < states; ++s) {
+    p.setZero();
+    p[s] = 1.0;
+    for (int h = 1; h <= max_horizon; ++h) {
+      next.setZero();
+      for (int from = 0; from < states; ++from) {
+        if (p[from] == 0.0) continue;
+        for (const auto& [to, q] : rows[from]) next[to] += p[from] * q;
+      }
+      p.swap(next);
+      Eigen::Index best = 0;
+      p.maxCoeff(&best);  // first maximum: ties to the lowest index
+      table_[static_cast<std::size_t>(s) * max_horizon + h - 1] = static_cast<int>(best);
+    }
+  }
+}
+
+int MarkovChain::Predict(int state, int h) const {
+  NB_DEMAND(state >= 0 && state < states_ && h >= 1 && h <= max_horizon_);
+  return table_[static_cast<std::size_t>(state) * max_horizon_ + h - 1];
+}
+
+PredictionEvaluation EvaluatePrediction(const std::vector<MatrixXf>& predicted,
+                                        std::span<const PredictionTruth> truth,
+                                        const PrimitivePredictor& predictor,
+                                        const MarkovChain& arm_chain, const MarkovChain& hand_chain,
+                                        const NeuronPhaseTable& phases, MapWidths widths,
+                                        int warmup_steps, const Parallelism& parallelism) {
+  NB_DEMAND(predicted.size() == truth.size());
+  const int horizon = predictor.horizon();
+  const int dims = predictor.target_dims();
+  const SomCodebook& arm = predictor.arm();
+  const SomCodebook& hand = predictor.hand();
+  // [trial][method * H + h - 1], merged in trial order afterwards.
+  std::vector<std::vector<HorizonSums>> per_trial(truth.size(),
+                                                  std::vector<HorizonSums>(3 * horizon));
+  auto score = [&](HorizonSums& s, int arm_bmu, int hand_bmu, const float* vector, int arm_true,
+                   int hand_true, int phase_true) {
+    ++s.samples;
+    s.arm_hits += arm_bmu == arm_true;
+    s.hand_hits += hand_bmu == hand_true;
+    s.both_hits += arm_bmu == arm_true && hand_bmu == hand_true;
+    s.phase_hits += phases.Dominant(arm_bmu, hand_bmu) == phase_true;
+    s.arm_distance += GridDistance(arm_bmu, arm_true, widths.arm);
+    s.hand_distance += GridDistance(hand_bmu, hand_true, widths.hand);
+    s.squared_error += SquaredError(vector, arm, hand, arm_true, hand_true);
+  };
+#pragma omp parallel for schedule(dynamic, 4) num_threads(parallelism.num_threads())
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const std::vector<int>& a = *truth[i].arm_bmu;
+    const std::vector<int>& hb = *truth[i].hand_bmu;
+    const std::vector<int>& ph = *truth[i].phase;
+    const int steps = static_cast<int>(a.size());
+    NB_DEMAND(predicted[i].cols() == std::max(0, steps - warmup_steps));
+    VectorXf neuron_vector(dims);
+    auto neuron_vector_of = [&](int arm_bmu, int hand_bmu) {
+      neuron_vector.head(arm.dims()) = arm.codebook.col(arm_bmu);
+      neuron_vector.tail(hand.dims()) = hand.codebook.col(hand_bmu);
+      return neuron_vector.data();
+    };
+    for (int t = warmup_steps; t < steps; ++t) {
+      for (int h = 1; h <= horizon && t + h < steps; ++h) {
+        const int at = a[t + h], ht = hb[t + h], pt = ph[t + h];
+        const float* block = predicted[i].col(t - warmup_steps).data() + (h - 1) * dims;
+        int pa = 0, phd = 0;
+        predictor.NearestBmus(block, &pa, &phd);
+        score(per_trial[i][h - 1], pa, phd, block, at, ht, pt);
+        score(per_trial[i][horizon + h - 1], a[t], hb[t], neuron_vector_of(a[t], hb[t]), at, ht,
+              pt);
+        const int ma = arm_chain.Predict(a[t], h), mh = hand_chain.Predict(hb[t], h);
+        score(per_trial[i][2 * horizon + h - 1], ma, mh, neuron_vector_of(ma, mh), at, ht, pt);
+      }
+    }
+  }
+  std::vector<HorizonSums> total(3 * horizon);
+  for (const std::vector<HorizonSums>& t : per_trial) {
+    for (int k = 0; k < 3 * horizon; ++k) total[k].Add(t[k]);
+  }
+  PredictionEvaluation e;
+  for (int h = 1; h <= horizon; ++h) {
+    e.model.push_back(Finish(total[h - 1], h, dims));
+    e.persistence.push_back(Finish(total[horizon + h - 1], h, dims));
+    e.markov.push_back(Finish(total[2 * horizon + h - 1], h, dims));
+  }
+  return e;
+}
+
+}  // namespace nicobench::esn

@@ -1,0 +1,158 @@
+// Next-primitive prediction: a ridge readout that maps the reservoir state at step t to the
+// A-SOM and H-SOM BMU weight vectors (z-score units) at steps t+1 .. t+H (one step = one
+// stride of frames), and the predicted BMU of each map = the neuron nearest to its part of
+// the predicted vector (FindBmu, so batch and streaming agree bit for bit).
+//
+// Output layout of the readout (rows): horizon h = 1..H occupies [(h-1) d, h d), d = d_A +
+// d_H, arm rows first, i.e. the SOM part of u(t+h) (esn_inputs.h) for the default input.
+//
+// Training samples: every step t >= warm-up with t + H < steps (all H targets exist), from
+// the same lockstep pass and split as recognition. Scoring: every step t >= warm-up and every
+// h with t + h < steps.
+//
+// Metrics per horizon: top-1 BMU accuracy of each map and of both, the mean grid distance
+// between predicted and true BMU (Euclidean, in neurons, row-major grids), the RMSE of the
+// predicted vector against the true BMU vectors (z-units, over the d rows), and the phase
+// accuracy: the predicted BMUs' dominant phase (NeuronPhaseTable) against the true phase at
+// t+h. The baselines are scored the same way with their neurons' weight vectors as the
+// predicted vector: persistence (BMU(t+h) = BMU(t)) and a first-order Markov chain per map.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "core/common/eigen_types.h"
+#include "core/common/parallelism.h"
+#include "core/esn/esn_inputs.h"
+#include "core/esn/reservoir.h"
+#include "core/esn/ridge_readout.h"
+#include "core/esn/state_collection.h"
+
+namespace nicobench::esn {
+
+inline constexpr int kDefaultHorizon = 5;
+
+// X^T X and X^T Y with Y = the first `target_dims` rows of u(t+1) .. u(t+horizon).
+// With `phase_statistics` (its shape: units, kPhaseCount, bias) the same pass also adds
+// every post-warm-up step with its phase label (the recognition readout's statistics, as
+// CollectRidgeStatistics), so recognition and prediction share one reservoir pass.
+// @throws InputError if target_dims exceeds the input rows, horizon < 1, or labels are
+// missing when phase statistics are asked for.
+RidgeAccumulator CollectPredictionStatistics(const Reservoir& reservoir,
+                                             std::span<const SequenceRef> sequences,
+                                             int target_dims, int horizon, bool bias,
+                                             const LockstepOptions& options,
+                                             const Parallelism& parallelism,
+                                             RidgeAccumulator* phase_statistics = nullptr);
+
+// The trained predictor: the readout plus the two codebooks it snaps to.
+class PrimitivePredictor {
+ public:
+  // Keeps references to the codebooks. @throws InputError if the readout does not have
+  // horizon x (d_A + d_H) outputs.
+  PrimitivePredictor(RidgeReadout readout, const SomCodebook& arm, const SomCodebook& hand,
+                     int horizon);
+
+  int horizon() const { return horizon_; }
+  int target_dims() const { return arm_->dims() + hand_->dims(); }
+  const RidgeReadout& readout() const { return readout_; }
+  const SomCodebook& arm() const { return *arm_; }
+  const SomCodebook& hand() const { return *hand_; }
+  // Rows of one column of Outputs (horizon x target_dims, padded to 8).
+  int output_rows() const { return readout_.padded_classes(); }
+
+  // Predicted vectors of n state columns (reservoir layout, leading dimension ldz) into
+  // out [output_rows() x n].
+  void Outputs(const float* z, int ldz, int n, float* out) const;
+  // The nearest neurons of one horizon's block [target_dims] of an output column.
+  void NearestBmus(const float* block, int* arm_bmu, int* hand_bmu) const;
+
+ private:
+  RidgeReadout readout_;
+  const SomCodebook* arm_;
+  const SomCodebook* hand_;
+  int horizon_;
+};
+
+// Per-step predictions of every post-warm-up step of every sequence: result[i] is
+// [output_rows x max(0, steps - warmup)] (same lockstep pass as PredictLockstep). With
+// `phase_readout` and `phases`, the same pass also gives Eq. 5's phases (PredictLockstep's
+// result).
+std::vector<MatrixXf> PredictPrimitivesLockstep(
+    const Reservoir& reservoir, const PrimitivePredictor& predictor,
+    std::span<const SequenceRef> sequences, const LockstepOptions& options,
+    const Parallelism& parallelism, const RidgeReadout* phase_readout = nullptr,
+    std::vector<std::vector<int>>* phases = nullptr);
+
+// Phase counts of the neurons on the training steps; the dominant phase of a BMU pair is
+// argmax_k (p_A(k) + p_H(k)), p the neuron's normalised counts (ties to the lowest phase;
+// -1 when neither neuron won a training step).
+class NeuronPhaseTable {
+ public:
+  NeuronPhaseTable(int arm_neurons, int hand_neurons, int phases = kPhaseCount);
+  void Add(int arm_bmu, int hand_bmu, int phase);
+  int Dominant(int arm_bmu, int hand_bmu) const;
+  const MatrixXd& arm_counts() const { return arm_; }
+  const MatrixXd& hand_counts() const { return hand_; }
+
+ private:
+  MatrixXd arm_, hand_;  // [neurons x phases]
+};
+
+// A first-order Markov chain over one map's BMU indices, counted on training sequences
+// (transitions between consecutive steps). Predict(s, h) is the most probable state after h
+// transitions from s (argmax of e_s T^h, ties to the lowest index); a state never left in
+// training keeps itself (T row = e_s).
+class MarkovChain {
+ public:
+  // @param sequences  BMU index sequences; @param states  K. @param max_horizon  H.
+  // @throws InputError on an index outside [0, K).
+  MarkovChain(const std::vector<const std::vector<int>*>& sequences, int states, int max_horizon);
+  int Predict(int state, int h) const;
+  // The most probable single transition (the greedy rollout's step).
+  int Next(int state) const { return Predict(state, 1); }
+  int states() const { return states_; }
+  std::int64_t transitions() const { return transitions_; }
+
+ private:
+  int states_;
+  int max_horizon_;
+  std::int64_t transitions_ = 0;
+  std::vector<int> table_;  // [states x max_horizon], table_[s * H + h - 1]
+};
+
+struct HorizonMetrics {
+  int horizon = 0;
+  std::int64_t samples = 0;
+  double arm_top1 = 0.0, hand_top1 = 0.0, both_top1 = 0.0;
+  double arm_grid_distance = 0.0, hand_grid_distance = 0.0;  // mean, neurons
+  double rmse = 0.0;                                          // z-units
+  double phase_accuracy = 0.0;
+};
+
+struct PredictionEvaluation {
+  std::vector<HorizonMetrics> model, persistence, markov;  // [H] each
+};
+
+// What the scoring needs of a test sequence.
+struct PredictionTruth {
+  const std::vector<int>* arm_bmu = nullptr;  // [steps]
+  const std::vector<int>* hand_bmu = nullptr;
+  const std::vector<int>* phase = nullptr;
+};
+
+// Grid widths (columns) of the two maps, for the grid distance.
+struct MapWidths {
+  int arm = 1, hand = 1;
+};
+
+// Scores the predictions (PredictPrimitivesLockstep) and both baselines.
+// @pre predicted[i] has max(0, steps_i - warmup) columns.
+PredictionEvaluation EvaluatePrediction(const std::vector<MatrixXf>& predicted,
+                                        std::span<const PredictionTruth> truth,
+                                        const PrimitivePredictor& predictor,
+                                        const MarkovChain& arm_chain, const MarkovChain& hand_chain,
+                                        const NeuronPhaseTable& phases, MapWidths widths,
+                                        int warmup_steps, const Parallelism& parallelism);
+
+}  // namespace nicobench::esn

@@ -1,0 +1,54 @@
+#include "core/esn/primitive_stream.h"
+
+#include <algorithm>
+
+#include "core/common/check.h"
+
+namespace nicobench::esn {
+
+PredictingRecognizer::PredictingRecognizer(const Reservoir& reservoir,
+                                           const RidgeReadout& phase_readout,
+                                           const PrimitivePredictor& predictor,
+                                           const NeuronPhaseTable& phases,
+                                           const InputEncoder& encoder, Context context,
+                                           int stride, int warmup_steps)
+    : recognizer_(reservoir, phase_readout, encoder, context, stride, warmup_steps),
+      reservoir_(&reservoir),
+      predictor_(&predictor),
+      phases_(&phases),
+      outputs_(VectorXf::Zero(predictor.output_rows())) {
+  NB_THROW_UNLESS(predictor.readout().units() == reservoir.units(),
+                  "predicting recogniser: predictor has " << predictor.readout().units()
+                                                          << " units, reservoir "
+                                                          << reservoir.units());
+  NB_THROW_UNLESS(predictor.target_dims() <= reservoir.input_dims(),
+                  "predicting recogniser: predictor targets do not fit the reservoir inputs");
+  forecast_.arm_bmu.assign(predictor.horizon(), -1);
+  forecast_.hand_bmu.assign(predictor.horizon(), -1);
+  forecast_.phase_at.assign(predictor.horizon(), -1);
+}
+
+void PredictingRecognizer::Reset() {
+  recognizer_.Reset();
+  forecast_.phase = recognizer_.estimate();
+  std::fill(forecast_.arm_bmu.begin(), forecast_.arm_bmu.end(), -1);
+  std::fill(forecast_.hand_bmu.begin(), forecast_.hand_bmu.end(), -1);
+  std::fill(forecast_.phase_at.begin(), forecast_.phase_at.end(), -1);
+}
+
+const PrimitiveForecast& PredictingRecognizer::Push(const float* arm_raw, const float* hand_raw,
+                                                    const FrameContext& context) {
+  forecast_.phase = recognizer_.Push(arm_raw, hand_raw, context);
+  if (!forecast_.phase.stepped) return forecast_;
+  predictor_->Outputs(recognizer_.state_column(), reservoir_->column_stride(), 1,
+                      outputs_.data());
+  const int dims = predictor_->target_dims();
+  for (int h = 0; h < predictor_->horizon(); ++h) {
+    predictor_->NearestBmus(outputs_.data() + h * dims, &forecast_.arm_bmu[h],
+                            &forecast_.hand_bmu[h]);
+    forecast_.phase_at[h] = phases_->Dominant(forecast_.arm_bmu[h], forecast_.hand_bmu[h]);
+  }
+  return forecast_;
+}
+
+}  // namespace nicobench::esn

@@ -1,0 +1,233 @@
+#include "core/esn/primitive_prediction.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "core/common/check.h"
+#include "core/esn/primitive_stream.h"
+#include "tests/core/esn/esn_test_data.h"
+
+namespace nicobench::esn {
+namespace {
+
+// A tiny hand-made chain: 0->1 (x3), 1->2 (x2), 1->1 (x1), 2->0 (x1); state 3 never seen.
+TEST(MarkovChainTest, CountsTransitionsAndPropagates) {
+  const std::vector<int> a = {0, 1, 2, 0, 1, 2}, b = {0, 1, 1};
+  const MarkovChain chain({&a, &b}, 4, 3);
+  EXPECT_EQ(chain.transitions(), 7);
+  EXPECT_EQ(chain.Predict(0, 1), 1);
+  EXPECT_EQ(chain.Predict(1, 1), 2);  // 2/3 against 1/3
+  EXPECT_EQ(chain.Predict(2, 1), 0);
+  EXPECT_EQ(chain.Predict(0, 2), 2);  // via 1: {2: 2/3, 1: 1/3}
+  EXPECT_EQ(chain.Predict(0, 3), 0);  // {0: 2/3, 2: 2/9, 1: 1/9}
+  EXPECT_EQ(chain.Predict(3, 1), 3);  // never left: stays
+  EXPECT_EQ(chain.Predict(3, 3), 3);
+  const std::vector<int> bad = {0, 4};
+  EXPECT_THROW(MarkovChain({&bad}, 4, 1), InputError);
+}
+
+TEST(NeuronPhaseTableTest, DominantPhaseSumsBothMaps) {
+  NeuronPhaseTable t(3, 2, 4);
+  t.Add(0, 0, 1);
+  t.Add(0, 0, 1);
+  t.Add(0, 1, 2);
+  t.Add(1, 1, 3);
+  EXPECT_EQ(t.Dominant(0, 0), 1);  // 2/3 + 1
+  EXPECT_EQ(t.Dominant(1, 1), 3);  // 1 + 1/2 against 0 + 1/2
+  EXPECT_EQ(t.Dominant(2, 0), 1);  // only the hand neuron won steps
+  EXPECT_EQ(t.Dominant(2, 1), 2);  // tie 2 vs 3 -> lowest
+  NeuronPhaseTable empty(1, 1, 4);
+  EXPECT_EQ(empty.Dominant(0, 0), -1);
+}
+
+struct Data {
+  testing::SyntheticProblem problem;
+  InputEncoder encoder;
+  std::vector<EncodedTrial> encoded;
+  TrialSplit split;
+  std::vector<MatrixXf> inputs;  // ctx-all, every trial
+  std::vector<SequenceRef> train, test;
+};
+
+Data MakeData(int trials) {
+  testing::SyntheticProblem p = testing::MakeSyntheticProblem(trials, 23);
+  std::vector<int> actions;
+  for (const RawTrialSteps& t : p.trials) actions.push_back(t.action);
+  TrialSplit split = StratifiedSplit(actions, 0.8, 1);
+  InputEncoder encoder(p.arm, p.hand, FitDistanceNormaliser(p.trials, split.train));
+  Data s{std::move(p), std::move(encoder), {}, std::move(split), {}, {}, {}};
+  for (const RawTrialSteps& t : s.problem.trials) s.encoded.push_back(EncodeTrial(s.encoder, t));
+  for (const EncodedTrial& e : s.encoded) s.inputs.push_back(BuildInputs(s.encoder, e, Context::kAll));
+  for (int i : s.split.train) s.train.push_back({&s.inputs[i], nullptr});
+  for (int i : s.split.test) s.test.push_back({&s.inputs[i], nullptr});
+  return s;
+}
+
+Reservoir MakeReservoir(int dims) {
+  ReservoirConfig c;
+  c.units = 48;
+  c.spectral_radius = 0.9;
+  c.seed = 5;
+  return Reservoir::Create(c, dims);
+}
+
+// The lockstep statistics solve the same ridge problem as explicit X (states) and Y (the SOM
+// rows of u(t+1..t+H)) on the samples t >= warm-up, t + H < steps.
+TEST(PrimitivePredictionTest, LockstepStatisticsMatchExplicitProblem) {
+  const Data s = MakeData(40);
+  const Reservoir reservoir = MakeReservoir(s.encoder.dims(Context::kAll));
+  const int d = s.encoder.bmu_dims(), horizon = 3;
+  LockstepOptions options;
+  options.batch_size = 5;
+  RidgeAccumulator acc = CollectPredictionStatistics(reservoir, s.train, d, horizon, true,
+                                                     options, Parallelism(2));
+  std::vector<VectorXf> xs, ys;
+  for (const SequenceRef& r : s.train) {
+    const MatrixXf states = StatesStepByStep(reservoir, *r.inputs);
+    for (int t = options.warmup_steps; t + horizon < r.inputs->cols(); ++t) {
+      xs.push_back(states.col(t));
+      VectorXf y(d * horizon);
+      for (int h = 1; h <= horizon; ++h) y.segment((h - 1) * d, d) = r.inputs->col(t + h).head(d);
+      ys.push_back(y);
+    }
+  }
+  ASSERT_EQ(acc.samples(), static_cast<std::int64_t>(xs.size()));
+  MatrixXf x(xs.size(), reservoir.units()), y(ys.size(), d * horizon);
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    x.row(i) = xs[i].transpose();
+    y.row(i) = ys[i].transpose();
+  }
+  const RidgeReadout lockstep = SolveRidge(acc, 1e-3);
+  const RidgeReadout direct = FitRidgeVector(x, y, true, 1e-3);
+  EXPECT_LT((lockstep.w_out() - direct.w_out()).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_THROW(CollectPredictionStatistics(reservoir, s.train, d, 0, true, options, Parallelism(1)),
+               InputError);
+}
+
+// One shared pass gives the recognition readout's statistics and phases exactly as the
+// recognition functions do on their own.
+TEST(PrimitivePredictionTest, SharedPassEqualsRecognitionPass) {
+  const Data s = MakeData(40);
+  const Reservoir reservoir = MakeReservoir(s.encoder.dims(Context::kAll));
+  std::vector<SequenceRef> labelled, test;
+  for (int i : s.split.train) labelled.push_back({&s.inputs[i], &s.encoded[i].phase});
+  for (int i : s.split.test) test.push_back({&s.inputs[i], &s.encoded[i].phase});
+  RidgeAccumulator alone =
+      CollectRidgeStatistics(reservoir, labelled, kPhaseCount, true, {}, Parallelism(2));
+  RidgeAccumulator shared(reservoir.units(), kPhaseCount, true);
+  RidgeAccumulator targets = CollectPredictionStatistics(
+      reservoir, labelled, s.encoder.bmu_dims(), 2, true, {}, Parallelism(2), &shared);
+  EXPECT_EQ(shared.samples(), alone.samples());
+  EXPECT_EQ(shared.xtx_lower().triangularView<Eigen::Lower>().toDenseMatrix(),
+            alone.xtx_lower().triangularView<Eigen::Lower>().toDenseMatrix());
+  EXPECT_EQ(shared.xty(), alone.xty());
+  const RidgeReadout phase = SolveRidge(alone, 1e-4);
+  const PrimitivePredictor predictor(SolveRidge(targets, 1e-3), s.encoder.arm(), s.encoder.hand(),
+                                     2);
+  std::vector<std::vector<int>> phases;
+  PredictPrimitivesLockstep(reservoir, predictor, test, {}, Parallelism(2), &phase, &phases);
+  EXPECT_EQ(phases, PredictLockstep(reservoir, phase, test, {}, Parallelism(1)));
+}
+
+struct Trained {
+  Reservoir reservoir;
+  RidgeReadout phase_readout;
+  PrimitivePredictor predictor;
+  NeuronPhaseTable phases;
+};
+
+Trained Train(const Data& s, int horizon) {
+  Reservoir reservoir = MakeReservoir(s.encoder.dims(Context::kAll));
+  std::vector<SequenceRef> labelled;
+  for (int i : s.split.train) labelled.push_back({&s.inputs[i], &s.encoded[i].phase});
+  RidgeAccumulator phase_acc =
+      CollectRidgeStatistics(reservoir, labelled, kPhaseCount, true, {}, Parallelism(1));
+  RidgeAccumulator acc = CollectPredictionStatistics(reservoir, s.train, s.encoder.bmu_dims(),
+                                                     horizon, true, {}, Parallelism(1));
+  NeuronPhaseTable phases(s.encoder.arm().neurons(), s.encoder.hand().neurons());
+  for (int i : s.split.train) {
+    const EncodedTrial& e = s.encoded[i];
+    for (int t = 0; t < e.steps(); ++t) phases.Add(e.arm_bmu[t], e.hand_bmu[t], e.phase[t]);
+  }
+  return {std::move(reservoir), SolveRidge(phase_acc, 1e-4),
+          PrimitivePredictor(SolveRidge(acc, 1e-3), s.encoder.arm(), s.encoder.hand(), horizon),
+          std::move(phases)};
+}
+
+// Raw frames in one at a time: the streaming forecast equals the lockstep batch outputs bit
+// for bit, and its BMUs are the outputs' nearest neurons.
+TEST(PrimitivePredictionTest, StreamingEqualsBatch) {
+  const Data s = MakeData(60);
+  const Trained m = Train(s, 4);
+  const std::vector<MatrixXf> batch =
+      PredictPrimitivesLockstep(m.reservoir, m.predictor, s.test, {}, Parallelism(2));
+  PredictingRecognizer stream(m.reservoir, m.phase_readout, m.predictor, m.phases, s.encoder,
+                              Context::kAll);
+  const int rows = m.predictor.output_rows();
+  std::int64_t compared = 0;
+  for (std::size_t k = 0; k < s.split.test.size(); ++k) {
+    const RawTrialSteps& raw = s.problem.trials[s.split.test[k]];
+    stream.Reset();
+    for (int st = 0; st < raw.steps(); ++st) {
+      for (int f = 0; f < kDefaultStride; ++f) {
+        const PrimitiveForecast& fc = stream.Push(raw.arm.col(st).data(), raw.hand.col(st).data(),
+                                                  {raw.action, raw.distance[st], raw.contact[st]});
+        EXPECT_EQ(fc.phase.stepped, f == 0);
+      }
+      if (st < kDefaultWarmupSteps) continue;
+      ASSERT_EQ(std::memcmp(stream.outputs(), batch[k].col(st - kDefaultWarmupSteps).data(),
+                            sizeof(float) * rows),
+                0)
+          << "trial " << k << " step " << st;
+      int a = 0, h = 0;
+      m.predictor.NearestBmus(batch[k].col(st - kDefaultWarmupSteps).data() +
+                                  2 * m.predictor.target_dims(),
+                              &a, &h);
+      EXPECT_EQ(stream.forecast().arm_bmu[2], a);
+      EXPECT_EQ(stream.forecast().hand_bmu[2], h);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 200);
+}
+
+// On the synthetic task the metrics are in range, the readout beats persistence on RMSE, and the evaluation does not depend on the thread count.
+TEST(PrimitivePredictionTest, EvaluationBeatsPersistenceAndIsThreadIndependent) {
+  const Data s = MakeData(120);
+  const Trained m = Train(s, 3);
+  const std::vector<MatrixXf> batch =
+      PredictPrimitivesLockstep(m.reservoir, m.predictor, s.test, {}, Parallelism(1));
+  std::vector<const std::vector<int>*> arm_seqs, hand_seqs;
+  for (int i : s.split.train) {
+    arm_seqs.push_back(&s.encoded[i].arm_bmu);
+    hand_seqs.push_back(&s.encoded[i].hand_bmu);
+  }
+  const MarkovChain arm_chain(arm_seqs, s.encoder.arm().neurons(), 3);
+  const MarkovChain hand_chain(hand_seqs, s.encoder.hand().neurons(), 3);
+  std::vector<PredictionTruth> truth;
+  for (int i : s.split.test) {
+    truth.push_back({&s.encoded[i].arm_bmu, &s.encoded[i].hand_bmu, &s.encoded[i].phase});
+  }
+  const PredictionEvaluation e1 = EvaluatePrediction(batch, truth, m.predictor, arm_chain,
+                                                     hand_chain, m.phases, {9, 6},
+                                                     kDefaultWarmupSteps, Parallelism(1));
+  const PredictionEvaluation e2 = EvaluatePrediction(batch, truth, m.predictor, arm_chain,
+                                                     hand_chain, m.phases, {9, 6},
+                                                     kDefaultWarmupSteps, Parallelism(2));
+  ASSERT_EQ(e1.model.size(), 3u);
+  for (int h = 0; h < 3; ++h) {
+    EXPECT_EQ(e1.model[h].rmse, e2.model[h].rmse);
+    EXPECT_EQ(e1.markov[h].arm_top1, e2.markov[h].arm_top1);
+    EXPECT_GT(e1.model[h].samples, 100);
+    EXPECT_GE(e1.model[h].both_top1, 0.0);
+    EXPECT_LE(e1.model[h].both_top1, std::min(e1.model[h].arm_top1, e1.model[h].hand_top1));
+    EXPECT_GE(e1.persistence[h].arm_grid_distance, 0.0);
+  }
+  // Ridge minimises the squared error of the vector: it beats persistence on RMSE at every h
+  // (phases last many steps here, so persistence stays strong on top-1 at h = 1).
+  for (int h = 0; h < 3; ++h) EXPECT_LT(e1.model[h].rmse, e1.persistence[h].rmse) << h;
+}
+
+}  // namespace
+}  // namespace nicobench::esn
