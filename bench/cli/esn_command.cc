@@ -1,12 +1,18 @@
 // nicobench esn --dataset FILE --som DIR --out DIR [--grid FILE] [--threads T]
 // Trains and evaluates the ESN grid (bench/configs/esn_grid.json by default) and writes
 // DIR/esn.json and one model file per run and context, DIR/models/<run>_<context>.h5.
+//
+// nicobench predict --dataset FILE --som DIR --out DIR [--grid FILE] [--runs R1,R5,R8,R9]
+//                   [--contexts ctx-no,ctx-all] [--horizon 5] [--threads T]
+// Next-primitive prediction on the same inputs (bench/pipeline/prediction_stage.h):
+// DIR/prediction.json. Both commands read the dataset and som.h5 the same way.
 #include <filesystem>
 #include <iostream>
 
 #include "bench/cli/subcommand.h"
 #include "bench/pipeline/esn_grid.h"
 #include "bench/pipeline/esn_stage.h"
+#include "bench/pipeline/prediction_stage.h"
 #include "core/common/build_info.h"
 #include "core/common/check.h"
 #include "core/common/parallelism.h"
@@ -34,15 +40,16 @@ esn::SomCodebook EsnCodebook(const datasets::StoredSom& stored, const std::strin
   return s;
 }
 
-void Run(const EsnOptions& o) {
-  const Parallelism parallelism(o.threads);
-  const pipeline::EsnGrid grid = pipeline::LoadEsnGrid(o.grid);
-  const std::filesystem::path som_path = std::filesystem::path(o.som_dir) / "som.h5";
+// The ESN stage's inputs from a dataset and som.h5, with the maps' grid widths.
+pipeline::EsnInputs LoadEsnInputs(const std::string& dataset_path,
+                                  const std::filesystem::path& som_path, int stride,
+                                  esn::MapWidths* widths, const char* command) {
   pipeline::EsnInputs inputs;
   const datasets::StoredSom arm_map = datasets::ReadSomFileMap(som_path, "arm");
   const datasets::StoredSom hand_map = datasets::ReadSomFileMap(som_path, "hand");
   inputs.arm = EsnCodebook(arm_map, som_path.string() + ": /arm");
   inputs.hand = EsnCodebook(hand_map, som_path.string() + ": /hand");
+  if (widths != nullptr) *widths = {arm_map.map.grid().cols(), hand_map.map.grid().cols()};
   pipeline::EsnColumnLayout& layout = inputs.layout;
   layout.arm_names = arm_map.feature_names;
   layout.hand_names = hand_map.feature_names;
@@ -50,10 +57,18 @@ void Run(const EsnOptions& o) {
   for (const std::string& name : layout.hand_names) layout.hand.push_back(ColumnIndex(name));
   layout.distance = ColumnIndex("palm_object_distance");
   layout.contact = ColumnIndex("object_contact");
+  std::cerr << command << ": reading " << dataset_path << "\n";
+  const Dataset dataset = ReadDataset(dataset_path);
+  inputs.trials = pipeline::ExtractDatasetTrialSteps(dataset, layout, stride);
+  return inputs;
+}
 
-  std::cerr << "esn: reading " << o.dataset << "\n";
-  const Dataset dataset = ReadDataset(o.dataset);
-  inputs.trials = pipeline::ExtractDatasetTrialSteps(dataset, layout, grid.stride);
+void Run(const EsnOptions& o) {
+  const Parallelism parallelism(o.threads);
+  const pipeline::EsnGrid grid = pipeline::LoadEsnGrid(o.grid);
+  const std::filesystem::path som_path = std::filesystem::path(o.som_dir) / "som.h5";
+  const pipeline::EsnInputs inputs =
+      LoadEsnInputs(o.dataset, som_path, grid.stride, nullptr, "esn");
   std::cerr << "esn: " << inputs.trials.size() << " trials, "
             << grid.runs.size() * grid.contexts.size() << " runs on " << parallelism.num_threads()
             << " threads\n";
@@ -74,7 +89,69 @@ void Run(const EsnOptions& o) {
             << esn.result.seconds_total << " s\n";
 }
 
+struct PredictOptions {
+  std::string dataset, som_dir, out_dir;
+  std::string grid = "bench/configs/esn_grid.json";
+  std::vector<std::string> runs = {"R1", "R5", "R8", "R9"};
+  std::vector<std::string> contexts = {"ctx-no", "ctx-all"};
+  int horizon = esn::kDefaultHorizon;
+  double lambda = -1.0;
+  int threads = 0;
+};
+
+void RunPredict(const PredictOptions& o) {
+  const Parallelism parallelism(o.threads);
+  const pipeline::EsnGrid grid = pipeline::LoadEsnGrid(o.grid);
+  pipeline::PredictionOptions options;
+  options.runs = o.runs;
+  options.contexts.clear();
+  for (const std::string& c : o.contexts) options.contexts.push_back(esn::ParseContext(c, "--contexts"));
+  options.horizon = o.horizon;
+  options.lambda = o.lambda;
+  const std::filesystem::path som_path = std::filesystem::path(o.som_dir) / "som.h5";
+  esn::MapWidths widths;
+  const pipeline::EsnInputs inputs =
+      LoadEsnInputs(o.dataset, som_path, grid.stride, &widths, "predict");
+  const pipeline::PredictionArtifacts p =
+      pipeline::PredictionStage().Run(inputs, grid, options, widths, parallelism);
+  p.Write(o.out_dir, {{"git_commit", GitCommit()},
+                      {"machine", MachineDescription()},
+                      {"dataset", o.dataset},
+                      {"som", som_path.string()},
+                      {"grid", o.grid},
+                      {"threads", parallelism.num_threads()}});
+  for (const pipeline::PredictionRunResult& run : p.result.runs) {
+    const esn::HorizonMetrics& m = run.evaluation.model[0];
+    std::cout << run.run << " " << esn::ContextName(run.context) << " h=1 top-1 A " << m.arm_top1
+              << " H " << m.hand_top1 << " (persistence A " << run.evaluation.persistence[0].arm_top1
+              << ", Markov A " << run.evaluation.markov[0].arm_top1 << ") " << run.seconds
+              << " s\n";
+  }
+  std::cout << "predict: wrote " << (std::filesystem::path(o.out_dir) / "prediction.json").string()
+            << " in " << p.result.seconds_total << " s\n";
+}
+
 }  // namespace
+
+void AddPredictCommand(CLI::App& app, CommandContext& /*context*/) {
+  auto options = std::make_shared<PredictOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "predict", "next-primitive prediction: ESN readouts of the BMU vectors at t+1..t+H");
+  sub->add_option("--dataset", options->dataset, "dataset HDF5 file (nicobench generate)")
+      ->required();
+  sub->add_option("--som", options->som_dir, "directory with som.h5 (nicobench som)")->required();
+  sub->add_option("--out", options->out_dir, "output directory for prediction.json")->required();
+  sub->add_option("--grid", options->grid, "ESN grid config (JSON)")->capture_default_str();
+  sub->add_option("--runs", options->runs, "runs of the grid")->delimiter(',')->capture_default_str();
+  sub->add_option("--contexts", options->contexts, "contexts")->delimiter(',')->capture_default_str();
+  sub->add_option("--horizon", options->horizon, "H: steps predicted")
+      ->check(CLI::Range(1, 50))
+      ->capture_default_str();
+  sub->add_option("--lambda", options->lambda, "ridge lambda of the prediction readout (< 0: the run's)")
+      ->capture_default_str();
+  sub->add_option("--threads", options->threads, "OpenMP threads (0 = all)")->capture_default_str();
+  sub->callback([options] { RunPredict(*options); });
+}
 
 void AddEsnCommand(CLI::App& app, CommandContext& /*context*/) {
   auto options = std::make_shared<EsnOptions>();

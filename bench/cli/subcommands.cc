@@ -4,7 +4,8 @@ namespace nicobench::cli {
 
 void AddSubcommands(CLI::App& app, CommandContext& context) {
   for (const AddSubcommandFn add :
-       {AddGenerateCommand, AddFeaturesCommand, AddSomCommand, AddEsnCommand, AddSnapshotCommand,
+       {AddGenerateCommand, AddFeaturesCommand, AddSomCommand, AddEsnCommand, AddPredictCommand,
+        AddSnapshotCommand,
         AddBenchCommand, AddCompareCommand, AddReproduceCommand, AddStudyCommand, AddReportCommand}) {
     add(app, context);
   }

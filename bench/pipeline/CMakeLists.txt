@@ -3,6 +3,7 @@ add_library(nicobench_pipeline STATIC
   config_reader.cc
   esn_grid.cc
   esn_stage.cc
+  prediction_stage.cc
   feature_stage.cc
   reproduce.cc
   reproduce_config.cc

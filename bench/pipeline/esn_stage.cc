@@ -69,14 +69,6 @@ std::vector<esn::RawTrialSteps> ExtractTrialSteps(ConstRef<MatrixXf> frames,
   return out;
 }
 
-namespace {
-
-// The BMU-encoded steps of every trial and the ESN inputs per context (index = context).
-struct EncodedTrials {
-  std::vector<esn::EncodedTrial> trials;
-  std::vector<std::vector<MatrixXf>> inputs;
-};
-
 EncodedTrials EncodeTrials(const std::vector<esn::RawTrialSteps>& trials,
                            const esn::InputEncoder& encoder,
                            const std::vector<esn::Context>& contexts,
@@ -104,6 +96,8 @@ EncodedTrials EncodeTrials(const std::vector<esn::RawTrialSteps>& trials,
   }
   return out;
 }
+
+namespace {
 
 // The test trials' predictions after the warm-up, with their ground truth and frames.
 std::vector<esn::TrialPredictions> TestPredictions(const std::vector<std::vector<int>>& predicted,

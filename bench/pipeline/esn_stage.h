@@ -59,6 +59,18 @@ EsnColumnLayout LayoutOfFeatureSets(const FeatureSets& sets);
 std::vector<esn::RawTrialSteps> ExtractDatasetTrialSteps(const Dataset& dataset,
                                                          const EsnColumnLayout& layout, int stride);
 
+// The BMU-encoded steps of every trial and the ESN inputs per context (index = context;
+// only the listed contexts are filled).
+struct EncodedTrials {
+  std::vector<esn::EncodedTrial> trials;
+  std::vector<std::vector<MatrixXf>> inputs;
+};
+// @throws InputError naming the trial's problem when a trial does not fit the encoder.
+EncodedTrials EncodeTrials(const std::vector<esn::RawTrialSteps>& trials,
+                           const esn::InputEncoder& encoder,
+                           const std::vector<esn::Context>& contexts,
+                           const Parallelism& parallelism);
+
 struct EsnRunResult {
   std::string run;
   esn::Context context = esn::Context::kNone;

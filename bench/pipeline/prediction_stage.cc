@@ -1,0 +1,200 @@
+#include "bench/pipeline/prediction_stage.h"
+
+#include <algorithm>
+
+#include "bench/pipeline/stopwatch.h"
+#include "core/common/check.h"
+#include "core/common/output_file.h"
+#include "core/esn/phase_evaluation.h"
+#include "core/esn/state_collection.h"
+
+namespace nicobench::pipeline {
+namespace {
+
+const EsnRunSpec& FindRun(const EsnGrid& grid, const std::string& name) {
+  const auto it = std::find_if(grid.runs.begin(), grid.runs.end(),
+                               [&](const EsnRunSpec& spec) { return spec.name == name; });
+  NB_THROW_UNLESS(it != grid.runs.end(),
+                  "prediction.runs: expected a run of the ESN grid, got '" << name << "'");
+  return *it;
+}
+
+PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf& w_res,
+                           const esn::InputEncoder& encoder, const EncodedTrials& encoded,
+                           const esn::TrialSplit& split, const EsnGrid& grid,
+                           const PredictionOptions& options, const esn::MarkovChain& arm_chain,
+                           const esn::MarkovChain& hand_chain,
+                           const esn::NeuronPhaseTable& phases, esn::MapWidths widths,
+                           const Parallelism& parallelism) {
+  const StageClock::time_point start = StageClock::now();
+  PredictionRunResult r;
+  r.run = spec.name;
+  r.context = context;
+  r.units = spec.reservoir.units;
+  r.lambda = options.lambda >= 0.0 ? options.lambda : spec.lambda;
+  const esn::Reservoir reservoir(spec.reservoir, w_res,
+                                 esn::MakeInputMatrix(spec.reservoir, encoder.dims(context)));
+  const std::vector<MatrixXf>& u = encoded.inputs[static_cast<int>(context)];
+  std::vector<esn::SequenceRef> train, test;
+  for (int i : split.train) train.push_back({&u[i], &encoded.trials[i].phase});
+  for (int i : split.test) test.push_back({&u[i], &encoded.trials[i].phase});
+  esn::LockstepOptions lockstep;
+  lockstep.warmup_steps = grid.warmup_steps;
+  lockstep.batch_size = grid.batch_size;
+
+  StageClock::time_point t0 = StageClock::now();
+  esn::RidgeAccumulator phase_acc(reservoir.units(), esn::kPhaseCount, grid.readout_bias);
+  esn::RidgeAccumulator acc =
+      esn::CollectPredictionStatistics(reservoir, train, encoder.bmu_dims(), options.horizon,
+                                       grid.readout_bias, lockstep, parallelism, &phase_acc);
+  r.seconds_train = SecondsSince(t0);
+  r.train_samples = acc.samples();
+  t0 = StageClock::now();
+  const esn::RidgeReadout phase_readout = esn::SolveRidge(phase_acc, spec.lambda);
+  const esn::PrimitivePredictor predictor(esn::SolveRidge(acc, r.lambda), encoder.arm(),
+                                          encoder.hand(), options.horizon);
+  r.seconds_solve = SecondsSince(t0);
+  t0 = StageClock::now();
+  std::vector<std::vector<int>> recognised;
+  const std::vector<MatrixXf> predicted = esn::PredictPrimitivesLockstep(
+      reservoir, predictor, test, lockstep, parallelism, &phase_readout, &recognised);
+  r.seconds_test = SecondsSince(t0);
+  t0 = StageClock::now();
+  std::vector<esn::TrialPredictions> scored;
+  std::vector<esn::PredictionTruth> truth;
+  for (std::size_t k = 0; k < split.test.size(); ++k) {
+    const esn::EncodedTrial& e = encoded.trials[split.test[k]];
+    truth.push_back({&e.arm_bmu, &e.hand_bmu, &e.phase});
+    esn::TrialPredictions tp;
+    tp.predicted = recognised[k];
+    const int warm = std::min(grid.warmup_steps, e.steps());
+    tp.truth.assign(e.phase.begin() + warm, e.phase.end());
+    tp.frame.assign(e.frame.begin() + warm, e.frame.end());
+    scored.push_back(std::move(tp));
+  }
+  r.pra = esn::EvaluatePhases(scored, esn::kPhaseCount).pra;
+  r.evaluation = esn::EvaluatePrediction(predicted, truth, predictor, arm_chain, hand_chain, phases,
+                                         widths, grid.warmup_steps, parallelism);
+  r.seconds_score = SecondsSince(t0);
+  r.seconds = SecondsSince(start);
+  return r;
+}
+
+nlohmann::json HorizonJson(const esn::HorizonMetrics& m) {
+  return {{"h", m.horizon},
+          {"samples", m.samples},
+          {"arm_top1", m.arm_top1},
+          {"hand_top1", m.hand_top1},
+          {"both_top1", m.both_top1},
+          {"arm_grid_distance", m.arm_grid_distance},
+          {"hand_grid_distance", m.hand_grid_distance},
+          {"rmse", m.rmse},
+          {"phase_accuracy", m.phase_accuracy}};
+}
+
+nlohmann::json MethodJson(const std::vector<esn::HorizonMetrics>& per_h) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const esn::HorizonMetrics& m : per_h) out.push_back(HorizonJson(m));
+  return out;
+}
+
+}  // namespace
+
+PredictionStageResult RunPredictionStage(const EsnInputs& inputs, const EsnGrid& grid,
+                                         const PredictionOptions& options, esn::MapWidths widths,
+                                         const Parallelism& parallelism) {
+  const StageClock::time_point start = StageClock::now();
+  NB_THROW_UNLESS(!inputs.trials.empty(), "prediction: the dataset has no trials");
+  NB_THROW_UNLESS(options.horizon >= 1,
+                  "prediction.horizon: expected >= 1, got " << options.horizon);
+  NB_THROW_UNLESS(grid.input.IsDefault(),
+                  "prediction: expected the default ESN input (both maps' BMU weight vectors)");
+  NB_THROW_UNLESS(widths.arm >= 1 && widths.hand >= 1, "prediction: map widths: expected >= 1");
+  std::vector<int> actions;
+  for (const esn::RawTrialSteps& t : inputs.trials) actions.push_back(t.action);
+  const esn::TrialSplit split = esn::StratifiedSplit(actions, grid.train_fraction, grid.seed);
+  NB_THROW_UNLESS(!split.train.empty() && !split.test.empty(),
+                  "prediction: the split left no training or no test trial");
+  const esn::InputEncoder encoder(inputs.arm, inputs.hand,
+                                  esn::FitDistanceNormaliser(inputs.trials, split.train));
+  StageClock::time_point t0 = StageClock::now();
+  const EncodedTrials encoded = EncodeTrials(inputs.trials, encoder, options.contexts, parallelism);
+  PredictionStageResult result;
+  result.horizon = options.horizon;
+  result.seconds_encode = SecondsSince(t0);
+
+  // Baselines and the neurons' phases from the training trials (all steps).
+  std::vector<const std::vector<int>*> arm_seqs, hand_seqs;
+  esn::NeuronPhaseTable phases(inputs.arm.neurons(), inputs.hand.neurons());
+  for (int i : split.train) {
+    const esn::EncodedTrial& e = encoded.trials[i];
+    arm_seqs.push_back(&e.arm_bmu);
+    hand_seqs.push_back(&e.hand_bmu);
+    for (int t = 0; t < e.steps(); ++t) phases.Add(e.arm_bmu[t], e.hand_bmu[t], e.phase[t]);
+  }
+  const esn::MarkovChain arm_chain(arm_seqs, inputs.arm.neurons(), options.horizon);
+  const esn::MarkovChain hand_chain(hand_seqs, inputs.hand.neurons(), options.horizon);
+  result.markov_arm_transitions = arm_chain.transitions();
+  result.markov_hand_transitions = hand_chain.transitions();
+
+  for (const std::string& name : options.runs) {
+    const EsnRunSpec& spec = FindRun(grid, name);
+    const MatrixXf w_res = esn::MakeReservoirMatrix(spec.reservoir).cast<float>();
+    for (esn::Context context : options.contexts) {
+      result.runs.push_back(RunOne(spec, context, w_res, encoder, encoded, split, grid, options,
+                                   arm_chain, hand_chain, phases, widths, parallelism));
+    }
+  }
+  result.seconds_total = SecondsSince(start);
+  return result;
+}
+
+nlohmann::json PredictionStageToJson(const PredictionStageResult& r,
+                                     const PredictionOptions& options) {
+  nlohmann::json runs = nlohmann::json::array();
+  for (const PredictionRunResult& run : r.runs) {
+    runs.push_back({{"run", run.run},
+                    {"context", std::string(esn::ContextName(run.context))},
+                    {"N", run.units},
+                    {"lambda", run.lambda},
+                    {"train_samples", run.train_samples},
+                    {"pra", run.pra},
+                    {"model", MethodJson(run.evaluation.model)},
+                    {"persistence", MethodJson(run.evaluation.persistence)},
+                    {"markov", MethodJson(run.evaluation.markov)},
+                    {"seconds", run.seconds},
+                    {"seconds_train", run.seconds_train},
+                    {"seconds_solve", run.seconds_solve},
+                    {"seconds_test", run.seconds_test},
+                    {"seconds_score", run.seconds_score}});
+  }
+  std::vector<std::string> contexts;
+  for (esn::Context c : options.contexts) contexts.emplace_back(esn::ContextName(c));
+  return {{"horizon", r.horizon},
+          {"runs_selected", options.runs},
+          {"contexts", contexts},
+          {"lambda", options.lambda},
+          {"targets", "A-SOM then H-SOM BMU weight vectors (z-units) at t+1..t+H"},
+          {"markov_transitions", {{"arm", r.markov_arm_transitions},
+                                  {"hand", r.markov_hand_transitions}}},
+          {"seconds_encode", r.seconds_encode},
+          {"seconds_total", r.seconds_total},
+          {"runs", runs}};
+}
+
+nlohmann::json PredictionArtifacts::Write(const std::filesystem::path& dir,
+                                          const nlohmann::json& provenance) const {
+  nlohmann::json j = PredictionStageToJson(result, options);
+  for (const auto& [key, value] : provenance.items()) j[key] = value;
+  std::filesystem::create_directories(dir);
+  WriteFileAtomically(dir / "prediction.json", j.dump(2) + "\n");
+  return j;
+}
+
+PredictionArtifacts PredictionStage::Run(const EsnInputs& inputs, const EsnGrid& grid,
+                                         const PredictionOptions& options, esn::MapWidths widths,
+                                         const Parallelism& parallelism) const {
+  return {options, RunPredictionStage(inputs, grid, options, widths, parallelism)};
+}
+
+}  // namespace nicobench::pipeline

@@ -1,0 +1,72 @@
+// The prediction stage (PredictionStage: EsnInputs -> PredictionArtifacts): next-primitive
+// prediction (core/esn/primitive_prediction.h) for chosen runs of the ESN grid and contexts,
+// with the grid's split, warm-up, reset rules and reservoir weights (the same W_res and
+// W_in as the ESN stage's run). One lockstep pass trains both readouts (recognition, Eq. 4,
+// and prediction of the BMU vectors at t+1..t+H), one test pass gives both outputs; the
+// metrics per horizon are reported beside persistence and a first-order Markov chain per
+// map counted on the training trials. Writes prediction.json.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "bench/pipeline/esn_grid.h"
+#include "bench/pipeline/esn_stage.h"
+#include "core/common/parallelism.h"
+#include "core/esn/primitive_prediction.h"
+
+namespace nicobench::pipeline {
+
+struct PredictionOptions {
+  std::vector<std::string> runs = {"R1", "R5", "R8", "R9"};  // names in the ESN grid
+  std::vector<esn::Context> contexts = {esn::Context::kNone, esn::Context::kAll};
+  int horizon = esn::kDefaultHorizon;  // H, in steps of the grid's stride
+  // Ridge lambda of the prediction readout; < 0: the run's own lambda.
+  double lambda = -1.0;
+};
+
+struct PredictionRunResult {
+  std::string run;
+  esn::Context context = esn::Context::kNone;
+  int units = 0;
+  double lambda = 0.0;
+  std::int64_t train_samples = 0;
+  double pra = 0.0;  // recognition on the same pass (equals the ESN stage's run)
+  esn::PredictionEvaluation evaluation;
+  double seconds_train = 0.0, seconds_solve = 0.0, seconds_test = 0.0, seconds_score = 0.0;
+  double seconds = 0.0;
+};
+
+struct PredictionStageResult {
+  int horizon = 0;
+  std::int64_t markov_arm_transitions = 0, markov_hand_transitions = 0;
+  std::vector<PredictionRunResult> runs;
+  double seconds_encode = 0.0, seconds_total = 0.0;
+};
+
+// @throws InputError for a run name not in the grid, a context the grid lacks inputs for,
+// or the ESN stage's errors.
+PredictionStageResult RunPredictionStage(const EsnInputs& inputs, const EsnGrid& grid,
+                                         const PredictionOptions& options, esn::MapWidths widths,
+                                         const Parallelism& parallelism);
+
+nlohmann::json PredictionStageToJson(const PredictionStageResult& result,
+                                     const PredictionOptions& options);
+
+struct PredictionArtifacts {
+  PredictionOptions options;
+  PredictionStageResult result;
+  // `dir`/prediction.json (with `provenance`'s keys), atomically. @return the document.
+  nlohmann::json Write(const std::filesystem::path& dir, const nlohmann::json& provenance) const;
+};
+
+class PredictionStage {
+ public:
+  PredictionArtifacts Run(const EsnInputs& inputs, const EsnGrid& grid,
+                          const PredictionOptions& options, esn::MapWidths widths,
+                          const Parallelism& parallelism) const;
+};
+
+}  // namespace nicobench::pipeline
