@@ -96,6 +96,7 @@ struct PredictOptions {
   std::vector<std::string> contexts = {"ctx-no", "ctx-all"};
   int horizon = esn::kDefaultHorizon;
   double lambda = -1.0;
+  bool readout_input = true;
   int threads = 0;
 };
 
@@ -108,6 +109,7 @@ void RunPredict(const PredictOptions& o) {
   for (const std::string& c : o.contexts) options.contexts.push_back(esn::ParseContext(c, "--contexts"));
   options.horizon = o.horizon;
   options.lambda = o.lambda;
+  options.readout_input = o.readout_input;
   const std::filesystem::path som_path = std::filesystem::path(o.som_dir) / "som.h5";
   esn::MapWidths widths;
   const pipeline::EsnInputs inputs =
@@ -149,6 +151,8 @@ void AddPredictCommand(CLI::App& app, CommandContext& /*context*/) {
       ->capture_default_str();
   sub->add_option("--lambda", options->lambda, "ridge lambda of the prediction readout (< 0: the run's)")
       ->capture_default_str();
+  sub->add_flag("!--no-readout-input", options->readout_input,
+                "prediction readout on x(t) only (default: [x(t); u(t)])");
   sub->add_option("--threads", options->threads, "OpenMP threads (0 = all)")->capture_default_str();
   sub->callback([options] { RunPredict(*options); });
 }

@@ -46,12 +46,14 @@ PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const M
   esn::RidgeAccumulator phase_acc(reservoir.units(), esn::kPhaseCount, grid.readout_bias);
   esn::RidgeAccumulator acc =
       esn::CollectPredictionStatistics(reservoir, train, encoder.bmu_dims(), options.horizon,
-                                       grid.readout_bias, lockstep, parallelism, &phase_acc);
+                                       grid.readout_bias, lockstep, parallelism,
+                                       options.readout_input, &phase_acc);
   r.seconds_train = SecondsSince(t0);
   r.train_samples = acc.samples();
   t0 = StageClock::now();
   const esn::RidgeReadout phase_readout = esn::SolveRidge(phase_acc, spec.lambda);
-  const esn::PrimitivePredictor predictor(esn::SolveRidge(acc, r.lambda), encoder.arm(),
+  const esn::PrimitivePredictor predictor(esn::SolveRidgeExtended(acc, reservoir.units(), r.lambda),
+                                          encoder.arm(),
                                           encoder.hand(), options.horizon);
   r.seconds_solve = SecondsSince(t0);
   t0 = StageClock::now();
@@ -174,6 +176,7 @@ nlohmann::json PredictionStageToJson(const PredictionStageResult& r,
           {"runs_selected", options.runs},
           {"contexts", contexts},
           {"lambda", options.lambda},
+          {"readout_input", options.readout_input},
           {"targets", "A-SOM then H-SOM BMU weight vectors (z-units) at t+1..t+H"},
           {"markov_transitions", {{"arm", r.markov_arm_transitions},
                                   {"hand", r.markov_hand_transitions}}},

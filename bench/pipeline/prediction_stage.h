@@ -25,6 +25,9 @@ struct PredictionOptions {
   int horizon = esn::kDefaultHorizon;  // H, in steps of the grid's stride
   // Ridge lambda of the prediction readout; < 0: the run's own lambda.
   double lambda = -1.0;
+  // The prediction readout also sees u(t) ([x(t); u(t)], ridge_readout.h), so it can at
+  // least copy the current BMUs; false: x(t) only, as the recognition readout (Eq. 4).
+  bool readout_input = true;
 };
 
 struct PredictionRunResult {

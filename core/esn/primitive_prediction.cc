@@ -71,7 +71,7 @@ RidgeAccumulator CollectPredictionStatistics(const Reservoir& reservoir,
                                              std::span<const SequenceRef> sequences,
                                              int target_dims, int horizon, bool bias,
                                              const LockstepOptions& options,
-                                             const Parallelism& parallelism,
+                                             const Parallelism& parallelism, bool readout_input,
                                              RidgeAccumulator* phase_statistics) {
   NB_THROW_UNLESS(horizon >= 1, "prediction.horizon: expected >= 1, got " << horizon);
   NB_THROW_UNLESS(target_dims >= 1 && target_dims <= reservoir.input_dims(),
@@ -93,7 +93,9 @@ RidgeAccumulator CollectPredictionStatistics(const Reservoir& reservoir,
   const int outputs = target_dims * horizon;
   std::vector<RidgeAccumulator> partial, partial_phase;
   partial.reserve(kLockstepGroups);
-  for (int g = 0; g < kLockstepGroups; ++g) partial.emplace_back(reservoir.units(), outputs, bias);
+  const int units = reservoir.units();
+  const int inputs = readout_input ? reservoir.input_dims() : 0;
+  for (int g = 0; g < kLockstepGroups; ++g) partial.emplace_back(units + inputs, outputs, bias);
   if (phase_statistics != nullptr) {
     NB_DEMAND(phase_statistics->units() == reservoir.units() && phase_statistics->samples() == 0);
     for (int g = 0; g < kLockstepGroups; ++g) {
@@ -107,6 +109,7 @@ RidgeAccumulator CollectPredictionStatistics(const Reservoir& reservoir,
   for (int g = 0; g < kLockstepGroups; ++g) {
     RidgeAccumulator& acc = partial[g];
     VectorXf target(outputs);
+    VectorXf sample(units + inputs);
     RunLockstep(reservoir, sequences, groups[g], options.batch_size,
                 [&](int t, int active, const float* z, const int* seq) {
                   if (t < warmup) return;
@@ -121,7 +124,14 @@ RidgeAccumulator CollectPredictionStatistics(const Reservoir& reservoir,
                       target.segment((h - 1) * target_dims, target_dims) =
                           u.col(t + h).head(target_dims);
                     }
-                    acc.AddTarget(z + static_cast<long>(j) * stride, target.data());
+                    const float* column = z + static_cast<long>(j) * stride;
+                    if (inputs == 0) {
+                      acc.AddTarget(column, target.data());
+                      continue;
+                    }
+                    std::copy_n(column, units, sample.data());
+                    std::copy_n(column + reservoir.input_row(), inputs, sample.data() + units);
+                    acc.AddTarget(sample.data(), target.data());
                   }
                 });
     acc.Flush();
@@ -162,6 +172,11 @@ std::vector<MatrixXf> PredictPrimitivesLockstep(
   NB_THROW_UNLESS(predictor.readout().units() == reservoir.units(),
                   "prediction: readout has " << predictor.readout().units()
                                              << " units, reservoir " << reservoir.units());
+  NB_THROW_UNLESS(predictor.readout().inputs() == 0 ||
+                      predictor.readout().inputs() == reservoir.input_dims(),
+                  "prediction: readout reads " << predictor.readout().inputs()
+                                               << " inputs, reservoir has "
+                                               << reservoir.input_dims());
   const int warmup = options.warmup_steps;
   const int rows = predictor.output_rows();
   std::vector<MatrixXf> result(sequences.size());

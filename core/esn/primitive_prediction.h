@@ -33,7 +33,9 @@ namespace nicobench::esn {
 inline constexpr int kDefaultHorizon = 5;
 
 // X^T X and X^T Y with Y = the first `target_dims` rows of u(t+1) .. u(t+horizon).
-// With `phase_statistics` (its shape: units, kPhaseCount, bias) the same pass also adds
+// With `readout_input`, the samples are the extended states [x(t); u(t)] (the accumulator
+// has N + D units; solve with SolveRidgeExtended). With `phase_statistics` (its shape:
+// units, kPhaseCount, bias) the same pass also adds
 // every post-warm-up step with its phase label (the recognition readout's statistics, as
 // CollectRidgeStatistics), so recognition and prediction share one reservoir pass.
 // @throws InputError if target_dims exceeds the input rows, horizon < 1, or labels are
@@ -43,6 +45,7 @@ RidgeAccumulator CollectPredictionStatistics(const Reservoir& reservoir,
                                              int target_dims, int horizon, bool bias,
                                              const LockstepOptions& options,
                                              const Parallelism& parallelism,
+                                             bool readout_input = false,
                                              RidgeAccumulator* phase_statistics = nullptr);
 
 // The trained predictor: the readout plus the two codebooks it snaps to.

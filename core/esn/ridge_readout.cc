@@ -60,16 +60,26 @@ void RidgeAccumulator::Merge(RidgeAccumulator& other) {
 }
 
 RidgeReadout::RidgeReadout(int units, bool bias, MatrixXd w_out)
-    : units_(units), bias_(bias), w_out_(std::move(w_out)) {
-  NB_THROW_UNLESS(w_out_.rows() == units + (bias ? 1 : 0) && w_out_.cols() >= 1,
-                  "readout: W_out: expected " << units + (bias ? 1 : 0) << " x classes, got "
-                                              << w_out_.rows() << " x " << w_out_.cols());
+    : RidgeReadout(units, 0, bias, std::move(w_out)) {}
+
+RidgeReadout::RidgeReadout(int units, int inputs, bool bias, MatrixXd w_out)
+    : units_(units), inputs_(inputs), bias_(bias), w_out_(std::move(w_out)) {
+  const int rows = units + inputs + (bias ? 1 : 0);
+  NB_THROW_UNLESS(inputs >= 0 && w_out_.rows() == rows && w_out_.cols() >= 1,
+                  "readout: W_out: expected " << rows << " x classes, got " << w_out_.rows()
+                                              << " x " << w_out_.cols());
   const int padded_units = (units + 7) / 8 * 8;
   const int padded_classes = (classes() + 7) / 8 * 8;
-  packed_ = MatrixXf::Zero(padded_classes, padded_units + 1);
+  packed_ = MatrixXf::Zero(padded_classes, inputs > 0 ? padded_units + 8 + inputs : padded_units + 1);
   packed_.topLeftCorner(classes(), units) = w_out_.topRows(units).transpose().cast<float>();
-  if (bias_)
-    packed_.col(padded_units).head(classes()) = w_out_.row(units).transpose().cast<float>();
+  if (inputs > 0) {
+    packed_.block(0, padded_units + 8, classes(), inputs) =
+        w_out_.middleRows(units, inputs).transpose().cast<float>();
+  }
+  if (bias_) {
+    packed_.col(padded_units).head(classes()) =
+        w_out_.row(units + inputs).transpose().cast<float>();
+  }
 }
 
 void RidgeReadout::Outputs(const float* z, int ldz, int n, float* scores) const {
@@ -106,6 +116,12 @@ RidgeReadout SolveRidge(RidgeAccumulator& acc, double lambda) {
     w_out = ldlt.solve(acc.xty());
   }
   return RidgeReadout(acc.units(), acc.bias(), std::move(w_out));
+}
+
+RidgeReadout SolveRidgeExtended(RidgeAccumulator& acc, int units, double lambda) {
+  NB_DEMAND(units >= 1 && units <= acc.units());
+  RidgeReadout plain = SolveRidge(acc, lambda);
+  return RidgeReadout(units, acc.units() - units, acc.bias(), plain.w_out());
 }
 
 RidgeReadout FitRidge(ConstRef<MatrixXf> x, const std::vector<int>& labels, int classes, bool bias,

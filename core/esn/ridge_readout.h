@@ -63,8 +63,15 @@ class RidgeReadout {
  public:
   // @pre w_out is [(units + bias) x classes].
   RidgeReadout(int units, bool bias, MatrixXd w_out);
+  // A readout of the extended state [x(t); u(t)] (the common ESN readout that also sees the
+  // input, e.g. Lukosevicius 2012, "A practical guide to applying echo state networks",
+  // Sec. 3.1): w_out rows [x (units); u (inputs); bias], trained on samples gathered in that
+  // order (bias appended by the accumulator). Applied to state columns, whose u rows start at
+  // Np + 8 (reservoir.h). @pre w_out is [(units + inputs + bias) x classes].
+  RidgeReadout(int units, int inputs, bool bias, MatrixXd w_out);
 
   int units() const { return units_; }
+  int inputs() const { return inputs_; }
   bool bias() const { return bias_; }
   int classes() const { return static_cast<int>(w_out_.cols()); }
   // W_out [(N + bias) x classes], double, as solved.
@@ -81,15 +88,19 @@ class RidgeReadout {
 
  private:
   int units_;
+  int inputs_ = 0;
   bool bias_;
   MatrixXd w_out_;
-  // [padded_classes x (Np + 1)] float W_out^T; column Np holds the bias weights.
+  // [padded_classes x (Np + 1)] float W_out^T; column Np holds the bias weights; with
+  // inputs, [padded_classes x (Np + 8 + inputs)], the u weights from column Np + 8.
   MatrixXf packed_;
 };
 
 // Solves Eq. 4 with LLT (LDLT if LLT fails) in double. @throws InputError if lambda < 0 or
 // no sample was added.
 RidgeReadout SolveRidge(RidgeAccumulator& accumulator, double lambda);
+// The same for an accumulator of extended states [x (units); u] (its units() = units + D).
+RidgeReadout SolveRidgeExtended(RidgeAccumulator& accumulator, int units, double lambda);
 
 // Convenience for tests and small problems: the same solution from an explicit X
 // [samples x N] and labels (via the accumulator).

@@ -103,6 +103,31 @@ TEST(PrimitivePredictionTest, LockstepStatisticsMatchExplicitProblem) {
   EXPECT_LT((lockstep.w_out() - direct.w_out()).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_THROW(CollectPredictionStatistics(reservoir, s.train, d, 0, true, options, Parallelism(1)),
                InputError);
+
+  // The extended readout [x(t); u(t)]: the same against explicit X = [states; inputs], and its
+  // outputs on a state column equal W_out^T [x; u; 1].
+  RidgeAccumulator ext = CollectPredictionStatistics(reservoir, s.train, d, horizon, true, options,
+                                                     Parallelism(2), /*readout_input=*/true);
+  const int dims = reservoir.input_dims();
+  MatrixXf xu(xs.size(), reservoir.units() + dims);
+  std::size_t row = 0;
+  for (const SequenceRef& r : s.train) {
+    for (int t = options.warmup_steps; t + horizon < r.inputs->cols(); ++t, ++row) {
+      xu.row(row) << xs[row].transpose(), r.inputs->col(t).transpose();
+    }
+  }
+  const RidgeReadout extended = SolveRidgeExtended(ext, reservoir.units(), 1e-3);
+  EXPECT_EQ(extended.inputs(), dims);
+  EXPECT_LT((extended.w_out() - FitRidgeVector(xu, y, true, 1e-3).w_out()).cwiseAbs().maxCoeff(),
+            1e-6);
+  ReservoirState state(reservoir);
+  state.Step(s.train[0].inputs->col(0));
+  VectorXf out(extended.padded_classes());
+  extended.Outputs(state.column(), reservoir.column_stride(), 1, out.data());
+  VectorXd features(reservoir.units() + dims + 1);
+  features << state.x().cast<double>(), s.train[0].inputs->col(0).cast<double>(), 1.0;
+  const VectorXd expected = extended.w_out().transpose() * features;
+  EXPECT_LT((out.head(expected.size()).cast<double>() - expected).cwiseAbs().maxCoeff(), 1e-4);
 }
 
 // One shared pass gives the recognition readout's statistics and phases exactly as the
@@ -117,7 +142,7 @@ TEST(PrimitivePredictionTest, SharedPassEqualsRecognitionPass) {
       CollectRidgeStatistics(reservoir, labelled, kPhaseCount, true, {}, Parallelism(2));
   RidgeAccumulator shared(reservoir.units(), kPhaseCount, true);
   RidgeAccumulator targets = CollectPredictionStatistics(
-      reservoir, labelled, s.encoder.bmu_dims(), 2, true, {}, Parallelism(2), &shared);
+      reservoir, labelled, s.encoder.bmu_dims(), 2, true, {}, Parallelism(2), false, &shared);
   EXPECT_EQ(shared.samples(), alone.samples());
   EXPECT_EQ(shared.xtx_lower().triangularView<Eigen::Lower>().toDenseMatrix(),
             alone.xtx_lower().triangularView<Eigen::Lower>().toDenseMatrix());
@@ -144,14 +169,16 @@ Trained Train(const Data& s, int horizon) {
   RidgeAccumulator phase_acc =
       CollectRidgeStatistics(reservoir, labelled, kPhaseCount, true, {}, Parallelism(1));
   RidgeAccumulator acc = CollectPredictionStatistics(reservoir, s.train, s.encoder.bmu_dims(),
-                                                     horizon, true, {}, Parallelism(1));
+                                                     horizon, true, {}, Parallelism(1),
+                                                     /*readout_input=*/true);
   NeuronPhaseTable phases(s.encoder.arm().neurons(), s.encoder.hand().neurons());
   for (int i : s.split.train) {
     const EncodedTrial& e = s.encoded[i];
     for (int t = 0; t < e.steps(); ++t) phases.Add(e.arm_bmu[t], e.hand_bmu[t], e.phase[t]);
   }
   return {std::move(reservoir), SolveRidge(phase_acc, 1e-4),
-          PrimitivePredictor(SolveRidge(acc, 1e-3), s.encoder.arm(), s.encoder.hand(), horizon),
+          PrimitivePredictor(SolveRidgeExtended(acc, reservoir.units(), 1e-3), s.encoder.arm(),
+                             s.encoder.hand(), horizon),
           std::move(phases)};
 }
 
