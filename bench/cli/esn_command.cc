@@ -97,6 +97,7 @@ struct PredictOptions {
   int horizon = esn::kDefaultHorizon;
   double lambda = -1.0;
   bool readout_input = true;
+  int prefix = 10;
   int threads = 0;
 };
 
@@ -110,6 +111,7 @@ void RunPredict(const PredictOptions& o) {
   options.horizon = o.horizon;
   options.lambda = o.lambda;
   options.readout_input = o.readout_input;
+  options.imagine_prefix = o.prefix;
   const std::filesystem::path som_path = std::filesystem::path(o.som_dir) / "som.h5";
   esn::MapWidths widths;
   const pipeline::EsnInputs inputs =
@@ -150,6 +152,10 @@ void AddPredictCommand(CLI::App& app, CommandContext& /*context*/) {
       ->check(CLI::Range(1, 50))
       ->capture_default_str();
   sub->add_option("--lambda", options->lambda, "ridge lambda of the prediction readout (< 0: the run's)")
+      ->capture_default_str();
+  sub->add_option("--prefix", options->prefix,
+                  "imagination: observed steps after the warm-up (0: no imagination)")
+      ->check(CLI::Range(0, 10000))
       ->capture_default_str();
   sub->add_flag("!--no-readout-input", options->readout_input,
                 "prediction readout on x(t) only (default: [x(t); u(t)])");

@@ -5,6 +5,7 @@
 #include "bench/pipeline/stopwatch.h"
 #include "core/common/check.h"
 #include "core/common/output_file.h"
+#include "core/esn/imagination.h"
 #include "core/esn/phase_evaluation.h"
 #include "core/esn/state_collection.h"
 
@@ -78,6 +79,39 @@ PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const M
   r.evaluation = esn::EvaluatePrediction(predicted, truth, predictor, arm_chain, hand_chain, phases,
                                          widths, grid.warmup_steps, parallelism);
   r.seconds_score = SecondsSince(t0);
+  if (options.imagine_prefix > 0) {
+    t0 = StageClock::now();
+    const int prefix = grid.warmup_steps + options.imagine_prefix;
+    std::vector<int> eligible;
+    for (int i : split.test) {
+      if (encoded.trials[i].steps() > prefix) eligible.push_back(i);
+    }
+    std::vector<esn::Imagination> runs(eligible.size());
+#pragma omp parallel for schedule(dynamic, 8) num_threads(parallelism.num_threads())
+    for (std::size_t k = 0; k < eligible.size(); ++k) {
+      const esn::EncodedTrial& e = encoded.trials[eligible[k]];
+      runs[k] = esn::Imagine(reservoir, predictor, phases, arm_chain, hand_chain, u[eligible[k]],
+                             e.arm_bmu, e.hand_bmu, e.phase, prefix);
+    }
+    ImaginationSummary& im = r.imagination;
+    im.trials = static_cast<int>(runs.size());
+    for (const esn::Imagination& run : runs) {
+      im.esn_steps_until_wrong += run.esn.steps_until_wrong;
+      im.markov_steps_until_wrong += run.markov.steps_until_wrong;
+      im.esn_in_order_fraction += run.esn.in_order_fraction;
+      im.markov_in_order_fraction += run.markov.in_order_fraction;
+      im.mean_imagined_steps += static_cast<double>(run.esn.phase.size());
+    }
+    if (im.trials > 0) {
+      const double n = im.trials;
+      im.esn_steps_until_wrong /= n;
+      im.markov_steps_until_wrong /= n;
+      im.esn_in_order_fraction /= n;
+      im.markov_in_order_fraction /= n;
+      im.mean_imagined_steps /= n;
+    }
+    r.seconds_imagine = SecondsSince(t0);
+  }
   r.seconds = SecondsSince(start);
   return r;
 }
@@ -164,6 +198,14 @@ nlohmann::json PredictionStageToJson(const PredictionStageResult& r,
                     {"model", MethodJson(run.evaluation.model)},
                     {"persistence", MethodJson(run.evaluation.persistence)},
                     {"markov", MethodJson(run.evaluation.markov)},
+                    {"imagination",
+                     {{"trials", run.imagination.trials},
+                      {"mean_imagined_steps", run.imagination.mean_imagined_steps},
+                      {"esn_steps_until_wrong", run.imagination.esn_steps_until_wrong},
+                      {"markov_steps_until_wrong", run.imagination.markov_steps_until_wrong},
+                      {"esn_in_order_fraction", run.imagination.esn_in_order_fraction},
+                      {"markov_in_order_fraction", run.imagination.markov_in_order_fraction}}},
+                    {"seconds_imagine", run.seconds_imagine},
                     {"seconds", run.seconds},
                     {"seconds_train", run.seconds_train},
                     {"seconds_solve", run.seconds_solve},
@@ -177,6 +219,7 @@ nlohmann::json PredictionStageToJson(const PredictionStageResult& r,
           {"contexts", contexts},
           {"lambda", options.lambda},
           {"readout_input", options.readout_input},
+          {"imagine_prefix", options.imagine_prefix},
           {"targets", "A-SOM then H-SOM BMU weight vectors (z-units) at t+1..t+H"},
           {"markov_transitions", {{"arm", r.markov_arm_transitions},
                                   {"hand", r.markov_hand_transitions}}},

@@ -28,6 +28,16 @@ struct PredictionOptions {
   // The prediction readout also sees u(t) ([x(t); u(t)], ridge_readout.h), so it can at
   // least copy the current BMUs; false: x(t) only, as the recognition readout (Eq. 4).
   bool readout_input = true;
+  // Closed-loop imagination of every test trial after warm-up + P observed steps (0: off).
+  int imagine_prefix = 10;
+};
+
+// Means over the test trials long enough for the prefix.
+struct ImaginationSummary {
+  int trials = 0;
+  double esn_steps_until_wrong = 0.0, markov_steps_until_wrong = 0.0;
+  double esn_in_order_fraction = 0.0, markov_in_order_fraction = 0.0;
+  double mean_imagined_steps = 0.0;
 };
 
 struct PredictionRunResult {
@@ -38,6 +48,8 @@ struct PredictionRunResult {
   std::int64_t train_samples = 0;
   double pra = 0.0;  // recognition on the same pass (equals the ESN stage's run)
   esn::PredictionEvaluation evaluation;
+  ImaginationSummary imagination;
+  double seconds_imagine = 0.0;
   double seconds_train = 0.0, seconds_solve = 0.0, seconds_test = 0.0, seconds_score = 0.0;
   double seconds = 0.0;
 };

@@ -2,6 +2,7 @@
 target_sources(nicobench_core PRIVATE
   esn_inputs.cc
   fixed_order_product.cc
+  imagination.cc
   phase_evaluation.cc
   phase_recognizer.cc
   primitive_prediction.cc

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "core/common/check.h"
+#include "core/esn/imagination.h"
 #include "core/esn/primitive_stream.h"
 #include "tests/core/esn/esn_test_data.h"
 
@@ -254,6 +255,54 @@ TEST(PrimitivePredictionTest, EvaluationBeatsPersistenceAndIsThreadIndependent) 
   // Ridge minimises the squared error of the vector: it beats persistence on RMSE at every h
   // (phases last many steps here, so persistence stays strong on top-1 at h = 1).
   for (int h = 0; h < 3; ++h) EXPECT_LT(e1.model[h].rmse, e1.persistence[h].rmse) << h;
+}
+
+TEST(ImaginationTest, ScoresOnHandMadeSequences) {
+  const std::vector<int> truth = {3, 3, 4, 4, 5, 6};
+  EXPECT_EQ(StepsUntilWrong({3, 3, 4, 5, 5, 6}, truth), 3);
+  EXPECT_EQ(StepsUntilWrong(truth, truth), 6);
+  EXPECT_EQ(StepsUntilWrong({1, 3, 4, 4, 5, 6}, truth), 0);
+  EXPECT_DOUBLE_EQ(InOrderFraction(truth, truth), 1.0);
+  EXPECT_DOUBLE_EQ(InOrderFraction({3, 5, 5, 5, 5, 5}, truth), 0.5);   // 3, then 5 (4 skipped)
+  EXPECT_DOUBLE_EQ(InOrderFraction({6, 6, 3, 3, 3, 3}, truth), 0.25);  // 6 before 3: only 3
+  EXPECT_DOUBLE_EQ(InOrderFraction({3, 4, 3, 5, 3, 6}, truth), 1.0);
+}
+
+// Closed loop: the first imagined BMUs are the batch prediction (h = 1) at the last observed
+// step; the rollout spans the rest of the trial and is deterministic.
+TEST(ImaginationTest, ClosedLoopStartsFromTheBatchPrediction) {
+  const Data s = MakeData(60);
+  const Trained m = Train(s, 2);
+  std::vector<const std::vector<int>*> arm_seqs, hand_seqs;
+  for (int i : s.split.train) {
+    arm_seqs.push_back(&s.encoded[i].arm_bmu);
+    hand_seqs.push_back(&s.encoded[i].hand_bmu);
+  }
+  const MarkovChain arm_chain(arm_seqs, s.encoder.arm().neurons(), 1);
+  const MarkovChain hand_chain(hand_seqs, s.encoder.hand().neurons(), 1);
+  const int trial = s.split.test[0];
+  const EncodedTrial& e = s.encoded[trial];
+  const int prefix = kDefaultWarmupSteps + 4;
+  const Imagination a = Imagine(m.reservoir, m.predictor, m.phases, arm_chain, hand_chain,
+                                s.inputs[trial], e.arm_bmu, e.hand_bmu, e.phase, prefix);
+  const Imagination b = Imagine(m.reservoir, m.predictor, m.phases, arm_chain, hand_chain,
+                                s.inputs[trial], e.arm_bmu, e.hand_bmu, e.phase, prefix);
+  ASSERT_EQ(static_cast<int>(a.esn.phase.size()), e.steps() - prefix);
+  EXPECT_EQ(a.esn.arm_bmu, b.esn.arm_bmu);
+  EXPECT_EQ(a.markov.phase, b.markov.phase);
+  const std::vector<MatrixXf> batch =
+      PredictPrimitivesLockstep(m.reservoir, m.predictor, s.test, {}, Parallelism(1));
+  int arm_bmu = 0, hand_bmu = 0;
+  m.predictor.NearestBmus(batch[0].col(prefix - 1 - kDefaultWarmupSteps).data(), &arm_bmu,
+                          &hand_bmu);
+  EXPECT_EQ(a.esn.arm_bmu[0], arm_bmu);
+  EXPECT_EQ(a.esn.hand_bmu[0], hand_bmu);
+  EXPECT_EQ(a.markov.arm_bmu[0], arm_chain.Next(e.arm_bmu[prefix - 1]));
+  EXPECT_GE(a.esn.in_order_fraction, 0.0);
+  EXPECT_LE(a.esn.in_order_fraction, 1.0);
+  EXPECT_THROW(Imagine(m.reservoir, m.predictor, m.phases, arm_chain, hand_chain, s.inputs[trial],
+                       e.arm_bmu, e.hand_bmu, e.phase, e.steps()),
+               InputError);
 }
 
 }  // namespace
