@@ -8,6 +8,7 @@
 
 #include "core/common/random.h"
 #include "core/esn/phase_recognizer.h"
+#include "core/esn/primitive_stream.h"
 #include "core/esn/state_collection.h"
 
 namespace {
@@ -140,5 +141,46 @@ void BM_StreamingLatency(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_StreamingLatency)->Arg(300)->Arg(1000)->ArgName("N")->Unit(benchmark::kMicrosecond);
+
+// One reservoir step of the streaming recogniser and predictor: the recogniser's step, the
+// prediction readout on [x(t); u(t)] (H = 5 horizons of 22 rows) and 2 x 5 nearest-neuron
+// searches, with the paper's map sizes.
+void BM_StreamingPrediction(benchmark::State& state) {
+  const int units = static_cast<int>(state.range(0));
+  const int horizon = kDefaultHorizon;
+  Rng rng(4, 0);
+  auto som = [&](int d, int k) {
+    SomCodebook s;
+    s.codebook.resize(d, k);
+    for (int i = 0; i < s.codebook.size(); ++i)
+      s.codebook.data()[i] = static_cast<float>(rng.Normal());
+    s.mean = VectorXf::Zero(d);
+    s.stddev = VectorXf::Ones(d);
+    return s;
+  };
+  const InputEncoder encoder(som(13, 35 * 35), som(9, 18 * 18), {});
+  const int dims = encoder.dims(Context::kAll);
+  const Reservoir r = MakeReservoir(units, dims);
+  MatrixXd w_out(units + 1, kPhaseCount);
+  for (int i = 0; i < w_out.size(); ++i) w_out.data()[i] = rng.Normal();
+  const RidgeReadout readout(units, true, w_out);
+  MatrixXd w_pred(units + dims + 1, horizon * encoder.bmu_dims());
+  for (int i = 0; i < w_pred.size(); ++i) w_pred.data()[i] = 0.05 * rng.Normal();
+  const PrimitivePredictor predictor(RidgeReadout(units, dims, true, w_pred), encoder.arm(),
+                                     encoder.hand(), horizon);
+  NeuronPhaseTable phases(35 * 35, 18 * 18);
+  for (int k = 0; k < 35 * 35; ++k) phases.Add(k, k % (18 * 18), k % kPhaseCount);
+  PredictingRecognizer recognizer(r, readout, predictor, phases, encoder, Context::kAll,
+                                  /*stride=*/1);
+  VectorXf arm(13), hand(9);
+  for (int k = 0; k < 13; ++k) arm[k] = static_cast<float>(rng.Normal());
+  for (int k = 0; k < 9; ++k) hand[k] = static_cast<float>(rng.Normal());
+  const FrameContext ctx{1, 0.2f, 0.0f};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(recognizer.Push(arm.data(), hand.data(), ctx).arm_bmu[0]);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_StreamingPrediction)->Arg(300)->Arg(1000)->ArgName("N")->Unit(benchmark::kMicrosecond);
 
 }  // namespace
