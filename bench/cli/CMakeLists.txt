@@ -2,8 +2,10 @@ add_executable(nicobench
   bench_command.cc
   compare_command.cc
   esn_command.cc
+  esn_inputs_loader.cc
   features_command.cc
   generate_command.cc
+  imagine_command.cc
   main.cc
   option_checks.cc
   report_command.cc

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "bench/cli/esn_inputs_loader.h"
 #include "bench/cli/subcommand.h"
 #include "bench/pipeline/esn_grid.h"
 #include "bench/pipeline/esn_stage.h"
@@ -32,43 +33,12 @@ struct EsnOptions {
   bool models = true;
 };
 
-// One map of som.h5 (datasets/som_file.h) as the ESN needs it: codebook and z-score
-// statistics.
-esn::SomCodebook EsnCodebook(const datasets::StoredSom& stored, const std::string& where) {
-  esn::SomCodebook s = pipeline::CodebookOf(stored.map, stored.zscore_mean, stored.zscore_std);
-  esn::ValidateSomCodebook(s, where);
-  return s;
-}
-
-// The ESN stage's inputs from a dataset and som.h5, with the maps' grid widths.
-pipeline::EsnInputs LoadEsnInputs(const std::string& dataset_path,
-                                  const std::filesystem::path& som_path, int stride,
-                                  esn::MapWidths* widths, const char* command) {
-  pipeline::EsnInputs inputs;
-  const datasets::StoredSom arm_map = datasets::ReadSomFileMap(som_path, "arm");
-  const datasets::StoredSom hand_map = datasets::ReadSomFileMap(som_path, "hand");
-  inputs.arm = EsnCodebook(arm_map, som_path.string() + ": /arm");
-  inputs.hand = EsnCodebook(hand_map, som_path.string() + ": /hand");
-  if (widths != nullptr) *widths = {arm_map.map.grid().cols(), hand_map.map.grid().cols()};
-  pipeline::EsnColumnLayout& layout = inputs.layout;
-  layout.arm_names = arm_map.feature_names;
-  layout.hand_names = hand_map.feature_names;
-  for (const std::string& name : layout.arm_names) layout.arm.push_back(ColumnIndex(name));
-  for (const std::string& name : layout.hand_names) layout.hand.push_back(ColumnIndex(name));
-  layout.distance = ColumnIndex("palm_object_distance");
-  layout.contact = ColumnIndex("object_contact");
-  std::cerr << command << ": reading " << dataset_path << "\n";
-  const Dataset dataset = ReadDataset(dataset_path);
-  inputs.trials = pipeline::ExtractDatasetTrialSteps(dataset, layout, stride);
-  return inputs;
-}
-
 void Run(const EsnOptions& o) {
   const Parallelism parallelism(o.threads);
   const pipeline::EsnGrid grid = pipeline::LoadEsnGrid(o.grid);
   const std::filesystem::path som_path = std::filesystem::path(o.som_dir) / "som.h5";
-  const pipeline::EsnInputs inputs =
-      LoadEsnInputs(o.dataset, som_path, grid.stride, nullptr, "esn");
+  std::cerr << "esn: reading " << o.dataset << "\n";
+  const pipeline::EsnInputs inputs = LoadEsnInputs(ReadDataset(o.dataset), som_path, grid.stride);
   std::cerr << "esn: " << inputs.trials.size() << " trials, "
             << grid.runs.size() * grid.contexts.size() << " runs on " << parallelism.num_threads()
             << " threads\n";
@@ -114,8 +84,9 @@ void RunPredict(const PredictOptions& o) {
   options.imagine_prefix = o.prefix;
   const std::filesystem::path som_path = std::filesystem::path(o.som_dir) / "som.h5";
   esn::MapWidths widths;
+  std::cerr << "predict: reading " << o.dataset << "\n";
   const pipeline::EsnInputs inputs =
-      LoadEsnInputs(o.dataset, som_path, grid.stride, &widths, "predict");
+      LoadEsnInputs(ReadDataset(o.dataset), som_path, grid.stride, &widths);
   const pipeline::PredictionArtifacts p =
       pipeline::PredictionStage().Run(inputs, grid, options, widths, parallelism);
   p.Write(o.out_dir, {{"git_commit", GitCommit()},

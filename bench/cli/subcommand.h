@@ -23,6 +23,7 @@ void AddCompareCommand(CLI::App& app, CommandContext& context);
 void AddEsnCommand(CLI::App& app, CommandContext& context);
 void AddFeaturesCommand(CLI::App& app, CommandContext& context);
 void AddGenerateCommand(CLI::App& app, CommandContext& context);
+void AddImagineCommand(CLI::App& app, CommandContext& context);
 void AddPredictCommand(CLI::App& app, CommandContext& context);
 void AddReportCommand(CLI::App& app, CommandContext& context);
 void AddReproduceCommand(CLI::App& app, CommandContext& context);

@@ -4,7 +4,7 @@ namespace nicobench::cli {
 
 void AddSubcommands(CLI::App& app, CommandContext& context) {
   for (const AddSubcommandFn add :
-       {AddGenerateCommand, AddFeaturesCommand, AddSomCommand, AddEsnCommand, AddPredictCommand,
+       {AddGenerateCommand, AddFeaturesCommand, AddSomCommand, AddEsnCommand, AddPredictCommand, AddImagineCommand,
         AddSnapshotCommand,
         AddBenchCommand, AddCompareCommand, AddReproduceCommand, AddStudyCommand, AddReportCommand}) {
     add(app, context);

@@ -12,13 +12,58 @@
 namespace nicobench::pipeline {
 namespace {
 
-const EsnRunSpec& FindRun(const EsnGrid& grid, const std::string& name) {
+}  // namespace
+
+const EsnRunSpec& FindEsnRun(const EsnGrid& grid, const std::string& name) {
   const auto it = std::find_if(grid.runs.begin(), grid.runs.end(),
                                [&](const EsnRunSpec& spec) { return spec.name == name; });
   NB_THROW_UNLESS(it != grid.runs.end(),
                   "prediction.runs: expected a run of the ESN grid, got '" << name << "'");
   return *it;
 }
+
+PredictionBaselines BuildPredictionBaselines(const EncodedTrials& encoded,
+                                             const std::vector<int>& train, int arm_neurons,
+                                             int hand_neurons, int horizon) {
+  std::vector<const std::vector<int>*> arm_seqs, hand_seqs;
+  esn::NeuronPhaseTable phases(arm_neurons, hand_neurons);
+  for (int i : train) {
+    const esn::EncodedTrial& e = encoded.trials[i];
+    arm_seqs.push_back(&e.arm_bmu);
+    hand_seqs.push_back(&e.hand_bmu);
+    for (int t = 0; t < e.steps(); ++t) phases.Add(e.arm_bmu[t], e.hand_bmu[t], e.phase[t]);
+  }
+  return {std::move(phases), esn::MarkovChain(arm_seqs, arm_neurons, horizon),
+          esn::MarkovChain(hand_seqs, hand_neurons, horizon)};
+}
+
+TrainedPrediction TrainPrediction(const EsnRunSpec& spec, esn::Context context,
+                                  const MatrixXf& w_res, const esn::InputEncoder& encoder,
+                                  const EncodedTrials& encoded, const std::vector<int>& train_ids,
+                                  const EsnGrid& grid, const PredictionOptions& options,
+                                  const Parallelism& parallelism) {
+  esn::Reservoir reservoir(spec.reservoir, w_res,
+                           esn::MakeInputMatrix(spec.reservoir, encoder.dims(context)));
+  const std::vector<MatrixXf>& u = encoded.inputs[static_cast<int>(context)];
+  std::vector<esn::SequenceRef> train;
+  for (int i : train_ids) train.push_back({&u[i], &encoded.trials[i].phase});
+  esn::LockstepOptions lockstep;
+  lockstep.warmup_steps = grid.warmup_steps;
+  lockstep.batch_size = grid.batch_size;
+  esn::RidgeAccumulator phase_acc(reservoir.units(), esn::kPhaseCount, grid.readout_bias);
+  esn::RidgeAccumulator acc =
+      esn::CollectPredictionStatistics(reservoir, train, encoder.bmu_dims(), options.horizon,
+                                       grid.readout_bias, lockstep, parallelism,
+                                       options.readout_input, &phase_acc);
+  const double lambda = options.lambda >= 0.0 ? options.lambda : spec.lambda;
+  esn::RidgeReadout phase_readout = esn::SolveRidge(phase_acc, spec.lambda);
+  esn::PrimitivePredictor predictor(esn::SolveRidgeExtended(acc, reservoir.units(), lambda),
+                                    encoder.arm(), encoder.hand(), options.horizon);
+  const std::int64_t samples = acc.samples();
+  return {std::move(reservoir), std::move(phase_readout), std::move(predictor), samples};
+}
+
+namespace {
 
 PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf& w_res,
                            const esn::InputEncoder& encoder, const EncodedTrials& encoded,
@@ -33,30 +78,20 @@ PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const M
   r.context = context;
   r.units = spec.reservoir.units;
   r.lambda = options.lambda >= 0.0 ? options.lambda : spec.lambda;
-  const esn::Reservoir reservoir(spec.reservoir, w_res,
-                                 esn::MakeInputMatrix(spec.reservoir, encoder.dims(context)));
   const std::vector<MatrixXf>& u = encoded.inputs[static_cast<int>(context)];
-  std::vector<esn::SequenceRef> train, test;
-  for (int i : split.train) train.push_back({&u[i], &encoded.trials[i].phase});
+  std::vector<esn::SequenceRef> test;
   for (int i : split.test) test.push_back({&u[i], &encoded.trials[i].phase});
   esn::LockstepOptions lockstep;
   lockstep.warmup_steps = grid.warmup_steps;
   lockstep.batch_size = grid.batch_size;
-
   StageClock::time_point t0 = StageClock::now();
-  esn::RidgeAccumulator phase_acc(reservoir.units(), esn::kPhaseCount, grid.readout_bias);
-  esn::RidgeAccumulator acc =
-      esn::CollectPredictionStatistics(reservoir, train, encoder.bmu_dims(), options.horizon,
-                                       grid.readout_bias, lockstep, parallelism,
-                                       options.readout_input, &phase_acc);
-  r.seconds_train = SecondsSince(t0);
-  r.train_samples = acc.samples();
-  t0 = StageClock::now();
-  const esn::RidgeReadout phase_readout = esn::SolveRidge(phase_acc, spec.lambda);
-  const esn::PrimitivePredictor predictor(esn::SolveRidgeExtended(acc, reservoir.units(), r.lambda),
-                                          encoder.arm(),
-                                          encoder.hand(), options.horizon);
-  r.seconds_solve = SecondsSince(t0);
+  const TrainedPrediction trained = TrainPrediction(spec, context, w_res, encoder, encoded,
+                                                    split.train, grid, options, parallelism);
+  r.seconds_train = SecondsSince(t0);  // the shared pass and both solves
+  r.train_samples = trained.train_samples;
+  const esn::Reservoir& reservoir = trained.reservoir;
+  const esn::RidgeReadout& phase_readout = trained.phase_readout;
+  const esn::PrimitivePredictor& predictor = trained.predictor;
   t0 = StageClock::now();
   std::vector<std::vector<int>> recognised;
   const std::vector<MatrixXf> predicted = esn::PredictPrimitivesLockstep(
@@ -160,21 +195,16 @@ PredictionStageResult RunPredictionStage(const EsnInputs& inputs, const EsnGrid&
   result.seconds_encode = SecondsSince(t0);
 
   // Baselines and the neurons' phases from the training trials (all steps).
-  std::vector<const std::vector<int>*> arm_seqs, hand_seqs;
-  esn::NeuronPhaseTable phases(inputs.arm.neurons(), inputs.hand.neurons());
-  for (int i : split.train) {
-    const esn::EncodedTrial& e = encoded.trials[i];
-    arm_seqs.push_back(&e.arm_bmu);
-    hand_seqs.push_back(&e.hand_bmu);
-    for (int t = 0; t < e.steps(); ++t) phases.Add(e.arm_bmu[t], e.hand_bmu[t], e.phase[t]);
-  }
-  const esn::MarkovChain arm_chain(arm_seqs, inputs.arm.neurons(), options.horizon);
-  const esn::MarkovChain hand_chain(hand_seqs, inputs.hand.neurons(), options.horizon);
+  const PredictionBaselines baselines = BuildPredictionBaselines(
+      encoded, split.train, inputs.arm.neurons(), inputs.hand.neurons(), options.horizon);
+  const esn::MarkovChain& arm_chain = baselines.arm_chain;
+  const esn::MarkovChain& hand_chain = baselines.hand_chain;
+  const esn::NeuronPhaseTable& phases = baselines.phases;
   result.markov_arm_transitions = arm_chain.transitions();
   result.markov_hand_transitions = hand_chain.transitions();
 
   for (const std::string& name : options.runs) {
-    const EsnRunSpec& spec = FindRun(grid, name);
+    const EsnRunSpec& spec = FindEsnRun(grid, name);
     const MatrixXf w_res = esn::MakeReservoirMatrix(spec.reservoir).cast<float>();
     for (esn::Context context : options.contexts) {
       result.runs.push_back(RunOne(spec, context, w_res, encoder, encoded, split, grid, options,
@@ -208,7 +238,6 @@ nlohmann::json PredictionStageToJson(const PredictionStageResult& r,
                     {"seconds_imagine", run.seconds_imagine},
                     {"seconds", run.seconds},
                     {"seconds_train", run.seconds_train},
-                    {"seconds_solve", run.seconds_solve},
                     {"seconds_test", run.seconds_test},
                     {"seconds_score", run.seconds_score}});
   }

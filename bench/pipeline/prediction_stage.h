@@ -50,7 +50,8 @@ struct PredictionRunResult {
   esn::PredictionEvaluation evaluation;
   ImaginationSummary imagination;
   double seconds_imagine = 0.0;
-  double seconds_train = 0.0, seconds_solve = 0.0, seconds_test = 0.0, seconds_score = 0.0;
+  double seconds_train = 0.0;  // the shared pass and both solves
+  double seconds_test = 0.0, seconds_score = 0.0;
   double seconds = 0.0;
 };
 
@@ -60,6 +61,31 @@ struct PredictionStageResult {
   std::vector<PredictionRunResult> runs;
   double seconds_encode = 0.0, seconds_total = 0.0;
 };
+
+// The neurons' phases and the two Markov chains, from the training trials' steps.
+struct PredictionBaselines {
+  esn::NeuronPhaseTable phases;
+  esn::MarkovChain arm_chain, hand_chain;
+};
+PredictionBaselines BuildPredictionBaselines(const EncodedTrials& encoded,
+                                             const std::vector<int>& train, int arm_neurons,
+                                             int hand_neurons, int horizon);
+
+// One run and context trained as the stage trains it (the shared pass, both readouts).
+// The predictor refers to the encoder's codebooks.
+struct TrainedPrediction {
+  esn::Reservoir reservoir;
+  esn::RidgeReadout phase_readout;
+  esn::PrimitivePredictor predictor;
+  std::int64_t train_samples = 0;
+};
+// @throws InputError for a run name not in the grid.
+const EsnRunSpec& FindEsnRun(const EsnGrid& grid, const std::string& name);
+TrainedPrediction TrainPrediction(const EsnRunSpec& spec, esn::Context context,
+                                  const MatrixXf& w_res, const esn::InputEncoder& encoder,
+                                  const EncodedTrials& encoded, const std::vector<int>& train,
+                                  const EsnGrid& grid, const PredictionOptions& options,
+                                  const Parallelism& parallelism);
 
 // @throws InputError for a run name not in the grid, a context the grid lacks inputs for,
 // or the ESN stage's errors.

@@ -51,6 +51,7 @@ class EsnCommandTest : public testing::TempDirTest {
         for (int k = 0; k < 3; ++k) f(r, ColumnIndex(hand[k])) = t.hand(k, s);
         f(r, ColumnIndex("palm_object_distance")) = t.distance[s];
         f(r, ColumnIndex("object_contact")) = t.contact[s];
+        f(r, col::kObjQuat) = 1.0f;  // identity object orientation, so frames can be rendered
         phases[r] = t.phase[s];
       }
       TrialRecord rec;
@@ -114,6 +115,73 @@ TEST_F(EsnCommandTest, WritesEsnJsonAndModelsThatReproducePredictions) {
   }
   EXPECT_EQ(steps, j["runs"][0]["test_steps"].get<std::int64_t>());
   EXPECT_DOUBLE_EQ(static_cast<double>(correct) / steps, j["runs"][0]["pra"].get<double>());
+}
+
+// predict trains recognition on the same pass: its PRA equals esn's for every run and
+// context; the metric table has H rows per method.
+TEST_F(EsnCommandTest, PredictWritesMetricsAndMatchesEsnRecognition) {
+  const std::string common = " --dataset " + Path("data.h5").string() + " --som " +
+                             Path("som").string() + " --grid " + Path("grid.json").string();
+  ASSERT_EQ(RunNicobench("esn" + common + " --out " + Path("esn").string() + " --no-models")
+                .exit_code,
+            0);
+  const CommandResult run =
+      RunNicobench("predict" + common + " --out " + Path("pred").string() +
+                   " --runs A,B --contexts ctx-no,ctx-all --horizon 3 --prefix 4 --threads 2");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json p = nlohmann::json::parse(std::ifstream(Path("pred") / "prediction.json"));
+  const nlohmann::json e = nlohmann::json::parse(std::ifstream(Path("esn") / "esn.json"));
+  ASSERT_EQ(p["runs"].size(), 4u);
+  int matched = 0;
+  for (const auto& pr : p["runs"]) {
+    EXPECT_EQ(pr["model"].size(), 3u);
+    EXPECT_EQ(pr["markov"].size(), 3u);
+    EXPECT_GT(pr["imagination"]["trials"].get<int>(), 0);
+    for (const auto& er : e["runs"]) {
+      if (er["run"] == pr["run"] && er["context"] == pr["context"]) {
+        EXPECT_EQ(er["pra"].get<double>(), pr["pra"].get<double>()) << pr["run"];
+        ++matched;
+      }
+    }
+  }
+  EXPECT_EQ(matched, 4);
+  const CommandResult bad = RunNicobench("predict" + common + " --out " + Path("pred").string() +
+                                         " --runs Z");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("prediction.runs"), std::string::npos) << bad.output;
+}
+
+// imagine renders the same PNG bytes twice (skipped without EGL).
+TEST_F(EsnCommandTest, ImagineIsDeterministic) {
+  const nlohmann::json split_probe = [&] {
+    EXPECT_EQ(RunNicobench("esn --dataset " + Path("data.h5").string() + " --som " +
+                           Path("som").string() + " --grid " + Path("grid.json").string() +
+                           " --out " + Path("esn").string() + " --no-models")
+                  .exit_code,
+              0);
+    return nlohmann::json::parse(std::ifstream(Path("esn") / "esn.json"));
+  }();
+  const int trial = split_probe["test_trial_ids"][0].get<int>();
+  auto imagine = [&](const std::string& out) {
+    return RunNicobench("imagine --dataset " + Path("data.h5").string() + " --som " +
+                        Path("som").string() + " --grid " + Path("grid.json").string() +
+                        " --run A --trial " + std::to_string(trial) + " --prefix 3 --panels 4" +
+                        " --out " + Path(out).string());
+  };
+  const CommandResult a = imagine("im1");
+  if (a.exit_code != 0 && a.output.find("EGL") != std::string::npos) {
+    GTEST_SKIP() << "EGL unavailable: " << a.output;
+  }
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  ASSERT_EQ(imagine("im2").exit_code, 0);
+  for (const char* name : {"imagine_sheet.png", "imagine_timeline.png"}) {
+    auto bytes = [&](const std::string& dir) {
+      std::ifstream in(Path(dir) / name, std::ios::binary);
+      return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    EXPECT_GT(bytes("im1").size(), 1000u) << name;
+    EXPECT_EQ(bytes("im1"), bytes("im2")) << name;
+  }
 }
 
 TEST_F(EsnCommandTest, BadInputGivesOneClearError) {
