@@ -19,6 +19,16 @@ using namespace nicobench::esn;
 constexpr int kDims = 31;
 constexpr int kSteps = 62;
 
+// A map of k neurons with N(0, 1) weights and identity z-scoring.
+SomCodebook RandomSom(Rng& rng, int d, int k) {
+  SomCodebook s;
+  s.codebook.resize(d, k);
+  for (int i = 0; i < s.codebook.size(); ++i) s.codebook.data()[i] = static_cast<float>(rng.Normal());
+  s.mean = VectorXf::Zero(d);
+  s.stddev = VectorXf::Ones(d);
+  return s;
+}
+
 struct Data {
   std::vector<MatrixXf> inputs;
   std::vector<std::vector<int>> labels;
@@ -116,16 +126,7 @@ BENCHMARK(BM_RidgeSolve)->Arg(30)->Arg(300)->Arg(1000)->ArgName("N")->Unit(bench
 void BM_StreamingLatency(benchmark::State& state) {
   const int units = static_cast<int>(state.range(0));
   Rng rng(3, 0);
-  auto som = [&](int d, int k) {
-    SomCodebook s;
-    s.codebook.resize(d, k);
-    for (int i = 0; i < s.codebook.size(); ++i)
-      s.codebook.data()[i] = static_cast<float>(rng.Normal());
-    s.mean = VectorXf::Zero(d);
-    s.stddev = VectorXf::Ones(d);
-    return s;
-  };
-  const InputEncoder encoder(som(13, 35 * 35), som(9, 18 * 18), {});
+  const InputEncoder encoder(RandomSom(rng, 13, 35 * 35), RandomSom(rng, 9, 18 * 18), {});
   const Reservoir r = MakeReservoir(units, encoder.dims(Context::kAll));
   MatrixXd w_out(units + 1, kPhaseCount);
   for (int i = 0; i < w_out.size(); ++i) w_out.data()[i] = rng.Normal();
@@ -149,16 +150,7 @@ void BM_StreamingPrediction(benchmark::State& state) {
   const int units = static_cast<int>(state.range(0));
   const int horizon = kDefaultHorizon;
   Rng rng(4, 0);
-  auto som = [&](int d, int k) {
-    SomCodebook s;
-    s.codebook.resize(d, k);
-    for (int i = 0; i < s.codebook.size(); ++i)
-      s.codebook.data()[i] = static_cast<float>(rng.Normal());
-    s.mean = VectorXf::Zero(d);
-    s.stddev = VectorXf::Ones(d);
-    return s;
-  };
-  const InputEncoder encoder(som(13, 35 * 35), som(9, 18 * 18), {});
+  const InputEncoder encoder(RandomSom(rng, 13, 35 * 35), RandomSom(rng, 9, 18 * 18), {});
   const int dims = encoder.dims(Context::kAll);
   const Reservoir r = MakeReservoir(units, dims);
   MatrixXd w_out(units + 1, kPhaseCount);
