@@ -13,14 +13,17 @@
 #include <string>
 #include <vector>
 
+#include "bench/cli/field_options.h"
 #include "bench/cli/option_checks.h"
 #include "bench/cli/subcommand.h"
 #include "bench/pipeline/reproduce_config.h"
 #include "bench/pipeline/stage_configs.h"
 #include "bench/pipeline/stopwatch.h"
 #include "bench/report/results_document.h"
+#include "bench/report/results_schema.h"
 #include "core/common/check.h"
 #include "core/common/output_file.h"
+#include "core/common/run_directory.h"
 #include "datasets/dataset_io.h"
 
 namespace nicobench::cli {
@@ -48,11 +51,12 @@ std::string CompactUtc() {
   return stamp;
 }
 
-// `document` with the measurements' three sections.
+// `document` with the measurements' three sections (its other keys kept as they are).
 void PutMeasurements(const pipeline::StageBenchResult& result, nlohmann::json* document) {
-  (*document)["throughput"] = pipeline::ThroughputToJson(result);
-  (*document)["scaling"] = pipeline::ScalingToJson(result);
-  (*document)["throughput_config"] = result.config;
+  report::Results measured;
+  pipeline::PutMeasurements(result, &measured);
+  const nlohmann::json sections = report::ToJson(measured);
+  for (const auto& [key, section] : sections.items()) (*document)[key] = section;
 }
 
 // The existing results.json of --into, checked before any work is done.
@@ -86,6 +90,8 @@ void RunBench(const BenchArgs& args) {
   nlohmann::json document = args.into.empty() ? nlohmann::json::object() : ReadInto(args.into);
   NB_THROW_UNLESS(std::filesystem::is_regular_file(args.dataset),
                   "--dataset: expected an existing dataset file, got '" << args.dataset << "'");
+  // The output is checked before the work, not after it.
+  if (!args.out.empty()) RequireDirectoryOrAbsent(args.out, "--out");
 
   const Dataset dataset = ReadDataset(args.dataset);
   config.seed = args.seed.value_or(dataset.header.seed);
@@ -158,7 +164,13 @@ void AddBenchCommand(CLI::App& app, CommandContext& /*context*/) {
                   "merge the measurements into this existing results.json instead");
   sub->add_option("--seed", args->seed, "seed (default: the dataset's seed)")
       ->check(IntegerIn(0, pipeline::limits::kMaxSeed));
-  sub->callback([args] { RunBench(*args); });
+  sub->callback([args] {
+    WithFieldOptions({{"preset", "--preset"},
+                      {"repetitions", "--repetitions"},
+                      {"threads_list", "--threads-list"},
+                      {"stages", "--stages"}},
+                     [&] { RunBench(*args); });
+  });
 }
 
 }  // namespace nicobench::cli

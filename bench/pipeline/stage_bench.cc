@@ -13,6 +13,7 @@
 
 #include "bench/pipeline/stopwatch.h"
 #include "core/common/check.h"
+#include "core/common/interrupt_cleanup.h"
 #include "core/common/parallelism.h"
 #include "core/esn/reservoir.h"
 #include "core/esn/ridge_readout.h"
@@ -94,7 +95,7 @@ esn::RidgeAccumulator RidgeStatistics(const StageBenchInputs& in, const Parallel
   esn::LockstepOptions options;
   options.warmup_steps = in.grid.warmup_steps;
   esn::RidgeAccumulator statistics = esn::CollectRidgeStatistics(
-      reservoir, refs, esn::kPhaseCount, in.grid.readout_bias, options, all);
+      reservoir, refs, kPhaseCount, in.grid.readout_bias, options, all);
   statistics.Flush();
   NB_THROW_UNLESS(statistics.samples() > 0,
                   "dataset: expected trials longer than the ESN warm-up for the ridge stage");
@@ -107,6 +108,8 @@ BenchSpec GenerateSpec(const StageBenchInputs& in) {
             const std::filesystem::path scratch =
                 std::filesystem::temp_directory_path() /
                 ("nicobench_bench_generate_" + std::to_string(getpid()) + ".h5");
+            // An interrupt after the dataset's rename removes the finished scratch too.
+            const ScopedTemporaryPath scratch_registration(scratch);
             sim::GenerateOptions generate;
             generate.trials = kGenerateTrials;
             generate.seed = seed;
@@ -173,7 +176,7 @@ BenchSpec RidgeSpec(const StageBenchInputs& in, const Parallelism& all) {
             const esn::RidgeReadout readout = esn::SolveRidge(copy, lambda);
             const double seconds = SecondsSince(start);
             NB_DEMAND(readout.w_out().allFinite());
-            return Timed{RidgeSolveFlops(copy.features(), esn::kPhaseCount) / 1e9, seconds};
+            return Timed{RidgeSolveFlops(copy.features(), kPhaseCount) / 1e9, seconds};
           }};
 }
 
@@ -328,29 +331,29 @@ std::vector<std::string> OrderedBenchStages(const std::vector<std::string>& stag
 
 double RidgeSolveFlops(double n, double c) { return n * n * n / 3.0 + 2.0 * n * n * c; }
 
-nlohmann::json StageBenchConfig(const StageBenchInputs& in) {
+report::ThroughputConfig StageBenchConfig(const StageBenchInputs& in) {
   const FeatureStageConfig& f = in.features->config;
   const SomStageOptions& s = in.som->config;
   const EsnGrid one = SingleRunGrid(in.grid);
   const EsnRunSpec& largest = LargestRun(in.grid);
-  return {{"tau", f.tau},
-          {"windows", {{"length", f.windows.width}, {"stride", f.windows.stride}}},
-          {"som",
-           {{"arm", {{"rows", s.arm_rows}, {"cols", s.arm_cols}}},
-            {"hand", {{"rows", s.hand_rows}, {"cols", s.hand_cols}}},
-            {"epochs", s.epochs}}},
-          {"esn",
-           {{"run", one.runs.front().name},
-            {"context", std::string(esn::ContextName(one.contexts.front()))},
-            {"stride", one.stride},
-            {"warmup_steps", one.warmup_steps}}},
-          {"ridge", {{"run", largest.name}, {"N", largest.reservoir.units}}}};
+  report::ThroughputConfig config;
+  config.tau = f.tau;
+  config.windows = {.length = f.windows.width, .stride = f.windows.stride};
+  config.som = {.arm = report::ThroughputConfig::Grid{s.arm_rows, s.arm_cols},
+                .hand = report::ThroughputConfig::Grid{s.hand_rows, s.hand_cols},
+                .epochs = s.epochs};
+  config.esn = {.run = one.runs.front().name,
+                .context = std::string(esn::ContextName(one.contexts.front())),
+                .stride = one.stride,
+                .warmup_steps = one.warmup_steps};
+  config.ridge = {.run = largest.name, .N = largest.reservoir.units};
+  return config;
 }
 
 StageBenchResult RunStageBench(const StageBenchInputs& in, const StageBenchOptions& options) {
   NB_THROW_UNLESS(options.repetitions >= 1,
                   "repetitions: expected at least 1, got " << options.repetitions);
-  NB_THROW_UNLESS(!options.threads_list.empty(), "thread counts: expected at least one");
+  NB_THROW_UNLESS(!options.threads_list.empty(), "threads_list: expected at least one thread count");
   NB_DEMAND(in.dataset && in.features && in.som && in.esn);
   NB_THROW_UNLESS(in.dataset->frames.rows() >= 2,
                   "dataset: expected at least 2 frames, got " << in.dataset->frames.rows());
@@ -397,24 +400,19 @@ StageBenchResult RunStageBench(const StageBenchInputs& in, const StageBenchOptio
   return result;
 }
 
-nlohmann::json ThroughputToJson(const StageBenchResult& result) {
-  nlohmann::json entries = nlohmann::json::array();
+void PutMeasurements(const StageBenchResult& result, report::Results* results) {
+  std::vector<report::ThroughputEntry>& entries = results->throughput.emplace();
   for (const StageMeasurement& m : result.throughput) {
-    entries.push_back({{"stage", m.stage},
-                       {"threads", m.threads},
-                       {"unit", m.unit},
-                       {"value", m.value},
-                       {"repetitions", static_cast<int>(m.values.size())},
-                       {"values", m.values},
-                       {"seconds", m.seconds}});
+    entries.push_back({.stage = m.stage,
+                       .threads = m.threads,
+                       .unit = m.unit,
+                       .value = m.value,
+                       .repetitions = static_cast<int>(m.values.size()),
+                       .values = m.values,
+                       .seconds = m.seconds});
   }
-  return entries;
-}
-
-nlohmann::json ScalingToJson(const StageBenchResult& result) {
-  nlohmann::json scaling = nlohmann::json::object();
-  for (const auto& [stage, value] : result.scaling) scaling[stage] = value;
-  return scaling;
+  results->scaling = result.scaling;
+  results->throughput_config = result.config;
 }
 
 std::string StageBenchTable(const StageBenchResult& result, const std::vector<int>& threads_list) {

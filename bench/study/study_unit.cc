@@ -20,7 +20,7 @@ using pipeline::EsnGrid;
 void Table1(const std::string& prefix, const pipeline::TrainedMap& map,
             std::map<std::string, double>* metrics) {
   const metrics::SomReport& r = map.report;
-  (*metrics)[prefix + "/active"] = r.utilisation;
+  (*metrics)[prefix + "/active"] = r.active;
   (*metrics)[prefix + "/phase_purity"] = r.phase_purity;
   (*metrics)[prefix + "/action_purity"] = r.action_purity;
   (*metrics)[prefix + "/grasp_purity"] = r.grasp_purity;
