@@ -10,7 +10,7 @@
 //
 // X^T X is never formed from a stored X: samples are buffered in blocks of columns and
 // added with selfadjointView<Lower>().rankUpdate (a SYRK), X^T Y by adding each sample to
-// its class column. Accumulators are merged in a fixed order by the caller, so results do
+// its class column (one-hot labels) or, for vector targets, by one GEMM per block. Accumulators are merged in a fixed order by the caller, so results do
 // not depend on the thread count. Scores for Eq. 5 use a float copy of W_out and the
 // fixed-order product, so an online step and a batched step give the same argmax.
 #pragma once
@@ -29,6 +29,8 @@ class RidgeAccumulator {
 
   // Adds one sample: x [units] (float) with class `label` in [0, classes).
   void Add(const float* x, int label);
+  // Adds one sample with a continuous target row y [classes] (regression onto vectors).
+  void AddTarget(const float* x, const float* y);
   // Adds the pending block. Called by Merge and Solve; call before reading xtx().
   void Flush();
   // this += other (both flushed first). @pre same shape.
@@ -50,7 +52,8 @@ class RidgeAccumulator {
   bool bias_;
   MatrixXd xtx_;
   MatrixXd xty_;
-  MatrixXd pending_;  // [features x block]
+  MatrixXd pending_;          // [features x block]
+  MatrixXd pending_targets_;  // [classes x block], allocated by the first AddTarget
   int pending_count_ = 0;
   std::int64_t samples_ = 0;
 };
@@ -60,8 +63,15 @@ class RidgeReadout {
  public:
   // @pre w_out is [(units + bias) x classes].
   RidgeReadout(int units, bool bias, MatrixXd w_out);
+  // A readout of the extended state [x(t); u(t)] (the common ESN readout that also sees the
+  // input, e.g. Lukosevicius 2012, "A practical guide to applying echo state networks",
+  // Sec. 3.1): w_out rows [x (units); u (inputs); bias], trained on samples gathered in that
+  // order (bias appended by the accumulator). Applied to state columns, whose u rows start at
+  // Np + 8 (reservoir.h). @pre w_out is [(units + inputs + bias) x classes].
+  RidgeReadout(int units, int inputs, bool bias, MatrixXd w_out);
 
   int units() const { return units_; }
+  int inputs() const { return inputs_; }
   bool bias() const { return bias_; }
   int classes() const { return static_cast<int>(w_out_.cols()); }
   // W_out [(N + bias) x classes], double, as solved.
@@ -71,23 +81,32 @@ class RidgeReadout {
   // constant 1 in row Np = N rounded up to 8), leading dimension ldz: labels[j] = argmax,
   // ties to the lowest class. `scores` is a workspace of padded_classes() x n floats.
   void Predict(const float* z, int ldz, int n, float* scores, int* labels) const;
+  // The outputs W_out^T x alone (vector targets): scores [padded_classes() x n], the same
+  // bits as Predict's scores.
+  void Outputs(const float* z, int ldz, int n, float* scores) const;
   int padded_classes() const { return static_cast<int>(packed_.rows()); }
 
  private:
   int units_;
+  int inputs_ = 0;
   bool bias_;
   MatrixXd w_out_;
-  // [padded_classes x (Np + 1)] float W_out^T; column Np holds the bias weights.
+  // [padded_classes x (Np + 1)] float W_out^T; column Np holds the bias weights; with
+  // inputs, [padded_classes x (Np + 8 + inputs)], the u weights from column Np + 8.
   MatrixXf packed_;
 };
 
 // Solves Eq. 4 with LLT (LDLT if LLT fails) in double. @throws InputError if lambda < 0 or
 // no sample was added.
 RidgeReadout SolveRidge(RidgeAccumulator& accumulator, double lambda);
+// The same for an accumulator of extended states [x (units); u] (its units() = units + D).
+RidgeReadout SolveRidgeExtended(RidgeAccumulator& accumulator, int units, double lambda);
 
 // Convenience for tests and small problems: the same solution from an explicit X
 // [samples x N] and labels (via the accumulator).
 RidgeReadout FitRidge(ConstRef<MatrixXf> x, const std::vector<int>& labels, int classes, bool bias,
                       double lambda);
+// The same for vector targets y [samples x outputs].
+RidgeReadout FitRidgeVector(ConstRef<MatrixXf> x, ConstRef<MatrixXf> y, bool bias, double lambda);
 
 }  // namespace nicobench::esn
