@@ -4,6 +4,7 @@ add_library(nicobench_pipeline STATIC
   distributed_features.cc
   esn_grid.cc
   esn_stage.cc
+  prediction_stage.cc
   feature_stage.cc
   reproduce.cc
   reproduce_config.cc
