@@ -50,6 +50,17 @@ int main(int argc, char** argv) {
     }
   }
 
+  // The subcommands that divide their work over ranks; any other under mpirun would run K
+  // times over and write the same files at once.
+  if (world.distributed() && argc >= 2) {
+    const std::string first = argv[1];
+    if (first != "generate" && first != "features" && first.rfind('-', 0) != 0) {
+      return fail(first + ": expected a single process: under mpirun only 'generate' and "
+                          "'features' divide their work over ranks so far (README, \"MPI\")",
+                  2);
+    }
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
