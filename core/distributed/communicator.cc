@@ -139,22 +139,16 @@ std::vector<std::string> Communicator::GatherToRoot(const std::string& local) co
   if (size_ == 1) return {local};
   std::vector<std::string> parts;
 #ifdef NICOBENCH_HAVE_MPI
-  const int n = CountOf(local.size());
-  std::vector<int> counts(is_root() ? size_ : 0), offsets(is_root() ? size_ : 0);
-  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-  std::string all;
-  if (is_root()) {
-    std::size_t total = 0;
-    for (int r = 0; r < size_; ++r) {
-      offsets[r] = CountOf(total);
-      total += static_cast<std::size_t>(counts[r]);
-    }
-    all.resize(total);
-  }
-  MPI_Gatherv(local.data(), n, MPI_CHAR, all.data(), counts.data(), offsets.data(), MPI_CHAR, 0,
-              MPI_COMM_WORLD);
-  if (is_root()) {
-    for (int r = 0; r < size_; ++r) parts.push_back(all.substr(offsets[r], counts[r]));
+  // The lengths first (to split the concatenation), then the bytes.
+  const std::int64_t n = static_cast<std::int64_t>(local.size());
+  const std::vector<std::int64_t> lengths =
+      GatherVarying(std::span<const std::int64_t>(&n, 1), MPI_INT64_T, rank_, size_);
+  const std::vector<char> all =
+      GatherVarying(std::span<const char>(local.data(), local.size()), MPI_CHAR, rank_, size_);
+  std::size_t offset = 0;
+  for (const std::int64_t length : lengths) {
+    parts.emplace_back(all.data() + offset, static_cast<std::size_t>(length));
+    offset += static_cast<std::size_t>(length);
   }
 #endif
   return parts;
