@@ -122,8 +122,8 @@ void RunFeatures(const FeaturesOptions& options) {
     log << "windowing: skipped: " << e.what() << "\n";
   }
   if (world.distributed()) {
-    log << "mpi: rank 0 sent and received " << volume.bytes << " bytes in "
-        << volume.seconds << " s of collectives\n";
+    log << "mpi: " << volume.bytes << " bytes gathered to and broadcast from rank 0; "
+        << volume.seconds << " s in collectives on rank 0 (waiting for the slowest rank included)\n";
   }
 
   const nlohmann::json doc = pipeline::FeatureAnalysisToJson(

@@ -97,8 +97,17 @@ void AppendWindows(ByteReader& in, windowing::Windows* all) {
   }
 }
 
-void Count(CommunicationVolume* volume, std::size_t bytes, StageClock::time_point start) {
+// Rank 0 counts every byte of a collective (all ranks' parts gathered, the broadcast sent to
+// each other rank); another rank counts its own part.
+void Count(CommunicationVolume* volume, const Communicator& world,
+           const std::vector<std::string>& gathered, const std::string& local,
+           std::size_t broadcast, StageClock::time_point start) {
   if (volume == nullptr) return;
+  std::size_t bytes = local.size() + broadcast;
+  if (world.is_root()) {
+    bytes = broadcast * static_cast<std::size_t>(world.size() - 1);
+    for (const std::string& part : gathered) bytes += part.size();
+  }
   volume->bytes += static_cast<std::int64_t>(bytes);
   volume->seconds += SecondsSince(start);
 }
@@ -163,7 +172,7 @@ FeatureAnalysis AnalyseFeaturesDistributed(const DatasetRows& part, const RankRo
     total_bytes = std::move(out.data());
   }
   world.Broadcast(&total_bytes);
-  Count(volume, local.data().size() + total_bytes.size(), comm_start);
+  Count(volume, world, parts, local.data(), total_bytes.size(), comm_start);
   ByteReader in(total_bytes);
   analysis.correlation = features::CorrelationFromMoments(GetMoments(in, d));
   analysis.correlation_seconds = SecondsSince(start);
@@ -191,7 +200,7 @@ std::optional<SomInputs> PrepareSomInputsDistributed(const DatasetRows& part, co
   PutWindows(local, mine);
   const auto comm_start = StageClock::now();
   const std::vector<std::string> parts = world.GatherToRoot(local.data());
-  Count(volume, local.data().size(), comm_start);
+  Count(volume, world, parts, local.data(), 0, comm_start);
   if (!world.is_root()) return std::nullopt;
   windowing::Windows all;
   all.width = params.width;

@@ -29,7 +29,9 @@ struct RankRows {
 };
 RankRows PlanRankRows(const DatasetHeader& header, int rank, int size);
 
-// Bytes a rank sent or received in the stage's collectives (for the measurements).
+// The stage's collectives (for the measurements): on rank 0 every byte gathered to it and
+// broadcast from it, on another rank its own parts; seconds in the collectives (which
+// include waiting for the slowest rank).
 struct CommunicationVolume {
   std::int64_t bytes = 0;
   double seconds = 0.0;
