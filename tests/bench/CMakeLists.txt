@@ -11,6 +11,7 @@ add_dependencies(bench_compare_command_test nicobench)
 
 nicobench_add_test(bench_pipeline_test
   SOURCES
+    pipeline/distributed_features_test.cc
     pipeline/feature_stage_test.cc
     pipeline/reproduce_config_test.cc
     pipeline/som_stage_test.cc
