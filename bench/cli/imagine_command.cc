@@ -190,8 +190,8 @@ void Run(const ImagineOptions& o) {
       {"recognised", std::vector<int>(recognised.begin() + (prefix - grid.warmup_steps), recognised.end())},
       {"imagined", known(im.esn.phase)},
       {"Markov", known(im.markov.phase)}};
-  figure.arm_distribution.resize(imagined, esn::kPhaseCount);
-  figure.hand_distribution.resize(imagined, esn::kPhaseCount);
+  figure.arm_distribution.resize(imagined, kPhaseCount);
+  figure.hand_distribution.resize(imagined, kPhaseCount);
   for (int k = 0; k < imagined; ++k) {
     figure.arm_distribution.row(k) = baselines.phases.arm_counts().row(im.esn.arm_bmu[k]);
     figure.hand_distribution.row(k) = baselines.phases.hand_counts().row(im.esn.hand_bmu[k]);

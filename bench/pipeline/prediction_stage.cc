@@ -50,7 +50,7 @@ TrainedPrediction TrainPrediction(const EsnRunSpec& spec, esn::Context context,
   esn::LockstepOptions lockstep;
   lockstep.warmup_steps = grid.warmup_steps;
   lockstep.batch_size = grid.batch_size;
-  esn::RidgeAccumulator phase_acc(reservoir.units(), esn::kPhaseCount, grid.readout_bias);
+  esn::RidgeAccumulator phase_acc(reservoir.units(), kPhaseCount, grid.readout_bias);
   esn::RidgeAccumulator acc =
       esn::CollectPredictionStatistics(reservoir, train, encoder.bmu_dims(), options.horizon,
                                        grid.readout_bias, lockstep, parallelism,
@@ -110,7 +110,7 @@ PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const M
     tp.frame.assign(e.frame.begin() + warm, e.frame.end());
     scored.push_back(std::move(tp));
   }
-  r.pra = esn::EvaluatePhases(scored, esn::kPhaseCount).pra;
+  r.pra = esn::EvaluatePhases(scored, kPhaseCount).pra;
   r.evaluation = esn::EvaluatePrediction(predicted, truth, predictor, arm_chain, hand_chain, phases,
                                          widths, grid.warmup_steps, parallelism);
   r.seconds_score = SecondsSince(t0);
