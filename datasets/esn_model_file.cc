@@ -13,6 +13,13 @@ void WriteEsnModel(const std::filesystem::path& path, const EsnModel& m) {
   NB_THROW_UNLESS(m.w_res.rows() == n && m.w_res.cols() == n && m.w_in.rows() == n &&
                       m.w_out.rows() == n + (m.bias ? 1 : 0),
                   path.string() << ": ESN model: inconsistent weight shapes");
+  if (m.prediction.has_value()) {
+    const int features = n + (m.prediction->readout_input ? static_cast<int>(m.w_in.cols()) : 0) +
+                         (m.bias ? 1 : 0);
+    NB_THROW_UNLESS(m.prediction->horizon >= 1 && m.prediction->w_out.rows() == features &&
+                        m.prediction->w_out.cols() % m.prediction->horizon == 0,
+                    path.string() << ": ESN model: inconsistent prediction readout shape");
+  }
   OutputFile out(path);
   {
     h5::File f = h5::File::Create(out.temp_path(), path.string());
@@ -57,6 +64,13 @@ void WriteEsnModel(const std::filesystem::path& path, const EsnModel& m) {
     h5::WriteStringListAttribute(f, "/", "arm_features", m.arm_features);
     h5::WriteStringListAttribute(f, "/", "hand_features", m.hand_features);
     h5::WriteStringAttribute(f, "/", "input_layout", m.input_layout);
+    if (m.prediction.has_value()) {
+      f.CreateGroup("/prediction");
+      h5::WriteMatrix(f, "/prediction/W_out", m.prediction->w_out);
+      h5::WriteIntAttribute(f, "/prediction", "horizon", m.prediction->horizon);
+      h5::WriteIntAttribute(f, "/prediction", "readout_input", m.prediction->readout_input ? 1 : 0);
+      h5::WriteDoubleAttribute(f, "/prediction", "lambda", m.prediction->lambda);
+    }
     f.Close();
   }
   out.Commit();
@@ -117,6 +131,20 @@ EsnModel ReadEsnModel(const std::filesystem::path& path) {
     t.truth.assign(truth.begin() + offsets[i], truth.begin() + offsets[i + 1]);
     t.predicted.assign(predicted.begin() + offsets[i], predicted.begin() + offsets[i + 1]);
     m.test.push_back(std::move(t));
+  }
+  if (f.Exists("/prediction")) {
+    EsnPredictionReadout& p = m.prediction.emplace();
+    p.horizon = static_cast<int>(h5::ReadIntAttribute(f, "/prediction", "horizon"));
+    p.readout_input = h5::ReadIntAttribute(f, "/prediction", "readout_input") != 0;
+    p.lambda = h5::ReadDoubleAttribute(f, "/prediction", "lambda");
+    p.w_out = h5::Read2D<double>(f, "/prediction/W_out");
+    const int features = n + (p.readout_input ? static_cast<int>(m.w_in.cols()) : 0) +
+                         (m.bias ? 1 : 0);
+    NB_THROW_UNLESS(p.horizon >= 1 && p.w_out.rows() == features &&
+                        p.w_out.cols() % p.horizon == 0,
+                    f.Where("/prediction/W_out") << ": expected " << features
+                                                 << " rows and a multiple of horizon "
+                                                 << p.horizon << " columns");
   }
   return m;
 }

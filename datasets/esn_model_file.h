@@ -14,9 +14,13 @@
 //     units, input_dims, spectral_radius, leak, input_scaling, connectivity, lambda, bias
 //     (0/1), seed, run_index, reservoir_key, stride, warmup_steps, distance_mean,
 //     distance_stddev, arm_features, hand_features (string lists), input_layout (text)
+//   optional, written by the prediction stage (core/esn/primitive_prediction.h):
+//   /prediction/W_out float64 [F, H x (d_A + d_H)], F = N (+ D with readout_input) (+ 1 bias),
+//     rows [x; u; bias]; attributes horizon, readout_input (0/1), lambda
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +32,14 @@
 namespace nicobench::datasets {
 
 inline constexpr int kEsnModelFormatVersion = 1;
+
+// The prediction readout of a model: BMU vectors at t+1..t+H from [x(t); u(t)] or x(t).
+struct EsnPredictionReadout {
+  int horizon = 0;
+  bool readout_input = true;
+  double lambda = 0.0;
+  MatrixXd w_out;  // [F x horizon * (d_A + d_H)]
+};
 
 struct EsnModel {
   std::string run;
@@ -44,9 +56,16 @@ struct EsnModel {
   MatrixXf w_in;             // [N x D]
   MatrixXd w_out;            // [F x 27]
   std::vector<esn::TrialPredictions> test;
+  std::optional<EsnPredictionReadout> prediction;
 
   esn::Reservoir MakeReservoir() const { return esn::Reservoir(reservoir, w_res, w_in); }
   esn::RidgeReadout MakeReadout() const { return esn::RidgeReadout(reservoir.units, bias, w_out); }
+  // @pre prediction.has_value().
+  esn::RidgeReadout MakePredictionReadout() const {
+    return esn::RidgeReadout(reservoir.units,
+                             prediction->readout_input ? static_cast<int>(w_in.cols()) : 0, bias,
+                             prediction->w_out);
+  }
 };
 
 // Writes atomically (temporary file + rename). @throws InputError on inconsistent sizes or

@@ -1,9 +1,12 @@
 // nicobench bench --dataset FILE [--preset paper|small | --config FILE] [--repetitions R]
 //                 [--threads-list 1,2] [--stages LIST] [--out DIR | --into FILE] [--seed S]
+//                 [--no-warmup] [--generate-trials 56] [--no-peaks]
 // Runs the stages of the configuration once, untimed, on the dataset, then times them at
 // each thread count on those artifacts (bench/pipeline/stage_bench.h), prints a table and
-// writes `throughput`, `scaling` and `throughput_config` to DIR/results.json (default
-// results/runs/bench-<UTC>/), or merges them into an existing results.json (--into).
+// writes `throughput`, `scaling`, `throughput_config`, `machine_peaks` and `peak_fractions`
+// to DIR/results.json (default results/runs/bench-<UTC>/), or merges them into an existing
+// results.json (--into). --no-warmup, --generate-trials N and --no-peaks trade the
+// measurement's completeness for time (the defaults measure everything).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <filesystem>
@@ -40,6 +43,9 @@ struct BenchArgs {
   std::string out;
   std::string into;
   std::optional<std::uint64_t> seed;
+  bool warmup = true;
+  int generate_trials = 56;
+  bool peaks = true;
 };
 
 // "2026-12-14T23:40:00Z" -> "20261214T234000Z" (no ':' in directory names).
@@ -82,6 +88,9 @@ void RunBench(const BenchArgs& args) {
     }
   }
   options.repetitions = args.repetitions;
+  options.warmup = args.warmup;
+  options.generate_trials = args.generate_trials;
+  options.machine_peaks = args.peaks;
   NB_THROW_UNLESS(args.out.empty() || args.into.empty(),
                   "--out and --into: expected at most one of them, got both");
   pipeline::ReproduceConfig config = args.config.empty()
@@ -164,6 +173,14 @@ void AddBenchCommand(CLI::App& app, CommandContext& /*context*/) {
                   "merge the measurements into this existing results.json instead");
   sub->add_option("--seed", args->seed, "seed (default: the dataset's seed)")
       ->check(IntegerIn(0, pipeline::limits::kMaxSeed));
+  sub->add_flag("!--no-warmup", args->warmup,
+                "no untimed warm-up call before each stage's repetitions");
+  sub->add_option("--generate-trials", args->generate_trials,
+                  "trials simulated per generate repetition")
+      ->check(IntegerIn(14, 4200))
+      ->capture_default_str();
+  sub->add_flag("!--no-peaks", args->peaks,
+                "skip the machine peaks (SGEMM, DGEMM, triad) and the share of each stage");
   sub->callback([args] {
     WithFieldOptions({{"preset", "--preset"},
                       {"repetitions", "--repetitions"},

@@ -1,7 +1,9 @@
-// nicobench imagine --dataset FILE --som DIR --trial K --out DIR [--grid FILE] [--run R5]
-//                   [--context ctx-all] [--prefix P] [--panels 8] [--threads T]
+// nicobench imagine --dataset FILE --som DIR --trial K --out DIR [--esn DIR] [--grid FILE]
+//                   [--run R5] [--context ctx-all] [--prefix P] [--panels 8] [--threads T]
 // Closed-loop imagination of one test trial (core/esn/imagination.h) with the prediction
-// readout trained as `nicobench predict` trains it, decoded into robot motion by retrieval:
+// readout loaded from --esn DIR (the model files `nicobench predict` and `reproduce` write:
+// the model's own split, normaliser and readouts) or trained as `nicobench predict` trains
+// it, decoded into robot motion by retrieval:
 // for each imagined step the training step whose z-scored arm + hand features are nearest
 // to the imagined BMU weight vectors, and the logged arm and finger joint angles of that
 // frame, smoothed with a centred 3-step moving average. Writes DIR/imagine_sheet.png (one
@@ -11,6 +13,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <optional>
 
 #include "bench/cli/esn_inputs_loader.h"
 #include "bench/cli/subcommand.h"
@@ -23,6 +26,7 @@
 #include "core/common/parallelism.h"
 #include "core/esn/imagination.h"
 #include "datasets/dataset_io.h"
+#include "datasets/esn_model_file.h"
 #include "datasets/schema.h"
 #include "sim/model/robot_model.h"
 #include "sim/render/camera.h"
@@ -45,9 +49,53 @@ struct ImagineOptions {
   std::string context = "ctx-all";
   std::int64_t trial = -1;
   int prefix = 10;
+  std::string esn_dir;  // with prediction_models/ (nicobench predict, reproduce's esn/)
   int panels = 8;
   int threads = 0;
 };
+
+std::filesystem::path PredictionModelPath(const ImagineOptions& o) {
+  return std::filesystem::path(o.esn_dir) /
+         pipeline::PredictionModelFile(o.run, esn::ParseContext(o.context, "--context"));
+}
+
+// The run's model with its prediction readout.
+datasets::EsnModel LoadPredictionModel(const ImagineOptions& o) {
+  const std::filesystem::path path = PredictionModelPath(o);
+  NB_THROW_UNLESS(std::filesystem::is_regular_file(path),
+                  "--esn: expected " << path.string()
+                                     << " (written by nicobench predict or reproduce)");
+  datasets::EsnModel m = datasets::ReadEsnModel(path);
+  NB_THROW_UNLESS(m.prediction.has_value(),
+                  path.string() << ": expected a model with a prediction readout (/prediction)");
+  NB_THROW_UNLESS(m.run == o.run && esn::ContextName(m.context) == o.context,
+                  path.string() << ": expected run " << o.run << " " << o.context << ", got "
+                                << m.run << " " << esn::ContextName(m.context));
+  return m;
+}
+
+// Test trials = those the model was scored on; training trials = all others.
+esn::TrialSplit SplitOfModel(const datasets::EsnModel& m, std::size_t trials) {
+  esn::TrialSplit split;
+  std::vector<bool> is_test(trials, false);
+  for (const esn::TrialPredictions& t : m.test) {
+    NB_THROW_UNLESS(t.trial_id >= 0 && static_cast<std::size_t>(t.trial_id) < trials,
+                    "--esn: model test trial " << t.trial_id << ": expected < " << trials
+                                               << " (the dataset's trials)");
+    is_test[t.trial_id] = true;
+  }
+  for (std::size_t i = 0; i < trials; ++i) {
+    (is_test[i] ? split.test : split.train).push_back(static_cast<int>(i));
+  }
+  return split;
+}
+
+esn::TrialSplit GridSplit(const std::vector<esn::RawTrialSteps>& trials,
+                          const pipeline::EsnGrid& grid) {
+  std::vector<int> actions;
+  for (const esn::RawTrialSteps& t : trials) actions.push_back(t.action);
+  return esn::StratifiedSplit(actions, grid.train_fraction, grid.seed);
+}
 
 // The logged joint angles of one dataset frame [kAngleColumns].
 VectorXf FrameAngles(const Dataset& dataset, std::int64_t row) {
@@ -70,33 +118,52 @@ void Run(const ImagineOptions& o) {
   const std::int64_t position = render::FindTrial(dataset, o.trial, o.dataset);
   const std::filesystem::path som_path = std::filesystem::path(o.som_dir) / "som.h5";
   esn::MapWidths widths;
-  const pipeline::EsnInputs inputs = LoadEsnInputs(dataset, som_path, grid.stride, &widths);
+  std::optional<datasets::EsnModel> stored;
+  if (!o.esn_dir.empty()) stored = LoadPredictionModel(o);
+  const pipeline::EsnInputs inputs =
+      LoadEsnInputs(dataset, som_path, stored ? stored->stride : grid.stride, &widths);
+  NB_THROW_UNLESS(!stored || (stored->arm_features == inputs.layout.arm_names &&
+                              stored->hand_features == inputs.layout.hand_names),
+                  PredictionModelPath(o).string()
+                      << ": arm_features, hand_features: expected the features of --som's maps");
 
-  std::vector<int> actions;
-  for (const esn::RawTrialSteps& t : inputs.trials) actions.push_back(t.action);
-  const esn::TrialSplit split = esn::StratifiedSplit(actions, grid.train_fraction, grid.seed);
+  // The model: loaded from --esn (its own split, normaliser and readouts), or trained here
+  // as `nicobench predict` trains it.
+  const esn::TrialSplit split = stored ? SplitOfModel(*stored, inputs.trials.size())
+                                       : GridSplit(inputs.trials, grid);
   NB_THROW_UNLESS(std::binary_search(split.test.begin(), split.test.end(), position),
-                  "--trial: expected a test trial of the grid's split, got " << o.trial
-                                                                             << " (a training trial)");
+                  "--trial: expected a test trial of the " << (stored ? "model's" : "grid's")
+                                                           << " split, got " << o.trial
+                                                           << " (a training trial)");
   const esn::InputEncoder encoder(inputs.arm, inputs.hand,
-                                  esn::FitDistanceNormaliser(inputs.trials, split.train));
+                                  stored ? stored->distance
+                                         : esn::FitDistanceNormaliser(inputs.trials, split.train));
   const pipeline::EncodedTrials encoded =
       pipeline::EncodeTrials(inputs.trials, encoder, {context}, parallelism);
   pipeline::PredictionOptions options;
+  if (stored) options.horizon = stored->prediction->horizon;
   const pipeline::PredictionBaselines baselines = pipeline::BuildPredictionBaselines(
       encoded, split.train, inputs.arm.neurons(), inputs.hand.neurons(), options.horizon);
-  const MatrixXf w_res = esn::MakeReservoirMatrix(spec.reservoir).cast<float>();
-  const pipeline::TrainedPrediction trained = pipeline::TrainPrediction(
-      spec, context, w_res, encoder, encoded, split.train, grid, options, parallelism);
+  const int warmup = stored ? stored->warmup_steps : grid.warmup_steps;
+  const pipeline::TrainedPrediction trained =
+      stored ? pipeline::TrainedPrediction{stored->MakeReservoir(), stored->MakeReadout(),
+                                           esn::PrimitivePredictor(stored->MakePredictionReadout(),
+                                                                   encoder.arm(), encoder.hand(),
+                                                                   options.horizon),
+                                           0}
+             : pipeline::TrainPrediction(spec, context,
+                                         esn::MakeReservoirMatrix(spec.reservoir).cast<float>(),
+                                         encoder, encoded, split.train, grid, options,
+                                         parallelism);
 
   const esn::EncodedTrial& e = encoded.trials[position];
   const MatrixXf& u = encoded.inputs[static_cast<int>(context)][position];
-  const int prefix = grid.warmup_steps + o.prefix;
+  const int prefix = warmup + o.prefix;
   const esn::Imagination im =
       esn::Imagine(trained.reservoir, trained.predictor, baselines.phases, baselines.arm_chain,
                    baselines.hand_chain, u, e.arm_bmu, e.hand_bmu, e.phase, prefix);
   esn::LockstepOptions lockstep;
-  lockstep.warmup_steps = grid.warmup_steps;
+  lockstep.warmup_steps = warmup;
   const esn::SequenceRef seq{&u, &e.phase};
   const std::vector<int> recognised = esn::PredictLockstep(
       trained.reservoir, trained.phase_readout, std::span(&seq, 1), lockstep, parallelism)[0];
@@ -187,11 +254,11 @@ void Run(const ImagineOptions& o) {
   report::PhaseTimelineFigure figure;
   figure.ground_truth.assign(e.phase.begin() + prefix, e.phase.end());
   figure.predictions = {
-      {"recognised", std::vector<int>(recognised.begin() + (prefix - grid.warmup_steps), recognised.end())},
+      {"recognised", std::vector<int>(recognised.begin() + (prefix - warmup), recognised.end())},
       {"imagined", known(im.esn.phase)},
       {"Markov", known(im.markov.phase)}};
-  figure.arm_distribution.resize(imagined, esn::kPhaseCount);
-  figure.hand_distribution.resize(imagined, esn::kPhaseCount);
+  figure.arm_distribution.resize(imagined, kPhaseCount);
+  figure.hand_distribution.resize(imagined, kPhaseCount);
   for (int k = 0; k < imagined; ++k) {
     figure.arm_distribution.row(k) = baselines.phases.arm_counts().row(im.esn.arm_bmu[k]);
     figure.hand_distribution.row(k) = baselines.phases.hand_counts().row(im.esn.hand_bmu[k]);
@@ -238,6 +305,9 @@ void AddImagineCommand(CLI::App& app, CommandContext& /*context*/) {
   sub->add_option("--trial", o->trial, "trial index (a test trial of the split)")->required();
   sub->add_option("--out", o->out_dir, "output directory")->required();
   sub->add_option("--grid", o->grid, "ESN grid config (JSON)")->capture_default_str();
+  sub->add_option("--esn", o->esn_dir,
+                  "load the model from DIR/prediction_models/<run>_<context>.h5 (nicobench "
+                  "predict --out DIR, or a reproduce run's esn/) instead of training it");
   sub->add_option("--run", o->run, "run of the grid")->capture_default_str();
   sub->add_option("--context", o->context, "context")->capture_default_str();
   sub->add_option("--prefix", o->prefix, "observed steps after the warm-up")

@@ -5,6 +5,8 @@ add_library(nicobench_pipeline STATIC
   esn_stage.cc
   prediction_stage.cc
   feature_stage.cc
+  machine_peaks.cc
+  memory_high_water.cc
   reproduce.cc
   reproduce_config.cc
   run_report.cc

@@ -247,7 +247,9 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
 
   // BMUs of every step, once (they do not depend on the context or the reservoir).
   StageClock::time_point t0 = StageClock::now();
-  const EncodedTrials encoded = EncodeTrials(trials, encoder, grid.contexts, parallelism);
+  result.encoded = std::make_shared<const EncodedTrials>(
+      EncodeTrials(trials, encoder, grid.contexts, parallelism));
+  const EncodedTrials& encoded = *result.encoded;
   result.seconds_encode = SecondsSince(t0);
 
   Progress progress("esn", static_cast<std::int64_t>(grid.runs.size() * grid.contexts.size()),

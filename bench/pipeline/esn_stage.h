@@ -16,6 +16,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
@@ -112,6 +113,9 @@ struct EsnStageResult {
   SingleTrialAnalysis single_trial;
   double seconds_encode = 0.0;
   double seconds_total = 0.0;
+  // The BMU-encoded steps and inputs of the grid's contexts, for the stages that follow on
+  // the same inputs (the prediction stage); a caller may release them.
+  std::shared_ptr<const EncodedTrials> encoded;
 };
 
 // `combined` (may be null) is the combined map, needed when grid.input.maps is kCombined.

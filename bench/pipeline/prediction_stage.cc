@@ -1,6 +1,7 @@
 #include "bench/pipeline/prediction_stage.h"
 
 #include <algorithm>
+#include <memory>
 
 #include "bench/pipeline/stopwatch.h"
 #include "core/common/check.h"
@@ -8,11 +9,9 @@
 #include "core/esn/imagination.h"
 #include "core/esn/phase_evaluation.h"
 #include "core/esn/state_collection.h"
+#include "datasets/esn_model_file.h"
 
 namespace nicobench::pipeline {
-namespace {
-
-}  // namespace
 
 const EsnRunSpec& FindEsnRun(const EsnGrid& grid, const std::string& name) {
   const auto it = std::find_if(grid.runs.begin(), grid.runs.end(),
@@ -41,7 +40,7 @@ TrainedPrediction TrainPrediction(const EsnRunSpec& spec, esn::Context context,
                                   const MatrixXf& w_res, const esn::InputEncoder& encoder,
                                   const EncodedTrials& encoded, const std::vector<int>& train_ids,
                                   const EsnGrid& grid, const PredictionOptions& options,
-                                  const Parallelism& parallelism) {
+                                  const Parallelism& parallelism, const MatrixXd* phase_w_out) {
   esn::Reservoir reservoir(spec.reservoir, w_res,
                            esn::MakeInputMatrix(spec.reservoir, encoder.dims(context)));
   const std::vector<MatrixXf>& u = encoded.inputs[static_cast<int>(context)];
@@ -50,13 +49,14 @@ TrainedPrediction TrainPrediction(const EsnRunSpec& spec, esn::Context context,
   esn::LockstepOptions lockstep;
   lockstep.warmup_steps = grid.warmup_steps;
   lockstep.batch_size = grid.batch_size;
-  esn::RidgeAccumulator phase_acc(reservoir.units(), esn::kPhaseCount, grid.readout_bias);
-  esn::RidgeAccumulator acc =
-      esn::CollectPredictionStatistics(reservoir, train, encoder.bmu_dims(), options.horizon,
-                                       grid.readout_bias, lockstep, parallelism,
-                                       options.readout_input, &phase_acc);
+  esn::RidgeAccumulator phase_acc(reservoir.units(), kPhaseCount, grid.readout_bias);
+  esn::RidgeAccumulator acc = esn::CollectPredictionStatistics(
+      reservoir, train, encoder.bmu_dims(), options.horizon, grid.readout_bias, lockstep,
+      parallelism, options.readout_input, phase_w_out == nullptr ? &phase_acc : nullptr);
   const double lambda = options.lambda >= 0.0 ? options.lambda : spec.lambda;
-  esn::RidgeReadout phase_readout = esn::SolveRidge(phase_acc, spec.lambda);
+  esn::RidgeReadout phase_readout =
+      phase_w_out == nullptr ? esn::SolveRidge(phase_acc, spec.lambda)
+                             : esn::RidgeReadout(reservoir.units(), grid.readout_bias, *phase_w_out);
   esn::PrimitivePredictor predictor(esn::SolveRidgeExtended(acc, reservoir.units(), lambda),
                                     encoder.arm(), encoder.hand(), options.horizon);
   const std::int64_t samples = acc.samples();
@@ -71,7 +71,7 @@ PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const M
                            const PredictionOptions& options, const esn::MarkovChain& arm_chain,
                            const esn::MarkovChain& hand_chain,
                            const esn::NeuronPhaseTable& phases, esn::MapWidths widths,
-                           const Parallelism& parallelism) {
+                           const Parallelism& parallelism, const MatrixXd* phase_w_out) {
   const StageClock::time_point start = StageClock::now();
   PredictionRunResult r;
   r.run = spec.name;
@@ -85,8 +85,8 @@ PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const M
   lockstep.warmup_steps = grid.warmup_steps;
   lockstep.batch_size = grid.batch_size;
   StageClock::time_point t0 = StageClock::now();
-  const TrainedPrediction trained = TrainPrediction(spec, context, w_res, encoder, encoded,
-                                                    split.train, grid, options, parallelism);
+  const TrainedPrediction trained = TrainPrediction(
+      spec, context, w_res, encoder, encoded, split.train, grid, options, parallelism, phase_w_out);
   r.seconds_train = SecondsSince(t0);  // the shared pass and both solves
   r.train_samples = trained.train_samples;
   const esn::Reservoir& reservoir = trained.reservoir;
@@ -110,10 +110,19 @@ PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const M
     tp.frame.assign(e.frame.begin() + warm, e.frame.end());
     scored.push_back(std::move(tp));
   }
-  r.pra = esn::EvaluatePhases(scored, esn::kPhaseCount).pra;
+  r.pra = esn::EvaluatePhases(scored, kPhaseCount).pra;
   r.evaluation = esn::EvaluatePrediction(predicted, truth, predictor, arm_chain, hand_chain, phases,
                                          widths, grid.warmup_steps, parallelism);
   r.seconds_score = SecondsSince(t0);
+  r.reservoir = spec.reservoir;
+  r.w_res = w_res;
+  r.w_in = reservoir.w_in();
+  r.phase_w_out = phase_readout.w_out();
+  r.prediction_w_out = predictor.readout().w_out();
+  for (std::size_t k = 0; k < scored.size(); ++k) {
+    scored[k].trial_id = encoded.trials[split.test[k]].trial_id;
+  }
+  r.test_predictions = std::move(scored);
   if (options.imagine_prefix > 0) {
     t0 = StageClock::now();
     const int prefix = grid.warmup_steps + options.imagine_prefix;
@@ -121,13 +130,14 @@ PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const M
     for (int i : split.test) {
       if (encoded.trials[i].steps() > prefix) eligible.push_back(i);
     }
-    std::vector<esn::Imagination> runs(eligible.size());
-#pragma omp parallel for schedule(dynamic, 8) num_threads(parallelism.num_threads())
-    for (std::size_t k = 0; k < eligible.size(); ++k) {
-      const esn::EncodedTrial& e = encoded.trials[eligible[k]];
-      runs[k] = esn::Imagine(reservoir, predictor, phases, arm_chain, hand_chain, u[eligible[k]],
-                             e.arm_bmu, e.hand_bmu, e.phase, prefix);
+    std::vector<esn::ImaginationTrial> trials;
+    for (int i : eligible) {
+      const esn::EncodedTrial& e = encoded.trials[i];
+      trials.push_back({&u[i], &e.arm_bmu, &e.hand_bmu, &e.phase});
     }
+    const std::vector<esn::Imagination> runs =
+        esn::ImagineMany(reservoir, predictor, phases, arm_chain, hand_chain, trials, prefix,
+                         grid.batch_size, parallelism);
     ImaginationSummary& im = r.imagination;
     im.trials = static_cast<int>(runs.size());
     for (const esn::Imagination& run : runs) {
@@ -173,7 +183,8 @@ nlohmann::json MethodJson(const std::vector<esn::HorizonMetrics>& per_h) {
 
 PredictionStageResult RunPredictionStage(const EsnInputs& inputs, const EsnGrid& grid,
                                          const PredictionOptions& options, esn::MapWidths widths,
-                                         const Parallelism& parallelism) {
+                                         const Parallelism& parallelism,
+                                         const EsnStageResult* recognition) {
   const StageClock::time_point start = StageClock::now();
   NB_THROW_UNLESS(!inputs.trials.empty(), "prediction: the dataset has no trials");
   NB_THROW_UNLESS(options.horizon >= 1,
@@ -188,10 +199,29 @@ PredictionStageResult RunPredictionStage(const EsnInputs& inputs, const EsnGrid&
                   "prediction: the split left no training or no test trial");
   const esn::InputEncoder encoder(inputs.arm, inputs.hand,
                                   esn::FitDistanceNormaliser(inputs.trials, split.train));
+  NB_DEMAND(recognition == nullptr ||
+            (recognition->split.train == split.train && recognition->split.test == split.test &&
+             recognition->distance.mean == encoder.distance().mean &&
+             recognition->distance.stddev == encoder.distance().stddev));
   StageClock::time_point t0 = StageClock::now();
-  const EncodedTrials encoded = EncodeTrials(inputs.trials, encoder, options.contexts, parallelism);
+  // The ESN stage's encoding when it has every context asked for (same split, hence the same
+  // normaliser and BMUs), else encoded here.
+  std::shared_ptr<const EncodedTrials> shared;
+  if (recognition != nullptr && recognition->encoded != nullptr) {
+    shared = recognition->encoded;
+    for (esn::Context c : options.contexts) {
+      if (shared->inputs[static_cast<int>(c)].size() != inputs.trials.size()) shared.reset();
+      if (shared == nullptr) break;
+    }
+  }
+  if (shared == nullptr) {
+    shared = std::make_shared<const EncodedTrials>(
+        EncodeTrials(inputs.trials, encoder, options.contexts, parallelism));
+  }
+  const EncodedTrials& encoded = *shared;
   PredictionStageResult result;
   result.horizon = options.horizon;
+  result.distance = encoder.distance();
   result.seconds_encode = SecondsSince(t0);
 
   // Baselines and the neurons' phases from the training trials (all steps).
@@ -207,8 +237,14 @@ PredictionStageResult RunPredictionStage(const EsnInputs& inputs, const EsnGrid&
     const EsnRunSpec& spec = FindEsnRun(grid, name);
     const MatrixXf w_res = esn::MakeReservoirMatrix(spec.reservoir).cast<float>();
     for (esn::Context context : options.contexts) {
+      const MatrixXd* phase_w_out = nullptr;
+      for (std::size_t k = 0; recognition != nullptr && k < recognition->runs.size(); ++k) {
+        const EsnRunResult& run = recognition->runs[k];
+        if (run.run == name && run.context == context) phase_w_out = &run.w_out;
+      }
       result.runs.push_back(RunOne(spec, context, w_res, encoder, encoded, split, grid, options,
-                                   arm_chain, hand_chain, phases, widths, parallelism));
+                                   arm_chain, hand_chain, phases, widths, parallelism,
+                                   phase_w_out));
     }
   }
   result.seconds_total = SecondsSince(start);
@@ -257,10 +293,38 @@ nlohmann::json PredictionStageToJson(const PredictionStageResult& r,
           {"runs", runs}};
 }
 
+std::string PredictionModelFile(const std::string& run, esn::Context context) {
+  return "prediction_models/" + run + "_" + std::string(esn::ContextName(context)) + ".h5";
+}
+
 nlohmann::json PredictionArtifacts::Write(const std::filesystem::path& dir,
-                                          const nlohmann::json& provenance) const {
+                                          const nlohmann::json& provenance, bool models) const {
   nlohmann::json j = PredictionStageToJson(result, options);
   for (const auto& [key, value] : provenance.items()) j[key] = value;
+  for (std::size_t k = 0; models && k < result.runs.size(); ++k) {
+    const PredictionRunResult& run = result.runs[k];
+    datasets::EsnModel m;
+    m.run = run.run;
+    m.context = run.context;
+    m.reservoir = run.reservoir;
+    m.lambda = FindEsnRun(grid, run.run).lambda;
+    m.bias = grid.readout_bias;
+    m.stride = grid.stride;
+    m.warmup_steps = grid.warmup_steps;
+    m.distance = result.distance;
+    m.arm_features = layout.arm_names;
+    m.hand_features = layout.hand_names;
+    m.input_layout = InputLayoutText(layout, run.context);
+    m.w_res = run.w_res;
+    m.w_in = run.w_in;
+    m.w_out = run.phase_w_out;
+    m.test = run.test_predictions;
+    m.prediction = datasets::EsnPredictionReadout{options.horizon, options.readout_input,
+                                                  run.lambda, run.prediction_w_out};
+    const std::string file = PredictionModelFile(run.run, run.context);
+    datasets::WriteEsnModel(dir / file, m);
+    j["runs"][k]["model_file"] = file;
+  }
   std::filesystem::create_directories(dir);
   WriteFileAtomically(dir / "prediction.json", j.dump(2) + "\n");
   return j;
@@ -268,8 +332,10 @@ nlohmann::json PredictionArtifacts::Write(const std::filesystem::path& dir,
 
 PredictionArtifacts PredictionStage::Run(const EsnInputs& inputs, const EsnGrid& grid,
                                          const PredictionOptions& options, esn::MapWidths widths,
-                                         const Parallelism& parallelism) const {
-  return {options, RunPredictionStage(inputs, grid, options, widths, parallelism)};
+                                         const Parallelism& parallelism,
+                                         const EsnStageResult* recognition) const {
+  return {grid, inputs.layout, options,
+          RunPredictionStage(inputs, grid, options, widths, parallelism, recognition)};
 }
 
 }  // namespace nicobench::pipeline

@@ -53,10 +53,16 @@ struct PredictionRunResult {
   double seconds_train = 0.0;  // the shared pass and both solves
   double seconds_test = 0.0, seconds_score = 0.0;
   double seconds = 0.0;
+  // The trained model, for the model files.
+  esn::ReservoirConfig reservoir;
+  MatrixXf w_res, w_in;
+  MatrixXd phase_w_out, prediction_w_out;
+  std::vector<esn::TrialPredictions> test_predictions;  // recognition, test-trial order
 };
 
 struct PredictionStageResult {
   int horizon = 0;
+  esn::DistanceNormaliser distance;
   std::int64_t markov_arm_transitions = 0, markov_hand_transitions = 0;
   std::vector<PredictionRunResult> runs;
   double seconds_encode = 0.0, seconds_total = 0.0;
@@ -71,7 +77,9 @@ PredictionBaselines BuildPredictionBaselines(const EncodedTrials& encoded,
                                              const std::vector<int>& train, int arm_neurons,
                                              int hand_neurons, int horizon);
 
-// One run and context trained as the stage trains it (the shared pass, both readouts).
+// One run and context trained as the stage trains it (the shared pass, both readouts; with
+// `phase_w_out`, the recognition readout the ESN stage solved for this run and context is
+// taken as it is and the pass collects the prediction statistics only).
 // The predictor refers to the encoder's codebooks.
 struct TrainedPrediction {
   esn::Reservoir reservoir;
@@ -85,29 +93,42 @@ TrainedPrediction TrainPrediction(const EsnRunSpec& spec, esn::Context context,
                                   const MatrixXf& w_res, const esn::InputEncoder& encoder,
                                   const EncodedTrials& encoded, const std::vector<int>& train,
                                   const EsnGrid& grid, const PredictionOptions& options,
-                                  const Parallelism& parallelism);
+                                  const Parallelism& parallelism,
+                                  const MatrixXd* phase_w_out = nullptr);
 
+// With `recognition` (the ESN stage's result on the same inputs and grid), its recognition
+// readouts are reused instead of trained again.
 // @throws InputError for a run name not in the grid, a context the grid lacks inputs for,
 // or the ESN stage's errors.
 PredictionStageResult RunPredictionStage(const EsnInputs& inputs, const EsnGrid& grid,
                                          const PredictionOptions& options, esn::MapWidths widths,
-                                         const Parallelism& parallelism);
+                                         const Parallelism& parallelism,
+                                         const EsnStageResult* recognition = nullptr);
 
 nlohmann::json PredictionStageToJson(const PredictionStageResult& result,
                                      const PredictionOptions& options);
 
 struct PredictionArtifacts {
+  EsnGrid grid;
+  EsnColumnLayout layout;
   PredictionOptions options;
   PredictionStageResult result;
-  // `dir`/prediction.json (with `provenance`'s keys), atomically. @return the document.
-  nlohmann::json Write(const std::filesystem::path& dir, const nlohmann::json& provenance) const;
+  // `dir`/prediction.json (with `provenance`'s keys), atomically, and with `models` one
+  // model file per run and context with both readouts, prediction_models/<run>_<context>.h5
+  // (datasets/esn_model_file.h), which `nicobench imagine --esn` loads. @return the document.
+  nlohmann::json Write(const std::filesystem::path& dir, const nlohmann::json& provenance,
+                       bool models = true) const;
 };
+
+// The model file of one run and context, relative to the directory Write wrote into.
+std::string PredictionModelFile(const std::string& run, esn::Context context);
 
 class PredictionStage {
  public:
   PredictionArtifacts Run(const EsnInputs& inputs, const EsnGrid& grid,
                           const PredictionOptions& options, esn::MapWidths widths,
-                          const Parallelism& parallelism) const;
+                          const Parallelism& parallelism,
+                          const EsnStageResult* recognition = nullptr) const;
 };
 
 }  // namespace nicobench::pipeline

@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "bench/pipeline/esn_grid.h"
+#include "bench/pipeline/memory_high_water.h"
+#include "bench/pipeline/prediction_stage.h"
 #include "bench/pipeline/run_report.h"
 #include "bench/pipeline/stage_configs.h"
 #include "bench/pipeline/stopwatch.h"
@@ -52,27 +54,40 @@ std::string DefaultRunName() {
   return stamp + "-" + (commit == "unknown" ? commit : commit.substr(0, 8));
 }
 
-// Prints "[k/7] stage ... done in s" lines: one line per stage, whatever the terminal.
+// Prints "[k/8] stage ... done in s" lines: one line per stage, whatever the terminal.
+// Also records each stage's peak resident memory (the mark reset at its start where the
+// kernel allows).
 class StageLog {
  public:
-  explicit StageLog(std::map<std::string, double>* seconds) : seconds_(seconds) {}
+  static constexpr int kStages = 8;
+  StageLog(std::map<std::string, double>* seconds, report::MemorySection* memory)
+      : seconds_(seconds), memory_(memory) {
+    memory_->stage_reset = true;
+    memory_->stage_peak_rss_bytes.emplace();
+  }
   void Begin(const std::string& stage, const std::string& what) {
     ++index_;
     stage_ = stage;
+    if (!ResetPeakMemory()) memory_->stage_reset = false;
     start_ = StageClock::now();
-    std::cerr << "[" << index_ << "/7] " << stage << ": " << what << "\n";
+    std::cerr << "[" << index_ << "/" << kStages << "] " << stage << ": " << what << "\n";
   }
   double End(const std::string& summary) {
     const double s = SecondsSince(start_);
     (*seconds_)[stage_] = s;
+    const std::int64_t peak = ReadMemoryUsage().peak_bytes;
+    (*memory_->stage_peak_rss_bytes)[stage_] = peak;
+    memory_->peak_rss_bytes = std::max(memory_->peak_rss_bytes.value_or(0), peak);
     char line[64];
     std::snprintf(line, sizeof line, "%.1f s", s);
-    std::cerr << "[" << index_ << "/7] " << stage_ << ": " << summary << " (" << line << ")\n";
+    std::cerr << "[" << index_ << "/" << kStages << "] " << stage_ << ": " << summary << " ("
+              << line << ")\n";
     return s;
   }
 
  private:
   std::map<std::string, double>* seconds_;
+  report::MemorySection* memory_;
   int index_ = 0;
   std::string stage_;
   StageClock::time_point start_;
@@ -199,6 +214,63 @@ report::EsnSection EsnSectionOf(const EsnStageResult& esn) {
   return section;
 }
 
+report::PredictionHorizonEntry HorizonEntryOf(const esn::HorizonMetrics& m, const char* method) {
+  report::PredictionHorizonEntry e;
+  e.h = m.horizon;
+  e.method = method;
+  e.samples = m.samples;
+  e.arm_top1 = m.arm_top1;
+  e.hand_top1 = m.hand_top1;
+  e.both_top1 = m.both_top1;
+  e.arm_grid_distance = m.arm_grid_distance;
+  e.hand_grid_distance = m.hand_grid_distance;
+  e.rmse = m.rmse;
+  e.phase_accuracy = m.phase_accuracy;
+  return e;
+}
+
+report::PredictionSection PredictionSectionOf(const PredictionArtifacts& p) {
+  report::PredictionSection section;
+  section.horizon = p.result.horizon;
+  section.imagine_prefix = p.options.imagine_prefix;
+  section.runs.emplace();
+  for (const PredictionRunResult& r : p.result.runs) {
+    report::PredictionRunEntry& run = section.runs->emplace_back();
+    run.run = r.run;
+    run.context = std::string(esn::ContextName(r.context));
+    run.N = r.units;
+    run.lambda = r.lambda;
+    run.train_samples = r.train_samples;
+    run.pra = r.pra;
+    run.horizons.emplace();
+    for (int h = 0; h < p.result.horizon; ++h) {
+      run.horizons->push_back(HorizonEntryOf(r.evaluation.model[h], "model"));
+      run.horizons->push_back(HorizonEntryOf(r.evaluation.persistence[h], "persistence"));
+      run.horizons->push_back(HorizonEntryOf(r.evaluation.markov[h], "markov"));
+    }
+    if (p.options.imagine_prefix > 0) {
+      const ImaginationSummary& im = r.imagination;
+      run.imagination = report::ImaginationEntry{
+          im.trials,           im.mean_imagined_steps,     im.esn_steps_until_wrong,
+          im.markov_steps_until_wrong, im.esn_in_order_fraction, im.markov_in_order_fraction};
+    }
+    run.seconds = r.seconds;
+  }
+  return section;
+}
+
+PredictionOptions PredictionOptionsOf(const ReproduceConfig& config) {
+  PredictionOptions options;
+  options.runs = config.prediction_runs;
+  options.contexts.clear();
+  for (const std::string& name : config.prediction_contexts) {
+    options.contexts.push_back(esn::ParseContext(name, "prediction.contexts"));
+  }
+  options.horizon = config.prediction_horizon;
+  options.imagine_prefix = config.imagine_prefix;
+  return options;
+}
+
 double BestPra(const EsnStageResult& esn) {
   double best = 0.0;
   for (const EsnRunResult& r : esn.runs) best = std::max(best, r.evaluation.pra);
@@ -285,6 +357,9 @@ std::string MeasureThroughput(const ReproduceConfig& config, const StageBenchInp
   StageBenchOptions bench;
   bench.threads_list = {1, 2};
   bench.repetitions = config.bench_repetitions;
+  bench.warmup = config.bench_warmup;
+  bench.generate_trials = config.bench_generate_trials;
+  bench.machine_peaks = config.bench_peaks;
   bench.show_progress = progress;
   const StageBenchResult measured = RunStageBench(inputs, bench);
   PutMeasurements(measured, results);
@@ -333,7 +408,10 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   // Everything the stages will need is checked before the first one runs: the output
   // directory (and its lock), the ESN grid, the snapshot camera.
   const RunDirectory run_directory(out);
-  LoadEsnGrid(config.esn_grid);
+  const EsnGrid checked_grid = LoadEsnGrid(config.esn_grid);
+  if (config.prediction) {
+    for (const std::string& name : config.prediction_runs) FindEsnRun(checked_grid, name);
+  }
   if (config.snapshots) {
     const auto& names = render::CameraNames();
     std::string list;
@@ -348,13 +426,15 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
             << "\n";
   report::Results results;
   std::map<std::string, double>& stage_seconds = results.stage_seconds.emplace();
-  StageLog log(&stage_seconds);
+  StageLog log(&stage_seconds, &results.memory.emplace());
 
   log.Begin("generate", std::to_string(config.trials) + " trials");
   bool reused = false;
   const fs::path dataset_path = ProduceDataset(options, out, parallelism, &reused);
   const Dataset dataset = ReadDataset(dataset_path);
   results.dataset = DatasetSectionOf(dataset, dataset_path, reused);
+  results.memory->frame_matrix_bytes =
+      static_cast<std::int64_t>(dataset.frames.size()) * static_cast<std::int64_t>(sizeof(float));
   log.End(std::to_string(dataset.frames.rows()) + " frames" +
           (reused ? ", reused " + dataset_path.string() : ""));
   const nlohmann::json provenance = {{"dataset", dataset_path.string()},
@@ -380,13 +460,30 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   const EsnGrid grid = EsnGridOf(config);
   log.Begin("esn", std::to_string(grid.runs.size() * grid.contexts.size()) + " runs");
   const EsnInputs esn_inputs = MakeEsnInputs(dataset, features.sets, som, grid.stride);
-  const EsnArtifacts esn = EsnStage().Run(esn_inputs, grid, parallelism, options.progress);
+  EsnArtifacts esn = EsnStage().Run(esn_inputs, grid, parallelism, options.progress);
   esn.Write(out / "esn", provenance, /*models=*/true);
   results.esn = EsnSectionOf(esn.result);
   if (esn.result.single_trial.present) {
     results.single_trial = SingleTrialSectionOf(esn.result.single_trial);
   }
   log.End("best PRA " + std::to_string(BestPra(esn.result)));
+
+  log.Begin("prediction", config.prediction ? std::to_string(config.prediction_runs.size() *
+                                                             config.prediction_contexts.size()) +
+                                                  " runs, H = " +
+                                                  std::to_string(config.prediction_horizon)
+                                            : "disabled by the configuration");
+  if (config.prediction) {
+    const PredictionArtifacts prediction = PredictionStage().Run(
+        esn_inputs, grid, PredictionOptionsOf(config),
+        {som.maps.arm.config.cols, som.maps.hand.config.cols}, parallelism, &esn.result);
+    prediction.Write(out / "esn", provenance);
+    results.prediction = PredictionSectionOf(prediction);
+    log.End(std::to_string(prediction.result.runs.size()) + " runs -> esn/prediction.json");
+  } else {
+    log.End("skipped");
+  }
+  esn.result.encoded.reset();  // not needed further: its memory back before the next stage
 
   // Before the snapshots: its generation forks workers, best done before EGL starts the
   // renderer's threads.
@@ -400,6 +497,9 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   log.End(WriteSnapshots(config, dataset, out));
 
   log.Begin("report", "results.json, report.md, figures");
+  results.memory->peak_over_frame_matrix =
+      static_cast<double>(*results.memory->peak_rss_bytes) /
+      static_cast<double>(std::max<std::int64_t>(1, *results.memory->frame_matrix_bytes));
   report::RunMeta meta{config.seed, parallelism.num_threads(), config.ToJson(),
                        SecondsSince(run_start)};
   const nlohmann::json written = WriteReport(meta, out, parallelism, results);

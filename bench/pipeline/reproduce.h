@@ -5,6 +5,8 @@
 //   features   Stage 1, |Pearson r|, Ward, cut at tau           -> features/features.json
 //   som        windows, A-SOM and H-SOM, grid search            -> som/som.h5, som/som.json
 //   esn        the ESN grid (runs x 4 contexts), single trial   -> esn/esn.json
+//   prediction next-primitive prediction and imagination        -> esn/prediction.json,
+//              on the ESN stage's inputs                         esn/prediction_models/
 //   throughput every `bench` stage at 1 and 2 threads          -> throughput, scaling
 //   snapshots  one contact sheet per action (EGL)               -> snapshots/sheet_<action>.png
 //   report     results.json, report.md, figures/*.png

@@ -8,6 +8,7 @@
 #include "bench/pipeline/config_reader.h"
 #include "core/common/check.h"
 #include "core/common/input_file.h"
+#include "core/esn/context.h"
 
 namespace nicobench::pipeline {
 
@@ -41,6 +42,18 @@ std::vector<SomGridSpec> ReadGridList(const nlohmann::json& list, const ConfigNo
   return grids;
 }
 
+std::vector<std::string> ReadNameList(ConfigNode& parent, const std::string& key,
+                                      const std::vector<std::string>& fallback) {
+  if (!parent.Has(key)) return fallback;
+  const nlohmann::json& list = parent.Raw(key);
+  bool strings = list.is_array() && !list.empty();
+  for (const nlohmann::json& item : list) strings = strings && item.is_string();
+  NB_THROW_UNLESS(strings, parent.source() << ": " << parent.KeyPath(key)
+                                           << ": expected a non-empty array of names, got "
+                                           << list.dump());
+  return list.get<std::vector<std::string>>();
+}
+
 }  // namespace
 
 nlohmann::json ReproduceConfig::ToJson() const {
@@ -58,12 +71,23 @@ nlohmann::json ReproduceConfig::ToJson() const {
         {"epochs", som_epochs},
         {"arm_grid_search", search}}},
       {"esn", {{"grid", esn_grid.string()}}},
+      {"prediction",
+       {{"enabled", prediction},
+        {"runs", prediction_runs},
+        {"contexts", prediction_contexts},
+        {"horizon", prediction_horizon},
+        {"imagine_prefix", imagine_prefix}}},
       {"snapshots",
        {{"enabled", snapshots},
         {"camera", snapshot_camera},
         {"width", snapshot_width},
         {"height", snapshot_height}}},
-      {"throughput", {{"enabled", bench}, {"repetitions", bench_repetitions}}},
+      {"throughput",
+       {{"enabled", bench},
+        {"repetitions", bench_repetitions},
+        {"warmup", bench_warmup},
+        {"generate_trials", bench_generate_trials},
+        {"machine_peaks", bench_peaks}}},
       {"simulator", sim::SimulatorOptionsToJson(simulator)},
   };
 }
@@ -80,6 +104,7 @@ ReproduceConfig PresetConfig(const std::string& name) {
   config.hand_grid = {12, 12};
   config.arm_grid_search = {{15, 15}, {20, 20}};
   config.esn_grid = "bench/configs/esn_grid_small.json";
+  config.prediction_runs = {"R1", "R5"};  // the small grid's runs
   config.snapshot_width = 240;
   config.snapshot_height = 180;
   config.bench_repetitions = 1;
@@ -117,6 +142,19 @@ ReproduceConfig ParseReproduceConfig(const std::string& text, const std::string&
   config.esn_grid = esn.String("grid", config.esn_grid.string());
   esn.RejectUnknownKeys();
 
+  ConfigNode prediction = root.Object("prediction");
+  config.prediction = prediction.Bool("enabled", config.prediction);
+  config.prediction_runs = ReadNameList(prediction, "runs", config.prediction_runs);
+  config.prediction_contexts = ReadNameList(prediction, "contexts", config.prediction_contexts);
+  for (const std::string& name : config.prediction_contexts) {
+    esn::ParseContext(name, source + ": " + prediction.KeyPath("contexts"));
+  }
+  config.prediction_horizon = static_cast<int>(
+      prediction.Int("horizon", config.prediction_horizon, 1, limits::kMaxHorizon));
+  config.imagine_prefix = static_cast<int>(
+      prediction.Int("imagine_prefix", config.imagine_prefix, 0, limits::kMaxImaginePrefix));
+  prediction.RejectUnknownKeys();
+
   ConfigNode snapshots = root.Object("snapshots");
   config.snapshots = snapshots.Bool("enabled", config.snapshots);
   config.snapshot_camera = snapshots.String("camera", config.snapshot_camera);
@@ -130,6 +168,10 @@ ReproduceConfig ParseReproduceConfig(const std::string& text, const std::string&
   config.bench = throughput.Bool("enabled", config.bench);
   config.bench_repetitions =
       static_cast<int>(throughput.Int("repetitions", config.bench_repetitions, 1, limits::kMaxRepetitions));
+  config.bench_warmup = throughput.Bool("warmup", config.bench_warmup);
+  config.bench_generate_trials = static_cast<int>(
+      throughput.Int("generate_trials", config.bench_generate_trials, 14, limits::kMaxTrials));
+  config.bench_peaks = throughput.Bool("machine_peaks", config.bench_peaks);
   throughput.RejectUnknownKeys();
 
   if (root.Has("simulator")) {

@@ -30,6 +30,8 @@ inline constexpr long long kMinImageSide = 16;
 inline constexpr long long kMaxImageSide = 8192;
 inline constexpr long long kMaxRepetitions = 1000;
 inline constexpr long long kMaxThreads = 1024;
+inline constexpr long long kMaxHorizon = 50;         // prediction steps ahead
+inline constexpr long long kMaxImaginePrefix = 10000;  // observed steps before imagining
 }  // namespace limits
 
 struct SomGridSpec {
@@ -59,6 +61,15 @@ struct ReproduceConfig {
   // and split; its seed is replaced by the run seed.
   std::filesystem::path esn_grid = "bench/configs/esn_grid.json";
 
+  // Next-primitive prediction (bench/pipeline/prediction_stage.h) on the ESN stage's inputs:
+  // these runs of the grid (each must be in it) and contexts, H steps ahead, and the
+  // closed-loop imagination after warm-up + `imagine_prefix` observed steps (0: off).
+  bool prediction = true;
+  std::vector<std::string> prediction_runs = {"R1", "R5", "R8", "R9"};
+  std::vector<std::string> prediction_contexts = {"ctx-no", "ctx-all"};
+  int prediction_horizon = 5;
+  int imagine_prefix = 10;
+
   // Offscreen snapshots: one contact sheet per action.
   bool snapshots = true;
   std::string snapshot_camera = "front";
@@ -66,9 +77,15 @@ struct ReproduceConfig {
   int snapshot_height = 240;
 
   // Throughput and scaling: `nicobench bench`'s stages at 1 and 2 threads on the run's
-  // dataset, the median of `bench_repetitions` timed runs each.
+  // dataset, the median of `bench_repetitions` timed runs each. Lighter than `bench`'s
+  // defaults (3 repetitions after a warm-up call, 56 generate trials): the run's artifacts
+  // are warm already (every stage just ran), and generation, the longest measurement, is
+  // timed on 28 trials.
   bool bench = true;
-  int bench_repetitions = 3;
+  int bench_repetitions = 2;
+  bool bench_warmup = false;       // an untimed call before each stage's repetitions
+  int bench_generate_trials = 28;  // trials simulated per generate repetition
+  bool bench_peaks = true;         // machine peaks and each stage's share of its peak
 
   // The simulator's mechanisms (key `simulator`, the format of `generate --simulator`).
   sim::SimulatorOptions simulator;

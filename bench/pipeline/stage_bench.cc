@@ -30,9 +30,10 @@ namespace nicobench::pipeline {
 
 namespace {
 
-// Enough trials that the fork of a process holding the dataset and the last trial's tail
-// do not dominate the 2-worker time (14 trials gave 1.56x where the full run gives 1.89x).
-constexpr int kGenerateTrials = 56;
+// The fewest generate trials: below, the fork of a process holding the dataset and the last
+// trial's tail dominate the 2-worker time (14 trials gave 1.56x where the full run gives
+// 1.89x).
+constexpr int kMinGenerateTrials = 14;
 constexpr int kRidgeTrials = 64;
 constexpr int kSnapshotFrames = 30;
 
@@ -48,6 +49,10 @@ struct BenchSpec {
   std::string unit;
   std::function<Timed(const Parallelism&)> call;
   bool scales = true;  // false: measured at 1 thread only
+  // The machine peak that bounds the stage (empty: none) and the stage's unit in the
+  // peak's unit (GFLOP or GB per counted item).
+  std::string peak;
+  double per_unit_in_peak_unit = 0.0;
 };
 
 bool Wants(const StageBenchOptions& o, const std::string& stage) {
@@ -102,25 +107,44 @@ esn::RidgeAccumulator RidgeStatistics(const StageBenchInputs& in, const Parallel
   return statistics;
 }
 
-BenchSpec GenerateSpec(const StageBenchInputs& in) {
+// The A-SOM's distance product per window: 2 K d FLOP (||w||^2 - 2 W x, the GEMM that
+// dominates both the BMU search and each batch epoch), in GFLOP.
+double GemmGigaflopsPerSample(const StageBenchInputs& in) {
+  const SomStageOptions& c = in.som->config;
+  return 2.0 * c.arm_rows * c.arm_cols * static_cast<double>(in.features->som_inputs.arm.rows()) /
+         1e9;
+}
+
+// One training step of the esn measurement's run: the reservoir product (2 nnz(W_res) +
+// 2 N D, float) and the step's rank-1 share of X^T X ((N + 1)^2 FLOP as a SYRK, double),
+// in GFLOP; set against the DGEMM peak, the X^T X being the larger part from N ~ 100 up.
+double EsnGigaflopsPerStep(const EsnGrid& one, const StageBenchInputs& in) {
+  const esn::ReservoirConfig& r = one.runs.front().reservoir;
+  const double n = r.units;
+  const double d = static_cast<double>(in.esn->layout.arm.size() + in.esn->layout.hand.size());
+  return (2.0 * r.connectivity * n * n + 2.0 * n * d + (n + 1.0) * (n + 1.0)) / 1e9;
+}
+
+BenchSpec GenerateSpec(const StageBenchInputs& in, int trials) {
   const std::uint64_t seed = in.seed;
-  return {"generate", "frames/s", [seed](const Parallelism& p) {
+  return {"generate", "frames/s", [seed, trials](const Parallelism& p) {
             const std::filesystem::path scratch =
                 std::filesystem::temp_directory_path() /
                 ("nicobench_bench_generate_" + std::to_string(getpid()) + ".h5");
             // An interrupt after the dataset's rename removes the finished scratch too.
             const ScopedTemporaryPath scratch_registration(scratch);
             sim::GenerateOptions generate;
-            generate.trials = kGenerateTrials;
+            generate.trials = trials;
             generate.seed = seed;
             generate.workers = p.num_threads();
             generate.progress = false;
             const sim::GenerationStats stats =
                 sim::GenerateDataset(sim::DefaultRobotModel(), generate, scratch);
             std::filesystem::remove(scratch);
-            NB_DEMAND(stats.trials == kGenerateTrials);
+            NB_DEMAND(stats.trials == trials);
             return Timed{static_cast<double>(stats.frames), stats.wall_seconds};
-          }};
+          },
+          true, "", 0.0};  // simulation: no bounding peak
 }
 
 BenchSpec CorrelationSpec(const StageBenchInputs& in) {
@@ -131,7 +155,8 @@ BenchSpec CorrelationSpec(const StageBenchInputs& in) {
             return Timed{static_cast<double>(a.candidate_columns.size()) *
                              static_cast<double>(frames.cols()) * sizeof(float) / 1e9,
                          a.correlation_seconds};
-          }};
+          },
+          true, "triad", 1.0};
 }
 
 BenchSpec SomSpec(const StageBenchInputs& in) {
@@ -142,7 +167,8 @@ BenchSpec SomSpec(const StageBenchInputs& in) {
                                                config, WindowLabels(s.windows), p);
             NB_DEMAND(map.trained.map.codebook().cols() == config.arm_rows * config.arm_cols);
             return Timed{static_cast<double>(s.arm.cols()) * config.epochs, map.train_seconds};
-          }};
+          },
+          true, "sgemm", GemmGigaflopsPerSample(in)};
 }
 
 BenchSpec SomBmuSpec(const StageBenchInputs& in) {
@@ -153,17 +179,61 @@ BenchSpec SomBmuSpec(const StageBenchInputs& in) {
             const double seconds = SecondsSince(start);
             NB_DEMAND(bmus.bmu.size() == arm.cols());
             return Timed{static_cast<double>(arm.cols()), seconds};
-          }};
+          },
+          true, "sgemm", GemmGigaflopsPerSample(in)};
 }
 
-BenchSpec EsnSpec(const StageBenchInputs& in) {
-  auto grid = std::make_shared<const EsnGrid>(SingleRunGrid(in.grid));
-  return {"esn", "steps/s", [&in, grid](const Parallelism& p) {
-            const EsnArtifacts a = EsnStage().Run(*in.esn, *grid, p);
-            NB_DEMAND(a.result.runs.size() == 1);
-            const EsnRunResult& run = a.result.runs[0];
-            return Timed{static_cast<double>(run.train_steps), run.seconds_train};
-          }};
+// What the esn measurement's training pass reads, made once as EsnStage makes it: the
+// split, the BMU-encoded ctx-no inputs of the training trials and the run's reservoir.
+struct EsnTrainingPass {
+  EncodedTrials encoded;
+  std::vector<esn::SequenceRef> train;
+  std::unique_ptr<esn::Reservoir> reservoir;
+  esn::LockstepOptions lockstep;
+  bool bias = true;
+};
+
+std::shared_ptr<const EsnTrainingPass> MakeEsnTrainingPass(const EsnGrid& one,
+                                                           const EsnInputs& in,
+                                                           const Parallelism& all) {
+  auto pass = std::make_shared<EsnTrainingPass>();
+  std::vector<int> actions;
+  for (const esn::RawTrialSteps& t : in.trials) actions.push_back(t.action);
+  const esn::TrialSplit split = esn::StratifiedSplit(actions, one.train_fraction, one.seed);
+  NB_THROW_UNLESS(!split.train.empty(), "esn: the split left no training trial");
+  const esn::InputEncoder encoder(in.arm, in.hand,
+                                  esn::FitDistanceNormaliser(in.trials, split.train), one.input,
+                                  in.combined);
+  const esn::Context context = one.contexts.front();
+  pass->encoded = EncodeTrials(in.trials, encoder, {context}, all);
+  const std::vector<MatrixXf>& u = pass->encoded.inputs[static_cast<int>(context)];
+  for (int i : split.train) pass->train.push_back({&u[i], &pass->encoded.trials[i].phase});
+  const EsnRunSpec& spec = one.runs.front();
+  pass->reservoir = std::make_unique<esn::Reservoir>(
+      spec.reservoir, esn::MakeReservoirMatrix(spec.reservoir).cast<float>(),
+      esn::MakeInputMatrix(spec.reservoir, encoder.dims(context)));
+  pass->lockstep.warmup_steps = one.warmup_steps;
+  pass->lockstep.batch_size = one.batch_size;
+  pass->bias = one.readout_bias;
+  return pass;
+}
+
+// Times EsnStage's training pass (states + X^T X, the part its seconds_train times) of the
+// single-trial run and ctx-no; the encoding and the reservoir are made once in the setup,
+// not per repetition.
+BenchSpec EsnSpec(const StageBenchInputs& in, const Parallelism& all) {
+  const EsnGrid one = SingleRunGrid(in.grid);
+  auto pass = MakeEsnTrainingPass(one, *in.esn, all);
+  return {"esn", "steps/s", [pass](const Parallelism& p) {
+            const auto start = StageClock::now();
+            esn::RidgeAccumulator acc = esn::CollectRidgeStatistics(
+                *pass->reservoir, pass->train, kPhaseCount, pass->bias, pass->lockstep, p);
+            acc.Flush();
+            const double seconds = SecondsSince(start);
+            NB_DEMAND(acc.samples() > 0);
+            return Timed{static_cast<double>(acc.samples()), seconds};
+          },
+          true, "dgemm", EsnGigaflopsPerStep(one, in)};
 }
 
 BenchSpec RidgeSpec(const StageBenchInputs& in, const Parallelism& all) {
@@ -177,7 +247,8 @@ BenchSpec RidgeSpec(const StageBenchInputs& in, const Parallelism& all) {
             const double seconds = SecondsSince(start);
             NB_DEMAND(readout.w_out().allFinite());
             return Timed{RidgeSolveFlops(copy.features(), kPhaseCount) / 1e9, seconds};
-          }};
+          },
+          true, "dgemm", 1.0};
 }
 
 // The renderer starts on the first call (after the generator has forked its workers).
@@ -214,7 +285,7 @@ BenchSpec SnapshotSpec(const StageBenchInputs& in) {
             }
             return Timed{static_cast<double>(kSnapshotFrames), SecondsSince(start)};
           },
-          /*scales=*/false};
+          /*scales=*/false, "", 0.0};
 }
 
 // One registered (stage, threads) measurement and what went wrong in it, if anything.
@@ -226,8 +297,8 @@ struct Registered {
   std::string egl_why;
 };
 
-void Register(Registered* r, int repetitions) {
-  auto warmed = std::make_shared<bool>(false);
+void Register(Registered* r, int repetitions, bool warmup) {
+  auto warmed = std::make_shared<bool>(!warmup);
   const std::string name = r->spec->name + "/threads:" + std::to_string(r->threads);
   benchmark::RegisterBenchmark(name.c_str(),
                                [r, warmed](benchmark::State& state) {
@@ -270,7 +341,7 @@ nlohmann::json RunRegistered() {
 // The measurement of registration `index` from the report: every repetition's rate and
 // seconds, and the median aggregate (the single rate when there is one repetition).
 StageMeasurement MeasurementOf(const nlohmann::json& report, const Registered& r, int index) {
-  StageMeasurement m{r.spec->name, r.spec->unit, r.threads, 0.0, {}, {}};
+  StageMeasurement m{r.spec->name, r.spec->unit, r.threads, 0.0, {}, {}, "", -1.0};
   bool has_median = false;
   for (const nlohmann::json& b : report.at("benchmarks")) {
     if (b.at("family_index").get<int>() != index) continue;
@@ -290,11 +361,11 @@ StageMeasurement MeasurementOf(const nlohmann::json& report, const Registered& r
 std::vector<BenchSpec> MakeSpecs(const StageBenchInputs& in, const StageBenchOptions& options,
                                  const Parallelism& all) {
   std::vector<BenchSpec> specs;
-  if (Wants(options, "generate")) specs.push_back(GenerateSpec(in));
+  if (Wants(options, "generate")) specs.push_back(GenerateSpec(in, options.generate_trials));
   if (Wants(options, "correlation")) specs.push_back(CorrelationSpec(in));
   if (Wants(options, "som")) specs.push_back(SomSpec(in));
   if (Wants(options, "som_bmu")) specs.push_back(SomBmuSpec(in));
-  if (Wants(options, "esn")) specs.push_back(EsnSpec(in));
+  if (Wants(options, "esn")) specs.push_back(EsnSpec(in, all));
   if (Wants(options, "ridge")) specs.push_back(RidgeSpec(in, all));
   if (Wants(options, "snapshots")) specs.push_back(SnapshotSpec(in));
   return specs;
@@ -354,6 +425,9 @@ StageBenchResult RunStageBench(const StageBenchInputs& in, const StageBenchOptio
   NB_THROW_UNLESS(options.repetitions >= 1,
                   "repetitions: expected at least 1, got " << options.repetitions);
   NB_THROW_UNLESS(!options.threads_list.empty(), "threads_list: expected at least one thread count");
+  NB_THROW_UNLESS(options.generate_trials >= kMinGenerateTrials,
+                  "generate trials: expected at least " << kMinGenerateTrials << ", got "
+                                                        << options.generate_trials);
   NB_DEMAND(in.dataset && in.features && in.som && in.esn);
   NB_THROW_UNLESS(in.dataset->frames.rows() >= 2,
                   "dataset: expected at least 2 frames, got " << in.dataset->frames.rows());
@@ -374,7 +448,7 @@ StageBenchResult RunStageBench(const StageBenchInputs& in, const StageBenchOptio
       registered.push_back(std::make_unique<Registered>());
       registered.back()->spec = &spec;
       registered.back()->threads = threads;
-      Register(registered.back().get(), options.repetitions);
+      Register(registered.back().get(), options.repetitions, options.warmup);
     }
   }
   const nlohmann::json report = registered.empty() ? nlohmann::json() : RunRegistered();
@@ -386,7 +460,23 @@ StageBenchResult RunStageBench(const StageBenchInputs& in, const StageBenchOptio
       continue;
     }
     result.throughput.push_back(MeasurementOf(report, r, static_cast<int>(k)));
+    result.throughput.back().peak = r.spec->peak;
     if (options.show_progress) PrintMeasurement(result.throughput.back());
+  }
+  if (options.machine_peaks) {
+    MachinePeakOptions peak_options = options.peak_options;
+    peak_options.threads_list = options.threads_list;
+    result.peaks = MeasureMachinePeaks(peak_options);
+    for (std::size_t k = 0; k < result.throughput.size(); ++k) {
+      StageMeasurement& m = result.throughput[k];
+      const BenchSpec* spec = nullptr;
+      for (const BenchSpec& candidate : specs) {
+        if (candidate.name == m.stage) spec = &candidate;
+      }
+      if (spec == nullptr || spec->peak.empty()) continue;
+      const double peak = PeakOf(result.peaks, spec->peak, m.threads);
+      if (peak > 0.0) m.peak_fraction = m.value * spec->per_unit_in_peak_unit / peak;
+    }
   }
   // Speed-ups: value at 2 threads / value at 1 thread, where both were measured.
   for (const StageMeasurement& two : result.throughput) {
@@ -413,6 +503,21 @@ void PutMeasurements(const StageBenchResult& result, report::Results* results) {
   }
   results->scaling = result.scaling;
   results->throughput_config = result.config;
+  if (result.peaks.empty()) return;
+  std::vector<report::MachinePeakEntry>& peaks = results->machine_peaks.emplace();
+  for (const PeakMeasurement& p : result.peaks) {
+    peaks.push_back({.kernel = p.kernel,
+                     .threads = p.threads,
+                     .unit = p.unit,
+                     .value = p.value,
+                     .size = p.size});
+  }
+  std::vector<report::PeakFractionEntry>& fractions = results->peak_fractions.emplace();
+  for (const StageMeasurement& m : result.throughput) {
+    if (m.peak_fraction < 0.0) continue;
+    fractions.push_back(
+        {.stage = m.stage, .threads = m.threads, .peak = m.peak, .value = m.peak_fraction});
+  }
 }
 
 std::string StageBenchTable(const StageBenchResult& result, const std::vector<int>& threads_list) {
@@ -458,6 +563,20 @@ std::string StageBenchTable(const StageBenchResult& result, const std::vector<in
     out << cell << "\n";
   }
   for (const auto& [stage, why] : result.skipped) out << stage << ": skipped (" << why << ")\n";
+  if (result.peaks.empty()) return out.str();
+  out << "\nmachine peaks (best of the repetitions):\n";
+  for (const PeakMeasurement& p : result.peaks) {
+    std::snprintf(cell, sizeof(cell), "  %-6s %d thread%s %9.1f %s\n", p.kernel.c_str(),
+                  p.threads, p.threads == 1 ? " " : "s", p.value, p.unit.c_str());
+    out << cell;
+  }
+  out << "share of the peak:\n";
+  for (const StageMeasurement& m : result.throughput) {
+    if (m.peak_fraction < 0.0) continue;
+    std::snprintf(cell, sizeof(cell), "  %-12s %d thread%s %6.1f %% of %s\n", m.stage.c_str(),
+                  m.threads, m.threads == 1 ? " " : "s", 100.0 * m.peak_fraction, m.peak.c_str());
+    out << cell;
+  }
   return out.str();
 }
 

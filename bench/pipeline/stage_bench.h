@@ -5,8 +5,8 @@
 // per-repetition rates, read back from Google Benchmark's JSON reporter).
 //
 // Measurements and units (value = work / seconds of the timed part):
-//   generate     frames/s   frames / wall seconds of sim::GenerateDataset of 56 trials (run
-//                           seed, trials 0..55) into a scratch file, workers = threads (worker
+//   generate     frames/s   frames / wall seconds of sim::GenerateDataset of generate_trials
+//                           (56; run seed, trials 0..55) into a scratch file, workers = threads (worker
 //                           processes, see generator.h); the run's own dataset is far too
 //                           large to simulate again per repetition.
 //   correlation  GB/s       FeatureStage's analysis (AnalyseFeatures at the feature stage's
@@ -17,9 +17,10 @@
 //                           seed) on the feature stage's z-scored arm windows.
 //   som_bmu      samples/s  windows / seconds of som::FindBmus (BMU and second BMU) of those
 //                           windows on the SOM stage's trained A-SOM.
-//   esn          steps/s    post-warm-up training steps / training-pass seconds (states +
-//                           X^T X) of EsnStage on the run's EsnInputs, with the run's grid
-//                           reduced to its single-trial run and ctx-no.
+//   esn          steps/s    post-warm-up training steps / seconds of EsnStage's training pass
+//                           (CollectRidgeStatistics: states + X^T X) on the run's EsnInputs,
+//                           the run's grid reduced to its single-trial run and ctx-no; the
+//                           split, BMU encoding and reservoir are made once in the setup.
 //   ridge        GFLOP/s    RidgeSolveFlops(N + 1, 27) / 1e9 / seconds of esn::SolveRidge at
 //                           the lambda of the grid's largest run (N units), on statistics of
 //                           that run's reservoir driven by the raw arm features of the first
@@ -29,6 +30,12 @@
 //                           process-wide, so measured at 1 thread only and not scaled;
 //                           skipped without EGL.
 // The ridge solve runs in Eigen with EIGEN_DONT_PARALLELIZE, so it is expected not to scale.
+//
+// Against the machine's peaks (machine_peaks.h, same thread count): correlation against the
+// triad's GB/s; som and som_bmu against SGEMM, counting 2 K d FLOP per window (the distance
+// product); esn against DGEMM, counting per training step 2 nnz(W_res) + 2 N D (float) plus
+// (N + 1)^2 (the step's share of X^T X, double); ridge against DGEMM. generate and
+// snapshots have no bounding peak.
 #pragma once
 
 #include <cstdint>
@@ -39,6 +46,7 @@
 #include "bench/pipeline/esn_grid.h"
 #include "bench/pipeline/esn_stage.h"
 #include "bench/pipeline/feature_stage.h"
+#include "bench/pipeline/machine_peaks.h"
 #include "bench/pipeline/som_stage.h"
 #include "bench/report/results_schema.h"
 #include "datasets/dataset_io.h"
@@ -69,6 +77,14 @@ struct StageBenchOptions {
   std::vector<int> threads_list = {1, 2};
   int repetitions = 3;        // timed repetitions per (stage, threads), >= 1
   bool show_progress = true;  // one line per measurement on stderr
+  // Untimed warm-up call before the repetitions of each (stage, threads).
+  bool warmup = true;
+  // Trials simulated per generate repetition (>= 14).
+  int generate_trials = 56;
+  // The machine peaks (machine_peaks.h) at the same thread counts, and every stage with a
+  // bounding peak set against it.
+  bool machine_peaks = true;
+  MachinePeakOptions peak_options;
 };
 
 struct StageMeasurement {
@@ -78,6 +94,8 @@ struct StageMeasurement {
   double value = 0.0;           // median of `values`
   std::vector<double> values;   // one rate per timed repetition
   std::vector<double> seconds;  // one duration per timed repetition
+  std::string peak;             // machine peak kernel bounding the stage (empty: none)
+  double peak_fraction = -1.0;  // value in the peak's unit / the peak (< 0: not measured)
 };
 
 struct StageBenchResult {
@@ -85,6 +103,7 @@ struct StageBenchResult {
   std::map<std::string, double> scaling;       // stage -> value(2 threads) / value(1 thread)
   std::map<std::string, std::string> skipped;  // stage -> why it did not run
   report::ThroughputConfig config;             // StageBenchConfig of the inputs
+  std::vector<PeakMeasurement> peaks;          // empty unless options.machine_peaks
   double setup_seconds = 0.0;
 };
 
@@ -102,11 +121,12 @@ report::ThroughputConfig StageBenchConfig(const StageBenchInputs& inputs);
 StageBenchResult RunStageBench(const StageBenchInputs& inputs, const StageBenchOptions& options);
 
 // Sets results.json's `throughput` (one entry per measurement: stage, threads, unit, value,
-// repetitions, values, seconds), `scaling` ({stage: speed-up}) and `throughput_config`.
+// repetitions, values, seconds), `scaling` ({stage: speed-up}), `throughput_config` and,
+// when measured, `machine_peaks` and `peak_fractions`.
 void PutMeasurements(const StageBenchResult& result, report::Results* results);
 
 // The table printed by `nicobench bench`: stage, unit, one column per thread count,
-// speed-up.
+// speed-up; with peaks, each stage's share of its peak per thread count and the peaks.
 std::string StageBenchTable(const StageBenchResult& result, const std::vector<int>& threads_list);
 
 }  // namespace nicobench::pipeline

@@ -78,7 +78,7 @@ double Tolerance::For(double baseline) const {
 ToleranceRule DefaultRule(const std::string& path, const nlohmann::json& baseline_value) {
   const std::string leaf = JsonPathLeafName(path);
   if (leaf == "pra" || EndsWith(leaf, "_accuracy") || EndsWith(leaf, "_purity") ||
-      leaf == "active") {
+      EndsWith(leaf, "_top1") || leaf == "active") {
     return {Direction::kHigherIsBetter, {0.005, 0.0}};
   }
   if (leaf == "quantization_error") return {Direction::kLowerIsBetter, {0.0, 0.05}};
@@ -380,6 +380,31 @@ std::vector<std::string> BaselinePathsOf(const nlohmann::json& results) {
       if (!run.is_object() || !run.contains("run") || !run.contains("context")) continue;
       add("esn.runs[run=" + run["run"].get<std::string>() +
           ",context=" + run["context"].get<std::string>() + "].pra");
+    }
+  }
+  // Prediction: top-1 of both maps and the phase accuracy of the model at every horizon,
+  // R5 and R9 (the runs report.md tabulates).
+  const nlohmann::json* predicted =
+      results.is_object() ? FindJsonPath(results, "prediction.runs") : nullptr;
+  if (predicted != nullptr && predicted->is_array()) {
+    for (const nlohmann::json& run : *predicted) {
+      if (!run.is_object() || !run.contains("run") || !run.contains("context") ||
+          !run["run"].is_string() || !run["context"].is_string() ||
+          (run["run"] != "R5" && run["run"] != "R9") || !run.contains("horizons") ||
+          !run["horizons"].is_array()) {
+        continue;
+      }
+      for (const nlohmann::json& entry : run["horizons"]) {
+        if (!entry.is_object() || entry.value("method", "") != "model" ||
+            !entry.contains("h") || !entry["h"].is_number_integer()) {
+          continue;
+        }
+        const std::string prefix = "prediction.runs[run=" + run["run"].get<std::string>() +
+                                   ",context=" + run["context"].get<std::string>() +
+                                   "].horizons[h=" + std::to_string(entry["h"].get<int>()) +
+                                   ",method=model].";
+        for (const char* leaf : {"arm_top1", "hand_top1", "phase_accuracy"}) add(prefix + leaf);
+      }
     }
   }
   for (const char* leaf : {"trial", "action", "run", "evaluated_steps", "ctx_no_correct",

@@ -129,6 +129,7 @@ class Writer {
     Som();
     Esn();
     SingleTrial();
+    Prediction();
     Throughput();
     StageSeconds();
     return out_.str();
@@ -415,6 +416,91 @@ class Writer {
     ComparisonRow("ctx-all accuracy", kSection, &S::ctx_all_accuracy, Kind::kPercent);
     out_ << "\n";
     Figures("single_trial");
+  }
+
+  // The entry of `method` at horizon h, or nullptr.
+  static const PredictionHorizonEntry* FindHorizon(const PredictionRunEntry& run, int h,
+                                                   const std::string& method) {
+    if (!run.horizons) return nullptr;
+    for (const PredictionHorizonEntry& e : *run.horizons) {
+      if (e.h == h && e.method == method) return &e;
+    }
+    return nullptr;
+  }
+
+  void Prediction() {
+    out_ << "## Next-primitive prediction and imagination (the paper's future work)\n\n";
+    if (!ours_.prediction || !ours_.prediction->runs) return NotRun("prediction");
+    const PredictionSection& p = *ours_.prediction;
+    const json horizon = Value(p.horizon);
+    out_ << "A ridge readout of the reservoir state (and the current input) predicts both "
+            "maps' BMU weight vectors at t+1..t+" << Format(&horizon, Kind::kCount)
+         << " (steps of the ESN stride); the predicted BMU is the nearest neuron. Beside it: "
+            "persistence (BMU(t+h) = BMU(t)) and a first-order Markov chain of BMU transitions "
+            "counted on the training trials. Top-1 is the share of test steps whose predicted "
+            "BMU is the true one; phase is the predicted BMUs' dominant phase against the true "
+            "phase at t+h.\n\n";
+    const std::vector<std::string> methods = {"model", "persistence", "markov"};
+    for (const char* shown : {"R5", "R9"}) {
+      for (const PredictionRunEntry& run : *p.runs) {
+        if (run.run != shown || !run.horizons) continue;
+        const json n = Value(run.N);
+        out_ << "**" << shown << " " << run.context.value_or("?") << "** (N = "
+             << Format(&n, Kind::kCount) << ")\n\n"
+             << "| h | A-SOM top-1 | persistence | Markov | H-SOM top-1 | persistence | Markov | "
+                "phase | persistence | Markov | RMSE (z) |\n"
+             << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+        for (int h = 1; h <= p.horizon.value_or(0); ++h) {
+          out_ << "| " << h << " |";
+          for (Field<double> PredictionHorizonEntry::*field :
+               {&PredictionHorizonEntry::arm_top1, &PredictionHorizonEntry::hand_top1,
+                &PredictionHorizonEntry::phase_accuracy}) {
+            for (const std::string& method : methods) {
+              const PredictionHorizonEntry* e = FindHorizon(run, h, method);
+              const json v = e != nullptr ? Value(e->*field) : json();
+              out_ << " " << Format(&v, Kind::kPercent) << " |";
+            }
+          }
+          const PredictionHorizonEntry* e = FindHorizon(run, h, "model");
+          const json rmse = e != nullptr ? Value(e->rmse) : json();
+          out_ << " " << Format(&rmse, Kind::kNumber) << " |\n";
+        }
+        out_ << "\n";
+      }
+    }
+    const json prefix = Value(p.imagine_prefix);
+    out_ << "Imagination: from the warm-up plus " << Format(&prefix, Kind::kCount)
+         << " observed steps of each test trial the ESN runs closed-loop (its predicted BMU "
+            "vectors fed back, the context held) to the trial's end; a greedy Markov rollout "
+            "from the same prefix beside it. Means over the test trials.\n\n"
+         << "| run | context | trials | imagined steps | steps until the first wrong phase, ESN "
+            "| Markov | true phase sequence in order, ESN | Markov |\n"
+         << "|---|---|---:|---:|---:|---:|---:|---:|\n";
+    for (const PredictionRunEntry& run : *p.runs) {
+      if (!run.imagination) continue;
+      const ImaginationEntry& im = *run.imagination;
+      const json trials = Value(im.trials), steps = Value(im.mean_imagined_steps),
+                 esn_wrong = Value(im.esn_steps_until_wrong),
+                 markov_wrong = Value(im.markov_steps_until_wrong),
+                 esn_order = Value(im.esn_in_order_fraction),
+                 markov_order = Value(im.markov_in_order_fraction);
+      out_ << "| " << run.run.value_or("?") << " | " << run.context.value_or("?") << " | "
+           << Format(&trials, Kind::kCount) << " | " << Format(&steps, Kind::kNumber) << " | "
+           << Format(&esn_wrong, Kind::kNumber) << " | " << Format(&markov_wrong, Kind::kNumber)
+           << " | " << Format(&esn_order, Kind::kPercent) << " | "
+           << Format(&markov_order, Kind::kPercent) << " |\n";
+    }
+    out_ << "\n";
+    if (ours_.stage_seconds && ours_.stage_seconds->count("prediction") &&
+        ours_.stage_seconds->count("esn") && ours_.stage_seconds->at("esn") > 0.0) {
+      const double pred = ours_.stage_seconds->at("prediction");
+      const double esn = ours_.stage_seconds->at("esn");
+      char line[160];
+      std::snprintf(line, sizeof line,
+                    "Cost: the prediction stage took %.1f s, %.0f %% of the ESN stage's %.1f s.\n\n",
+                    pred, 100.0 * pred / esn, esn);
+      out_ << line;
+    }
   }
 
   void Throughput() {

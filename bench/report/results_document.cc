@@ -140,6 +140,54 @@ std::vector<ResultsKey> EsnKeys() {
   };
 }
 
+std::vector<ResultsKey> PredictionKeys() {
+  return {
+      {"prediction", "object", "", "next-primitive prediction and imagination (prediction)"},
+      {"prediction.horizon", "integer", "steps", "H: steps predicted ahead (5)"},
+      {"prediction.imagine_prefix", "integer", "steps",
+       "observed steps after the warm-up before imagining (0: off)"},
+      {"prediction.runs", "array", "", "one entry per ESN run and context predicted"},
+      {"prediction.runs[].run", "string", "", "ESN grid run (R1, R5, R8, R9)"},
+      {"prediction.runs[].context", "string", "", "ctx-no or ctx-all"},
+      {"prediction.runs[].N", "integer", "neurons", "reservoir size"},
+      {"prediction.runs[].lambda", "number", "", "ridge lambda of the prediction readout"},
+      {"prediction.runs[].train_samples", "integer", "steps",
+       "training steps with all H targets"},
+      {"prediction.runs[].pra", "fraction", "", "phase recognition on the same pass"},
+      {"prediction.runs[].horizons", "array", "", "one entry per horizon and method"},
+      {"prediction.runs[].horizons[].h", "integer", "steps", "horizon h = 1..H"},
+      {"prediction.runs[].horizons[].method", "string", "",
+       "model (the ESN readout), persistence or markov"},
+      {"prediction.runs[].horizons[].samples", "integer", "steps", "test steps scored at h"},
+      {"prediction.runs[].horizons[].arm_top1", "fraction", "",
+       "predicted A-SOM BMU = true BMU at t+h"},
+      {"prediction.runs[].horizons[].hand_top1", "fraction", "", "the same for the H-SOM"},
+      {"prediction.runs[].horizons[].both_top1", "fraction", "", "both BMUs right"},
+      {"prediction.runs[].horizons[].arm_grid_distance", "number", "neurons",
+       "mean grid distance predicted - true A-SOM BMU"},
+      {"prediction.runs[].horizons[].hand_grid_distance", "number", "neurons",
+       "the same on the H-SOM"},
+      {"prediction.runs[].horizons[].rmse", "number", "z-score units",
+       "predicted vector - true BMU vectors"},
+      {"prediction.runs[].horizons[].phase_accuracy", "fraction", "",
+       "dominant phase of the predicted BMUs = true phase at t+h"},
+      {"prediction.runs[].imagination", "object", "", "closed-loop imagination, test-trial means"},
+      {"prediction.runs[].imagination.trials", "integer", "trials",
+       "test trials longer than the prefix"},
+      {"prediction.runs[].imagination.mean_imagined_steps", "number", "steps",
+       "imagined steps per trial"},
+      {"prediction.runs[].imagination.esn_steps_until_wrong", "number", "steps",
+       "ESN: steps until the first wrong phase"},
+      {"prediction.runs[].imagination.markov_steps_until_wrong", "number", "steps",
+       "Markov rollout: the same"},
+      {"prediction.runs[].imagination.esn_in_order_fraction", "fraction", "",
+       "ESN: share of the true phase sequence visited in order"},
+      {"prediction.runs[].imagination.markov_in_order_fraction", "fraction", "",
+       "Markov rollout: the same"},
+      {"prediction.runs[].seconds", "seconds", "s", "wall time of the run and context"},
+  };
+}
+
 std::vector<ResultsKey> ThroughputKeys() {
   return {
       {"throughput", "array", "", "one entry per stage and thread count (bench, reproduce)"},
@@ -165,8 +213,28 @@ std::vector<ResultsKey> ThroughputKeys() {
       {"throughput_config.esn.warmup_steps", "integer", "steps", "unscored steps per trial"},
       {"throughput_config.ridge.run", "string", "", "the grid's largest run, solved by ridge"},
       {"throughput_config.ridge.N", "integer", "neurons", "its reservoir size"},
+      {"machine_peaks", "array", "", "the machine's measured limits (bench, reproduce)"},
+      {"machine_peaks[].kernel", "string", "", "sgemm, dgemm (n x n products) or triad"},
+      {"machine_peaks[].threads", "integer", "", "threads of the measurement"},
+      {"machine_peaks[].unit", "string", "", "GFLOP/s or GB/s"},
+      {"machine_peaks[].value", "number", "unit", "best of the repetitions"},
+      {"machine_peaks[].size", "integer", "", "n of the product, doubles per triad array"},
+      {"peak_fractions", "array", "", "throughput set against the machine peak that bounds it"},
+      {"peak_fractions[].stage", "string", "", "a throughput stage with a bounding peak"},
+      {"peak_fractions[].threads", "integer", "", "threads of both measurements"},
+      {"peak_fractions[].peak", "string", "", "the machine_peaks kernel: sgemm, dgemm or triad"},
+      {"peak_fractions[].value", "number", "",
+       "the stage's rate in the peak's unit / the peak (stage_bench.h says how)"},
       {"stage_seconds", "object", "", "per stage: wall time in this run"},
       {"stage_seconds.<stage>", "seconds", "s", "wall time of that stage"},
+      {"memory", "object", "", "peak resident memory (reproduce)"},
+      {"memory.frame_matrix_bytes", "integer", "bytes", "the dataset's frame matrix, frames x 108 floats"},
+      {"memory.peak_rss_bytes", "integer", "bytes", "the run's peak RSS (VmHWM)"},
+      {"memory.peak_over_frame_matrix", "number", "x", "peak_rss_bytes / frame_matrix_bytes"},
+      {"memory.stage_reset", "boolean", "",
+       "true: each stage's own peak (mark reset per stage); false: the running mark"},
+      {"memory.stage_peak_rss_bytes", "object", "", "per stage: peak RSS"},
+      {"memory.stage_peak_rss_bytes.<stage>", "integer", "bytes", "peak RSS during that stage"},
   };
 }
 
@@ -175,7 +243,8 @@ std::vector<ResultsKey> ThroughputKeys() {
 const std::vector<ResultsKey>& ResultsKeys() {
   static const std::vector<ResultsKey> keys = [] {
     std::vector<ResultsKey> all;
-    for (auto section : {MetaKeys, DatasetKeys, FeaturesKeys, SomKeys, EsnKeys, ThroughputKeys}) {
+    for (auto section : {MetaKeys, DatasetKeys, FeaturesKeys, SomKeys, EsnKeys, PredictionKeys,
+                         ThroughputKeys}) {
       const std::vector<ResultsKey> keys = section();
       all.insert(all.end(), keys.begin(), keys.end());
     }
@@ -257,6 +326,7 @@ std::string CheckType(const nlohmann::json& value, const std::string& type) {
   if (type == "string") return value.is_string() ? "" : "expected a string";
   if (type == "object") return value.is_object() ? "" : "expected an object";
   if (type == "array") return value.is_array() ? "" : "expected an array";
+  if (type == "boolean") return value.is_boolean() ? "" : "expected true or false";
   if (type == "strings") {
     if (!value.is_array()) return "expected an array of strings";
     for (const auto& item : value) {

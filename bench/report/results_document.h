@@ -18,7 +18,7 @@ namespace nicobench::report {
 // ("esn.runs[].pra") and "<stage>" for "every member" ("scaling.<stage>").
 struct ResultsKey {
   const char* path;
-  const char* type;  // string, integer, number, fraction, seconds, object, array, strings
+  const char* type;  // string, integer, number, fraction, seconds, boolean, object, array, strings
   const char* unit;  // "" when none
   const char* meaning;
 };

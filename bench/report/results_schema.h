@@ -180,6 +180,73 @@ struct SingleTrialSection {
   }
 };
 
+// One method (the model or a baseline) at one horizon of next-primitive prediction.
+struct PredictionHorizonEntry {
+  Field<int> h{};
+  Field<std::string> method{};  // "model", "persistence" or "markov"
+  Field<std::int64_t> samples{};
+  Field<double> arm_top1{};
+  Field<double> hand_top1{};
+  Field<double> both_top1{};
+  Field<double> arm_grid_distance{};
+  Field<double> hand_grid_distance{};
+  Field<double> rmse{};
+  Field<double> phase_accuracy{};
+  template <typename Self, typename V>
+  static void Visit(Self& s, V&& v) {
+    v("h", s.h), v("method", s.method), v("samples", s.samples), v("arm_top1", s.arm_top1);
+    v("hand_top1", s.hand_top1), v("both_top1", s.both_top1);
+    v("arm_grid_distance", s.arm_grid_distance), v("hand_grid_distance", s.hand_grid_distance);
+    v("rmse", s.rmse), v("phase_accuracy", s.phase_accuracy);
+  }
+};
+
+// Closed-loop imagination of one run and context, means over the test trials.
+struct ImaginationEntry {
+  Field<int> trials{};
+  Field<double> mean_imagined_steps{};
+  Field<double> esn_steps_until_wrong{};
+  Field<double> markov_steps_until_wrong{};
+  Field<double> esn_in_order_fraction{};
+  Field<double> markov_in_order_fraction{};
+  template <typename Self, typename V>
+  static void Visit(Self& s, V&& v) {
+    v("trials", s.trials), v("mean_imagined_steps", s.mean_imagined_steps);
+    v("esn_steps_until_wrong", s.esn_steps_until_wrong);
+    v("markov_steps_until_wrong", s.markov_steps_until_wrong);
+    v("esn_in_order_fraction", s.esn_in_order_fraction);
+    v("markov_in_order_fraction", s.markov_in_order_fraction);
+  }
+};
+
+struct PredictionRunEntry {
+  Field<std::string> run{};
+  Field<std::string> context{};
+  Field<int> N{};
+  Field<double> lambda{};
+  Field<std::int64_t> train_samples{};
+  Field<double> pra{};
+  Field<std::vector<PredictionHorizonEntry>> horizons{};
+  Field<ImaginationEntry> imagination{};
+  Field<double> seconds{};
+  template <typename Self, typename V>
+  static void Visit(Self& s, V&& v) {
+    v("run", s.run), v("context", s.context), v("N", s.N), v("lambda", s.lambda);
+    v("train_samples", s.train_samples), v("pra", s.pra), v("horizons", s.horizons);
+    v("imagination", s.imagination), v("seconds", s.seconds);
+  }
+};
+
+struct PredictionSection {
+  Field<int> horizon{};
+  Field<int> imagine_prefix{};
+  Field<std::vector<PredictionRunEntry>> runs{};
+  template <typename Self, typename V>
+  static void Visit(Self& s, V&& v) {
+    v("horizon", s.horizon), v("imagine_prefix", s.imagine_prefix), v("runs", s.runs);
+  }
+};
+
 struct ThroughputEntry {
   Field<std::string> stage{};
   Field<int> threads{};
@@ -192,6 +259,47 @@ struct ThroughputEntry {
   static void Visit(Self& s, V&& v) {
     v("stage", s.stage), v("threads", s.threads), v("unit", s.unit), v("value", s.value);
     v("repetitions", s.repetitions), v("values", s.values), v("seconds", s.seconds);
+  }
+};
+
+// One measured machine peak (bench/pipeline/machine_peaks.h).
+struct MachinePeakEntry {
+  Field<std::string> kernel{};  // sgemm, dgemm, triad
+  Field<int> threads{};
+  Field<std::string> unit{};
+  Field<double> value{};
+  Field<int> size{};
+  template <typename Self, typename V>
+  static void Visit(Self& s, V&& v) {
+    v("kernel", s.kernel), v("threads", s.threads), v("unit", s.unit), v("value", s.value);
+    v("size", s.size);
+  }
+};
+
+// A throughput figure set against the machine peak that bounds it.
+struct PeakFractionEntry {
+  Field<std::string> stage{};
+  Field<int> threads{};
+  Field<std::string> peak{};  // kernel of machine_peaks
+  Field<double> value{};      // the stage's rate in the peak's unit / the peak
+  template <typename Self, typename V>
+  static void Visit(Self& s, V&& v) {
+    v("stage", s.stage), v("threads", s.threads), v("peak", s.peak), v("value", s.value);
+  }
+};
+
+// Peak resident memory of the run and of each stage (bench/pipeline/memory_high_water.h).
+struct MemorySection {
+  Field<std::int64_t> frame_matrix_bytes{};
+  Field<std::int64_t> peak_rss_bytes{};
+  Field<double> peak_over_frame_matrix{};
+  Field<bool> stage_reset{};  // true: each stage's own peak; false: the running mark
+  Field<std::map<std::string, std::int64_t>> stage_peak_rss_bytes{};
+  template <typename Self, typename V>
+  static void Visit(Self& s, V&& v) {
+    v("frame_matrix_bytes", s.frame_matrix_bytes), v("peak_rss_bytes", s.peak_rss_bytes);
+    v("peak_over_frame_matrix", s.peak_over_frame_matrix), v("stage_reset", s.stage_reset);
+    v("stage_peak_rss_bytes", s.stage_peak_rss_bytes);
   }
 };
 
@@ -262,16 +370,23 @@ struct Results {
   Field<SomSection> som{};
   Field<EsnSection> esn{};
   Field<SingleTrialSection> single_trial{};
+  Field<PredictionSection> prediction{};
   Field<std::vector<ThroughputEntry>> throughput{};
   Field<std::map<std::string, double>> scaling{};  // stage -> speed-up at 2 over 1 thread
   Field<ThroughputConfig> throughput_config{};
   Field<std::map<std::string, double>> stage_seconds{};  // stage -> wall time
+  Field<std::vector<MachinePeakEntry>> machine_peaks{};
+  Field<std::vector<PeakFractionEntry>> peak_fractions{};
+  Field<MemorySection> memory{};
   template <typename Self, typename V>
   static void Visit(Self& s, V&& v) {
     v("meta", s.meta), v("dataset", s.dataset), v("features", s.features);
     v("windows", s.windows), v("som", s.som), v("esn", s.esn);
-    v("single_trial", s.single_trial), v("throughput", s.throughput), v("scaling", s.scaling);
+    v("single_trial", s.single_trial), v("prediction", s.prediction);
+    v("throughput", s.throughput), v("scaling", s.scaling);
     v("throughput_config", s.throughput_config), v("stage_seconds", s.stage_seconds);
+    v("machine_peaks", s.machine_peaks), v("peak_fractions", s.peak_fractions);
+    v("memory", s.memory);
   }
 };
 

@@ -12,8 +12,10 @@
 // collapsed sequences over the true one's length).
 #pragma once
 
+#include <span>
 #include <vector>
 
+#include "core/common/parallelism.h"
 #include "core/esn/primitive_prediction.h"
 
 namespace nicobench::esn {
@@ -36,6 +38,26 @@ Imagination Imagine(const Reservoir& reservoir, const PrimitivePredictor& predic
                     const MarkovChain& hand_chain, ConstRef<MatrixXf> inputs,
                     const std::vector<int>& arm_bmu, const std::vector<int>& hand_bmu,
                     const std::vector<int>& truth_phase, int prefix);
+
+// One trial of a batch: the arguments of Imagine that belong to the trial.
+struct ImaginationTrial {
+  const MatrixXf* inputs = nullptr;
+  const std::vector<int>* arm_bmu = nullptr;
+  const std::vector<int>* hand_bmu = nullptr;
+  const std::vector<int>* truth_phase = nullptr;
+};
+
+// Imagine for many trials at once: batches of `batch_size` trials (longest first) advance in
+// lockstep, so a step is one matrix-matrix product; the batches are shared among the
+// threads. result[i] equals Imagine on trials[i] bit for bit (the reservoir's and readout's
+// fixed-order products), for any batch size and thread count.
+// @throws InputError if prefix is outside [1, steps) for a trial.
+std::vector<Imagination> ImagineMany(const Reservoir& reservoir,
+                                     const PrimitivePredictor& predictor,
+                                     const NeuronPhaseTable& phases,
+                                     const MarkovChain& arm_chain, const MarkovChain& hand_chain,
+                                     std::span<const ImaginationTrial> trials, int prefix,
+                                     int batch_size, const Parallelism& parallelism);
 
 // The two scores of an imagined phase sequence against the truth (same length).
 int StepsUntilWrong(const std::vector<int>& imagined, const std::vector<int>& truth);

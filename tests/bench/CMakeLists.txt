@@ -28,6 +28,12 @@ nicobench_add_test(bench_pipeline_esn_test
   SOURCES pipeline/esn_grid_test.cc pipeline/esn_stage_test.cc
   LIBS nicobench::pipeline)
 
+nicobench_add_test(bench_codebook_command_test
+  SOURCES cli/codebook_command_test.cc
+  LIBS nicobench::datasets nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_codebook_command_test PRIVATE NICOBENCH_BINARY="$<TARGET_FILE:nicobench>")
+add_dependencies(bench_codebook_command_test nicobench)
+
 nicobench_add_test(bench_cli_esn_test
   SOURCES cli/esn_command_test.cc
   LIBS nicobench::datasets nlohmann_json::nlohmann_json)
@@ -35,7 +41,8 @@ target_compile_definitions(bench_cli_esn_test PRIVATE NICOBENCH_BINARY="$<TARGET
 add_dependencies(bench_cli_esn_test nicobench)
 # nicobench bench: per-stage throughput
 nicobench_add_test(bench_stage_bench_test
-  SOURCES pipeline/stage_bench_test.cc
+  SOURCES pipeline/stage_bench_test.cc pipeline/machine_peaks_test.cc
+          pipeline/memory_high_water_test.cc
   LIBS nicobench::pipeline)
 nicobench_add_test(bench_cli_bench_test
   SOURCES cli/bench_command_test.cc

@@ -91,7 +91,8 @@ TEST(ReproduceSmallResults, ReportRendersEveryTable) {
   std::stringstream text;
   text << in.rdbuf();
   for (const char* heading :
-       {"(paper Table 1)", "Table 2:", "Table 3:", "## Throughput and scaling"}) {
+       {"(paper Table 1)", "Table 2:", "Table 3:", "**R5 ctx-no**", "**R5 ctx-all**",
+        "## Throughput and scaling"}) {
     EXPECT_NE(text.str().find(heading), std::string::npos) << heading;
   }
   EXPECT_EQ(text.str().find("_not run_"), std::string::npos);

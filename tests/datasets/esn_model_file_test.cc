@@ -74,6 +74,22 @@ TEST_F(EsnModelFileTest, RoundTripPredictsTheSame) {
     EXPECT_EQ(again[i], back.test[i].predicted) << i;
     EXPECT_EQ(back.test[i].frame, m.test[i].frame);
   }
+  EXPECT_FALSE(back.prediction.has_value());
+
+  // With a prediction readout of the extended state [x; u; 1]: kept bit for bit, and a shape
+  // that does not fit the model is refused on writing.
+  const int d = static_cast<int>(m.w_in.cols());
+  m.prediction = EsnPredictionReadout{2, true, 1e-3, MatrixXd::Random(c.units + d + 1, 2 * 7)};
+  WriteEsnModel(Path("predicting.h5"), m);
+  const EsnModel p2 = ReadEsnModel(Path("predicting.h5"));
+  ASSERT_TRUE(p2.prediction.has_value());
+  EXPECT_EQ(p2.prediction->w_out, m.prediction->w_out);
+  EXPECT_EQ(p2.prediction->horizon, 2);
+  EXPECT_TRUE(p2.prediction->readout_input);
+  EXPECT_EQ(p2.prediction->lambda, 1e-3);
+  EXPECT_EQ(p2.MakePredictionReadout().inputs(), d);
+  m.prediction->w_out = MatrixXd::Zero(c.units + 1, 14);  // misses the u rows
+  EXPECT_THROW(WriteEsnModel(Path("bad.h5"), m), InputError);
 }
 
 TEST_F(EsnModelFileTest, RejectsMissingAndForeignFiles) {

@@ -184,6 +184,43 @@ TEST_F(EsnCommandTest, ImagineIsDeterministic) {
   }
 }
 
+// imagine with the model `predict` wrote (--esn) gives the imagine.json of the model trained
+// in place: same split, normaliser and readouts, loaded bit for bit.
+TEST_F(EsnCommandTest, ImagineFromALoadedModelEqualsTrainingInPlace) {
+  const std::string common = " --dataset " + Path("data.h5").string() + " --som " +
+                             Path("som").string() + " --grid " + Path("grid.json").string();
+  ASSERT_EQ(RunNicobench("predict" + common + " --out " + Path("pred").string() +
+                         " --runs A --contexts ctx-all --prefix 3")
+                .exit_code,
+            0);
+  const datasets::EsnModel m =
+      datasets::ReadEsnModel(Path("pred") / "prediction_models" / "A_ctx-all.h5");
+  ASSERT_TRUE(m.prediction.has_value());
+  EXPECT_EQ(m.prediction->horizon, 5);
+  const int trial = m.test.front().trial_id;
+  auto imagine = [&](const std::string& out, const std::string& extra) {
+    return RunNicobench("imagine" + common + " --run A --trial " + std::to_string(trial) +
+                        " --prefix 3 --panels 2 --out " + Path(out).string() + extra);
+  };
+  const CommandResult trained = imagine("trained", "");
+  if (trained.exit_code != 0 && trained.output.find("EGL") != std::string::npos) {
+    GTEST_SKIP() << "EGL unavailable: " << trained.output;
+  }
+  ASSERT_EQ(trained.exit_code, 0) << trained.output;
+  const CommandResult loaded = imagine("loaded", " --esn " + Path("pred").string());
+  ASSERT_EQ(loaded.exit_code, 0) << loaded.output;
+  auto json_of = [&](const std::string& dir) {
+    nlohmann::json j = nlohmann::json::parse(std::ifstream(Path(dir) / "imagine.json"));
+    j.erase("seconds");
+    return j;
+  };
+  EXPECT_EQ(json_of("trained").dump(), json_of("loaded").dump());
+  const CommandResult missing = imagine("x", " --esn " + Path("nowhere").string());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("prediction_models/A_ctx-all.h5"), std::string::npos)
+      << missing.output;
+}
+
 TEST_F(EsnCommandTest, BadInputGivesOneClearError) {
   const CommandResult missing =
       RunNicobench("esn --dataset " + Path("nope.h5").string() + " --som " + Path("som").string() +

@@ -27,7 +27,9 @@ TEST(ReproduceConfigTest, PaperPresetHasThePapersParameters) {
   EXPECT_EQ(c.hand_grid.cols, 18);
   EXPECT_EQ(c.esn_grid, "bench/configs/esn_grid.json");
   EXPECT_TRUE(c.bench);
-  EXPECT_EQ(c.bench_repetitions, 3);
+  EXPECT_EQ(c.bench_repetitions, 2);
+  EXPECT_FALSE(c.bench_warmup);
+  EXPECT_EQ(c.bench_generate_trials, 28);
 }
 
 TEST(ReproduceConfigTest, FileOverridesItsPreset) {
@@ -61,6 +63,13 @@ TEST(ReproduceConfigTest, BadInputNamesFileAndKey) {
   EXPECT_EQ(ErrorOf(R"([1, 2])"), "cfg.json: top level: expected a JSON object, got array");
   EXPECT_EQ(ErrorOf(R"({"som": {"arm_grid_search": []}})"),
             "cfg.json: som.arm_grid_search: expected a non-empty array of {rows, cols}");
+  EXPECT_EQ(ErrorOf(R"({"prediction": {"contexts": ["ctx-none"]}})"),
+            "cfg.json: prediction.contexts: expected one of ctx-no, ctx-act, ctx-dst, ctx-all, "
+            "got 'ctx-none'");
+  EXPECT_EQ(ErrorOf(R"({"prediction": {"runs": []}})"),
+            "cfg.json: prediction.runs: expected a non-empty array of names, got []");
+  EXPECT_EQ(ErrorOf(R"({"prediction": {"horizon": 0}})"),
+            "cfg.json: prediction.horizon: expected an integer in [1, 50], got 0");
   EXPECT_EQ(ErrorOf(R"({"throughput": {"repetitions": 0}})"),
             "cfg.json: throughput.repetitions: expected an integer in [1, 1000], got 0");
 }

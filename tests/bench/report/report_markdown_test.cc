@@ -33,6 +33,12 @@ TEST(ReportMarkdownTest, FullResultsGivePaperOursDifference) {
   EXPECT_TRUE(Contains(md, "| frames | 1,284,794 | 1,279,310 | -5484 (-0.4 %) |")) << md;
   EXPECT_TRUE(Contains(md, "| unique A-SOM neurons visited | 46 | 44 | -2 (-4.3 %) |")) << md;
   EXPECT_TRUE(Contains(md, "| ctx-no accuracy | 98.4 % | 98.4 % | +0.0 pp |")) << md;
+  // Prediction: R5 and R9 per horizon beside both baselines; the imagination summary.
+  EXPECT_TRUE(Contains(md, "**R9 ctx-all** (N = 1,000)")) << md;
+  EXPECT_TRUE(Contains(md, "| 1 | 61.0 % | 50.0 % | 52.0 % | 70.0 % | 65.0 % | 64.0 % | 85.0 % | "
+                           "80.0 % | 81.0 % | 0.5 |"))
+      << md;
+  EXPECT_TRUE(Contains(md, "| R5 | ctx-no | 830 | 47.5 | 6.25 | 4.5 | 55.0 % | 41.0 % |")) << md;
   // Throughput, scaling, stage times.
   EXPECT_TRUE(Contains(md, "| som_bmu | samples/s | 410,000 | 799,500 | 1.95x | 5 |")) << md;
   EXPECT_TRUE(Contains(md, "| esn | 120.5 s |")) << md;
@@ -81,7 +87,8 @@ TEST(ReportMarkdownTest, ThroughputColumnsFollowTheMeasuredThreadList) {
 TEST(ReportMarkdownTest, EmptyResultsRenderNotRunEverywhere) {
   const std::string md = RenderReportMarkdown(nlohmann::json::object(), "figures");
   for (const char* section :
-       {"dataset", "features", "som", "esn", "single_trial", "throughput", "stage_seconds"}) {
+       {"dataset", "features", "som", "esn", "single_trial", "prediction", "throughput",
+        "stage_seconds"}) {
     EXPECT_TRUE(Contains(md, std::string("no `") + section + "` section")) << section << "\n" << md;
   }
 }

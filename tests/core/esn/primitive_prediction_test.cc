@@ -305,5 +305,46 @@ TEST(ImaginationTest, ClosedLoopStartsFromTheBatchPrediction) {
                InputError);
 }
 
+// The batched imagination equals one trial at a time bit for bit, for batch sizes that
+// use the dense (< 8 columns) and the sparse product, on 1 and 2 threads.
+TEST(ImaginationTest, ManyTrialsInLockstepEqualOneAtATime) {
+  const Data s = MakeData(60);
+  const Trained m = Train(s, 2);
+  std::vector<const std::vector<int>*> arm_seqs, hand_seqs;
+  for (int i : s.split.train) {
+    arm_seqs.push_back(&s.encoded[i].arm_bmu);
+    hand_seqs.push_back(&s.encoded[i].hand_bmu);
+  }
+  const MarkovChain arm_chain(arm_seqs, s.encoder.arm().neurons(), 1);
+  const MarkovChain hand_chain(hand_seqs, s.encoder.hand().neurons(), 1);
+  const int prefix = kDefaultWarmupSteps + 3;
+  std::vector<ImaginationTrial> trials;
+  std::vector<Imagination> single;
+  for (int i : s.split.test) {
+    const EncodedTrial& e = s.encoded[i];
+    if (e.steps() <= prefix) continue;
+    trials.push_back({&s.inputs[i], &e.arm_bmu, &e.hand_bmu, &e.phase});
+    single.push_back(Imagine(m.reservoir, m.predictor, m.phases, arm_chain, hand_chain,
+                             s.inputs[i], e.arm_bmu, e.hand_bmu, e.phase, prefix));
+  }
+  ASSERT_GE(trials.size(), 9u);
+  for (int batch : {3, 16}) {
+    for (int threads : {1, 2}) {
+      const std::vector<Imagination> many =
+          ImagineMany(m.reservoir, m.predictor, m.phases, arm_chain, hand_chain, trials, prefix,
+                      batch, Parallelism(threads));
+      ASSERT_EQ(many.size(), single.size());
+      for (std::size_t k = 0; k < many.size(); ++k) {
+        EXPECT_EQ(many[k].esn.arm_bmu, single[k].esn.arm_bmu) << k << " batch " << batch;
+        EXPECT_EQ(many[k].esn.hand_bmu, single[k].esn.hand_bmu) << k;
+        EXPECT_EQ(many[k].esn.phase, single[k].esn.phase) << k;
+        EXPECT_EQ(many[k].markov.phase, single[k].markov.phase) << k;
+        EXPECT_EQ(many[k].esn.steps_until_wrong, single[k].esn.steps_until_wrong) << k;
+        EXPECT_EQ(many[k].esn.in_order_fraction, single[k].esn.in_order_fraction) << k;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace nicobench::esn
