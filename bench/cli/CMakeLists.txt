@@ -1,5 +1,6 @@
 add_executable(nicobench
   bench_command.cc
+  codebook_command.cc
   compare_command.cc
   field_options.cc
   esn_command.cc

@@ -19,6 +19,7 @@ using AddSubcommandFn = void (*)(CLI::App& app, CommandContext& context);
 
 // The subcommands (bench/cli/<name>_command.cc).
 void AddBenchCommand(CLI::App& app, CommandContext& context);
+void AddCodebookCommand(CLI::App& app, CommandContext& context);
 void AddCompareCommand(CLI::App& app, CommandContext& context);
 void AddEsnCommand(CLI::App& app, CommandContext& context);
 void AddFeaturesCommand(CLI::App& app, CommandContext& context);

@@ -5,7 +5,7 @@ namespace nicobench::cli {
 void AddSubcommands(CLI::App& app, CommandContext& context) {
   for (const AddSubcommandFn add :
        {AddGenerateCommand, AddFeaturesCommand, AddSomCommand, AddEsnCommand, AddPredictCommand, AddImagineCommand,
-        AddSnapshotCommand,
+        AddSnapshotCommand, AddCodebookCommand,
         AddBenchCommand, AddCompareCommand, AddReproduceCommand, AddStudyCommand, AddReportCommand}) {
     add(app, context);
   }

@@ -16,15 +16,15 @@ using nicobench::test::RunNicobench;
 TEST(CliTest, HelpListsEverySubcommand) {
   const CommandResult run = RunNicobench("--help");
   EXPECT_EQ(run.exit_code, 0) << run.output;
-  for (const char* name : {"generate", "features", "som", "esn", "snapshot", "bench", "compare",
-                           "reproduce", "study", "report"}) {
+  for (const char* name : {"generate", "features", "som", "esn", "snapshot", "codebook", "bench",
+                           "compare", "reproduce", "study", "report"}) {
     EXPECT_NE(run.output.find(name), std::string::npos) << name << " missing in\n" << run.output;
   }
 }
 
 TEST(CliTest, EverySubcommandHasHelp) {
-  for (const char* name : {"generate", "features", "som", "esn", "snapshot", "bench", "compare",
-                           "reproduce", "study", "report"}) {
+  for (const char* name : {"generate", "features", "som", "esn", "snapshot", "codebook", "bench",
+                           "compare", "reproduce", "study", "report"}) {
     const CommandResult run = RunNicobench(std::string(name) + " --help");
     EXPECT_EQ(run.exit_code, 0) << name << ": " << run.output;
     EXPECT_NE(run.output.find(name), std::string::npos) << run.output;
