@@ -2,6 +2,7 @@
 add_library(nicobench_pipeline STATIC
   config_reader.cc
   esn_grid.cc
+  esn_model_header.cc
   esn_stage.cc
   prediction_stage.cc
   feature_stage.cc

@@ -4,6 +4,7 @@
 #include <set>
 #include <sstream>
 
+#include "bench/pipeline/esn_model_header.h"
 #include "bench/pipeline/stopwatch.h"
 #include "core/common/check.h"
 #include "core/common/output_file.h"
@@ -439,18 +440,8 @@ nlohmann::json EsnArtifacts::Write(const std::filesystem::path& dir,
   for (std::size_t k = 0; models && k < result.runs.size(); ++k) {
     const EsnRunResult& run = result.runs[k];
     const std::string name = run.run + "_" + std::string(esn::ContextName(run.context)) + ".h5";
-    datasets::EsnModel m;
-    m.run = run.run;
-    m.context = run.context;
-    m.reservoir = run.reservoir;
-    m.lambda = run.lambda;
-    m.bias = grid.readout_bias;
-    m.stride = grid.stride;
-    m.warmup_steps = grid.warmup_steps;
-    m.distance = result.distance;
-    m.arm_features = layout.arm_names;
-    m.hand_features = layout.hand_names;
-    m.input_layout = InputLayoutText(layout, run.context);
+    datasets::EsnModel m = EsnModelHeader(run.run, run.context, run.reservoir, run.lambda, grid,
+                                          result.distance, layout);
     m.w_res = run.w_res;
     m.w_in = run.w_in;
     m.w_out = run.w_out;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <memory>
 
+#include "bench/pipeline/esn_model_header.h"
 #include "bench/pipeline/stopwatch.h"
 #include "core/common/check.h"
 #include "core/common/output_file.h"
@@ -303,18 +304,9 @@ nlohmann::json PredictionArtifacts::Write(const std::filesystem::path& dir,
   for (const auto& [key, value] : provenance.items()) j[key] = value;
   for (std::size_t k = 0; models && k < result.runs.size(); ++k) {
     const PredictionRunResult& run = result.runs[k];
-    datasets::EsnModel m;
-    m.run = run.run;
-    m.context = run.context;
-    m.reservoir = run.reservoir;
-    m.lambda = FindEsnRun(grid, run.run).lambda;
-    m.bias = grid.readout_bias;
-    m.stride = grid.stride;
-    m.warmup_steps = grid.warmup_steps;
-    m.distance = result.distance;
-    m.arm_features = layout.arm_names;
-    m.hand_features = layout.hand_names;
-    m.input_layout = InputLayoutText(layout, run.context);
+    datasets::EsnModel m =
+        EsnModelHeader(run.run, run.context, run.reservoir, FindEsnRun(grid, run.run).lambda,
+                       grid, result.distance, layout);
     m.w_res = run.w_res;
     m.w_in = run.w_in;
     m.w_out = run.phase_w_out;

@@ -60,7 +60,7 @@ class CodebookCommandTest : public testing::TempDirTest {
 TEST_F(CodebookCommandTest, ScoringTheMapsOwnCodebookGivesItsMetrics) {
   std::ofstream out(Path("own.csv"));
   const MatrixXf& c = stored_->map.codebook();
-  char cell[32];
+  char cell[64];
   for (int k = 0; k < c.cols(); ++k) {
     std::snprintf(cell, sizeof cell, "%.9g,%.9g\n", c(0, k), c(1, k));
     out << cell;
