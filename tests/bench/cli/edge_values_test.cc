@@ -37,8 +37,8 @@ TEST_P(EdgeValuesTest, IsRefusedWithOneLineAndExitTwo) {
 
 const std::string kHelp = " (see 'nicobench --help')";
 const std::string kSubcommands =
-    "expected a subcommand (generate, features, som, esn, predict, imagine, snapshot, bench, "
-    "compare, reproduce, study, report; "
+    "expected a subcommand (generate, features, som, esn, predict, imagine, snapshot, codebook, "
+    "bench, compare, reproduce, study, report; "
     "see 'nicobench --help')";
 
 INSTANTIATE_TEST_SUITE_P(
