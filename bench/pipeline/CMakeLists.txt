@@ -3,9 +3,12 @@ add_library(nicobench_pipeline STATIC
   config_reader.cc
   distributed_features.cc
   esn_grid.cc
+  esn_model_header.cc
   esn_stage.cc
   prediction_stage.cc
   feature_stage.cc
+  machine_peaks.cc
+  memory_high_water.cc
   reproduce.cc
   reproduce_config.cc
   run_report.cc
