@@ -4,6 +4,7 @@ add_library(nicobench_core STATIC
   common/check.cc
   common/input_file.cc
   common/interrupt_cleanup.cc
+  common/isa.cc
   common/memory_estimate.cc
   common/output_file.cc
   common/parallelism.cc

@@ -6,8 +6,10 @@
 
 #include <vector>
 
+#include "core/common/isa.h"
 #include "core/common/random.h"
 #include "core/esn/phase_recognizer.h"
+#include "core/esn/simd_kernels.h"
 #include "core/esn/state_collection.h"
 
 namespace {
@@ -91,6 +93,105 @@ BENCHMARK(BM_StateCollectionTraining)
     ->ArgNames({"N", "threads"})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
+
+// X^T X and X^T Y of 4,096 samples (16 blocks of 256), the two precisions side by side:
+// arg 1 = 0 kDouble (double SYRK, Eigen), 1 kMixed (float fixed-order Gram blocks summed
+// in double). GFLOP/s counts F^2 multiply-adds x 2 / 2 (the lower triangle) per sample.
+void BM_XtxAccumulation(benchmark::State& state) {
+  const int units = static_cast<int>(state.range(0));
+  const XtxPrecision precision = state.range(1) == 0 ? XtxPrecision::kDouble : XtxPrecision::kMixed;
+  constexpr int kSamples = 4096;
+  Rng rng(4, 0);
+  MatrixXf x(units, kSamples);
+  for (int i = 0; i < x.size(); ++i) x.data()[i] = static_cast<float>(rng.Uniform(-1, 1));
+  for (auto _ : state) {
+    RidgeAccumulator acc(units, kPhaseCount, true, 256, precision);
+    for (int s = 0; s < kSamples; ++s) acc.Add(x.col(s).data(), s % kPhaseCount);
+    acc.Flush();
+    benchmark::DoNotOptimize(acc.xtx_lower().data());
+  }
+  const double f = units + 1;
+  state.counters["GFLOP/s"] = benchmark::Counter(f * f * kSamples * state.iterations(),
+                                                 benchmark::Counter::kIsRate,
+                                                 benchmark::Counter::kIs1000);
+}
+BENCHMARK(BM_XtxAccumulation)
+    ->ArgsProduct({{300, 1000}, {0, 1}})
+    ->ArgNames({"N", "mixed"})
+    ->Unit(benchmark::kMillisecond);
+
+// The dispatched kernels, v3 (AVX2) and v4 (AVX-512) copies side by side in one binary.
+// arg isa: 3 or 4 (v4 is skipped on a CPU without AVX-512).
+bool SkipUnlessIsa(benchmark::State& state, int isa) {
+  if (isa == 4 && !(CpuHasV4() && BuildHasV4Kernels())) {
+    state.SkipWithError("no AVX-512 on this CPU or build");
+    return true;
+  }
+  return false;
+}
+
+// One 256-sample Gram block of N = 1000 + bias (m 1008): F^2 x 256 flops (lower half x 2).
+void BM_GramBlockKernel(benchmark::State& state) {
+  const int isa = static_cast<int>(state.range(0));
+  if (SkipUnlessIsa(state, isa)) return;
+  const int n = 1001, m = 1008, lda = 1016, k = 256;
+  Rng rng(5, 0);
+  MatrixXf a = MatrixXf::Zero(lda, k);
+  for (int p = 0; p < k; ++p) {
+    for (int i = 0; i < n; ++i) a(i, p) = static_cast<float>(rng.Uniform(-1, 1));
+  }
+  MatrixXd c = MatrixXd::Zero(n, n);
+  for (auto _ : state) {
+#if defined(NICOBENCH_HAVE_V4_KERNELS)
+    if (isa == 4) {
+      v4::AddGramLower(a.data(), lda, m, k, n, c.data(), n);
+      continue;
+    }
+#endif
+    v3::AddGramLower(a.data(), lda, m, k, n, c.data(), n);
+  }
+  benchmark::DoNotOptimize(c.data());
+  state.counters["GFLOP/s"] =
+      benchmark::Counter(double(n) * n * k * state.iterations(), benchmark::Counter::kIsRate,
+                         benchmark::Counter::kIs1000);
+}
+BENCHMARK(BM_GramBlockKernel)->Arg(3)->Arg(4)->ArgName("isa")->Unit(benchmark::kMillisecond);
+
+// The reservoir's sparse product for one lockstep step of 64 trials: W = [W_res | W_in],
+// N = 1000 at 10 % plus 31 dense input columns; 2 x nnz x 64 flops.
+void BM_CsrPanelKernel(benchmark::State& state) {
+  const int isa = static_cast<int>(state.range(0));
+  if (SkipUnlessIsa(state, isa)) return;
+  const Reservoir r = MakeReservoir(1000, kDims);
+  const MatrixXf packed = [&] {
+    MatrixXf w = MatrixXf::Zero(1000, 1000 + kDims);
+    w.leftCols(1000) = r.w_res();
+    w.rightCols(kDims) = r.w_in();
+    return w;
+  }();
+  const CsrMatrix csr = ToCsr(packed.data(), 1000, 1000, 1000 + kDims);
+  const int width = 64;
+  Rng rng(6, 0);
+  std::vector<float> bt(static_cast<std::size_t>(csr.cols) * width), ct(1000 * width);
+  for (float& v : bt) v = static_cast<float>(rng.Uniform(-1, 1));
+  for (auto _ : state) {
+#if defined(NICOBENCH_HAVE_V4_KERNELS)
+    if (isa == 4) {
+      v4::CsrPanel(csr.rows, csr.row_start.data(), csr.col.data(), csr.value.data(), bt.data(),
+                   width, ct.data());
+      benchmark::DoNotOptimize(ct.data());
+      continue;
+    }
+#endif
+    v3::CsrPanel(csr.rows, csr.row_start.data(), csr.col.data(), csr.value.data(), bt.data(), width,
+                 ct.data());
+    benchmark::DoNotOptimize(ct.data());
+  }
+  state.counters["GFLOP/s"] = benchmark::Counter(2.0 * csr.nonzeros() * width * state.iterations(),
+                                                 benchmark::Counter::kIsRate,
+                                                 benchmark::Counter::kIs1000);
+}
+BENCHMARK(BM_CsrPanelKernel)->Arg(3)->Arg(4)->ArgName("isa")->Unit(benchmark::kMicrosecond);
 
 // Eq. 4: symmetrise, add lambda, LLT, solve for 27 classes.
 void BM_RidgeSolve(benchmark::State& state) {

@@ -4,10 +4,26 @@
 #include <cmath>
 
 #include "core/common/check.h"
+#include "core/common/isa.h"
+#include "core/esn/simd_kernels.h"
 
 #if defined(__AVX2__) && defined(__FMA__)
 #include <immintrin.h>
 #define NICOBENCH_ESN_AVX2 1
+#endif
+
+// Calls v4::call when the v4 kernels are active, else v3::call.
+#if defined(NICOBENCH_HAVE_V4_KERNELS)
+#define NICOBENCH_DISPATCH(call)          \
+  do {                                    \
+    if (ActiveIsa() == Isa::kV4) {        \
+      v4::call;                           \
+    } else {                              \
+      v3::call;                           \
+    }                                     \
+  } while (false)
+#else
+#define NICOBENCH_DISPATCH(call) v3::call
 #endif
 
 namespace nicobench::esn {
@@ -107,25 +123,6 @@ namespace {
 constexpr int kCsrPanel = 64;  // columns per pass: 8 vector accumulators
 int RoundUp8(int n) { return (n + 7) / 8 * 8; }
 
-#if NICOBENCH_ESN_AVX2
-template <int kChunks>
-inline void CsrRows(const CsrMatrix& a, const float* bt, int width, float* ct) {
-  for (int i = 0; i < a.rows; ++i) {
-    __m256 acc[kChunks];
-    for (int q = 0; q < kChunks; ++q) acc[q] = _mm256_setzero_ps();
-    for (int e = a.row_start[i]; e < a.row_start[i + 1]; ++e) {
-      const __m256 w = _mm256_set1_ps(a.value[e]);
-      const float* row = bt + static_cast<long>(a.col[e]) * width;
-      for (int q = 0; q < kChunks; ++q) {
-        acc[q] = _mm256_fmadd_ps(w, _mm256_loadu_ps(row + 8 * q), acc[q]);
-      }
-    }
-    for (int q = 0; q < kChunks; ++q) {
-      _mm256_storeu_ps(ct + static_cast<long>(i) * width + 8 * q, acc[q]);
-    }
-  }
-}
-#endif
 }  // namespace
 
 int CsrProductWorkspace(const CsrMatrix& a, int n) {
@@ -147,32 +144,8 @@ void CsrProduct(const CsrMatrix& a, const float* b, int ldb, float* c, int ldc, 
       for (int j = cols; j < width; ++j) row[j] = 0.0f;
     }
 #if NICOBENCH_ESN_AVX2
-    switch (width / 8) {
-      case 1:
-        CsrRows<1>(a, bt, width, ct);
-        break;
-      case 2:
-        CsrRows<2>(a, bt, width, ct);
-        break;
-      case 3:
-        CsrRows<3>(a, bt, width, ct);
-        break;
-      case 4:
-        CsrRows<4>(a, bt, width, ct);
-        break;
-      case 5:
-        CsrRows<5>(a, bt, width, ct);
-        break;
-      case 6:
-        CsrRows<6>(a, bt, width, ct);
-        break;
-      case 7:
-        CsrRows<7>(a, bt, width, ct);
-        break;
-      default:
-        CsrRows<8>(a, bt, width, ct);
-        break;
-    }
+    NICOBENCH_DISPATCH(CsrPanel(a.rows, a.row_start.data(), a.col.data(), a.value.data(), bt,
+                                width, ct));
 #else
     for (int i = 0; i < a.rows; ++i) {
       float* out = ct + static_cast<long>(i) * width;
@@ -188,6 +161,24 @@ void CsrProduct(const CsrMatrix& a, const float* b, int ldb, float* c, int ldc, 
       for (int i = 0; i < a.rows; ++i) out[i] = ct[static_cast<long>(i) * width + j];
     }
   }
+}
+
+void AddGramLower(const float* a, int lda, int m, int k, int n, double* c, int ldc) {
+  NB_DEMAND(m % 8 == 0 && n <= m && k >= 0 && lda >= m && ldc >= n);
+#if NICOBENCH_ESN_AVX2
+  NICOBENCH_DISPATCH(AddGramLower(a, lda, m, k, n, c, ldc));
+#else
+  for (int j = 0; j < n; ++j) {
+    for (int i = j; i < n; ++i) {
+      float acc = 0.0f;
+      for (int p = 0; p < k; ++p) {
+        const float* ap = a + static_cast<long>(p) * lda;
+        acc = std::fma(ap[i], ap[j], acc);
+      }
+      c[i + static_cast<long>(j) * ldc] += acc;
+    }
+  }
+#endif
 }
 
 }  // namespace nicobench::esn

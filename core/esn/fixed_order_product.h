@@ -8,7 +8,9 @@
 // sizes), which is why the reservoir and the readout use this kernel.
 //
 // Speed: register-blocked AVX2/FMA micro-kernels (24 x 4, 8 x 4, 64 x 1, 8 x 1); without
-// AVX2/FMA a scalar std::fma loop gives the same bits, only slower.
+// AVX2/FMA a scalar std::fma loop gives the same bits, only slower. CsrProduct and
+// AddGramLower run the AVX-512 copy of their kernels on a v4 CPU (simd_kernels.h), with
+// the same bits.
 #pragma once
 
 #include <vector>
@@ -45,5 +47,14 @@ int CsrProductWorkspace(const CsrMatrix& a, int n);
 // CsrProductWorkspace(a, n) floats). @pre a.cols == k.
 void CsrProduct(const CsrMatrix& a, const float* b, int ldb, float* c, int ldc, int n,
                 float* workspace);
+
+// c += A A^T on the lower triangle of its leading n x n, for A [m x k] float (column-major,
+// lda) and c double (column-major, ldc). Each element of A A^T is first summed in float,
+// as one FMA chain over p = 0..k-1 in order (the FixedOrderProduct rule), then added to c
+// in double; so the result does not depend on the ISA, the tiling or the thread count.
+// Some elements above the diagonal (inside diagonal tiles) are also updated; treat the
+// upper triangle as unspecified. @pre m % 8 == 0, n <= m, lda >= m, ldc >= n, rows [n, m)
+// of A are finite.
+void AddGramLower(const float* a, int lda, int m, int k, int n, double* c, int ldc);
 
 }  // namespace nicobench::esn

@@ -8,33 +8,64 @@
 
 namespace nicobench::esn {
 
-RidgeAccumulator::RidgeAccumulator(int units, int classes, bool bias, int block)
-    : units_(units), classes_(classes), bias_(bias) {
+namespace {
+
+// Rows of the float block: features rounded up to 8 (the Gram kernel's tiles), plus 8 so
+// that consecutive samples are not 4 KiB apart (N = 1000 would give 1008 floats = 4032 B;
+// 1016 keeps the kernel's strided loads off a single L1 set for small N too).
+int BlockRows(int features) { return (features + 7) / 8 * 8 + 8; }
+
+}  // namespace
+
+RidgeAccumulator::RidgeAccumulator(int units, int classes, bool bias, int block,
+                                   XtxPrecision precision)
+    : units_(units), classes_(classes), bias_(bias), precision_(precision) {
   NB_DEMAND(units >= 1 && classes >= 1 && block >= 1);
   xtx_ = MatrixXd::Zero(features(), features());
   xty_ = MatrixXd::Zero(features(), classes);
-  pending_.resize(features(), block);
+  if (precision_ == XtxPrecision::kDouble) {
+    pending_.resize(features(), block);
+  } else {
+    pending_f_ = MatrixXf::Zero(BlockRows(features()), block);
+  }
 }
 
 void RidgeAccumulator::Add(const float* x, int label) {
   NB_DEMAND(label >= 0 && label < classes_);
-  double* col = pending_.col(pending_count_).data();
-  for (int i = 0; i < units_; ++i) col[i] = x[i];
-  if (bias_) col[units_] = 1.0;
-  // X^T Y with one-hot Y: the sample adds to its class column only.
-  xty_.col(label) += pending_.col(pending_count_);
+  // X^T Y with one-hot Y: the sample adds to its class column only (in double both ways).
+  double* y = xty_.col(label).data();
+  if (precision_ == XtxPrecision::kDouble) {
+    double* col = pending_.col(pending_count_).data();
+    for (int i = 0; i < units_; ++i) col[i] = x[i];
+    if (bias_) col[units_] = 1.0;
+    for (int i = 0; i < features(); ++i) y[i] += col[i];
+  } else {
+    float* col = pending_f_.col(pending_count_).data();
+    std::copy_n(x, units_, col);
+    if (bias_) col[units_] = 1.0f;
+    for (int i = 0; i < features(); ++i) y[i] += static_cast<double>(col[i]);
+  }
   ++samples_;
-  if (++pending_count_ == pending_.cols()) Flush();
+  const Eigen::Index block =
+      precision_ == XtxPrecision::kDouble ? pending_.cols() : pending_f_.cols();
+  if (++pending_count_ == block) Flush();
 }
 
 void RidgeAccumulator::Flush() {
   if (pending_count_ == 0) return;
-  xtx_.selfadjointView<Eigen::Lower>().rankUpdate(pending_.leftCols(pending_count_));
+  if (precision_ == XtxPrecision::kDouble) {
+    xtx_.selfadjointView<Eigen::Lower>().rankUpdate(pending_.leftCols(pending_count_));
+  } else {
+    const int f = features();
+    AddGramLower(pending_f_.data(), static_cast<int>(pending_f_.rows()), (f + 7) / 8 * 8,
+                 pending_count_, f, xtx_.data(), f);
+  }
   pending_count_ = 0;
 }
 
 void RidgeAccumulator::Merge(RidgeAccumulator& other) {
-  NB_DEMAND(other.units_ == units_ && other.classes_ == classes_ && other.bias_ == bias_);
+  NB_DEMAND(other.units_ == units_ && other.classes_ == classes_ && other.bias_ == bias_ &&
+            other.precision_ == precision_);
   Flush();
   other.Flush();
   xtx_.triangularView<Eigen::Lower>() += other.xtx_;
@@ -87,9 +118,9 @@ RidgeReadout SolveRidge(RidgeAccumulator& acc, double lambda) {
 }
 
 RidgeReadout FitRidge(ConstRef<MatrixXf> x, const std::vector<int>& labels, int classes, bool bias,
-                      double lambda) {
+                      double lambda, XtxPrecision precision) {
   NB_DEMAND(static_cast<Eigen::Index>(labels.size()) == x.rows());
-  RidgeAccumulator acc(static_cast<int>(x.cols()), classes, bias, 7);
+  RidgeAccumulator acc(static_cast<int>(x.cols()), classes, bias, 7, precision);
   const MatrixXf xt = x.transpose();  // one sample per column
   for (Eigen::Index i = 0; i < x.rows(); ++i) acc.Add(xt.col(i).data(), labels[i]);
   return SolveRidge(acc, lambda);

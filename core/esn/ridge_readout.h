@@ -9,8 +9,14 @@
 // other weights (Eq. 4 applied to the extended state). Without it, exactly Eq. 4 on x(t).
 //
 // X^T X is never formed from a stored X: samples are buffered in blocks of columns and
-// added with selfadjointView<Lower>().rankUpdate (a SYRK), X^T Y by adding each sample to
-// its class column. Accumulators are merged in a fixed order by the caller, so results do
+// added block by block; X^T Y by adding each sample to its class column (in double).
+// Two precisions for X^T X (XtxPrecision):
+//   kMixed (default): each block's products are summed in float by the fixed-order Gram
+//     kernel (AddGramLower: one FMA chain per element over the block's samples), and the
+//     block sums are added in double. Twice the float lanes of a double SYRK; the error
+//     per element is at most ~block x 2^-24 x sum |x_i x_j| over a block, against
+//     double's ~2^-53 (the PRAs it gives are in core/esn/README.md).
+//   kDouble: samples widened to double, Eigen's selfadjointView<Lower>().rankUpdate. Accumulators are merged in a fixed order by the caller, so results do
 // not depend on the thread count. Scores for Eq. 5 use a float copy of W_out and the
 // fixed-order product, so an online step and a batched step give the same argmax.
 #pragma once
@@ -22,10 +28,13 @@
 
 namespace nicobench::esn {
 
+enum class XtxPrecision { kMixed, kDouble };
+
 class RidgeAccumulator {
  public:
-  // @param units  N; features = N + (bias ? 1 : 0). @param block  samples per SYRK update.
-  RidgeAccumulator(int units, int classes, bool bias, int block = 256);
+  // @param units  N; features = N + (bias ? 1 : 0). @param block  samples per block update.
+  RidgeAccumulator(int units, int classes, bool bias, int block = 256,
+                   XtxPrecision precision = XtxPrecision::kMixed);
 
   // Adds one sample: x [units] (float) with class `label` in [0, classes).
   void Add(const float* x, int label);
@@ -37,6 +46,7 @@ class RidgeAccumulator {
   int units() const { return units_; }
   int classes() const { return classes_; }
   bool bias() const { return bias_; }
+  XtxPrecision precision() const { return precision_; }
   int features() const { return units_ + (bias_ ? 1 : 0); }
   std::int64_t samples() const { return samples_; }
   // Lower triangle of X^T X [features x features] (upper part unspecified), after Flush.
@@ -50,7 +60,9 @@ class RidgeAccumulator {
   bool bias_;
   MatrixXd xtx_;
   MatrixXd xty_;
-  MatrixXd pending_;  // [features x block]
+  XtxPrecision precision_;
+  MatrixXd pending_;   // kDouble: [features x block]
+  MatrixXf pending_f_;  // kMixed: [ld x block], rows [features, ld) zero (see ridge_readout.cc)
   int pending_count_ = 0;
   std::int64_t samples_ = 0;
 };
@@ -88,6 +100,6 @@ RidgeReadout SolveRidge(RidgeAccumulator& accumulator, double lambda);
 // Convenience for tests and small problems: the same solution from an explicit X
 // [samples x N] and labels (via the accumulator).
 RidgeReadout FitRidge(ConstRef<MatrixXf> x, const std::vector<int>& labels, int classes, bool bias,
-                      double lambda);
+                      double lambda, XtxPrecision precision = XtxPrecision::kDouble);
 
 }  // namespace nicobench::esn

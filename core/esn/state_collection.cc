@@ -91,7 +91,9 @@ RidgeAccumulator CollectRidgeStatistics(const Reservoir& reservoir,
   const std::vector<std::vector<int>> groups = PartitionIntoGroups(sequences, options.batch_size);
   std::vector<RidgeAccumulator> partial;
   partial.reserve(kLockstepGroups);
-  for (int g = 0; g < kLockstepGroups; ++g) partial.emplace_back(reservoir.units(), classes, bias);
+  for (int g = 0; g < kLockstepGroups; ++g) {
+    partial.emplace_back(reservoir.units(), classes, bias, /*block=*/256, options.xtx_precision);
+  }
   const int stride = reservoir.column_stride();
   const int warmup = options.warmup_steps;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())

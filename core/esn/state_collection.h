@@ -30,6 +30,8 @@ inline constexpr int kLockstepGroups = 8;
 struct LockstepOptions {
   int warmup_steps = 5;  // steps per trial excluded from training and scoring
   int batch_size = 64;   // trials advanced together
+  // How the training pass sums X^T X (ridge_readout.h); kDouble is the earlier all-double path.
+  XtxPrecision xtx_precision = XtxPrecision::kMixed;
 };
 
 // A trial's inputs [D x steps] and (for training and scoring) its labels [steps].

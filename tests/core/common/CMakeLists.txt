@@ -3,6 +3,7 @@ nicobench_add_test(core_common_test
     check_test.cc
     input_file_test.cc
     interrupt_cleanup_test.cc
+    isa_test.cc
     memory_estimate_test.cc
     output_file_test.cc
     parallelism_test.cc

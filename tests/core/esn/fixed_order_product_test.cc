@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 
 #include "core/common/eigen_types.h"
+#include "core/common/isa.h"
 #include "core/common/random.h"
+#include "core/esn/simd_kernels.h"
 
 namespace nicobench::esn {
 namespace {
@@ -74,6 +77,79 @@ TEST(FixedOrderProductTest, CsrProductEqualsDenseBitForBit) {
     EXPECT_EQ(0, std::memcmp(dense.data(), sparse.data(), dense.size() * sizeof(float))) << n;
   }
 }
+
+// Lower triangle of c (n x n, ldc) as a dense matrix, the upper part zeroed.
+MatrixXd Lower(const MatrixXd& c, int n) {
+  return MatrixXd(c.topLeftCorner(n, n).triangularView<Eigen::Lower>());
+}
+
+// A A^T accumulated into double: within the float summation bound of each element,
+// k * 2^-24 * sum_p |a_ip a_jp|, of the double product, added to what c held.
+TEST(AddGramLowerTest, AddsAAtWithinTheFloatSummationBound) {
+  for (int m : {8, 16, 24, 48, 72, 136}) {
+    for (int k : {0, 1, 5, 256}) {
+      for (int n : {m - 7, m}) {
+        MatrixXf a = RandomMatrix(m, k, 10);
+        a.bottomRows(m - n).setZero();
+        const MatrixXd start = RandomMatrix(n + 3, n, 11).cast<double>();
+        MatrixXd c = start;
+        AddGramLower(a.data(), m, m, k, n, c.data(), n + 3);
+        const MatrixXd ad = a.topRows(n).cast<double>();
+        const MatrixXd want = start.topRows(n) + ad * ad.transpose();
+        const MatrixXd bound = k * std::ldexp(1.0, -24) * ad.cwiseAbs() * ad.cwiseAbs().transpose();
+        const MatrixXd err = (Lower(c, n) - Lower(want, n)).cwiseAbs();
+        EXPECT_TRUE((err.array() <= Lower(bound, n).array() + 1e-12).all()) << m << " " << k << " " << n;
+        // The rows below n (ldc padding) are not touched.
+        EXPECT_EQ(c.bottomRows(3), start.bottomRows(3)) << m << " " << k << " " << n;
+      }
+    }
+  }
+}
+
+// Each element is the fixed-order float sum: the same bits as FixedOrderProduct(A, A^T).
+TEST(AddGramLowerTest, EqualsTheFixedOrderProductBitForBit) {
+  const int m = 112, k = 77;
+  const MatrixXf a = RandomMatrix(m, k, 12);
+  const MatrixXf at = a.transpose();
+  MatrixXf product(m, m);
+  FixedOrderProduct(a.data(), m, at.data(), k, product.data(), m, m, k, m);
+  MatrixXd c = MatrixXd::Zero(m, m);
+  AddGramLower(a.data(), m, m, k, m, c.data(), m);
+  for (int j = 0; j < m; ++j) {
+    for (int i = j; i < m; ++i) {
+      ASSERT_EQ(c(i, j), static_cast<double>(product(i, j))) << i << " " << j;
+    }
+  }
+}
+
+#if defined(NICOBENCH_HAVE_V4_KERNELS)
+// The v3 and v4 copies of the dispatched kernels give identical bits.
+TEST(SimdKernelsTest, V3AndV4GiveIdenticalBits) {
+  if (!CpuHasV4()) GTEST_SKIP() << "this CPU has no AVX-512";
+  const int m = 1008, k = 200, n = 1001;
+  const MatrixXf a = RandomMatrix(m + 8, k, 13);
+  MatrixXd c3 = MatrixXd::Zero(n, n), c4 = MatrixXd::Zero(n, n);
+  v3::AddGramLower(a.data(), m + 8, m, k, n, c3.data(), n);
+  v4::AddGramLower(a.data(), m + 8, m, k, n, c4.data(), n);
+  EXPECT_EQ(0, std::memcmp(c3.data(), c4.data(), c3.size() * sizeof(double)));
+
+  MatrixXf w = RandomMatrix(96, 131, 14);
+  Rng rng(15, 0);
+  for (int i = 0; i < w.size(); ++i) {
+    if (rng.Uniform() < 0.9) w.data()[i] = 0.0f;
+  }
+  const CsrMatrix csr = ToCsr(w.data(), 96, 96, 131);
+  for (int width = 8; width <= 64; width += 8) {
+    const MatrixXf bt = RandomMatrix(width, 131, 16);  // row-major [131 x width]
+    MatrixXf out3(width, 96), out4(width, 96);
+    v3::CsrPanel(96, csr.row_start.data(), csr.col.data(), csr.value.data(), bt.data(), width,
+                 out3.data());
+    v4::CsrPanel(96, csr.row_start.data(), csr.col.data(), csr.value.data(), bt.data(), width,
+                 out4.data());
+    EXPECT_EQ(0, std::memcmp(out3.data(), out4.data(), out3.size() * sizeof(float))) << width;
+  }
+}
+#endif
 
 }  // namespace
 }  // namespace nicobench::esn

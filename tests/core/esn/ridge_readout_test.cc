@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/QR>
+#include <cmath>
 
 #include "core/common/check.h"
 #include "core/common/random.h"
@@ -61,20 +62,52 @@ TEST(RidgeReadoutTest, BiasIsAConstantOneFeature) {
 TEST(RidgeReadoutTest, MergedAccumulatorsEqualOne) {
   const Problem p = MakeProblem(200, 6, 3);
   const MatrixXf xt = p.x.transpose();
-  RidgeAccumulator whole(6, 3, true), first(6, 3, true), second(6, 3, true);
-  for (int i = 0; i < 200; ++i) {
-    whole.Add(xt.col(i).data(), p.labels[i]);
-    (i < 77 ? first : second).Add(xt.col(i).data(), p.labels[i]);
+  // Split at a block boundary (block 20): the float blocks of kMixed are then the same.
+  for (XtxPrecision precision : {XtxPrecision::kDouble, XtxPrecision::kMixed}) {
+    RidgeAccumulator whole(6, 3, true, 20, precision), first(6, 3, true, 20, precision),
+        second(6, 3, true, 20, precision);
+    for (int i = 0; i < 200; ++i) {
+      whole.Add(xt.col(i).data(), p.labels[i]);
+      (i < 80 ? first : second).Add(xt.col(i).data(), p.labels[i]);
+    }
+    first.Merge(second);
+    whole.Flush();
+    EXPECT_EQ(first.samples(), 200);
+    EXPECT_LT((MatrixXd(first.xtx_lower().triangularView<Eigen::Lower>()) -
+               MatrixXd(whole.xtx_lower().triangularView<Eigen::Lower>()))
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-9);
+    EXPECT_LT((first.xty() - whole.xty()).cwiseAbs().maxCoeff(), 1e-12);
   }
-  first.Merge(second);
-  whole.Flush();
-  EXPECT_EQ(first.samples(), 200);
-  EXPECT_LT((MatrixXd(first.xtx_lower().triangularView<Eigen::Lower>()) -
-             MatrixXd(whole.xtx_lower().triangularView<Eigen::Lower>()))
-                .cwiseAbs()
-                .maxCoeff(),
-            1e-9);
-  EXPECT_LT((first.xty() - whole.xty()).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+// Mixed precision: X^T X within the float bound of each block (block x 2^-24 x the block's
+// sum |x_i x_j|, summed over blocks) of the double accumulation; X^T Y identical.
+TEST(RidgeReadoutTest, MixedPrecisionIsWithinTheFloatBoundOfDouble) {
+  const int samples = 1000, units = 37, block = 256;
+  const Problem p = MakeProblem(samples, units, 5);
+  const MatrixXf xt = p.x.transpose();
+  RidgeAccumulator mixed(units, 5, true, block, XtxPrecision::kMixed);
+  RidgeAccumulator exact(units, 5, true, block, XtxPrecision::kDouble);
+  for (int i = 0; i < samples; ++i) {
+    mixed.Add(xt.col(i).data(), p.labels[i]);
+    exact.Add(xt.col(i).data(), p.labels[i]);
+  }
+  mixed.Flush();
+  exact.Flush();
+  MatrixXd x1(samples, units + 1);
+  x1 << p.x.cast<double>(), MatrixXd::Ones(samples, 1);
+  const MatrixXd bound = block * std::ldexp(1.0, -24) * x1.cwiseAbs().transpose() * x1.cwiseAbs();
+  const MatrixXd lm = mixed.xtx_lower().triangularView<Eigen::Lower>();
+  const MatrixXd le = exact.xtx_lower().triangularView<Eigen::Lower>();
+  const MatrixXd lb = bound.triangularView<Eigen::Lower>();
+  EXPECT_TRUE(((lm - le).cwiseAbs().array() <= lb.array() + 1e-9).all());
+  EXPECT_GT((lm - le).cwiseAbs().maxCoeff(), 0.0);  // the float path is really taken
+  EXPECT_EQ(mixed.xty(), exact.xty());
+  const MatrixXd w_mixed = SolveRidge(mixed, 1e-2).w_out();
+  const MatrixXd w_exact = SolveRidge(exact, 1e-2).w_out();
+  EXPECT_LT((w_mixed - w_exact).cwiseAbs().maxCoeff(), 1e-5 * w_exact.cwiseAbs().maxCoeff());
 }
 
 // Eq. 5 on state columns equals the argmax of the double scores.

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 
 #include "core/common/check.h"
@@ -98,17 +99,25 @@ TEST(StateCollectionTest, WarmupStepsAreExcludedExactly) {
 TEST(StateCollectionTest, StatisticsMatchStatesFromSingleTrials) {
   const Sequences s = MakeSequences(12, 4, 3);
   const Reservoir r = MakeReservoir(16, 4);
-  LockstepOptions o;
-  RidgeAccumulator acc = CollectRidgeStatistics(r, s.refs, 27, false, o, Parallelism(1));
   MatrixXd xtx = MatrixXd::Zero(16, 16);
   for (int i = 0; i < 12; ++i) {
     const MatrixXf states = StatesStepByStep(r, s.inputs[i]);
-    for (int t = o.warmup_steps; t < states.cols(); ++t) {
+    for (int t = LockstepOptions().warmup_steps; t < states.cols(); ++t) {
       xtx += states.col(t).cast<double>() * states.col(t).cast<double>().transpose();
     }
   }
-  const MatrixXd got = acc.xtx_lower().selfadjointView<Eigen::Lower>();
-  EXPECT_LT((got - xtx).cwiseAbs().maxCoeff(), 1e-9);
+  // Double: to rounding; mixed: states are in [-1, 1], so each element of a 256-sample
+  // float block is within 256 x 2^-24 x 256 of its exact sum.
+  for (XtxPrecision precision : {XtxPrecision::kDouble, XtxPrecision::kMixed}) {
+    LockstepOptions o;
+    o.xtx_precision = precision;
+    RidgeAccumulator acc = CollectRidgeStatistics(r, s.refs, 27, false, o, Parallelism(1));
+    const MatrixXd got = acc.xtx_lower().selfadjointView<Eigen::Lower>();
+    const double blocks = std::ceil(static_cast<double>(acc.samples()) / 256.0);
+    const double tolerance =
+        precision == XtxPrecision::kDouble ? 1e-9 : blocks * 256 * 256 * std::ldexp(1.0, -24);
+    EXPECT_LT((got - xtx).cwiseAbs().maxCoeff(), tolerance);
+  }
 }
 
 TEST(StateCollectionTest, OneAndTwoThreadsGiveIdenticalResults) {

@@ -1,0 +1,31 @@
+// The hot fixed-order kernels, compiled once per instruction set and picked at run time
+// (ActiveIsa, core/common/isa.h): simd_kernels_v3.cc with the build's x86-64-v3 flags,
+// simd_kernels_v4.cc with -march=x86-64-v4 (AVX-512). Both copies come from one source,
+// simd_kernels.inc, and compute every output element as the same chain of float FMAs in
+// the same order; only the number of lanes per instruction differs. Lanes are independent
+// and FMA is correctly rounded, so v3 and v4 give identical bits (tested).
+//
+// Internal to core/esn: callers use CsrProduct and AddGramLower (fixed_order_product.h).
+#pragma once
+
+namespace nicobench::esn {
+
+#define NICOBENCH_SIMD_KERNEL_DECLARATIONS                                                  \
+  /* ct [rows x width] (row-major) = A (CSR) * bt [cols x width] (row-major);            */ \
+  /* width % 8 == 0, 8 <= width <= 64.                                                     */ \
+  void CsrPanel(int rows, const int* row_start, const int* col, const float* value,         \
+                const float* bt, int width, float* ct);                                     \
+  /* c[n x n] (double, column-major, ldc) += the lower tiles of A A^T, A [m x k] float    */ \
+  /* (column-major, lda); each element summed over k in float by one FMA chain.           */ \
+  void AddGramLower(const float* a, int lda, int m, int k, int n, double* c, int ldc);
+
+namespace v3 {
+NICOBENCH_SIMD_KERNEL_DECLARATIONS
+}  // namespace v3
+namespace v4 {
+NICOBENCH_SIMD_KERNEL_DECLARATIONS
+}  // namespace v4
+
+#undef NICOBENCH_SIMD_KERNEL_DECLARATIONS
+
+}  // namespace nicobench::esn

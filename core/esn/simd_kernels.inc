@@ -1,0 +1,162 @@
+// The body of simd_kernels_v3.cc and simd_kernels_v4.cc (see simd_kernels.h). Included
+// inside namespace nicobench::esn::NICOBENCH_SIMD_NAMESPACE after <immintrin.h>.
+// Nothing here may call an inline function of another header (std::, Eigen): an inline
+// function compiled with -march=x86-64-v4 could be merged at link time with the v3 copy.
+// Intrinsics and __builtin_fmaf are safe; every helper has internal linkage.
+
+namespace {
+
+// 8 float lanes (AVX2 + FMA, also available in the v4 build).
+struct Ymm {
+  using V = __m256;
+  static constexpr int kWidth = 8;
+  static V Zero() { return _mm256_setzero_ps(); }
+  static V Load(const float* p) { return _mm256_loadu_ps(p); }
+  static void Store(float* p, V v) { _mm256_storeu_ps(p, v); }
+  static V Set1(float x) { return _mm256_set1_ps(x); }
+  static V Broadcast(const float* p) { return _mm256_broadcast_ss(p); }
+  static V Fma(V a, V b, V c) { return _mm256_fmadd_ps(a, b, c); }
+  // c[0..8) += v, converted to double (exact).
+  static void AddToDouble(double* c, V v) {
+    const __m256d lo = _mm256_cvtps_pd(_mm256_castps256_ps128(v));
+    const __m256d hi = _mm256_cvtps_pd(_mm256_extractf128_ps(v, 1));
+    _mm256_storeu_pd(c, _mm256_add_pd(_mm256_loadu_pd(c), lo));
+    _mm256_storeu_pd(c + 4, _mm256_add_pd(_mm256_loadu_pd(c + 4), hi));
+  }
+};
+
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+// 16 float lanes (AVX-512).
+struct Zmm {
+  using V = __m512;
+  static constexpr int kWidth = 16;
+  static V Zero() { return _mm512_setzero_ps(); }
+  static V Load(const float* p) { return _mm512_loadu_ps(p); }
+  static void Store(float* p, V v) { _mm512_storeu_ps(p, v); }
+  static V Set1(float x) { return _mm512_set1_ps(x); }
+  static V Broadcast(const float* p) { return _mm512_set1_ps(*p); }
+  static V Fma(V a, V b, V c) { return _mm512_fmadd_ps(a, b, c); }
+  static void AddToDouble(double* c, V v) {
+    const __m512d lo = _mm512_cvtps_pd(_mm512_castps512_ps256(v));
+    const __m512d hi = _mm512_cvtps_pd(_mm512_extractf32x8_ps(v, 1));
+    _mm512_storeu_pd(c, _mm512_add_pd(_mm512_loadu_pd(c), lo));
+    _mm512_storeu_pd(c + 8, _mm512_add_pd(_mm512_loadu_pd(c + 8), hi));
+  }
+};
+using Wide = Zmm;
+#else
+using Wide = Ymm;
+#endif
+
+// Rows of a CSR matrix times a row-major panel: kWide vectors of Wide lanes and kNarrow
+// of Ymm lanes per row of the panel.
+template <int kWide, int kNarrow>
+void CsrRows(int rows, const int* row_start, const int* col, const float* value, const float* bt,
+             int width, float* ct) {
+  for (int i = 0; i < rows; ++i) {
+    Wide::V acc[kWide > 0 ? kWide : 1];
+    Ymm::V tail[kNarrow > 0 ? kNarrow : 1];
+    for (int q = 0; q < kWide; ++q) acc[q] = Wide::Zero();
+    for (int q = 0; q < kNarrow; ++q) tail[q] = Ymm::Zero();
+    for (int e = row_start[i]; e < row_start[i + 1]; ++e) {
+      const float* row = bt + static_cast<long>(col[e]) * width;
+      const Wide::V w = Wide::Set1(value[e]);
+      for (int q = 0; q < kWide; ++q) {
+        acc[q] = Wide::Fma(w, Wide::Load(row + Wide::kWidth * q), acc[q]);
+      }
+      if constexpr (kNarrow > 0) {
+        const Ymm::V wn = Ymm::Set1(value[e]);
+        for (int q = 0; q < kNarrow; ++q) {
+          tail[q] = Ymm::Fma(wn, Ymm::Load(row + Wide::kWidth * kWide + 8 * q), tail[q]);
+        }
+      }
+    }
+    float* out = ct + static_cast<long>(i) * width;
+    for (int q = 0; q < kWide; ++q) Wide::Store(out + Wide::kWidth * q, acc[q]);
+    for (int q = 0; q < kNarrow; ++q) Ymm::Store(out + Wide::kWidth * kWide + 8 * q, tail[q]);
+  }
+}
+
+template <int kEights>
+void CsrRowsOfWidth(int rows, const int* row_start, const int* col, const float* value,
+                    const float* bt, float* ct) {
+  constexpr int kPerWide = Wide::kWidth / 8;
+  CsrRows<kEights / kPerWide, kEights % kPerWide>(rows, row_start, col, value, bt, 8 * kEights,
+                                                  ct);
+}
+
+// One tile of A A^T: rows [i0, i0 + kVectors * S::kWidth) by columns [j0, j0 + 4), each
+// element one FMA chain over p = 0..k-1, then added in double to the elements of c with
+// row and column < n.
+template <class S, int kVectors>
+void GramTile(const float* a, int lda, int i0, int j0, int k, int n, double* c, int ldc) {
+  typename S::V acc[kVectors][4];
+  for (int v = 0; v < kVectors; ++v) {
+    for (int j = 0; j < 4; ++j) acc[v][j] = S::Zero();
+  }
+  for (int p = 0; p < k; ++p) {
+    const float* ap = a + static_cast<long>(p) * lda;
+    typename S::V av[kVectors];
+    for (int v = 0; v < kVectors; ++v) av[v] = S::Load(ap + i0 + S::kWidth * v);
+    for (int j = 0; j < 4; ++j) {
+      const typename S::V bv = S::Broadcast(ap + j0 + j);
+      for (int v = 0; v < kVectors; ++v) acc[v][j] = S::Fma(av[v], bv, acc[v][j]);
+    }
+  }
+  for (int j = 0; j < 4 && j0 + j < n; ++j) {
+    double* cj = c + static_cast<long>(j0 + j) * ldc;
+    for (int v = 0; v < kVectors; ++v) {
+      const int row = i0 + S::kWidth * v;
+      if (row + S::kWidth <= n) {
+        S::AddToDouble(cj + row, acc[v][j]);
+      } else {
+        float lanes[S::kWidth];
+        S::Store(lanes, acc[v][j]);
+        for (int r = 0; r < S::kWidth && row + r < n; ++r) cj[row + r] += lanes[r];
+      }
+    }
+  }
+}
+
+// Row tiles of kVectors * S::kWidth rows from i0 while they fit in m; returns the next row.
+template <class S, int kVectors>
+int GramRowTiles(const float* a, int lda, int i0, int m, int k, int n, double* c, int ldc) {
+  constexpr int kRows = kVectors * S::kWidth;
+  for (; i0 + kRows <= m && i0 < n; i0 += kRows) {
+    // Column panels that reach the lower triangle of this row tile.
+    for (int j0 = 0; j0 < i0 + kRows && j0 < n; j0 += 4) {
+      GramTile<S, kVectors>(a, lda, i0, j0, k, n, c, ldc);
+    }
+  }
+  return i0;
+}
+
+}  // namespace
+
+void CsrPanel(int rows, const int* row_start, const int* col, const float* value, const float* bt,
+              int width, float* ct) {
+  switch (width / 8) {
+    case 1:
+      return CsrRowsOfWidth<1>(rows, row_start, col, value, bt, ct);
+    case 2:
+      return CsrRowsOfWidth<2>(rows, row_start, col, value, bt, ct);
+    case 3:
+      return CsrRowsOfWidth<3>(rows, row_start, col, value, bt, ct);
+    case 4:
+      return CsrRowsOfWidth<4>(rows, row_start, col, value, bt, ct);
+    case 5:
+      return CsrRowsOfWidth<5>(rows, row_start, col, value, bt, ct);
+    case 6:
+      return CsrRowsOfWidth<6>(rows, row_start, col, value, bt, ct);
+    case 7:
+      return CsrRowsOfWidth<7>(rows, row_start, col, value, bt, ct);
+    default:
+      return CsrRowsOfWidth<8>(rows, row_start, col, value, bt, ct);
+  }
+}
+
+void AddGramLower(const float* a, int lda, int m, int k, int n, double* c, int ldc) {
+  int i0 = GramRowTiles<Wide, 3>(a, lda, 0, m, k, n, c, ldc);
+  i0 = GramRowTiles<Wide, 1>(a, lda, i0, m, k, n, c, ldc);
+  GramRowTiles<Ymm, 1>(a, lda, i0, m, k, n, c, ldc);
+}
