@@ -4,6 +4,7 @@
 // H-SOM 18x18x9.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "core/common/isa.h"
@@ -134,21 +135,25 @@ bool SkipUnlessIsa(benchmark::State& state, int isa) {
 void BM_GramBlockKernel(benchmark::State& state) {
   const int isa = static_cast<int>(state.range(0));
   if (SkipUnlessIsa(state, isa)) return;
-  const int n = 1001, m = 1008, lda = 1016, k = 256;
+  const int n = 1001, lda = 1008, k = 256;
   Rng rng(5, 0);
   MatrixXf a = MatrixXf::Zero(lda, k);
   for (int p = 0; p < k; ++p) {
     for (int i = 0; i < n; ++i) a(i, p) = static_cast<float>(rng.Uniform(-1, 1));
   }
   MatrixXd c = MatrixXd::Zero(n, n);
+  std::vector<float> work(v3::GramWorkspace(n, k));
+#if defined(NICOBENCH_HAVE_V4_KERNELS)
+  work.resize(std::max(work.size(), static_cast<std::size_t>(v4::GramWorkspace(n, k))));
+#endif
   for (auto _ : state) {
 #if defined(NICOBENCH_HAVE_V4_KERNELS)
     if (isa == 4) {
-      v4::AddGramLower(a.data(), lda, m, k, n, c.data(), n);
+      v4::AddGramLower(a.data(), lda, n, k, c.data(), n, work.data());
       continue;
     }
 #endif
-    v3::AddGramLower(a.data(), lda, m, k, n, c.data(), n);
+    v3::AddGramLower(a.data(), lda, n, k, c.data(), n, work.data());
   }
   benchmark::DoNotOptimize(c.data());
   state.counters["GFLOP/s"] =

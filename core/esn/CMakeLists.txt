@@ -16,7 +16,7 @@ if(NICOBENCH_ARCH STREQUAL "x86-64-v3" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_6
    AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_sources(nicobench_core PRIVATE simd_kernels_v4.cc)
   # The later -march wins; the precompiled header (built for v3) must not be used here.
-  set_source_files_properties(simd_kernels_v4.cc PROPERTIES
+  set_source_files_properties(simd_kernels_v4.cc TARGET_DIRECTORY nicobench_core PROPERTIES
     COMPILE_OPTIONS "-march=x86-64-v4" SKIP_PRECOMPILE_HEADERS ON)
   target_compile_definitions(nicobench_core PUBLIC NICOBENCH_HAVE_V4_KERNELS)
 endif()

@@ -163,10 +163,18 @@ void CsrProduct(const CsrMatrix& a, const float* b, int ldb, float* c, int ldc, 
   }
 }
 
-void AddGramLower(const float* a, int lda, int m, int k, int n, double* c, int ldc) {
-  NB_DEMAND(m % 8 == 0 && n <= m && k >= 0 && lda >= m && ldc >= n);
+void AddGramLower(const float* a, int lda, int n, int k, double* c, int ldc) {
+  NB_DEMAND(n >= 0 && k >= 0 && lda >= n && ldc >= n);
+  if (n == 0 || k == 0) return;
 #if NICOBENCH_ESN_AVX2
-  NICOBENCH_DISPATCH(AddGramLower(a, lda, m, k, n, c, ldc));
+  // Per thread: the packed block is reused from block to block.
+  thread_local std::vector<float> work;
+  int floats = v3::GramWorkspace(n, k);
+#if defined(NICOBENCH_HAVE_V4_KERNELS)
+  floats = std::max(floats, v4::GramWorkspace(n, k));
+#endif
+  if (work.size() < static_cast<std::size_t>(floats)) work.resize(floats);
+  NICOBENCH_DISPATCH(AddGramLower(a, lda, n, k, c, ldc, work.data()));
 #else
   for (int j = 0; j < n; ++j) {
     for (int i = j; i < n; ++i) {

@@ -48,13 +48,12 @@ int CsrProductWorkspace(const CsrMatrix& a, int n);
 void CsrProduct(const CsrMatrix& a, const float* b, int ldb, float* c, int ldc, int n,
                 float* workspace);
 
-// c += A A^T on the lower triangle of its leading n x n, for A [m x k] float (column-major,
-// lda) and c double (column-major, ldc). Each element of A A^T is first summed in float,
-// as one FMA chain over p = 0..k-1 in order (the FixedOrderProduct rule), then added to c
-// in double; so the result does not depend on the ISA, the tiling or the thread count.
-// Some elements above the diagonal (inside diagonal tiles) are also updated; treat the
-// upper triangle as unspecified. @pre m % 8 == 0, n <= m, lda >= m, ldc >= n, rows [n, m)
-// of A are finite.
-void AddGramLower(const float* a, int lda, int m, int k, int n, double* c, int ldc);
+// c += A A^T on the lower triangle, for A [n x k] float (column-major, lda) and c [n x n]
+// double (column-major, ldc). Each element of A A^T is first summed in float, as one FMA
+// chain over p = 0..k-1 in order (the FixedOrderProduct rule), then added to c in double;
+// so the result does not depend on the ISA, the tiling or the thread count. Some elements
+// above the diagonal (inside diagonal tiles) are also updated; treat the upper triangle as
+// unspecified. @pre lda >= n, ldc >= n.
+void AddGramLower(const float* a, int lda, int n, int k, double* c, int ldc);
 
 }  // namespace nicobench::esn

@@ -10,10 +10,8 @@ namespace nicobench::esn {
 
 namespace {
 
-// Rows of the float block: features rounded up to 8 (the Gram kernel's tiles), plus 8 so
-// that consecutive samples are not 4 KiB apart (N = 1000 would give 1008 floats = 4032 B;
-// 1016 keeps the kernel's strided loads off a single L1 set for small N too).
-int BlockRows(int features) { return (features + 7) / 8 * 8 + 8; }
+// Rows of the float block: features rounded up to 8 (aligned sample columns).
+int BlockRows(int features) { return (features + 7) / 8 * 8; }
 
 }  // namespace
 
@@ -57,8 +55,8 @@ void RidgeAccumulator::Flush() {
     xtx_.selfadjointView<Eigen::Lower>().rankUpdate(pending_.leftCols(pending_count_));
   } else {
     const int f = features();
-    AddGramLower(pending_f_.data(), static_cast<int>(pending_f_.rows()), (f + 7) / 8 * 8,
-                 pending_count_, f, xtx_.data(), f);
+    AddGramLower(pending_f_.data(), static_cast<int>(pending_f_.rows()), f, pending_count_,
+                 xtx_.data(), f);
   }
   pending_count_ = 0;
 }

@@ -15,9 +15,11 @@ namespace nicobench::esn {
   /* width % 8 == 0, 8 <= width <= 64.                                                     */ \
   void CsrPanel(int rows, const int* row_start, const int* col, const float* value,         \
                 const float* bt, int width, float* ct);                                     \
-  /* c[n x n] (double, column-major, ldc) += the lower tiles of A A^T, A [m x k] float    */ \
-  /* (column-major, lda); each element summed over k in float by one FMA chain.           */ \
-  void AddGramLower(const float* a, int lda, int m, int k, int n, double* c, int ldc);
+  /* c[n x n] (double, column-major, ldc) += the lower tiles of A A^T, A [n x k] float    */ \
+  /* (column-major, lda); each element summed over k in float by one FMA chain. `work`    */ \
+  /* holds GramWorkspace(n, k) floats.                                                     */ \
+  int GramWorkspace(int n, int k);                                                          \
+  void AddGramLower(const float* a, int lda, int n, int k, double* c, int ldc, float* work);
 
 namespace v3 {
 NICOBENCH_SIMD_KERNEL_DECLARATIONS

@@ -85,50 +85,51 @@ void CsrRowsOfWidth(int rows, const int* row_start, const int* col, const float*
                                                   ct);
 }
 
-// One tile of A A^T: rows [i0, i0 + kVectors * S::kWidth) by columns [j0, j0 + 4), each
-// element one FMA chain over p = 0..k-1, then added in double to the elements of c with
-// row and column < n.
-template <class S, int kVectors>
-void GramTile(const float* a, int lda, int i0, int j0, int k, int n, double* c, int ldc) {
-  typename S::V acc[kVectors][4];
-  for (int v = 0; v < kVectors; ++v) {
-    for (int j = 0; j < 4; ++j) acc[v][j] = S::Zero();
+// Rows per Gram tile: with 4 columns, 3 x 4 accumulators in AVX-512's 32 registers, 2 x 4
+// in AVX2's 16 (3 x 4 + 3 loads + 1 broadcast would spill).
+constexpr int kGramTileRows = (Wide::kWidth == 16 ? 3 : 2) * Wide::kWidth;
+
+// One tile of A A^T from the packed block (tile-major: tile t holds rows [t H, t H + H) of
+// every sample, sample after sample): rows of tile `t` by columns [j0, j0 + 4), each element
+// one FMA chain over p = 0..k-1, then added in double to the elements of c with row and
+// column < n.
+void GramTile(const float* packed, int k, int t, int j0, int n, double* c, int ldc) {
+  constexpr int kH = kGramTileRows;
+  constexpr int kV = kH / Wide::kWidth;
+  const float* at = packed + static_cast<long>(t) * kH * k;
+  const float* bt = packed + static_cast<long>(j0 / kH) * kH * k + j0 % kH;
+  Wide::V acc[kV][4];
+  for (int v = 0; v < kV; ++v) {
+    for (int j = 0; j < 4; ++j) acc[v][j] = Wide::Zero();
   }
   for (int p = 0; p < k; ++p) {
-    const float* ap = a + static_cast<long>(p) * lda;
-    typename S::V av[kVectors];
-    for (int v = 0; v < kVectors; ++v) av[v] = S::Load(ap + i0 + S::kWidth * v);
+    const float* ap = at + static_cast<long>(p) * kH;
+    const float* bp = bt + static_cast<long>(p) * kH;
+    Wide::V av[kV];
+    for (int v = 0; v < kV; ++v) av[v] = Wide::Load(ap + Wide::kWidth * v);
     for (int j = 0; j < 4; ++j) {
-      const typename S::V bv = S::Broadcast(ap + j0 + j);
-      for (int v = 0; v < kVectors; ++v) acc[v][j] = S::Fma(av[v], bv, acc[v][j]);
+      const Wide::V bv = Wide::Broadcast(bp + j);
+      for (int v = 0; v < kV; ++v) acc[v][j] = Wide::Fma(av[v], bv, acc[v][j]);
     }
+  }
+  const int i0 = t * kH;
+  if (i0 + kH <= n && j0 + 4 <= n) {
+    for (int j = 0; j < 4; ++j) {
+      double* cj = c + static_cast<long>(j0 + j) * ldc + i0;
+      for (int v = 0; v < kV; ++v) Wide::AddToDouble(cj + Wide::kWidth * v, acc[v][j]);
+    }
+    return;
+  }
+  // The tile crosses row or column n: through a buffer, so that acc is only ever indexed
+  // by constants (otherwise the compiler keeps it in memory inside the loop above).
+  float tile[4][kH];
+  for (int j = 0; j < 4; ++j) {
+    for (int v = 0; v < kV; ++v) Wide::Store(&tile[j][Wide::kWidth * v], acc[v][j]);
   }
   for (int j = 0; j < 4 && j0 + j < n; ++j) {
     double* cj = c + static_cast<long>(j0 + j) * ldc;
-    for (int v = 0; v < kVectors; ++v) {
-      const int row = i0 + S::kWidth * v;
-      if (row + S::kWidth <= n) {
-        S::AddToDouble(cj + row, acc[v][j]);
-      } else {
-        float lanes[S::kWidth];
-        S::Store(lanes, acc[v][j]);
-        for (int r = 0; r < S::kWidth && row + r < n; ++r) cj[row + r] += lanes[r];
-      }
-    }
+    for (int r = 0; r < kH && i0 + r < n; ++r) cj[i0 + r] += tile[j][r];
   }
-}
-
-// Row tiles of kVectors * S::kWidth rows from i0 while they fit in m; returns the next row.
-template <class S, int kVectors>
-int GramRowTiles(const float* a, int lda, int i0, int m, int k, int n, double* c, int ldc) {
-  constexpr int kRows = kVectors * S::kWidth;
-  for (; i0 + kRows <= m && i0 < n; i0 += kRows) {
-    // Column panels that reach the lower triangle of this row tile.
-    for (int j0 = 0; j0 < i0 + kRows && j0 < n; j0 += 4) {
-      GramTile<S, kVectors>(a, lda, i0, j0, k, n, c, ldc);
-    }
-  }
-  return i0;
 }
 
 }  // namespace
@@ -155,8 +156,27 @@ void CsrPanel(int rows, const int* row_start, const int* col, const float* value
   }
 }
 
-void AddGramLower(const float* a, int lda, int m, int k, int n, double* c, int ldc) {
-  int i0 = GramRowTiles<Wide, 3>(a, lda, 0, m, k, n, c, ldc);
-  i0 = GramRowTiles<Wide, 1>(a, lda, i0, m, k, n, c, ldc);
-  GramRowTiles<Ymm, 1>(a, lda, i0, m, k, n, c, ldc);
+int GramWorkspace(int n, int k) {
+  return (n + kGramTileRows - 1) / kGramTileRows * kGramTileRows * k;
+}
+
+void AddGramLower(const float* a, int lda, int n, int k, double* c, int ldc, float* work) {
+  constexpr int kH = kGramTileRows;
+  const int tiles = (n + kH - 1) / kH;
+  // Pack tile-major so that both operands stream through contiguous memory (in a block
+  // with 1,000 features every sample would otherwise start a new 4 KiB page).
+  for (int t = 0; t < tiles; ++t) {
+    float* dst = work + static_cast<long>(t) * kH * k;
+    const int rows = n - t * kH < kH ? n - t * kH : kH;
+    for (int p = 0; p < k; ++p) {
+      const float* src = a + static_cast<long>(p) * lda + t * kH;
+      float* out = dst + static_cast<long>(p) * kH;
+      for (int r = 0; r < rows; ++r) out[r] = src[r];
+      for (int r = rows; r < kH; ++r) out[r] = 0.0f;
+    }
+  }
+  for (int t = 0; t < tiles; ++t) {
+    // Column panels that reach the lower triangle of this row tile.
+    for (int j0 = 0; j0 < (t + 1) * kH && j0 < n; j0 += 4) GramTile(work, k, t, j0, n, c, ldc);
+  }
 }

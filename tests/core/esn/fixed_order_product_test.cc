@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstring>
+#include <vector>
 
 #include "core/common/eigen_types.h"
 #include "core/common/isa.h"
@@ -89,11 +91,10 @@ TEST(AddGramLowerTest, AddsAAtWithinTheFloatSummationBound) {
   for (int m : {8, 16, 24, 48, 72, 136}) {
     for (int k : {0, 1, 5, 256}) {
       for (int n : {m - 7, m}) {
-        MatrixXf a = RandomMatrix(m, k, 10);
-        a.bottomRows(m - n).setZero();
+        const MatrixXf a = RandomMatrix(m, k, 10);  // n rows used, lda m
         const MatrixXd start = RandomMatrix(n + 3, n, 11).cast<double>();
         MatrixXd c = start;
-        AddGramLower(a.data(), m, m, k, n, c.data(), n + 3);
+        AddGramLower(a.data(), m, n, k, c.data(), n + 3);
         const MatrixXd ad = a.topRows(n).cast<double>();
         const MatrixXd want = start.topRows(n) + ad * ad.transpose();
         const MatrixXd bound = k * std::ldexp(1.0, -24) * ad.cwiseAbs() * ad.cwiseAbs().transpose();
@@ -114,7 +115,7 @@ TEST(AddGramLowerTest, EqualsTheFixedOrderProductBitForBit) {
   MatrixXf product(m, m);
   FixedOrderProduct(a.data(), m, at.data(), k, product.data(), m, m, k, m);
   MatrixXd c = MatrixXd::Zero(m, m);
-  AddGramLower(a.data(), m, m, k, m, c.data(), m);
+  AddGramLower(a.data(), m, m, k, c.data(), m);
   for (int j = 0; j < m; ++j) {
     for (int i = j; i < m; ++i) {
       ASSERT_EQ(c(i, j), static_cast<double>(product(i, j))) << i << " " << j;
@@ -126,12 +127,15 @@ TEST(AddGramLowerTest, EqualsTheFixedOrderProductBitForBit) {
 // The v3 and v4 copies of the dispatched kernels give identical bits.
 TEST(SimdKernelsTest, V3AndV4GiveIdenticalBits) {
   if (!CpuHasV4()) GTEST_SKIP() << "this CPU has no AVX-512";
-  const int m = 1008, k = 200, n = 1001;
-  const MatrixXf a = RandomMatrix(m + 8, k, 13);
+  const int lda = 1008, k = 200, n = 1001;
+  const MatrixXf a = RandomMatrix(lda, k, 13);
   MatrixXd c3 = MatrixXd::Zero(n, n), c4 = MatrixXd::Zero(n, n);
-  v3::AddGramLower(a.data(), m + 8, m, k, n, c3.data(), n);
-  v4::AddGramLower(a.data(), m + 8, m, k, n, c4.data(), n);
-  EXPECT_EQ(0, std::memcmp(c3.data(), c4.data(), c3.size() * sizeof(double)));
+  std::vector<float> work(std::max(v3::GramWorkspace(n, k), v4::GramWorkspace(n, k)));
+  v3::AddGramLower(a.data(), lda, n, k, c3.data(), n, work.data());
+  v4::AddGramLower(a.data(), lda, n, k, c4.data(), n, work.data());
+  for (int j = 0; j < n; ++j) {  // the lower triangle (the upper one is unspecified)
+    ASSERT_EQ(0, std::memcmp(&c3(j, j), &c4(j, j), (n - j) * sizeof(double))) << j;
+  }
 
   MatrixXf w = RandomMatrix(96, 131, 14);
   Rng rng(15, 0);
