@@ -198,6 +198,32 @@ void BM_CsrPanelKernel(benchmark::State& state) {
 }
 BENCHMARK(BM_CsrPanelKernel)->Arg(3)->Arg(4)->ArgName("isa")->Unit(benchmark::kMicrosecond);
 
+// The encoder's BMU lookup on the 35 x 35 x 13 A-SOM: arg 0 the scalar reference FindBmu,
+// 1 FindBmuTransposed (the same neuron, 8 neurons per instruction). 3 flops per weight.
+void BM_EncodeBmu(benchmark::State& state) {
+  const bool transposed = state.range(0) != 0;
+  const int dims = 13, neurons = 35 * 35;
+  Rng rng(7, 0);
+  SomCodebook som;
+  som.codebook.resize(dims, neurons);
+  for (int i = 0; i < som.codebook.size(); ++i) {
+    som.codebook.data()[i] = static_cast<float>(rng.Normal());
+  }
+  const MatrixXf wt = som.codebook.transpose();
+  MatrixXf z(dims, 256);
+  for (int i = 0; i < z.size(); ++i) z.data()[i] = static_cast<float>(rng.Normal());
+  int q = 0;
+  for (auto _ : state) {
+    const float* x = z.col(q++ % 256).data();
+    benchmark::DoNotOptimize(transposed ? FindBmuTransposed(wt.data(), neurons, dims, x)
+                                        : FindBmu(som, x));
+  }
+  state.counters["GFLOP/s"] =
+      benchmark::Counter(3.0 * dims * neurons * state.iterations(), benchmark::Counter::kIsRate,
+                         benchmark::Counter::kIs1000);
+}
+BENCHMARK(BM_EncodeBmu)->Arg(0)->Arg(1)->ArgName("transposed")->Unit(benchmark::kMicrosecond);
+
 // Eq. 4: symmetrise, add lambda, LLT, solve for 27 classes.
 void BM_RidgeSolve(benchmark::State& state) {
   const int units = static_cast<int>(state.range(0));

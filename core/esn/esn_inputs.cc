@@ -1,5 +1,9 @@
 #include "core/esn/esn_inputs.h"
 
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -87,6 +91,56 @@ int FindBmu(const SomCodebook& som, const float* x) {
   return best;
 }
 
+int FindBmuTransposed(const float* wt, int neurons, int dims, const float* x) {
+  int i = 0;
+  int best = 0;
+  float best_distance = std::numeric_limits<float>::infinity();
+#if defined(__AVX2__)
+  if (neurons >= 8) {
+    __m256 lane_best = _mm256_set1_ps(std::numeric_limits<float>::infinity());
+    __m256i lane_index = _mm256_setzero_si256();
+    __m256i index = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256i eight = _mm256_set1_epi32(8);
+    for (; i + 8 <= neurons; i += 8) {
+      __m256 sum = _mm256_setzero_ps();
+      for (int k = 0; k < dims; ++k) {
+        const __m256 diff = _mm256_sub_ps(_mm256_loadu_ps(wt + static_cast<long>(k) * neurons + i),
+                                          _mm256_set1_ps(x[k]));
+        sum = _mm256_add_ps(sum, _mm256_mul_ps(diff, diff));
+      }
+      // Strict < per lane: a lane keeps its lowest index among equal distances.
+      const __m256 better = _mm256_cmp_ps(sum, lane_best, _CMP_LT_OQ);
+      lane_best = _mm256_blendv_ps(lane_best, sum, better);
+      lane_index = _mm256_blendv_epi8(lane_index, index, _mm256_castps_si256(better));
+      index = _mm256_add_epi32(index, eight);
+    }
+    alignas(32) float d[8];
+    alignas(32) int n[8];
+    _mm256_store_ps(d, lane_best);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(n), lane_index);
+    // The smallest distance, ties to the lowest index: FindBmu's first minimum.
+    for (int j = 0; j < 8; ++j) {
+      if (d[j] < best_distance || (d[j] == best_distance && n[j] < best)) {
+        best_distance = d[j];
+        best = n[j];
+      }
+    }
+  }
+#endif
+  for (; i < neurons; ++i) {
+    float sum = 0.0f;
+    for (int k = 0; k < dims; ++k) {
+      const float diff = wt[static_cast<long>(k) * neurons + i] - x[k];
+      sum += diff * diff;
+    }
+    if (sum < best_distance) {
+      best_distance = sum;
+      best = i;
+    }
+  }
+  return best;
+}
+
 std::vector<int> SubsampleFrames(int length, int stride) {
   NB_THROW_UNLESS(stride >= 1, "esn.stride: expected >= 1, got " << stride);
   std::vector<int> frames;
@@ -128,6 +182,8 @@ InputEncoder::InputEncoder(SomCodebook arm, SomCodebook hand, DistanceNormaliser
       combined_(std::move(combined)) {
   ValidateSomCodebook(arm_, "A-SOM");
   ValidateSomCodebook(hand_, "H-SOM");
+  arm_t_ = arm_.codebook.transpose();
+  hand_t_ = hand_.codebook.transpose();
   NB_THROW_UNLESS(distance_.stddev > 0.0f && std::isfinite(distance_.mean),
                   "distance normaliser: expected a finite mean and stddev > 0");
   if (variant_.maps == MapSet::kCombined) {
@@ -157,20 +213,20 @@ int InputEncoder::bmu_dims() const {
 }
 
 namespace {
-int ZScoredBmu(const SomCodebook& som, const float* raw) {
+int ZScoredBmu(const SomCodebook& som, const MatrixXf& transposed, const float* raw) {
   // d <= a few dozen: a stack buffer keeps the streaming path free of allocations.
   constexpr int kMaxDims = 256;
   NB_DEMAND(som.dims() <= kMaxDims);
   float z[kMaxDims];
   for (int k = 0; k < som.dims(); ++k) z[k] = (raw[k] - som.mean[k]) / som.stddev[k];
-  return FindBmu(som, z);
+  return FindBmuTransposed(transposed.data(), som.neurons(), som.dims(), z);
 }
 }  // namespace
 
 void InputEncoder::FindBmus(const float* arm_raw, const float* hand_raw, int* arm_bmu,
                             int* hand_bmu) const {
-  *arm_bmu = ZScoredBmu(arm_, arm_raw);
-  *hand_bmu = ZScoredBmu(hand_, hand_raw);
+  *arm_bmu = ZScoredBmu(arm_, arm_t_, arm_raw);
+  *hand_bmu = ZScoredBmu(hand_, hand_t_, hand_raw);
 }
 
 void InputEncoder::WriteInput(Context context, int arm_bmu, int hand_bmu, int action,

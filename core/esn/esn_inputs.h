@@ -74,6 +74,13 @@ void ValidateSomCodebook(const SomCodebook& som, std::string_view name);
 // index. Exact per-sample loop (no GEMM expansion), so batch and streaming agree bit for bit.
 int FindBmu(const SomCodebook& som, const float* z_scored);
 
+// FindBmu on the transposed codebook wt [neurons x dims] (column-major: feature k of all
+// neurons contiguous), 8 neurons per instruction: each lane computes the same squared
+// distance as FindBmu (feature order, multiply and add rounded separately) and the
+// per-lane minima are merged with the same tie rule, so the result is FindBmu's, bit for
+// bit. @pre dims >= 1, neurons >= 1.
+int FindBmuTransposed(const float* wt, int neurons, int dims, const float* z_scored);
+
 // Per-step raw values of one trial after subsampling (one step per column).
 struct RawTrialSteps {
   int trial_id = 0;        // index of the trial in the dataset
@@ -135,6 +142,8 @@ class InputEncoder {
  private:
   SomCodebook arm_;
   SomCodebook hand_;
+  MatrixXf arm_t_;   // arm_.codebook^T, for FindBmuTransposed
+  MatrixXf hand_t_;  // hand_.codebook^T
   DistanceNormaliser distance_;
   InputVariant variant_;
   SomCodebook combined_;

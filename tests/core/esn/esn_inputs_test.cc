@@ -6,6 +6,7 @@
 #include <set>
 
 #include "core/common/check.h"
+#include "core/common/random.h"
 #include "tests/core/esn/esn_test_data.h"
 
 namespace nicobench::esn {
@@ -58,6 +59,31 @@ TEST(EsnInputsTest, BmuUsesZScoresAndTiesGoToLowestIndex) {
   EXPECT_EQ(h, 2);
   const float z = 2.0f;
   EXPECT_EQ(FindBmu(s, &z), 1);
+}
+
+// The vectorised search returns FindBmu's neuron for any size, including many exact ties
+// (values on a coarse grid) and neurons past the last full group of 8.
+TEST(EsnInputsTest, TransposedBmuSearchEqualsFindBmu) {
+  Rng rng(21, 0);
+  for (int neurons : {1, 7, 8, 9, 31, 324, 1225}) {
+    for (int dims : {1, 3, 13}) {
+      SomCodebook s;
+      s.codebook.resize(dims, neurons);
+      for (int i = 0; i < s.codebook.size(); ++i) {
+        s.codebook.data()[i] = static_cast<float>(rng.UniformInt(5)) * 0.5f;
+      }
+      const MatrixXf wt = s.codebook.transpose();
+      for (int trial = 0; trial < 50; ++trial) {
+        VectorXf z(dims);
+        for (int k = 0; k < dims; ++k) {
+          z[k] = trial % 2 ? static_cast<float>(rng.UniformInt(5)) * 0.5f
+                           : static_cast<float>(rng.Normal());
+        }
+        ASSERT_EQ(FindBmuTransposed(wt.data(), neurons, dims, z.data()), FindBmu(s, z.data()))
+            << neurons << " " << dims << " " << trial;
+      }
+    }
+  }
 }
 
 TEST(EsnInputsTest, SubsamplingKeepsEveryStrideFrame) {
