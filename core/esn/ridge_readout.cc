@@ -28,25 +28,43 @@ RidgeAccumulator::RidgeAccumulator(int units, int classes, bool bias, int block,
   }
 }
 
-void RidgeAccumulator::Add(const float* x, int label) {
-  NB_DEMAND(label >= 0 && label < classes_);
-  // X^T Y with one-hot Y: the sample adds to its class column only (in double both ways).
-  double* y = xty_.col(label).data();
+int RidgeAccumulator::block() const {
+  return static_cast<int>(precision_ == XtxPrecision::kDouble ? pending_.cols()
+                                                                : pending_f_.cols());
+}
+
+void RidgeAccumulator::StageSample(const float* x) {
   if (precision_ == XtxPrecision::kDouble) {
     double* col = pending_.col(pending_count_).data();
     for (int i = 0; i < units_; ++i) col[i] = x[i];
     if (bias_) col[units_] = 1.0;
-    for (int i = 0; i < features(); ++i) y[i] += col[i];
   } else {
     float* col = pending_f_.col(pending_count_).data();
     std::copy_n(x, units_, col);
     if (bias_) col[units_] = 1.0f;
-    for (int i = 0; i < features(); ++i) y[i] += static_cast<double>(col[i]);
   }
+}
+
+void RidgeAccumulator::Add(const float* x, int label) {
+  NB_DEMAND(label >= 0 && label < classes_);
+  StageSample(x);
+  if (pending_targets_.size() > 0) pending_targets_.col(pending_count_).setZero();
+  // X^T Y with one-hot Y: the sample adds to its class column only (in double).
+  double* y = xty_.col(label).data();
+  for (int i = 0; i < units_; ++i) y[i] += static_cast<double>(x[i]);
+  if (bias_) y[units_] += 1.0;
   ++samples_;
-  const Eigen::Index block =
-      precision_ == XtxPrecision::kDouble ? pending_.cols() : pending_f_.cols();
-  if (++pending_count_ == block) Flush();
+  if (++pending_count_ == block()) Flush();
+}
+
+void RidgeAccumulator::AddTarget(const float* x, const float* y) {
+  // Targets are buffered beside the samples and added with one GEMM per block.
+  if (pending_targets_.size() == 0) pending_targets_ = MatrixXd::Zero(classes_, block());
+  StageSample(x);
+  double* target = pending_targets_.col(pending_count_).data();
+  for (int c = 0; c < classes_; ++c) target[c] = y[c];
+  ++samples_;
+  if (++pending_count_ == block()) Flush();
 }
 
 void RidgeAccumulator::Flush() {
@@ -57,6 +75,15 @@ void RidgeAccumulator::Flush() {
     const int f = features();
     AddGramLower(pending_f_.data(), static_cast<int>(pending_f_.rows()), f, pending_count_,
                  xtx_.data(), f);
+  }
+  if (pending_targets_.size() > 0) {
+    const auto targets = pending_targets_.leftCols(pending_count_).transpose();
+    if (precision_ == XtxPrecision::kDouble) {
+      xty_.noalias() += pending_.leftCols(pending_count_) * targets;
+    } else {
+      const MatrixXd samples = pending_f_.topLeftCorner(features(), pending_count_).cast<double>();
+      xty_.noalias() += samples * targets;
+    }
   }
   pending_count_ = 0;
 }
@@ -72,21 +99,36 @@ void RidgeAccumulator::Merge(RidgeAccumulator& other) {
 }
 
 RidgeReadout::RidgeReadout(int units, bool bias, MatrixXd w_out)
-    : units_(units), bias_(bias), w_out_(std::move(w_out)) {
-  NB_THROW_UNLESS(w_out_.rows() == units + (bias ? 1 : 0) && w_out_.cols() >= 1,
-                  "readout: W_out: expected " << units + (bias ? 1 : 0) << " x classes, got "
-                                              << w_out_.rows() << " x " << w_out_.cols());
+    : RidgeReadout(units, 0, bias, std::move(w_out)) {}
+
+RidgeReadout::RidgeReadout(int units, int inputs, bool bias, MatrixXd w_out)
+    : units_(units), inputs_(inputs), bias_(bias), w_out_(std::move(w_out)) {
+  const int rows = units + inputs + (bias ? 1 : 0);
+  NB_THROW_UNLESS(inputs >= 0 && w_out_.rows() == rows && w_out_.cols() >= 1,
+                  "readout: W_out: expected " << rows << " x classes, got " << w_out_.rows()
+                                              << " x " << w_out_.cols());
   const int padded_units = (units + 7) / 8 * 8;
   const int padded_classes = (classes() + 7) / 8 * 8;
-  packed_ = MatrixXf::Zero(padded_classes, padded_units + 1);
+  packed_ = MatrixXf::Zero(padded_classes, inputs > 0 ? padded_units + 8 + inputs : padded_units + 1);
   packed_.topLeftCorner(classes(), units) = w_out_.topRows(units).transpose().cast<float>();
-  if (bias_)
-    packed_.col(padded_units).head(classes()) = w_out_.row(units).transpose().cast<float>();
+  if (inputs > 0) {
+    packed_.block(0, padded_units + 8, classes(), inputs) =
+        w_out_.middleRows(units, inputs).transpose().cast<float>();
+  }
+  if (bias_) {
+    packed_.col(padded_units).head(classes()) =
+        w_out_.row(units + inputs).transpose().cast<float>();
+  }
+}
+
+void RidgeReadout::Outputs(const float* z, int ldz, int n, float* scores) const {
+  const int m = padded_classes();
+  FixedOrderProduct(packed_.data(), m, z, ldz, scores, m, m, static_cast<int>(packed_.cols()), n);
 }
 
 void RidgeReadout::Predict(const float* z, int ldz, int n, float* scores, int* labels) const {
   const int m = padded_classes();
-  FixedOrderProduct(packed_.data(), m, z, ldz, scores, m, m, static_cast<int>(packed_.cols()), n);
+  Outputs(z, ldz, n, scores);
   for (int j = 0; j < n; ++j) {
     const float* s = scores + static_cast<long>(j) * m;
     int best = 0;
@@ -115,12 +157,28 @@ RidgeReadout SolveRidge(RidgeAccumulator& acc, double lambda) {
   return RidgeReadout(acc.units(), acc.bias(), std::move(w_out));
 }
 
+RidgeReadout SolveRidgeExtended(RidgeAccumulator& acc, int units, double lambda) {
+  NB_DEMAND(units >= 1 && units <= acc.units());
+  RidgeReadout plain = SolveRidge(acc, lambda);
+  return RidgeReadout(units, acc.units() - units, acc.bias(), plain.w_out());
+}
+
 RidgeReadout FitRidge(ConstRef<MatrixXf> x, const std::vector<int>& labels, int classes, bool bias,
                       double lambda, XtxPrecision precision) {
   NB_DEMAND(static_cast<Eigen::Index>(labels.size()) == x.rows());
   RidgeAccumulator acc(static_cast<int>(x.cols()), classes, bias, 7, precision);
   const MatrixXf xt = x.transpose();  // one sample per column
   for (Eigen::Index i = 0; i < x.rows(); ++i) acc.Add(xt.col(i).data(), labels[i]);
+  return SolveRidge(acc, lambda);
+}
+
+RidgeReadout FitRidgeVector(ConstRef<MatrixXf> x, ConstRef<MatrixXf> y, bool bias, double lambda,
+                            XtxPrecision precision) {
+  NB_DEMAND(y.rows() == x.rows() && y.cols() >= 1);
+  RidgeAccumulator acc(static_cast<int>(x.cols()), static_cast<int>(y.cols()), bias, 7, precision);
+  const MatrixXf xt = x.transpose();
+  const MatrixXf yt = y.transpose();
+  for (Eigen::Index i = 0; i < x.rows(); ++i) acc.AddTarget(xt.col(i).data(), yt.col(i).data());
   return SolveRidge(acc, lambda);
 }
 
