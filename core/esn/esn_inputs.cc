@@ -79,9 +79,11 @@ int FindBmu(const SomCodebook& som, const float* x) {
   for (int i = 0; i < som.neurons(); ++i) {
     const float* w = som.codebook.data() + static_cast<long>(i) * d;
     float sum = 0.0f;
+    // An explicit FMA per feature: the compiler may not contract or split it differently
+    // here and in FindBmuTransposed, so both give the same bits.
     for (int k = 0; k < d; ++k) {
       const float diff = w[k] - x[k];
-      sum += diff * diff;
+      sum = std::fma(diff, diff, sum);
     }
     if (sum < best_distance) {  // strict: ties keep the lowest index
       best_distance = sum;
@@ -106,7 +108,7 @@ int FindBmuTransposed(const float* wt, int neurons, int dims, const float* x) {
       for (int k = 0; k < dims; ++k) {
         const __m256 diff = _mm256_sub_ps(_mm256_loadu_ps(wt + static_cast<long>(k) * neurons + i),
                                           _mm256_set1_ps(x[k]));
-        sum = _mm256_add_ps(sum, _mm256_mul_ps(diff, diff));
+        sum = _mm256_fmadd_ps(diff, diff, sum);
       }
       // Strict < per lane: a lane keeps its lowest index among equal distances.
       const __m256 better = _mm256_cmp_ps(sum, lane_best, _CMP_LT_OQ);
@@ -131,7 +133,7 @@ int FindBmuTransposed(const float* wt, int neurons, int dims, const float* x) {
     float sum = 0.0f;
     for (int k = 0; k < dims; ++k) {
       const float diff = wt[static_cast<long>(k) * neurons + i] - x[k];
-      sum += diff * diff;
+      sum = std::fma(diff, diff, sum);
     }
     if (sum < best_distance) {
       best_distance = sum;

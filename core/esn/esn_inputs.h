@@ -71,12 +71,13 @@ struct SomCodebook {
 void ValidateSomCodebook(const SomCodebook& som, std::string_view name);
 
 // The BMU of one z-scored sample: argmin_i ||w_i - x||^2 over columns, ties to the lowest
-// index. Exact per-sample loop (no GEMM expansion), so batch and streaming agree bit for bit.
+// index. Exact per-sample loop (no GEMM expansion; the squared distance is one FMA per
+// feature in feature order), so batch and streaming agree bit for bit.
 int FindBmu(const SomCodebook& som, const float* z_scored);
 
 // FindBmu on the transposed codebook wt [neurons x dims] (column-major: feature k of all
 // neurons contiguous), 8 neurons per instruction: each lane computes the same squared
-// distance as FindBmu (feature order, multiply and add rounded separately) and the
+// distance as FindBmu (one FMA per feature, in feature order) and the
 // per-lane minima are merged with the same tie rule, so the result is FindBmu's, bit for
 // bit. @pre dims >= 1, neurons >= 1.
 int FindBmuTransposed(const float* wt, int neurons, int dims, const float* z_scored);
