@@ -95,12 +95,18 @@ RidgeAccumulator CollectPredictionStatistics(const Reservoir& reservoir,
   partial.reserve(kLockstepGroups);
   const int units = reservoir.units();
   const int inputs = readout_input ? reservoir.input_dims() : 0;
-  for (int g = 0; g < kLockstepGroups; ++g) partial.emplace_back(units + inputs, outputs, bias);
+  // The prediction readout stays in double: its extended state [x; u] (u unbounded and
+  // nearly collinear with x) is ill-conditioned enough that float blocks moved W_out by
+  // ~4e-2 in the unit test; the phase readout follows the caller's accumulator.
+  for (int g = 0; g < kLockstepGroups; ++g) {
+    partial.emplace_back(units + inputs, outputs, bias, /*block=*/256, XtxPrecision::kDouble);
+  }
   if (phase_statistics != nullptr) {
     NB_DEMAND(phase_statistics->units() == reservoir.units() && phase_statistics->samples() == 0);
     for (int g = 0; g < kLockstepGroups; ++g) {
       partial_phase.emplace_back(reservoir.units(), phase_statistics->classes(),
-                                 phase_statistics->bias());
+                                 phase_statistics->bias(), /*block=*/256,
+                                 phase_statistics->precision());
     }
   }
   const int stride = reservoir.column_stride();

@@ -8,50 +8,89 @@
 
 namespace nicobench::esn {
 
-RidgeAccumulator::RidgeAccumulator(int units, int classes, bool bias, int block)
-    : units_(units), classes_(classes), bias_(bias) {
+namespace {
+
+// Rows of the float block: features rounded up to 8 (aligned sample columns).
+int BlockRows(int features) { return (features + 7) / 8 * 8; }
+
+}  // namespace
+
+RidgeAccumulator::RidgeAccumulator(int units, int classes, bool bias, int block,
+                                   XtxPrecision precision)
+    : units_(units), classes_(classes), bias_(bias), precision_(precision) {
   NB_DEMAND(units >= 1 && classes >= 1 && block >= 1);
   xtx_ = MatrixXd::Zero(features(), features());
   xty_ = MatrixXd::Zero(features(), classes);
-  pending_.resize(features(), block);
+  if (precision_ == XtxPrecision::kDouble) {
+    pending_.resize(features(), block);
+  } else {
+    pending_f_ = MatrixXf::Zero(BlockRows(features()), block);
+  }
+}
+
+int RidgeAccumulator::block() const {
+  return static_cast<int>(precision_ == XtxPrecision::kDouble ? pending_.cols()
+                                                                : pending_f_.cols());
+}
+
+void RidgeAccumulator::StageSample(const float* x) {
+  if (precision_ == XtxPrecision::kDouble) {
+    double* col = pending_.col(pending_count_).data();
+    for (int i = 0; i < units_; ++i) col[i] = x[i];
+    if (bias_) col[units_] = 1.0;
+  } else {
+    float* col = pending_f_.col(pending_count_).data();
+    std::copy_n(x, units_, col);
+    if (bias_) col[units_] = 1.0f;
+  }
 }
 
 void RidgeAccumulator::Add(const float* x, int label) {
   NB_DEMAND(label >= 0 && label < classes_);
-  double* col = pending_.col(pending_count_).data();
-  for (int i = 0; i < units_; ++i) col[i] = x[i];
-  if (bias_) col[units_] = 1.0;
+  StageSample(x);
   if (pending_targets_.size() > 0) pending_targets_.col(pending_count_).setZero();
-  // X^T Y with one-hot Y: the sample adds to its class column only.
-  xty_.col(label) += pending_.col(pending_count_);
+  // X^T Y with one-hot Y: the sample adds to its class column only (in double).
+  double* y = xty_.col(label).data();
+  for (int i = 0; i < units_; ++i) y[i] += static_cast<double>(x[i]);
+  if (bias_) y[units_] += 1.0;
   ++samples_;
-  if (++pending_count_ == pending_.cols()) Flush();
+  if (++pending_count_ == block()) Flush();
 }
 
 void RidgeAccumulator::AddTarget(const float* x, const float* y) {
   // Targets are buffered beside the samples and added with one GEMM per block.
-  if (pending_targets_.size() == 0) pending_targets_ = MatrixXd::Zero(classes_, pending_.cols());
-  double* col = pending_.col(pending_count_).data();
-  for (int i = 0; i < units_; ++i) col[i] = x[i];
-  if (bias_) col[units_] = 1.0;
+  if (pending_targets_.size() == 0) pending_targets_ = MatrixXd::Zero(classes_, block());
+  StageSample(x);
   double* target = pending_targets_.col(pending_count_).data();
   for (int c = 0; c < classes_; ++c) target[c] = y[c];
   ++samples_;
-  if (++pending_count_ == pending_.cols()) Flush();
+  if (++pending_count_ == block()) Flush();
 }
 
 void RidgeAccumulator::Flush() {
   if (pending_count_ == 0) return;
-  xtx_.selfadjointView<Eigen::Lower>().rankUpdate(pending_.leftCols(pending_count_));
+  if (precision_ == XtxPrecision::kDouble) {
+    xtx_.selfadjointView<Eigen::Lower>().rankUpdate(pending_.leftCols(pending_count_));
+  } else {
+    const int f = features();
+    AddGramLower(pending_f_.data(), static_cast<int>(pending_f_.rows()), f, pending_count_,
+                 xtx_.data(), f);
+  }
   if (pending_targets_.size() > 0) {
-    xty_.noalias() += pending_.leftCols(pending_count_) *
-                      pending_targets_.leftCols(pending_count_).transpose();
+    const auto targets = pending_targets_.leftCols(pending_count_).transpose();
+    if (precision_ == XtxPrecision::kDouble) {
+      xty_.noalias() += pending_.leftCols(pending_count_) * targets;
+    } else {
+      const MatrixXd samples = pending_f_.topLeftCorner(features(), pending_count_).cast<double>();
+      xty_.noalias() += samples * targets;
+    }
   }
   pending_count_ = 0;
 }
 
 void RidgeAccumulator::Merge(RidgeAccumulator& other) {
-  NB_DEMAND(other.units_ == units_ && other.classes_ == classes_ && other.bias_ == bias_);
+  NB_DEMAND(other.units_ == units_ && other.classes_ == classes_ && other.bias_ == bias_ &&
+            other.precision_ == precision_);
   Flush();
   other.Flush();
   xtx_.triangularView<Eigen::Lower>() += other.xtx_;
@@ -125,17 +164,18 @@ RidgeReadout SolveRidgeExtended(RidgeAccumulator& acc, int units, double lambda)
 }
 
 RidgeReadout FitRidge(ConstRef<MatrixXf> x, const std::vector<int>& labels, int classes, bool bias,
-                      double lambda) {
+                      double lambda, XtxPrecision precision) {
   NB_DEMAND(static_cast<Eigen::Index>(labels.size()) == x.rows());
-  RidgeAccumulator acc(static_cast<int>(x.cols()), classes, bias, 7);
+  RidgeAccumulator acc(static_cast<int>(x.cols()), classes, bias, 7, precision);
   const MatrixXf xt = x.transpose();  // one sample per column
   for (Eigen::Index i = 0; i < x.rows(); ++i) acc.Add(xt.col(i).data(), labels[i]);
   return SolveRidge(acc, lambda);
 }
 
-RidgeReadout FitRidgeVector(ConstRef<MatrixXf> x, ConstRef<MatrixXf> y, bool bias, double lambda) {
+RidgeReadout FitRidgeVector(ConstRef<MatrixXf> x, ConstRef<MatrixXf> y, bool bias, double lambda,
+                            XtxPrecision precision) {
   NB_DEMAND(y.rows() == x.rows() && y.cols() >= 1);
-  RidgeAccumulator acc(static_cast<int>(x.cols()), static_cast<int>(y.cols()), bias, 7);
+  RidgeAccumulator acc(static_cast<int>(x.cols()), static_cast<int>(y.cols()), bias, 7, precision);
   const MatrixXf xt = x.transpose();
   const MatrixXf yt = y.transpose();
   for (Eigen::Index i = 0; i < x.rows(); ++i) acc.AddTarget(xt.col(i).data(), yt.col(i).data());
