@@ -6,6 +6,7 @@ add_library(nicobench_pipeline STATIC
   esn_model_header.cc
   esn_stage.cc
   prediction_stage.cc
+  feature_selection_mode.cc
   feature_stage.cc
   machine_peaks.cc
   memory_high_water.cc

@@ -329,16 +329,6 @@ FeatureSets ReadFeatureSets(const std::filesystem::path& path) {
   return ParseFeatureSets(ReadInputFile(path, "a features.json"), path.string());
 }
 
-const char* FeatureSelectionModeName(FeatureSelectionMode mode) {
-  return mode == FeatureSelectionMode::kPaper ? "paper" : "cut";
-}
-
-FeatureSelectionMode ParseFeatureSelectionMode(const std::string& name, const std::string& what) {
-  if (name == "cut") return FeatureSelectionMode::kCut;
-  NB_THROW_UNLESS(name == "paper", what << ": expected 'cut' or 'paper', got '" << name << "'");
-  return FeatureSelectionMode::kPaper;
-}
-
 FeatureSets PaperFeatureSets(double tau) {
   FeatureSets sets;
   sets.tau = tau;

@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/pipeline/feature_selection_mode.h"
 #include "core/common/eigen_types.h"
 #include "core/common/parallelism.h"
 #include "core/features/correlation.h"
@@ -130,13 +131,6 @@ void WriteFeaturesJson(const nlohmann::json& document, const std::filesystem::pa
 // @throws InputError naming the file and key on a missing or malformed entry.
 FeatureSets ReadFeatureSets(const std::filesystem::path& path);
 FeatureSets ParseFeatureSets(const std::string& text, const std::string& source);
-
-// How the SOM input features are chosen: kCut, our own dendrogram cut at tau; kPaper, the
-// paper's 22 features (datasets/paper_features.h). The cut runs and is reported either way.
-enum class FeatureSelectionMode { kCut, kPaper };
-const char* FeatureSelectionModeName(FeatureSelectionMode mode);  // "cut" or "paper"
-// @throws InputError "<what>: expected 'cut' or 'paper', got ..." for another name.
-FeatureSelectionMode ParseFeatureSelectionMode(const std::string& name, const std::string& what);
 
 // The paper's feature sets (13 arm, 9 hand) as the SOM and ESN stages take them.
 FeatureSets PaperFeatureSets(double tau);

@@ -9,6 +9,7 @@ target_sources(nicobench_core PRIVATE
   primitive_prediction.cc
   primitive_stream.cc
   reservoir.cc
+  reservoir_config.cc
   ridge_readout.cc
   simd_kernels_v3.cc
   state_collection.cc)

@@ -48,9 +48,12 @@ set(NICOBENCH_FUZZ_SOURCES_dataset_reader
   ${src}/datasets/dataset_io.cc ${src}/datasets/hdf5_file.cc ${src}/datasets/labels.cc
   ${src}/datasets/schema.cc)
 set(NICOBENCH_FUZZ_SOURCES_config_reader
-  ${src}/bench/pipeline/config_reader.cc ${src}/bench/pipeline/reproduce_config.cc
+  ${src}/bench/pipeline/config_reader.cc ${src}/bench/pipeline/feature_selection_mode.cc
+  ${src}/bench/pipeline/reproduce_config.cc ${src}/core/esn/context.cc
   ${src}/sim/generator/simulator_options.cc)
-set(NICOBENCH_FUZZ_SOURCES_esn_grid_reader ${src}/bench/pipeline/esn_grid.cc)
+set(NICOBENCH_FUZZ_SOURCES_esn_grid_reader
+  ${src}/bench/pipeline/esn_grid.cc ${src}/core/esn/context.cc ${src}/core/esn/esn_inputs.cc
+  ${src}/core/esn/reservoir_config.cc)
 set(NICOBENCH_FUZZ_SOURCES_results_reader
   ${src}/bench/report/compare.cc ${src}/bench/report/json_path.cc
   ${src}/bench/report/results_document.cc)
@@ -67,6 +70,8 @@ target_include_directories(fuzz_config_reader PRIVATE ${HDF5_INCLUDE_DIRS})
 target_include_directories(fuzz_dataset_reader PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(fuzz_dataset_reader PRIVATE ${HDF5_DEFINITIONS})
 target_link_libraries(fuzz_dataset_reader PRIVATE ${HDF5_C_LIBRARIES})
+# robot_model.cc resolves the bundled URDF against the source tree, as in the main build.
+target_compile_definitions(fuzz_urdf_loader PRIVATE NICOBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(fuzz_urdf_loader SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 if(TARGET urdfdom::urdfdom_model)
   target_link_libraries(fuzz_urdf_loader PRIVATE urdfdom::urdfdom_model)
