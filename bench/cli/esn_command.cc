@@ -1,6 +1,8 @@
 // nicobench esn --dataset FILE --som DIR --out DIR [--grid FILE] [--threads T]
 // Trains and evaluates the ESN grid (bench/configs/esn_grid.json by default) and writes
 // DIR/esn.json and one model file per run and context, DIR/models/<run>_<context>.h5.
+// Under mpirun each rank reads its rows and every run's training and test passes are split
+// over the ranks (bench/pipeline/distributed_esn.h); rank 0 writes the files of one process.
 //
 // nicobench predict --dataset FILE --som DIR --out DIR [--grid FILE] [--runs R1,R5,R8,R9]
 //                   [--contexts ctx-no,ctx-all] [--horizon 5] [--threads T]
@@ -17,6 +19,7 @@
 #include "core/common/build_info.h"
 #include "core/common/check.h"
 #include "core/common/parallelism.h"
+#include "core/distributed/communicator.h"
 #include "datasets/dataset_io.h"
 #include "datasets/schema.h"
 #include "datasets/som_file.h"
@@ -35,15 +38,23 @@ struct EsnOptions {
 
 void Run(const EsnOptions& o) {
   const Parallelism parallelism(o.threads);
+  const Communicator& world = Communicator::World();
   const pipeline::EsnGrid grid = pipeline::LoadEsnGrid(o.grid);
   const std::filesystem::path som_path = std::filesystem::path(o.som_dir) / "som.h5";
-  std::cerr << "esn: reading " << o.dataset << "\n";
-  const pipeline::EsnInputs inputs = LoadEsnInputs(ReadDataset(o.dataset), som_path, grid.stride);
-  std::cerr << "esn: " << inputs.trials.size() << " trials, "
-            << grid.runs.size() * grid.contexts.size() << " runs on " << parallelism.num_threads()
-            << " threads\n";
-  const pipeline::EsnArtifacts esn =
-      pipeline::EsnStage().Run(inputs, grid, parallelism, /*show_progress=*/true);
+  if (world.is_root()) std::cerr << "esn: reading " << o.dataset << "\n";
+  pipeline::CommunicationVolume inputs_volume;
+  const pipeline::EsnInputs inputs =
+      LoadEsnInputs(o.dataset, som_path, grid.stride, parallelism, world, &inputs_volume);
+  if (world.is_root()) {
+    std::cerr << "esn: " << inputs.trials.size() << " trials, "
+              << grid.runs.size() * grid.contexts.size() << " runs on "
+              << parallelism.num_threads() << " threads";
+    if (world.distributed()) std::cerr << " x " << world.size() << " ranks";
+    std::cerr << "\n";
+  }
+  const pipeline::EsnArtifacts esn = pipeline::EsnStage().Run(
+      inputs, grid, parallelism, /*show_progress=*/world.is_root(), &world);
+  if (!world.is_root()) return;  // rank 0 writes and prints
   const std::filesystem::path out_dir(o.out_dir);
   esn.Write(out_dir,
             {{"git_commit", GitCommit()},
@@ -54,6 +65,12 @@ void Run(const EsnOptions& o) {
   for (const pipeline::EsnRunResult& run : esn.result.runs) {
     std::cout << run.run << " " << esn::ContextName(run.context) << " N=" << run.reservoir.units
               << " PRA " << 100.0 * run.evaluation.pra << " % (" << run.seconds << " s)\n";
+  }
+  if (world.distributed()) {
+    std::cout << "mpi: trial steps " << inputs_volume.bytes << " bytes, " << inputs_volume.seconds
+              << " s; runs " << esn.result.communication_bytes << " bytes, "
+              << esn.result.communication_seconds
+              << " s in collectives on rank 0 (waiting for the slowest rank included)\n";
   }
   std::cout << "esn: wrote " << (out_dir / "esn.json").string() << " in "
             << esn.result.seconds_total << " s\n";

@@ -1,5 +1,6 @@
 #include "bench/cli/esn_inputs_loader.h"
 
+#include "bench/pipeline/distributed_esn.h"
 #include "datasets/schema.h"
 #include "datasets/som_file.h"
 
@@ -14,10 +15,8 @@ esn::SomCodebook EsnCodebook(const datasets::StoredSom& stored, const std::strin
   return s;
 }
 
-}  // namespace
-
-pipeline::EsnInputs LoadEsnInputs(const Dataset& dataset, const std::filesystem::path& som_path,
-                                  int stride, esn::MapWidths* widths) {
+// The maps and the column layout of their features (no trial steps yet).
+pipeline::EsnInputs LoadMaps(const std::filesystem::path& som_path, esn::MapWidths* widths) {
   pipeline::EsnInputs inputs;
   const datasets::StoredSom arm_map = datasets::ReadSomFileMap(som_path, "arm");
   const datasets::StoredSom hand_map = datasets::ReadSomFileMap(som_path, "hand");
@@ -31,7 +30,26 @@ pipeline::EsnInputs LoadEsnInputs(const Dataset& dataset, const std::filesystem:
   for (const std::string& name : layout.hand_names) layout.hand.push_back(ColumnIndex(name));
   layout.distance = ColumnIndex("palm_object_distance");
   layout.contact = ColumnIndex("object_contact");
-  inputs.trials = pipeline::ExtractDatasetTrialSteps(dataset, layout, stride);
+  return inputs;
+}
+
+}  // namespace
+
+pipeline::EsnInputs LoadEsnInputs(const Dataset& dataset, const std::filesystem::path& som_path,
+                                  int stride, esn::MapWidths* widths) {
+  pipeline::EsnInputs inputs = LoadMaps(som_path, widths);
+  inputs.trials = pipeline::ExtractDatasetTrialSteps(dataset, inputs.layout, stride);
+  return inputs;
+}
+
+pipeline::EsnInputs LoadEsnInputs(const std::filesystem::path& dataset,
+                                  const std::filesystem::path& som_path, int stride,
+                                  const Parallelism& parallelism, const Communicator& world,
+                                  pipeline::CommunicationVolume* volume, esn::MapWidths* widths) {
+  if (!world.distributed()) return LoadEsnInputs(ReadDataset(dataset), som_path, stride, widths);
+  pipeline::EsnInputs inputs = LoadMaps(som_path, widths);
+  inputs.trials = pipeline::ReadTrialStepsDistributed(dataset, inputs.layout, stride, parallelism,
+                                                      world, volume);
   return inputs;
 }
 

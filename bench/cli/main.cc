@@ -54,9 +54,11 @@ int main(int argc, char** argv) {
   // times over and write the same files at once.
   if (world.distributed() && argc >= 2) {
     const std::string first = argv[1];
-    if (first != "generate" && first != "features" && first.rfind('-', 0) != 0) {
-      return fail(first + ": expected a single process: under mpirun only 'generate' and "
-                          "'features' divide their work over ranks so far (README, \"MPI\")",
+    if (first != "generate" && first != "features" && first != "som" && first != "esn" &&
+        first.rfind('-', 0) != 0) {
+      return fail(first + ": expected a single process: under mpirun only 'generate', "
+                          "'features', 'som' and 'esn' divide their work over ranks so far "
+                          "(README, \"MPI\")",
                   2);
     }
   }

@@ -1,7 +1,9 @@
 // nicobench som --dataset FILE --features DIR --out DIR [--threads T] [--seed S]
 //               [--epochs E] [--online] [--arm RxC] [--hand RxC] [--grid-search RxC,...]
 // Windows the features selected in DIR/features.json, trains the A-SOM and the H-SOM and
-// writes OUT/som.h5, OUT/som.json and OUT/figures/*.png.
+// writes OUT/som.h5, OUT/som.json and OUT/figures/*.png. Under mpirun each rank reads its
+// rows, the BMU searches are split over the ranks (bench/pipeline/distributed_som.h) and
+// rank 0 writes the same files as one process.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
@@ -10,10 +12,13 @@
 
 #include "bench/cli/option_checks.h"
 #include "bench/cli/subcommand.h"
+#include "bench/pipeline/distributed_features.h"
+#include "bench/pipeline/distributed_som.h"
 #include "bench/pipeline/reproduce_config.h"
 #include "bench/pipeline/som_stage.h"
 #include "core/common/build_info.h"
 #include "core/common/check.h"
+#include "core/distributed/communicator.h"
 #include "datasets/dataset_io.h"
 
 namespace nicobench::cli {
@@ -38,11 +43,37 @@ std::pair<int, int> GridSize(const std::string& text) {
   return ParseSize(text, "--grid-search", 1, pipeline::limits::kMaxGridSide);
 }
 
+// The SOM inputs as one process prepares them, on every rank: under mpirun each rank reads
+// only its rows and the windows are gathered to all (bench/pipeline/distributed_som.h).
+pipeline::SomInputs PrepareInputs(const std::string& path, const pipeline::FeatureSets& sets,
+                                  const std::optional<std::uint64_t>& seed,
+                                  const Parallelism& parallelism, const Communicator& world,
+                                  std::uint64_t* dataset_seed,
+                                  pipeline::CommunicationVolume* volume) {
+  if (!world.distributed()) {
+    const Dataset dataset = ReadDataset(path);
+    *dataset_seed = dataset.header.seed;
+    return pipeline::PrepareSomInputs(dataset, sets, windowing::WindowParams{},
+                                      seed.value_or(dataset.header.seed), parallelism);
+  }
+  const pipeline::RankRows plan =
+      pipeline::PlanRankRows(ReadDatasetHeader(path), world.rank(), world.size());
+  const DatasetRows part = ReadDatasetRows(path, plan.begin, plan.read_end);
+  *dataset_seed = part.header.seed;
+  return *pipeline::PrepareSomInputsDistributed(
+      part, plan, sets, windowing::WindowParams{}, seed.value_or(part.header.seed), parallelism,
+      world, volume, pipeline::SomInputsOn::kEveryRank);
+}
+
 void RunSom(const SomOptions& o) {
   const Parallelism parallelism(o.threads);
+  const Communicator& world = Communicator::World();
   const std::filesystem::path features_json = std::filesystem::path(o.features) / "features.json";
   const pipeline::FeatureSets sets = pipeline::ReadFeatureSets(features_json);
-  const Dataset dataset = ReadDataset(o.dataset);
+  pipeline::CommunicationVolume windows_volume, bmu_volume;
+  std::uint64_t dataset_seed = 0;
+  const pipeline::SomInputs inputs =
+      PrepareInputs(o.dataset, sets, o.seed, parallelism, world, &dataset_seed, &windows_volume);
 
   pipeline::SomStageOptions options;
   options.arm_rows = o.arm[0];
@@ -51,17 +82,21 @@ void RunSom(const SomOptions& o) {
   options.hand_cols = o.hand[1];
   options.epochs = o.epochs;
   options.algorithm = o.online ? som::Algorithm::kOnline : som::Algorithm::kBatch;
-  options.seed = o.seed.value_or(dataset.header.seed);
+  options.seed = o.seed.value_or(dataset_seed);
   for (const std::string& item : o.grid_search) {
     if (!item.empty()) options.arm_grid_search.push_back(GridSize(item));
   }
 
-  const pipeline::SomInputs inputs = pipeline::PrepareSomInputs(
-      dataset, sets, windowing::WindowParams{}, options.seed, parallelism);
-  std::cerr << "som: " << inputs.windows.size() << " windows, arm d=" << inputs.arm.rows()
-            << ", hand d=" << inputs.hand.rows() << ", " << parallelism.num_threads()
-            << " threads\n";
-  const pipeline::SomStageResult result = pipeline::RunSomStage(inputs, options, parallelism);
+  if (world.is_root()) {
+    std::cerr << "som: " << inputs.windows.size() << " windows, arm d=" << inputs.arm.rows()
+              << ", hand d=" << inputs.hand.rows() << ", " << parallelism.num_threads()
+              << " threads";
+    if (world.distributed()) std::cerr << " x " << world.size() << " ranks";
+    std::cerr << "\n";
+  }
+  const pipeline::SomStageResult result = pipeline::RunSomStage(
+      inputs, options, parallelism, pipeline::RankSplitBmuSearch(world, &bmu_volume));
+  if (!world.is_root()) return;  // rank 0 writes and prints
   const std::filesystem::path out(o.out);
   const nlohmann::json provenance = {{"dataset", o.dataset},
                                      {"features", features_json.string()},
@@ -80,6 +115,11 @@ void RunSom(const SomOptions& o) {
                 r.quantization_error, r.topographic_error, m->train_seconds);
   }
   if (!result.grid_search.empty()) std::cout << "\n" << som::GridSearchTable(result.grid_search);
+  if (world.distributed()) {
+    std::cout << "mpi: windows " << windows_volume.bytes << " bytes, " << windows_volume.seconds
+              << " s; BMU searches " << bmu_volume.bytes << " bytes, " << bmu_volume.seconds
+              << " s in collectives on rank 0 (waiting for the slowest rank included)\n";
+  }
   std::cout << "som: wrote " << (out / "som.h5").string() << " and " << (out / "som.json").string()
             << "\n";
 }

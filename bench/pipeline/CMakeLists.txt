@@ -1,7 +1,9 @@
 # nicobench::pipeline - the stages tied together for 'reproduce' and 'bench'.
 add_library(nicobench_pipeline STATIC
   config_reader.cc
+  distributed_esn.cc
   distributed_features.cc
+  distributed_som.cc
   esn_grid.cc
   esn_model_header.cc
   esn_stage.cc

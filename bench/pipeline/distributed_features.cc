@@ -1,58 +1,17 @@
 #include "bench/pipeline/distributed_features.h"
 
 #include <algorithm>
-#include <cstring>
 #include <string>
 #include <type_traits>
 #include <vector>
 
 #include "bench/pipeline/stopwatch.h"
 #include "core/common/check.h"
+#include "core/distributed/byte_buffer.h"
 #include "core/features/moments.h"
 
 namespace nicobench::pipeline {
 namespace {
-
-// Plain bytes of trivially copyable values, appended and read back in the same order.
-class ByteWriter {
- public:
-  template <typename T>
-  void Put(const T* values, std::size_t n) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    const auto* bytes = reinterpret_cast<const char*>(values);
-    data_.append(bytes, n * sizeof(T));
-  }
-  template <typename T>
-  void Put(const T& value) {
-    Put(&value, 1);
-  }
-  std::string& data() { return data_; }
-
- private:
-  std::string data_;
-};
-
-class ByteReader {
- public:
-  explicit ByteReader(const std::string& data) : data_(data) {}
-  template <typename T>
-  void Get(T* values, std::size_t n) {
-    NB_DEMAND(offset_ + n * sizeof(T) <= data_.size());
-    std::memcpy(values, data_.data() + offset_, n * sizeof(T));
-    offset_ += n * sizeof(T);
-  }
-  template <typename T>
-  T Get() {
-    T value;
-    Get(&value, 1);
-    return value;
-  }
-  bool done() const { return offset_ == data_.size(); }
-
- private:
-  const std::string& data_;
-  std::size_t offset_ = 0;
-};
 
 void PutMoments(ByteWriter& out, const features::Moments& m) {
   out.Put(m.n);
@@ -186,7 +145,8 @@ std::optional<SomInputs> PrepareSomInputsDistributed(const DatasetRows& part, co
                                                      std::uint64_t seed,
                                                      const Parallelism& parallelism,
                                                      const Communicator& world,
-                                                     CommunicationVolume* volume) {
+                                                     CommunicationVolume* volume,
+                                                     SomInputsOn on) {
   static_assert(std::is_same_v<Eigen::VectorXi::Scalar, std::int32_t>);
   const std::span<const std::int32_t> phases(part.phases.data(),
                                              static_cast<std::size_t>(part.phases.size()));
@@ -199,9 +159,16 @@ std::optional<SomInputs> PrepareSomInputsDistributed(const DatasetRows& part, co
   ByteWriter local;
   PutWindows(local, mine);
   const auto comm_start = StageClock::now();
-  const std::vector<std::string> parts = world.GatherToRoot(local.data());
-  Count(volume, world, parts, local.data(), 0, comm_start);
-  if (!world.is_root()) return std::nullopt;
+  const bool everywhere = on == SomInputsOn::kEveryRank;
+  const std::vector<std::string> parts =
+      everywhere ? world.AllGather(local.data()) : world.GatherToRoot(local.data());
+  std::size_t broadcast = 0;
+  if (everywhere) {
+    for (const std::string& part : parts) broadcast += part.size() + sizeof(std::uint64_t);
+  }
+  Count(volume, world, world.is_root() ? parts : std::vector<std::string>{}, local.data(),
+        broadcast, comm_start);
+  if (!world.is_root() && !everywhere) return std::nullopt;
   windowing::Windows all;
   all.width = params.width;
   all.stride = params.stride;

@@ -44,14 +44,20 @@ FeatureAnalysis AnalyseFeaturesDistributed(const DatasetRows& part, const RankRo
                                            const Communicator& world,
                                            CommunicationVolume* volume = nullptr);
 
-// PrepareSomInputs on rank 0 (nullopt on the others) from every rank's windows.
-// @throws InputError (on rank 0) as SomInputsFromWindows.
+// Which ranks PrepareSomInputsDistributed returns the inputs on.
+enum class SomInputsOn { kRoot, kEveryRank };
+
+// PrepareSomInputs from every rank's windows: on rank 0 (nullopt on the others), or, for a
+// SOM stage that trains over the ranks, the same bits on every rank (the windows gathered
+// to all; each rank stratifies and z-scores them as one process does).
+// @throws InputError (on rank 0, or on every rank with kEveryRank) as SomInputsFromWindows.
 std::optional<SomInputs> PrepareSomInputsDistributed(const DatasetRows& part, const RankRows& plan,
                                                      const FeatureSets& sets,
                                                      const windowing::WindowParams& params,
                                                      std::uint64_t seed,
                                                      const Parallelism& parallelism,
                                                      const Communicator& world,
-                                                     CommunicationVolume* volume = nullptr);
+                                                     CommunicationVolume* volume = nullptr,
+                                                     SomInputsOn on = SomInputsOn::kRoot);
 
 }  // namespace nicobench::pipeline

@@ -1,9 +1,11 @@
 #include "bench/pipeline/esn_stage.h"
 
 #include <algorithm>
+#include <optional>
 #include <set>
 #include <sstream>
 
+#include "bench/pipeline/distributed_esn.h"
 #include "bench/pipeline/esn_model_header.h"
 #include "bench/pipeline/stopwatch.h"
 #include "core/common/check.h"
@@ -123,7 +125,8 @@ std::vector<esn::TrialPredictions> TestPredictions(const std::vector<std::vector
 EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf& w_res,
                     double w_res_seconds, const esn::InputEncoder& encoder,
                     const EncodedTrials& encoded, const esn::TrialSplit& split, const EsnGrid& grid,
-                    const Parallelism& parallelism) {
+                    const Parallelism& parallelism, const Communicator* ranks,
+                    CommunicationVolume* volume) {
   const StageClock::time_point run_start = StageClock::now();
   EsnRunResult run;
   run.run = spec.name;
@@ -143,24 +146,36 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
   esn::LockstepOptions options;
   options.warmup_steps = grid.warmup_steps;
   options.batch_size = grid.batch_size;
+  const bool distributed = ranks != nullptr && ranks->distributed();
   t0 = StageClock::now();
-  esn::RidgeAccumulator acc = esn::CollectRidgeStatistics(reservoir, train, kPhaseCount,
-                                                          grid.readout_bias, options, parallelism);
-  run.seconds_train = SecondsSince(t0);
-  run.train_steps = acc.samples();
+  std::optional<esn::RidgeReadout> readout;
+  if (distributed) {
+    // The training pass and Eq. 4 over the ranks; seconds_train holds both there.
+    readout.emplace(TrainReadoutOverRanks(reservoir, train, kPhaseCount, grid.readout_bias,
+                                          options, spec.lambda, parallelism, *ranks, volume,
+                                          &run.train_steps, &run.seconds_solve));
+    run.seconds_train = SecondsSince(t0) - run.seconds_solve;
+  } else {
+    esn::RidgeAccumulator acc = esn::CollectRidgeStatistics(
+        reservoir, train, kPhaseCount, grid.readout_bias, options, parallelism);
+    run.seconds_train = SecondsSince(t0);
+    run.train_steps = acc.samples();
+    t0 = StageClock::now();
+    readout.emplace(esn::SolveRidge(acc, spec.lambda));
+    run.seconds_solve = SecondsSince(t0);
+  }
   t0 = StageClock::now();
-  const esn::RidgeReadout readout = esn::SolveRidge(acc, spec.lambda);
-  run.seconds_solve = SecondsSince(t0);
-  t0 = StageClock::now();
-  run.test_predictions =
-      TestPredictions(esn::PredictLockstep(reservoir, readout, test, options, parallelism), encoded,
-                      split, grid.warmup_steps);
+  run.test_predictions = TestPredictions(
+      distributed ? PredictLockstepOverRanks(reservoir, *readout, test, options, parallelism,
+                                             *ranks, volume)
+                  : esn::PredictLockstep(reservoir, *readout, test, options, parallelism),
+      encoded, split, grid.warmup_steps);
   run.evaluation = esn::EvaluatePhases(run.test_predictions, kPhaseCount);
   run.test_steps = run.evaluation.scored_steps;
   run.seconds_test = SecondsSince(t0);
   run.w_res = w_res;
   run.w_in = reservoir.w_in();
-  run.w_out = readout.w_out();
+  run.w_out = readout->w_out();
   run.seconds = SecondsSince(run_start) + w_res_share;
   return run;
 }
@@ -227,7 +242,8 @@ SingleTrialAnalysis AnalyseSingleTrial(const EsnStageResult& result, const Encod
 EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
                            const esn::SomCodebook& arm, const esn::SomCodebook& hand,
                            const EsnGrid& grid, const Parallelism& parallelism,
-                           bool show_progress, const esn::SomCodebook* combined) {
+                           bool show_progress, const esn::SomCodebook* combined,
+                           const Communicator* ranks) {
   const StageClock::time_point start = StageClock::now();
   NB_THROW_UNLESS(!trials.empty(), "esn: the dataset has no trials");
   EsnStageResult result;
@@ -260,8 +276,11 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
     const MatrixXf w_res = esn::MakeReservoirMatrix(spec.reservoir).cast<float>();
     const double w_res_seconds = SecondsSince(t0);
     for (esn::Context context : grid.contexts) {
+      CommunicationVolume volume;
       result.runs.push_back(RunOne(spec, context, w_res, w_res_seconds, encoder, encoded,
-                                   result.split, grid, parallelism));
+                                   result.split, grid, parallelism, ranks, &volume));
+      result.communication_bytes += volume.bytes;
+      result.communication_seconds += volume.seconds;
       progress.Advance();
     }
   }
@@ -408,11 +427,12 @@ EsnInputs MakeEsnInputs(const Dataset& dataset, const FeatureSets& sets, const S
 }
 
 EsnArtifacts EsnStage::Run(const EsnInputs& inputs, const EsnGrid& grid,
-                           const Parallelism& parallelism, bool show_progress) const {
+                           const Parallelism& parallelism, bool show_progress,
+                           const Communicator* ranks) const {
   return EsnArtifacts{
       grid, inputs.layout,
       RunEsnStage(inputs.trials, inputs.arm, inputs.hand, grid, parallelism, show_progress,
-                  inputs.combined.codebook.size() > 0 ? &inputs.combined : nullptr),
+                  inputs.combined.codebook.size() > 0 ? &inputs.combined : nullptr, ranks),
       parallelism.num_threads()};
 }
 

@@ -26,6 +26,7 @@
 #include "bench/pipeline/som_stage.h"
 #include "core/common/eigen_types.h"
 #include "core/common/parallelism.h"
+#include "core/distributed/communicator.h"
 #include "core/esn/esn_inputs.h"
 #include "core/esn/phase_evaluation.h"
 #include "core/esn/reservoir.h"
@@ -113,18 +114,25 @@ struct EsnStageResult {
   SingleTrialAnalysis single_trial;
   double seconds_encode = 0.0;
   double seconds_total = 0.0;
+  // Collectives of the runs split over ranks (zero for one process).
+  std::int64_t communication_bytes = 0;
+  double communication_seconds = 0.0;
   // The BMU-encoded steps and inputs of the grid's contexts, for the stages that follow on
   // the same inputs (the prediction stage); a caller may release them.
   std::shared_ptr<const EncodedTrials> encoded;
 };
 
 // `combined` (may be null) is the combined map, needed when grid.input.maps is kCombined.
+// `ranks` (may be null: this process alone): every rank of it calls with the same trials;
+// each run's training and test passes are split over the ranks by lockstep groups
+// (bench/pipeline/distributed_esn.h) and every rank gets the result of one process.
 // @throws InputError if there are no trials, dimensions disagree with the SOMs, or the
 // split leaves no training or no test trial.
 EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
                            const esn::SomCodebook& arm, const esn::SomCodebook& hand,
                            const EsnGrid& grid, const Parallelism& parallelism,
-                           bool show_progress = true, const esn::SomCodebook* combined = nullptr);
+                           bool show_progress = true, const esn::SomCodebook* combined = nullptr,
+                           const Communicator* ranks = nullptr);
 
 // esn.json: grid settings, split sizes, input layout, every run (parameters, dims, steps,
 // PRA, delays, confusion, timings) and the single-trial analysis.
@@ -161,9 +169,9 @@ struct EsnArtifacts {
 
 class EsnStage {
  public:
-  // RunEsnStage on the inputs with `grid`.
+  // RunEsnStage on the inputs with `grid` (over `ranks` when not null).
   EsnArtifacts Run(const EsnInputs& inputs, const EsnGrid& grid, const Parallelism& parallelism,
-                   bool show_progress = false) const;
+                   bool show_progress = false, const Communicator* ranks = nullptr) const;
 };
 
 // The rows of a run's input vector, in words (model files).

@@ -85,31 +85,33 @@ metrics::SampleLabels WindowLabels(const windowing::Windows& windows) {
 
 TrainedMap TrainSomMap(const std::string& name, ConstRef<MatrixXf> samples, int rows, int cols,
                        const SomStageOptions& options, const metrics::SampleLabels& labels,
-                       const Parallelism& parallelism) {
+                       const Parallelism& parallelism, const som::BmuSearch& search) {
   som::SomConfig config = som::DefaultSomConfig(rows, cols, options.algorithm);
   config.epochs = options.epochs;
   config.seed = options.seed;
   const auto start = StageClock::now();
-  som::TrainedSom trained = som::TrainSom(samples, config, parallelism);
+  som::TrainedSom trained = som::TrainSom(samples, config, parallelism, search);
   const double seconds = SecondsSince(start);
-  metrics::SomReport report = metrics::EvaluateSom(trained.map, samples, labels, parallelism);
+  metrics::SomReport report = metrics::EvaluateSom(
+      trained.map, som::FindBmus(trained.map, samples, parallelism, true, search), labels);
   return TrainedMap{name, config, std::move(trained), std::move(report), seconds};
 }
 
 SomStageResult RunSomStage(const SomInputs& inputs, const SomStageOptions& options,
-                           const Parallelism& parallelism) {
+                           const Parallelism& parallelism, const som::BmuSearch& search) {
   NB_THROW_UNLESS(inputs.windows.size() > 0, "som: expected training windows, got none");
   const metrics::SampleLabels labels = WindowLabels(inputs.windows);
   TrainedMap arm = TrainSomMap("arm", inputs.arm, options.arm_rows, options.arm_cols, options,
-                               labels, parallelism);
+                               labels, parallelism, search);
   TrainedMap hand = TrainSomMap("hand", inputs.hand, options.hand_rows, options.hand_cols, options,
-                                labels, parallelism);
+                                labels, parallelism, search);
   std::vector<som::GridSearchRow> grid_search;
   double grid_search_seconds = 0.0;
   if (!options.arm_grid_search.empty()) {
     const auto start = StageClock::now();
     grid_search =
-        som::RunGridSearch(inputs.arm, labels, options.arm_grid_search, arm.config, parallelism);
+        som::RunGridSearch(inputs.arm, labels, options.arm_grid_search, arm.config, parallelism,
+                           search);
     grid_search_seconds = SecondsSince(start);
   }
   std::optional<TrainedMap> combined;
@@ -117,7 +119,7 @@ SomStageResult RunSomStage(const SomInputs& inputs, const SomStageOptions& optio
     MatrixXf both(inputs.arm.rows() + inputs.hand.rows(), inputs.arm.cols());
     both << inputs.arm, inputs.hand;
     combined = TrainSomMap("combined", both, options.combined_rows, options.combined_cols,
-                           options, labels, parallelism);
+                           options, labels, parallelism, search);
   }
   return SomStageResult{std::move(arm), std::move(hand), std::move(grid_search),
                         grid_search_seconds, std::move(combined)};

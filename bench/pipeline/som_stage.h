@@ -16,6 +16,7 @@
 #include "core/common/parallelism.h"
 #include "core/esn/esn_inputs.h"
 #include "core/metrics/som_metrics.h"
+#include "core/som/bmu_search.h"
 #include "core/som/grid_search.h"
 #include "core/som/som_config.h"
 #include "core/som/som_trainer.h"
@@ -52,16 +53,19 @@ struct SomStageResult {
 
 // One map trained as the stage trains it (DefaultSomConfig of the size, the options' epochs,
 // algorithm and seed), evaluated on the same samples; train_seconds times the training only.
+// `search` runs the BMU searches of training and evaluation (empty: this process alone).
 TrainedMap TrainSomMap(const std::string& name, ConstRef<MatrixXf> samples, int rows, int cols,
                        const SomStageOptions& options, const metrics::SampleLabels& labels,
-                       const Parallelism& parallelism);
+                       const Parallelism& parallelism, const som::BmuSearch& search = {});
 
 // The labels of the SOM windows, for the metrics.
 metrics::SampleLabels WindowLabels(const windowing::Windows& windows);
 
+// @param search  the BMU searches of every map (empty: this process alone; over MPI ranks:
+// bench/pipeline/distributed_som.h, every rank calling with the same inputs).
 // @throws InputError for empty inputs or an invalid grid.
 SomStageResult RunSomStage(const SomInputs& inputs, const SomStageOptions& options,
-                           const Parallelism& parallelism);
+                           const Parallelism& parallelism, const som::BmuSearch& search = {});
 
 // One map in som.json: size, training configuration, metrics, training time and history.
 nlohmann::json TrainedMapJson(const TrainedMap& map);

@@ -1,6 +1,7 @@
 #include "core/distributed/communicator.h"
 
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <limits>
 #include <type_traits>
@@ -151,6 +152,33 @@ std::vector<std::string> Communicator::GatherToRoot(const std::string& local) co
     offset += static_cast<std::size_t>(length);
   }
 #endif
+  return parts;
+}
+
+std::vector<std::string> Communicator::AllGather(const std::string& local) const {
+  if (size_ == 1) return {local};
+  std::vector<std::string> parts = GatherToRoot(local);
+  // Rank 0 sends the lengths and the concatenation in one message.
+  std::string packed;
+  if (rank_ == 0) {
+    for (const std::string& part : parts) {
+      const std::uint64_t n = part.size();
+      packed.append(reinterpret_cast<const char*>(&n), sizeof(n));
+    }
+    for (const std::string& part : parts) packed += part;
+  }
+  Broadcast(&packed);
+  if (rank_ != 0) {
+    NB_DEMAND(packed.size() >= sizeof(std::uint64_t) * static_cast<std::size_t>(size_));
+    std::size_t offset = sizeof(std::uint64_t) * static_cast<std::size_t>(size_);
+    for (int r = 0; r < size_; ++r) {
+      std::uint64_t n = 0;
+      std::memcpy(&n, packed.data() + sizeof(n) * static_cast<std::size_t>(r), sizeof(n));
+      NB_DEMAND(offset + n <= packed.size());
+      parts.emplace_back(packed.data() + offset, n);
+      offset += n;
+    }
+  }
   return parts;
 }
 

@@ -51,6 +51,9 @@ class Communicator {
   // Every rank's bytes, on rank 0 in rank order (empty vector on the other ranks).
   std::vector<std::string> GatherToRoot(const std::string& local) const;
 
+  // Every rank's bytes, on every rank in rank order (gathered to rank 0 and broadcast).
+  std::vector<std::string> AllGather(const std::string& local) const;
+
   // Rank `root`'s values or bytes replace every other rank's.
   void Broadcast(std::span<double> values, int root = 0) const;
   void Broadcast(std::string* bytes, int root = 0) const;

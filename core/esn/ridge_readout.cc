@@ -98,6 +98,18 @@ void RidgeAccumulator::Merge(RidgeAccumulator& other) {
   samples_ += other.samples_;
 }
 
+RidgeAccumulator RidgeAccumulator::FromSums(int units, int classes, bool bias,
+                                            XtxPrecision precision, MatrixXd xtx_lower,
+                                            MatrixXd xty, std::int64_t samples) {
+  RidgeAccumulator acc(units, classes, bias, /*block=*/1, precision);
+  NB_DEMAND(xtx_lower.rows() == acc.features() && xtx_lower.cols() == acc.features() &&
+            xty.rows() == acc.features() && xty.cols() == classes && samples >= 0);
+  acc.xtx_ = std::move(xtx_lower);
+  acc.xty_ = std::move(xty);
+  acc.samples_ = samples;
+  return acc;
+}
+
 RidgeReadout::RidgeReadout(int units, bool bias, MatrixXd w_out)
     : RidgeReadout(units, 0, bias, std::move(w_out)) {}
 

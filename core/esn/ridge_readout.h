@@ -46,6 +46,10 @@ class RidgeAccumulator {
   void Flush();
   // this += other (both flushed first). @pre same shape.
   void Merge(RidgeAccumulator& other);
+  // A flushed accumulator holding given sums (another process's partial, for Merge).
+  // @pre xtx_lower is [features x features] (lower triangle used), xty [features x classes].
+  static RidgeAccumulator FromSums(int units, int classes, bool bias, XtxPrecision precision,
+                                   MatrixXd xtx_lower, MatrixXd xty, std::int64_t samples);
 
   int units() const { return units_; }
   int classes() const { return classes_; }

@@ -83,23 +83,27 @@ void RunLockstep(const Reservoir& reservoir, std::span<const SequenceRef> sequen
   }
 }
 
-RidgeAccumulator CollectRidgeStatistics(const Reservoir& reservoir,
-                                        std::span<const SequenceRef> sequences, int classes,
-                                        bool bias, const LockstepOptions& options,
-                                        const Parallelism& parallelism) {
+std::vector<RidgeAccumulator> CollectGroupRidgeStatistics(const Reservoir& reservoir,
+                                                          std::span<const SequenceRef> sequences,
+                                                          int classes, bool bias,
+                                                          const LockstepOptions& options,
+                                                          const Parallelism& parallelism,
+                                                          int first_group, int end_group) {
+  NB_DEMAND(0 <= first_group && first_group <= end_group && end_group <= kLockstepGroups);
   ValidateSequences(reservoir, sequences, /*need_labels=*/true, classes);
   const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
+  const int count = end_group - first_group;
   std::vector<RidgeAccumulator> partial;
-  partial.reserve(kLockstepGroups);
-  for (int g = 0; g < kLockstepGroups; ++g) {
+  partial.reserve(count);
+  for (int g = 0; g < count; ++g) {
     partial.emplace_back(reservoir.units(), classes, bias, /*block=*/256, options.xtx_precision);
   }
   const int stride = reservoir.column_stride();
   const int warmup = options.warmup_steps;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
-  for (int g = 0; g < kLockstepGroups; ++g) {
+  for (int g = 0; g < count; ++g) {
     RidgeAccumulator& acc = partial[g];
-    RunLockstep(reservoir, sequences, groups[g], options.batch_size,
+    RunLockstep(reservoir, sequences, groups[first_group + g], options.batch_size,
                 [&](int t, int active, const float* z, const int* seq) {
                   if (t < warmup) return;
                   for (int j = 0; j < active; ++j) {
@@ -108,6 +112,15 @@ RidgeAccumulator CollectRidgeStatistics(const Reservoir& reservoir,
                 });
     acc.Flush();
   }
+  return partial;
+}
+
+RidgeAccumulator CollectRidgeStatistics(const Reservoir& reservoir,
+                                        std::span<const SequenceRef> sequences, int classes,
+                                        bool bias, const LockstepOptions& options,
+                                        const Parallelism& parallelism) {
+  std::vector<RidgeAccumulator> partial = CollectGroupRidgeStatistics(
+      reservoir, sequences, classes, bias, options, parallelism, 0, kLockstepGroups);
   // Fixed merge order: identical sums for any thread count.
   RidgeAccumulator total = std::move(partial[0]);
   for (int g = 1; g < kLockstepGroups; ++g) total.Merge(partial[g]);
@@ -119,6 +132,16 @@ std::vector<std::vector<int>> PredictLockstep(const Reservoir& reservoir,
                                               std::span<const SequenceRef> sequences,
                                               const LockstepOptions& options,
                                               const Parallelism& parallelism) {
+  return PredictLockstep(reservoir, readout, sequences, options, parallelism, 0, kLockstepGroups);
+}
+
+std::vector<std::vector<int>> PredictLockstep(const Reservoir& reservoir,
+                                              const RidgeReadout& readout,
+                                              std::span<const SequenceRef> sequences,
+                                              const LockstepOptions& options,
+                                              const Parallelism& parallelism, int first_group,
+                                              int end_group) {
+  NB_DEMAND(0 <= first_group && first_group <= end_group && end_group <= kLockstepGroups);
   ValidateSequences(reservoir, sequences, /*need_labels=*/false, 0);
   NB_THROW_UNLESS(readout.units() == reservoir.units(), "esn: readout has " << readout.units()
                                                                             << " units, reservoir "
@@ -131,7 +154,7 @@ std::vector<std::vector<int>> PredictLockstep(const Reservoir& reservoir,
   const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
   const int stride = reservoir.column_stride();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
-  for (int g = 0; g < kLockstepGroups; ++g) {
+  for (int g = first_group; g < end_group; ++g) {
     MatrixXf scores(readout.padded_classes(), options.batch_size);
     std::vector<int> labels(options.batch_size);
     RunLockstep(reservoir, sequences, groups[g], options.batch_size,

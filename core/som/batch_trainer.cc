@@ -80,8 +80,10 @@ void SmoothOverGrid(const SomGrid& grid, double sigma, const MatrixXd& sums, Mat
 
 BatchTrainer::BatchTrainer(SomConfig config) : config_(std::move(config)) { config_.Validate(); }
 
-TrainedSom BatchTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& parallelism) const {
+TrainedSom BatchTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& parallelism,
+                               const BmuSearch& search) const {
   internal::CheckTrainingSamples(samples);
+  const BmuSearch find_bmus = search ? search : BmuSearch(FindBmusInto);
   const SomGrid grid = config_.grid();
   const SomMap initial = InitialMap(config_, samples, parallelism);
   const int dim = static_cast<int>(samples.rows());
@@ -113,9 +115,9 @@ TrainedSom BatchTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& pa
   for (int epoch = 0; epoch < config_.epochs; ++epoch) {
     const double t = config_.epochs > 1 ? static_cast<double>(epoch) / (config_.epochs - 1) : 1.0;
     const double sigma = config_.sigma.At(t);
-    FindBmusInto(codebook, norms, samples, parallelism, bmu.data(),
-                 second ? second_bmu.data() : nullptr,
-                 config_.record_history ? distance.data() : nullptr);
+    find_bmus(codebook, norms, samples, parallelism, bmu.data(),
+              second ? second_bmu.data() : nullptr,
+              config_.record_history ? distance.data() : nullptr);
     // These BMUs describe the map the previous epoch produced.
     if (config_.record_history && epoch > 0) record(epoch - 1, previous_sigma);
 
@@ -149,8 +151,8 @@ TrainedSom BatchTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& pa
     previous_sigma = sigma;
   }
   if (config_.record_history) {
-    FindBmusInto(codebook, norms, samples, parallelism, bmu.data(),
-                 second ? second_bmu.data() : nullptr, distance.data());
+    find_bmus(codebook, norms, samples, parallelism, bmu.data(),
+              second ? second_bmu.data() : nullptr, distance.data());
     record(config_.epochs - 1, previous_sigma);
   }
   result.map = SomMap(grid, std::move(codebook));

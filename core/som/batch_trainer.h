@@ -13,6 +13,7 @@
 // Same seed and data => identical codebook on 1 or 2 threads (tested).
 #pragma once
 
+#include "core/som/bmu_search.h"
 #include "core/som/som_trainer.h"
 
 namespace nicobench::som {
@@ -24,8 +25,11 @@ class BatchTrainer {
 
   const SomConfig& config() const { return config_; }
 
-  // @param samples [d x n]. @throws InputError for empty or non-finite samples.
-  TrainedSom Train(ConstRef<MatrixXf> samples, const Parallelism& parallelism) const;
+  // @param samples [d x n]. @param search  the BMU searches (step 1 and the history); empty:
+  // FindBmusInto. Every other step is computed here from the samples and the BMUs.
+  // @throws InputError for empty or non-finite samples.
+  TrainedSom Train(ConstRef<MatrixXf> samples, const Parallelism& parallelism,
+                   const BmuSearch& search = {}) const;
 
  private:
   SomConfig config_;

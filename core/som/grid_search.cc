@@ -12,7 +12,8 @@ namespace nicobench::som {
 std::vector<GridSearchRow> RunGridSearch(ConstRef<MatrixXf> samples,
                                          const metrics::SampleLabels& labels,
                                          const std::vector<std::pair<int, int>>& sizes,
-                                         const SomConfig& base, const Parallelism& parallelism) {
+                                         const SomConfig& base, const Parallelism& parallelism,
+                                         const BmuSearch& search) {
   NB_THROW_UNLESS(!sizes.empty(), "som grid search: expected at least one grid size, got none");
   std::vector<GridSearchRow> table;
   for (const auto& [rows, cols] : sizes) {
@@ -21,9 +22,9 @@ std::vector<GridSearchRow> RunGridSearch(ConstRef<MatrixXf> samples,
     config.cols = cols;
     config.sigma.start = std::max(1.0, std::max(rows, cols) / 2.0);
     config.record_history = false;
-    const TrainedSom trained = TrainSom(samples, config, parallelism);
-    const metrics::SomReport report =
-        metrics::EvaluateSom(trained.map, samples, labels, parallelism);
+    const TrainedSom trained = TrainSom(samples, config, parallelism, search);
+    const metrics::SomReport report = metrics::EvaluateSom(
+        trained.map, FindBmus(trained.map, samples, parallelism, true, search), labels);
     GridSearchRow row;
     row.rows = rows;
     row.cols = cols;

@@ -9,6 +9,7 @@
 #include "core/common/eigen_types.h"
 #include "core/common/parallelism.h"
 #include "core/metrics/som_metrics.h"
+#include "core/som/bmu_search.h"
 #include "core/som/som_config.h"
 
 namespace nicobench::som {
@@ -26,12 +27,14 @@ struct GridSearchRow {
 
 // Trains one map per (rows, cols) with `base` (its grid replaced, and sigma.start reset
 // to max(rows, cols) / 2 as in DefaultSomConfig) and evaluates it on the training
-// samples. @param samples [d x n]; labels one per sample.
+// samples. @param samples [d x n]; labels one per sample. @param search  the BMU searches
+// of training and evaluation (empty: FindBmusInto).
 // @throws InputError for an empty size list, a bad size, or bad samples/labels.
 std::vector<GridSearchRow> RunGridSearch(ConstRef<MatrixXf> samples,
                                          const metrics::SampleLabels& labels,
                                          const std::vector<std::pair<int, int>>& sizes,
-                                         const SomConfig& base, const Parallelism& parallelism);
+                                         const SomConfig& base, const Parallelism& parallelism,
+                                         const BmuSearch& search = {});
 
 // A Markdown table: grid, active share, phase/action/grasp purity (%), QE, TE, and the
 // phase-purity gain in points over the first row.

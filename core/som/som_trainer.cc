@@ -18,11 +18,11 @@ void CheckTrainingSamples(ConstRef<MatrixXf> samples) {
 }  // namespace internal
 
 TrainedSom TrainSom(ConstRef<MatrixXf> samples, const SomConfig& config,
-                    const Parallelism& parallelism) {
+                    const Parallelism& parallelism, const BmuSearch& search) {
   if (config.algorithm == Algorithm::kOnline) {
     return OnlineTrainer(config).Train(samples, parallelism);
   }
-  return BatchTrainer(config).Train(samples, parallelism);
+  return BatchTrainer(config).Train(samples, parallelism, search);
 }
 
 EpochStats EvaluateEpoch(const SomMap& map, ConstRef<MatrixXf> samples,

@@ -19,6 +19,7 @@
 
 #include "core/common/eigen_types.h"
 #include "core/common/parallelism.h"
+#include "core/som/bmu_search.h"
 #include "core/som/som_config.h"
 #include "core/som/som_map.h"
 
@@ -39,9 +40,11 @@ struct TrainedSom {
 };
 
 // Trains with config.algorithm. @param samples [d x n] (z-scored windows, one per column).
+// @param search  the batch trainer's BMU searches (BatchTrainer::Train); the online trainer
+// is sequential and ignores it.
 // @throws InputError for an invalid config, d == 0, n == 0 or non-finite samples.
 TrainedSom TrainSom(ConstRef<MatrixXf> samples, const SomConfig& config,
-                    const Parallelism& parallelism);
+                    const Parallelism& parallelism, const BmuSearch& search = {});
 
 // QE and TE of `map` on `samples` (used for the per-epoch history).
 EpochStats EvaluateEpoch(const SomMap& map, ConstRef<MatrixXf> samples,

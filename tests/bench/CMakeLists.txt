@@ -100,3 +100,7 @@ nicobench_add_mpi_test(mpi.features SCRIPT TIMEOUT 300
           $<TARGET_FILE:nicobench> ${PROJECT_BINARY_DIR}/e2e-small/dataset.h5
           ${PROJECT_BINARY_DIR}/mpi-features)
 set_tests_properties(mpi.features PROPERTIES FIXTURES_REQUIRED small_run)
+nicobench_add_mpi_test(mpi.som_esn SCRIPT TIMEOUT 300
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/mpi_som_esn_e2e.sh
+          $<TARGET_FILE:nicobench> ${PROJECT_BINARY_DIR}/e2e-small ${PROJECT_BINARY_DIR}/mpi-som-esn)
+set_tests_properties(mpi.som_esn PROPERTIES FIXTURES_REQUIRED small_run)

@@ -61,11 +61,12 @@ grep -q "virtual dataset source 'three.shard-1-of-3.h5'" "$dir/missing.err"
 test ! -e "$dir/f4/features.json"
 # A subcommand that does not divide its work is refused on every rank, before it starts.
 set +e
-$mpirun -n 2 "$nicobench" som --dataset "$dir/two.h5" --features "$dir/f2" --out "$dir/som" \
-  2>"$dir/som.err"
+$mpirun -n 2 "$nicobench" predict --dataset "$dir/two.h5" --som "$dir/f2" --out "$dir/predict" \
+  2>"$dir/predict.err"
 code=$?
 set -e
 test "$code" -eq 2
-grep -q "error: rank [01]: som: expected a single process: under mpirun only" "$dir/som.err"
-test ! -e "$dir/som"
+grep -q "error: rank [01]: predict: expected a single process: under mpirun only" \
+  "$dir/predict.err"
+test ! -e "$dir/predict"
 echo "mpi generate: ok"

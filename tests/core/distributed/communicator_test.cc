@@ -122,6 +122,17 @@ TEST(CommunicatorTest, GathersStringsToRootInRankOrder) {
   }
 }
 
+TEST(CommunicatorTest, AllGatherGivesEveryRankTheStringsInRankOrder) {
+  const Communicator& world = Communicator::World();
+  const std::string local =
+      world.rank() == 1 ? "" : std::string("r\0", 2) + std::string(world.rank() + 2, 'x');
+  const std::vector<std::string> parts = world.AllGather(local);
+  ASSERT_EQ(static_cast<int>(parts.size()), world.size());
+  for (int r = 0; r < world.size(); ++r) {
+    EXPECT_EQ(parts[r], r == 1 ? "" : std::string("r\0", 2) + std::string(r + 2, 'x'));
+  }
+}
+
 TEST(CommunicatorTest, BroadcastsRootsValuesAndBytes) {
   const Communicator& world = Communicator::World();
   std::string text = world.is_root() ? std::string("from root\0with a zero", 21) : "other";

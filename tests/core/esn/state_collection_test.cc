@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
+#include <tuple>
 
 #include "core/common/check.h"
 #include "core/common/random.h"
@@ -134,6 +137,62 @@ TEST(StateCollectionTest, OneAndTwoThreadsGiveIdenticalResults) {
   const RidgeReadout readout = SolveRidge(one, 1e-4);
   EXPECT_EQ(PredictLockstep(r, readout, s.refs, o, Parallelism(1)),
             PredictLockstep(r, readout, s.refs, o, Parallelism(2)));
+}
+
+// What a data-parallel run does: each share of whole groups collected on its own, the
+// groups' sums carried as plain matrices (FromSums) and merged in group order.
+TEST(StateCollectionTest, GroupSharesMergedInGroupOrderGiveTheSameBits) {
+  const Sequences s = MakeSequences(100, 6, 6);
+  const Reservoir r = MakeReservoir(40, 6);
+  LockstepOptions o;
+  o.batch_size = 5;
+  RidgeAccumulator whole = CollectRidgeStatistics(r, s.refs, 27, true, o, Parallelism(2));
+  const RidgeReadout readout = SolveRidge(whole, 1e-4);
+  const std::vector<std::vector<int>> predicted =
+      PredictLockstep(r, readout, s.refs, o, Parallelism(2));
+  for (const auto& [first, split, end] : {std::tuple{0, 3, 8}, std::tuple{0, 0, 8},
+                                          std::tuple{0, 7, 8}}) {
+    std::vector<RidgeAccumulator> groups =
+        CollectGroupRidgeStatistics(r, s.refs, 27, true, o, Parallelism(1), first, split);
+    std::vector<RidgeAccumulator> rest =
+        CollectGroupRidgeStatistics(r, s.refs, 27, true, o, Parallelism(2), split, end);
+    ASSERT_EQ(groups.size() + rest.size(), static_cast<std::size_t>(kLockstepGroups));
+    for (RidgeAccumulator& g : rest) groups.push_back(std::move(g));
+    std::optional<RidgeAccumulator> total;
+    for (const RidgeAccumulator& g : groups) {
+      RidgeAccumulator copy = RidgeAccumulator::FromSums(
+          g.units(), g.classes(), g.bias(), g.precision(),
+          g.xtx_lower().triangularView<Eigen::Lower>(), g.xty(), g.samples());
+      if (total) {
+        total->Merge(copy);
+      } else {
+        total.emplace(std::move(copy));
+      }
+    }
+    const MatrixXd a = whole.xtx_lower().triangularView<Eigen::Lower>();
+    const MatrixXd b = total->xtx_lower().triangularView<Eigen::Lower>();
+    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
+    EXPECT_EQ(whole.xty(), total->xty());
+    EXPECT_EQ(whole.samples(), total->samples());
+    EXPECT_EQ(SolveRidge(*total, 1e-4).w_out(), readout.w_out());
+
+    // Predictions of a share: its groups' sequences as in the whole pass, the others -1.
+    const std::vector<std::vector<int>> share =
+        PredictLockstep(r, readout, s.refs, o, Parallelism(1), split, end);
+    const std::vector<std::vector<int>> members = LockstepGroups(s.refs, o.batch_size);
+    std::vector<bool> mine(s.refs.size(), false);
+    for (int g = split; g < end; ++g) {
+      for (int i : members[g]) mine[i] = true;
+    }
+    for (std::size_t i = 0; i < s.refs.size(); ++i) {
+      ASSERT_EQ(share[i].size(), predicted[i].size());
+      if (mine[i]) {
+        EXPECT_EQ(share[i], predicted[i]) << i;
+      } else {
+        EXPECT_TRUE(std::all_of(share[i].begin(), share[i].end(), [](int p) { return p == -1; }));
+      }
+    }
+  }
 }
 
 TEST(StateCollectionTest, RejectsMismatchedInputs) {

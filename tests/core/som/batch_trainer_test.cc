@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/common/check.h"
@@ -14,6 +15,49 @@
 
 namespace nicobench::som {
 namespace {
+
+// A search that runs FindBmusInto on shares of whole kBmuBlockSamples blocks, one after
+// another, as ranks of a data-parallel run do: the same GEMM blocks, so the same bits.
+BmuSearch SharedSearch(int shares, int* calls) {
+  return [shares, calls](ConstRef<MatrixXf> codebook, ConstRef<VectorXf> norms,
+                         ConstRef<MatrixXf> samples, const Parallelism& parallelism, int* bmu,
+                         int* second, float* distance) {
+    ++*calls;
+    const int n = static_cast<int>(samples.cols());
+    const int blocks = (n + kBmuBlockSamples - 1) / kBmuBlockSamples;
+    for (int r = 0; r < shares; ++r) {
+      const int begin = std::min(n, blocks * r / shares * kBmuBlockSamples);
+      const int end = std::min(n, blocks * (r + 1) / shares * kBmuBlockSamples);
+      FindBmusInto(codebook, norms, samples.middleCols(begin, end - begin), parallelism,
+                   bmu + begin, second != nullptr ? second + begin : nullptr,
+                   distance != nullptr ? distance + begin : nullptr);
+    }
+  };
+}
+
+TEST(BatchTrainerTest, BmuSearchOnBlockSharesGivesTheSameMapAndHistory) {
+  const MatrixXf x = testing::GaussianBlobs(1000, 4, 5, 3);
+  SomConfig config = DefaultSomConfig(6, 7, Algorithm::kBatch);
+  config.epochs = 4;
+  const TrainedSom plain = BatchTrainer(config).Train(x, Parallelism(2));
+  for (int shares : {2, 3, 9}) {
+    int calls = 0;
+    const TrainedSom split =
+        BatchTrainer(config).Train(x, Parallelism(1), SharedSearch(shares, &calls));
+    EXPECT_EQ(calls, config.epochs + 1);  // every epoch and the final history entry
+    EXPECT_EQ(split.map.codebook(), plain.map.codebook());
+    ASSERT_EQ(split.history.size(), plain.history.size());
+    for (std::size_t e = 0; e < plain.history.size(); ++e) {
+      EXPECT_EQ(split.history[e].quantization_error, plain.history[e].quantization_error);
+      EXPECT_EQ(split.history[e].topographic_error, plain.history[e].topographic_error);
+    }
+    const BmuResult a = FindBmus(plain.map, x, Parallelism(1), true);
+    const BmuResult b = FindBmus(plain.map, x, Parallelism(1), true, SharedSearch(shares, &calls));
+    EXPECT_EQ(a.bmu, b.bmu);
+    EXPECT_EQ(a.second, b.second);
+    EXPECT_EQ(a.distance, b.distance);
+  }
+}
 
 TEST(BatchTrainerTest, OneDimensionalMapOfALineComesOutOrdered) {
   const MatrixXf x = testing::PointsOnLine(2000, 3, 1);

@@ -1,0 +1,221 @@
+#include "bench/pipeline/distributed_esn.h"
+
+#include <algorithm>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "bench/pipeline/stopwatch.h"
+#include "core/common/check.h"
+#include "core/distributed/byte_buffer.h"
+#include "datasets/dataset_io.h"
+
+namespace nicobench::pipeline {
+namespace {
+
+template <typename Matrix>
+void PutMatrix(ByteWriter& out, const Matrix& m) {
+  out.Put(static_cast<std::int64_t>(m.rows()));
+  out.Put(static_cast<std::int64_t>(m.cols()));
+  out.Put(m.data(), static_cast<std::size_t>(m.size()));
+}
+
+template <typename Matrix>
+Matrix GetMatrix(ByteReader& in) {
+  const auto rows = in.Get<std::int64_t>();
+  const auto cols = in.Get<std::int64_t>();
+  Matrix m(rows, cols);
+  in.Get(m.data(), static_cast<std::size_t>(m.size()));
+  return m;
+}
+
+void PutSteps(ByteWriter& out, const esn::RawTrialSteps& t) {
+  out.Put(t.trial_id);
+  out.Put(t.action);
+  out.PutVector(t.frame);
+  out.PutVector(t.phase);
+  PutMatrix(out, t.arm);
+  PutMatrix(out, t.hand);
+  PutMatrix(out, t.distance);
+  PutMatrix(out, t.contact);
+}
+
+esn::RawTrialSteps GetSteps(ByteReader& in) {
+  esn::RawTrialSteps t;
+  t.trial_id = in.Get<int>();
+  t.action = in.Get<int>();
+  t.frame = in.GetVector<int>();
+  t.phase = in.GetVector<int>();
+  t.arm = GetMatrix<MatrixXf>(in);
+  t.hand = GetMatrix<MatrixXf>(in);
+  t.distance = GetMatrix<VectorXf>(in);
+  t.contact = GetMatrix<VectorXf>(in);
+  return t;
+}
+
+// Bytes of a collective for the measurements: on rank 0 everything gathered to it and sent
+// from it; on another rank what it sent and received.
+void Count(CommunicationVolume* volume, std::size_t bytes, StageClock::time_point start) {
+  if (volume == nullptr) return;
+  volume->bytes += static_cast<std::int64_t>(bytes);
+  volume->seconds += SecondsSince(start);
+}
+
+std::size_t TotalSize(const std::vector<std::string>& parts) {
+  std::size_t total = 0;
+  for (const std::string& part : parts) total += part.size();
+  return total;
+}
+
+// AllGather's traffic seen from this rank.
+std::size_t AllGatherBytes(const Communicator& world, const std::vector<std::string>& parts,
+                           const std::string& local) {
+  const std::size_t all = TotalSize(parts);
+  return world.is_root() ? (all - local.size()) + all * static_cast<std::size_t>(world.size() - 1)
+                         : local.size() + all;
+}
+
+}  // namespace
+
+std::vector<esn::RawTrialSteps> ReadTrialStepsDistributed(const std::filesystem::path& path,
+                                                          const EsnColumnLayout& layout, int stride,
+                                                          const Parallelism& /*parallelism*/,
+                                                          const Communicator& world,
+                                                          CommunicationVolume* volume) {
+  const RankRows plan = PlanRankRows(ReadDatasetHeader(path), world.rank(), world.size());
+  const DatasetRows part = ReadDatasetRows(path, plan.begin, plan.read_end);
+  std::vector<std::int64_t> starts, lengths;
+  std::vector<int> actions;
+  for (std::int64_t i = plan.first_trial; i < plan.end_trial; ++i) {
+    const TrialRecord& t = part.header.trials[static_cast<std::size_t>(i)];
+    starts.push_back(t.start - part.first_row);
+    lengths.push_back(t.length);
+    actions.push_back(t.action);
+  }
+  std::vector<esn::RawTrialSteps> mine = ExtractTrialSteps(
+      part.FrameColumns(), part.phases, starts, lengths, actions, layout, stride);
+  ByteWriter local;
+  local.Put(static_cast<std::int64_t>(mine.size()));
+  for (esn::RawTrialSteps& t : mine) {
+    t.trial_id += static_cast<int>(plan.first_trial);  // numbered in the whole trial table
+    PutSteps(local, t);
+  }
+  const auto start = StageClock::now();
+  const std::vector<std::string> parts = world.AllGather(local.data());
+  Count(volume, AllGatherBytes(world, parts, local.data()), start);
+  std::vector<esn::RawTrialSteps> all;
+  all.reserve(part.header.trials.size());
+  for (const std::string& bytes : parts) {
+    ByteReader in(bytes);
+    const auto n = in.Get<std::int64_t>();
+    for (std::int64_t i = 0; i < n; ++i) all.push_back(GetSteps(in));
+    NB_DEMAND(in.done());
+  }
+  NB_DEMAND(all.size() == part.header.trials.size());
+  return all;
+}
+
+esn::RidgeReadout TrainReadoutOverRanks(const esn::Reservoir& reservoir,
+                                        std::span<const esn::SequenceRef> train, int classes,
+                                        bool bias, const esn::LockstepOptions& options,
+                                        double lambda, const Parallelism& parallelism,
+                                        const Communicator& world, CommunicationVolume* volume,
+                                        std::int64_t* samples, double* solve_seconds) {
+  // Errors every rank sees alike, before any collective (SolveRidge's own checks run on
+  // rank 0 only).
+  NB_THROW_UNLESS(lambda >= 0.0, "readout.lambda: expected >= 0, got " << lambda);
+  const std::int64_t steps = esn::CountScoredSteps(train, options.warmup_steps);
+  NB_THROW_UNLESS(steps > 0, "readout: no training samples were collected");
+  const auto [g0, g1] = ContiguousRange(esn::kLockstepGroups, world.rank(), world.size());
+  std::vector<esn::RidgeAccumulator> mine =
+      esn::CollectGroupRidgeStatistics(reservoir, train, classes, bias, options, parallelism,
+                                       static_cast<int>(g0), static_cast<int>(g1));
+  const int features = reservoir.units() + (bias ? 1 : 0);
+  // Each group: its samples, the lower triangle of X^T X column by column, X^T Y.
+  ByteWriter local;
+  for (const esn::RidgeAccumulator& acc : mine) {
+    local.Put(acc.samples());
+    for (int j = 0; j < features; ++j) {
+      local.Put(acc.xtx_lower().col(j).data() + j, static_cast<std::size_t>(features - j));
+    }
+    local.Put(acc.xty().data(), static_cast<std::size_t>(acc.xty().size()));
+  }
+  mine.clear();
+  const auto start = StageClock::now();
+  const std::vector<std::string> parts = world.GatherToRoot(local.data());
+  std::vector<double> w_out(static_cast<std::size_t>(features) * classes);
+  double seconds = 0.0;
+  if (world.is_root()) {
+    std::optional<esn::RidgeAccumulator> total;
+    for (const std::string& bytes : parts) {
+      ByteReader in(bytes);
+      while (!in.done()) {
+        const auto n = in.Get<std::int64_t>();
+        MatrixXd xtx = MatrixXd::Zero(features, features);
+        for (int j = 0; j < features; ++j) {
+          in.Get(xtx.col(j).data() + j, static_cast<std::size_t>(features - j));
+        }
+        MatrixXd xty(features, classes);
+        in.Get(xty.data(), static_cast<std::size_t>(xty.size()));
+        esn::RidgeAccumulator group = esn::RidgeAccumulator::FromSums(
+            reservoir.units(), classes, bias, options.xtx_precision, std::move(xtx),
+            std::move(xty), n);
+        if (total) {
+          total->Merge(group);  // group order, as one process merges
+        } else {
+          total.emplace(std::move(group));
+        }
+      }
+    }
+    NB_DEMAND(total.has_value() && total->samples() == steps);
+    const auto solve_start = StageClock::now();
+    const esn::RidgeReadout readout = esn::SolveRidge(*total, lambda);
+    seconds = SecondsSince(solve_start);
+    NB_DEMAND(readout.w_out().size() == static_cast<Eigen::Index>(w_out.size()));
+    std::copy_n(readout.w_out().data(), w_out.size(), w_out.data());
+  }
+  world.Broadcast(w_out);
+  Count(volume,
+        world.is_root() ? TotalSize(parts) + w_out.size() * sizeof(double) * (world.size() - 1)
+                        : local.data().size() + w_out.size() * sizeof(double),
+        start);
+  if (samples != nullptr) *samples = steps;
+  if (solve_seconds != nullptr) *solve_seconds = seconds;
+  return esn::RidgeReadout(reservoir.units(), bias,
+                           Eigen::Map<const MatrixXd>(w_out.data(), features, classes));
+}
+
+std::vector<std::vector<int>> PredictLockstepOverRanks(const esn::Reservoir& reservoir,
+                                                       const esn::RidgeReadout& readout,
+                                                       std::span<const esn::SequenceRef> test,
+                                                       const esn::LockstepOptions& options,
+                                                       const Parallelism& parallelism,
+                                                       const Communicator& world,
+                                                       CommunicationVolume* volume) {
+  const auto [g0, g1] = ContiguousRange(esn::kLockstepGroups, world.rank(), world.size());
+  std::vector<std::vector<int>> result =
+      esn::PredictLockstep(reservoir, readout, test, options, parallelism, static_cast<int>(g0),
+                           static_cast<int>(g1));
+  const std::vector<std::vector<int>> groups = esn::LockstepGroups(test, options.batch_size);
+  ByteWriter local;
+  for (auto g = g0; g < g1; ++g) {
+    for (int i : groups[static_cast<std::size_t>(g)]) {
+      local.Put(result[i].data(), result[i].size());
+    }
+  }
+  const auto start = StageClock::now();
+  const std::vector<std::string> parts = world.AllGather(local.data());
+  for (int r = 0; r < world.size(); ++r) {
+    if (r == world.rank()) continue;
+    const auto [b, e] = ContiguousRange(esn::kLockstepGroups, r, world.size());
+    ByteReader in(parts[static_cast<std::size_t>(r)]);
+    for (auto g = b; g < e; ++g) {
+      for (int i : groups[static_cast<std::size_t>(g)]) in.Get(result[i].data(), result[i].size());
+    }
+    NB_DEMAND(in.done());
+  }
+  Count(volume, AllGatherBytes(world, parts, local.data()), start);
+  return result;
+}
+
+}  // namespace nicobench::pipeline

@@ -1,0 +1,58 @@
+// The ESN stage over MPI ranks (core/distributed/communicator.h).
+//   - Inputs: rank r reads only its rows of the dataset (PlanRankRows) and subsamples the
+//     trials that start in them; the steps (at the ESN stride, a few % of the frames'
+//     bytes) are gathered to every rank in trial order, so every rank holds the same trial
+//     list as one process and decides the split and the BMU encoding from it.
+//   - Training pass: every rank holds the global LockstepGroups of the training trials and
+//     collects the X^T X and X^T Y of its contiguous share of the kLockstepGroups groups;
+//     rank 0 merges all groups' accumulators in group order, the merge one process does,
+//     solves Eq. 4 and broadcasts W_out: the same bits as one process for any rank count.
+//   - Test pass: rank r predicts its share of the test groups; the predictions (ints) are
+//     gathered to every rank, which then scores them (PRA) as one process does.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <vector>
+
+#include "bench/pipeline/distributed_features.h"
+#include "bench/pipeline/esn_stage.h"
+#include "core/distributed/communicator.h"
+#include "core/esn/esn_inputs.h"
+#include "core/esn/reservoir.h"
+#include "core/esn/ridge_readout.h"
+#include "core/esn/state_collection.h"
+
+namespace nicobench::pipeline {
+
+// ExtractDatasetTrialSteps of the dataset at `path`, on every rank, each rank reading only
+// its rows. @throws InputError (on the rank that reads them) as ReadDatasetRows and
+// ExtractTrialSteps.
+std::vector<esn::RawTrialSteps> ReadTrialStepsDistributed(const std::filesystem::path& path,
+                                                          const EsnColumnLayout& layout, int stride,
+                                                          const Parallelism& parallelism,
+                                                          const Communicator& world,
+                                                          CommunicationVolume* volume = nullptr);
+
+// SolveRidge(CollectRidgeStatistics(...), lambda) with the training pass split over the
+// ranks by lockstep groups; every rank gets the same readout. `samples` (may be null)
+// receives the number of training steps. `solve_seconds` (may be null) the time of Eq. 4
+// on rank 0. @throws InputError (every rank) as CollectRidgeStatistics and SolveRidge.
+esn::RidgeReadout TrainReadoutOverRanks(const esn::Reservoir& reservoir,
+                                        std::span<const esn::SequenceRef> train, int classes,
+                                        bool bias, const esn::LockstepOptions& options,
+                                        double lambda, const Parallelism& parallelism,
+                                        const Communicator& world, CommunicationVolume* volume,
+                                        std::int64_t* samples, double* solve_seconds);
+
+// PredictLockstep split over the ranks by lockstep groups; every rank gets every result.
+std::vector<std::vector<int>> PredictLockstepOverRanks(const esn::Reservoir& reservoir,
+                                                       const esn::RidgeReadout& readout,
+                                                       std::span<const esn::SequenceRef> test,
+                                                       const esn::LockstepOptions& options,
+                                                       const Parallelism& parallelism,
+                                                       const Communicator& world,
+                                                       CommunicationVolume* volume);
+
+}  // namespace nicobench::pipeline
