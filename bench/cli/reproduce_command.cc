@@ -1,6 +1,7 @@
 // nicobench reproduce [--preset paper|small] [--config FILE] [--out DIR] [--trials N]
 //                     [--seed S] [--threads T] [--no-reuse] [--no-snapshots]
 // The whole paper end to end (bench/pipeline/reproduce.h); prints a summary at the end.
+// Under mpirun every stage after generate divides its work over the ranks (README, "MPI").
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
@@ -12,6 +13,7 @@
 #include "bench/pipeline/reproduce_config.h"
 #include "bench/pipeline/reproduce.h"
 #include "core/common/check.h"
+#include "core/distributed/communicator.h"
 
 namespace nicobench::cli {
 
@@ -79,7 +81,7 @@ void RunReproduceCommand(const ReproduceCliOptions& o) {
   options.threads = o.threads;
   options.reuse_dataset = !o.no_reuse;
   const nlohmann::json results = pipeline::RunReproduce(options);
-  PrintSummary(results);
+  if (Communicator::World().is_root()) PrintSummary(results);  // rank 0 holds results.json
 }
 
 }  // namespace

@@ -180,4 +180,21 @@ std::optional<SomInputs> PrepareSomInputsDistributed(const DatasetRows& part, co
   return SomInputsFromWindows(std::move(all), sets, params, seed);
 }
 
+FeatureArtifacts RunFeatureStageDistributed(const DatasetRows& part, const RankRows& plan,
+                                            const FeatureStageConfig& config,
+                                            const Parallelism& parallelism,
+                                            const Communicator& world,
+                                            CommunicationVolume* volume) {
+  FeatureArtifacts out;
+  out.config = config;
+  out.analysis =
+      AnalyseFeaturesDistributed(part, plan, config.tau, parallelism, world, volume);
+  out.sets = config.selection == FeatureSelectionMode::kPaper ? PaperFeatureSets(config.tau)
+                                                              : FeatureSetsOf(out.analysis);
+  out.som_inputs =
+      *PrepareSomInputsDistributed(part, plan, out.sets, config.windows, config.seed, parallelism,
+                                   world, volume, SomInputsOn::kEveryRank);
+  return out;
+}
+
 }  // namespace nicobench::pipeline

@@ -60,4 +60,12 @@ std::optional<SomInputs> PrepareSomInputsDistributed(const DatasetRows& part, co
                                                      CommunicationVolume* volume = nullptr,
                                                      SomInputsOn on = SomInputsOn::kRoot);
 
+// FeatureStage::Run on a dataset read by rows: the same artifacts on every rank (the
+// SOM inputs with kEveryRank). @throws InputError as FeatureStage::Run.
+FeatureArtifacts RunFeatureStageDistributed(const DatasetRows& part, const RankRows& plan,
+                                            const FeatureStageConfig& config,
+                                            const Parallelism& parallelism,
+                                            const Communicator& world,
+                                            CommunicationVolume* volume = nullptr);
+
 }  // namespace nicobench::pipeline

@@ -4,9 +4,15 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
+#include <span>
 #include <sstream>
+#include <vector>
 
+#include "bench/pipeline/distributed_esn.h"
+#include "bench/pipeline/distributed_features.h"
+#include "bench/pipeline/distributed_som.h"
 #include "bench/pipeline/esn_grid.h"
 #include "bench/pipeline/memory_high_water.h"
 #include "bench/pipeline/prediction_stage.h"
@@ -18,6 +24,7 @@
 #include "core/common/build_info.h"
 #include "core/common/check.h"
 #include "core/common/run_directory.h"
+#include "core/distributed/communicator.h"
 #include "datasets/dataset_io.h"
 #include "datasets/labels.h"
 #include "datasets/schema.h"
@@ -57,46 +64,70 @@ std::string DefaultRunName() {
 // Prints "[k/8] stage ... done in s" lines: one line per stage, whatever the terminal.
 // Also records each stage's peak resident memory (the mark reset at its start where the
 // kernel allows).
+// Every rank calls Begin and End for every stage, in the same order: End gathers each
+// rank's peak RSS of the stage (a collective), and only rank 0 prints.
 class StageLog {
  public:
   static constexpr int kStages = 8;
-  StageLog(std::map<std::string, double>* seconds, report::MemorySection* memory)
-      : seconds_(seconds), memory_(memory) {
+  StageLog(std::map<std::string, double>* seconds, report::MemorySection* memory,
+           const Communicator& world)
+      : seconds_(seconds), memory_(memory), world_(world) {
     memory_->stage_reset = true;
     memory_->stage_peak_rss_bytes.emplace();
+    if (world_.distributed()) {
+      memory_->ranks = world_.size();
+      memory_->rank_peak_rss_bytes.emplace(world_.size(), 0);
+      memory_->rank_stage_peak_rss_bytes.emplace();
+    }
   }
   void Begin(const std::string& stage, const std::string& what) {
     ++index_;
     stage_ = stage;
     if (!ResetPeakMemory()) memory_->stage_reset = false;
     start_ = StageClock::now();
-    std::cerr << "[" << index_ << "/" << kStages << "] " << stage << ": " << what << "\n";
+    if (world_.is_root()) {
+      std::cerr << "[" << index_ << "/" << kStages << "] " << stage << ": " << what << "\n";
+    }
   }
   double End(const std::string& summary) {
     const double s = SecondsSince(start_);
     (*seconds_)[stage_] = s;
     const std::int64_t peak = ReadMemoryUsage().peak_bytes;
-    (*memory_->stage_peak_rss_bytes)[stage_] = peak;
-    memory_->peak_rss_bytes = std::max(memory_->peak_rss_bytes.value_or(0), peak);
-    char line[64];
-    std::snprintf(line, sizeof line, "%.1f s", s);
-    std::cerr << "[" << index_ << "/" << kStages << "] " << stage_ << ": " << summary << " ("
-              << line << ")\n";
+    std::int64_t largest = peak;
+    if (world_.distributed()) {
+      // Each rank's peak in its slot; the sum fills every slot on every rank.
+      std::vector<std::int64_t> peaks(world_.size(), 0);
+      peaks[world_.rank()] = peak;
+      world_.OrderedSum(std::span<std::int64_t>(peaks));
+      largest = *std::max_element(peaks.begin(), peaks.end());
+      for (int r = 0; r < world_.size(); ++r) {
+        (*memory_->rank_peak_rss_bytes)[r] = std::max((*memory_->rank_peak_rss_bytes)[r], peaks[r]);
+      }
+      (*memory_->rank_stage_peak_rss_bytes)[stage_] = std::move(peaks);
+    }
+    (*memory_->stage_peak_rss_bytes)[stage_] = largest;
+    memory_->peak_rss_bytes = std::max(memory_->peak_rss_bytes.value_or(0), largest);
+    if (world_.is_root()) {
+      char line[64];
+      std::snprintf(line, sizeof line, "%.1f s", s);
+      std::cerr << "[" << index_ << "/" << kStages << "] " << stage_ << ": " << summary << " ("
+                << line << ")\n";
+    }
     return s;
   }
 
  private:
   std::map<std::string, double>* seconds_;
   report::MemorySection* memory_;
+  const Communicator& world_;
   int index_ = 0;
   std::string stage_;
   StageClock::time_point start_;
 };
 
-report::DatasetSection DatasetSectionOf(const Dataset& dataset, const fs::path& path,
+report::DatasetSection DatasetSectionOf(const DatasetHeader& h, const fs::path& path,
                                         bool reused) {
-  const DatasetHeader& h = dataset.header;
-  const std::int64_t frames = dataset.frames.rows();
+  const std::int64_t frames = h.frame_count;
   const std::int64_t trials = h.trial_count();
   nlohmann::json stats = nlohmann::json::object();
   if (!h.generation_stats.empty()) stats = nlohmann::json::parse(h.generation_stats);
@@ -403,11 +434,19 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   const auto run_start = StageClock::now();
   const ReproduceConfig& config = options.config;
   const Parallelism parallelism(options.threads);
-  const fs::path out =
-      options.out_dir.empty() ? fs::path("results/runs") / DefaultRunName() : options.out_dir;
+  const Communicator& world = Communicator::World();
+  const bool ranks = world.distributed();
+  const bool root = world.is_root();
+  // The run name holds the time: rank 0's is everyone's.
+  std::string out_name =
+      options.out_dir.empty() ? (fs::path("results/runs") / DefaultRunName()).string()
+                              : options.out_dir.string();
+  world.Broadcast(&out_name);
+  const fs::path out(out_name);
   // Everything the stages will need is checked before the first one runs: the output
-  // directory (and its lock), the ESN grid, the snapshot camera.
-  const RunDirectory run_directory(out);
+  // directory (and its lock, rank 0's), the ESN grid, the snapshot camera.
+  std::optional<RunDirectory> run_directory;
+  if (root) run_directory.emplace(out);
   const EsnGrid checked_grid = LoadEsnGrid(config.esn_grid);
   if (config.prediction) {
     for (const std::string& name : config.prediction_runs) FindEsnRun(checked_grid, name);
@@ -420,30 +459,49 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
                     "snapshots.camera: expected one of " << list << ", got '"
                                                          << config.snapshot_camera << "'");
   }
-  fs::create_directories(out / "figures");
-  std::cerr << "reproduce: preset " << config.preset << ", " << config.trials << " trials, seed "
-            << config.seed << ", " << parallelism.num_threads() << " threads -> " << out.string()
-            << "\n";
+  if (root) {
+    fs::create_directories(out / "figures");
+    std::cerr << "reproduce: preset " << config.preset << ", " << config.trials << " trials, seed "
+              << config.seed << ", " << parallelism.num_threads() << " threads";
+    if (ranks) std::cerr << " x " << world.size() << " ranks";
+    std::cerr << " -> " << out.string() << "\n";
+  }
   report::Results results;
   std::map<std::string, double>& stage_seconds = results.stage_seconds.emplace();
-  StageLog log(&stage_seconds, &results.memory.emplace());
+  StageLog log(&stage_seconds, &results.memory.emplace(), world);
 
+  // One process holds the whole dataset; under mpirun rank r holds only its rows
+  // (bench/pipeline/distributed_features.h) and rank 0 generates or reuses the file.
   log.Begin("generate", std::to_string(config.trials) + " trials");
   bool reused = false;
-  const fs::path dataset_path = ProduceDataset(options, out, parallelism, &reused);
-  const Dataset dataset = ReadDataset(dataset_path);
-  results.dataset = DatasetSectionOf(dataset, dataset_path, reused);
-  results.memory->frame_matrix_bytes =
-      static_cast<std::int64_t>(dataset.frames.size()) * static_cast<std::int64_t>(sizeof(float));
-  log.End(std::to_string(dataset.frames.rows()) + " frames" +
+  std::string dataset_name;
+  if (root) dataset_name = ProduceDataset(options, out, parallelism, &reused).string();
+  world.Broadcast(&dataset_name);
+  const fs::path dataset_path(dataset_name);
+  std::optional<Dataset> whole;
+  DatasetRows part;
+  RankRows plan;
+  if (ranks) {
+    plan = PlanRankRows(ReadDatasetHeader(dataset_path), world.rank(), world.size());
+    part = ReadDatasetRows(dataset_path, plan.begin, plan.read_end);
+  } else {
+    whole = ReadDataset(dataset_path);
+  }
+  const DatasetHeader& header = ranks ? part.header : whole->header;
+  results.dataset = DatasetSectionOf(header, dataset_path, reused);
+  results.memory->frame_matrix_bytes = header.frame_count * kColumnCount *
+                                       static_cast<std::int64_t>(sizeof(float));
+  log.End(std::to_string(header.frame_count) + " frames" +
           (reused ? ", reused " + dataset_path.string() : ""));
   const nlohmann::json provenance = {{"dataset", dataset_path.string()},
                                      {"git_commit", GitCommit()}};
 
   log.Begin("features", "|Pearson r| over all frames, Ward linkage, cut at tau");
   const FeatureArtifacts features =
-      FeatureStage().Run(dataset, FeatureStageConfigOf(config), parallelism);
-  features.Write(out / "features", dataset_path.string(), dataset.header);
+      ranks ? RunFeatureStageDistributed(part, plan, FeatureStageConfigOf(config), parallelism,
+                                         world)
+            : FeatureStage().Run(*whole, FeatureStageConfigOf(config), parallelism);
+  if (root) features.Write(out / "features", dataset_path.string(), header);
   results.features = FeaturesSectionOf(features);
   results.windows = WindowsSectionOf(features);
   log.End(std::to_string(features.sets.arm_names.size()) + " arm + " +
@@ -451,29 +509,43 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
           std::to_string(features.som_inputs.windows.size()) + " windows");
 
   log.Begin("som", "A-SOM, H-SOM and the A-SOM grid search");
-  const SomArtifacts som = SomStage().Run(features, SomStageConfigOf(config), parallelism);
-  som.Write(out / "som", features, provenance);
+  const SomArtifacts som = SomStage().Run(features, SomStageConfigOf(config), parallelism,
+                                          RankSplitBmuSearch(world, nullptr));
+  if (root) som.Write(out / "som", features, provenance);
   results.som = SomSectionOf(som);
   log.End("phase purity arm " + std::to_string(som.maps.arm.report.phase_purity) + ", hand " +
           std::to_string(som.maps.hand.report.phase_purity));
 
   const EsnGrid grid = EsnGridOf(config);
   log.Begin("esn", std::to_string(grid.runs.size() * grid.contexts.size()) + " runs");
-  const EsnInputs esn_inputs = MakeEsnInputs(dataset, features.sets, som, grid.stride);
-  EsnArtifacts esn = EsnStage().Run(esn_inputs, grid, parallelism, options.progress);
-  esn.Write(out / "esn", provenance, /*models=*/true);
+  EsnInputs esn_inputs;
+  if (ranks) {
+    esn_inputs.layout = LayoutOfFeatureSets(features.sets);
+    esn_inputs.trials = ReadTrialStepsDistributed(dataset_path, esn_inputs.layout, grid.stride,
+                                                  parallelism, world);
+    esn_inputs.arm = som.arm_codebook;
+    esn_inputs.hand = som.hand_codebook;
+    esn_inputs.combined = som.combined_codebook;
+  } else {
+    esn_inputs = MakeEsnInputs(*whole, features.sets, som, grid.stride);
+  }
+  EsnArtifacts esn =
+      EsnStage().Run(esn_inputs, grid, parallelism, options.progress && root, &world);
+  if (root) esn.Write(out / "esn", provenance, /*models=*/true);
   results.esn = EsnSectionOf(esn.result);
   if (esn.result.single_trial.present) {
     results.single_trial = SingleTrialSectionOf(esn.result.single_trial);
   }
   log.End("best PRA " + std::to_string(BestPra(esn.result)));
 
+  // Under mpirun the prediction stage runs on rank 0 alone, on the ESN stage's inputs that
+  // every rank holds.
   log.Begin("prediction", config.prediction ? std::to_string(config.prediction_runs.size() *
                                                              config.prediction_contexts.size()) +
                                                   " runs, H = " +
                                                   std::to_string(config.prediction_horizon)
                                             : "disabled by the configuration");
-  if (config.prediction) {
+  if (config.prediction && root) {
     const PredictionArtifacts prediction = PredictionStage().Run(
         esn_inputs, grid, PredictionOptionsOf(config),
         {som.maps.arm.config.cols, som.maps.hand.config.cols}, parallelism, &esn.result);
@@ -481,20 +553,25 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
     results.prediction = PredictionSectionOf(prediction);
     log.End(std::to_string(prediction.result.runs.size()) + " runs -> esn/prediction.json");
   } else {
-    log.End("skipped");
+    log.End(config.prediction ? "on rank 0" : "skipped");
   }
   esn.result.encoded.reset();  // not needed further: its memory back before the next stage
 
+  // The throughput stage times one process's stages on the whole dataset and the snapshots
+  // render from it: under mpirun no rank holds it, so both are skipped.
   // Before the snapshots: its generation forks workers, best done before EGL starts the
   // renderer's threads.
   log.Begin("throughput", "every stage at 1 and 2 threads, median of " +
                               std::to_string(config.bench_repetitions));
-  log.End(MeasureThroughput(config,
-                            StageBenchInputsOf(dataset, features, som, esn_inputs, grid, config),
-                            options.progress, &results));
+  log.End(ranks ? std::string("skipped under mpirun (it times one process)")
+                : MeasureThroughput(config,
+                                    StageBenchInputsOf(*whole, features, som, esn_inputs, grid,
+                                                       config),
+                                    options.progress, &results));
 
   log.Begin("snapshots", "one contact sheet per action");
-  log.End(WriteSnapshots(config, dataset, out));
+  log.End(ranks ? std::string("skipped under mpirun (no rank holds the whole dataset)")
+                : WriteSnapshots(config, *whole, out));
 
   log.Begin("report", "results.json, report.md, figures");
   results.memory->peak_over_frame_matrix =
@@ -502,9 +579,10 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
       static_cast<double>(std::max<std::int64_t>(1, *results.memory->frame_matrix_bytes));
   report::RunMeta meta{config.seed, parallelism.num_threads(), config.ToJson(),
                        SecondsSince(run_start)};
-  const nlohmann::json written = WriteReport(meta, out, parallelism, results);
+  nlohmann::json written;
+  if (root) written = WriteReport(meta, out, parallelism, results);
   log.End("wrote " + (out / "results.json").string());
-  LinkLatest(out);
+  if (root) LinkLatest(out);
   return written;
 }
 

@@ -175,10 +175,10 @@ esn::SomCodebook CodebookOf(const som::SomMap& map, const VectorXd& mean, const 
 }
 
 SomArtifacts SomStage::Run(const FeatureArtifacts& features, const SomStageOptions& config,
-                           const Parallelism& parallelism) const {
+                           const Parallelism& parallelism, const som::BmuSearch& search) const {
   const SomInputs& inputs = features.som_inputs;
   NB_DEMAND(inputs.arm_standardizer.has_value() && inputs.hand_standardizer.has_value());
-  SomArtifacts out{config, RunSomStage(inputs, config, parallelism), {}, {}, {}};
+  SomArtifacts out{config, RunSomStage(inputs, config, parallelism, search), {}, {}, {}};
   out.arm_codebook = CodebookOf(out.maps.arm.trained.map, inputs.arm_standardizer->mean(),
                                 inputs.arm_standardizer->stddev());
   out.hand_codebook = CodebookOf(out.maps.hand.trained.map, inputs.hand_standardizer->mean(),

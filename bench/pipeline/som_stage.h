@@ -100,9 +100,9 @@ struct SomArtifacts {
 
 class SomStage {
  public:
-  // RunSomStage on the feature stage's windows.
+  // RunSomStage on the feature stage's windows (`search` as RunSomStage's).
   SomArtifacts Run(const FeatureArtifacts& features, const SomStageOptions& config,
-                   const Parallelism& parallelism) const;
+                   const Parallelism& parallelism, const som::BmuSearch& search = {}) const;
 };
 
 // The paper's Figs. 2-3 and U-matrices into `figures_dir`: a_som_phase.png,

@@ -235,6 +235,12 @@ std::vector<ResultsKey> ThroughputKeys() {
        "true: each stage's own peak (mark reset per stage); false: the running mark"},
       {"memory.stage_peak_rss_bytes", "object", "", "per stage: peak RSS"},
       {"memory.stage_peak_rss_bytes.<stage>", "integer", "bytes", "peak RSS during that stage"},
+      {"memory.ranks", "integer", "", "MPI ranks of the run (mpirun only; the peaks above are "
+                                      "then the largest over the ranks)"},
+      {"memory.rank_peak_rss_bytes", "array", "bytes", "per rank (index = rank): its peak RSS"},
+      {"memory.rank_stage_peak_rss_bytes", "object", "", "per stage: the ranks' peak RSS"},
+      {"memory.rank_stage_peak_rss_bytes.<stage>", "array", "bytes",
+       "per rank: its peak RSS during that stage"},
   };
 }
 

@@ -295,11 +295,17 @@ struct MemorySection {
   Field<double> peak_over_frame_matrix{};
   Field<bool> stage_reset{};  // true: each stage's own peak; false: the running mark
   Field<std::map<std::string, std::int64_t>> stage_peak_rss_bytes{};
+  // Under mpirun (the fields above are then the largest over the ranks): per rank.
+  Field<int> ranks{};
+  Field<std::vector<std::int64_t>> rank_peak_rss_bytes{};
+  Field<std::map<std::string, std::vector<std::int64_t>>> rank_stage_peak_rss_bytes{};
   template <typename Self, typename V>
   static void Visit(Self& s, V&& v) {
     v("frame_matrix_bytes", s.frame_matrix_bytes), v("peak_rss_bytes", s.peak_rss_bytes);
     v("peak_over_frame_matrix", s.peak_over_frame_matrix), v("stage_reset", s.stage_reset);
-    v("stage_peak_rss_bytes", s.stage_peak_rss_bytes);
+    v("stage_peak_rss_bytes", s.stage_peak_rss_bytes), v("ranks", s.ranks);
+    v("rank_peak_rss_bytes", s.rank_peak_rss_bytes);
+    v("rank_stage_peak_rss_bytes", s.rank_stage_peak_rss_bytes);
   }
 };
 

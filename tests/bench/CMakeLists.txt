@@ -104,3 +104,7 @@ nicobench_add_mpi_test(mpi.som_esn SCRIPT TIMEOUT 300
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/mpi_som_esn_e2e.sh
           $<TARGET_FILE:nicobench> ${PROJECT_BINARY_DIR}/e2e-small ${PROJECT_BINARY_DIR}/mpi-som-esn)
 set_tests_properties(mpi.som_esn PROPERTIES FIXTURES_REQUIRED small_run)
+nicobench_add_mpi_test(mpi.reproduce SCRIPT TIMEOUT 600
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/mpi_reproduce_e2e.sh
+          $<TARGET_FILE:nicobench> ${PROJECT_BINARY_DIR}/e2e-small ${PROJECT_BINARY_DIR}/mpi-reproduce)
+set_tests_properties(mpi.reproduce PROPERTIES FIXTURES_REQUIRED small_run)
