@@ -26,19 +26,7 @@ echo "mpi features: 2 and 3 ranks write the features.json of one process"
 
 # Flip a byte in the /frames chunk of the dataset's last row: on 3 ranks, only rank 2 reads it.
 cp "$dataset" "$dir/damaged.h5"
-/usr/bin/python3 - "$dir/damaged.h5" <<'PY'
-import sys, h5py
-path = sys.argv[1]
-with h5py.File(path, "r") as f:
-    frames = f["frames"]
-    info = frames.id.get_chunk_info_by_coord((frames.shape[0] - 1, 0))
-    offset = info.byte_offset + info.size // 2
-with open(path, "r+b") as raw:
-    raw.seek(offset)
-    byte = raw.read(1)
-    raw.seek(offset)
-    raw.write(bytes([byte[0] ^ 0xFF]))
-PY
+/usr/bin/python3 "$(dirname "$0")/damage_last_chunk.py" "$dir/damaged.h5"
 set +e
 $mpirun -n 3 "$nicobench" features --dataset "$dir/damaged.h5" --out "$dir/bad" --threads 1 \
   >/dev/null 2>"$dir/bad.err"
