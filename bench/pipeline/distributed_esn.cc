@@ -75,6 +75,15 @@ std::size_t AllGatherBytes(const Communicator& world, const std::vector<std::str
                          : local.size() + all;
 }
 
+// The lockstep groups of `rank`: r, r + size, r + 2 size, ... Groups hold the trials
+// sorted longest first, so interleaving balances the ranks' steps better than contiguous
+// shares; rank 0 merges by group index whatever the assignment.
+std::vector<int> GroupsOfRank(int rank, int size) {
+  std::vector<int> groups;
+  for (int g = rank; g < esn::kLockstepGroups; g += size) groups.push_back(g);
+  return groups;
+}
+
 }  // namespace
 
 std::vector<esn::RawTrialSteps> ReadTrialStepsDistributed(const std::filesystem::path& path,
@@ -126,10 +135,9 @@ esn::RidgeReadout TrainReadoutOverRanks(const esn::Reservoir& reservoir,
   NB_THROW_UNLESS(lambda >= 0.0, "readout.lambda: expected >= 0, got " << lambda);
   const std::int64_t steps = esn::CountScoredSteps(train, options.warmup_steps);
   NB_THROW_UNLESS(steps > 0, "readout: no training samples were collected");
-  const auto [g0, g1] = ContiguousRange(esn::kLockstepGroups, world.rank(), world.size());
   std::vector<esn::RidgeAccumulator> mine =
       esn::CollectGroupRidgeStatistics(reservoir, train, classes, bias, options, parallelism,
-                                       static_cast<int>(g0), static_cast<int>(g1));
+                                       GroupsOfRank(world.rank(), world.size()));
   const int features = reservoir.units() + (bias ? 1 : 0);
   // Each group: its samples, the lower triangle of X^T X column by column, X^T Y.
   ByteWriter local;
@@ -146,10 +154,10 @@ esn::RidgeReadout TrainReadoutOverRanks(const esn::Reservoir& reservoir,
   std::vector<double> w_out(static_cast<std::size_t>(features) * classes);
   double seconds = 0.0;
   if (world.is_root()) {
-    std::optional<esn::RidgeAccumulator> total;
-    for (const std::string& bytes : parts) {
-      ByteReader in(bytes);
-      while (!in.done()) {
+    std::vector<std::optional<esn::RidgeAccumulator>> groups(esn::kLockstepGroups);
+    for (int r = 0; r < world.size(); ++r) {
+      ByteReader in(parts[static_cast<std::size_t>(r)]);
+      for (int g : GroupsOfRank(r, world.size())) {
         const auto n = in.Get<std::int64_t>();
         MatrixXd xtx = MatrixXd::Zero(features, features);
         for (int j = 0; j < features; ++j) {
@@ -157,15 +165,17 @@ esn::RidgeReadout TrainReadoutOverRanks(const esn::Reservoir& reservoir,
         }
         MatrixXd xty(features, classes);
         in.Get(xty.data(), static_cast<std::size_t>(xty.size()));
-        esn::RidgeAccumulator group = esn::RidgeAccumulator::FromSums(
+        groups[static_cast<std::size_t>(g)].emplace(esn::RidgeAccumulator::FromSums(
             reservoir.units(), classes, bias, options.xtx_precision, std::move(xtx),
-            std::move(xty), n);
-        if (total) {
-          total->Merge(group);  // group order, as one process merges
-        } else {
-          total.emplace(std::move(group));
-        }
+            std::move(xty), n));
       }
+      NB_DEMAND(in.done());
+    }
+    // Group order, as one process merges.
+    std::optional<esn::RidgeAccumulator> total = std::move(groups[0]);
+    for (int g = 1; g < esn::kLockstepGroups; ++g) {
+      total->Merge(*groups[static_cast<std::size_t>(g)]);
+      groups[static_cast<std::size_t>(g)].reset();
     }
     NB_DEMAND(total.has_value() && total->samples() == steps);
     const auto solve_start = StageClock::now();
@@ -192,13 +202,12 @@ std::vector<std::vector<int>> PredictLockstepOverRanks(const esn::Reservoir& res
                                                        const Parallelism& parallelism,
                                                        const Communicator& world,
                                                        CommunicationVolume* volume) {
-  const auto [g0, g1] = ContiguousRange(esn::kLockstepGroups, world.rank(), world.size());
+  const std::vector<int> mine = GroupsOfRank(world.rank(), world.size());
   std::vector<std::vector<int>> result =
-      esn::PredictLockstep(reservoir, readout, test, options, parallelism, static_cast<int>(g0),
-                           static_cast<int>(g1));
+      esn::PredictLockstep(reservoir, readout, test, options, parallelism, mine);
   const std::vector<std::vector<int>> groups = esn::LockstepGroups(test, options.batch_size);
   ByteWriter local;
-  for (auto g = g0; g < g1; ++g) {
+  for (int g : mine) {
     for (int i : groups[static_cast<std::size_t>(g)]) {
       local.Put(result[i].data(), result[i].size());
     }
@@ -207,9 +216,8 @@ std::vector<std::vector<int>> PredictLockstepOverRanks(const esn::Reservoir& res
   const std::vector<std::string> parts = world.AllGather(local.data());
   for (int r = 0; r < world.size(); ++r) {
     if (r == world.rank()) continue;
-    const auto [b, e] = ContiguousRange(esn::kLockstepGroups, r, world.size());
     ByteReader in(parts[static_cast<std::size_t>(r)]);
-    for (auto g = b; g < e; ++g) {
+    for (int g : GroupsOfRank(r, world.size())) {
       for (int i : groups[static_cast<std::size_t>(g)]) in.Get(result[i].data(), result[i].size());
     }
     NB_DEMAND(in.done());

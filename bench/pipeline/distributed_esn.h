@@ -4,10 +4,11 @@
 //     bytes) are gathered to every rank in trial order, so every rank holds the same trial
 //     list as one process and decides the split and the BMU encoding from it.
 //   - Training pass: every rank holds the global LockstepGroups of the training trials and
-//     collects the X^T X and X^T Y of its contiguous share of the kLockstepGroups groups;
-//     rank 0 merges all groups' accumulators in group order, the merge one process does,
-//     solves Eq. 4 and broadcasts W_out: the same bits as one process for any rank count.
-//   - Test pass: rank r predicts its share of the test groups; the predictions (ints) are
+//     collects the X^T X and X^T Y of its groups (r, r + K, r + 2K, ... of the
+//     kLockstepGroups: the groups run longest trials first, so interleaving balances the
+//     ranks); rank 0 merges all groups' accumulators in group order, the merge one process
+//     does, solves Eq. 4 and broadcasts W_out: the same bits as one process for any K.
+//   - Test pass: rank r predicts its test groups the same way; the predictions (ints) are
 //     gathered to every rank, which then scores them (PRA) as one process does.
 #pragma once
 

@@ -88,11 +88,11 @@ std::vector<RidgeAccumulator> CollectGroupRidgeStatistics(const Reservoir& reser
                                                           int classes, bool bias,
                                                           const LockstepOptions& options,
                                                           const Parallelism& parallelism,
-                                                          int first_group, int end_group) {
-  NB_DEMAND(0 <= first_group && first_group <= end_group && end_group <= kLockstepGroups);
+                                                          std::span<const int> which) {
+  for (int g : which) NB_DEMAND(0 <= g && g < kLockstepGroups);
   ValidateSequences(reservoir, sequences, /*need_labels=*/true, classes);
   const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
-  const int count = end_group - first_group;
+  const int count = static_cast<int>(which.size());
   std::vector<RidgeAccumulator> partial;
   partial.reserve(count);
   for (int g = 0; g < count; ++g) {
@@ -103,7 +103,7 @@ std::vector<RidgeAccumulator> CollectGroupRidgeStatistics(const Reservoir& reser
 #pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
   for (int g = 0; g < count; ++g) {
     RidgeAccumulator& acc = partial[g];
-    RunLockstep(reservoir, sequences, groups[first_group + g], options.batch_size,
+    RunLockstep(reservoir, sequences, groups[which[g]], options.batch_size,
                 [&](int t, int active, const float* z, const int* seq) {
                   if (t < warmup) return;
                   for (int j = 0; j < active; ++j) {
@@ -120,7 +120,7 @@ RidgeAccumulator CollectRidgeStatistics(const Reservoir& reservoir,
                                         bool bias, const LockstepOptions& options,
                                         const Parallelism& parallelism) {
   std::vector<RidgeAccumulator> partial = CollectGroupRidgeStatistics(
-      reservoir, sequences, classes, bias, options, parallelism, 0, kLockstepGroups);
+      reservoir, sequences, classes, bias, options, parallelism, AllLockstepGroups());
   // Fixed merge order: identical sums for any thread count.
   RidgeAccumulator total = std::move(partial[0]);
   for (int g = 1; g < kLockstepGroups; ++g) total.Merge(partial[g]);
@@ -132,16 +132,22 @@ std::vector<std::vector<int>> PredictLockstep(const Reservoir& reservoir,
                                               std::span<const SequenceRef> sequences,
                                               const LockstepOptions& options,
                                               const Parallelism& parallelism) {
-  return PredictLockstep(reservoir, readout, sequences, options, parallelism, 0, kLockstepGroups);
+  return PredictLockstep(reservoir, readout, sequences, options, parallelism, AllLockstepGroups());
+}
+
+std::vector<int> AllLockstepGroups() {
+  std::vector<int> all(kLockstepGroups);
+  std::iota(all.begin(), all.end(), 0);
+  return all;
 }
 
 std::vector<std::vector<int>> PredictLockstep(const Reservoir& reservoir,
                                               const RidgeReadout& readout,
                                               std::span<const SequenceRef> sequences,
                                               const LockstepOptions& options,
-                                              const Parallelism& parallelism, int first_group,
-                                              int end_group) {
-  NB_DEMAND(0 <= first_group && first_group <= end_group && end_group <= kLockstepGroups);
+                                              const Parallelism& parallelism,
+                                              std::span<const int> which) {
+  for (int g : which) NB_DEMAND(0 <= g && g < kLockstepGroups);
   ValidateSequences(reservoir, sequences, /*need_labels=*/false, 0);
   NB_THROW_UNLESS(readout.units() == reservoir.units(), "esn: readout has " << readout.units()
                                                                             << " units, reservoir "
@@ -153,11 +159,12 @@ std::vector<std::vector<int>> PredictLockstep(const Reservoir& reservoir,
   }
   const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
   const int stride = reservoir.column_stride();
+  const int count = static_cast<int>(which.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
-  for (int g = first_group; g < end_group; ++g) {
+  for (int k = 0; k < count; ++k) {
     MatrixXf scores(readout.padded_classes(), options.batch_size);
     std::vector<int> labels(options.batch_size);
-    RunLockstep(reservoir, sequences, groups[g], options.batch_size,
+    RunLockstep(reservoir, sequences, groups[which[k]], options.batch_size,
                 [&](int t, int active, const float* z, const int* seq) {
                   if (t < warmup) return;
                   readout.Predict(z, stride, active, scores.data(), labels.data());

@@ -64,17 +64,17 @@ RidgeAccumulator CollectRidgeStatistics(const Reservoir& reservoir,
                                         bool bias, const LockstepOptions& options,
                                         const Parallelism& parallelism);
 
-// The training pass of groups [first_group, end_group) of LockstepGroups only: one flushed
-// accumulator per group, in group order. CollectRidgeStatistics is their merge over all
-// kLockstepGroups groups in group order, so a data-parallel run that holds whole groups
-// and merges everyone's in group order gets the same bits.
-// @throws InputError as CollectRidgeStatistics.
+// The training pass of the listed groups of LockstepGroups only (indices in [0,
+// kLockstepGroups)): one flushed accumulator per listed group, in list order.
+// CollectRidgeStatistics is their merge over all kLockstepGroups groups in group order, so
+// a data-parallel run that holds whole groups and merges everyone's in group order gets
+// the same bits. @throws InputError as CollectRidgeStatistics.
 std::vector<RidgeAccumulator> CollectGroupRidgeStatistics(const Reservoir& reservoir,
                                                           std::span<const SequenceRef> sequences,
                                                           int classes, bool bias,
                                                           const LockstepOptions& options,
                                                           const Parallelism& parallelism,
-                                                          int first_group, int end_group);
+                                                          std::span<const int> groups);
 
 // Online predictions (Eq. 5) of every post-warm-up step: result[i][t - warmup].
 std::vector<std::vector<int>> PredictLockstep(const Reservoir& reservoir,
@@ -82,14 +82,17 @@ std::vector<std::vector<int>> PredictLockstep(const Reservoir& reservoir,
                                               std::span<const SequenceRef> sequences,
                                               const LockstepOptions& options,
                                               const Parallelism& parallelism);
-// The same for the sequences of groups [first_group, end_group) only (the others' entries
-// are left at -1): each sequence's predictions do not depend on which groups run.
+// The same for the sequences of the listed groups only (the others' entries are left at
+// -1): each sequence's predictions do not depend on which groups run.
 std::vector<std::vector<int>> PredictLockstep(const Reservoir& reservoir,
                                               const RidgeReadout& readout,
                                               std::span<const SequenceRef> sequences,
                                               const LockstepOptions& options,
-                                              const Parallelism& parallelism, int first_group,
-                                              int end_group);
+                                              const Parallelism& parallelism,
+                                              std::span<const int> groups);
+
+// 0, 1, ..., kLockstepGroups - 1.
+std::vector<int> AllLockstepGroups();
 
 // Every state x(t) of every sequence: result[i] is [N x steps] (warm-up included).
 std::vector<MatrixXf> CollectStates(const Reservoir& reservoir,

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstring>
 #include <optional>
-#include <tuple>
 
 #include "core/common/check.h"
 #include "core/common/random.h"
@@ -150,16 +149,21 @@ TEST(StateCollectionTest, GroupSharesMergedInGroupOrderGiveTheSameBits) {
   const RidgeReadout readout = SolveRidge(whole, 1e-4);
   const std::vector<std::vector<int>> predicted =
       PredictLockstep(r, readout, s.refs, o, Parallelism(2));
-  for (const auto& [first, split, end] : {std::tuple{0, 3, 8}, std::tuple{0, 0, 8},
-                                          std::tuple{0, 7, 8}}) {
-    std::vector<RidgeAccumulator> groups =
-        CollectGroupRidgeStatistics(r, s.refs, 27, true, o, Parallelism(1), first, split);
-    std::vector<RidgeAccumulator> rest =
-        CollectGroupRidgeStatistics(r, s.refs, 27, true, o, Parallelism(2), split, end);
-    ASSERT_EQ(groups.size() + rest.size(), static_cast<std::size_t>(kLockstepGroups));
-    for (RidgeAccumulator& g : rest) groups.push_back(std::move(g));
+  // Two shares of the groups (interleaved, contiguous, one empty), put back in group order.
+  const std::vector<std::vector<int>> shares[] = {
+      {{0, 2, 4, 6}, {1, 3, 5, 7}}, {{0, 1, 2}, {3, 4, 5, 6, 7}}, {{}, AllLockstepGroups()}};
+  for (const std::vector<std::vector<int>>& share : shares) {
+    std::vector<std::optional<RidgeAccumulator>> by_group(kLockstepGroups);
+    for (int k = 0; k < 2; ++k) {
+      std::vector<RidgeAccumulator> part =
+          CollectGroupRidgeStatistics(r, s.refs, 27, true, o, Parallelism(k + 1), share[k]);
+      ASSERT_EQ(part.size(), share[k].size());
+      for (std::size_t i = 0; i < part.size(); ++i) by_group[share[k][i]].emplace(std::move(part[i]));
+    }
     std::optional<RidgeAccumulator> total;
-    for (const RidgeAccumulator& g : groups) {
+    for (const std::optional<RidgeAccumulator>& slot : by_group) {
+      ASSERT_TRUE(slot.has_value());
+      const RidgeAccumulator& g = *slot;
       RidgeAccumulator copy = RidgeAccumulator::FromSums(
           g.units(), g.classes(), g.bias(), g.precision(),
           g.xtx_lower().triangularView<Eigen::Lower>(), g.xty(), g.samples());
@@ -177,19 +181,19 @@ TEST(StateCollectionTest, GroupSharesMergedInGroupOrderGiveTheSameBits) {
     EXPECT_EQ(SolveRidge(*total, 1e-4).w_out(), readout.w_out());
 
     // Predictions of a share: its groups' sequences as in the whole pass, the others -1.
-    const std::vector<std::vector<int>> share =
-        PredictLockstep(r, readout, s.refs, o, Parallelism(1), split, end);
+    const std::vector<std::vector<int>> some =
+        PredictLockstep(r, readout, s.refs, o, Parallelism(1), share[1]);
     const std::vector<std::vector<int>> members = LockstepGroups(s.refs, o.batch_size);
     std::vector<bool> mine(s.refs.size(), false);
-    for (int g = split; g < end; ++g) {
+    for (int g : share[1]) {
       for (int i : members[g]) mine[i] = true;
     }
     for (std::size_t i = 0; i < s.refs.size(); ++i) {
-      ASSERT_EQ(share[i].size(), predicted[i].size());
+      ASSERT_EQ(some[i].size(), predicted[i].size());
       if (mine[i]) {
-        EXPECT_EQ(share[i], predicted[i]) << i;
+        EXPECT_EQ(some[i], predicted[i]) << i;
       } else {
-        EXPECT_TRUE(std::all_of(share[i].begin(), share[i].end(), [](int p) { return p == -1; }));
+        EXPECT_TRUE(std::all_of(some[i].begin(), some[i].end(), [](int p) { return p == -1; }));
       }
     }
   }
