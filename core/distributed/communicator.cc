@@ -215,7 +215,11 @@ void Communicator::Barrier() const {
 
 void Communicator::Abort(const std::string& message, int exit_code) const {
   if (size_ > 1) {
-    std::cerr << "error: rank " << rank_ << ": " << message << std::endl;
+    // One write of the whole line: the launcher forwards every rank's stderr, and pieces
+    // written apart can be interleaved with its own abort message.
+    const std::string line = "error: rank " + std::to_string(rank_) + ": " + message + "\n";
+    std::cerr.write(line.data(), static_cast<std::streamsize>(line.size()));
+    std::cerr.flush();
 #ifdef NICOBENCH_HAVE_MPI
     MPI_Abort(MPI_COMM_WORLD, exit_code);
 #endif
