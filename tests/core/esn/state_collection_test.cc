@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 
 #include "core/common/check.h"
 #include "core/common/random.h"
@@ -134,6 +136,67 @@ TEST(StateCollectionTest, OneAndTwoThreadsGiveIdenticalResults) {
   const RidgeReadout readout = SolveRidge(one, 1e-4);
   EXPECT_EQ(PredictLockstep(r, readout, s.refs, o, Parallelism(1)),
             PredictLockstep(r, readout, s.refs, o, Parallelism(2)));
+}
+
+// What a data-parallel run does: each share of whole groups collected on its own, the
+// groups' sums carried as plain matrices (FromSums) and merged in group order.
+TEST(StateCollectionTest, GroupSharesMergedInGroupOrderGiveTheSameBits) {
+  const Sequences s = MakeSequences(100, 6, 6);
+  const Reservoir r = MakeReservoir(40, 6);
+  LockstepOptions o;
+  o.batch_size = 5;
+  RidgeAccumulator whole = CollectRidgeStatistics(r, s.refs, 27, true, o, Parallelism(2));
+  const RidgeReadout readout = SolveRidge(whole, 1e-4);
+  const std::vector<std::vector<int>> predicted =
+      PredictLockstep(r, readout, s.refs, o, Parallelism(2));
+  // Two shares of the groups (interleaved, contiguous, one empty), put back in group order.
+  const std::vector<std::vector<int>> shares[] = {
+      {{0, 2, 4, 6}, {1, 3, 5, 7}}, {{0, 1, 2}, {3, 4, 5, 6, 7}}, {{}, AllLockstepGroups()}};
+  for (const std::vector<std::vector<int>>& share : shares) {
+    std::vector<std::optional<RidgeAccumulator>> by_group(kLockstepGroups);
+    for (int k = 0; k < 2; ++k) {
+      std::vector<RidgeAccumulator> part =
+          CollectGroupRidgeStatistics(r, s.refs, 27, true, o, Parallelism(k + 1), share[k]);
+      ASSERT_EQ(part.size(), share[k].size());
+      for (std::size_t i = 0; i < part.size(); ++i) by_group[share[k][i]].emplace(std::move(part[i]));
+    }
+    std::optional<RidgeAccumulator> total;
+    for (const std::optional<RidgeAccumulator>& slot : by_group) {
+      ASSERT_TRUE(slot.has_value());
+      const RidgeAccumulator& g = *slot;
+      RidgeAccumulator copy = RidgeAccumulator::FromSums(
+          g.units(), g.classes(), g.bias(), g.precision(),
+          g.xtx_lower().triangularView<Eigen::Lower>(), g.xty(), g.samples());
+      if (total) {
+        total->Merge(copy);
+      } else {
+        total.emplace(std::move(copy));
+      }
+    }
+    const MatrixXd a = whole.xtx_lower().triangularView<Eigen::Lower>();
+    const MatrixXd b = total->xtx_lower().triangularView<Eigen::Lower>();
+    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
+    EXPECT_EQ(whole.xty(), total->xty());
+    EXPECT_EQ(whole.samples(), total->samples());
+    EXPECT_EQ(SolveRidge(*total, 1e-4).w_out(), readout.w_out());
+
+    // Predictions of a share: its groups' sequences as in the whole pass, the others -1.
+    const std::vector<std::vector<int>> some =
+        PredictLockstep(r, readout, s.refs, o, Parallelism(1), share[1]);
+    const std::vector<std::vector<int>> members = LockstepGroups(s.refs, o.batch_size);
+    std::vector<bool> mine(s.refs.size(), false);
+    for (int g : share[1]) {
+      for (int i : members[g]) mine[i] = true;
+    }
+    for (std::size_t i = 0; i < s.refs.size(); ++i) {
+      ASSERT_EQ(some[i].size(), predicted[i].size());
+      if (mine[i]) {
+        EXPECT_EQ(some[i], predicted[i]) << i;
+      } else {
+        EXPECT_TRUE(std::all_of(some[i].begin(), some[i].end(), [](int p) { return p == -1; }));
+      }
+    }
+  }
 }
 
 TEST(StateCollectionTest, RejectsMismatchedInputs) {
