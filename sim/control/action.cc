@@ -24,6 +24,18 @@ double Envelope(double t, double duration, double ramp) {
 
 }  // namespace
 
+Eigen::Vector3d SpinCorrection(const Eigen::Matrix3d& R_goal, const Eigen::Matrix3d& R_actual,
+                               const Eigen::Vector3d& p_T) {
+  const Eigen::Vector3d z = R_goal.col(2);
+  const Eigen::Vector3d x_goal = R_goal.col(0);
+  Eigen::Vector3d x = R_actual.col(0);
+  x -= x.dot(z) * z;
+  if (x.norm() < 1e-9) return Eigen::Vector3d::Zero();
+  const double spin = std::atan2(x_goal.cross(x).dot(z), x_goal.dot(x));
+  const Eigen::Matrix3d R_spun = Eigen::AngleAxisd(spin, z).toRotationMatrix() * R_goal;
+  return (R_goal - R_spun) * p_T;
+}
+
 // Names come from the dataset vocabulary (datasets/labels.h), so there is one list.
 std::string_view PhaseName(Phase phase) { return PhaseNames()[static_cast<int>(phase)]; }
 std::string_view ActionName(ActionKind action) { return ActionNames()[static_cast<int>(action)]; }
@@ -154,6 +166,11 @@ ControlCommand ActionRunner::CommandAt(double t) const {
     const double s_bow = MinJerk(tau / arc_duration);
     command.X_WT.translation() += 4.0 * s_bow * (1.0 - s_bow) * bow_offset_;
   }
+  if (!spec.arm.aim_point_T.isZero() && spec.arm.mode == ArmGoal::Mode::kAbsolute) {
+    command.X_WT.translation() += MinJerk(tau / std::max(spec.arm.duration, 1e-9)) *
+                                  SpinCorrection(segment_.end().linear(), R_WT_sensed_,
+                                                 spec.arm.aim_point_T);
+  }
   if (hand_synchronous_) {
     const double s = hand_duration_ > 0.0 ? MinJerk(tau / hand_duration_) : 1.0;
     command.hand = Interpolate(hand_start_, hand_end_, s);
@@ -202,6 +219,7 @@ bool ActionRunner::ExitHolds(const SensedState& state, double phase_time) {
 
 void ActionRunner::Update(const SensedState& state) {
   if (finished_ || failure_ != FailureCause::kNone) return;
+  R_WT_sensed_ = state.X_WT.linear();
   const PhaseSpec& spec = script_.phases[index_];
   const double phase_time = state.time - phase_start_;
 

@@ -166,6 +166,12 @@ struct ArmGoal {
   double oscillation_amplitude_m = 0.0;
   double oscillation_amplitude_rad = 0.0;
   int oscillation_cycles = 0;
+  // A point of the palm TCP frame [m] that the goal aims (kAbsolute): `pose` puts it at
+  // pose * aim_point_T. The IK leaves the palm's spin about its normal free, so the spin
+  // the arm takes differs from pose's; the runner turns the point with the measured spin
+  // and moves the goal so the point stays on target (blended in over the phase by its
+  // minimum-jerk progress). Zero aims the TCP itself, which no spin moves.
+  Eigen::Vector3d aim_point_T = Eigen::Vector3d::Zero();
 };
 
 // The hand part of a phase: a minimum-jerk blend from the entry synergy to `target`.
@@ -206,6 +212,13 @@ struct ControlCommand {
   Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();  // palm TCP target
   Synergy hand{};
 };
+
+// The shift of a palm goal R_goal that keeps the palm point p_T where R_goal puts it
+// when the palm takes the spin about R_goal's normal that R_actual has: (R_goal - R_spun)
+// p_T, R_spun = R_goal turned about its normal by the spin from R_goal's x axis to
+// R_actual's (projected on the palm plane). Zero when the spins agree.
+Eigen::Vector3d SpinCorrection(const Eigen::Matrix3d& R_goal, const Eigen::Matrix3d& R_actual,
+                               const Eigen::Vector3d& p_T);
 
 // Executes an ActionScript. One per trial; not thread-safe (one per worker).
 class ActionRunner {
@@ -266,6 +279,8 @@ class ActionRunner {
   std::array<bool, kSynergyChannelCount> frozen_{};
   Synergy frozen_value_{};
   Eigen::Vector3d bow_offset_ = Eigen::Vector3d::Zero();  // peak lateral displacement [m]
+  // The palm rotation of the last Update (for ArmGoal::aim_point_T).
+  Eigen::Matrix3d R_WT_sensed_ = Eigen::Matrix3d::Identity();
 };
 
 }  // namespace nicobench::sim

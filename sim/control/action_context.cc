@@ -48,9 +48,16 @@ GraspType GraspTypeOf(GraspKind grasp) {
   return grasp == GraspKind::kPrecision ? GraspType::kPrecision : GraspType::kPower;
 }
 
-Synergy GraspPreshape(GraspKind grasp) {
+Synergy GraspClosed(GraspKind grasp, bool pinch_aim) {
+  Synergy closed = SynergyFor(HandConfigurationFor(grasp));
+  // The original precision posture curled the other fingers (see SynergyFor).
+  if (grasp == GraspKind::kPrecision && !pinch_aim) closed.finger_closure = 55.0;
+  return closed;
+}
+
+Synergy GraspPreshape(GraspKind grasp, bool pinch_aim) {
   if (grasp == GraspKind::kPrecision) {
-    const Synergy closed = SynergyFor(HandConfiguration::kPrecision);
+    const Synergy closed = GraspClosed(grasp, pinch_aim);
     return Synergy{closed.thumb_rotation, 0.0, 0.0, closed.finger_closure};
   }
   return SynergyFor(HandConfiguration::kOpen);
@@ -58,7 +65,10 @@ Synergy GraspPreshape(GraspKind grasp) {
 
 Eigen::Isometry3d GraspPoseAtTilt(const ActionContext& context, double tilt_deg) {
   const Eigen::Matrix3d R = TiltedPalm(tilt_deg);
-  const Eigen::Vector3d p_TO = GraspPointInPalm(*context.object, GraspTypeOf(context.plan.grasp));
+  const GraspType type = GraspTypeOf(context.plan.grasp);
+  const Eigen::Vector3d p_TO = type == GraspType::kPrecision && !context.pinch_aim
+                                   ? kOriginalPinchPointInPalm
+                                   : GraspPointInPalm(*context.object, type);
   return PoseAt(context.X_WO.translation() - R * p_TO, R);
 }
 
@@ -103,6 +113,11 @@ void AppendReachAndGrasp(const ActionContext& context, ActionScript* script) {
   reach.exit = ExitCondition::kMotionDone;
   reach.hold = 0.05;
   reach.timeout = 3.0;
+  // A pinch aims its pinch point, not the palm, at the grasp site: the point lies ~4 cm
+  // from the palm centre, so the free spin of the palm about its normal would move it.
+  if (context.plan.grasp == GraspKind::kPrecision && context.pinch_aim) {
+    reach.arm.aim_point_T = GraspPointInPalm(*context.object, GraspType::kPrecision);
+  }
   script->phases.push_back(reach);
 
   PhaseSpec closing;

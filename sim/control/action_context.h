@@ -33,14 +33,23 @@ struct ActionContext {
   Eigen::Isometry3d X_WT_grasp = Eigen::Isometry3d::Identity();
   Synergy grasp_preshape{};
   Synergy grasp_closed{};
+  // The pinch_aim mechanism (SimulatorOptions): a precision grasp aims its pinch point,
+  // from the hand's kinematics, for the spin the palm takes, and keeps the fingers that
+  // take no part in the pinch extended. Off: the original centred palm goal and curled
+  // fingers.
+  bool pinch_aim = true;
 };
 
 // The grasp type of a Pick, Eat or Place grasp label (Power or Precision).
 GraspType GraspTypeOf(GraspKind grasp);
 
+// The closed grasp command of a Pick, Eat or Place grasp label (SynergyFor its hand
+// configuration; with pinch_aim off a precision grasp curls the other fingers, 55 deg).
+Synergy GraspClosed(GraspKind grasp, bool pinch_aim);
+
 // The open hand before a grasp: open for Power; for Precision the thumb already opposed
-// and the fingers other than the index curled away.
-Synergy GraspPreshape(GraspKind grasp);
+// and the fingers other than the index as in GraspClosed.
+Synergy GraspPreshape(GraspKind grasp, bool pinch_aim);
 
 // The duration [s] of the phase at `position` in the action's sequence: base x tempo x
 // the plan's factor for that position.
@@ -54,7 +63,9 @@ Eigen::Matrix3d PalmRotation(const Eigen::Vector3d& normal_W, const Eigen::Vecto
 // Horizontal unit direction from the shoulder to the point, in W.
 Eigen::Vector3d ReachDirection(const ActionContext& context, const Eigen::Vector3d& p_W);
 
-// The palm pose of a grasp with the given tilt: the object's centre at GraspPointInPalm.
+// The palm pose of a grasp with the given tilt: the object's centre at GraspPointInPalm
+// (for Precision, the pinch point; the move-to-grasp phase aims that point, see
+// ArmGoal::aim_point_T).
 Eigen::Isometry3d GraspPoseAtTilt(const ActionContext& context, double tilt_deg);
 // The pre-grasp: the grasp pose backed off 5 cm along the palm normal.
 Eigen::Isometry3d PregraspPose(const Eigen::Isometry3d& X_WT_grasp);

@@ -75,8 +75,15 @@ Synergy SynergyFor(HandConfiguration configuration) {
       // Thumb opposed and curled, all fingers wrapped.
       return {60.0, -45.0, 55.0, 55.0};
     case HandConfiguration::kPrecision:
-      // Thumb opposed to the index; the other fingers curled out of the way.
-      return {32.5, -14.0, 38.0, 55.0};
+      // Thumb opposed to the index; the fingers that take no part in the pinch stay
+      // extended in the palm plane. Curled (55 deg, as before) their middle knuckles stood
+      // 29 mm in front of the palm, level with the pinch point (30 mm): on the final
+      // approach along the palm normal they struck a disc or the dumbbell's balls first
+      // and held the pinch 1-2 cm short of the object. Extended they stay behind the
+      // palm surface (the closure of the range that protrudes least; a test checks it).
+      // In a pad-to-pad pinch the other digits do not take part in the grasp (Feix et
+      // al. 2016, IEEE Trans Hum-Mach Syst 46:66, palmar and tip pinch).
+      return {32.5, -14.0, 38.0, 0.0};
     case HandConfiguration::kPush:
       // Flat hand, thumb alongside the palm.
       return {0.0, 0.0, 0.0, 0.0};

@@ -6,6 +6,9 @@
 //   reach_variability   lateral path bows, per-trial duration, elbow swivel
 //   sensor              encoder quantisation, noise and filtered velocities in the log
 //   reachable_sampling  object poses drawn from where the arm can grasp them
+//   pinch_aim           a precision grasp aims its pinch point (not the palm) at the
+//                       object, for the palm's spin, with the other fingers extended
+//                       (off: the palm aimed for the planned spin, other fingers curled)
 //
 // Every mechanism switched off gives back the simulator without it; all off is the
 // original simulator (the same frames for the same seed). The options are written as
@@ -51,6 +54,7 @@ struct SimulatorOptions {
   MechanismSwitch learned_ik;
   MechanismSwitch servo;
   MechanismSwitch sensor;
+  MechanismSwitch pinch_aim;
   SynergyTimingOptions synergy_timing;
   ReachVariabilityOptions reach_variability;
   ReachableSamplingOptions reachable_sampling;

@@ -154,8 +154,8 @@ bool TrialRunner::PlanGrasp(ActionContext* context) const {
   // Tilts tried in order (the first reachable wins): a grasp from the right and above.
   constexpr std::array<double, 5> kTilts = {60.0, 45.0, 75.0, 30.0, 90.0};
   IkOptions ik = WaypointIkOptions(options_);
-  context->grasp_preshape = GraspPreshape(context->plan.grasp);
-  context->grasp_closed = SynergyFor(HandConfigurationFor(context->plan.grasp));
+  context->grasp_preshape = GraspPreshape(context->plan.grasp, context->pinch_aim);
+  context->grasp_closed = GraspClosed(context->plan.grasp, context->pinch_aim);
   for (double tilt : kTilts) {
     const Eigen::Isometry3d X_grasp = GraspPoseAtTilt(*context, tilt);
     const IkResult grasp = ik_->Solve(X_grasp, q_home_, ik);
@@ -188,6 +188,7 @@ AttemptOutcome TrialRunner::PrepareAttempt(const TrialPlan& plan, const Eigen::I
   context.table_top_z = Table().top_height_m;
   context.p_W_shoulder = p_W_shoulder;
   context.p_W_mouth = MouthPosition();
+  context.pinch_aim = options_.simulator.pinch_aim.enabled;
   if (plan.action == ActionKind::kPick || plan.action == ActionKind::kEat ||
       plan.action == ActionKind::kPlace) {
     if (!PlanGrasp(&context)) {

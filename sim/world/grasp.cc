@@ -2,6 +2,9 @@
 
 #include <cmath>
 
+#include "sim/control/action.h"
+#include "sim/model/kinematics.h"
+
 namespace nicobench::sim {
 
 Eigen::Matrix3d TiltedPalm(double tilt_deg) {
@@ -12,10 +15,22 @@ Eigen::Matrix3d TiltedPalm(double tilt_deg) {
   return Eigen::AngleAxisd(-tilt_deg * M_PI / 180.0, Eigen::Vector3d::UnitX()) * R0;
 }
 
+PrecisionPinch PrecisionPinchInPalm(const RobotModel& model) {
+  const FingerVector q_finger = FingerTargets(SynergyFor(HandConfiguration::kPrecision));
+  const std::vector<Eigen::Isometry3d> X_WL = LinkPoses(model, ArmVector::Zero(), q_finger);
+  const Eigen::Isometry3d X_TW = TcpPose(model, X_WL, Tcp::kPalm).inverse();
+  PrecisionPinch pinch;
+  pinch.thumb_tip_T = X_TW * TcpPose(model, X_WL, Tcp::kThumbTip).translation();
+  pinch.index_tip_T = X_TW * TcpPose(model, X_WL, Tcp::kIndexTip).translation();
+  pinch.point_T = 0.5 * (pinch.thumb_tip_T + pinch.index_tip_T);
+  pinch.axis_T = (pinch.index_tip_T - pinch.thumb_tip_T).normalized();
+  return pinch;
+}
+
 Eigen::Vector3d GraspPointInPalm(const ObjectSpec& object, GraspType type) {
   if (type == GraspType::kPrecision) {
-    // The pinch point of SynergyFor(kPrecision) (thumb and index tips meet there).
-    return Eigen::Vector3d(0.043, -0.015, 0.030);
+    static const Eigen::Vector3d point_T = PrecisionPinchInPalm(DefaultRobotModel()).point_T;
+    return point_T;
   }
   // In front of the palm, centred between the finger bases and the palm centre.
   return Eigen::Vector3d(0.028, 0.0, 0.5 * object.grasp_width_m + 0.004);
@@ -31,7 +46,7 @@ GraspPlan PlanGrasp(const RobotModel& model, const ObjectSpec& object,
   plan.closed = SynergyFor(type == GraspType::kPower ? HandConfiguration::kPower
                                                      : HandConfiguration::kPrecision);
   if (type == GraspType::kPrecision) {
-    // Pre-shape: thumb already opposed, index open, the other fingers curled away.
+    // Pre-shape: thumb already opposed, index open, the other fingers as in the pinch.
     plan.preshape = Synergy{plan.closed.thumb_rotation, 0.0, 0.0, plan.closed.finger_closure};
   }
   IkOptions ik;
@@ -46,12 +61,24 @@ GraspPlan PlanGrasp(const RobotModel& model, const ObjectSpec& object,
       p_W_object += X_WO.linear().col(2) * object.precision_grasp_height_m;
     }
     plan.X_WT_grasp.translation() = p_W_object - R * p_T_object;
-    plan.X_WT_lift = plan.X_WT_grasp;
-    plan.X_WT_lift.translation().z() += options.lift_height_m;
     // Solve the grasp first (it matters most), then the approach and the lift from it,
     // so the three configurations lie on one branch.
-    const IkResult grasp = SolveIk(model, plan.X_WT_grasp, q_start, ik);
+    IkResult grasp = SolveIk(model, plan.X_WT_grasp, q_start, ik);
     if (!grasp.converged) continue;
+    if (type == GraspType::kPrecision) {
+      // The pinch point, not the palm, goes to the grasp site: move the palm goal for
+      // the spin about the normal that the IK chose (it leaves the spin free), twice.
+      const Eigen::Vector3d p_W_site = p_W_object;
+      for (int pass = 0; pass < 2 && grasp.converged; ++pass) {
+        const Eigen::Matrix3d R_ik = TcpPose(model, grasp.q, FingerVector::Zero(), Tcp::kPalm).linear();
+        plan.X_WT_grasp.translation() =
+            p_W_site - R * p_T_object + SpinCorrection(R, R_ik, p_T_object);
+        grasp = SolveIk(model, plan.X_WT_grasp, grasp.q, ik);
+      }
+      if (!grasp.converged) continue;
+    }
+    plan.X_WT_lift = plan.X_WT_grasp;
+    plan.X_WT_lift.translation().z() += options.lift_height_m;
     const IkResult lift = SolveIk(model, plan.X_WT_lift, grasp.q, ik);
     plan.q_grasp = grasp.q;
     plan.q_lift = lift.q;

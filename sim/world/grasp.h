@@ -51,8 +51,27 @@ struct GraspPlan {
 // normal free, so only the normal matters.
 Eigen::Matrix3d TiltedPalm(double tilt_deg);
 
-// Where the object's centre sits in the palm TCP frame for a grasp type (m): in the
-// palm's hollow for Power, between the thumb and index tips for Precision.
+// The pinch of the precision posture (SynergyFor(kPrecision)) in the palm TCP frame [m],
+// from the hand's forward kinematics: the thumb and index tips, the pinch point midway
+// between them (where the two pads meet on the object) and the opposition axis, the unit
+// vector from the thumb tip to the index tip (the palmar pinch's opposition runs between
+// the thumb and index pads: Napier 1956, J Bone Joint Surg 38B:902; the opposition
+// vector of Iberall 1997, IEEE Trans SMC-A 27:176).
+struct PrecisionPinch {
+  Eigen::Vector3d thumb_tip_T = Eigen::Vector3d::Zero();
+  Eigen::Vector3d index_tip_T = Eigen::Vector3d::Zero();
+  Eigen::Vector3d point_T = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis_T = Eigen::Vector3d::UnitX();
+};
+PrecisionPinch PrecisionPinchInPalm(const RobotModel& model);
+
+// The precision grasp point of the original simulator (near the thumb tip of the
+// precision posture), kept for the pinch_aim mechanism switched off.
+inline const Eigen::Vector3d kOriginalPinchPointInPalm(0.043, -0.015, 0.030);
+
+// Where the object's grasp site sits in the palm TCP frame for a grasp type (m): the
+// object's centre in the palm's hollow for Power; for Precision the pinch point of
+// PrecisionPinchInPalm(DefaultRobotModel()).
 Eigen::Vector3d GraspPointInPalm(const ObjectSpec& object, GraspType type);
 
 // Plans a grasp of `object` resting at X_WO, warm-starting the IK from q_start.

@@ -49,8 +49,8 @@ ActionContext TestContext(const TrialPlan& plan, const ObjectSpec& object) {
   context.p_W_mouth = Eigen::Vector3d(0.30, -0.06, 0.80);
   context.X_WT_grasp = GraspPoseAtTilt(context, 60.0);
   context.X_WT_pregrasp = PregraspPose(context.X_WT_grasp);
-  context.grasp_preshape = GraspPreshape(plan.grasp);
-  context.grasp_closed = SynergyFor(HandConfigurationFor(plan.grasp));
+  context.grasp_preshape = GraspPreshape(plan.grasp, true);
+  context.grasp_closed = GraspClosed(plan.grasp, true);
   return context;
 }
 
