@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -220,6 +221,59 @@ TEST(ActionTest, WaveOscillatesAndReturnsToItsGoal) {
   EXPECT_LT(min_y, -0.04);
   EXPECT_NEAR(runner.CommandAt(2.0).X_WT.translation().y(), 0.0, 1e-12);
   EXPECT_NEAR(runner.CommandAt(0.0).X_WT.translation().y(), 0.0, 1e-12);
+}
+
+// SpinCorrection keeps a palm point where the goal puts it, whatever spin the palm takes
+// about its normal (analytic: the corrected palm turned by the spin puts the point there).
+TEST(SpinCorrectionTest, KeepsThePointOnTargetForAnySpin) {
+  const Eigen::Matrix3d R_goal = TiltedPalm(60.0);
+  const Eigen::Vector3d p_T(0.036, -0.013, 0.030);
+  EXPECT_LT(SpinCorrection(R_goal, R_goal, p_T).norm(), 1e-12);
+  for (double spin_deg : {-35.0, -10.0, 5.0, 25.0, 90.0}) {
+    const Eigen::Matrix3d R_spun =
+        Eigen::AngleAxisd(spin_deg * M_PI / 180.0, R_goal.col(2)).toRotationMatrix() * R_goal;
+    const Eigen::Vector3d shift = SpinCorrection(R_goal, R_spun, p_T);
+    EXPECT_LT((shift + R_spun * p_T - R_goal * p_T).norm(), 1e-12) << spin_deg;
+    // Only the spin counts: a tilt of the measured normal leaves the shift unchanged.
+    const Eigen::Matrix3d R_tilted =
+        Eigen::AngleAxisd(0.1, R_goal.col(0)).toRotationMatrix() * R_spun;
+    EXPECT_LT((SpinCorrection(R_goal, R_tilted, p_T) - shift).norm(), 0.002) << spin_deg;
+  }
+}
+
+// The pinch point of a precision grasp lies on the object's graspable part: inside the
+// disc (at its centre, half its thickness from either face) and on the dumbbell's bar
+// axis, for the planned palm and for a palm that took another spin (the runner's aim).
+TEST(SpinCorrectionTest, PinchPointLiesOnTheDiscAndOnTheBar) {
+  for (const char* name : {"disc_small", "irregular_dumbbell"}) {
+    const ObjectSpec& object = ObjectByName(name);
+    TrialPlan plan;
+    plan.action = ActionKind::kPick;
+    plan.grasp = GraspKind::kPrecision;
+    plan.object_x = 0.20;
+    plan.object_y = -0.25;
+    plan.object_yaw = 0.7;
+    ActionContext context = TestContext(plan, object);
+    context.X_WO.translation().z() = context.table_top_z + object.rest_height_m;
+    const Eigen::Isometry3d X_WT = GraspPoseAtTilt(context, 60.0);
+    const Eigen::Vector3d p_T = GraspPointInPalm(object, GraspType::kPrecision);
+    for (double spin_deg : {0.0, 20.0, -30.0}) {
+      Eigen::Isometry3d X = X_WT;
+      X.linear() = Eigen::AngleAxisd(spin_deg * M_PI / 180.0, X_WT.linear().col(2)) * X_WT.linear();
+      X.translation() += SpinCorrection(X_WT.linear(), X.linear(), p_T);
+      const Eigen::Vector3d p_O = context.X_WO.inverse() * (X * p_T);
+      SCOPED_TRACE(std::string(name) + " spin " + std::to_string(spin_deg));
+      if (object.shape_class == ShapeClass::kDisc) {
+        const CollisionPrimitive& disc = object.primitives.front();  // radius, height
+        EXPECT_LT(std::hypot(p_O.x(), p_O.y()), disc.size.x());
+        EXPECT_LT(std::abs(p_O.z()), 0.5 * disc.size.y());
+      } else {
+        // The bar runs along the object's x axis; its radius is the capsule's.
+        EXPECT_LT(std::hypot(p_O.y(), p_O.z()), 1e-9);
+        EXPECT_LT(std::abs(p_O.x()), 1e-9);
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 
 #include "datasets/schema.h"
@@ -99,6 +100,31 @@ TEST(TrialRunnerTest, GraspingActionsCarryTheObject) {
       lifted = lifted || row[col::kObjPos + 2] > rest_z + 0.05;
     }
     EXPECT_TRUE(lifted) << "trial " << trial;
+  }
+}
+
+// A precision pick of the small disc and of the dumbbell, end to end in the World: the
+// closing ends on a pinch (thumb and index both on the object), and the trial lifts it.
+// With pinch_aim off, three of these six attempts time out in the closing (the disc's
+// first, the dumbbell's second and third); about 1 in 12 precision pinches of the small
+// disc still does with it on (sim/README.md), so the trials are fixed, not sampled.
+TEST(TrialRunnerTest, PrecisionPinchesTheDiscAndTheDumbbell) {
+  TrialRunner runner(DefaultRobotModel(), TrialRunnerOptions{});
+  for (const char* name : {"disc_small", "irregular_dumbbell"}) {
+    for (std::int64_t trial : {0, 1, 2}) {
+      TrialPlan plan = PlanTrial(5, trial, 0, AllObjects(), runner.region());
+      plan.action = ActionKind::kPick;
+      plan.object = ObjectIndex(name);
+      plan.grasp = GraspKind::kPrecision;
+      runner.SampleReachablePose(&plan);
+      TrialResult result;
+      const AttemptOutcome outcome = runner.RunAttempt(plan, &result);
+      SCOPED_TRACE(std::string(name) + " trial " + std::to_string(trial) + ": " + outcome.reason);
+      EXPECT_EQ(outcome.failure, FailureCause::kNone);
+      // Closing exits on the pinch only, so reaching the lift means thumb and index touched.
+      EXPECT_NE(std::find(outcome.visited.begin(), outcome.visited.end(), Phase::kLift),
+                outcome.visited.end());
+    }
   }
 }
 

@@ -10,6 +10,7 @@
 
 #include "sim/control/hand_synergy.h"
 #include "sim/control/ik.h"
+#include "sim/model/kinematics.h"
 #include "sim/world/grasp.h"
 #include "sim/world/objects.h"
 #include "sim/world/world.h"
@@ -155,6 +156,42 @@ INSTANTIATE_TEST_SUITE_P(AllObjects, PickTest,
                                   (std::get<1>(info.param) == GraspType::kPower ? "_power"
                                                                                 : "_precision");
                          });
+
+// The precision posture's pinch from the hand's kinematics: the pinch point is midway
+// between the thumb and index tips, and the tips close to within two finger-pad radii
+// (the thumb's target touches the index, so the pinch closes on an object of any
+// thickness); the fingers outside the pinch stay behind the pinch point along the palm
+// normal by more than a pad radius, so they do not meet the object before the pinch does.
+TEST(PrecisionPinchTest, ThumbMeetsIndexAndTheOtherFingersStayBehind) {
+  const RobotModel& model = DefaultRobotModel();
+  const PrecisionPinch pinch = PrecisionPinchInPalm(model);
+  EXPECT_LT((pinch.point_T - 0.5 * (pinch.thumb_tip_T + pinch.index_tip_T)).norm(), 1e-12);
+  EXPECT_NEAR(pinch.axis_T.norm(), 1.0, 1e-12);
+  EXPECT_EQ(GraspPointInPalm(AllObjects()[0], GraspType::kPrecision), pinch.point_T);
+  const int index_distal = model.LinkIndex("r_index_distal");
+  ASSERT_FALSE(model.links()[index_distal].collisions.empty());
+  const double pad_radius = model.links()[index_distal].collisions.front().size.x();
+  EXPECT_LE((pinch.thumb_tip_T - pinch.index_tip_T).norm(), 2.0 * pad_radius + 0.001);
+  // In front of the palm (along its normal).
+  EXPECT_GT(pinch.point_T.z(), 2.0 * pad_radius);
+
+  const FingerVector q = FingerTargets(SynergyFor(HandConfiguration::kPrecision));
+  const std::vector<Eigen::Isometry3d> X_WL = LinkPoses(model, ArmVector::Zero(), q);
+  const Eigen::Isometry3d X_TW = TcpPose(model, X_WL, Tcp::kPalm).inverse();
+  for (const char* finger : {"middle", "pinky"}) {
+    for (const char* segment : {"proximal", "middle", "distal"}) {
+      const int link = model.LinkIndex(std::string("r_") + finger + "_" + segment);
+      for (const CollisionPrimitive& c : model.links()[link].collisions) {
+        ASSERT_EQ(c.shape, ShapeType::kCapsule);
+        const Eigen::Isometry3d X = X_TW * X_WL[link] * c.X_LG;
+        for (double end : {-0.5, 0.5}) {
+          const double z = (X * Eigen::Vector3d(0, 0, end * c.size.y())).z() + c.size.x();
+          EXPECT_LT(z, pinch.point_T.z() - pad_radius) << finger << " " << segment;
+        }
+      }
+    }
+  }
+}
 
 }  // namespace
 }  // namespace nicobench::sim
