@@ -9,9 +9,11 @@
 namespace nicobench::sim {
 namespace {
 
-TEST(SimulatorOptionsTest, EveryMechanismIsOnByDefault) {
+TEST(SimulatorOptionsTest, EveryMechanismButPinchAimIsOnByDefault) {
   const SimulatorOptions options;
-  for (const std::string& name : MechanismNames()) EXPECT_TRUE(MechanismEnabled(options, name));
+  for (const std::string& name : MechanismNames()) {
+    EXPECT_EQ(MechanismEnabled(options, name), name != "pinch_aim") << name;
+  }
   const SimulatorOptions off = AllMechanismsOff();
   for (const std::string& name : MechanismNames()) EXPECT_FALSE(MechanismEnabled(off, name));
 }
