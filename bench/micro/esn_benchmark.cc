@@ -10,6 +10,7 @@
 #include "core/common/isa.h"
 #include "core/common/random.h"
 #include "core/esn/phase_recognizer.h"
+#include "core/esn/prediction_statistics.h"
 #include "core/esn/primitive_stream.h"
 #include "core/esn/simd_kernels.h"
 #include "core/esn/state_collection.h"
@@ -104,6 +105,69 @@ BENCHMARK(BM_StateCollectionTraining)
     ->ArgsProduct({{300, 1000}, {1, 2}})
     ->ArgNames({"N", "threads"})
     ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+// Both readouts' training statistics (N = 300, 1000; 1 and 2 threads; H = 5 horizons of 22
+// rows, the readout on [x; u]). arg fused = 0: the earlier way, the recognition pass
+// (CollectRidgeStatistics) and then a second lockstep pass with an all-double accumulator
+// of the N + D + 1 extended features; 1: one pass (CollectTrainingStatistics, the shared
+// X^T X) and the assembly of the prediction's normal equations; 2: the recognition pass
+// alone, what the ESN stage pays without prediction.
+void BM_PredictionTraining(benchmark::State& state) {
+  const int units = static_cast<int>(state.range(0));
+  const bool fused = state.range(1) == 1;
+  const bool recognition_only = state.range(1) == 2;
+  const Parallelism p(static_cast<int>(state.range(2)));
+  const int horizon = kDefaultHorizon, targets = 22, outputs = horizon * targets;
+  const Data d = MakeData(512);
+  const Reservoir r = MakeReservoir(units, kDims);
+  LockstepOptions o;
+  for (auto _ : state) {
+    if (fused) {
+      TrainingStatistics stats = CollectTrainingStatistics(
+          r, d.refs, kPhaseCount, true, {targets, horizon, true}, o, p);
+      benchmark::DoNotOptimize(stats.PredictionEquations().xtx_lower().data());
+      benchmark::DoNotOptimize(stats.phase.xtx_lower().data());
+      continue;
+    }
+    RidgeAccumulator phase = CollectRidgeStatistics(r, d.refs, kPhaseCount, true, o, p);
+    benchmark::DoNotOptimize(phase.xtx_lower().data());
+    if (recognition_only) continue;
+    const std::vector<std::vector<int>> groups = LockstepGroups(d.refs, o.batch_size);
+    std::vector<RidgeAccumulator> partial;
+    for (int g = 0; g < kLockstepGroups; ++g) {
+      partial.emplace_back(units + kDims, outputs, true, 256, XtxPrecision::kDouble);
+    }
+#pragma omp parallel for schedule(dynamic, 1) num_threads(p.num_threads())
+    for (int g = 0; g < kLockstepGroups; ++g) {
+      VectorXf y(outputs), sample(units + kDims);
+      RunLockstep(r, d.refs, groups[g], o.batch_size,
+                  [&](int t, int active, const float* z, const int* seq) {
+                    if (t < o.warmup_steps) return;
+                    for (int j = 0; j < active; ++j) {
+                      const MatrixXf& u = *d.refs[seq[j]].inputs;
+                      if (t + horizon >= u.cols()) continue;
+                      for (int h = 1; h <= horizon; ++h) {
+                        y.segment((h - 1) * targets, targets) = u.col(t + h).head(targets);
+                      }
+                      const float* column = z + static_cast<long>(j) * r.column_stride();
+                      std::copy_n(column, units, sample.data());
+                      std::copy_n(column + r.input_row(), kDims, sample.data() + units);
+                      partial[g].AddTarget(sample.data(), y.data());
+                    }
+                  });
+      partial[g].Flush();
+    }
+    for (int g = 1; g < kLockstepGroups; ++g) partial[0].Merge(partial[g]);
+    benchmark::DoNotOptimize(partial[0].xtx_lower().data());
+  }
+  state.SetItemsProcessed(state.iterations() * TotalSteps(d));
+}
+BENCHMARK(BM_PredictionTraining)
+    ->ArgsProduct({{300, 1000}, {0, 1, 2}, {1, 2}})
+    ->ArgNames({"N", "fused", "threads"})
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
 
 // X^T X and X^T Y of 4,096 samples (16 blocks of 256), the two precisions side by side:

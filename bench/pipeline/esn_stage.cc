@@ -9,6 +9,7 @@
 #include "core/common/check.h"
 #include "core/common/output_file.h"
 #include "core/common/progress.h"
+#include "core/esn/prediction_statistics.h"
 #include "core/esn/state_collection.h"
 #include "datasets/esn_model_file.h"
 #include "datasets/schema.h"
@@ -123,7 +124,8 @@ std::vector<esn::TrialPredictions> TestPredictions(const std::vector<std::vector
 EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf& w_res,
                     double w_res_seconds, const esn::InputEncoder& encoder,
                     const EncodedTrials& encoded, const esn::TrialSplit& split, const EsnGrid& grid,
-                    const Parallelism& parallelism) {
+                    const Parallelism& parallelism,
+                    const PredictionStatisticsRequest* prediction) {
   const StageClock::time_point run_start = StageClock::now();
   EsnRunResult run;
   run.run = spec.name;
@@ -144,8 +146,23 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
   options.warmup_steps = grid.warmup_steps;
   options.batch_size = grid.batch_size;
   t0 = StageClock::now();
-  esn::RidgeAccumulator acc = esn::CollectRidgeStatistics(reservoir, train, kPhaseCount,
-                                                          grid.readout_bias, options, parallelism);
+  const bool with_prediction = prediction != nullptr && grid.input.IsDefault() &&
+                               prediction->Wants(spec.name, context);
+  esn::RidgeAccumulator acc = [&] {
+    if (!with_prediction) {
+      return esn::CollectRidgeStatistics(reservoir, train, kPhaseCount, grid.readout_bias,
+                                         options, parallelism);
+    }
+    // The same recognition sums, bit for bit, and the prediction readout's beside them.
+    esn::TrainingStatistics stats = esn::CollectTrainingStatistics(
+        reservoir, train, kPhaseCount, grid.readout_bias,
+        {encoder.bmu_dims(), prediction->horizon, prediction->readout_input}, options,
+        parallelism);
+    run.prediction_equations = std::make_shared<esn::RidgeAccumulator>(stats.PredictionEquations());
+    run.prediction_horizon = prediction->horizon;
+    run.prediction_readout_input = prediction->readout_input;
+    return std::move(stats.phase);
+  }();
   run.seconds_train = SecondsSince(t0);
   run.train_steps = acc.samples();
   t0 = StageClock::now();
@@ -224,10 +241,16 @@ SingleTrialAnalysis AnalyseSingleTrial(const EsnStageResult& result, const Encod
 
 }  // namespace
 
+bool PredictionStatisticsRequest::Wants(const std::string& run, esn::Context context) const {
+  return std::find(runs.begin(), runs.end(), run) != runs.end() &&
+         std::find(contexts.begin(), contexts.end(), context) != contexts.end();
+}
+
 EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
                            const esn::SomCodebook& arm, const esn::SomCodebook& hand,
                            const EsnGrid& grid, const Parallelism& parallelism,
-                           bool show_progress, const esn::SomCodebook* combined) {
+                           bool show_progress, const esn::SomCodebook* combined,
+                           const PredictionStatisticsRequest* prediction) {
   const StageClock::time_point start = StageClock::now();
   NB_THROW_UNLESS(!trials.empty(), "esn: the dataset has no trials");
   EsnStageResult result;
@@ -261,7 +284,7 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
     const double w_res_seconds = SecondsSince(t0);
     for (esn::Context context : grid.contexts) {
       result.runs.push_back(RunOne(spec, context, w_res, w_res_seconds, encoder, encoded,
-                                   result.split, grid, parallelism));
+                                   result.split, grid, parallelism, prediction));
       progress.Advance();
     }
   }
@@ -408,11 +431,12 @@ EsnInputs MakeEsnInputs(const Dataset& dataset, const FeatureSets& sets, const S
 }
 
 EsnArtifacts EsnStage::Run(const EsnInputs& inputs, const EsnGrid& grid,
-                           const Parallelism& parallelism, bool show_progress) const {
+                           const Parallelism& parallelism, bool show_progress,
+                           const PredictionStatisticsRequest* prediction) const {
   return EsnArtifacts{
       grid, inputs.layout,
       RunEsnStage(inputs.trials, inputs.arm, inputs.hand, grid, parallelism, show_progress,
-                  inputs.combined.codebook.size() > 0 ? &inputs.combined : nullptr),
+                  inputs.combined.codebook.size() > 0 ? &inputs.combined : nullptr, prediction),
       parallelism.num_threads()};
 }
 

@@ -90,6 +90,24 @@ struct EsnRunResult {
   MatrixXf w_res, w_in;
   MatrixXd w_out;
   std::vector<esn::TrialPredictions> test_predictions;  // in test-trial order
+  // When the run and context were asked for (PredictionStatisticsRequest): the prediction
+  // readout's normal equations from the same training pass (prediction_statistics.h), for
+  // that horizon and readout input; null otherwise. A caller may release them.
+  std::shared_ptr<esn::RidgeAccumulator> prediction_equations;
+  int prediction_horizon = 0;
+  bool prediction_readout_input = false;
+};
+
+// Runs and contexts whose training pass also gathers the next-primitive readout's
+// statistics, so that the prediction stage solves them instead of stepping the reservoirs
+// over the training trials again. Only with the default ESN input (the targets are its BMU
+// rows).
+struct PredictionStatisticsRequest {
+  std::vector<std::string> runs;
+  std::vector<esn::Context> contexts;
+  int horizon = 1;
+  bool readout_input = true;
+  bool Wants(const std::string& run, esn::Context context) const;
 };
 
 struct SingleTrialAnalysis {
@@ -121,10 +139,12 @@ struct EsnStageResult {
 // `combined` (may be null) is the combined map, needed when grid.input.maps is kCombined.
 // @throws InputError if there are no trials, dimensions disagree with the SOMs, or the
 // split leaves no training or no test trial.
+// `prediction` (may be null): the runs and contexts that also gather prediction statistics.
 EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
                            const esn::SomCodebook& arm, const esn::SomCodebook& hand,
                            const EsnGrid& grid, const Parallelism& parallelism,
-                           bool show_progress = true, const esn::SomCodebook* combined = nullptr);
+                           bool show_progress = true, const esn::SomCodebook* combined = nullptr,
+                           const PredictionStatisticsRequest* prediction = nullptr);
 
 // esn.json: grid settings, split sizes, input layout, every run (parameters, dims, steps,
 // PRA, delays, confusion, timings) and the single-trial analysis.
@@ -163,7 +183,8 @@ class EsnStage {
  public:
   // RunEsnStage on the inputs with `grid`.
   EsnArtifacts Run(const EsnInputs& inputs, const EsnGrid& grid, const Parallelism& parallelism,
-                   bool show_progress = false) const;
+                   bool show_progress = false,
+                   const PredictionStatisticsRequest* prediction = nullptr) const;
 };
 
 // The rows of a run's input vector, in words (model files).

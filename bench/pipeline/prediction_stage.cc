@@ -41,19 +41,23 @@ TrainedPrediction TrainPrediction(const EsnRunSpec& spec, esn::Context context,
                                   const MatrixXf& w_res, const esn::InputEncoder& encoder,
                                   const EncodedTrials& encoded, const std::vector<int>& train_ids,
                                   const EsnGrid& grid, const PredictionOptions& options,
-                                  const Parallelism& parallelism, const MatrixXd* phase_w_out) {
+                                  const Parallelism& parallelism, const MatrixXd* phase_w_out,
+                                  const esn::RidgeAccumulator* equations) {
   esn::Reservoir reservoir(spec.reservoir, w_res,
                            esn::MakeInputMatrix(spec.reservoir, encoder.dims(context)));
-  const std::vector<MatrixXf>& u = encoded.inputs[static_cast<int>(context)];
-  std::vector<esn::SequenceRef> train;
-  for (int i : train_ids) train.push_back({&u[i], &encoded.trials[i].phase});
-  esn::LockstepOptions lockstep;
-  lockstep.warmup_steps = grid.warmup_steps;
-  lockstep.batch_size = grid.batch_size;
   esn::RidgeAccumulator phase_acc(reservoir.units(), kPhaseCount, grid.readout_bias);
-  esn::RidgeAccumulator acc = esn::CollectPredictionStatistics(
-      reservoir, train, encoder.bmu_dims(), options.horizon, grid.readout_bias, lockstep,
-      parallelism, options.readout_input, phase_w_out == nullptr ? &phase_acc : nullptr);
+  esn::RidgeAccumulator acc = [&] {
+    if (equations != nullptr && phase_w_out != nullptr) return *equations;
+    const std::vector<MatrixXf>& u = encoded.inputs[static_cast<int>(context)];
+    std::vector<esn::SequenceRef> train;
+    for (int i : train_ids) train.push_back({&u[i], &encoded.trials[i].phase});
+    esn::LockstepOptions lockstep;
+    lockstep.warmup_steps = grid.warmup_steps;
+    lockstep.batch_size = grid.batch_size;
+    return esn::CollectPredictionStatistics(
+        reservoir, train, encoder.bmu_dims(), options.horizon, grid.readout_bias, lockstep,
+        parallelism, options.readout_input, phase_w_out == nullptr ? &phase_acc : nullptr);
+  }();
   const double lambda = options.lambda >= 0.0 ? options.lambda : spec.lambda;
   esn::RidgeReadout phase_readout =
       phase_w_out == nullptr ? esn::SolveRidge(phase_acc, spec.lambda)
@@ -64,6 +68,10 @@ TrainedPrediction TrainPrediction(const EsnRunSpec& spec, esn::Context context,
   return {std::move(reservoir), std::move(phase_readout), std::move(predictor), samples};
 }
 
+PredictionStatisticsRequest StatisticsRequestOf(const PredictionOptions& options) {
+  return {options.runs, options.contexts, options.horizon, options.readout_input};
+}
+
 namespace {
 
 PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf& w_res,
@@ -72,7 +80,8 @@ PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const M
                            const PredictionOptions& options, const esn::MarkovChain& arm_chain,
                            const esn::MarkovChain& hand_chain,
                            const esn::NeuronPhaseTable& phases, esn::MapWidths widths,
-                           const Parallelism& parallelism, const MatrixXd* phase_w_out) {
+                           const Parallelism& parallelism, const MatrixXd* phase_w_out,
+                           const esn::RidgeAccumulator* equations) {
   const StageClock::time_point start = StageClock::now();
   PredictionRunResult r;
   r.run = spec.name;
@@ -86,8 +95,9 @@ PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const M
   lockstep.warmup_steps = grid.warmup_steps;
   lockstep.batch_size = grid.batch_size;
   StageClock::time_point t0 = StageClock::now();
-  const TrainedPrediction trained = TrainPrediction(
-      spec, context, w_res, encoder, encoded, split.train, grid, options, parallelism, phase_w_out);
+  const TrainedPrediction trained =
+      TrainPrediction(spec, context, w_res, encoder, encoded, split.train, grid, options,
+                      parallelism, phase_w_out, equations);
   r.seconds_train = SecondsSince(t0);  // the shared pass and both solves
   r.train_samples = trained.train_samples;
   const esn::Reservoir& reservoir = trained.reservoir;
@@ -236,16 +246,29 @@ PredictionStageResult RunPredictionStage(const EsnInputs& inputs, const EsnGrid&
 
   for (const std::string& name : options.runs) {
     const EsnRunSpec& spec = FindEsnRun(grid, name);
-    const MatrixXf w_res = esn::MakeReservoirMatrix(spec.reservoir).cast<float>();
+    // W_res as the ESN stage drew it for this run (the same matrix: one draw and one
+    // spectral radius per run), else drawn here.
+    MatrixXf w_res;
+    for (std::size_t k = 0; recognition != nullptr && k < recognition->runs.size(); ++k) {
+      if (recognition->runs[k].run == name) w_res = recognition->runs[k].w_res;
+      if (w_res.size() > 0) break;
+    }
+    if (w_res.size() == 0) w_res = esn::MakeReservoirMatrix(spec.reservoir).cast<float>();
     for (esn::Context context : options.contexts) {
       const MatrixXd* phase_w_out = nullptr;
+      const esn::RidgeAccumulator* equations = nullptr;
       for (std::size_t k = 0; recognition != nullptr && k < recognition->runs.size(); ++k) {
         const EsnRunResult& run = recognition->runs[k];
-        if (run.run == name && run.context == context) phase_w_out = &run.w_out;
+        if (run.run != name || run.context != context) continue;
+        phase_w_out = &run.w_out;
+        if (run.prediction_equations != nullptr && run.prediction_horizon == options.horizon &&
+            run.prediction_readout_input == options.readout_input) {
+          equations = run.prediction_equations.get();
+        }
       }
       result.runs.push_back(RunOne(spec, context, w_res, encoder, encoded, split, grid, options,
                                    arm_chain, hand_chain, phases, widths, parallelism,
-                                   phase_w_out));
+                                   phase_w_out, equations));
     }
   }
   result.seconds_total = SecondsSince(start);

@@ -87,6 +87,9 @@ struct TrainedPrediction {
   esn::PrimitivePredictor predictor;
   std::int64_t train_samples = 0;
 };
+// With `equations` (the ESN stage's, EsnRunResult::prediction_equations, gathered for
+// this horizon and readout input) as well, no reservoir pass is made: both readouts come
+// from the ESN stage's training pass.
 // @throws InputError for a run name not in the grid.
 const EsnRunSpec& FindEsnRun(const EsnGrid& grid, const std::string& name);
 TrainedPrediction TrainPrediction(const EsnRunSpec& spec, esn::Context context,
@@ -94,10 +97,15 @@ TrainedPrediction TrainPrediction(const EsnRunSpec& spec, esn::Context context,
                                   const EncodedTrials& encoded, const std::vector<int>& train,
                                   const EsnGrid& grid, const PredictionOptions& options,
                                   const Parallelism& parallelism,
-                                  const MatrixXd* phase_w_out = nullptr);
+                                  const MatrixXd* phase_w_out = nullptr,
+                                  const esn::RidgeAccumulator* equations = nullptr);
+
+// What the ESN stage gathers for a later prediction stage with these options.
+PredictionStatisticsRequest StatisticsRequestOf(const PredictionOptions& options);
 
 // With `recognition` (the ESN stage's result on the same inputs and grid), its recognition
-// readouts are reused instead of trained again.
+// readouts and W_res are reused instead of made again, and so are its prediction
+// statistics where it gathered them (StatisticsRequestOf(options)).
 // @throws InputError for a run name not in the grid, a context the grid lacks inputs for,
 // or the ESN stage's errors.
 PredictionStageResult RunPredictionStage(const EsnInputs& inputs, const EsnGrid& grid,

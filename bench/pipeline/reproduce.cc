@@ -460,7 +460,12 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   const EsnGrid grid = EsnGridOf(config);
   log.Begin("esn", std::to_string(grid.runs.size() * grid.contexts.size()) + " runs");
   const EsnInputs esn_inputs = MakeEsnInputs(dataset, features.sets, som, grid.stride);
-  EsnArtifacts esn = EsnStage().Run(esn_inputs, grid, parallelism, options.progress);
+  // The prediction stage's training statistics are gathered in this stage's own pass.
+  const PredictionStatisticsRequest statistics =
+      config.prediction ? StatisticsRequestOf(PredictionOptionsOf(config))
+                        : PredictionStatisticsRequest{};
+  EsnArtifacts esn = EsnStage().Run(esn_inputs, grid, parallelism, options.progress,
+                                    config.prediction ? &statistics : nullptr);
   esn.Write(out / "esn", provenance, /*models=*/true);
   results.esn = EsnSectionOf(esn.result);
   if (esn.result.single_trial.present) {
@@ -483,7 +488,9 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   } else {
     log.End("skipped");
   }
-  esn.result.encoded.reset();  // not needed further: its memory back before the next stage
+  // Not needed further: their memory back before the next stage.
+  esn.result.encoded.reset();
+  for (EsnRunResult& run : esn.result.runs) run.prediction_equations.reset();
 
   // Before the snapshots: its generation forks workers, best done before EGL starts the
   // renderer's threads.

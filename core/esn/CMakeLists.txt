@@ -6,6 +6,7 @@ target_sources(nicobench_core PRIVATE
   imagination.cc
   phase_evaluation.cc
   phase_recognizer.cc
+  prediction_statistics.cc
   primitive_prediction.cc
   primitive_stream.cc
   reservoir.cc

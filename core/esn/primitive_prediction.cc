@@ -5,6 +5,7 @@
 #include <map>
 
 #include "core/common/check.h"
+#include "core/esn/prediction_statistics.h"
 
 namespace nicobench::esn {
 namespace {
@@ -73,87 +74,40 @@ RidgeAccumulator CollectPredictionStatistics(const Reservoir& reservoir,
                                              const LockstepOptions& options,
                                              const Parallelism& parallelism, bool readout_input,
                                              RidgeAccumulator* phase_statistics) {
-  NB_THROW_UNLESS(horizon >= 1, "prediction.horizon: expected >= 1, got " << horizon);
-  NB_THROW_UNLESS(target_dims >= 1 && target_dims <= reservoir.input_dims(),
-                  "prediction: target dims: expected 1.." << reservoir.input_dims() << ", got "
-                                                          << target_dims);
-  for (const SequenceRef& s : sequences) {
-    NB_THROW_UNLESS(s.inputs != nullptr && s.inputs->rows() == reservoir.input_dims(),
-                    "prediction: inputs: expected " << reservoir.input_dims() << " rows");
-    if (phase_statistics == nullptr) continue;
-    NB_THROW_UNLESS(s.labels != nullptr && s.labels->size() == static_cast<std::size_t>(s.inputs->cols()),
-                    "prediction: phase statistics: expected one label per step");
-    for (int label : *s.labels) {
-      NB_THROW_UNLESS(label >= 0 && label < phase_statistics->classes(),
-                      "prediction: label: expected 0.." << phase_statistics->classes() - 1
-                                                        << ", got " << label);
-    }
-  }
-  const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
-  const int outputs = target_dims * horizon;
-  std::vector<RidgeAccumulator> partial, partial_phase;
-  partial.reserve(kLockstepGroups);
-  const int units = reservoir.units();
-  const int inputs = readout_input ? reservoir.input_dims() : 0;
-  // The prediction readout stays in double: its extended state [x; u] (u unbounded and
-  // nearly collinear with x) is ill-conditioned enough that float blocks moved W_out by
-  // ~4e-2 in the unit test; the phase readout follows the caller's accumulator.
-  for (int g = 0; g < kLockstepGroups; ++g) {
-    partial.emplace_back(units + inputs, outputs, bias, /*block=*/256, XtxPrecision::kDouble);
-  }
+  const PredictionTargets targets{target_dims, horizon, readout_input};
   if (phase_statistics != nullptr) {
     NB_DEMAND(phase_statistics->units() == reservoir.units() && phase_statistics->samples() == 0);
-    for (int g = 0; g < kLockstepGroups; ++g) {
-      partial_phase.emplace_back(reservoir.units(), phase_statistics->classes(),
-                                 phase_statistics->bias(), /*block=*/256,
-                                 phase_statistics->precision());
-    }
+    LockstepOptions shared = options;
+    shared.xtx_precision = phase_statistics->precision();
+    TrainingStatistics stats =
+        CollectTrainingStatistics(reservoir, sequences, phase_statistics->classes(),
+                                  phase_statistics->bias(), targets, shared, parallelism);
+    NB_DEMAND(stats.phase.bias() == bias);
+    phase_statistics->Merge(stats.phase);
+    return stats.PredictionEquations();
   }
-  const int stride = reservoir.column_stride();
-  const int warmup = options.warmup_steps;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
-  for (int g = 0; g < kLockstepGroups; ++g) {
-    RidgeAccumulator& acc = partial[g];
-    VectorXf target(outputs);
-    VectorXf sample(units + inputs);
-    RunLockstep(reservoir, sequences, groups[g], options.batch_size,
-                [&](int t, int active, const float* z, const int* seq) {
-                  if (t < warmup) return;
-                  for (int j = 0; j < active; ++j) {
-                    if (!partial_phase.empty()) {
-                      partial_phase[g].Add(z + static_cast<long>(j) * stride,
-                                           (*sequences[seq[j]].labels)[t]);
-                    }
-                    const MatrixXf& u = *sequences[seq[j]].inputs;
-                    if (t + horizon >= u.cols()) continue;
-                    for (int h = 1; h <= horizon; ++h) {
-                      target.segment((h - 1) * target_dims, target_dims) =
-                          u.col(t + h).head(target_dims);
-                    }
-                    const float* column = z + static_cast<long>(j) * stride;
-                    if (inputs == 0) {
-                      acc.AddTarget(column, target.data());
-                      continue;
-                    }
-                    std::copy_n(column, units, sample.data());
-                    std::copy_n(column + reservoir.input_row(), inputs, sample.data() + units);
-                    acc.AddTarget(sample.data(), target.data());
-                  }
-                });
-    acc.Flush();
-    if (!partial_phase.empty()) partial_phase[g].Flush();
+  // The shared X^T X still needs a recognition-shaped accumulator: one class, labels 0.
+  std::vector<std::vector<int>> zeros(sequences.size());
+  std::vector<SequenceRef> unlabelled(sequences.begin(), sequences.end());
+  for (std::size_t i = 0; i < sequences.size(); ++i) {
+    NB_THROW_UNLESS(sequences[i].inputs != nullptr,
+                    "prediction: sequence " << i << ": expected inputs");
+    zeros[i].assign(sequences[i].inputs->cols(), 0);
+    unlabelled[i].labels = &zeros[i];
   }
-  RidgeAccumulator total = std::move(partial[0]);
-  for (int g = 1; g < kLockstepGroups; ++g) total.Merge(partial[g]);
-  for (int g = 0; g < static_cast<int>(partial_phase.size()); ++g) {
-    phase_statistics->Merge(partial_phase[g]);
-  }
-  return total;
+  TrainingStatistics stats =
+      CollectTrainingStatistics(reservoir, unlabelled, 1, bias, targets, options, parallelism);
+  return stats.PredictionEquations();
 }
 
 PrimitivePredictor::PrimitivePredictor(RidgeReadout readout, const SomCodebook& arm,
                                        const SomCodebook& hand, int horizon)
-    : readout_(std::move(readout)), arm_(&arm), hand_(&hand), horizon_(horizon) {
+    : readout_(std::move(readout)),
+      arm_(&arm),
+      hand_(&hand),
+      arm_t_(arm.codebook.transpose()),
+      hand_t_(hand.codebook.transpose()),
+      horizon_(horizon) {
   NB_THROW_UNLESS(horizon >= 1, "prediction.horizon: expected >= 1, got " << horizon);
   NB_THROW_UNLESS(readout_.classes() == horizon * target_dims(),
                   "prediction: readout: expected " << horizon * target_dims() << " outputs, got "
@@ -165,8 +119,9 @@ void PrimitivePredictor::Outputs(const float* z, int ldz, int n, float* out) con
 }
 
 void PrimitivePredictor::NearestBmus(const float* block, int* arm_bmu, int* hand_bmu) const {
-  *arm_bmu = FindBmu(*arm_, block);
-  *hand_bmu = FindBmu(*hand_, block + arm_->dims());
+  *arm_bmu = FindBmuTransposed(arm_t_.data(), arm_->neurons(), arm_->dims(), block);
+  *hand_bmu = FindBmuTransposed(hand_t_.data(), hand_->neurons(), hand_->dims(),
+                                block + arm_->dims());
 }
 
 std::vector<MatrixXf> PredictPrimitivesLockstep(

@@ -37,7 +37,10 @@ inline constexpr int kDefaultHorizon = 5;
 // has N + D units; solve with SolveRidgeExtended). With `phase_statistics` (its shape:
 // units, kPhaseCount, bias) the same pass also adds
 // every post-warm-up step with its phase label (the recognition readout's statistics, as
-// CollectRidgeStatistics), so recognition and prediction share one reservoir pass.
+// CollectRidgeStatistics, bit for bit), so recognition and prediction share one reservoir
+// pass. Either way the x block of X^T X is the recognition accumulator's, computed with
+// phase_statistics->precision() (else options.xtx_precision), see prediction_statistics.h
+// (CollectTrainingStatistics is this pass with the sums kept apart, for merging).
 // @throws InputError if target_dims exceeds the input rows, horizon < 1, or labels are
 // missing when phase statistics are asked for.
 RidgeAccumulator CollectPredictionStatistics(const Reservoir& reservoir,
@@ -67,13 +70,15 @@ class PrimitivePredictor {
   // Predicted vectors of n state columns (reservoir layout, leading dimension ldz) into
   // out [output_rows() x n].
   void Outputs(const float* z, int ldz, int n, float* out) const;
-  // The nearest neurons of one horizon's block [target_dims] of an output column.
+  // The nearest neurons of one horizon's block [target_dims] of an output column (FindBmu's
+  // neurons, found 8 at a time on transposed copies of the codebooks).
   void NearestBmus(const float* block, int* arm_bmu, int* hand_bmu) const;
 
  private:
   RidgeReadout readout_;
   const SomCodebook* arm_;
   const SomCodebook* hand_;
+  MatrixXf arm_t_, hand_t_;  // codebook^T, for FindBmuTransposed
   int horizon_;
 };
 

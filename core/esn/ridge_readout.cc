@@ -98,6 +98,33 @@ void RidgeAccumulator::Merge(RidgeAccumulator& other) {
   samples_ += other.samples_;
 }
 
+void RidgeAccumulator::Reset() {
+  xtx_.setZero();
+  xty_.setZero();
+  pending_count_ = 0;
+  samples_ = 0;
+}
+
+RidgeAccumulator RidgeAccumulator::FromSums(int units, bool bias, MatrixXd xtx_lower,
+                                            MatrixXd xty, std::int64_t samples,
+                                            XtxPrecision precision) {
+  // The shape of a 1-feature accumulator, then the sums: no features^2 zero matrix made.
+  RidgeAccumulator acc(1, static_cast<int>(xty.cols()), false, /*block=*/1, precision);
+  acc.units_ = units;
+  acc.bias_ = bias;
+  NB_DEMAND(xtx_lower.rows() == acc.features() && xtx_lower.cols() == acc.features() &&
+            xty.rows() == acc.features() && samples >= 0);
+  if (precision == XtxPrecision::kDouble) {
+    acc.pending_.resize(acc.features(), 1);
+  } else {
+    acc.pending_f_ = MatrixXf::Zero(BlockRows(acc.features()), 1);
+  }
+  acc.xtx_ = std::move(xtx_lower);
+  acc.xty_ = std::move(xty);
+  acc.samples_ = samples;
+  return acc;
+}
+
 RidgeReadout::RidgeReadout(int units, bool bias, MatrixXd w_out)
     : RidgeReadout(units, 0, bias, std::move(w_out)) {}
 

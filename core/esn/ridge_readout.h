@@ -46,6 +46,13 @@ class RidgeAccumulator {
   void Flush();
   // this += other (both flushed first). @pre same shape.
   void Merge(RidgeAccumulator& other);
+  // Back to no samples (the same state as a new accumulator of this shape, memory kept).
+  void Reset();
+  // An accumulator holding given sums (normal equations assembled elsewhere), for
+  // SolveRidge. @pre xtx_lower is [features x features] (lower triangle read), xty is
+  // [features x classes], features = units + bias.
+  static RidgeAccumulator FromSums(int units, bool bias, MatrixXd xtx_lower, MatrixXd xty,
+                                   std::int64_t samples, XtxPrecision precision);
 
   int units() const { return units_; }
   int classes() const { return classes_; }

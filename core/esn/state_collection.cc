@@ -4,6 +4,7 @@
 #include <numeric>
 
 #include "core/common/check.h"
+#include "core/esn/group_reduction.h"
 
 namespace nicobench::esn {
 namespace {
@@ -89,16 +90,12 @@ RidgeAccumulator CollectRidgeStatistics(const Reservoir& reservoir,
                                         const Parallelism& parallelism) {
   ValidateSequences(reservoir, sequences, /*need_labels=*/true, classes);
   const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
-  std::vector<RidgeAccumulator> partial;
-  partial.reserve(kLockstepGroups);
-  for (int g = 0; g < kLockstepGroups; ++g) {
-    partial.emplace_back(reservoir.units(), classes, bias, /*block=*/256, options.xtx_precision);
-  }
   const int stride = reservoir.column_stride();
   const int warmup = options.warmup_steps;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
-  for (int g = 0; g < kLockstepGroups; ++g) {
-    RidgeAccumulator& acc = partial[g];
+  auto make = [&] {
+    return RidgeAccumulator(reservoir.units(), classes, bias, /*block=*/256, options.xtx_precision);
+  };
+  auto run_group = [&](int g, RidgeAccumulator& acc) {
     RunLockstep(reservoir, sequences, groups[g], options.batch_size,
                 [&](int t, int active, const float* z, const int* seq) {
                   if (t < warmup) return;
@@ -107,11 +104,9 @@ RidgeAccumulator CollectRidgeStatistics(const Reservoir& reservoir,
                   }
                 });
     acc.Flush();
-  }
-  // Fixed merge order: identical sums for any thread count.
-  RidgeAccumulator total = std::move(partial[0]);
-  for (int g = 1; g < kLockstepGroups; ++g) total.Merge(partial[g]);
-  return total;
+  };
+  // Merged in group order: identical sums for any thread count.
+  return ReduceGroupsInOrder<RidgeAccumulator>(kLockstepGroups, parallelism, make, run_group);
 }
 
 std::vector<std::vector<int>> PredictLockstep(const Reservoir& reservoir,

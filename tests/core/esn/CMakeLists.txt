@@ -6,6 +6,7 @@ nicobench_add_test(core_esn_test
     fixed_order_product_test.cc
     phase_evaluation_test.cc
     phase_recognizer_test.cc
+    prediction_statistics_test.cc
     primitive_prediction_test.cc
     reservoir_test.cc
     ridge_readout_test.cc

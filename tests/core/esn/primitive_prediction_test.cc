@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "core/common/check.h"
+#include "core/common/random.h"
 #include "core/esn/imagination.h"
 #include "core/esn/primitive_stream.h"
 #include "tests/core/esn/esn_test_data.h"
@@ -74,13 +75,15 @@ Reservoir MakeReservoir(int dims) {
 }
 
 // The lockstep statistics solve the same ridge problem as explicit X (states) and Y (the SOM
-// rows of u(t+1..t+H)) on the samples t >= warm-up, t + H < steps.
+// rows of u(t+1..t+H)) on the samples t >= warm-up, t + H < steps. The shared x block in
+// double here: the same problem up to rounding.
 TEST(PrimitivePredictionTest, LockstepStatisticsMatchExplicitProblem) {
   const Data s = MakeData(40);
   const Reservoir reservoir = MakeReservoir(s.encoder.dims(Context::kAll));
   const int d = s.encoder.bmu_dims(), horizon = 3;
   LockstepOptions options;
   options.batch_size = 5;
+  options.xtx_precision = XtxPrecision::kDouble;
   RidgeAccumulator acc = CollectPredictionStatistics(reservoir, s.train, d, horizon, true,
                                                      options, Parallelism(2));
   std::vector<VectorXf> xs, ys;
@@ -119,8 +122,21 @@ TEST(PrimitivePredictionTest, LockstepStatisticsMatchExplicitProblem) {
   }
   const RidgeReadout extended = SolveRidgeExtended(ext, reservoir.units(), 1e-3);
   EXPECT_EQ(extended.inputs(), dims);
-  EXPECT_LT((extended.w_out() - FitRidgeVector(xu, y, true, 1e-3).w_out()).cwiseAbs().maxCoeff(),
-            1e-6);
+  const MatrixXd direct_w = FitRidgeVector(xu, y, true, 1e-3).w_out();
+  EXPECT_LT((extended.w_out() - direct_w).cwiseAbs().maxCoeff(), 1e-6);
+
+  // The default mixed precision (float block sums in the shared x block): W_out moves along
+  // the ill-conditioned directions of [x; u], the fitted outputs on the training samples
+  // stay within 1e-3 of the outputs' range.
+  options.xtx_precision = XtxPrecision::kMixed;
+  RidgeAccumulator mixed = CollectPredictionStatistics(reservoir, s.train, d, horizon, true,
+                                                       options, Parallelism(2), true);
+  const RidgeReadout mixed_readout = SolveRidgeExtended(mixed, reservoir.units(), 1e-3);
+  MatrixXd design(xu.rows(), xu.cols() + 1);
+  design << xu.cast<double>(), VectorXd::Ones(xu.rows());
+  const MatrixXd fitted = design * direct_w;
+  const double deviation = (design * mixed_readout.w_out() - fitted).cwiseAbs().maxCoeff();
+  EXPECT_LT(deviation, 1e-3 * fitted.cwiseAbs().maxCoeff()) << deviation;
   ReservoirState state(reservoir);
   state.Step(s.train[0].inputs->col(0));
   VectorXf out(extended.padded_classes());
@@ -218,6 +234,29 @@ TEST(PrimitivePredictionTest, StreamingEqualsBatch) {
     }
   }
   EXPECT_GT(compared, 200);
+}
+
+// The predictor's nearest neurons (transposed, 8 at a time) are FindBmu's on every block,
+// including blocks far from any neuron and exactly on one.
+TEST(PrimitivePredictionTest, NearestBmusEqualFindBmu) {
+  const Data s = MakeData(40);
+  const Trained m = Train(s, 2);
+  const SomCodebook& arm = s.encoder.arm();
+  const SomCodebook& hand = s.encoder.hand();
+  Rng rng(3, 0);
+  VectorXf block(arm.dims() + hand.dims());
+  for (int trial = 0; trial < 500; ++trial) {
+    const double scale = trial % 3 == 0 ? 10.0 : 1.0;
+    for (int i = 0; i < block.size(); ++i) block[i] = static_cast<float>(scale * rng.Normal());
+    if (trial % 7 == 0) {
+      block.head(arm.dims()) = arm.codebook.col(trial % arm.neurons());
+      block.tail(hand.dims()) = hand.codebook.col(trial % hand.neurons());
+    }
+    int a = -1, h = -1;
+    m.predictor.NearestBmus(block.data(), &a, &h);
+    ASSERT_EQ(a, FindBmu(arm, block.data())) << trial;
+    ASSERT_EQ(h, FindBmu(hand, block.data() + arm.dims())) << trial;
+  }
 }
 
 // On the synthetic task the metrics are in range, the readout beats persistence on RMSE, and the evaluation does not depend on the thread count.

@@ -1,0 +1,166 @@
+#include "core/esn/prediction_statistics.h"
+
+#include <algorithm>
+
+#include "core/common/check.h"
+#include "core/esn/group_reduction.h"
+
+namespace nicobench::esn {
+
+PredictionStatistics::PredictionStatistics(int units, int inputs, int outputs, bool bias,
+                                           int block, XtxPrecision precision)
+    : units_(units),
+      inputs_(inputs),
+      outputs_(outputs),
+      bias_(bias),
+      tail_(units, 1, bias, block, precision) {
+  NB_DEMAND(units >= 1 && inputs >= 0 && outputs >= 1 && block >= 1);
+  cross_ = MatrixXd::Zero(lead(), side());
+  side_gram_ = MatrixXd::Zero(inputs_, side());
+  pending_a_.resize(lead(), block);
+  pending_side_.resize(side(), block);
+}
+
+void PredictionStatistics::Add(const float* x, const float* u, const float* y) {
+  double* a = pending_a_.col(pending_count_).data();
+  for (int i = 0; i < units_; ++i) a[i] = x[i];
+  if (bias_) a[units_] = 1.0;
+  double* s = pending_side_.col(pending_count_).data();
+  for (int i = 0; i < inputs_; ++i) s[i] = u[i];
+  for (int i = 0; i < outputs_; ++i) s[inputs_ + i] = y[i];
+  ++samples_;
+  if (++pending_count_ == pending_a_.cols()) Flush();
+}
+
+void PredictionStatistics::AddTail(const float* x) { tail_.Add(x, 0); }
+
+void PredictionStatistics::Flush() {
+  tail_.Flush();
+  if (pending_count_ == 0) return;
+  const auto side = pending_side_.leftCols(pending_count_).transpose();
+  cross_.noalias() += pending_a_.leftCols(pending_count_) * side;
+  if (inputs_ > 0) {
+    side_gram_.noalias() += pending_side_.topLeftCorner(inputs_, pending_count_) * side;
+  }
+  pending_count_ = 0;
+}
+
+void PredictionStatistics::Merge(PredictionStatistics& other) {
+  NB_DEMAND(other.units_ == units_ && other.inputs_ == inputs_ && other.outputs_ == outputs_ &&
+            other.bias_ == bias_);
+  Flush();
+  other.Flush();
+  cross_ += other.cross_;
+  side_gram_ += other.side_gram_;
+  tail_.Merge(other.tail_);
+  samples_ += other.samples_;
+}
+
+void PredictionStatistics::Reset() {
+  cross_.setZero();
+  side_gram_.setZero();
+  tail_.Reset();
+  pending_count_ = 0;
+  samples_ = 0;
+}
+
+RidgeAccumulator PredictionStatistics::NormalEquations(RidgeAccumulator& phase) {
+  Flush();
+  phase.Flush();
+  NB_DEMAND(phase.units() == units_ && phase.bias() == bias_ &&
+            phase.precision() == tail_.precision());
+  NB_DEMAND(phase.samples() == samples_ + tail_.samples());
+  const int n = units_, d = inputs_, features = n + d + (bias_ ? 1 : 0);
+  // Lower triangles throughout. x rows: sum x x^T over the prediction samples, i.e. over
+  // all recognition samples minus the tails.
+  const MatrixXd& all = phase.xtx_lower();
+  const MatrixXd& tails = tail_.xtx_lower();
+  MatrixXd xtx(features, features);
+  xtx.topLeftCorner(n, n).triangularView<Eigen::Lower>() =
+      all.topLeftCorner(n, n) - tails.topLeftCorner(n, n);
+  // u rows: u x^T, then u u^T.
+  xtx.block(n, 0, d, n) = cross_.topLeftCorner(n, d).transpose();
+  xtx.block(n, n, d, d).triangularView<Eigen::Lower>() = side_gram_.leftCols(d);
+  MatrixXd xty(features, outputs_);
+  xty.topRows(n) = cross_.topRightCorner(n, outputs_);
+  xty.middleRows(n, d) = side_gram_.rightCols(outputs_);
+  if (bias_) {
+    xtx.block(n + d, 0, 1, n) = all.block(n, 0, 1, n) - tails.block(n, 0, 1, n);
+    xtx.block(n + d, n, 1, d) = cross_.block(n, 0, 1, d);
+    xtx(n + d, n + d) = all(n, n) - tails(n, n);
+    xty.row(n + d) = cross_.block(n, d, 1, outputs_);
+  }
+  return RidgeAccumulator::FromSums(n + d, bias_, std::move(xtx), std::move(xty), samples_,
+                                    phase.precision());
+}
+
+namespace {
+
+int Steps(const SequenceRef& s) { return static_cast<int>(s.inputs->cols()); }
+
+}  // namespace
+
+TrainingStatistics CollectTrainingStatistics(const Reservoir& reservoir,
+                                             std::span<const SequenceRef> sequences, int classes,
+                                             bool bias, const PredictionTargets& targets,
+                                             const LockstepOptions& options,
+                                             const Parallelism& parallelism) {
+  const int horizon = targets.horizon;
+  const int target_dims = targets.target_dims;
+  NB_THROW_UNLESS(horizon >= 1, "prediction.horizon: expected >= 1, got " << horizon);
+  NB_THROW_UNLESS(target_dims >= 1 && target_dims <= reservoir.input_dims(),
+                  "prediction: target dims: expected 1.." << reservoir.input_dims() << ", got "
+                                                          << target_dims);
+  for (std::size_t i = 0; i < sequences.size(); ++i) {
+    const SequenceRef& s = sequences[i];
+    NB_THROW_UNLESS(s.inputs != nullptr && s.inputs->rows() == reservoir.input_dims(),
+                    "esn: sequence " << i << ": inputs: expected " << reservoir.input_dims()
+                                     << " rows");
+    NB_THROW_UNLESS(s.labels != nullptr && static_cast<int>(s.labels->size()) == Steps(s),
+                    "esn: sequence " << i << ": expected " << Steps(s) << " labels");
+    for (int label : *s.labels) {
+      NB_THROW_UNLESS(label >= 0 && label < classes, "esn: sequence "
+                                                         << i << ": label: expected 0.."
+                                                         << classes - 1 << ", got " << label);
+    }
+  }
+  const int units = reservoir.units();
+  const int inputs = targets.readout_input ? reservoir.input_dims() : 0;
+  const int outputs = target_dims * horizon;
+  const int stride = reservoir.column_stride();
+  const int input_row = reservoir.input_row();
+  const int warmup = options.warmup_steps;
+  const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
+  auto make = [&] {
+    return TrainingStatistics{
+        RidgeAccumulator(units, classes, bias, /*block=*/256, options.xtx_precision),
+        PredictionStatistics(units, inputs, outputs, bias, /*block=*/256,
+                             options.xtx_precision)};
+  };
+  auto run_group = [&](int g, TrainingStatistics& acc) {
+    VectorXf y(outputs);
+    RunLockstep(reservoir, sequences, groups[g], options.batch_size,
+                [&](int t, int active, const float* z, const int* seq) {
+                  if (t < warmup) return;
+                  for (int j = 0; j < active; ++j) {
+                    const float* column = z + static_cast<long>(j) * stride;
+                    const SequenceRef& s = sequences[seq[j]];
+                    acc.phase.Add(column, (*s.labels)[t]);
+                    if (t + horizon >= Steps(s)) {
+                      acc.prediction.AddTail(column);
+                      continue;
+                    }
+                    for (int h = 1; h <= horizon; ++h) {
+                      std::copy_n(s.inputs->col(t + h).data(), target_dims,
+                                  y.data() + (h - 1) * target_dims);
+                    }
+                    acc.prediction.Add(column, column + input_row, y.data());
+                  }
+                });
+    acc.phase.Flush();
+    acc.prediction.Flush();
+  };
+  return ReduceGroupsInOrder<TrainingStatistics>(kLockstepGroups, parallelism, make, run_group);
+}
+
+}  // namespace nicobench::esn
