@@ -62,6 +62,11 @@ void PrintSummary(const nlohmann::json& r) {
       std::printf("%-34s %10.1f s\n", (stage + " time").c_str(), seconds.get<double>());
     }
   }
+  if (r.contains("stage_cpu_seconds")) {
+    for (const auto& [stage, seconds] : r["stage_cpu_seconds"].items()) {
+      std::printf("%-34s %10.1f s\n", (stage + " CPU time").c_str(), seconds.get<double>());
+    }
+  }
   std::printf("%-34s %10.1f s\n", "total wall time", Get(r, P("/meta/wall_seconds")));
 }
 

@@ -60,8 +60,9 @@ std::string DefaultRunName() {
 class StageLog {
  public:
   static constexpr int kStages = 8;
-  StageLog(std::map<std::string, double>* seconds, report::MemorySection* memory)
-      : seconds_(seconds), memory_(memory) {
+  StageLog(std::map<std::string, double>* seconds, std::map<std::string, double>* cpu_seconds,
+           report::MemorySection* memory)
+      : seconds_(seconds), cpu_seconds_(cpu_seconds), memory_(memory) {
     memory_->stage_reset = true;
     memory_->stage_peak_rss_bytes.emplace();
   }
@@ -70,11 +71,13 @@ class StageLog {
     stage_ = stage;
     if (!ResetPeakMemory()) memory_->stage_reset = false;
     start_ = StageClock::now();
+    cpu_start_ = ProcessCpuSeconds();
     std::cerr << "[" << index_ << "/" << kStages << "] " << stage << ": " << what << "\n";
   }
   double End(const std::string& summary) {
     const double s = SecondsSince(start_);
     (*seconds_)[stage_] = s;
+    (*cpu_seconds_)[stage_] = ProcessCpuSeconds() - cpu_start_;
     const std::int64_t peak = ReadMemoryUsage().peak_bytes;
     (*memory_->stage_peak_rss_bytes)[stage_] = peak;
     memory_->peak_rss_bytes = std::max(memory_->peak_rss_bytes.value_or(0), peak);
@@ -87,10 +90,12 @@ class StageLog {
 
  private:
   std::map<std::string, double>* seconds_;
+  std::map<std::string, double>* cpu_seconds_;
   report::MemorySection* memory_;
   int index_ = 0;
   std::string stage_;
   StageClock::time_point start_;
+  double cpu_start_ = 0.0;
 };
 
 report::DatasetSection DatasetSectionOf(const Dataset& dataset, const fs::path& path,
@@ -426,7 +431,7 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
             << "\n";
   report::Results results;
   std::map<std::string, double>& stage_seconds = results.stage_seconds.emplace();
-  StageLog log(&stage_seconds, &results.memory.emplace());
+  StageLog log(&stage_seconds, &results.stage_cpu_seconds.emplace(), &results.memory.emplace());
 
   log.Begin("generate", std::to_string(config.trials) + " trials");
   bool reused = false;

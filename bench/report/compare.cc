@@ -83,7 +83,8 @@ ToleranceRule DefaultRule(const std::string& path, const nlohmann::json& baselin
   }
   if (leaf == "quantization_error") return {Direction::kLowerIsBetter, {0.0, 0.05}};
   if (leaf == "topographic_error") return {Direction::kLowerIsBetter, {0.01, 0.0}};
-  if (EndsWith(leaf, "seconds") || StartsWith(path, "stage_seconds")) {
+  if (EndsWith(leaf, "seconds") || StartsWith(path, "stage_seconds") ||
+      StartsWith(path, "stage_cpu_seconds")) {
     return {Direction::kLowerIsBetter, {1.0, 0.5}};
   }
   if (leaf == "frames_per_second" || (StartsWith(path, "throughput") && leaf == "value")) {

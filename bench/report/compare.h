@@ -39,7 +39,7 @@ struct ToleranceRule {
 //   pra, *_accuracy, *_purity, active          higher, absolute 0.005 (0.5 pp)
 //   quantization_error                         lower,  relative 0.05
 //   topographic_error                          lower,  absolute 0.01
-//   *seconds, stage_seconds.*                  lower,  max(1 s, relative 0.5)
+//   *seconds, stage_seconds.*, stage_cpu_seconds.*  lower, max(1 s, relative 0.5)
 //   frames_per_second, throughput[...].value   higher, relative 0.30
 //   scaling.*                                  higher, absolute 0.25
 //   any other integer                          both,   exact

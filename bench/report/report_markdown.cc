@@ -495,9 +495,11 @@ class Writer {
         ours_.stage_seconds->count("esn") && ours_.stage_seconds->at("esn") > 0.0) {
       const double pred = ours_.stage_seconds->at("prediction");
       const double esn = ours_.stage_seconds->at("esn");
-      char line[160];
+      char line[256];
       std::snprintf(line, sizeof line,
-                    "Cost: the prediction stage took %.1f s, %.0f %% of the ESN stage's %.1f s.\n\n",
+                    "Cost: the prediction stage took %.1f s, %.0f %% of the ESN stage's %.1f s "
+                    "(wall time; the ESN stage's training pass also gathers the prediction "
+                    "readout's sums).\n\n",
                     pred, 100.0 * pred / esn, esn);
       out_ << line;
     }
@@ -549,15 +551,27 @@ class Writer {
   void StageSeconds() {
     out_ << "## Stage times\n\n";
     if (!ours_.stage_seconds || ours_.stage_seconds->empty()) return NotRun("stage_seconds");
-    out_ << "| stage | wall time |\n|---|---:|\n";
-    double total = 0.0;
+    // CPU time beside the wall time: on a shared machine the wall time also carries the load.
+    const bool cpu = ours_.stage_cpu_seconds && !ours_.stage_cpu_seconds->empty();
+    out_ << (cpu ? "| stage | wall time | CPU time |\n|---|---:|---:|\n"
+                 : "| stage | wall time |\n|---|---:|\n");
+    double total = 0.0, total_cpu = 0.0;
     for (const auto& [stage, seconds] : *ours_.stage_seconds) {
       const json value = seconds;
-      out_ << "| " << stage << " | " << Format(&value, Kind::kSeconds) << " |\n";
+      out_ << "| " << stage << " | " << Format(&value, Kind::kSeconds);
+      if (cpu) {
+        const auto it = ours_.stage_cpu_seconds->find(stage);
+        const json cpu_value = it != ours_.stage_cpu_seconds->end() ? json(it->second) : json();
+        if (it != ours_.stage_cpu_seconds->end()) total_cpu += it->second;
+        out_ << " | " << Format(&cpu_value, Kind::kSeconds);
+      }
+      out_ << " |\n";
       total += seconds;
     }
-    const json total_json = total;
-    out_ << "| **sum** | " << Format(&total_json, Kind::kSeconds) << " |\n\n";
+    const json total_json = total, total_cpu_json = total_cpu;
+    out_ << "| **sum** | " << Format(&total_json, Kind::kSeconds);
+    if (cpu) out_ << " | " << Format(&total_cpu_json, Kind::kSeconds);
+    out_ << " |\n\n";
   }
 
   const Results ours_;

@@ -375,6 +375,7 @@ struct Results {
   Field<std::map<std::string, double>> scaling{};  // stage -> speed-up at 2 over 1 thread
   Field<ThroughputConfig> throughput_config{};
   Field<std::map<std::string, double>> stage_seconds{};  // stage -> wall time
+  Field<std::map<std::string, double>> stage_cpu_seconds{};  // stage -> process CPU time
   Field<std::vector<MachinePeakEntry>> machine_peaks{};
   Field<std::vector<PeakFractionEntry>> peak_fractions{};
   Field<MemorySection> memory{};
@@ -385,6 +386,7 @@ struct Results {
     v("single_trial", s.single_trial), v("prediction", s.prediction);
     v("throughput", s.throughput), v("scaling", s.scaling);
     v("throughput_config", s.throughput_config), v("stage_seconds", s.stage_seconds);
+    v("stage_cpu_seconds", s.stage_cpu_seconds);
     v("machine_peaks", s.machine_peaks), v("peak_fractions", s.peak_fractions);
     v("memory", s.memory);
   }

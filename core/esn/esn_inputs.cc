@@ -105,10 +105,23 @@ int FindBmuTransposed(const float* wt, int neurons, int dims, const float* x) {
     const __m256i eight = _mm256_set1_epi32(8);
     for (; i + 8 <= neurons; i += 8) {
       __m256 sum = _mm256_setzero_ps();
+      bool beaten = false;
       for (int k = 0; k < dims; ++k) {
         const __m256 diff = _mm256_sub_ps(_mm256_loadu_ps(wt + static_cast<long>(k) * neurons + i),
                                           _mm256_set1_ps(x[k]));
         sum = _mm256_fmadd_ps(diff, diff, sum);
+        // Partial-distance elimination: partial sums of squares only grow, so once no lane's
+        // partial sum is below that lane's best, none of these 8 neurons can replace it
+        // (strict <). Exact: the surviving neurons' sums are the same FMA chains.
+        if ((k & 3) == 3 && k + 1 < dims &&
+            _mm256_movemask_ps(_mm256_cmp_ps(sum, lane_best, _CMP_LT_OQ)) == 0) {
+          beaten = true;
+          break;
+        }
+      }
+      if (beaten) {
+        index = _mm256_add_epi32(index, eight);
+        continue;
       }
       // Strict < per lane: a lane keeps its lowest index among equal distances.
       const __m256 better = _mm256_cmp_ps(sum, lane_best, _CMP_LT_OQ);

@@ -76,7 +76,9 @@ void ValidateSomCodebook(const SomCodebook& som, std::string_view name);
 int FindBmu(const SomCodebook& som, const float* z_scored);
 
 // FindBmu on the transposed codebook wt [neurons x dims] (column-major: feature k of all
-// neurons contiguous), 8 neurons per instruction: each lane computes the same squared
+// neurons contiguous), 8 neurons per instruction, a group of 8 abandoned after 4, 8, ...
+// features once none of its partial sums is below its lane's best (partial sums only
+// grow, so no abandoned neuron could have won): each lane computes the same squared
 // distance as FindBmu (one FMA per feature, in feature order) and the
 // per-lane minima are merged with the same tie rule, so the result is FindBmu's, bit for
 // bit. @pre dims >= 1, neurons >= 1.

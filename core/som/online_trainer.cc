@@ -118,9 +118,10 @@ TrainedSom OnlineTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& p
 
   std::vector<double> gx(2 * grid.cols() + 2);  // half-cell column offsets
   std::vector<double> gy(grid.rows());          // whole-row offsets
-  std::vector<float> coef(grid.cols());
-  std::vector<float> col_factor[2] = {coef, coef};
-  std::vector<float> col_dx2[2] = {coef, coef};
+  std::vector<float> coef(static_cast<std::size_t>(grid.size()));  // [rows updated x count]
+  std::vector<float> col_factor[2] = {std::vector<float>(grid.cols()),
+                                      std::vector<float>(grid.cols())};
+  std::vector<float> col_dx2[2] = {col_factor[0], col_factor[0]};
   std::vector<int> order(n);
   const Rng order_base(config_.seed, Stream::kSomOrder);
   const double total_steps = static_cast<double>(config_.epochs) * n;
@@ -163,6 +164,11 @@ TrainedSom OnlineTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& p
           col_dx2[parity][i] = static_cast<float>(dx * dx);
         }
       }
+      // The coefficients of the rows r_lo..r_hi, row after row. When the reach spans whole
+      // rows they are one contiguous run of neurons (row-major grid): Eq. 1 is then one long
+      // loop per feature instead of one short loop per row and feature. Each weight gets
+      // the same coefficient and the same arithmetic either way.
+      const float limit = static_cast<float>(cut2);
       for (int r = r_lo; r <= r_hi; ++r) {
         const int dr = std::abs(r - r0);
         const float dy2 = static_cast<float>(dr * row_unit * dr * row_unit);
@@ -170,16 +176,21 @@ TrainedSom OnlineTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& p
         const float row_factor = static_cast<float>(gy[dr]);
         const float* factor = col_factor[parity].data();
         const float* dx2 = col_dx2[parity].data();
-        const float limit = static_cast<float>(cut2);
+        float* row_coef = coef.data() + static_cast<std::size_t>(r - r_lo) * count;
         for (int i = 0; i < count; ++i) {
-          coef[i] = dx2[i] + dy2 <= limit ? row_factor * factor[i] : 0.0f;
+          row_coef[i] = dx2[i] + dy2 <= limit ? row_factor * factor[i] : 0.0f;
         }
-        // Eq. 1 on one grid row, one feature at a time (contiguous, vectorised).
-        const int k_lo = grid.Index(r, c_lo);
+      }
+      const bool whole_rows = count == grid.cols();
+      const int spans = whole_rows ? 1 : r_hi - r_lo + 1;
+      const int span = whole_rows ? count * (r_hi - r_lo + 1) : count;
+      for (int q = 0; q < spans; ++q) {
+        const int k_lo = grid.Index(r_lo + q, c_lo);
+        const float* c = coef.data() + static_cast<std::size_t>(q) * count;
         for (int f = 0; f < dim; ++f) {
           float* w = wt.data() + static_cast<std::size_t>(f) * k_padded + k_lo;
           const float xf = x[f];
-          for (int i = 0; i < count; ++i) w[i] += coef[i] * (xf - w[i]);
+          for (int i = 0; i < span; ++i) w[i] += c[i] * (xf - w[i]);
         }
       }
       ++step;

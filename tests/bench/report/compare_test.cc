@@ -124,6 +124,7 @@ TEST(CompareTest, DefaultRulesByMetricName) {
   EXPECT_EQ(DefaultRule("som.arm.quantization_error", 1.0).direction, Direction::kLowerIsBetter);
   EXPECT_EQ(DefaultRule("som.arm.quantization_error", 2.0).tolerance.For(2.0), 0.1);
   EXPECT_EQ(DefaultRule("stage_seconds.som", 10.0).direction, Direction::kLowerIsBetter);
+  EXPECT_EQ(DefaultRule("stage_cpu_seconds.som", 10.0).direction, Direction::kLowerIsBetter);
   EXPECT_EQ(DefaultRule("throughput[stage=som_bmu,threads=2].value", 100.0).direction,
             Direction::kHigherIsBetter);
   EXPECT_EQ(DefaultRule("features.selected", 22).tolerance.For(22), 0.0);
