@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "bench/pipeline/prediction_stage.h"
 #include "core/common/check.h"
 #include "tests/core/esn/esn_test_data.h"
 
@@ -44,6 +45,48 @@ TEST(EsnStageTest, RunsTheGridOnSyntheticTrials) {
   EXPECT_EQ(j["runs"].size(), 8u);
   EXPECT_EQ(j["runs"][0]["confusion"].size(), 27u);
   EXPECT_EQ(j["single_trial"]["trial"], st.trial_id);
+}
+
+// The prediction statistics gathered in the ESN stage's pass (only for the runs and
+// contexts asked for) leave its recognition readouts bit-identical, and the prediction stage
+// that solves them gives the readouts and figures of a prediction stage making its own pass.
+TEST(EsnStageTest, PredictionStatisticsFromTheEsnPassEqualAPassOfTheirOwn) {
+  const esn::testing::SyntheticProblem p = esn::testing::MakeSyntheticProblem(140, 9);
+  const EsnGrid grid = SmallGrid();
+  PredictionOptions options;
+  options.runs = {"S"};
+  options.contexts = {esn::Context::kNone, esn::Context::kAll};
+  options.horizon = 3;
+  options.imagine_prefix = 2;
+  const PredictionStatisticsRequest request = StatisticsRequestOf(options);
+  const EsnStageResult plain = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false);
+  const EsnStageResult fused =
+      RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(2), false, nullptr, &request);
+  ASSERT_EQ(fused.runs.size(), plain.runs.size());
+  int gathered = 0;
+  for (std::size_t k = 0; k < fused.runs.size(); ++k) {
+    EXPECT_EQ(fused.runs[k].w_out, plain.runs[k].w_out) << k;
+    EXPECT_EQ(fused.runs[k].evaluation.pra, plain.runs[k].evaluation.pra) << k;
+    const bool wanted = request.Wants(fused.runs[k].run, fused.runs[k].context);
+    EXPECT_EQ(fused.runs[k].prediction_equations != nullptr, wanted) << k;
+    gathered += wanted;
+  }
+  EXPECT_EQ(gathered, 2);
+  const EsnInputs inputs{{}, p.trials, p.arm, p.hand, {}};
+  const PredictionStageResult shared =
+      RunPredictionStage(inputs, grid, options, {3, 3}, Parallelism(2), &fused);
+  const PredictionStageResult own = RunPredictionStage(inputs, grid, options, {3, 3}, Parallelism(1));
+  ASSERT_EQ(shared.runs.size(), 2u);
+  ASSERT_EQ(own.runs.size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(shared.runs[k].prediction_w_out, own.runs[k].prediction_w_out) << k;
+    EXPECT_EQ(shared.runs[k].phase_w_out, own.runs[k].phase_w_out) << k;
+    EXPECT_EQ(shared.runs[k].train_samples, own.runs[k].train_samples);
+    for (int h = 0; h < 3; ++h) {
+      EXPECT_EQ(shared.runs[k].evaluation.model[h].both_top1, own.runs[k].evaluation.model[h].both_top1);
+      EXPECT_EQ(shared.runs[k].evaluation.model[h].rmse, own.runs[k].evaluation.model[h].rmse);
+    }
+  }
 }
 
 // The ablations' inputs through the stage: removing the SOM (raw features) keeps the
