@@ -166,8 +166,7 @@ esn::RidgeReadout TrainReadoutOverRanks(const esn::Reservoir& reservoir,
         MatrixXd xty(features, classes);
         in.Get(xty.data(), static_cast<std::size_t>(xty.size()));
         groups[static_cast<std::size_t>(g)].emplace(esn::RidgeAccumulator::FromSums(
-            reservoir.units(), classes, bias, options.xtx_precision, std::move(xtx),
-            std::move(xty), n));
+            reservoir.units(), bias, std::move(xtx), std::move(xty), n, options.xtx_precision));
       }
       NB_DEMAND(in.done());
     }

@@ -11,6 +11,7 @@
 #include "core/common/check.h"
 #include "core/common/output_file.h"
 #include "core/common/progress.h"
+#include "core/esn/prediction_statistics.h"
 #include "core/esn/state_collection.h"
 #include "datasets/esn_model_file.h"
 #include "datasets/schema.h"
@@ -126,7 +127,7 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
                     double w_res_seconds, const esn::InputEncoder& encoder,
                     const EncodedTrials& encoded, const esn::TrialSplit& split, const EsnGrid& grid,
                     const Parallelism& parallelism, const Communicator* ranks,
-                    CommunicationVolume* volume) {
+                    CommunicationVolume* volume, const PredictionStatisticsRequest* prediction) {
   const StageClock::time_point run_start = StageClock::now();
   EsnRunResult run;
   run.run = spec.name;
@@ -150,14 +151,31 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
   t0 = StageClock::now();
   std::optional<esn::RidgeReadout> readout;
   if (distributed) {
-    // The training pass and Eq. 4 over the ranks; seconds_train holds both there.
+    // The training pass and Eq. 4 over the ranks; seconds_train holds both there. The
+    // prediction stage gathers its own statistics under mpirun.
     readout.emplace(TrainReadoutOverRanks(reservoir, train, kPhaseCount, grid.readout_bias,
                                           options, spec.lambda, parallelism, *ranks, volume,
                                           &run.train_steps, &run.seconds_solve));
     run.seconds_train = SecondsSince(t0) - run.seconds_solve;
   } else {
-    esn::RidgeAccumulator acc = esn::CollectRidgeStatistics(
-        reservoir, train, kPhaseCount, grid.readout_bias, options, parallelism);
+    const bool with_prediction = prediction != nullptr && grid.input.IsDefault() &&
+                                 prediction->Wants(spec.name, context);
+    esn::RidgeAccumulator acc = [&] {
+      if (!with_prediction) {
+        return esn::CollectRidgeStatistics(reservoir, train, kPhaseCount, grid.readout_bias,
+                                           options, parallelism);
+      }
+      // The same recognition sums, bit for bit, and the prediction readout's beside them.
+      esn::TrainingStatistics stats = esn::CollectTrainingStatistics(
+          reservoir, train, kPhaseCount, grid.readout_bias,
+          {encoder.bmu_dims(), prediction->horizon, prediction->readout_input}, options,
+          parallelism);
+      run.prediction_equations =
+          std::make_shared<esn::RidgeAccumulator>(stats.PredictionEquations());
+      run.prediction_horizon = prediction->horizon;
+      run.prediction_readout_input = prediction->readout_input;
+      return std::move(stats.phase);
+    }();
     run.seconds_train = SecondsSince(t0);
     run.train_steps = acc.samples();
     t0 = StageClock::now();
@@ -239,11 +257,17 @@ SingleTrialAnalysis AnalyseSingleTrial(const EsnStageResult& result, const Encod
 
 }  // namespace
 
+bool PredictionStatisticsRequest::Wants(const std::string& run, esn::Context context) const {
+  return std::find(runs.begin(), runs.end(), run) != runs.end() &&
+         std::find(contexts.begin(), contexts.end(), context) != contexts.end();
+}
+
 EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
                            const esn::SomCodebook& arm, const esn::SomCodebook& hand,
                            const EsnGrid& grid, const Parallelism& parallelism,
                            bool show_progress, const esn::SomCodebook* combined,
-                           const Communicator* ranks) {
+                           const Communicator* ranks,
+                           const PredictionStatisticsRequest* prediction) {
   const StageClock::time_point start = StageClock::now();
   NB_THROW_UNLESS(!trials.empty(), "esn: the dataset has no trials");
   EsnStageResult result;
@@ -278,7 +302,7 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
     for (esn::Context context : grid.contexts) {
       CommunicationVolume volume;
       result.runs.push_back(RunOne(spec, context, w_res, w_res_seconds, encoder, encoded,
-                                   result.split, grid, parallelism, ranks, &volume));
+                                   result.split, grid, parallelism, ranks, &volume, prediction));
       result.communication_bytes += volume.bytes;
       result.communication_seconds += volume.seconds;
       progress.Advance();
@@ -428,11 +452,13 @@ EsnInputs MakeEsnInputs(const Dataset& dataset, const FeatureSets& sets, const S
 
 EsnArtifacts EsnStage::Run(const EsnInputs& inputs, const EsnGrid& grid,
                            const Parallelism& parallelism, bool show_progress,
-                           const Communicator* ranks) const {
+                           const Communicator* ranks,
+                           const PredictionStatisticsRequest* prediction) const {
   return EsnArtifacts{
       grid, inputs.layout,
       RunEsnStage(inputs.trials, inputs.arm, inputs.hand, grid, parallelism, show_progress,
-                  inputs.combined.codebook.size() > 0 ? &inputs.combined : nullptr, ranks),
+                  inputs.combined.codebook.size() > 0 ? &inputs.combined : nullptr, ranks,
+                  prediction),
       parallelism.num_threads()};
 }
 

@@ -69,9 +69,9 @@ std::string DefaultRunName() {
 class StageLog {
  public:
   static constexpr int kStages = 8;
-  StageLog(std::map<std::string, double>* seconds, report::MemorySection* memory,
-           const Communicator& world)
-      : seconds_(seconds), memory_(memory), world_(world) {
+  StageLog(std::map<std::string, double>* seconds, std::map<std::string, double>* cpu_seconds,
+           report::MemorySection* memory, const Communicator& world)
+      : seconds_(seconds), cpu_seconds_(cpu_seconds), memory_(memory), world_(world) {
     memory_->stage_reset = true;
     memory_->stage_peak_rss_bytes.emplace();
     if (world_.distributed()) {
@@ -85,6 +85,7 @@ class StageLog {
     stage_ = stage;
     if (!ResetPeakMemory()) memory_->stage_reset = false;
     start_ = StageClock::now();
+    cpu_start_ = ProcessCpuSeconds();
     if (world_.is_root()) {
       std::cerr << "[" << index_ << "/" << kStages << "] " << stage << ": " << what << "\n";
     }
@@ -92,6 +93,7 @@ class StageLog {
   double End(const std::string& summary) {
     const double s = SecondsSince(start_);
     (*seconds_)[stage_] = s;
+    (*cpu_seconds_)[stage_] = ProcessCpuSeconds() - cpu_start_;
     const std::int64_t peak = ReadMemoryUsage().peak_bytes;
     std::int64_t largest = peak;
     if (world_.distributed()) {
@@ -118,11 +120,13 @@ class StageLog {
 
  private:
   std::map<std::string, double>* seconds_;
+  std::map<std::string, double>* cpu_seconds_;
   report::MemorySection* memory_;
   const Communicator& world_;
   int index_ = 0;
   std::string stage_;
   StageClock::time_point start_;
+  double cpu_start_ = 0.0;
 };
 
 report::DatasetSection DatasetSectionOf(const DatasetHeader& h, const fs::path& path,
@@ -468,7 +472,8 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   }
   report::Results results;
   std::map<std::string, double>& stage_seconds = results.stage_seconds.emplace();
-  StageLog log(&stage_seconds, &results.memory.emplace(), world);
+  StageLog log(&stage_seconds, &results.stage_cpu_seconds.emplace(), &results.memory.emplace(),
+               world);
 
   // One process holds the whole dataset; under mpirun rank r holds only its rows
   // (bench/pipeline/distributed_features.h) and rank 0 generates or reuses the file.
@@ -529,8 +534,13 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   } else {
     esn_inputs = MakeEsnInputs(*whole, features.sets, som, grid.stride);
   }
-  EsnArtifacts esn =
-      EsnStage().Run(esn_inputs, grid, parallelism, options.progress && root, &world);
+  // One process gathers the prediction stage's training statistics in this stage's own
+  // pass; under mpirun the prediction stage gathers its own on rank 0.
+  const PredictionStatisticsRequest statistics =
+      config.prediction ? StatisticsRequestOf(PredictionOptionsOf(config))
+                        : PredictionStatisticsRequest{};
+  EsnArtifacts esn = EsnStage().Run(esn_inputs, grid, parallelism, options.progress && root,
+                                    &world, config.prediction && !ranks ? &statistics : nullptr);
   if (root) esn.Write(out / "esn", provenance, /*models=*/true);
   results.esn = EsnSectionOf(esn.result);
   if (esn.result.single_trial.present) {
@@ -555,7 +565,9 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   } else {
     log.End(config.prediction ? "on rank 0" : "skipped");
   }
-  esn.result.encoded.reset();  // not needed further: its memory back before the next stage
+  // Not needed further: their memory back before the next stage.
+  esn.result.encoded.reset();
+  for (EsnRunResult& run : esn.result.runs) run.prediction_equations.reset();
 
   // The throughput stage times one process's stages on the whole dataset and the snapshots
   // render from it: under mpirun no rank holds it, so both are skipped.

@@ -4,6 +4,7 @@
 #include <numeric>
 
 #include "core/common/check.h"
+#include "core/esn/group_reduction.h"
 
 namespace nicobench::esn {
 namespace {
@@ -27,6 +28,22 @@ void ValidateSequences(const Reservoir& reservoir, std::span<const SequenceRef> 
                                                          << classes - 1 << ", got " << label);
     }
   }
+}
+
+// Adds the post-warm-up steps of one lockstep group to acc, then flushes it.
+void AccumulateGroup(const Reservoir& reservoir, std::span<const SequenceRef> sequences,
+                     std::span<const int> group, const LockstepOptions& options,
+                     RidgeAccumulator& acc) {
+  const int stride = reservoir.column_stride();
+  const int warmup = options.warmup_steps;
+  RunLockstep(reservoir, sequences, group, options.batch_size,
+              [&](int t, int active, const float* z, const int* seq) {
+                if (t < warmup) return;
+                for (int j = 0; j < active; ++j) {
+                  acc.Add(z + static_cast<long>(j) * stride, (*sequences[seq[j]].labels)[t]);
+                }
+              });
+  acc.Flush();
 }
 
 }  // namespace
@@ -98,19 +115,9 @@ std::vector<RidgeAccumulator> CollectGroupRidgeStatistics(const Reservoir& reser
   for (int g = 0; g < count; ++g) {
     partial.emplace_back(reservoir.units(), classes, bias, /*block=*/256, options.xtx_precision);
   }
-  const int stride = reservoir.column_stride();
-  const int warmup = options.warmup_steps;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
   for (int g = 0; g < count; ++g) {
-    RidgeAccumulator& acc = partial[g];
-    RunLockstep(reservoir, sequences, groups[which[g]], options.batch_size,
-                [&](int t, int active, const float* z, const int* seq) {
-                  if (t < warmup) return;
-                  for (int j = 0; j < active; ++j) {
-                    acc.Add(z + static_cast<long>(j) * stride, (*sequences[seq[j]].labels)[t]);
-                  }
-                });
-    acc.Flush();
+    AccumulateGroup(reservoir, sequences, groups[which[g]], options, partial[g]);
   }
   return partial;
 }
@@ -119,12 +126,16 @@ RidgeAccumulator CollectRidgeStatistics(const Reservoir& reservoir,
                                         std::span<const SequenceRef> sequences, int classes,
                                         bool bias, const LockstepOptions& options,
                                         const Parallelism& parallelism) {
-  std::vector<RidgeAccumulator> partial = CollectGroupRidgeStatistics(
-      reservoir, sequences, classes, bias, options, parallelism, AllLockstepGroups());
-  // Fixed merge order: identical sums for any thread count.
-  RidgeAccumulator total = std::move(partial[0]);
-  for (int g = 1; g < kLockstepGroups; ++g) total.Merge(partial[g]);
-  return total;
+  ValidateSequences(reservoir, sequences, /*need_labels=*/true, classes);
+  const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
+  auto make = [&] {
+    return RidgeAccumulator(reservoir.units(), classes, bias, /*block=*/256, options.xtx_precision);
+  };
+  auto run_group = [&](int g, RidgeAccumulator& acc) {
+    AccumulateGroup(reservoir, sequences, groups[g], options, acc);
+  };
+  // Merged in group order: identical sums for any thread count.
+  return ReduceGroupsInOrder<RidgeAccumulator>(kLockstepGroups, parallelism, make, run_group);
 }
 
 std::vector<std::vector<int>> PredictLockstep(const Reservoir& reservoir,

@@ -165,8 +165,8 @@ TEST(StateCollectionTest, GroupSharesMergedInGroupOrderGiveTheSameBits) {
       ASSERT_TRUE(slot.has_value());
       const RidgeAccumulator& g = *slot;
       RidgeAccumulator copy = RidgeAccumulator::FromSums(
-          g.units(), g.classes(), g.bias(), g.precision(),
-          g.xtx_lower().triangularView<Eigen::Lower>(), g.xty(), g.samples());
+          g.units(), g.bias(), g.xtx_lower().triangularView<Eigen::Lower>(), g.xty(),
+          g.samples(), g.precision());
       if (total) {
         total->Merge(copy);
       } else {
