@@ -111,19 +111,7 @@ TrainingStatistics CollectTrainingStatistics(const Reservoir& reservoir,
   NB_THROW_UNLESS(target_dims >= 1 && target_dims <= reservoir.input_dims(),
                   "prediction: target dims: expected 1.." << reservoir.input_dims() << ", got "
                                                           << target_dims);
-  for (std::size_t i = 0; i < sequences.size(); ++i) {
-    const SequenceRef& s = sequences[i];
-    NB_THROW_UNLESS(s.inputs != nullptr && s.inputs->rows() == reservoir.input_dims(),
-                    "esn: sequence " << i << ": inputs: expected " << reservoir.input_dims()
-                                     << " rows");
-    NB_THROW_UNLESS(s.labels != nullptr && static_cast<int>(s.labels->size()) == Steps(s),
-                    "esn: sequence " << i << ": expected " << Steps(s) << " labels");
-    for (int label : *s.labels) {
-      NB_THROW_UNLESS(label >= 0 && label < classes, "esn: sequence "
-                                                         << i << ": label: expected 0.."
-                                                         << classes - 1 << ", got " << label);
-    }
-  }
+  ValidateLockstepSequences(reservoir, sequences, /*need_labels=*/true, classes);
   const int units = reservoir.units();
   const int inputs = targets.readout_input ? reservoir.input_dims() : 0;
   const int outputs = target_dims * horizon;

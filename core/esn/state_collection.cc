@@ -11,25 +11,6 @@ namespace {
 
 int Steps(const SequenceRef& s) { return static_cast<int>(s.inputs->cols()); }
 
-void ValidateSequences(const Reservoir& reservoir, std::span<const SequenceRef> sequences,
-                       bool need_labels, int classes) {
-  for (std::size_t i = 0; i < sequences.size(); ++i) {
-    const SequenceRef& s = sequences[i];
-    NB_DEMAND(s.inputs != nullptr);
-    NB_THROW_UNLESS(s.inputs->rows() == reservoir.input_dims(),
-                    "esn: sequence " << i << ": inputs: expected " << reservoir.input_dims()
-                                     << " rows, got " << s.inputs->rows());
-    if (!need_labels) continue;
-    NB_THROW_UNLESS(s.labels != nullptr && static_cast<int>(s.labels->size()) == Steps(s),
-                    "esn: sequence " << i << ": expected " << Steps(s) << " labels");
-    for (int label : *s.labels) {
-      NB_THROW_UNLESS(label >= 0 && label < classes, "esn: sequence "
-                                                         << i << ": label: expected 0.."
-                                                         << classes - 1 << ", got " << label);
-    }
-  }
-}
-
 // Adds the post-warm-up steps of one lockstep group to acc, then flushes it.
 void AccumulateGroup(const Reservoir& reservoir, std::span<const SequenceRef> sequences,
                      std::span<const int> group, const LockstepOptions& options,
@@ -47,6 +28,25 @@ void AccumulateGroup(const Reservoir& reservoir, std::span<const SequenceRef> se
 }
 
 }  // namespace
+
+void ValidateLockstepSequences(const Reservoir& reservoir, std::span<const SequenceRef> sequences,
+                               bool need_labels, int classes) {
+  for (std::size_t i = 0; i < sequences.size(); ++i) {
+    const SequenceRef& s = sequences[i];
+    NB_DEMAND(s.inputs != nullptr);
+    NB_THROW_UNLESS(s.inputs->rows() == reservoir.input_dims(),
+                    "esn: sequence " << i << ": inputs: expected " << reservoir.input_dims()
+                                     << " rows, got " << s.inputs->rows());
+    if (!need_labels) continue;
+    NB_THROW_UNLESS(s.labels != nullptr && static_cast<int>(s.labels->size()) == Steps(s),
+                    "esn: sequence " << i << ": expected " << Steps(s) << " labels");
+    for (int label : *s.labels) {
+      NB_THROW_UNLESS(label >= 0 && label < classes, "esn: sequence "
+                                                         << i << ": label: expected 0.."
+                                                         << classes - 1 << ", got " << label);
+    }
+  }
+}
 
 // Sequence indices longest first (ties by index), cut into kLockstepGroups contiguous groups.
 std::vector<std::vector<int>> LockstepGroups(std::span<const SequenceRef> sequences,
@@ -107,7 +107,7 @@ std::vector<RidgeAccumulator> CollectGroupRidgeStatistics(const Reservoir& reser
                                                           const Parallelism& parallelism,
                                                           std::span<const int> which) {
   for (int g : which) NB_DEMAND(0 <= g && g < kLockstepGroups);
-  ValidateSequences(reservoir, sequences, /*need_labels=*/true, classes);
+  ValidateLockstepSequences(reservoir, sequences, /*need_labels=*/true, classes);
   const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
   const int count = static_cast<int>(which.size());
   std::vector<RidgeAccumulator> partial;
@@ -126,7 +126,7 @@ RidgeAccumulator CollectRidgeStatistics(const Reservoir& reservoir,
                                         std::span<const SequenceRef> sequences, int classes,
                                         bool bias, const LockstepOptions& options,
                                         const Parallelism& parallelism) {
-  ValidateSequences(reservoir, sequences, /*need_labels=*/true, classes);
+  ValidateLockstepSequences(reservoir, sequences, /*need_labels=*/true, classes);
   const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
   auto make = [&] {
     return RidgeAccumulator(reservoir.units(), classes, bias, /*block=*/256, options.xtx_precision);
@@ -159,7 +159,7 @@ std::vector<std::vector<int>> PredictLockstep(const Reservoir& reservoir,
                                               const Parallelism& parallelism,
                                               std::span<const int> which) {
   for (int g : which) NB_DEMAND(0 <= g && g < kLockstepGroups);
-  ValidateSequences(reservoir, sequences, /*need_labels=*/false, 0);
+  ValidateLockstepSequences(reservoir, sequences, /*need_labels=*/false, 0);
   NB_THROW_UNLESS(readout.units() == reservoir.units(), "esn: readout has " << readout.units()
                                                                             << " units, reservoir "
                                                                             << reservoir.units());
@@ -189,7 +189,7 @@ std::vector<MatrixXf> CollectStates(const Reservoir& reservoir,
                                     std::span<const SequenceRef> sequences,
                                     const LockstepOptions& options,
                                     const Parallelism& parallelism) {
-  ValidateSequences(reservoir, sequences, /*need_labels=*/false, 0);
+  ValidateLockstepSequences(reservoir, sequences, /*need_labels=*/false, 0);
   std::vector<MatrixXf> result(sequences.size());
   for (std::size_t i = 0; i < sequences.size(); ++i) {
     result[i].resize(reservoir.units(), Steps(sequences[i]));

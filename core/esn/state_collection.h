@@ -45,6 +45,11 @@ struct SequenceRef {
 using LockstepVisitor =
     std::function<void(int step, int active, const float* z, const int* sequence_of_column)>;
 
+// The inputs of every sequence have reservoir.input_dims() rows and, with need_labels, one
+// label per step in [0, classes). @throws InputError naming the sequence otherwise.
+void ValidateLockstepSequences(const Reservoir& reservoir, std::span<const SequenceRef> sequences,
+                               bool need_labels, int classes);
+
 // Sequence indices longest first (ties by index), cut into kLockstepGroups contiguous
 // groups of whole batches: the unit of parallel work, merged in group order.
 // @throws InputError if batch_size < 1.
