@@ -67,7 +67,7 @@ EsnTeamPlan PlanEsnTeams(std::span<const double> unit_costs, int ranks, int requ
 }
 
 std::string PackEsnRun(const EsnRunResult& run) {
-  NB_DEMAND(run.prediction_equations == nullptr);  // one process only (esn_stage.h)
+  NB_DEMAND(run.prediction == nullptr);  // one process only (esn_stage.h)
   ByteWriter out;
   out.Put(run.dims);
   out.Put(run.train_steps);

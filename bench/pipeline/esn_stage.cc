@@ -151,6 +151,9 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
   const bool distributed = ranks != nullptr && ranks->distributed();
   t0 = StageClock::now();
   std::optional<esn::RidgeReadout> readout;
+  const bool with_prediction = !distributed && prediction != nullptr && grid.input.IsDefault() &&
+                               prediction->Wants(spec.name, context);
+  std::optional<esn::RidgeAccumulator> prediction_equations;
   if (distributed) {
     // The training pass and Eq. 4 over the ranks; seconds_train holds both there. The
     // prediction stage gathers its own statistics under mpirun.
@@ -159,8 +162,6 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
                                           &run.train_steps, &run.seconds_solve));
     run.seconds_train = SecondsSince(t0) - run.seconds_solve;
   } else {
-    const bool with_prediction =
-        prediction != nullptr && grid.input.IsDefault() && prediction->Wants(spec.name, context);
     esn::RidgeAccumulator acc = [&] {
       if (!with_prediction) {
         return esn::CollectRidgeStatistics(reservoir, train, kPhaseCount, grid.readout_bias,
@@ -171,10 +172,7 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
           reservoir, train, kPhaseCount, grid.readout_bias,
           {encoder.bmu_dims(), prediction->horizon, prediction->readout_input}, options,
           parallelism);
-      run.prediction_equations =
-          std::make_shared<esn::RidgeAccumulator>(stats.PredictionEquations());
-      run.prediction_horizon = prediction->horizon;
-      run.prediction_readout_input = prediction->readout_input;
+      prediction_equations.emplace(stats.PredictionEquations());
       return std::move(stats.phase);
     }();
     run.seconds_train = SecondsSince(t0);
@@ -183,12 +181,38 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
     readout.emplace(esn::SolveRidge(acc, spec.lambda));
     run.seconds_solve = SecondsSince(t0);
   }
+  std::shared_ptr<EsnPredictionResult> predicted;
+  std::optional<esn::PrimitivePredictor> predictor;
+  if (prediction_equations.has_value()) {
+    t0 = StageClock::now();
+    const double lambda = prediction->lambda >= 0.0 ? prediction->lambda : spec.lambda;
+    predicted = std::make_shared<EsnPredictionResult>(EsnPredictionResult{
+        esn::SolveRidgeExtended(*prediction_equations, reservoir.units(), lambda),
+        prediction->horizon, prediction->readout_input, lambda, prediction_equations->samples(),
+        0.0, {}});
+    prediction_equations.reset();
+    predictor.emplace(predicted->readout, encoder.arm(), encoder.hand(), prediction->horizon);
+    predicted->seconds_solve = SecondsSince(t0);
+  }
   t0 = StageClock::now();
-  run.test_predictions = TestPredictions(
-      distributed ? PredictLockstepOverRanks(reservoir, *readout, test, options, parallelism,
-                                             *ranks, volume)
-                  : esn::PredictLockstep(reservoir, *readout, test, options, parallelism),
-      encoded, split, grid.warmup_steps);
+  std::vector<std::vector<int>> phases;
+  if (distributed) {
+    phases = PredictLockstepOverRanks(reservoir, *readout, test, options, parallelism, *ranks,
+                                      volume);
+  } else if (predicted != nullptr) {
+    // The prediction readout on the same states: one more product per step.
+    std::vector<esn::PredictionTruth> truth;
+    for (int i : split.test) {
+      const esn::EncodedTrial& e = encoded.trials[i];
+      truth.push_back({&e.arm_bmu, &e.hand_bmu, &e.phase});
+    }
+    predicted->test = esn::DecodePrimitivesLockstep(reservoir, *predictor, test, truth, options,
+                                                    parallelism, &*readout, &phases);
+  } else {
+    phases = esn::PredictLockstep(reservoir, *readout, test, options, parallelism);
+  }
+  run.prediction = std::move(predicted);
+  run.test_predictions = TestPredictions(phases, encoded, split, grid.warmup_steps);
   run.evaluation = esn::EvaluatePhases(run.test_predictions, kPhaseCount);
   run.test_steps = run.evaluation.scored_steps;
   run.seconds_test = SecondsSince(t0);

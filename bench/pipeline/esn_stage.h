@@ -29,6 +29,7 @@
 #include "core/distributed/communicator.h"
 #include "core/esn/esn_inputs.h"
 #include "core/esn/phase_evaluation.h"
+#include "core/esn/primitive_prediction.h"
 #include "core/esn/reservoir.h"
 #include "core/esn/ridge_readout.h"
 
@@ -92,22 +93,35 @@ struct EsnRunResult {
   MatrixXd w_out;
   std::vector<esn::TrialPredictions> test_predictions;  // in test-trial order
   // When the run and context were asked for (PredictionStatisticsRequest): the prediction
-  // readout's normal equations from the same training pass (prediction_statistics.h), for
-  // that horizon and readout input; null otherwise. A caller may release them.
-  std::shared_ptr<esn::RidgeAccumulator> prediction_equations;
-  int prediction_horizon = 0;
-  bool prediction_readout_input = false;
+  // readout solved from the same training pass and its test predictions decoded in the
+  // same test pass; null otherwise. A caller may release it.
+  std::shared_ptr<const struct EsnPredictionResult> prediction;
 };
 
-// Runs and contexts whose training pass also gathers the next-primitive readout's
-// statistics, so that the prediction stage solves them instead of stepping the reservoirs
-// over the training trials again. Only with the default ESN input (the targets are its BMU
-// rows).
+// The next-primitive readout of a run and context trained in the ESN stage's training pass
+// (its statistics beside recognition's, prediction_statistics.h) and run in its test pass
+// (one more product on the states recognition scores), for the request's horizon, readout
+// input and lambda.
+struct EsnPredictionResult {
+  esn::RidgeReadout readout;
+  int horizon = 0;
+  bool readout_input = false;
+  double lambda = 0.0;
+  std::int64_t train_samples = 0;  // prediction samples (steps with all H targets)
+  double seconds_solve = 0.0;
+  std::vector<esn::DecodedPredictions> test;  // in test-trial order
+};
+
+// Runs and contexts whose training and test passes also train and run the next-primitive
+// readout, so that the prediction stage only scores instead of stepping the reservoirs over
+// the training and test trials again. Only with the default ESN input (the targets are its
+// BMU rows).
 struct PredictionStatisticsRequest {
   std::vector<std::string> runs;
   std::vector<esn::Context> contexts;
   int horizon = 1;
   bool readout_input = true;
+  double lambda = -1.0;  // of the prediction readout; < 0: the run's own
   bool Wants(const std::string& run, esn::Context context) const;
 };
 
@@ -149,8 +163,8 @@ struct EsnStageResult {
 // rank gets its team's runs only (and no single-trial analysis).
 // @throws InputError if there are no trials, dimensions disagree with the SOMs, or the
 // split leaves no training or no test trial.
-// `prediction` (may be null): the runs and contexts that also gather prediction statistics
-// (one process only: with more than one rank the prediction stage gathers its own).
+// `prediction` (may be null): the runs and contexts that also train and run the prediction
+// readout (one process only: with more than one rank the prediction stage makes its own).
 EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
                            const esn::SomCodebook& arm, const esn::SomCodebook& hand,
                            const EsnGrid& grid, const Parallelism& parallelism,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <optional>
 
 #include "bench/pipeline/esn_model_header.h"
 #include "bench/pipeline/stopwatch.h"
@@ -41,13 +42,11 @@ TrainedPrediction TrainPrediction(const EsnRunSpec& spec, esn::Context context,
                                   const MatrixXf& w_res, const esn::InputEncoder& encoder,
                                   const EncodedTrials& encoded, const std::vector<int>& train_ids,
                                   const EsnGrid& grid, const PredictionOptions& options,
-                                  const Parallelism& parallelism, const MatrixXd* phase_w_out,
-                                  const esn::RidgeAccumulator* equations) {
+                                  const Parallelism& parallelism, const MatrixXd* phase_w_out) {
   esn::Reservoir reservoir(spec.reservoir, w_res,
                            esn::MakeInputMatrix(spec.reservoir, encoder.dims(context)));
   esn::RidgeAccumulator phase_acc(reservoir.units(), kPhaseCount, grid.readout_bias);
   esn::RidgeAccumulator acc = [&] {
-    if (equations != nullptr && phase_w_out != nullptr) return *equations;
     const std::vector<MatrixXf>& u = encoded.inputs[static_cast<int>(context)];
     std::vector<esn::SequenceRef> train;
     for (int i : train_ids) train.push_back({&u[i], &encoded.trials[i].phase});
@@ -69,7 +68,7 @@ TrainedPrediction TrainPrediction(const EsnRunSpec& spec, esn::Context context,
 }
 
 PredictionStatisticsRequest StatisticsRequestOf(const PredictionOptions& options) {
-  return {options.runs, options.contexts, options.horizon, options.readout_input};
+  return {options.runs, options.contexts, options.horizon, options.readout_input, options.lambda};
 }
 
 namespace {
@@ -111,14 +110,29 @@ ImaginationSummary ImagineTestTrials(const esn::Reservoir& reservoir,
   return im;
 }
 
+// The test-trial order's truth for the scoring.
+std::vector<esn::PredictionTruth> TestTruth(const EncodedTrials& encoded,
+                                            const esn::TrialSplit& split) {
+  std::vector<esn::PredictionTruth> truth;
+  for (int i : split.test) {
+    const esn::EncodedTrial& e = encoded.trials[i];
+    truth.push_back({&e.arm_bmu, &e.hand_bmu, &e.phase});
+  }
+  return truth;
+}
+
+// With `done` (the prediction readout of `trained_run`, the ESN stage's run and context),
+// the ESN stage's readouts and decoded test predictions are taken as they are and only
+// scored here; else both readouts are trained here (TrainPrediction, with the recognition
+// readout of `trained_run` when not null) and the test pass is made here.
 PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf& w_res,
                            const esn::InputEncoder& encoder, const EncodedTrials& encoded,
                            const esn::TrialSplit& split, const EsnGrid& grid,
                            const PredictionOptions& options, const esn::MarkovChain& arm_chain,
                            const esn::MarkovChain& hand_chain,
                            const esn::NeuronPhaseTable& phases, esn::MapWidths widths,
-                           const Parallelism& parallelism, const MatrixXd* phase_w_out,
-                           const esn::RidgeAccumulator* equations) {
+                           const Parallelism& parallelism, const EsnRunResult* trained_run,
+                           const EsnPredictionResult* done) {
   const StageClock::time_point start = StageClock::now();
   PredictionRunResult r;
   r.run = spec.name;
@@ -126,50 +140,63 @@ PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const M
   r.units = spec.reservoir.units;
   r.lambda = options.lambda >= 0.0 ? options.lambda : spec.lambda;
   const std::vector<MatrixXf>& u = encoded.inputs[static_cast<int>(context)];
-  std::vector<esn::SequenceRef> test;
-  for (int i : split.test) test.push_back({&u[i], &encoded.trials[i].phase});
-  esn::LockstepOptions lockstep;
-  lockstep.warmup_steps = grid.warmup_steps;
-  lockstep.batch_size = grid.batch_size;
+  const std::vector<esn::PredictionTruth> truth = TestTruth(encoded, split);
   StageClock::time_point t0 = StageClock::now();
-  const TrainedPrediction trained =
-      TrainPrediction(spec, context, w_res, encoder, encoded, split.train, grid, options,
-                      parallelism, phase_w_out, equations);
-  r.seconds_train = SecondsSince(t0);  // the shared pass and both solves
-  r.train_samples = trained.train_samples;
-  const esn::Reservoir& reservoir = trained.reservoir;
-  const esn::RidgeReadout& phase_readout = trained.phase_readout;
-  const esn::PrimitivePredictor& predictor = trained.predictor;
-  t0 = StageClock::now();
-  std::vector<std::vector<int>> recognised;
-  const std::vector<MatrixXf> predicted = esn::PredictPrimitivesLockstep(
-      reservoir, predictor, test, lockstep, parallelism, &phase_readout, &recognised);
-  r.seconds_test = SecondsSince(t0);
-  t0 = StageClock::now();
+  std::optional<TrainedPrediction> trained;
+  std::vector<esn::DecodedPredictions> decoded;
   std::vector<esn::TrialPredictions> scored;
-  std::vector<esn::PredictionTruth> truth;
-  for (std::size_t k = 0; k < split.test.size(); ++k) {
-    const esn::EncodedTrial& e = encoded.trials[split.test[k]];
-    truth.push_back({&e.arm_bmu, &e.hand_bmu, &e.phase});
-    esn::TrialPredictions tp;
-    tp.predicted = recognised[k];
-    const int warm = std::min(grid.warmup_steps, e.steps());
-    tp.truth.assign(e.phase.begin() + warm, e.phase.end());
-    tp.frame.assign(e.frame.begin() + warm, e.frame.end());
-    scored.push_back(std::move(tp));
+  if (done != nullptr) {
+    NB_DEMAND(done->horizon == options.horizon && done->readout_input == options.readout_input &&
+              done->lambda == r.lambda);
+    trained.emplace(TrainedPrediction{
+        esn::Reservoir(spec.reservoir, w_res,
+                       esn::MakeInputMatrix(spec.reservoir, encoder.dims(context))),
+        esn::RidgeReadout(spec.reservoir.units, grid.readout_bias, trained_run->w_out),
+        esn::PrimitivePredictor(done->readout, encoder.arm(), encoder.hand(), options.horizon),
+        done->train_samples});
+    r.seconds_train = SecondsSince(t0);  // solved in the ESN stage
+    scored = trained_run->test_predictions;
+  } else {
+    trained.emplace(TrainPrediction(spec, context, w_res, encoder, encoded, split.train, grid,
+                                    options, parallelism,
+                                    trained_run != nullptr ? &trained_run->w_out : nullptr));
+    r.seconds_train = SecondsSince(t0);  // the shared pass and both solves
+    t0 = StageClock::now();
+    std::vector<esn::SequenceRef> test;
+    for (int i : split.test) test.push_back({&u[i], &encoded.trials[i].phase});
+    esn::LockstepOptions lockstep;
+    lockstep.warmup_steps = grid.warmup_steps;
+    lockstep.batch_size = grid.batch_size;
+    std::vector<std::vector<int>> recognised;
+    decoded = esn::DecodePrimitivesLockstep(trained->reservoir, trained->predictor, test, truth,
+                                            lockstep, parallelism, &trained->phase_readout,
+                                            &recognised);
+    for (std::size_t k = 0; k < split.test.size(); ++k) {
+      const esn::EncodedTrial& e = encoded.trials[split.test[k]];
+      esn::TrialPredictions tp;
+      tp.trial_id = e.trial_id;
+      tp.predicted = std::move(recognised[k]);
+      const int warm = std::min(grid.warmup_steps, e.steps());
+      tp.truth.assign(e.phase.begin() + warm, e.phase.end());
+      tp.frame.assign(e.frame.begin() + warm, e.frame.end());
+      scored.push_back(std::move(tp));
+    }
+    r.seconds_test = SecondsSince(t0);
   }
+  r.train_samples = trained->train_samples;
+  const esn::Reservoir& reservoir = trained->reservoir;
+  const esn::PrimitivePredictor& predictor = trained->predictor;
+  t0 = StageClock::now();
   r.pra = esn::EvaluatePhases(scored, kPhaseCount).pra;
-  r.evaluation = esn::EvaluatePrediction(predicted, truth, predictor, arm_chain, hand_chain, phases,
-                                         widths, grid.warmup_steps, parallelism);
+  r.evaluation = esn::EvaluateDecodedPrediction(done != nullptr ? done->test : decoded, truth,
+                                                predictor, arm_chain, hand_chain, phases, widths,
+                                                grid.warmup_steps, parallelism);
   r.seconds_score = SecondsSince(t0);
   r.reservoir = spec.reservoir;
   r.w_res = w_res;
   r.w_in = reservoir.w_in();
-  r.phase_w_out = phase_readout.w_out();
+  r.phase_w_out = trained->phase_readout.w_out();
   r.prediction_w_out = predictor.readout().w_out();
-  for (std::size_t k = 0; k < scored.size(); ++k) {
-    scored[k].trial_id = encoded.trials[split.test[k]].trial_id;
-  }
   r.test_predictions = std::move(scored);
   if (options.imagine_prefix > 0) {
     t0 = StageClock::now();
@@ -275,21 +302,21 @@ PredictionStageResult RunPredictionStage(const EsnInputs& inputs, const EsnGrid&
   for (const std::string& name : options.runs) {
     const EsnRunSpec& spec = FindEsnRun(grid, name);
     const MatrixXf w_res = ReservoirMatrixOf(spec, recognition);
+    const double lambda = options.lambda >= 0.0 ? options.lambda : spec.lambda;
     for (esn::Context context : options.contexts) {
-      const MatrixXd* phase_w_out = nullptr;
-      const esn::RidgeAccumulator* equations = nullptr;
+      const EsnRunResult* trained_run = nullptr;
       for (std::size_t k = 0; recognition != nullptr && k < recognition->runs.size(); ++k) {
         const EsnRunResult& run = recognition->runs[k];
-        if (run.run != name || run.context != context) continue;
-        phase_w_out = &run.w_out;
-        if (run.prediction_equations != nullptr && run.prediction_horizon == options.horizon &&
-            run.prediction_readout_input == options.readout_input) {
-          equations = run.prediction_equations.get();
-        }
+        if (run.run == name && run.context == context) trained_run = &run;
       }
+      // Its prediction readout only if trained as asked (else trained here).
+      const EsnPredictionResult* p =
+          trained_run != nullptr ? trained_run->prediction.get() : nullptr;
+      const bool as_asked = p != nullptr && p->horizon == options.horizon &&
+                            p->readout_input == options.readout_input && p->lambda == lambda;
       result.runs.push_back(RunOne(spec, context, w_res, encoder, encoded, split, grid, options,
                                    arm_chain, hand_chain, phases, widths, parallelism,
-                                   phase_w_out, equations));
+                                   trained_run, as_asked ? p : nullptr));
     }
   }
   result.seconds_total = SecondsSince(start);

@@ -2,7 +2,8 @@
 // prediction (core/esn/primitive_prediction.h) for chosen runs of the ESN grid and contexts,
 // with the grid's split, warm-up, reset rules and reservoir weights (the same W_res and
 // W_in as the ESN stage's run). One lockstep pass trains both readouts (recognition, Eq. 4,
-// and prediction of the BMU vectors at t+1..t+H), one test pass gives both outputs; the
+// and prediction of the BMU vectors at t+1..t+H), one test pass gives both outputs (the ESN
+// stage's own passes when it was asked to, StatisticsRequestOf); the
 // metrics per horizon are reported beside persistence and a first-order Markov chain per
 // map counted on the training trials. Writes prediction.json.
 #pragma once
@@ -77,9 +78,10 @@ PredictionBaselines BuildPredictionBaselines(const EncodedTrials& encoded,
                                              const std::vector<int>& train, int arm_neurons,
                                              int hand_neurons, int horizon);
 
-// One run and context trained as the stage trains it (the shared pass, both readouts; with
-// `phase_w_out`, the recognition readout the ESN stage solved for this run and context is
-// taken as it is and the pass collects the prediction statistics only).
+// One run and context trained as the stage trains it when the ESN stage did not (the shared
+// pass, both readouts; with `phase_w_out`, the recognition readout the ESN stage solved for
+// this run and context is taken as it is and the pass collects the prediction statistics
+// only).
 // The predictor refers to the encoder's codebooks.
 struct TrainedPrediction {
   esn::Reservoir reservoir;
@@ -87,9 +89,6 @@ struct TrainedPrediction {
   esn::PrimitivePredictor predictor;
   std::int64_t train_samples = 0;
 };
-// With `equations` (the ESN stage's, EsnRunResult::prediction_equations, gathered for
-// this horizon and readout input) as well, no reservoir pass is made: both readouts come
-// from the ESN stage's training pass.
 // @throws InputError for a run name not in the grid.
 const EsnRunSpec& FindEsnRun(const EsnGrid& grid, const std::string& name);
 TrainedPrediction TrainPrediction(const EsnRunSpec& spec, esn::Context context,
@@ -97,15 +96,15 @@ TrainedPrediction TrainPrediction(const EsnRunSpec& spec, esn::Context context,
                                   const EncodedTrials& encoded, const std::vector<int>& train,
                                   const EsnGrid& grid, const PredictionOptions& options,
                                   const Parallelism& parallelism,
-                                  const MatrixXd* phase_w_out = nullptr,
-                                  const esn::RidgeAccumulator* equations = nullptr);
+                                  const MatrixXd* phase_w_out = nullptr);
 
 // What the ESN stage gathers for a later prediction stage with these options.
 PredictionStatisticsRequest StatisticsRequestOf(const PredictionOptions& options);
 
 // With `recognition` (the ESN stage's result on the same inputs and grid), its recognition
-// readouts and W_res are reused instead of made again, and so are its prediction
-// statistics where it gathered them (StatisticsRequestOf(options)).
+// readouts and W_res are reused instead of made again, and where it also trained and ran
+// the prediction readout (StatisticsRequestOf(options)) its decoded test predictions are
+// only scored here: no reservoir pass over the training or test trials.
 // @throws InputError for a run name not in the grid, a context the grid lacks inputs for,
 // or the ESN stage's errors.
 PredictionStageResult RunPredictionStage(const EsnInputs& inputs, const EsnGrid& grid,

@@ -632,7 +632,7 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
                                   &results));
   // Not needed further: their memory back before the next stage.
   esn.result.encoded.reset();
-  for (EsnRunResult& run : esn.result.runs) run.prediction_equations.reset();
+  for (EsnRunResult& run : esn.result.runs) run.prediction.reset();
 
   // The throughput stage times one process's stages on the whole dataset and the snapshots
   // render from it: under mpirun no rank holds it, so both are skipped. The throughput

@@ -66,6 +66,25 @@ double SquaredError(const float* predicted, const SomCodebook& arm, const SomCod
   return sum;
 }
 
+// The checks of a test pass of the predictor over `sequences`.
+void ValidatePredictionPass(const Reservoir& reservoir, const PrimitivePredictor& predictor,
+                            std::span<const SequenceRef> sequences) {
+  NB_THROW_UNLESS(predictor.readout().units() == reservoir.units(),
+                  "prediction: readout has " << predictor.readout().units()
+                                             << " units, reservoir " << reservoir.units());
+  NB_THROW_UNLESS(predictor.readout().inputs() == 0 ||
+                      predictor.readout().inputs() == reservoir.input_dims(),
+                  "prediction: readout reads " << predictor.readout().inputs()
+                                               << " inputs, reservoir has "
+                                               << reservoir.input_dims());
+  for (std::size_t i = 0; i < sequences.size(); ++i) {
+    NB_THROW_UNLESS(sequences[i].inputs != nullptr &&
+                        sequences[i].inputs->rows() == reservoir.input_dims(),
+                    "prediction: sequence " << i << ": inputs: expected " << reservoir.input_dims()
+                                            << " rows");
+  }
+}
+
 }  // namespace
 
 RidgeAccumulator CollectPredictionStatistics(const Reservoir& reservoir,
@@ -130,22 +149,11 @@ std::vector<MatrixXf> PredictPrimitivesLockstep(
     const Parallelism& parallelism, const RidgeReadout* phase_readout,
     std::vector<std::vector<int>>* phases) {
   NB_DEMAND((phase_readout == nullptr) == (phases == nullptr));
-  NB_THROW_UNLESS(predictor.readout().units() == reservoir.units(),
-                  "prediction: readout has " << predictor.readout().units()
-                                             << " units, reservoir " << reservoir.units());
-  NB_THROW_UNLESS(predictor.readout().inputs() == 0 ||
-                      predictor.readout().inputs() == reservoir.input_dims(),
-                  "prediction: readout reads " << predictor.readout().inputs()
-                                               << " inputs, reservoir has "
-                                               << reservoir.input_dims());
+  ValidatePredictionPass(reservoir, predictor, sequences);
   const int warmup = options.warmup_steps;
   const int rows = predictor.output_rows();
   std::vector<MatrixXf> result(sequences.size());
   for (std::size_t i = 0; i < sequences.size(); ++i) {
-    NB_THROW_UNLESS(sequences[i].inputs != nullptr &&
-                        sequences[i].inputs->rows() == reservoir.input_dims(),
-                    "prediction: sequence " << i << ": inputs: expected " << reservoir.input_dims()
-                                            << " rows");
     result[i].resize(rows, std::max(0, Steps(sequences[i]) - warmup));
   }
   if (phases != nullptr) {
@@ -253,13 +261,127 @@ int MarkovChain::Predict(int state, int h) const {
   return table_[static_cast<std::size_t>(state) * max_horizon_ + h - 1];
 }
 
+void DecodeOutputColumn(const PrimitivePredictor& predictor, const float* column,
+                        const PredictionTruth& truth, int t, DecodedPredictions& out) {
+  const std::vector<int>& a = *truth.arm_bmu;
+  const std::vector<int>& hb = *truth.hand_bmu;
+  const int steps = static_cast<int>(a.size());
+  const int dims = predictor.target_dims();
+  for (int h = 1; h <= predictor.horizon() && t + h < steps; ++h) {
+    const float* block = column + (h - 1) * dims;
+    int pa = 0, ph = 0;
+    predictor.NearestBmus(block, &pa, &ph);
+    out.arm_bmu.push_back(pa);
+    out.hand_bmu.push_back(ph);
+    out.squared_error.push_back(
+        SquaredError(block, predictor.arm(), predictor.hand(), a[t + h], hb[t + h]));
+  }
+}
+
+namespace {
+
+// Entries DecodeOutputColumn appends over a sequence of `steps` steps.
+std::size_t DecodedEntries(int steps, int warmup, int horizon) {
+  std::size_t n = 0;
+  for (int t = warmup; t < steps; ++t) n += std::max(0, std::min(horizon, steps - 1 - t));
+  return n;
+}
+
+void ReserveDecoded(DecodedPredictions& d, std::size_t n) {
+  d.arm_bmu.reserve(n);
+  d.hand_bmu.reserve(n);
+  d.squared_error.reserve(n);
+}
+
+}  // namespace
+
+std::vector<DecodedPredictions> DecodePredictions(const std::vector<MatrixXf>& predicted,
+                                                  std::span<const PredictionTruth> truth,
+                                                  const PrimitivePredictor& predictor,
+                                                  int warmup_steps,
+                                                  const Parallelism& parallelism) {
+  NB_DEMAND(predicted.size() == truth.size());
+  std::vector<DecodedPredictions> out(truth.size());
+#pragma omp parallel for schedule(dynamic, 4) num_threads(parallelism.num_threads())
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const int steps = static_cast<int>(truth[i].arm_bmu->size());
+    NB_DEMAND(predicted[i].cols() == std::max(0, steps - warmup_steps));
+    ReserveDecoded(out[i], DecodedEntries(steps, warmup_steps, predictor.horizon()));
+    for (int t = warmup_steps; t < steps; ++t) {
+      DecodeOutputColumn(predictor, predicted[i].col(t - warmup_steps).data(), truth[i], t,
+                         out[i]);
+    }
+  }
+  return out;
+}
+
+std::vector<DecodedPredictions> DecodePrimitivesLockstep(
+    const Reservoir& reservoir, const PrimitivePredictor& predictor,
+    std::span<const SequenceRef> sequences, std::span<const PredictionTruth> truth,
+    const LockstepOptions& options, const Parallelism& parallelism,
+    const RidgeReadout* phase_readout, std::vector<std::vector<int>>* phases) {
+  NB_DEMAND((phase_readout == nullptr) == (phases == nullptr));
+  NB_DEMAND(truth.size() == sequences.size());
+  ValidatePredictionPass(reservoir, predictor, sequences);
+  const int warmup = options.warmup_steps;
+  std::vector<DecodedPredictions> result(sequences.size());
+  for (std::size_t i = 0; i < sequences.size(); ++i) {
+    NB_THROW_UNLESS(static_cast<int>(truth[i].arm_bmu->size()) == Steps(sequences[i]) &&
+                        static_cast<int>(truth[i].hand_bmu->size()) == Steps(sequences[i]),
+                    "prediction: sequence " << i << ": expected one true BMU per step");
+    ReserveDecoded(result[i], DecodedEntries(Steps(sequences[i]), warmup, predictor.horizon()));
+  }
+  if (phases != nullptr) {
+    phases->assign(sequences.size(), {});
+    for (std::size_t i = 0; i < sequences.size(); ++i) {
+      (*phases)[i].assign(std::max(0, Steps(sequences[i]) - warmup), -1);
+    }
+  }
+  const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
+  const int stride = reservoir.column_stride();
+  const int rows = predictor.output_rows();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
+  for (int g = 0; g < kLockstepGroups; ++g) {
+    MatrixXf out(rows, options.batch_size);
+    MatrixXf scores(phase_readout != nullptr ? phase_readout->padded_classes() : 1,
+                    options.batch_size);
+    std::vector<int> labels(options.batch_size);
+    // A sequence belongs to one group, and its steps come in order: appends stay in order.
+    RunLockstep(reservoir, sequences, groups[g], options.batch_size,
+                [&](int t, int active, const float* z, const int* seq) {
+                  if (t < warmup) return;
+                  predictor.Outputs(z, stride, active, out.data());
+                  for (int j = 0; j < active; ++j) {
+                    DecodeOutputColumn(predictor, out.col(j).data(), truth[seq[j]], t,
+                                       result[seq[j]]);
+                  }
+                  if (phase_readout == nullptr) return;
+                  phase_readout->Predict(z, stride, active, scores.data(), labels.data());
+                  for (int j = 0; j < active; ++j) (*phases)[seq[j]][t - warmup] = labels[j];
+                });
+  }
+  return result;
+}
+
 PredictionEvaluation EvaluatePrediction(const std::vector<MatrixXf>& predicted,
                                         std::span<const PredictionTruth> truth,
                                         const PrimitivePredictor& predictor,
                                         const MarkovChain& arm_chain, const MarkovChain& hand_chain,
                                         const NeuronPhaseTable& phases, MapWidths widths,
                                         int warmup_steps, const Parallelism& parallelism) {
-  NB_DEMAND(predicted.size() == truth.size());
+  return EvaluateDecodedPrediction(
+      DecodePredictions(predicted, truth, predictor, warmup_steps, parallelism), truth, predictor,
+      arm_chain, hand_chain, phases, widths, warmup_steps, parallelism);
+}
+
+PredictionEvaluation EvaluateDecodedPrediction(const std::vector<DecodedPredictions>& decoded,
+                                               std::span<const PredictionTruth> truth,
+                                               const PrimitivePredictor& predictor,
+                                               const MarkovChain& arm_chain,
+                                               const MarkovChain& hand_chain,
+                                               const NeuronPhaseTable& phases, MapWidths widths,
+                                               int warmup_steps, const Parallelism& parallelism) {
+  NB_DEMAND(decoded.size() == truth.size());
   const int horizon = predictor.horizon();
   const int dims = predictor.target_dims();
   const SomCodebook& arm = predictor.arm();
@@ -267,7 +389,7 @@ PredictionEvaluation EvaluatePrediction(const std::vector<MatrixXf>& predicted,
   // [trial][method * H + h - 1], merged in trial order afterwards.
   std::vector<std::vector<HorizonSums>> per_trial(truth.size(),
                                                   std::vector<HorizonSums>(3 * horizon));
-  auto score = [&](HorizonSums& s, int arm_bmu, int hand_bmu, const float* vector, int arm_true,
+  auto score = [&](HorizonSums& s, int arm_bmu, int hand_bmu, double squared_error, int arm_true,
                    int hand_true, int phase_true) {
     ++s.samples;
     s.arm_hits += arm_bmu == arm_true;
@@ -276,7 +398,7 @@ PredictionEvaluation EvaluatePrediction(const std::vector<MatrixXf>& predicted,
     s.phase_hits += phases.Dominant(arm_bmu, hand_bmu) == phase_true;
     s.arm_distance += GridDistance(arm_bmu, arm_true, widths.arm);
     s.hand_distance += GridDistance(hand_bmu, hand_true, widths.hand);
-    s.squared_error += SquaredError(vector, arm, hand, arm_true, hand_true);
+    s.squared_error += squared_error;
   };
 #pragma omp parallel for schedule(dynamic, 4) num_threads(parallelism.num_threads())
   for (std::size_t i = 0; i < truth.size(); ++i) {
@@ -284,24 +406,23 @@ PredictionEvaluation EvaluatePrediction(const std::vector<MatrixXf>& predicted,
     const std::vector<int>& hb = *truth[i].hand_bmu;
     const std::vector<int>& ph = *truth[i].phase;
     const int steps = static_cast<int>(a.size());
-    NB_DEMAND(predicted[i].cols() == std::max(0, steps - warmup_steps));
+    const DecodedPredictions& d = decoded[i];
+    NB_DEMAND(d.size() == DecodedEntries(steps, warmup_steps, horizon));
     VectorXf neuron_vector(dims);
-    auto neuron_vector_of = [&](int arm_bmu, int hand_bmu) {
+    auto error_of = [&](int arm_bmu, int hand_bmu, int arm_true, int hand_true) {
       neuron_vector.head(arm.dims()) = arm.codebook.col(arm_bmu);
       neuron_vector.tail(hand.dims()) = hand.codebook.col(hand_bmu);
-      return neuron_vector.data();
+      return SquaredError(neuron_vector.data(), arm, hand, arm_true, hand_true);
     };
+    std::size_t k = 0;
     for (int t = warmup_steps; t < steps; ++t) {
-      for (int h = 1; h <= horizon && t + h < steps; ++h) {
+      for (int h = 1; h <= horizon && t + h < steps; ++h, ++k) {
         const int at = a[t + h], ht = hb[t + h], pt = ph[t + h];
-        const float* block = predicted[i].col(t - warmup_steps).data() + (h - 1) * dims;
-        int pa = 0, phd = 0;
-        predictor.NearestBmus(block, &pa, &phd);
-        score(per_trial[i][h - 1], pa, phd, block, at, ht, pt);
-        score(per_trial[i][horizon + h - 1], a[t], hb[t], neuron_vector_of(a[t], hb[t]), at, ht,
+        score(per_trial[i][h - 1], d.arm_bmu[k], d.hand_bmu[k], d.squared_error[k], at, ht, pt);
+        score(per_trial[i][horizon + h - 1], a[t], hb[t], error_of(a[t], hb[t], at, ht), at, ht,
               pt);
         const int ma = arm_chain.Predict(a[t], h), mh = hand_chain.Predict(hb[t], h);
-        score(per_trial[i][2 * horizon + h - 1], ma, mh, neuron_vector_of(ma, mh), at, ht, pt);
+        score(per_trial[i][2 * horizon + h - 1], ma, mh, error_of(ma, mh, at, ht), at, ht, pt);
       }
     }
   }

@@ -154,7 +154,49 @@ struct MapWidths {
   int arm = 1, hand = 1;
 };
 
-// Scores the predictions (PredictPrimitivesLockstep) and both baselines.
+// The predictions of one test sequence decoded against its truth: for every scored step
+// t >= warm-up and every h = 1..H with t + h < steps, in that order (t outer), the
+// predicted BMUs (NearestBmus of the h block) and the squared error of the predicted vector
+// against the true BMUs' weight vectors at t + h. What the scoring needs of the outputs,
+// without keeping them.
+struct DecodedPredictions {
+  std::vector<int> arm_bmu, hand_bmu;
+  std::vector<double> squared_error;
+  std::size_t size() const { return arm_bmu.size(); }
+};
+
+// Appends the decoding of the output column of step t (t >= warm-up) to `out`.
+void DecodeOutputColumn(const PrimitivePredictor& predictor, const float* column,
+                        const PredictionTruth& truth, int t, DecodedPredictions& out);
+
+// DecodeOutputColumn over every column of the batch outputs (PredictPrimitivesLockstep).
+// @pre predicted[i] has max(0, steps_i - warmup) columns.
+std::vector<DecodedPredictions> DecodePredictions(const std::vector<MatrixXf>& predicted,
+                                                  std::span<const PredictionTruth> truth,
+                                                  const PrimitivePredictor& predictor,
+                                                  int warmup_steps, const Parallelism& parallelism);
+
+// The test pass of PredictPrimitivesLockstep that decodes each output column as it is made
+// (result[i] equals DecodePredictions of its outputs bit for bit), so the outputs are never
+// stored. truth[i] belongs to sequences[i]. With `phase_readout` and `phases`, as there.
+std::vector<DecodedPredictions> DecodePrimitivesLockstep(
+    const Reservoir& reservoir, const PrimitivePredictor& predictor,
+    std::span<const SequenceRef> sequences, std::span<const PredictionTruth> truth,
+    const LockstepOptions& options, const Parallelism& parallelism,
+    const RidgeReadout* phase_readout = nullptr, std::vector<std::vector<int>>* phases = nullptr);
+
+// Scores decoded predictions and both baselines (the baselines' vectors are the
+// predictor's codebooks' neurons). @pre decoded[i] is DecodePredictions's for truth[i].
+PredictionEvaluation EvaluateDecodedPrediction(const std::vector<DecodedPredictions>& decoded,
+                                               std::span<const PredictionTruth> truth,
+                                               const PrimitivePredictor& predictor,
+                                               const MarkovChain& arm_chain,
+                                               const MarkovChain& hand_chain,
+                                               const NeuronPhaseTable& phases, MapWidths widths,
+                                               int warmup_steps, const Parallelism& parallelism);
+
+// Scores the predictions (PredictPrimitivesLockstep) and both baselines: DecodePredictions,
+// then EvaluateDecodedPrediction.
 // @pre predicted[i] has max(0, steps_i - warmup) columns.
 PredictionEvaluation EvaluatePrediction(const std::vector<MatrixXf>& predicted,
                                         std::span<const PredictionTruth> truth,

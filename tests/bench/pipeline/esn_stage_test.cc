@@ -47,9 +47,10 @@ TEST(EsnStageTest, RunsTheGridOnSyntheticTrials) {
   EXPECT_EQ(j["single_trial"]["trial"], st.trial_id);
 }
 
-// The prediction statistics gathered in the ESN stage's pass (only for the runs and
-// contexts asked for) leave its recognition readouts bit-identical, and the prediction stage
-// that solves them gives the readouts and figures of a prediction stage making its own pass.
+// The prediction readout trained and run in the ESN stage's passes (only for the runs and
+// contexts asked for) leaves its recognition bit-identical, and the prediction stage that
+// only scores it gives the readouts and every figure of a prediction stage making its own
+// passes; a request for another horizon is trained by the prediction stage itself.
 TEST(EsnStageTest, PredictionStatisticsFromTheEsnPassEqualAPassOfTheirOwn) {
   const esn::testing::SyntheticProblem p = esn::testing::MakeSyntheticProblem(140, 9);
   const EsnGrid grid = SmallGrid();
@@ -69,7 +70,7 @@ TEST(EsnStageTest, PredictionStatisticsFromTheEsnPassEqualAPassOfTheirOwn) {
     EXPECT_EQ(fused.runs[k].w_out, plain.runs[k].w_out) << k;
     EXPECT_EQ(fused.runs[k].evaluation.pra, plain.runs[k].evaluation.pra) << k;
     const bool wanted = request.Wants(fused.runs[k].run, fused.runs[k].context);
-    EXPECT_EQ(fused.runs[k].prediction_equations != nullptr, wanted) << k;
+    EXPECT_EQ(fused.runs[k].prediction != nullptr, wanted) << k;
     gathered += wanted;
   }
   EXPECT_EQ(gathered, 2);
@@ -79,15 +80,48 @@ TEST(EsnStageTest, PredictionStatisticsFromTheEsnPassEqualAPassOfTheirOwn) {
   const PredictionStageResult own = RunPredictionStage(inputs, grid, options, {3, 3}, Parallelism(1));
   ASSERT_EQ(shared.runs.size(), 2u);
   ASSERT_EQ(own.runs.size(), 2u);
+  // The documents are the same but for the timings.
+  auto without_timings = [&](const PredictionStageResult& r) {
+    nlohmann::json j = PredictionStageToJson(r, options);
+    j.erase("seconds_encode");
+    j.erase("seconds_total");
+    for (nlohmann::json& run : j["runs"]) {
+      for (const char* key : {"seconds", "seconds_imagine", "seconds_train", "seconds_test",
+                              "seconds_score"}) {
+        run.erase(key);
+      }
+    }
+    return j.dump();
+  };
+  EXPECT_EQ(without_timings(shared), without_timings(own));
   for (int k = 0; k < 2; ++k) {
     EXPECT_EQ(shared.runs[k].prediction_w_out, own.runs[k].prediction_w_out) << k;
     EXPECT_EQ(shared.runs[k].phase_w_out, own.runs[k].phase_w_out) << k;
     EXPECT_EQ(shared.runs[k].train_samples, own.runs[k].train_samples);
+    EXPECT_EQ(shared.runs[k].seconds_test, 0.0);  // no test pass of its own
     for (int h = 0; h < 3; ++h) {
       EXPECT_EQ(shared.runs[k].evaluation.model[h].both_top1, own.runs[k].evaluation.model[h].both_top1);
       EXPECT_EQ(shared.runs[k].evaluation.model[h].rmse, own.runs[k].evaluation.model[h].rmse);
     }
+    ASSERT_EQ(shared.runs[k].test_predictions.size(), own.runs[k].test_predictions.size());
+    for (std::size_t i = 0; i < own.runs[k].test_predictions.size(); ++i) {
+      EXPECT_EQ(shared.runs[k].test_predictions[i].predicted,
+                own.runs[k].test_predictions[i].predicted);
+      EXPECT_EQ(shared.runs[k].test_predictions[i].trial_id,
+                own.runs[k].test_predictions[i].trial_id);
+    }
   }
+  PredictionOptions other = options;
+  other.horizon = 2;
+  const PredictionStageResult retrained =
+      RunPredictionStage(inputs, grid, other, {3, 3}, Parallelism(1), &fused);
+  const PredictionStageResult retrained_own =
+      RunPredictionStage(inputs, grid, other, {3, 3}, Parallelism(1));
+  ASSERT_EQ(retrained.runs.size(), 2u);
+  EXPECT_GT(retrained.runs[0].seconds_test, 0.0);
+  EXPECT_EQ(retrained.runs[0].evaluation.model[1].rmse,
+            retrained_own.runs[0].evaluation.model[1].rmse);
+  EXPECT_EQ(retrained.runs[0].prediction_w_out, retrained_own.runs[0].prediction_w_out);
 }
 
 // The ablations' inputs through the stage: removing the SOM (raw features) keeps the

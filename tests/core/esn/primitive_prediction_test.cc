@@ -296,6 +296,68 @@ TEST(PrimitivePredictionTest, EvaluationBeatsPersistenceAndIsThreadIndependent) 
   for (int h = 0; h < 3; ++h) EXPECT_LT(e1.model[h].rmse, e1.persistence[h].rmse) << h;
 }
 
+// The test pass that decodes as it goes gives DecodePredictions of the stored outputs bit
+// for bit (and the same phases), on 1 and 2 threads, and the scoring of the decoding is
+// EvaluatePrediction's.
+TEST(PrimitivePredictionTest, DecodingPassEqualsDecodedBatchOutputs) {
+  const Data s = MakeData(60);
+  const Trained m = Train(s, 3);
+  std::vector<PredictionTruth> truth;
+  for (int i : s.split.test) {
+    truth.push_back({&s.encoded[i].arm_bmu, &s.encoded[i].hand_bmu, &s.encoded[i].phase});
+  }
+  std::vector<std::vector<int>> batch_phases, phases;
+  const std::vector<MatrixXf> batch = PredictPrimitivesLockstep(
+      m.reservoir, m.predictor, s.test, {}, Parallelism(1), &m.phase_readout, &batch_phases);
+  const std::vector<DecodedPredictions> reference =
+      DecodePredictions(batch, truth, m.predictor, kDefaultWarmupSteps, Parallelism(1));
+  std::size_t entries = 0;
+  for (int threads : {1, 2}) {
+    const std::vector<DecodedPredictions> streamed =
+        DecodePrimitivesLockstep(m.reservoir, m.predictor, s.test, truth, {}, Parallelism(threads),
+                                 &m.phase_readout, &phases);
+    EXPECT_EQ(phases, batch_phases);
+    ASSERT_EQ(streamed.size(), reference.size());
+    entries = 0;
+    for (std::size_t i = 0; i < reference.size(); ++i) {
+      EXPECT_EQ(streamed[i].arm_bmu, reference[i].arm_bmu) << i;
+      EXPECT_EQ(streamed[i].hand_bmu, reference[i].hand_bmu) << i;
+      EXPECT_EQ(streamed[i].squared_error, reference[i].squared_error) << i;
+      entries += reference[i].size();
+    }
+  }
+  // Every (t, h) with t + h < steps after the warm-up, and the blocks' nearest neurons.
+  std::size_t expected = 0;
+  for (int i : s.split.test) {
+    const int steps = s.encoded[i].steps();
+    for (int t = kDefaultWarmupSteps; t < steps; ++t) expected += std::min(3, std::max(0, steps - 1 - t));
+  }
+  EXPECT_EQ(entries, expected);
+  int a = -1, h = -1;
+  m.predictor.NearestBmus(batch[0].col(0).data() + m.predictor.target_dims(), &a, &h);
+  EXPECT_EQ(reference[0].arm_bmu[1], a);
+  EXPECT_EQ(reference[0].hand_bmu[1], h);
+  std::vector<const std::vector<int>*> arm_seqs, hand_seqs;
+  for (int i : s.split.train) {
+    arm_seqs.push_back(&s.encoded[i].arm_bmu);
+    hand_seqs.push_back(&s.encoded[i].hand_bmu);
+  }
+  const MarkovChain arm_chain(arm_seqs, s.encoder.arm().neurons(), 3);
+  const MarkovChain hand_chain(hand_seqs, s.encoder.hand().neurons(), 3);
+  const PredictionEvaluation direct = EvaluatePrediction(
+      batch, truth, m.predictor, arm_chain, hand_chain, m.phases, {9, 6}, kDefaultWarmupSteps,
+      Parallelism(2));
+  const PredictionEvaluation decoded = EvaluateDecodedPrediction(
+      reference, truth, m.predictor, arm_chain, hand_chain, m.phases, {9, 6}, kDefaultWarmupSteps,
+      Parallelism(1));
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(direct.model[k].rmse, decoded.model[k].rmse);
+    EXPECT_EQ(direct.model[k].both_top1, decoded.model[k].both_top1);
+    EXPECT_EQ(direct.model[k].phase_accuracy, decoded.model[k].phase_accuracy);
+    EXPECT_EQ(direct.markov[k].arm_grid_distance, decoded.markov[k].arm_grid_distance);
+  }
+}
+
 TEST(ImaginationTest, ScoresOnHandMadeSequences) {
   const std::vector<int> truth = {3, 3, 4, 4, 5, 6};
   EXPECT_EQ(StepsUntilWrong({3, 3, 4, 5, 5, 6}, truth), 3);
