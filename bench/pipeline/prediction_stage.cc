@@ -124,7 +124,8 @@ std::vector<esn::PredictionTruth> TestTruth(const EncodedTrials& encoded,
 // With `done` (the prediction readout of `trained_run`, the ESN stage's run and context),
 // the ESN stage's readouts and decoded test predictions are taken as they are and only
 // scored here; else both readouts are trained here (TrainPrediction, with the recognition
-// readout of `trained_run` when not null) and the test pass is made here.
+// readout of `trained_run` when not null) and the test pass is made here. With `baselines`
+// (another run's evaluation: the same test steps), its baselines' scores are taken.
 PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf& w_res,
                            const esn::InputEncoder& encoder, const EncodedTrials& encoded,
                            const esn::TrialSplit& split, const EsnGrid& grid,
@@ -132,7 +133,8 @@ PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const M
                            const esn::MarkovChain& hand_chain,
                            const esn::NeuronPhaseTable& phases, esn::MapWidths widths,
                            const Parallelism& parallelism, const EsnRunResult* trained_run,
-                           const EsnPredictionResult* done) {
+                           const EsnPredictionResult* done,
+                           const esn::PredictionEvaluation* baselines) {
   const StageClock::time_point start = StageClock::now();
   PredictionRunResult r;
   r.run = spec.name;
@@ -190,7 +192,7 @@ PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const M
   r.pra = esn::EvaluatePhases(scored, kPhaseCount).pra;
   r.evaluation = esn::EvaluateDecodedPrediction(done != nullptr ? done->test : decoded, truth,
                                                 predictor, arm_chain, hand_chain, phases, widths,
-                                                grid.warmup_steps, parallelism);
+                                                grid.warmup_steps, parallelism, baselines);
   r.seconds_score = SecondsSince(t0);
   r.reservoir = spec.reservoir;
   r.w_res = w_res;
@@ -314,9 +316,10 @@ PredictionStageResult RunPredictionStage(const EsnInputs& inputs, const EsnGrid&
           trained_run != nullptr ? trained_run->prediction.get() : nullptr;
       const bool as_asked = p != nullptr && p->horizon == options.horizon &&
                             p->readout_input == options.readout_input && p->lambda == lambda;
-      result.runs.push_back(RunOne(spec, context, w_res, encoder, encoded, split, grid, options,
-                                   arm_chain, hand_chain, phases, widths, parallelism,
-                                   trained_run, as_asked ? p : nullptr));
+      result.runs.push_back(RunOne(
+          spec, context, w_res, encoder, encoded, split, grid, options, arm_chain, hand_chain,
+          phases, widths, parallelism, trained_run, as_asked ? p : nullptr,
+          result.runs.empty() ? nullptr : &result.runs.front().evaluation));
     }
   }
   result.seconds_total = SecondsSince(start);

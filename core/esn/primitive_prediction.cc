@@ -184,22 +184,36 @@ std::vector<MatrixXf> PredictPrimitivesLockstep(
 }
 
 NeuronPhaseTable::NeuronPhaseTable(int arm_neurons, int hand_neurons, int phases)
-    : arm_(MatrixXd::Zero(arm_neurons, phases)), hand_(MatrixXd::Zero(hand_neurons, phases)) {}
+    : arm_(MatrixXd::Zero(arm_neurons, phases)),
+      hand_(MatrixXd::Zero(hand_neurons, phases)),
+      arm_share_(MatrixXd::Zero(phases, arm_neurons)),
+      hand_share_(MatrixXd::Zero(phases, hand_neurons)),
+      arm_won_(arm_neurons, 0),
+      hand_won_(hand_neurons, 0) {}
 
 void NeuronPhaseTable::Add(int arm_bmu, int hand_bmu, int phase) {
   NB_DEMAND(phase >= 0 && phase < arm_.cols());
   arm_(arm_bmu, phase) += 1.0;
   hand_(hand_bmu, phase) += 1.0;
+  arm_won_[arm_bmu] = 1;
+  hand_won_[hand_bmu] = 1;
+  // The two neurons' shares, kept current (Dominant runs for every scored step and horizon).
+  const double a = arm_.row(arm_bmu).sum(), h = hand_.row(hand_bmu).sum();
+  for (int k = 0; k < arm_.cols(); ++k) {
+    arm_share_(k, arm_bmu) = arm_(arm_bmu, k) / a;
+    hand_share_(k, hand_bmu) = hand_(hand_bmu, k) / h;
+  }
 }
 
 int NeuronPhaseTable::Dominant(int arm_bmu, int hand_bmu) const {
-  const double a = arm_.row(arm_bmu).sum(), h = hand_.row(hand_bmu).sum();
-  if (a == 0.0 && h == 0.0) return -1;
+  // A neuron that never won has all shares 0.
+  const double* a = arm_share_.col(arm_bmu).data();
+  const double* h = hand_share_.col(hand_bmu).data();
+  if (!arm_won_[arm_bmu] && !hand_won_[hand_bmu]) return -1;
   int best = 0;
   double best_score = -1.0;
   for (int k = 0; k < arm_.cols(); ++k) {
-    const double score =
-        (a > 0.0 ? arm_(arm_bmu, k) / a : 0.0) + (h > 0.0 ? hand_(hand_bmu, k) / h : 0.0);
+    const double score = a[k] + h[k];
     if (score > best_score) {
       best_score = score;
       best = k;
@@ -380,9 +394,13 @@ PredictionEvaluation EvaluateDecodedPrediction(const std::vector<DecodedPredicti
                                                const MarkovChain& arm_chain,
                                                const MarkovChain& hand_chain,
                                                const NeuronPhaseTable& phases, MapWidths widths,
-                                               int warmup_steps, const Parallelism& parallelism) {
+                                               int warmup_steps, const Parallelism& parallelism,
+                                               const PredictionEvaluation* baselines) {
   NB_DEMAND(decoded.size() == truth.size());
   const int horizon = predictor.horizon();
+  NB_DEMAND(baselines == nullptr || (static_cast<int>(baselines->persistence.size()) == horizon &&
+                                     static_cast<int>(baselines->markov.size()) == horizon));
+  const bool with_baselines = baselines == nullptr;
   const int dims = predictor.target_dims();
   const SomCodebook& arm = predictor.arm();
   const SomCodebook& hand = predictor.hand();
@@ -419,6 +437,7 @@ PredictionEvaluation EvaluateDecodedPrediction(const std::vector<DecodedPredicti
       for (int h = 1; h <= horizon && t + h < steps; ++h, ++k) {
         const int at = a[t + h], ht = hb[t + h], pt = ph[t + h];
         score(per_trial[i][h - 1], d.arm_bmu[k], d.hand_bmu[k], d.squared_error[k], at, ht, pt);
+        if (!with_baselines) continue;
         score(per_trial[i][horizon + h - 1], a[t], hb[t], error_of(a[t], hb[t], at, ht), at, ht,
               pt);
         const int ma = arm_chain.Predict(a[t], h), mh = hand_chain.Predict(hb[t], h);
@@ -433,8 +452,13 @@ PredictionEvaluation EvaluateDecodedPrediction(const std::vector<DecodedPredicti
   PredictionEvaluation e;
   for (int h = 1; h <= horizon; ++h) {
     e.model.push_back(Finish(total[h - 1], h, dims));
+    if (!with_baselines) continue;
     e.persistence.push_back(Finish(total[horizon + h - 1], h, dims));
     e.markov.push_back(Finish(total[2 * horizon + h - 1], h, dims));
+  }
+  if (!with_baselines) {
+    e.persistence = baselines->persistence;
+    e.markov = baselines->markov;
   }
   return e;
 }

@@ -104,7 +104,9 @@ class NeuronPhaseTable {
   const MatrixXd& hand_counts() const { return hand_; }
 
  private:
-  MatrixXd arm_, hand_;  // [neurons x phases]
+  MatrixXd arm_, hand_;              // [neurons x phases]
+  MatrixXd arm_share_, hand_share_;  // [phases x neurons]: counts / the neuron's total
+  std::vector<char> arm_won_, hand_won_;
 };
 
 // A first-order Markov chain over one map's BMU indices, counted on training sequences
@@ -187,13 +189,17 @@ std::vector<DecodedPredictions> DecodePrimitivesLockstep(
 
 // Scores decoded predictions and both baselines (the baselines' vectors are the
 // predictor's codebooks' neurons). @pre decoded[i] is DecodePredictions's for truth[i].
+// The baselines do not depend on the readout: with `baselines` (an evaluation of the same
+// truth, codebooks, chains, phases, widths, warm-up and horizon, e.g. another run's), their
+// persistence and Markov scores are taken instead of computed again.
 PredictionEvaluation EvaluateDecodedPrediction(const std::vector<DecodedPredictions>& decoded,
                                                std::span<const PredictionTruth> truth,
                                                const PrimitivePredictor& predictor,
                                                const MarkovChain& arm_chain,
                                                const MarkovChain& hand_chain,
                                                const NeuronPhaseTable& phases, MapWidths widths,
-                                               int warmup_steps, const Parallelism& parallelism);
+                                               int warmup_steps, const Parallelism& parallelism,
+                                               const PredictionEvaluation* baselines = nullptr);
 
 // Scores the predictions (PredictPrimitivesLockstep) and both baselines: DecodePredictions,
 // then EvaluateDecodedPrediction.

@@ -350,7 +350,15 @@ TEST(PrimitivePredictionTest, DecodingPassEqualsDecodedBatchOutputs) {
   const PredictionEvaluation decoded = EvaluateDecodedPrediction(
       reference, truth, m.predictor, arm_chain, hand_chain, m.phases, {9, 6}, kDefaultWarmupSteps,
       Parallelism(1));
+  // Another readout's baselines are these: taken, not computed again.
+  const PredictionEvaluation reused = EvaluateDecodedPrediction(
+      reference, truth, m.predictor, arm_chain, hand_chain, m.phases, {9, 6}, kDefaultWarmupSteps,
+      Parallelism(1), &direct);
   for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(reused.model[k].rmse, direct.model[k].rmse);
+    EXPECT_EQ(reused.persistence[k].rmse, decoded.persistence[k].rmse);
+    EXPECT_EQ(reused.markov[k].phase_accuracy, decoded.markov[k].phase_accuracy);
+    EXPECT_EQ(direct.persistence[k].hand_top1, decoded.persistence[k].hand_top1);
     EXPECT_EQ(direct.model[k].rmse, decoded.model[k].rmse);
     EXPECT_EQ(direct.model[k].both_top1, decoded.model[k].both_top1);
     EXPECT_EQ(direct.model[k].phase_accuracy, decoded.model[k].phase_accuracy);
