@@ -220,7 +220,14 @@ nlohmann::json HorizonJson(const esn::HorizonMetrics& m) {
           {"arm_grid_distance", m.arm_grid_distance},
           {"hand_grid_distance", m.hand_grid_distance},
           {"rmse", m.rmse},
-          {"phase_accuracy", m.phase_accuracy}};
+          {"phase_accuracy", m.phase_accuracy},
+          {"arm_change_fraction", m.arm_change_fraction},
+          {"hand_change_fraction", m.hand_change_fraction},
+          {"arm_change_top1", m.arm_change_top1},
+          {"hand_change_top1", m.hand_change_top1},
+          {"arm_predicted_stay", m.arm_predicted_stay},
+          {"hand_predicted_stay", m.hand_predicted_stay},
+          {"snap_rmse", m.snap_rmse}};
 }
 
 nlohmann::json MethodJson(const std::vector<esn::HorizonMetrics>& per_h) {

@@ -22,8 +22,18 @@ double GridDistance(int a, int b, int width) {
 struct HorizonSums {
   std::int64_t samples = 0, arm_hits = 0, hand_hits = 0, both_hits = 0, phase_hits = 0;
   double arm_distance = 0.0, hand_distance = 0.0, squared_error = 0.0;
+  std::int64_t arm_changes = 0, hand_changes = 0, arm_change_hits = 0, hand_change_hits = 0;
+  std::int64_t arm_stays = 0, hand_stays = 0;
+  double snap_error = 0.0;
 
   void Add(const HorizonSums& o) {
+    arm_changes += o.arm_changes;
+    hand_changes += o.hand_changes;
+    arm_change_hits += o.arm_change_hits;
+    hand_change_hits += o.hand_change_hits;
+    arm_stays += o.arm_stays;
+    hand_stays += o.hand_stays;
+    snap_error += o.snap_error;
     samples += o.samples;
     arm_hits += o.arm_hits;
     hand_hits += o.hand_hits;
@@ -48,6 +58,15 @@ HorizonMetrics Finish(const HorizonSums& s, int horizon, int dims) {
   m.hand_grid_distance = s.hand_distance / n;
   m.rmse = std::sqrt(s.squared_error / (n * dims));
   m.phase_accuracy = s.phase_hits / n;
+  m.arm_change_fraction = s.arm_changes / n;
+  m.hand_change_fraction = s.hand_changes / n;
+  if (s.arm_changes > 0) m.arm_change_top1 = static_cast<double>(s.arm_change_hits) / s.arm_changes;
+  if (s.hand_changes > 0) {
+    m.hand_change_top1 = static_cast<double>(s.hand_change_hits) / s.hand_changes;
+  }
+  m.arm_predicted_stay = s.arm_stays / n;
+  m.hand_predicted_stay = s.hand_stays / n;
+  m.snap_rmse = std::sqrt(s.snap_error / (n * dims));
   return m;
 }
 
@@ -289,6 +308,7 @@ void DecodeOutputColumn(const PrimitivePredictor& predictor, const float* column
     out.hand_bmu.push_back(ph);
     out.squared_error.push_back(
         SquaredError(block, predictor.arm(), predictor.hand(), a[t + h], hb[t + h]));
+    out.snap_error.push_back(SquaredError(block, predictor.arm(), predictor.hand(), pa, ph));
   }
 }
 
@@ -305,6 +325,7 @@ void ReserveDecoded(DecodedPredictions& d, std::size_t n) {
   d.arm_bmu.reserve(n);
   d.hand_bmu.reserve(n);
   d.squared_error.reserve(n);
+  d.snap_error.reserve(n);
 }
 
 }  // namespace
@@ -407,9 +428,17 @@ PredictionEvaluation EvaluateDecodedPrediction(const std::vector<DecodedPredicti
   // [trial][method * H + h - 1], merged in trial order afterwards.
   std::vector<std::vector<HorizonSums>> per_trial(truth.size(),
                                                   std::vector<HorizonSums>(3 * horizon));
-  auto score = [&](HorizonSums& s, int arm_bmu, int hand_bmu, double squared_error, int arm_true,
-                   int hand_true, int phase_true) {
+  auto score = [&](HorizonSums& s, int arm_bmu, int hand_bmu, double squared_error,
+                   double snap_error, int arm_now, int hand_now, int arm_true, int hand_true,
+                   int phase_true) {
     ++s.samples;
+    s.arm_changes += arm_true != arm_now;
+    s.hand_changes += hand_true != hand_now;
+    s.arm_change_hits += arm_true != arm_now && arm_bmu == arm_true;
+    s.hand_change_hits += hand_true != hand_now && hand_bmu == hand_true;
+    s.arm_stays += arm_bmu == arm_now;
+    s.hand_stays += hand_bmu == hand_now;
+    s.snap_error += snap_error;
     s.arm_hits += arm_bmu == arm_true;
     s.hand_hits += hand_bmu == hand_true;
     s.both_hits += arm_bmu == arm_true && hand_bmu == hand_true;
@@ -436,12 +465,14 @@ PredictionEvaluation EvaluateDecodedPrediction(const std::vector<DecodedPredicti
     for (int t = warmup_steps; t < steps; ++t) {
       for (int h = 1; h <= horizon && t + h < steps; ++h, ++k) {
         const int at = a[t + h], ht = hb[t + h], pt = ph[t + h];
-        score(per_trial[i][h - 1], d.arm_bmu[k], d.hand_bmu[k], d.squared_error[k], at, ht, pt);
+        score(per_trial[i][h - 1], d.arm_bmu[k], d.hand_bmu[k], d.squared_error[k],
+              d.snap_error[k], a[t], hb[t], at, ht, pt);
         if (!with_baselines) continue;
-        score(per_trial[i][horizon + h - 1], a[t], hb[t], error_of(a[t], hb[t], at, ht), at, ht,
-              pt);
+        score(per_trial[i][horizon + h - 1], a[t], hb[t], error_of(a[t], hb[t], at, ht), 0.0,
+              a[t], hb[t], at, ht, pt);
         const int ma = arm_chain.Predict(a[t], h), mh = hand_chain.Predict(hb[t], h);
-        score(per_trial[i][2 * horizon + h - 1], ma, mh, error_of(ma, mh, at, ht), at, ht, pt);
+        score(per_trial[i][2 * horizon + h - 1], ma, mh, error_of(ma, mh, at, ht), 0.0, a[t],
+              hb[t], at, ht, pt);
       }
     }
   }

@@ -138,6 +138,15 @@ struct HorizonMetrics {
   double arm_grid_distance = 0.0, hand_grid_distance = 0.0;  // mean, neurons
   double rmse = 0.0;                                          // z-units
   double phase_accuracy = 0.0;
+  // Where the BMU moves: the share of samples whose true BMU at t+h differs from the BMU at
+  // t ("change" samples; persistence is right exactly on the others), and top-1 on them.
+  double arm_change_fraction = 0.0, hand_change_fraction = 0.0;
+  double arm_change_top1 = 0.0, hand_change_top1 = 0.0;
+  // The share of samples whose predicted BMU is the BMU at t (persistence: 1).
+  double arm_predicted_stay = 0.0, hand_predicted_stay = 0.0;
+  // RMS distance of the predicted vector to the neurons it snaps to (z-units, over the d
+  // rows; 0 for the baselines, whose vectors are neurons): how far between neurons it falls.
+  double snap_rmse = 0.0;
 };
 
 struct PredictionEvaluation {
@@ -158,12 +167,14 @@ struct MapWidths {
 
 // The predictions of one test sequence decoded against its truth: for every scored step
 // t >= warm-up and every h = 1..H with t + h < steps, in that order (t outer), the
-// predicted BMUs (NearestBmus of the h block) and the squared error of the predicted vector
-// against the true BMUs' weight vectors at t + h. What the scoring needs of the outputs,
+// predicted BMUs (NearestBmus of the h block), the squared error of the predicted vector
+// against the true BMUs' weight vectors at t + h, and its squared distance to the predicted
+// BMUs' vectors. What the scoring needs of the outputs,
 // without keeping them.
 struct DecodedPredictions {
   std::vector<int> arm_bmu, hand_bmu;
   std::vector<double> squared_error;
+  std::vector<double> snap_error;  // squared distance to the predicted BMUs' vectors
   std::size_t size() const { return arm_bmu.size(); }
 };
 

@@ -290,6 +290,21 @@ TEST(PrimitivePredictionTest, EvaluationBeatsPersistenceAndIsThreadIndependent) 
     EXPECT_GE(e1.model[h].both_top1, 0.0);
     EXPECT_LE(e1.model[h].both_top1, std::min(e1.model[h].arm_top1, e1.model[h].hand_top1));
     EXPECT_GE(e1.persistence[h].arm_grid_distance, 0.0);
+    // Persistence is right exactly where the BMU stays, and always predicts the BMU at t.
+    EXPECT_NEAR(e1.persistence[h].arm_top1, 1.0 - e1.persistence[h].arm_change_fraction, 1e-12);
+    EXPECT_NEAR(e1.persistence[h].hand_top1, 1.0 - e1.persistence[h].hand_change_fraction, 1e-12);
+    EXPECT_EQ(e1.persistence[h].arm_change_top1, 0.0);
+    EXPECT_EQ(e1.persistence[h].arm_predicted_stay, 1.0);
+    EXPECT_EQ(e1.persistence[h].snap_rmse, 0.0);
+    EXPECT_EQ(e1.markov[h].snap_rmse, 0.0);
+    // The change fraction is a property of the truth; the model's hits on change steps are
+    // part of its hits, and its vector lies off the neurons.
+    EXPECT_EQ(e1.model[h].arm_change_fraction, e1.persistence[h].arm_change_fraction);
+    EXPECT_GT(e1.model[h].arm_change_fraction, 0.0);
+    EXPECT_LE(e1.model[h].arm_change_top1 * e1.model[h].arm_change_fraction,
+              e1.model[h].arm_top1 + 1e-12);
+    EXPECT_GT(e1.model[h].snap_rmse, 0.0);
+    EXPECT_EQ(e1.model[h].arm_change_top1, e2.model[h].arm_change_top1);
   }
   // Ridge minimises the squared error of the vector: it beats persistence on RMSE at every h
   // (phases last many steps here, so persistence stays strong on top-1 at h = 1).
@@ -323,6 +338,7 @@ TEST(PrimitivePredictionTest, DecodingPassEqualsDecodedBatchOutputs) {
       EXPECT_EQ(streamed[i].arm_bmu, reference[i].arm_bmu) << i;
       EXPECT_EQ(streamed[i].hand_bmu, reference[i].hand_bmu) << i;
       EXPECT_EQ(streamed[i].squared_error, reference[i].squared_error) << i;
+      EXPECT_EQ(streamed[i].snap_error, reference[i].snap_error) << i;
       entries += reference[i].size();
     }
   }
