@@ -104,6 +104,43 @@ void ValidatePredictionPass(const Reservoir& reservoir, const PrimitivePredictor
   }
 }
 
+// The test pass of the predictor (and, with `phase_readout`, Eq. 5 into `phases`): calls
+// on_column(t, sequence, column) for every post-warm-up step of every sequence with its
+// output column [output_rows()], from the group's thread. @pre ValidatePredictionPass.
+template <typename OnColumn>
+void RunPredictionPass(const Reservoir& reservoir, const PrimitivePredictor& predictor,
+                       std::span<const SequenceRef> sequences, const LockstepOptions& options,
+                       const Parallelism& parallelism, const RidgeReadout* phase_readout,
+                       std::vector<std::vector<int>>* phases, const OnColumn& on_column) {
+  NB_DEMAND((phase_readout == nullptr) == (phases == nullptr));
+  const int warmup = options.warmup_steps;
+  if (phases != nullptr) {
+    phases->assign(sequences.size(), {});
+    for (std::size_t i = 0; i < sequences.size(); ++i) {
+      (*phases)[i].assign(std::max(0, Steps(sequences[i]) - warmup), -1);
+    }
+  }
+  const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
+  const int stride = reservoir.column_stride();
+  const int rows = predictor.output_rows();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
+  for (int g = 0; g < kLockstepGroups; ++g) {
+    MatrixXf out(rows, options.batch_size);
+    MatrixXf scores(phase_readout != nullptr ? phase_readout->padded_classes() : 1,
+                    options.batch_size);
+    std::vector<int> labels(options.batch_size);
+    RunLockstep(reservoir, sequences, groups[g], options.batch_size,
+                [&](int t, int active, const float* z, const int* seq) {
+                  if (t < warmup) return;
+                  predictor.Outputs(z, stride, active, out.data());
+                  for (int j = 0; j < active; ++j) on_column(t, seq[j], out.col(j).data());
+                  if (phase_readout == nullptr) return;
+                  phase_readout->Predict(z, stride, active, scores.data(), labels.data());
+                  for (int j = 0; j < active; ++j) (*phases)[seq[j]][t - warmup] = labels[j];
+                });
+  }
+}
+
 }  // namespace
 
 RidgeAccumulator CollectPredictionStatistics(const Reservoir& reservoir,
@@ -167,38 +204,17 @@ std::vector<MatrixXf> PredictPrimitivesLockstep(
     std::span<const SequenceRef> sequences, const LockstepOptions& options,
     const Parallelism& parallelism, const RidgeReadout* phase_readout,
     std::vector<std::vector<int>>* phases) {
-  NB_DEMAND((phase_readout == nullptr) == (phases == nullptr));
   ValidatePredictionPass(reservoir, predictor, sequences);
   const int warmup = options.warmup_steps;
-  const int rows = predictor.output_rows();
   std::vector<MatrixXf> result(sequences.size());
   for (std::size_t i = 0; i < sequences.size(); ++i) {
-    result[i].resize(rows, std::max(0, Steps(sequences[i]) - warmup));
+    result[i].resize(predictor.output_rows(), std::max(0, Steps(sequences[i]) - warmup));
   }
-  if (phases != nullptr) {
-    phases->assign(sequences.size(), {});
-    for (std::size_t i = 0; i < sequences.size(); ++i) {
-      (*phases)[i].assign(std::max(0, Steps(sequences[i]) - warmup), -1);
-    }
-  }
-  const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
-  const int stride = reservoir.column_stride();
-#pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
-  for (int g = 0; g < kLockstepGroups; ++g) {
-    MatrixXf out(rows, options.batch_size);
-    MatrixXf scores(phase_readout != nullptr ? phase_readout->padded_classes() : 1,
-                    options.batch_size);
-    std::vector<int> labels(options.batch_size);
-    RunLockstep(reservoir, sequences, groups[g], options.batch_size,
-                [&](int t, int active, const float* z, const int* seq) {
-                  if (t < warmup) return;
-                  predictor.Outputs(z, stride, active, out.data());
-                  for (int j = 0; j < active; ++j) result[seq[j]].col(t - warmup) = out.col(j);
-                  if (phase_readout == nullptr) return;
-                  phase_readout->Predict(z, stride, active, scores.data(), labels.data());
-                  for (int j = 0; j < active; ++j) (*phases)[seq[j]][t - warmup] = labels[j];
-                });
-  }
+  RunPredictionPass(reservoir, predictor, sequences, options, parallelism, phase_readout, phases,
+                    [&](int t, int sequence, const float* column) {
+                      std::copy_n(column, predictor.output_rows(),
+                                  result[sequence].col(t - warmup).data());
+                    });
   return result;
 }
 
@@ -355,7 +371,6 @@ std::vector<DecodedPredictions> DecodePrimitivesLockstep(
     std::span<const SequenceRef> sequences, std::span<const PredictionTruth> truth,
     const LockstepOptions& options, const Parallelism& parallelism,
     const RidgeReadout* phase_readout, std::vector<std::vector<int>>* phases) {
-  NB_DEMAND((phase_readout == nullptr) == (phases == nullptr));
   NB_DEMAND(truth.size() == sequences.size());
   ValidatePredictionPass(reservoir, predictor, sequences);
   const int warmup = options.warmup_steps;
@@ -366,35 +381,11 @@ std::vector<DecodedPredictions> DecodePrimitivesLockstep(
                     "prediction: sequence " << i << ": expected one true BMU per step");
     ReserveDecoded(result[i], DecodedEntries(Steps(sequences[i]), warmup, predictor.horizon()));
   }
-  if (phases != nullptr) {
-    phases->assign(sequences.size(), {});
-    for (std::size_t i = 0; i < sequences.size(); ++i) {
-      (*phases)[i].assign(std::max(0, Steps(sequences[i]) - warmup), -1);
-    }
-  }
-  const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
-  const int stride = reservoir.column_stride();
-  const int rows = predictor.output_rows();
-#pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
-  for (int g = 0; g < kLockstepGroups; ++g) {
-    MatrixXf out(rows, options.batch_size);
-    MatrixXf scores(phase_readout != nullptr ? phase_readout->padded_classes() : 1,
-                    options.batch_size);
-    std::vector<int> labels(options.batch_size);
-    // A sequence belongs to one group, and its steps come in order: appends stay in order.
-    RunLockstep(reservoir, sequences, groups[g], options.batch_size,
-                [&](int t, int active, const float* z, const int* seq) {
-                  if (t < warmup) return;
-                  predictor.Outputs(z, stride, active, out.data());
-                  for (int j = 0; j < active; ++j) {
-                    DecodeOutputColumn(predictor, out.col(j).data(), truth[seq[j]], t,
-                                       result[seq[j]]);
-                  }
-                  if (phase_readout == nullptr) return;
-                  phase_readout->Predict(z, stride, active, scores.data(), labels.data());
-                  for (int j = 0; j < active; ++j) (*phases)[seq[j]][t - warmup] = labels[j];
-                });
-  }
+  // A sequence belongs to one group, and its steps come in order: appends stay in order.
+  RunPredictionPass(reservoir, predictor, sequences, options, parallelism, phase_readout, phases,
+                    [&](int t, int sequence, const float* column) {
+                      DecodeOutputColumn(predictor, column, truth[sequence], t, result[sequence]);
+                    });
   return result;
 }
 
