@@ -38,6 +38,7 @@ struct MessageHead {
   std::uint64_t trial_seed = 0;
   std::uint64_t ode_seed = 0;
   std::int64_t failures[kFailureCauseCount] = {};
+  FailurePhaseCounts failure_phases{};
   std::int64_t pose_resamples = 0;
 };
 
@@ -90,6 +91,7 @@ bool ReadAll(int fd, void* data, std::size_t size) {
       head.trial_seed = result.plan.trial_seed;
       head.ode_seed = result.plan.ode_seed;
       for (int c = 0; c < kFailureCauseCount; ++c) head.failures[c] = result.failures[c];
+      head.failure_phases = result.failure_phases;
       head.pose_resamples = result.pose_resamples;
       WriteAll(fd, &head, sizeof(head));
       WriteAll(fd, result.frames.data(), result.frames.size() * sizeof(float));
@@ -107,6 +109,23 @@ bool ReadAll(int fd, void* data, std::size_t size) {
   ::close(fd);
   // No exit handlers or destructors of the parent's objects in the child.
   _exit(status);
+}
+
+// {"timeout": {"closing": 3, ..}, ..}: only the phases with failed attempts; "planning" for
+// attempts refused before their first frame.
+nlohmann::ordered_json RetryPhasesJson(const FailurePhaseCounts& counts) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (int c = 1; c < kFailureCauseCount; ++c) {
+    nlohmann::ordered_json by_phase = nlohmann::ordered_json::object();
+    for (int p = 0; p <= kPhaseCount; ++p) {
+      const std::int64_t n = counts[static_cast<std::size_t>(c)][static_cast<std::size_t>(p)];
+      if (n == 0) continue;
+      by_phase[p == kPlanningFailure ? std::string("planning")
+                                     : std::string(PhaseName(static_cast<Phase>(p)))] = n;
+    }
+    j[std::string(FailureCauseName(static_cast<FailureCause>(c)))] = by_phase;
+  }
+  return j;
 }
 
 }  // namespace
@@ -127,6 +146,7 @@ std::string GenerationStats::ToJson() const {
     r[std::string(FailureCauseName(static_cast<FailureCause>(c)))] = retries[c];
   }
   j["retries"] = r;
+  j["retry_phases"] = RetryPhasesJson(retry_phases);
   j["retries_total"] = total_retries();
   j["pose_resamples"] = pose_resamples;
   j["trials_retried"] = trials_retried;
@@ -147,6 +167,7 @@ std::string GenerationStats::FileJson() const {
     r[std::string(FailureCauseName(static_cast<FailureCause>(c)))] = retries[c];
   }
   j["retries"] = r;
+  j["retry_phases"] = RetryPhasesJson(retry_phases);
   j["retries_total"] = total_retries();
   j["pose_resamples"] = pose_resamples;
   j["trials_retried"] = trials_retried;
@@ -248,6 +269,7 @@ GenerationStats GenerateTrials(const RobotModel& model, const GenerateOptions& o
         result.plan.trial_seed = head.trial_seed;
         result.plan.ode_seed = head.ode_seed;
         for (int c = 0; c < kFailureCauseCount; ++c) result.failures[c] = head.failures[c];
+        result.failure_phases = head.failure_phases;
         result.pose_resamples = head.pose_resamples;
         pending.emplace(head.trial, std::move(result));
       }
@@ -260,6 +282,11 @@ GenerationStats GenerateTrials(const RobotModel& model, const GenerateOptions& o
         stats.frames += result.length();
         ++stats.trials;
         for (int c = 0; c < kFailureCauseCount; ++c) stats.retries[c] += result.failures[c];
+        for (std::size_t c = 0; c < stats.retry_phases.size(); ++c) {
+          for (std::size_t p = 0; p < stats.retry_phases[c].size(); ++p) {
+            stats.retry_phases[c][p] += result.failure_phases[c][p];
+          }
+        }
         stats.pose_resamples += result.pose_resamples;
         if (result.plan.attempt > 0) ++stats.trials_retried;
         sink(std::move(result));

@@ -38,6 +38,7 @@ struct GenerationStats {
   std::int64_t trials = 0;  // generated (this shard)
   std::int64_t frames = 0;
   FailureCounts retries{};  // failed attempts by cause (index = FailureCause)
+  FailurePhaseCounts retry_phases{};  // the same by cause and the phase they failed in
   std::int64_t pose_resamples = 0;  // reachable sampling's redrawn object positions
   std::int64_t trials_retried = 0;  // trials with at least one failed attempt
   int workers = 0;
@@ -49,7 +50,8 @@ struct GenerationStats {
   // Simulated seconds per wall second (frames / 60 / wall).
   double real_time_factor() const { return frames_per_second() / 60.0; }
   // {"trials":..,"frames":..,"mean_frames_per_trial":..,"retries":{"object_dropped":..,..},
-  //  "workers":..,"wall_seconds":..,"frames_per_second":..}
+  //  "retry_phases":{"timeout":{"closing":..},..},"workers":..,"wall_seconds":..,
+  //  "frames_per_second":..}
   std::string ToJson() const;
   // The additive part (counts and wall seconds), stored in the file's generation_stats
   // attribute, which MergeDatasets sums key by key over shards.

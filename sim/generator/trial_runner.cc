@@ -338,6 +338,8 @@ AttemptOutcome TrialRunner::RunAttempt(const TrialPlan& plan, TrialResult* resul
       break;
     }
   }
+  if (outcome.failure != FailureCause::kNone)
+    outcome.failed_phase = static_cast<int>(runner.phase());
   outcome.visited = runner.visited();
   return outcome;
 }
@@ -368,6 +370,8 @@ TrialResult TrialRunner::Run(std::uint64_t run_seed, std::int64_t trial) {
       return result;
     }
     ++result.failures[static_cast<int>(outcome.failure)];
+    ++result.failure_phases[static_cast<std::size_t>(outcome.failure)]
+                           [static_cast<std::size_t>(outcome.failed_phase)];
     causes << "\n  attempt " << attempt << ": " << FailureCauseName(outcome.failure) << ": "
            << outcome.reason;
   }

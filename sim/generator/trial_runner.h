@@ -62,12 +62,19 @@ struct TrialRunnerOptions {
 // Retry counts by cause (index = FailureCause; kNone unused).
 using FailureCounts = std::array<std::int64_t, kFailureCauseCount>;
 
+// Failed attempts by cause and by the phase they failed in: [cause][phase], with the
+// extra last column kPlanningFailure for attempts refused before the first frame.
+inline constexpr int kPlanningFailure = kPhaseCount;
+using FailurePhaseCounts =
+    std::array<std::array<std::int64_t, kPhaseCount + 1>, kFailureCauseCount>;
+
 // One trial's logged data.
 struct TrialResult {
   TrialPlan plan;                    // the successful attempt's plan
   std::vector<float> frames;         // length x kColumnCount, row-major
   std::vector<std::int32_t> phases;  // per frame
   FailureCounts failures{};          // failed attempts before the successful one, by cause
+  FailurePhaseCounts failure_phases{};  // the same attempts by cause and phase
   // Object positions redrawn before an attempt because the IK pre-check found them out of
   // reach (reachable sampling; not attempts, no physics ran).
   std::int64_t pose_resamples = 0;
@@ -78,7 +85,8 @@ struct TrialResult {
 struct AttemptOutcome {
   FailureCause failure = FailureCause::kNone;
   std::string reason;
-  std::vector<Phase> visited;  // phases entered, in order
+  int failed_phase = kPlanningFailure;  // the phase the attempt failed in (a Phase index)
+  std::vector<Phase> visited;           // phases entered, in order
 };
 
 class TrialRunner {

@@ -6,6 +6,7 @@
 
 #include <cstring>
 #include <filesystem>
+#include <numeric>
 
 #include "core/common/check.h"
 #include "datasets/dataset_io.h"
@@ -158,6 +159,21 @@ TEST(GeneratorTest, ReachableSamplingLowersRetries) {
   EXPECT_LT(with_sampling.total_retries(), without.total_retries());
   EXPECT_GT(with_sampling.pose_resamples, 0);
   EXPECT_EQ(without.pose_resamples, 0);
+  // Every failed attempt is counted once in the phase it failed in.
+  for (const GenerationStats* stats : {&with_sampling, &without}) {
+    for (int c = 0; c < kFailureCauseCount; ++c) {
+      const auto& by_phase = stats->retry_phases[static_cast<std::size_t>(c)];
+      EXPECT_EQ(std::accumulate(by_phase.begin(), by_phase.end(), std::int64_t{0}),
+                stats->retries[static_cast<std::size_t>(c)])
+          << FailureCauseName(static_cast<FailureCause>(c));
+    }
+  }
+  const nlohmann::json json = nlohmann::json::parse(without.ToJson());
+  std::int64_t unreachable_listed = 0;
+  for (const auto& [phase, n] : json["retry_phases"]["target_unreachable"].items()) {
+    unreachable_listed += n.get<std::int64_t>();
+  }
+  EXPECT_EQ(unreachable_listed, without.retries[unreachable]);
 }
 
 TEST(GeneratorTest, ShardRangesTileTheRun) {
