@@ -3,8 +3,9 @@
 // DIR/esn.json and one model file per run and context, DIR/models/<run>_<context>.h5.
 // Under mpirun each rank reads its rows (the trial steps are then gathered to all), the
 // runs are divided over N teams of ranks, each run split over its team's ranks by lockstep
-// groups (bench/pipeline/distributed_esn_grid.h; N = 0: one team per rank, at most one per
-// run; N = 1: every run over all ranks); rank 0 writes the files of one process.
+// groups (bench/pipeline/distributed_esn_grid.h; N = 0: the team count and sizes of least
+// predicted time, bench/pipeline/esn_team_plan.h; N = 1: every run over all ranks); rank 0
+// writes the files of one process.
 //
 // nicobench predict --dataset FILE --som DIR --out DIR [--grid FILE] [--runs R1,R5,R8,R9]
 //                   [--contexts ctx-no,ctx-all] [--horizon 5] [--threads T]
@@ -71,7 +72,7 @@ void Run(const EsnOptions& o) {
               << " PRA " << 100.0 * run.evaluation.pra << " % (" << run.seconds << " s)\n";
   }
   if (world.distributed()) {
-    std::cout << "mpi: " << esn.result.teams << " teams of ranks; trial steps "
+    std::cout << "mpi: " << pipeline::DescribeEsnTeamPlan(*esn.result.plan) << "; trial steps "
               << inputs_volume.bytes << " bytes, " << inputs_volume.seconds << " s; runs "
               << esn.result.communication_bytes << " bytes, " << esn.result.communication_seconds
               << " s in collectives on rank 0 (waiting for the slowest rank included)\n";
@@ -173,8 +174,8 @@ void AddEsnCommand(CLI::App& app, CommandContext& /*context*/) {
   sub->add_option("--grid", options->grid, "ESN grid config (JSON)")->capture_default_str();
   sub->add_option("--threads", options->threads, "OpenMP threads (0 = all)")->capture_default_str();
   sub->add_option("--teams", options->teams,
-                  "under mpirun: teams of ranks the runs are divided over (0: one per rank, at "
-                  "most one per run; 1: every run split over all ranks)")
+                  "under mpirun: teams of ranks the runs are divided over (0: planned from the "
+                  "runs' predicted costs; 1: every run split over all ranks)")
       ->capture_default_str();
   sub->add_flag("!--no-models", options->models, "do not write the per-run model files");
   sub->callback([options] { Run(*options); });

@@ -8,6 +8,7 @@ add_library(nicobench_pipeline STATIC
   esn_grid.cc
   esn_model_header.cc
   esn_stage.cc
+  esn_team_plan.cc
   prediction_stage.cc
   feature_selection_mode.cc
   feature_stage.cc

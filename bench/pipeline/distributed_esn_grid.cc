@@ -1,7 +1,5 @@
 #include "bench/pipeline/distributed_esn_grid.h"
 
-#include <algorithm>
-#include <numeric>
 #include <utility>
 
 #include "bench/pipeline/stopwatch.h"
@@ -10,61 +8,6 @@
 #include "core/esn/state_collection.h"
 
 namespace nicobench::pipeline {
-namespace {
-
-// The share of the lockstep groups a team's busiest member runs, as a speed (1 for one rank).
-double TeamSpeed(int size) {
-  const int groups = esn::kLockstepGroups;
-  const int per_member = (groups + size - 1) / size;
-  return static_cast<double>(groups) / static_cast<double>(per_member);
-}
-
-}  // namespace
-
-double EsnUnitCost(int units, int dims) {
-  return static_cast<double>(units) * static_cast<double>(units + dims);
-}
-
-EsnTeamPlan PlanEsnTeams(std::span<const double> unit_costs, int ranks, int requested_teams) {
-  NB_DEMAND(ranks >= 1 && !unit_costs.empty());
-  NB_THROW_UNLESS(requested_teams >= 0 && requested_teams <= ranks,
-                  "--teams: expected 0.." << ranks
-                                          << " (the ranks; 0: one team per rank, at "
-                                             "most one per run), got "
-                                          << requested_teams);
-  const int units = static_cast<int>(unit_costs.size());
-  EsnTeamPlan plan;
-  plan.teams = std::min(requested_teams == 0 ? ranks : requested_teams, units);
-  plan.team_of_rank.resize(static_cast<std::size_t>(ranks));
-  std::vector<double> speed(static_cast<std::size_t>(plan.teams));
-  for (int t = 0; t < plan.teams; ++t) {
-    const auto [begin, end] = ContiguousRange(ranks, t, plan.teams);
-    plan.first_rank.push_back(static_cast<int>(begin));
-    for (std::int64_t r = begin; r < end; ++r) plan.team_of_rank[static_cast<std::size_t>(r)] = t;
-    speed[static_cast<std::size_t>(t)] = TeamSpeed(static_cast<int>(end - begin));
-  }
-  std::vector<int> order(static_cast<std::size_t>(units));
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return unit_costs[static_cast<std::size_t>(a)] > unit_costs[static_cast<std::size_t>(b)];
-  });
-  std::vector<double> load(static_cast<std::size_t>(plan.teams), 0.0);
-  plan.team_of_unit.assign(static_cast<std::size_t>(units), 0);
-  for (int u : order) {
-    const double cost = unit_costs[static_cast<std::size_t>(u)];
-    int best = 0;
-    for (int t = 1; t < plan.teams; ++t) {
-      const auto finish = [&](int team) {
-        return (load[static_cast<std::size_t>(team)] + cost) /
-               speed[static_cast<std::size_t>(team)];
-      };
-      if (finish(t) < finish(best)) best = t;
-    }
-    load[static_cast<std::size_t>(best)] += cost;
-    plan.team_of_unit[static_cast<std::size_t>(u)] = best;
-  }
-  return plan;
-}
 
 std::string PackEsnRun(const EsnRunResult& run) {
   NB_DEMAND(run.prediction_equations == nullptr);  // one process only (esn_stage.h)

@@ -265,21 +265,39 @@ struct UnitAssignment {
 };
 
 UnitAssignment AssignUnits(const EsnGrid& grid, const esn::InputEncoder& encoder,
-                           const Communicator* ranks, int rank_teams) {
-  std::vector<double> costs;
+                           const EncodedTrials& encoded, const esn::TrialSplit& split,
+                           const Parallelism& parallelism, const Communicator* ranks,
+                           int rank_teams) {
+  UnitAssignment a;
+  const std::size_t units = grid.runs.size() * grid.contexts.size();
+  if (ranks == nullptr || !ranks->distributed()) {
+    a.plan.team_of_unit.assign(units, 0);
+    return a;
+  }
+  // The steps each pass collects (after the warm-up), the same for every unit.
+  const auto scored = [&](const std::vector<int>& trials) {
+    std::int64_t steps = 0;
+    for (int i : trials) steps += std::max(0, encoded.trials[i].steps() - grid.warmup_steps);
+    return steps;
+  };
+  const EsnPlanMachine machine = EsnPlanMachine::Measured(parallelism.num_threads());
+  std::vector<EsnUnitCost> costs;
   for (const EsnRunSpec& spec : grid.runs) {
     for (esn::Context context : grid.contexts) {
-      costs.push_back(EsnUnitCost(spec.reservoir.units, encoder.dims(context)));
+      EsnUnitShape shape;
+      shape.units = spec.reservoir.units;
+      shape.dims = encoder.dims(context);
+      shape.connectivity = spec.reservoir.connectivity;
+      shape.train_steps = scored(split.train);
+      shape.test_steps = scored(split.test);
+      shape.classes = kPhaseCount;
+      shape.bias = grid.readout_bias;
+      costs.push_back(EstimateEsnUnitCost(shape, machine));
     }
   }
-  UnitAssignment a;
-  if (ranks != nullptr && ranks->distributed()) {
-    a.plan = PlanEsnTeams(costs, ranks->size(), rank_teams);
-    a.my_team = a.plan.team_of_rank[static_cast<std::size_t>(ranks->rank())];
-    a.team.emplace(ranks->Split(a.my_team));
-  } else {
-    a.plan.team_of_unit.assign(costs.size(), 0);
-  }
+  a.plan = PlanEsnTeams(costs, ranks->size(), rank_teams, machine);
+  a.my_team = a.plan.team_of_rank[static_cast<std::size_t>(ranks->rank())];
+  a.team.emplace(ranks->Split(a.my_team));
   return a;
 }
 
@@ -321,11 +339,12 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
   result.seconds_encode = SecondsSince(t0);
 
   const bool distributed = ranks != nullptr && ranks->distributed();
-  const UnitAssignment assigned = AssignUnits(grid, encoder, ranks, rank_teams);
+  const UnitAssignment assigned =
+      AssignUnits(grid, encoder, encoded, result.split, parallelism, ranks, rank_teams);
   const EsnTeamPlan& plan = assigned.plan;
   const int my_team = assigned.my_team;
   const std::optional<Communicator>& team = assigned.team;
-  if (distributed) result.teams = plan.teams;
+  if (distributed) result.plan = plan;
   const std::int64_t my_units =
       std::count(plan.team_of_unit.begin(), plan.team_of_unit.end(), my_team);
   Progress progress("esn", my_units, "runs", show_progress && StderrIsTerminal());
@@ -455,7 +474,7 @@ nlohmann::json EsnStageToJson(const EsnStageResult& r, const EsnGrid& grid,
                               const EsnColumnLayout& layout, int threads) {
   nlohmann::json runs = nlohmann::json::array();
   for (const EsnRunResult& run : r.runs) runs.push_back(RunJson(run));
-  return {{"grid", EsnGridToJson(grid)},
+  nlohmann::json out = {{"grid", EsnGridToJson(grid)},
           {"threads", threads},
           {"train_trials", r.split.train.size()},
           {"test_trials", r.split.test.size()},
@@ -465,6 +484,15 @@ nlohmann::json EsnStageToJson(const EsnStageResult& r, const EsnGrid& grid,
           {"seconds_total", r.seconds_total},
           {"runs", runs},
           {"single_trial", SingleTrialJson(r.single_trial, grid.warmup_steps)}};
+  if (r.plan.has_value()) {
+    // Under mpirun: the plan the runs were divided by (units in grid order, run major).
+    out["mpi_plan"] = {{"teams", r.plan->teams},
+                       {"team_sizes", r.plan->team_size},
+                       {"team_of_unit", r.plan->team_of_unit},
+                       {"planned", r.plan->automatic},
+                       {"predicted_seconds", r.plan->predicted_seconds}};
+  }
+  return out;
 }
 
 EsnColumnLayout LayoutOfFeatureSets(const FeatureSets& sets) {

@@ -18,10 +18,12 @@
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json_fwd.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "bench/pipeline/esn_grid.h"
+#include "bench/pipeline/esn_team_plan.h"
 #include "bench/pipeline/feature_stage.h"
 #include "bench/pipeline/som_stage.h"
 #include "core/common/eigen_types.h"
@@ -135,7 +137,8 @@ struct EsnStageResult {
   // Collectives of the runs split over ranks and of gathering them (zero for one process).
   std::int64_t communication_bytes = 0;
   double communication_seconds = 0.0;
-  int teams = 1;  // teams of ranks the runs were divided over (distributed_esn_grid.h)
+  // Under mpirun: the teams of ranks the runs were divided over (esn_team_plan.h).
+  std::optional<EsnTeamPlan> plan;
   // The BMU-encoded steps and inputs of the grid's contexts, for the stages that follow on
   // the same inputs (the prediction stage); a caller may release them.
   std::shared_ptr<const EncodedTrials> encoded;
@@ -143,8 +146,8 @@ struct EsnStageResult {
 
 // `combined` (may be null) is the combined map, needed when grid.input.maps is kCombined.
 // `ranks` (may be null: this process alone): every rank of it calls with the same trials;
-// the runs (each with one context) are divided over `rank_teams` teams of ranks (0: as many
-// as ranks, at most one per run), each run split over its team's ranks by lockstep groups
+// the runs (each with one context) are divided over `rank_teams` teams of ranks (0: the
+// plan of least predicted time, esn_team_plan.h), each run split over its team's ranks by lockstep groups
 // (bench/pipeline/distributed_esn_grid.h). Rank 0 gets the result of one process; another
 // rank gets its team's runs only (and no single-trial analysis).
 // @throws InputError if there are no trials, dimensions disagree with the SOMs, or the

@@ -28,9 +28,10 @@ add_dependencies(bench_features_command_test nicobench)
 nicobench_add_test(bench_pipeline_esn_test
   SOURCES pipeline/esn_grid_test.cc pipeline/esn_stage_test.cc
   LIBS nicobench::pipeline)
-# The ESN grid's runs over teams of ranks: one process here, 2 and 3 ranks under mpirun.
+# The ESN grid's plan and its runs over teams of ranks: one process here, 2 and 3 ranks
+# under mpirun.
 nicobench_add_test(bench_pipeline_esn_grid_test
-  SOURCES pipeline/distributed_esn_grid_test.cc
+  SOURCES pipeline/distributed_esn_grid_test.cc pipeline/esn_team_plan_test.cc
   LIBS nicobench::pipeline)
 foreach(ranks 2 3)
   nicobench_add_mpi_test(mpi.esn_grid.n${ranks} RANKS ${ranks} TIMEOUT 120

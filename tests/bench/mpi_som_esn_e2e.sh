@@ -37,8 +37,14 @@ for ranks in 2 3; do
   $mpirun -n "$ranks" "$nicobench" esn "${esn[@]}" --som "$dir/n$ranks" --out "$dir/n$ranks-esn" \
     --threads 1 >"$dir/n$ranks-esn.log" 2>&1
   grep -q "x $ranks ranks" "$dir/n$ranks-esn.log"
-  # The som path differs by design; the machine line holds the load average.
-  $same_json "$dir/one-esn/esn.json" "$dir/n$ranks-esn/esn.json" "${timings[@]}" som machine
+  # The default: teams planned from the runs' costs, recorded in esn.json.
+  grep -q "^mpi: [0-9]* teams\? of ranks (sizes .*), planned" "$dir/n$ranks-esn.log"
+  /usr/bin/python3 -c "import json, sys; p = json.load(open(sys.argv[1]))['mpi_plan']; \
+assert p['planned'] and sum(p['team_sizes']) == $ranks, p" "$dir/n$ranks-esn/esn.json"
+  # The som path differs by design; the machine line holds the load average; the plan is
+  # recorded under mpirun only.
+  $same_json "$dir/one-esn/esn.json" "$dir/n$ranks-esn/esn.json" "${timings[@]}" som machine \
+    mpi_plan
   for model in "$dir"/one-esn/models/*.h5; do
     $same_h5 "$model" "$dir/n$ranks-esn/models/$(basename "$model")"
   done
@@ -48,8 +54,9 @@ done
 for teams in 1 2; do
   $mpirun -n 3 "$nicobench" esn "${esn[@]}" --som "$dir/n3" --out "$dir/n3-teams$teams-esn" \
     --threads 1 --teams "$teams" >"$dir/n3-teams$teams-esn.log" 2>&1
-  grep -q "mpi: $teams teams of ranks" "$dir/n3-teams$teams-esn.log"
-  $same_json "$dir/one-esn/esn.json" "$dir/n3-teams$teams-esn/esn.json" "${timings[@]}" som machine
+  grep -q "mpi: $teams teams\? of ranks" "$dir/n3-teams$teams-esn.log"
+  $same_json "$dir/one-esn/esn.json" "$dir/n3-teams$teams-esn/esn.json" "${timings[@]}" som machine \
+    mpi_plan
   for model in "$dir"/one-esn/models/*.h5; do
     cmp "$model" "$dir/n3-teams$teams-esn/models/$(basename "$model")"
   done

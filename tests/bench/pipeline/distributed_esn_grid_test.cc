@@ -52,74 +52,6 @@ void ExpectSameRun(const EsnRunResult& a, const EsnRunResult& b) {
   EXPECT_EQ(a.evaluation.overall_mean_delay, b.evaluation.overall_mean_delay);
 }
 
-TEST(EsnTeamPlanTest, DefaultIsOneTeamPerRankAtMostOnePerUnit) {
-  const std::vector<double> costs(5, 1.0);
-  const EsnTeamPlan plan = PlanEsnTeams(costs, 3, 0);
-  EXPECT_EQ(plan.teams, 3);
-  EXPECT_EQ(plan.team_of_rank, (std::vector<int>{0, 1, 2}));
-  EXPECT_EQ(plan.first_rank, (std::vector<int>{0, 1, 2}));
-  // More ranks than units: contiguous teams of the ranks (the shard split), rank 0 leads
-  // team 0.
-  const EsnTeamPlan wide = PlanEsnTeams(std::vector<double>(3, 1.0), 10, 0);
-  EXPECT_EQ(wide.teams, 3);
-  EXPECT_EQ(wide.team_of_rank, (std::vector<int>{0, 0, 0, 1, 1, 1, 2, 2, 2, 2}));
-  EXPECT_EQ(wide.first_rank, (std::vector<int>{0, 3, 6}));
-  // One team: every unit split over every rank.
-  const EsnTeamPlan one = PlanEsnTeams(costs, 4, 1);
-  EXPECT_EQ(one.teams, 1);
-  EXPECT_EQ(one.team_of_unit, std::vector<int>(5, 0));
-  EXPECT_EQ(one.team_of_rank, std::vector<int>(4, 0));
-}
-
-TEST(EsnTeamPlanTest, LongestFirstBalancesThePaperGrid) {
-  // The default grid's 36 units (N of R1..R9, D of the four contexts with 7 + 6 features).
-  std::vector<double> costs;
-  for (int n : {30, 100, 300, 300, 300, 300, 300, 500, 1000}) {
-    for (int d : {13, 20, 14, 21}) costs.push_back(EsnUnitCost(n, d));
-  }
-  const double total = std::accumulate(costs.begin(), costs.end(), 0.0);
-  const double largest = *std::max_element(costs.begin(), costs.end());
-  for (int ranks : {2, 3, 8, 32}) {
-    const EsnTeamPlan plan = PlanEsnTeams(costs, ranks, 0);
-    ASSERT_EQ(plan.teams, std::min(ranks, 36));
-    std::vector<double> load(static_cast<std::size_t>(plan.teams), 0.0);
-    for (std::size_t u = 0; u < costs.size(); ++u) {
-      ASSERT_GE(plan.team_of_unit[u], 0);
-      ASSERT_LT(plan.team_of_unit[u], plan.teams);
-      load[static_cast<std::size_t>(plan.team_of_unit[u])] += costs[u];
-    }
-    // Greedy list scheduling on equal teams: no team exceeds the mean by more than a unit.
-    const double busiest = *std::max_element(load.begin(), load.end());
-    EXPECT_LE(busiest, total / plan.teams + largest) << ranks;
-    EXPECT_EQ(plan.team_of_unit, PlanEsnTeams(costs, ranks, 0).team_of_unit);  // deterministic
-  }
-  // Two ranks: the four N = 1000 units split two and two, within 5 % of an even split.
-  const EsnTeamPlan two = PlanEsnTeams(costs, 2, 0);
-  double load0 = 0.0;
-  for (std::size_t u = 0; u < costs.size(); ++u) load0 += two.team_of_unit[u] == 0 ? costs[u] : 0;
-  EXPECT_NEAR(load0 / total, 0.5, 0.05);
-}
-
-TEST(EsnTeamPlanTest, AFasterTeamTakesMoreUnits) {
-  // Three ranks in two teams: one rank, and two ranks that split each run (twice as fast).
-  const EsnTeamPlan plan = PlanEsnTeams(std::vector<double>(9, 1.0), 3, 2);
-  EXPECT_EQ(plan.team_of_rank, (std::vector<int>{0, 1, 1}));
-  EXPECT_EQ(std::count(plan.team_of_unit.begin(), plan.team_of_unit.end(), 0), 3);
-  EXPECT_EQ(std::count(plan.team_of_unit.begin(), plan.team_of_unit.end(), 1), 6);
-}
-
-TEST(EsnTeamPlanTest, RejectsTeamsOutsideTheRanks) {
-  const std::vector<double> costs(4, 1.0);
-  EXPECT_THROW(PlanEsnTeams(costs, 2, 3), InputError);
-  EXPECT_THROW(PlanEsnTeams(costs, 2, -1), InputError);
-  try {
-    PlanEsnTeams(costs, 2, 5);
-    ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("--teams: expected 0..2"), std::string::npos) << e.what();
-  }
-}
-
 TEST(EsnGridOverRanksTest, PackedRunsUnpackToTheSameBits) {
   const esn::testing::SyntheticProblem p = esn::testing::MakeSyntheticProblem(60, 3);
   const EsnGrid grid = ThreeRunGrid();
@@ -147,12 +79,21 @@ TEST(EsnGridOverRanksTest, AnyTeamsGiveRankZeroTheRunsOfOneProcess) {
   const esn::testing::SyntheticProblem p = esn::testing::MakeSyntheticProblem(90, 5);
   const EsnGrid grid = ThreeRunGrid();
   const EsnStageResult one = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false);
+  // 0: the planned teams; 1: every run over all ranks; on 3 ranks also teams of 1 and 2.
   std::vector<int> team_counts = {0, 1};
-  if (world.size() >= 3) team_counts.push_back(world.size() - 1);  // teams of 1 and 2 ranks
+  if (world.size() >= 3) team_counts.push_back(world.size() - 1);
   for (int teams : team_counts) {
     const EsnStageResult over = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false,
                                             nullptr, &world, nullptr, teams);
-    EXPECT_EQ(over.teams, world.distributed() ? (teams == 0 ? world.size() : teams) : 1);
+    ASSERT_EQ(over.plan.has_value(), world.distributed());
+    if (world.distributed()) {
+      EXPECT_EQ(over.plan->automatic, teams == 0);
+      if (teams > 0) {
+        EXPECT_EQ(over.plan->teams, teams);
+      }
+      EXPECT_EQ(std::accumulate(over.plan->team_size.begin(), over.plan->team_size.end(), 0),
+                world.size());
+    }
     if (!world.is_root()) {
       EXPECT_LE(over.runs.size(), one.runs.size());  // its team's runs only
       continue;
