@@ -55,10 +55,10 @@ int main(int argc, char** argv) {
   if (world.distributed() && argc >= 2) {
     const std::string first = argv[1];
     if (first != "generate" && first != "features" && first != "som" && first != "esn" &&
-        first != "reproduce" && first.rfind('-', 0) != 0) {
+        first != "reproduce" && first != "study" && first.rfind('-', 0) != 0) {
       return fail(first + ": expected a single process: under mpirun only 'generate', "
-                          "'features', 'som', 'esn' and 'reproduce' divide their work over "
-                          "ranks so far (README, \"MPI\")",
+                          "'features', 'som', 'esn', 'reproduce' and 'study' divide their work "
+                          "over ranks so far (README, \"MPI\")",
                   2);
     }
   }

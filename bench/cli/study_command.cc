@@ -1,7 +1,8 @@
 // nicobench study [--seeds K] [--ablations LIST|all|none] [--preset paper|small]
 //                 [--config FILE] [--out DIR] [--threads T]
 // The stages over K seeds on two axes (data, model) plus the ablations; intervals and the
-// paper's claims as paired comparisons (bench/study/study.h).
+// paper's claims as paired comparisons (bench/study/study.h). Under mpirun the units are
+// dealt out over the ranks and rank 0 writes the study.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
@@ -11,6 +12,7 @@
 #include "bench/pipeline/reproduce_config.h"
 #include "bench/study/study.h"
 #include "core/common/check.h"
+#include "core/distributed/communicator.h"
 
 namespace nicobench::cli {
 
@@ -51,7 +53,7 @@ void RunStudyCommand(const StudyCliOptions& o) {
   options.out_dir = o.out;
   options.threads = o.threads;
   options.stop_after_units = o.stop_after_units;
-  const nlohmann::json result = study::RunStudy(options);
+  const nlohmann::json result = study::RunStudy(options, &Communicator::World());
   if (!result.is_null()) PrintVerdicts(result);
 }
 

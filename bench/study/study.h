@@ -7,6 +7,7 @@
 //             (CachedDatasetPath), or kept in DIR/datasets/ when the tree is not committed
 //   per unit  features, SOMs, the grid (R1/R5/R8/R9 x 4 contexts), each ablation at the
 //             ablation run -> DIR/seeds/d<dataset>-m<model>.json, atomically
+//   mpirun    units dealt out over the ranks, results gathered to rank 0 (RunStudy)
 //   resume    a unit whose file is present with the same key (configuration, ablations,
 //             and the git trees of the code its figures come from: core, sim, datasets,
 //             bench/pipeline, bench/configs, the unit runner; with uncommitted changes
@@ -21,6 +22,7 @@
 
 #include "bench/pipeline/reproduce_config.h"
 #include "bench/study/ablation.h"
+#include "core/distributed/communicator.h"
 
 namespace nicobench::study {
 
@@ -38,9 +40,15 @@ struct StudyOptions {
   int stop_after_units = 0;
 };
 
-// @return study.json's document (also written), or null when stopped early.
+// `ranks` (null: Communicator::World()): with more than one rank (mpirun), rank 0 decides
+// which units are left to run, the datasets they need are produced over the ranks, the units
+// are dealt out over the ranks (each writes its units' files), and their results are
+// gathered to rank 0, which writes the study's files: those of one process but for the
+// timings.
+// @return study.json's document (also written) on rank 0, or null when stopped early and
+// on the other ranks.
 // @throws InputError for bad options, configuration or data.
-nlohmann::json RunStudy(const StudyOptions& options);
+nlohmann::json RunStudy(const StudyOptions& options, const Communicator* ranks = nullptr);
 
 // The default output directory of `options`.
 std::filesystem::path DefaultStudyDir(const StudyOptions& options);

@@ -117,3 +117,9 @@ nicobench_add_mpi_test(mpi.reproduce SCRIPT TIMEOUT 600
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/mpi_reproduce_e2e.sh
           $<TARGET_FILE:nicobench> ${PROJECT_BINARY_DIR}/e2e-small ${PROJECT_BINARY_DIR}/mpi-reproduce)
 set_tests_properties(mpi.reproduce PROPERTIES FIXTURES_REQUIRED small_run)
+# The study's units over 2 ranks; after e2e.study_small, which caches the small preset's
+# datasets of seeds 0 and 1 (when both run).
+nicobench_add_mpi_test(mpi.study SCRIPT TIMEOUT 600
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/mpi_study_e2e.sh
+          $<TARGET_FILE:nicobench> ${PROJECT_BINARY_DIR}/mpi-study)
+set_tests_properties(mpi.study PROPERTIES DEPENDS e2e.study_small)
