@@ -73,7 +73,9 @@ void Run(const EsnOptions& o) {
   }
   if (world.distributed()) {
     std::cout << "mpi: " << pipeline::DescribeEsnTeamPlan(*esn.result.plan) << "; trial steps "
-              << inputs_volume.bytes << " bytes, " << inputs_volume.seconds << " s; runs "
+              << inputs_volume.bytes << " bytes, " << inputs_volume.seconds << " s; encoded steps "
+              << esn.result.encode_communication_bytes << " bytes, "
+              << esn.result.encode_communication_seconds << " s; runs "
               << esn.result.communication_bytes << " bytes, " << esn.result.communication_seconds
               << " s in collectives on rank 0 (waiting for the slowest rank included)\n";
   }

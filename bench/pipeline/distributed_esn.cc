@@ -108,6 +108,68 @@ std::vector<esn::RawTrialSteps> ReadTrialStepsDistributed(const std::filesystem:
   return all;
 }
 
+namespace {
+
+void PutEncoded(ByteWriter& out, const esn::EncodedTrial& e) {
+  out.Put(e.trial_id);
+  out.Put(e.action);
+  out.PutVector(e.frame);
+  out.PutVector(e.phase);
+  out.PutVector(e.arm_bmu);
+  out.PutVector(e.hand_bmu);
+  PutMatrix(out, e.distance);
+  PutMatrix(out, e.contact);
+  out.PutVector(e.combined_bmu);
+  PutMatrix(out, e.z_features);
+}
+
+esn::EncodedTrial GetEncoded(ByteReader& in) {
+  esn::EncodedTrial e;
+  e.trial_id = in.Get<int>();
+  e.action = in.Get<int>();
+  e.frame = in.GetVector<int>();
+  e.phase = in.GetVector<int>();
+  e.arm_bmu = in.GetVector<int>();
+  e.hand_bmu = in.GetVector<int>();
+  e.distance = GetMatrix<VectorXf>(in);
+  e.contact = GetMatrix<VectorXf>(in);
+  e.combined_bmu = in.GetVector<int>();
+  e.z_features = GetMatrix<MatrixXf>(in);
+  return e;
+}
+
+}  // namespace
+
+EncodedTrials EncodeTrialsOverRanks(const std::vector<esn::RawTrialSteps>& trials,
+                                    const esn::InputEncoder& encoder,
+                                    const std::vector<esn::Context>& contexts,
+                                    const Parallelism& parallelism, const Communicator& world,
+                                    CommunicationVolume* volume) {
+  const auto [begin, end] =
+      ContiguousRange(static_cast<std::int64_t>(trials.size()), world.rank(), world.size());
+  const std::vector<esn::RawTrialSteps> mine(trials.begin() + begin, trials.begin() + end);
+  // The inputs are built below from all trials; here only the encoding.
+  EncodedTrials local = EncodeTrials(mine, encoder, {}, parallelism);
+  ByteWriter out;
+  out.Put(static_cast<std::int64_t>(local.trials.size()));
+  for (const esn::EncodedTrial& e : local.trials) PutEncoded(out, e);
+  local = {};
+  const auto start = StageClock::now();
+  const std::vector<std::string> parts = world.AllGather(out.data());
+  Count(volume, AllGatherBytes(world, parts, out.data()), start);
+  EncodedTrials all;
+  all.trials.reserve(trials.size());
+  for (const std::string& bytes : parts) {
+    ByteReader in(bytes);
+    const auto n = in.Get<std::int64_t>();
+    for (std::int64_t i = 0; i < n; ++i) all.trials.push_back(GetEncoded(in));
+    NB_DEMAND(in.done());
+  }
+  NB_DEMAND(all.trials.size() == trials.size());
+  BuildEncodedInputs(encoder, contexts, parallelism, &all);
+  return all;
+}
+
 esn::RidgeReadout TrainReadoutOverRanks(const esn::Reservoir& reservoir,
                                         std::span<const esn::SequenceRef> train, int classes,
                                         bool bias, const esn::LockstepOptions& options,

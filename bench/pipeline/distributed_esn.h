@@ -2,7 +2,8 @@
 //   - Inputs: rank r reads only its rows of the dataset (PlanRankRows) and subsamples the
 //     trials that start in them; the steps (at the ESN stride, a few % of the frames'
 //     bytes) are gathered to every rank in trial order, so every rank holds the same trial
-//     list as one process and decides the split and the BMU encoding from it.
+//     list as one process and decides the split from it. Rank r encodes (BMU searches)
+//     its share of the trials and the encoded steps are gathered to every rank.
 //   - Training pass: every rank holds the global LockstepGroups of the training trials and
 //     collects the X^T X and X^T Y of its groups (r, r + K, r + 2K, ... of the
 //     kLockstepGroups: the groups run longest trials first, so interleaving balances the
@@ -35,6 +36,17 @@ std::vector<esn::RawTrialSteps> ReadTrialStepsDistributed(const std::filesystem:
                                                           const Parallelism& parallelism,
                                                           const Communicator& world,
                                                           CommunicationVolume* volume = nullptr);
+
+// EncodeTrials with the BMU searches split: rank r encodes its contiguous share of the
+// trials (ContiguousRange), the encoded trials (BMUs, distances, contact, and the
+// ablations' extra rows) are gathered to every rank in trial order, and every rank builds
+// the inputs of `contexts` from them: the same bits as one process (each trial is encoded
+// alone). @throws InputError (on the rank that encodes it) as EncodeTrials.
+EncodedTrials EncodeTrialsOverRanks(const std::vector<esn::RawTrialSteps>& trials,
+                                    const esn::InputEncoder& encoder,
+                                    const std::vector<esn::Context>& contexts,
+                                    const Parallelism& parallelism, const Communicator& world,
+                                    CommunicationVolume* volume = nullptr);
 
 // SolveRidge(CollectRidgeStatistics(...), lambda) with the training pass split over the
 // ranks by lockstep groups; every rank gets the same readout. `samples` (may be null)

@@ -90,16 +90,20 @@ EncodedTrials EncodeTrials(const std::vector<esn::RawTrialSteps>& trials,
     }
   }
   for (const std::string& e : errors) NB_THROW_UNLESS(e.empty(), "esn: " << e);
-  out.inputs.resize(std::size(esn::kAllContexts));
-  for (esn::Context c : contexts) {
-    std::vector<MatrixXf>& u = out.inputs[static_cast<int>(c)];
-    u.resize(trials.size());
-#pragma omp parallel for schedule(dynamic, 16) num_threads(parallelism.num_threads())
-    for (std::size_t i = 0; i < trials.size(); ++i) {
-      u[i] = esn::BuildInputs(encoder, out.trials[i], c);
-    }
-  }
+  BuildEncodedInputs(encoder, contexts, parallelism, &out);
   return out;
+}
+
+void BuildEncodedInputs(const esn::InputEncoder& encoder, const std::vector<esn::Context>& contexts,
+                        const Parallelism& parallelism, EncodedTrials* encoded) {
+  const std::size_t n = encoded->trials.size();
+  encoded->inputs.assign(std::size(esn::kAllContexts), {});
+  for (esn::Context c : contexts) {
+    std::vector<MatrixXf>& u = encoded->inputs[static_cast<int>(c)];
+    u.resize(n);
+#pragma omp parallel for schedule(dynamic, 16) num_threads(parallelism.num_threads())
+    for (std::size_t i = 0; i < n; ++i) u[i] = esn::BuildInputs(encoder, encoded->trials[i], c);
+  }
 }
 
 namespace {
@@ -333,12 +337,17 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
 
   // BMUs of every step, once (they do not depend on the context or the reservoir).
   StageClock::time_point t0 = StageClock::now();
+  const bool distributed = ranks != nullptr && ranks->distributed();
+  CommunicationVolume encode_volume;
   result.encoded = std::make_shared<const EncodedTrials>(
-      EncodeTrials(trials, encoder, grid.contexts, parallelism));
+      distributed
+          ? EncodeTrialsOverRanks(trials, encoder, grid.contexts, parallelism, *ranks, &encode_volume)
+          : EncodeTrials(trials, encoder, grid.contexts, parallelism));
   const EncodedTrials& encoded = *result.encoded;
   result.seconds_encode = SecondsSince(t0);
+  result.encode_communication_bytes = encode_volume.bytes;
+  result.encode_communication_seconds = encode_volume.seconds;
 
-  const bool distributed = ranks != nullptr && ranks->distributed();
   const UnitAssignment assigned =
       AssignUnits(grid, encoder, encoded, result.split, parallelism, ranks, rank_teams);
   const EsnTeamPlan& plan = assigned.plan;

@@ -74,6 +74,9 @@ EncodedTrials EncodeTrials(const std::vector<esn::RawTrialSteps>& trials,
                            const esn::InputEncoder& encoder,
                            const std::vector<esn::Context>& contexts,
                            const Parallelism& parallelism);
+// The inputs of `contexts` from encoded->trials (the second half of EncodeTrials).
+void BuildEncodedInputs(const esn::InputEncoder& encoder, const std::vector<esn::Context>& contexts,
+                        const Parallelism& parallelism, EncodedTrials* encoded);
 
 struct EsnRunResult {
   std::string run;
@@ -137,6 +140,9 @@ struct EsnStageResult {
   // Collectives of the runs split over ranks and of gathering them (zero for one process).
   std::int64_t communication_bytes = 0;
   double communication_seconds = 0.0;
+  // Under mpirun: the encoded steps exchanged (each rank encodes its share of the trials).
+  std::int64_t encode_communication_bytes = 0;
+  double encode_communication_seconds = 0.0;
   // Under mpirun: the teams of ranks the runs were divided over (esn_team_plan.h).
   std::optional<EsnTeamPlan> plan;
   // The BMU-encoded steps and inputs of the grid's contexts, for the stages that follow on

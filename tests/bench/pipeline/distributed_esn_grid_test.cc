@@ -6,6 +6,7 @@
 #include <cstring>
 #include <numeric>
 
+#include "bench/pipeline/distributed_esn.h"
 #include "core/common/check.h"
 #include "core/common/label_counts.h"
 #include "tests/core/esn/esn_test_data.h"
@@ -103,6 +104,44 @@ TEST(EsnGridOverRanksTest, AnyTeamsGiveRankZeroTheRunsOfOneProcess) {
     ASSERT_TRUE(over.single_trial.present);
     EXPECT_EQ(over.single_trial.ctx_all, one.single_trial.ctx_all);
     EXPECT_EQ(over.single_trial.ctx_no_accuracy, one.single_trial.ctx_no_accuracy);
+  }
+}
+
+// Under mpirun each rank encodes its share of the trials and the encoded steps are gathered:
+// every rank gets the trials and inputs of one process, bit for bit.
+TEST(EsnGridOverRanksTest, SplitEncodingGivesEveryRankTheEncodingOfOneProcess) {
+  const Communicator& world = Communicator::World();
+  const esn::testing::SyntheticProblem p = esn::testing::MakeSyntheticProblem(37, 6);
+  std::vector<int> all(p.trials.size());
+  std::iota(all.begin(), all.end(), 0);
+  const esn::InputEncoder encoder(p.arm, p.hand, esn::FitDistanceNormaliser(p.trials, all));
+  const std::vector<esn::Context> contexts(std::begin(esn::kAllContexts),
+                                           std::end(esn::kAllContexts));
+  const EncodedTrials one = EncodeTrials(p.trials, encoder, contexts, Parallelism(1));
+  CommunicationVolume volume;
+  const EncodedTrials over =
+      EncodeTrialsOverRanks(p.trials, encoder, contexts, Parallelism(1), world, &volume);
+  EXPECT_EQ(volume.bytes > 0, world.distributed());
+  ASSERT_EQ(over.trials.size(), one.trials.size());
+  for (std::size_t i = 0; i < one.trials.size(); ++i) {
+    const esn::EncodedTrial& a = one.trials[i];
+    const esn::EncodedTrial& b = over.trials[i];
+    EXPECT_EQ(a.trial_id, b.trial_id);
+    EXPECT_EQ(a.action, b.action);
+    EXPECT_EQ(a.frame, b.frame);
+    EXPECT_EQ(a.phase, b.phase);
+    EXPECT_EQ(a.arm_bmu, b.arm_bmu);
+    EXPECT_EQ(a.hand_bmu, b.hand_bmu);
+    EXPECT_TRUE(SameBits(a.distance, b.distance));
+    EXPECT_TRUE(SameBits(a.contact, b.contact));
+  }
+  ASSERT_EQ(over.inputs.size(), one.inputs.size());
+  for (esn::Context c : contexts) {
+    const auto k = static_cast<std::size_t>(c);
+    ASSERT_EQ(over.inputs[k].size(), one.inputs[k].size());
+    for (std::size_t i = 0; i < one.inputs[k].size(); ++i) {
+      EXPECT_TRUE(SameBits(one.inputs[k][i], over.inputs[k][i])) << i;
+    }
   }
 }
 
