@@ -90,16 +90,20 @@ EncodedTrials EncodeTrials(const std::vector<esn::RawTrialSteps>& trials,
     }
   }
   for (const std::string& e : errors) NB_THROW_UNLESS(e.empty(), "esn: " << e);
-  out.inputs.resize(std::size(esn::kAllContexts));
-  for (esn::Context c : contexts) {
-    std::vector<MatrixXf>& u = out.inputs[static_cast<int>(c)];
-    u.resize(trials.size());
-#pragma omp parallel for schedule(dynamic, 16) num_threads(parallelism.num_threads())
-    for (std::size_t i = 0; i < trials.size(); ++i) {
-      u[i] = esn::BuildInputs(encoder, out.trials[i], c);
-    }
-  }
+  BuildEncodedInputs(encoder, contexts, parallelism, &out);
   return out;
+}
+
+void BuildEncodedInputs(const esn::InputEncoder& encoder, const std::vector<esn::Context>& contexts,
+                        const Parallelism& parallelism, EncodedTrials* encoded) {
+  const std::size_t n = encoded->trials.size();
+  encoded->inputs.assign(std::size(esn::kAllContexts), {});
+  for (esn::Context c : contexts) {
+    std::vector<MatrixXf>& u = encoded->inputs[static_cast<int>(c)];
+    u.resize(n);
+#pragma omp parallel for schedule(dynamic, 16) num_threads(parallelism.num_threads())
+    for (std::size_t i = 0; i < n; ++i) u[i] = esn::BuildInputs(encoder, encoded->trials[i], c);
+  }
 }
 
 namespace {
@@ -265,21 +269,39 @@ struct UnitAssignment {
 };
 
 UnitAssignment AssignUnits(const EsnGrid& grid, const esn::InputEncoder& encoder,
-                           const Communicator* ranks, int rank_teams) {
-  std::vector<double> costs;
+                           const EncodedTrials& encoded, const esn::TrialSplit& split,
+                           const Parallelism& parallelism, const Communicator* ranks,
+                           int rank_teams) {
+  UnitAssignment a;
+  const std::size_t units = grid.runs.size() * grid.contexts.size();
+  if (ranks == nullptr || !ranks->distributed()) {
+    a.plan.team_of_unit.assign(units, 0);
+    return a;
+  }
+  // The steps each pass collects (after the warm-up), the same for every unit.
+  const auto scored = [&](const std::vector<int>& trials) {
+    std::int64_t steps = 0;
+    for (int i : trials) steps += std::max(0, encoded.trials[i].steps() - grid.warmup_steps);
+    return steps;
+  };
+  const EsnPlanMachine machine = EsnPlanMachine::Measured(parallelism.num_threads());
+  std::vector<EsnUnitCost> costs;
   for (const EsnRunSpec& spec : grid.runs) {
     for (esn::Context context : grid.contexts) {
-      costs.push_back(EsnUnitCost(spec.reservoir.units, encoder.dims(context)));
+      EsnUnitShape shape;
+      shape.units = spec.reservoir.units;
+      shape.dims = encoder.dims(context);
+      shape.connectivity = spec.reservoir.connectivity;
+      shape.train_steps = scored(split.train);
+      shape.test_steps = scored(split.test);
+      shape.classes = kPhaseCount;
+      shape.bias = grid.readout_bias;
+      costs.push_back(EstimateEsnUnitCost(shape, machine));
     }
   }
-  UnitAssignment a;
-  if (ranks != nullptr && ranks->distributed()) {
-    a.plan = PlanEsnTeams(costs, ranks->size(), rank_teams);
-    a.my_team = a.plan.team_of_rank[static_cast<std::size_t>(ranks->rank())];
-    a.team.emplace(ranks->Split(a.my_team));
-  } else {
-    a.plan.team_of_unit.assign(costs.size(), 0);
-  }
+  a.plan = PlanEsnTeams(costs, ranks->size(), rank_teams, machine);
+  a.my_team = a.plan.team_of_rank[static_cast<std::size_t>(ranks->rank())];
+  a.team.emplace(ranks->Split(a.my_team));
   return a;
 }
 
@@ -315,17 +337,23 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
 
   // BMUs of every step, once (they do not depend on the context or the reservoir).
   StageClock::time_point t0 = StageClock::now();
+  const bool distributed = ranks != nullptr && ranks->distributed();
+  CommunicationVolume encode_volume;
   result.encoded = std::make_shared<const EncodedTrials>(
-      EncodeTrials(trials, encoder, grid.contexts, parallelism));
+      distributed
+          ? EncodeTrialsOverRanks(trials, encoder, grid.contexts, parallelism, *ranks, &encode_volume)
+          : EncodeTrials(trials, encoder, grid.contexts, parallelism));
   const EncodedTrials& encoded = *result.encoded;
   result.seconds_encode = SecondsSince(t0);
+  result.encode_communication_bytes = encode_volume.bytes;
+  result.encode_communication_seconds = encode_volume.seconds;
 
-  const bool distributed = ranks != nullptr && ranks->distributed();
-  const UnitAssignment assigned = AssignUnits(grid, encoder, ranks, rank_teams);
+  const UnitAssignment assigned =
+      AssignUnits(grid, encoder, encoded, result.split, parallelism, ranks, rank_teams);
   const EsnTeamPlan& plan = assigned.plan;
   const int my_team = assigned.my_team;
   const std::optional<Communicator>& team = assigned.team;
-  if (distributed) result.teams = plan.teams;
+  if (distributed) result.plan = plan;
   const std::int64_t my_units =
       std::count(plan.team_of_unit.begin(), plan.team_of_unit.end(), my_team);
   Progress progress("esn", my_units, "runs", show_progress && StderrIsTerminal());
@@ -455,7 +483,7 @@ nlohmann::json EsnStageToJson(const EsnStageResult& r, const EsnGrid& grid,
                               const EsnColumnLayout& layout, int threads) {
   nlohmann::json runs = nlohmann::json::array();
   for (const EsnRunResult& run : r.runs) runs.push_back(RunJson(run));
-  return {{"grid", EsnGridToJson(grid)},
+  nlohmann::json out = {{"grid", EsnGridToJson(grid)},
           {"threads", threads},
           {"train_trials", r.split.train.size()},
           {"test_trials", r.split.test.size()},
@@ -465,6 +493,15 @@ nlohmann::json EsnStageToJson(const EsnStageResult& r, const EsnGrid& grid,
           {"seconds_total", r.seconds_total},
           {"runs", runs},
           {"single_trial", SingleTrialJson(r.single_trial, grid.warmup_steps)}};
+  if (r.plan.has_value()) {
+    // Under mpirun: the plan the runs were divided by (units in grid order, run major).
+    out["mpi_plan"] = {{"teams", r.plan->teams},
+                       {"team_sizes", r.plan->team_size},
+                       {"team_of_unit", r.plan->team_of_unit},
+                       {"planned", r.plan->automatic},
+                       {"predicted_seconds", r.plan->predicted_seconds}};
+  }
+  return out;
 }
 
 EsnColumnLayout LayoutOfFeatureSets(const FeatureSets& sets) {

@@ -28,9 +28,10 @@ add_dependencies(bench_features_command_test nicobench)
 nicobench_add_test(bench_pipeline_esn_test
   SOURCES pipeline/esn_grid_test.cc pipeline/esn_stage_test.cc
   LIBS nicobench::pipeline)
-# The ESN grid's runs over teams of ranks: one process here, 2 and 3 ranks under mpirun.
+# The ESN grid's plan and its runs over teams of ranks: one process here, 2 and 3 ranks
+# under mpirun.
 nicobench_add_test(bench_pipeline_esn_grid_test
-  SOURCES pipeline/distributed_esn_grid_test.cc
+  SOURCES pipeline/distributed_esn_grid_test.cc pipeline/esn_team_plan_test.cc
   LIBS nicobench::pipeline)
 foreach(ranks 2 3)
   nicobench_add_mpi_test(mpi.esn_grid.n${ranks} RANKS ${ranks} TIMEOUT 120
@@ -116,3 +117,9 @@ nicobench_add_mpi_test(mpi.reproduce SCRIPT TIMEOUT 600
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/mpi_reproduce_e2e.sh
           $<TARGET_FILE:nicobench> ${PROJECT_BINARY_DIR}/e2e-small ${PROJECT_BINARY_DIR}/mpi-reproduce)
 set_tests_properties(mpi.reproduce PROPERTIES FIXTURES_REQUIRED small_run)
+# The study's units over 2 ranks; after e2e.study_small, which caches the small preset's
+# datasets of seeds 0 and 1 (when both run).
+nicobench_add_mpi_test(mpi.study SCRIPT TIMEOUT 600
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/mpi_study_e2e.sh
+          $<TARGET_FILE:nicobench> ${PROJECT_BINARY_DIR}/mpi-study)
+set_tests_properties(mpi.study PROPERTIES DEPENDS e2e.study_small)
