@@ -7,11 +7,8 @@
 #include <utility>
 #include <vector>
 
-#if defined(__AVX2__)
-#include <immintrin.h>
-#endif
-
 #include "core/common/check.h"
+#include "core/common/isa.h"
 #include "core/common/random.h"
 #include "core/som/som_init.h"
 
@@ -19,7 +16,7 @@ namespace nicobench::som {
 
 namespace {
 
-constexpr int kChunk = internal::kOnlineChunk;  // 4 AVX2 registers of neurons
+constexpr int kChunk = kOnlineChunk;
 constexpr float kPaddingWeight = 1e18f;         // padded neurons: distance ~1e36, never a BMU
 constexpr double kHexRowSpacing = 0.86602540378443864676;
 
@@ -37,69 +34,19 @@ void GaussianTable(double unit, double sigma, int count, double* table) {
   }
 }
 
-// Index of the lowest-index minimum of ||x - w_j||^2 over the K real neurons.
-// AVX2 path: 32 neurons per chunk in 4 registers, with partial-distance elimination:
-// every 4 features, a chunk none of whose partial sums is below the best distance so far
-// is abandoned. Partial sums of squares never decrease, so this is exact, and surviving
-// chunks accumulate in the same order as the plain loop.
 }  // namespace
 
 int internal::FeatureMajorBmu(const float* wt, int k_padded, int dim, const float* x) {
-  float best = std::numeric_limits<float>::infinity();
-  int best_index = 0;
-  alignas(32) float acc[kChunk];
-  for (int j0 = 0; j0 < k_padded; j0 += kChunk) {
-#if defined(__AVX2__)
-    __m256 a0 = _mm256_setzero_ps(), a1 = a0, a2 = a0, a3 = a0;
-    const __m256 bound = _mm256_set1_ps(best);
-    bool beaten = false;
-    for (int f = 0; f < dim; ++f) {
-      const float* w = wt + static_cast<std::size_t>(f) * k_padded + j0;
-      const __m256 xf = _mm256_set1_ps(x[f]);
-      const __m256 d0 = _mm256_sub_ps(_mm256_loadu_ps(w), xf);
-      const __m256 d1 = _mm256_sub_ps(_mm256_loadu_ps(w + 8), xf);
-      const __m256 d2 = _mm256_sub_ps(_mm256_loadu_ps(w + 16), xf);
-      const __m256 d3 = _mm256_sub_ps(_mm256_loadu_ps(w + 24), xf);
-      a0 = _mm256_fmadd_ps(d0, d0, a0);
-      a1 = _mm256_fmadd_ps(d1, d1, a1);
-      a2 = _mm256_fmadd_ps(d2, d2, a2);
-      a3 = _mm256_fmadd_ps(d3, d3, a3);
-      if ((f & 3) == 3 || f == dim - 1) {
-        const __m256 lt = _mm256_or_ps(_mm256_or_ps(_mm256_cmp_ps(a0, bound, _CMP_LT_OQ),
-                                                    _mm256_cmp_ps(a1, bound, _CMP_LT_OQ)),
-                                       _mm256_or_ps(_mm256_cmp_ps(a2, bound, _CMP_LT_OQ),
-                                                    _mm256_cmp_ps(a3, bound, _CMP_LT_OQ)));
-        if (_mm256_movemask_ps(lt) == 0) break;
-        beaten = f == dim - 1;
-      }
-    }
-    if (!beaten) continue;
-    _mm256_store_ps(acc, a0);
-    _mm256_store_ps(acc + 8, a1);
-    _mm256_store_ps(acc + 16, a2);
-    _mm256_store_ps(acc + 24, a3);
-#else
-    for (int jj = 0; jj < kChunk; ++jj) acc[jj] = 0.0f;
-    for (int f = 0; f < dim; ++f) {
-      const float* w = wt + static_cast<std::size_t>(f) * k_padded + j0;
-      const float xf = x[f];
-      for (int jj = 0; jj < kChunk; ++jj) {
-        const float diff = w[jj] - xf;
-        acc[jj] += diff * diff;
-      }
-    }
+#if defined(NICOBENCH_HAVE_V4_KERNELS)
+  if (ActiveIsa() == Isa::kV4) return v4::FeatureMajorBmu(wt, k_padded, dim, x);
 #endif
-    for (int jj = 0; jj < kChunk; ++jj) {
-      if (acc[jj] < best) {
-        best = acc[jj];
-        best_index = j0 + jj;
-      }
-    }
-  }
-  return best_index;
+  return v3::FeatureMajorBmu(wt, k_padded, dim, x);
 }
 
-OnlineTrainer::OnlineTrainer(SomConfig config) : config_(std::move(config)) { config_.Validate(); }
+OnlineTrainer::OnlineTrainer(SomConfig config, internal::OnlineShortcuts shortcuts)
+    : config_(std::move(config)), shortcuts_(shortcuts) {
+  config_.Validate();
+}
 
 TrainedSom OnlineTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& parallelism) const {
   internal::CheckTrainingSamples(samples);
@@ -118,10 +65,21 @@ TrainedSom OnlineTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& p
 
   std::vector<double> gx(2 * grid.cols() + 2);  // half-cell column offsets
   std::vector<double> gy(grid.rows());          // whole-row offsets
-  std::vector<float> coef(static_cast<std::size_t>(grid.size()));  // [rows updated x count]
+  // Coefficients indexed by neuron (only the runs being updated are written each step).
+  std::vector<float> coef(static_cast<std::size_t>(k), 0.0f);
   std::vector<float> col_factor[2] = {std::vector<float>(grid.cols()),
                                       std::vector<float>(grid.cols())};
   std::vector<float> col_dx2[2] = {col_factor[0], col_factor[0]};
+  std::vector<std::pair<int, int>> runs;  // [first neuron, count] updated by Eq. 1
+  runs.reserve(grid.rows());
+#if defined(NICOBENCH_HAVE_V4_KERNELS)
+  const bool use_v4 = ActiveIsa() == Isa::kV4;
+  auto* const find_bmu = use_v4 ? v4::FeatureMajorBmu : v3::FeatureMajorBmu;
+  auto* const update_run = use_v4 ? v4::UpdateRun : v3::UpdateRun;
+#else
+  auto* const find_bmu = v3::FeatureMajorBmu;
+  auto* const update_run = v3::UpdateRun;
+#endif
   std::vector<int> order(n);
   const Rng order_base(config_.seed, Stream::kSomOrder);
   const double total_steps = static_cast<double>(config_.epochs) * n;
@@ -139,7 +97,7 @@ TrainedSom OnlineTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& p
       alpha = config_.alpha.At(t);
       sigma = config_.sigma.At(t);
       const float* x = samples.col(s).data();
-      const int bmu = internal::FeatureMajorBmu(wt.data(), k_padded, dim, x);
+      const int bmu = find_bmu(wt.data(), k_padded, dim, x);
       const int r0 = grid.Row(bmu);
       const int c0 = grid.Col(bmu);
       const double cut = config_.neighbourhood_cutoff * sigma;
@@ -164,11 +122,12 @@ TrainedSom OnlineTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& p
           col_dx2[parity][i] = static_cast<float>(dx * dx);
         }
       }
-      // The coefficients of the rows r_lo..r_hi, row after row. When the reach spans whole
-      // rows they are one contiguous run of neurons (row-major grid): Eq. 1 is then one long
-      // loop per feature instead of one short loop per row and feature. Each weight gets
-      // the same coefficient and the same arithmetic either way.
+      // The coefficients of the rows r_lo..r_hi, 0 outside the disc dx^2 + dy^2 <= cut^2.
+      // With disc_runs each row's update is its chord of the disc (zero coefficients change
+      // no weight, so leaving them out changes no bit); chords that meet across a row end
+      // are one run of neurons (row-major grid), so Eq. 1 is a few long loops per feature.
       const float limit = static_cast<float>(cut2);
+      runs.clear();
       for (int r = r_lo; r <= r_hi; ++r) {
         const int dr = std::abs(r - r0);
         const float dy2 = static_cast<float>(dr * row_unit * dr * row_unit);
@@ -176,22 +135,29 @@ TrainedSom OnlineTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& p
         const float row_factor = static_cast<float>(gy[dr]);
         const float* factor = col_factor[parity].data();
         const float* dx2 = col_dx2[parity].data();
-        float* row_coef = coef.data() + static_cast<std::size_t>(r - r_lo) * count;
+        float* row_coef = coef.data() + grid.Index(r, c_lo);
         for (int i = 0; i < count; ++i) {
-          row_coef[i] = dx2[i] + dy2 <= limit ? row_factor * factor[i] : 0.0f;
+          // Branch-free so it vectorises: x * 1 == x, x * 0 == 0 for the finite x >= 0 here.
+          const float inside = dx2[i] + dy2 <= limit ? 1.0f : 0.0f;
+          row_coef[i] = inside * (row_factor * factor[i]);
+        }
+        int first = 0, last = count - 1;
+        if (shortcuts_.disc_runs) {
+          // The inside columns are contiguous: dx^2 grows away from the BMU's column.
+          while (first <= last && dx2[first] + dy2 > limit) ++first;
+          while (last >= first && dx2[last] + dy2 > limit) --last;
+          if (first > last) continue;
+        }
+        const int k_first = grid.Index(r, c_lo + first);
+        const int length = last - first + 1;
+        if (!runs.empty() && runs.back().first + runs.back().second == k_first) {
+          runs.back().second += length;
+        } else {
+          runs.emplace_back(k_first, length);
         }
       }
-      const bool whole_rows = count == grid.cols();
-      const int spans = whole_rows ? 1 : r_hi - r_lo + 1;
-      const int span = whole_rows ? count * (r_hi - r_lo + 1) : count;
-      for (int q = 0; q < spans; ++q) {
-        const int k_lo = grid.Index(r_lo + q, c_lo);
-        const float* c = coef.data() + static_cast<std::size_t>(q) * count;
-        for (int f = 0; f < dim; ++f) {
-          float* w = wt.data() + static_cast<std::size_t>(f) * k_padded + k_lo;
-          const float xf = x[f];
-          for (int i = 0; i < span; ++i) w[i] += c[i] * (xf - w[i]);
-        }
+      for (const auto& [k_first, length] : runs) {
+        update_run(wt.data(), k_padded, dim, k_first, length, coef.data() + k_first, x);
       }
       ++step;
     }

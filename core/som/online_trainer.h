@@ -8,18 +8,29 @@
 // Inherently sequential; made fast by a feature-major working copy of the codebook (the
 // distance to all neurons is d contiguous, vectorised passes), Gaussian factors from a
 // separable recurrence (two exp() per sample), and updates limited to neurons within
-// config.neighbourhood_cutoff * sigma of the BMU. The Parallelism is used only for the
-// per-epoch QE/TE evaluation.
+// config.neighbourhood_cutoff * sigma of the BMU, visited as the chords of that disc row by
+// row (the neurons of its bounding rectangle left out have coefficient 0, so leaving them
+// out changes no bit; tested). The two per-sample kernels, the BMU search and the update,
+// have an x86-64-v4 copy with the same bits (online_kernels.h). The Parallelism is used
+// only for the per-epoch QE/TE evaluation.
 #pragma once
 
+#include "core/som/online_kernels.h"
 #include "core/som/som_trainer.h"
 
 namespace nicobench::som {
 
+namespace internal {
+// Switchable so a test and a benchmark can set the disc against its bounding rectangle.
+struct OnlineShortcuts {
+  bool disc_runs = true;  // update the disc's chords row by row, not its bounding rectangle
+};
+}  // namespace internal
+
 class OnlineTrainer {
  public:
   // @throws InputError when config.Validate() fails.
-  explicit OnlineTrainer(SomConfig config);
+  explicit OnlineTrainer(SomConfig config, internal::OnlineShortcuts shortcuts = {});
 
   const SomConfig& config() const { return config_; }
 
@@ -28,14 +39,14 @@ class OnlineTrainer {
 
  private:
   SomConfig config_;
+  internal::OnlineShortcuts shortcuts_;
 };
 
 namespace internal {
-// Neurons per chunk of the feature-major codebook; k_padded is a multiple of it.
-inline constexpr int kOnlineChunk = 32;
-// The online trainer's BMU kernel, exposed for tests: lowest-index argmin over j of
-// sum_f (wt[f * k_padded + j] - x[f])^2 (float). wt is feature-major [d][k_padded]; padded
-// neurons must hold huge weights so they never win. @pre k_padded % kOnlineChunk == 0.
+// The online trainer's BMU kernel (online_kernels.h) for the active ISA, exposed for tests:
+// lowest-index argmin over j of sum_f (wt[f * k_padded + j] - x[f])^2 (float). wt is
+// feature-major [d][k_padded]; padded neurons must hold huge weights so they never win.
+// @pre k_padded % kOnlineChunk == 0.
 int FeatureMajorBmu(const float* wt, int k_padded, int dim, const float* x);
 }  // namespace internal
 

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "core/common/check.h"
+#include "core/common/isa.h"
 #include "core/metrics/som_metrics.h"
 #include "core/som/bmu_search.h"
 #include "tests/core/som/som_test_data.h"
@@ -88,9 +90,9 @@ TEST(OnlineTrainerTest, BadInputIsAnInputError) {
   EXPECT_THROW(OnlineTrainer{config}, InputError);
 }
 
-// The pruned AVX2 kernel against a plain double-precision scan, ties included.
+// The active ISA's kernel against a plain double-precision scan, ties included.
 TEST(OnlineTrainerTest, FeatureMajorBmuIsTheExactArgmin) {
-  const int dim = 13, k = 1225, k_padded = 1248;
+  const int dim = 13, k = 1225, k_padded = 1280;
   const MatrixXf x = testing::GaussianBlobs(400, dim, 6, 8);
   MatrixXf wt = MatrixXf::Constant(k_padded, dim, 1e18f);
   wt.topRows(k) = testing::GaussianBlobs(k, dim, 6, 9).transpose();
@@ -113,6 +115,87 @@ TEST(OnlineTrainerTest, FeatureMajorBmuIsTheExactArgmin) {
     EXPECT_TRUE(got == best || std::abs(got_d - best_d) < 1e-5 * best_d) << s;
   }
   EXPECT_EQ(internal::FeatureMajorBmu(wt.data(), k_padded, dim, queries.col(0).data()), 300);
+}
+
+// The kernel's float sum against a scalar FMA chain in the same order: the same neuron.
+int ScalarBmu(const MatrixXf& wt, int k, const float* x) {
+  int best = 0;
+  float best_d = std::numeric_limits<float>::infinity();
+  for (int j = 0; j < k; ++j) {
+    float sum = 0.0f;
+    for (int f = 0; f < wt.cols(); ++f) {
+      const float diff = wt(j, f) - x[f];
+      sum = std::fma(diff, diff, sum);
+    }
+    if (sum < best_d) {
+      best_d = sum;
+      best = j;
+    }
+  }
+  return best;
+}
+
+TEST(OnlineTrainerTest, BmuKernelsOfBothIsasEqualTheScalarChain) {
+  const int dim = 9, k = 324, k_padded = 384;
+  MatrixXf wt = MatrixXf::Constant(k_padded, dim, 1e18f);
+  wt.topRows(k) = testing::GaussianBlobs(k, dim, 4, 11).transpose();
+  wt.row(200) = wt.row(17);  // ties across blocks and lanes: the lower index wins
+  wt.row(18) = wt.row(17);
+  MatrixXf queries = testing::GaussianBlobs(300, dim, 4, 12);
+  queries.col(0) = wt.row(17).transpose();
+  for (int s = 0; s < queries.cols(); ++s) {
+    const float* x = queries.col(s).data();
+    const int expected = ScalarBmu(wt, k, x);
+    EXPECT_EQ(v3::FeatureMajorBmu(wt.data(), k_padded, dim, x), expected) << s;
+    if (CpuHasV4() && BuildHasV4Kernels()) {
+      EXPECT_EQ(v4::FeatureMajorBmu(wt.data(), k_padded, dim, x), expected) << s;
+    }
+  }
+  EXPECT_EQ(v3::FeatureMajorBmu(wt.data(), k_padded, dim, queries.col(0).data()), 17);
+}
+
+// Every run length (full vectors and masked tails) against w + c (x - w) by scalar FMA;
+// neurons outside the run keep their bits.
+TEST(OnlineTrainerTest, UpdateRunKernelsOfBothIsasEqualTheScalarRule) {
+  const int dim = 5, k_padded = 128;
+  const MatrixXf start = testing::GaussianBlobs(k_padded, dim, 3, 13).transpose();
+  const VectorXf coef = VectorXf::LinSpaced(k_padded, 0.0f, 0.7f);
+  const VectorXf x = testing::GaussianBlobs(1, dim, 1, 14).col(0);
+  for (int k_lo : {0, 3, 17}) {
+    for (int span = 1; span + k_lo <= k_padded && span <= 40; ++span) {
+      MatrixXf expected = start;
+      for (int f = 0; f < dim; ++f) {
+        for (int i = k_lo; i < k_lo + span; ++i) {
+          expected(i, f) = std::fma(coef[i], x[f] - expected(i, f), expected(i, f));
+        }
+      }
+      MatrixXf got = start;
+      v3::UpdateRun(got.data(), k_padded, dim, k_lo, span, coef.data() + k_lo, x.data());
+      EXPECT_EQ(got, expected) << k_lo << " " << span;
+      if (CpuHasV4() && BuildHasV4Kernels()) {
+        got = start;
+        v4::UpdateRun(got.data(), k_padded, dim, k_lo, span, coef.data() + k_lo, x.data());
+        EXPECT_EQ(got, expected) << k_lo << " " << span;
+      }
+    }
+  }
+}
+
+// Leaving out the bounding rectangle's zero-coefficient neurons changes no bit, on a
+// rectangular and a hexagonal map whose early neighbourhoods span whole rows.
+TEST(OnlineTrainerTest, DiscChordsGiveTheRectanglesCodebook) {
+  const MatrixXf x = testing::GaussianBlobs(1200, 4, 5, 15);
+  for (const Topology topology : {Topology::kRectangular, Topology::kHexagonal}) {
+    SomConfig config = DefaultSomConfig(12, 15, Algorithm::kOnline);
+    config.topology = topology;
+    config.epochs = 3;
+    config.record_history = false;
+    const TrainedSom disc = OnlineTrainer(config).Train(x, Parallelism(1));
+    const TrainedSom rectangle =
+        OnlineTrainer(config, internal::OnlineShortcuts{.disc_runs = false})
+            .Train(x, Parallelism(1));
+    EXPECT_EQ(disc.map.codebook(), rectangle.map.codebook());
+  }
 }
 
 }  // namespace
