@@ -17,7 +17,9 @@ inline constexpr int kOnlineChunk = 128;
 
 #define NICOBENCH_ONLINE_KERNEL_DECLARATIONS                                                 \
   /* Lowest-index argmin over j of sum_f (wt[f * k_padded + j] - x[f])^2 (float, summed   */ \
-  /* f = 0, 1, ... by FMA). Every distance in full, 8 independent vectors at a time.     */ \
+  /* f = 0, 1, ... by FMA). Every distance in full, 8 independent vectors at a time: the  */ \
+  /* partial-distance elimination of an earlier version saved nothing on the real or the */ \
+  /* synthetic windows (the codebook streams from L2 either way) and cost branches.      */ \
   int FeatureMajorBmu(const float* wt, int k_padded, int dim, const float* x);               \
   /* Eq. 1 on the neurons [k_lo, k_lo + span): w = fma(coef[i], x[f] - w, w) per feature. */ \
   void UpdateRun(float* wt, int k_padded, int dim, int k_lo, int span, const float* coef,    \

@@ -96,14 +96,8 @@ int FeatureMajorBmu(const float* wt, int k_padded, int dim, const float* x) {
   int best_index = 0;
   for (int j0 = 0; j0 < k_padded; j0 += kBlock) {
     Lanes::V acc[kVectors];
-    {
-      const Lanes::V xf = Lanes::Set1(x[0]);
-      for (int q = 0; q < kVectors; ++q) {
-        const Lanes::V diff = Lanes::Sub(Lanes::Load(wt + j0 + q * Lanes::kWidth), xf);
-        acc[q] = Lanes::Fma(diff, diff, Lanes::Set1(0.0f));
-      }
-    }
-    for (int f = 1; f < dim; ++f) {
+    for (int q = 0; q < kVectors; ++q) acc[q] = Lanes::Set1(0.0f);
+    for (int f = 0; f < dim; ++f) {
       const float* w = wt + static_cast<long>(f) * k_padded + j0;
       const Lanes::V xf = Lanes::Set1(x[f]);
       for (int q = 0; q < kVectors; ++q) {

@@ -92,7 +92,14 @@ TrainedSom OnlineTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& p
     std::iota(order.begin(), order.end(), 0);
     rng.Shuffle(order);
     double alpha = 0, sigma = 0;
-    for (const int s : order) {
+    for (int i = 0; i < n; ++i) {
+      const int s = order[i];
+      // The samples come in random order: fetch the next one while this step runs.
+      if (i + 1 < n) {
+        const float* next = samples.col(order[i + 1]).data();
+        __builtin_prefetch(next);
+        __builtin_prefetch(next + dim - 1);
+      }
       const double t = total_steps > 1 ? step / (total_steps - 1) : 0.0;
       alpha = config_.alpha.At(t);
       sigma = config_.sigma.At(t);
@@ -135,18 +142,18 @@ TrainedSom OnlineTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& p
         const float row_factor = static_cast<float>(gy[dr]);
         const float* factor = col_factor[parity].data();
         const float* dx2 = col_dx2[parity].data();
-        float* row_coef = coef.data() + grid.Index(r, c_lo);
-        for (int i = 0; i < count; ++i) {
-          // Branch-free so it vectorises: x * 1 == x, x * 0 == 0 for the finite x >= 0 here.
-          const float inside = dx2[i] + dy2 <= limit ? 1.0f : 0.0f;
-          row_coef[i] = inside * (row_factor * factor[i]);
-        }
         int first = 0, last = count - 1;
         if (shortcuts_.disc_runs) {
           // The inside columns are contiguous: dx^2 grows away from the BMU's column.
           while (first <= last && dx2[first] + dy2 > limit) ++first;
           while (last >= first && dx2[last] + dy2 > limit) --last;
           if (first > last) continue;
+        }
+        float* row_coef = coef.data() + grid.Index(r, c_lo);
+        for (int i = first; i <= last; ++i) {
+          // Branch-free so it vectorises: x * 1 == x, x * 0 == 0 for the finite x >= 0 here.
+          const float inside = dx2[i] + dy2 <= limit ? 1.0f : 0.0f;
+          row_coef[i] = inside * (row_factor * factor[i]);
         }
         const int k_first = grid.Index(r, c_lo + first);
         const int length = last - first + 1;
