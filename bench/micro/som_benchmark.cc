@@ -90,4 +90,20 @@ BENCHMARK(BM_TrainArmSom<som::Algorithm::kOnline>)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
+// The online trainer updating the cutoff disc's whole bounding rectangle (zero coefficients
+// outside the disc): the same codebook, so the ratio to BM_TrainArmSomOnline is the disc's
+// saving. NICOBENCH_ISA=v3|v4 picks the kernels of both.
+void BM_TrainArmSomOnlineRectangle(benchmark::State& state) {
+  const MatrixXf x = SyntheticWindows(13, kWindows);
+  som::SomConfig config = som::ArmSomConfig(som::Algorithm::kOnline);
+  config.record_history = false;
+  const som::OnlineTrainer trainer(config, som::internal::OnlineShortcuts{.disc_runs = false});
+  for (auto _ : state) {
+    som::TrainedSom trained = trainer.Train(x, Parallelism(1));
+    benchmark::DoNotOptimize(trained.map.codebook().data());
+  }
+  state.SetItemsProcessed(state.iterations() * kWindows * config.epochs);
+}
+BENCHMARK(BM_TrainArmSomOnlineRectangle)->UseRealTime()->Unit(benchmark::kMillisecond);
+
 }  // namespace
