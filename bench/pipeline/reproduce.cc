@@ -608,7 +608,7 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
                &results.memory.emplace(), world);
 
   log.Begin("generate", std::to_string(config.trials) + " trials");
-  const RunDataset dataset = LoadRunDataset(options, out, parallelism, world);
+  RunDataset dataset = LoadRunDataset(options, out, parallelism, world);
   const DatasetHeader& header = dataset.held.header();
   results.dataset = DatasetSectionOf(header, dataset.path, dataset.reused);
   results.memory->frame_matrix_bytes = header.frame_count * kColumnCount *
@@ -624,6 +624,14 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   const SomArtifacts som = RunSomOfRun(config, features, place, parallelism, world, log, &results);
   const EsnGrid grid = EsnGridOf(config);
   const EsnInputs esn_inputs = EsnInputsOfRun(dataset, features, som, grid, parallelism, world);
+  // The ESN stage's inputs hold every trial's steps: after them only the throughput stage and
+  // the snapshots (one process only) read the frame matrix, so without both its memory goes
+  // back before the ESN stage, which held the run's peak over it.
+  if (ranks || (!config.bench && !config.snapshots)) {
+    dataset.held.whole.reset();
+    dataset.held.part.frames = RowMatrixXf();
+    dataset.held.part.phases = Eigen::VectorXi();
+  }
   EsnArtifacts esn =
       RunEsnOfRun(options, esn_inputs, grid, place, parallelism, world, log, &results);
 
