@@ -17,7 +17,7 @@ namespace nicobench::som {
 namespace {
 
 constexpr int kChunk = kOnlineChunk;
-constexpr float kPaddingWeight = 1e18f;         // padded neurons: distance ~1e36, never a BMU
+constexpr float kPaddingWeight = 1e18f;  // padded neurons: distance ~1e36, never a BMU
 constexpr double kHexRowSpacing = 0.86602540378443864676;
 
 // table[m] = exp(-(m unit)^2 / (2 sigma^2)) for m = 0 .. count-1, by the recurrence
