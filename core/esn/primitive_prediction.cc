@@ -22,8 +22,18 @@ double GridDistance(int a, int b, int width) {
 struct HorizonSums {
   std::int64_t samples = 0, arm_hits = 0, hand_hits = 0, both_hits = 0, phase_hits = 0;
   double arm_distance = 0.0, hand_distance = 0.0, squared_error = 0.0;
+  std::int64_t arm_changes = 0, hand_changes = 0, arm_change_hits = 0, hand_change_hits = 0;
+  std::int64_t arm_stays = 0, hand_stays = 0;
+  double snap_error = 0.0;
 
   void Add(const HorizonSums& o) {
+    arm_changes += o.arm_changes;
+    hand_changes += o.hand_changes;
+    arm_change_hits += o.arm_change_hits;
+    hand_change_hits += o.hand_change_hits;
+    arm_stays += o.arm_stays;
+    hand_stays += o.hand_stays;
+    snap_error += o.snap_error;
     samples += o.samples;
     arm_hits += o.arm_hits;
     hand_hits += o.hand_hits;
@@ -48,6 +58,15 @@ HorizonMetrics Finish(const HorizonSums& s, int horizon, int dims) {
   m.hand_grid_distance = s.hand_distance / n;
   m.rmse = std::sqrt(s.squared_error / (n * dims));
   m.phase_accuracy = s.phase_hits / n;
+  m.arm_change_fraction = s.arm_changes / n;
+  m.hand_change_fraction = s.hand_changes / n;
+  if (s.arm_changes > 0) m.arm_change_top1 = static_cast<double>(s.arm_change_hits) / s.arm_changes;
+  if (s.hand_changes > 0) {
+    m.hand_change_top1 = static_cast<double>(s.hand_change_hits) / s.hand_changes;
+  }
+  m.arm_predicted_stay = s.arm_stays / n;
+  m.hand_predicted_stay = s.hand_stays / n;
+  m.snap_rmse = std::sqrt(s.snap_error / (n * dims));
   return m;
 }
 
@@ -64,6 +83,62 @@ double SquaredError(const float* predicted, const SomCodebook& arm, const SomCod
     sum += e * e;
   }
   return sum;
+}
+
+// The checks of a test pass of the predictor over `sequences`.
+void ValidatePredictionPass(const Reservoir& reservoir, const PrimitivePredictor& predictor,
+                            std::span<const SequenceRef> sequences) {
+  NB_THROW_UNLESS(predictor.readout().units() == reservoir.units(),
+                  "prediction: readout has " << predictor.readout().units()
+                                             << " units, reservoir " << reservoir.units());
+  NB_THROW_UNLESS(predictor.readout().inputs() == 0 ||
+                      predictor.readout().inputs() == reservoir.input_dims(),
+                  "prediction: readout reads " << predictor.readout().inputs()
+                                               << " inputs, reservoir has "
+                                               << reservoir.input_dims());
+  for (std::size_t i = 0; i < sequences.size(); ++i) {
+    NB_THROW_UNLESS(sequences[i].inputs != nullptr &&
+                        sequences[i].inputs->rows() == reservoir.input_dims(),
+                    "prediction: sequence " << i << ": inputs: expected " << reservoir.input_dims()
+                                            << " rows");
+  }
+}
+
+// The test pass of the predictor (and, with `phase_readout`, Eq. 5 into `phases`): calls
+// on_column(t, sequence, column) for every post-warm-up step of every sequence with its
+// output column [output_rows()], from the group's thread. @pre ValidatePredictionPass.
+template <typename OnColumn>
+void RunPredictionPass(const Reservoir& reservoir, const PrimitivePredictor& predictor,
+                       std::span<const SequenceRef> sequences, const LockstepOptions& options,
+                       const Parallelism& parallelism, const RidgeReadout* phase_readout,
+                       std::vector<std::vector<int>>* phases, const OnColumn& on_column) {
+  NB_DEMAND((phase_readout == nullptr) == (phases == nullptr));
+  const int warmup = options.warmup_steps;
+  if (phases != nullptr) {
+    phases->assign(sequences.size(), {});
+    for (std::size_t i = 0; i < sequences.size(); ++i) {
+      (*phases)[i].assign(std::max(0, Steps(sequences[i]) - warmup), -1);
+    }
+  }
+  const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
+  const int stride = reservoir.column_stride();
+  const int rows = predictor.output_rows();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
+  for (int g = 0; g < kLockstepGroups; ++g) {
+    MatrixXf out(rows, options.batch_size);
+    MatrixXf scores(phase_readout != nullptr ? phase_readout->padded_classes() : 1,
+                    options.batch_size);
+    std::vector<int> labels(options.batch_size);
+    RunLockstep(reservoir, sequences, groups[g], options.batch_size,
+                [&](int t, int active, const float* z, const int* seq) {
+                  if (t < warmup) return;
+                  predictor.Outputs(z, stride, active, out.data());
+                  for (int j = 0; j < active; ++j) on_column(t, seq[j], out.col(j).data());
+                  if (phase_readout == nullptr) return;
+                  phase_readout->Predict(z, stride, active, scores.data(), labels.data());
+                  for (int j = 0; j < active; ++j) (*phases)[seq[j]][t - warmup] = labels[j];
+                });
+  }
 }
 
 }  // namespace
@@ -129,69 +204,51 @@ std::vector<MatrixXf> PredictPrimitivesLockstep(
     std::span<const SequenceRef> sequences, const LockstepOptions& options,
     const Parallelism& parallelism, const RidgeReadout* phase_readout,
     std::vector<std::vector<int>>* phases) {
-  NB_DEMAND((phase_readout == nullptr) == (phases == nullptr));
-  NB_THROW_UNLESS(predictor.readout().units() == reservoir.units(),
-                  "prediction: readout has " << predictor.readout().units()
-                                             << " units, reservoir " << reservoir.units());
-  NB_THROW_UNLESS(predictor.readout().inputs() == 0 ||
-                      predictor.readout().inputs() == reservoir.input_dims(),
-                  "prediction: readout reads " << predictor.readout().inputs()
-                                               << " inputs, reservoir has "
-                                               << reservoir.input_dims());
+  ValidatePredictionPass(reservoir, predictor, sequences);
   const int warmup = options.warmup_steps;
-  const int rows = predictor.output_rows();
   std::vector<MatrixXf> result(sequences.size());
   for (std::size_t i = 0; i < sequences.size(); ++i) {
-    NB_THROW_UNLESS(sequences[i].inputs != nullptr &&
-                        sequences[i].inputs->rows() == reservoir.input_dims(),
-                    "prediction: sequence " << i << ": inputs: expected " << reservoir.input_dims()
-                                            << " rows");
-    result[i].resize(rows, std::max(0, Steps(sequences[i]) - warmup));
+    result[i].resize(predictor.output_rows(), std::max(0, Steps(sequences[i]) - warmup));
   }
-  if (phases != nullptr) {
-    phases->assign(sequences.size(), {});
-    for (std::size_t i = 0; i < sequences.size(); ++i) {
-      (*phases)[i].assign(std::max(0, Steps(sequences[i]) - warmup), -1);
-    }
-  }
-  const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
-  const int stride = reservoir.column_stride();
-#pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
-  for (int g = 0; g < kLockstepGroups; ++g) {
-    MatrixXf out(rows, options.batch_size);
-    MatrixXf scores(phase_readout != nullptr ? phase_readout->padded_classes() : 1,
-                    options.batch_size);
-    std::vector<int> labels(options.batch_size);
-    RunLockstep(reservoir, sequences, groups[g], options.batch_size,
-                [&](int t, int active, const float* z, const int* seq) {
-                  if (t < warmup) return;
-                  predictor.Outputs(z, stride, active, out.data());
-                  for (int j = 0; j < active; ++j) result[seq[j]].col(t - warmup) = out.col(j);
-                  if (phase_readout == nullptr) return;
-                  phase_readout->Predict(z, stride, active, scores.data(), labels.data());
-                  for (int j = 0; j < active; ++j) (*phases)[seq[j]][t - warmup] = labels[j];
-                });
-  }
+  RunPredictionPass(reservoir, predictor, sequences, options, parallelism, phase_readout, phases,
+                    [&](int t, int sequence, const float* column) {
+                      std::copy_n(column, predictor.output_rows(),
+                                  result[sequence].col(t - warmup).data());
+                    });
   return result;
 }
 
 NeuronPhaseTable::NeuronPhaseTable(int arm_neurons, int hand_neurons, int phases)
-    : arm_(MatrixXd::Zero(arm_neurons, phases)), hand_(MatrixXd::Zero(hand_neurons, phases)) {}
+    : arm_(MatrixXd::Zero(arm_neurons, phases)),
+      hand_(MatrixXd::Zero(hand_neurons, phases)),
+      arm_share_(MatrixXd::Zero(phases, arm_neurons)),
+      hand_share_(MatrixXd::Zero(phases, hand_neurons)),
+      arm_won_(arm_neurons, 0),
+      hand_won_(hand_neurons, 0) {}
 
 void NeuronPhaseTable::Add(int arm_bmu, int hand_bmu, int phase) {
   NB_DEMAND(phase >= 0 && phase < arm_.cols());
   arm_(arm_bmu, phase) += 1.0;
   hand_(hand_bmu, phase) += 1.0;
+  arm_won_[arm_bmu] = 1;
+  hand_won_[hand_bmu] = 1;
+  // The two neurons' shares, kept current (Dominant runs for every scored step and horizon).
+  const double a = arm_.row(arm_bmu).sum(), h = hand_.row(hand_bmu).sum();
+  for (int k = 0; k < arm_.cols(); ++k) {
+    arm_share_(k, arm_bmu) = arm_(arm_bmu, k) / a;
+    hand_share_(k, hand_bmu) = hand_(hand_bmu, k) / h;
+  }
 }
 
 int NeuronPhaseTable::Dominant(int arm_bmu, int hand_bmu) const {
-  const double a = arm_.row(arm_bmu).sum(), h = hand_.row(hand_bmu).sum();
-  if (a == 0.0 && h == 0.0) return -1;
+  // A neuron that never won has all shares 0.
+  const double* a = arm_share_.col(arm_bmu).data();
+  const double* h = hand_share_.col(hand_bmu).data();
+  if (!arm_won_[arm_bmu] && !hand_won_[hand_bmu]) return -1;
   int best = 0;
   double best_score = -1.0;
   for (int k = 0; k < arm_.cols(); ++k) {
-    const double score =
-        (a > 0.0 ? arm_(arm_bmu, k) / a : 0.0) + (h > 0.0 ? hand_(hand_bmu, k) / h : 0.0);
+    const double score = a[k] + h[k];
     if (score > best_score) {
       best_score = score;
       best = k;
@@ -253,30 +310,133 @@ int MarkovChain::Predict(int state, int h) const {
   return table_[static_cast<std::size_t>(state) * max_horizon_ + h - 1];
 }
 
+void DecodeOutputColumn(const PrimitivePredictor& predictor, const float* column,
+                        const PredictionTruth& truth, int t, DecodedPredictions& out) {
+  const std::vector<int>& a = *truth.arm_bmu;
+  const std::vector<int>& hb = *truth.hand_bmu;
+  const int steps = static_cast<int>(a.size());
+  const int dims = predictor.target_dims();
+  for (int h = 1; h <= predictor.horizon() && t + h < steps; ++h) {
+    const float* block = column + (h - 1) * dims;
+    int pa = 0, ph = 0;
+    predictor.NearestBmus(block, &pa, &ph);
+    out.arm_bmu.push_back(pa);
+    out.hand_bmu.push_back(ph);
+    out.squared_error.push_back(
+        SquaredError(block, predictor.arm(), predictor.hand(), a[t + h], hb[t + h]));
+    out.snap_error.push_back(SquaredError(block, predictor.arm(), predictor.hand(), pa, ph));
+  }
+}
+
+namespace {
+
+// Entries DecodeOutputColumn appends over a sequence of `steps` steps.
+std::size_t DecodedEntries(int steps, int warmup, int horizon) {
+  std::size_t n = 0;
+  for (int t = warmup; t < steps; ++t) n += std::max(0, std::min(horizon, steps - 1 - t));
+  return n;
+}
+
+void ReserveDecoded(DecodedPredictions& d, std::size_t n) {
+  d.arm_bmu.reserve(n);
+  d.hand_bmu.reserve(n);
+  d.squared_error.reserve(n);
+  d.snap_error.reserve(n);
+}
+
+}  // namespace
+
+std::vector<DecodedPredictions> DecodePredictions(const std::vector<MatrixXf>& predicted,
+                                                  std::span<const PredictionTruth> truth,
+                                                  const PrimitivePredictor& predictor,
+                                                  int warmup_steps,
+                                                  const Parallelism& parallelism) {
+  NB_DEMAND(predicted.size() == truth.size());
+  std::vector<DecodedPredictions> out(truth.size());
+#pragma omp parallel for schedule(dynamic, 4) num_threads(parallelism.num_threads())
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const int steps = static_cast<int>(truth[i].arm_bmu->size());
+    NB_DEMAND(predicted[i].cols() == std::max(0, steps - warmup_steps));
+    ReserveDecoded(out[i], DecodedEntries(steps, warmup_steps, predictor.horizon()));
+    for (int t = warmup_steps; t < steps; ++t) {
+      DecodeOutputColumn(predictor, predicted[i].col(t - warmup_steps).data(), truth[i], t,
+                         out[i]);
+    }
+  }
+  return out;
+}
+
+std::vector<DecodedPredictions> DecodePrimitivesLockstep(
+    const Reservoir& reservoir, const PrimitivePredictor& predictor,
+    std::span<const SequenceRef> sequences, std::span<const PredictionTruth> truth,
+    const LockstepOptions& options, const Parallelism& parallelism,
+    const RidgeReadout* phase_readout, std::vector<std::vector<int>>* phases) {
+  NB_DEMAND(truth.size() == sequences.size());
+  ValidatePredictionPass(reservoir, predictor, sequences);
+  const int warmup = options.warmup_steps;
+  std::vector<DecodedPredictions> result(sequences.size());
+  for (std::size_t i = 0; i < sequences.size(); ++i) {
+    NB_THROW_UNLESS(static_cast<int>(truth[i].arm_bmu->size()) == Steps(sequences[i]) &&
+                        static_cast<int>(truth[i].hand_bmu->size()) == Steps(sequences[i]),
+                    "prediction: sequence " << i << ": expected one true BMU per step");
+    ReserveDecoded(result[i], DecodedEntries(Steps(sequences[i]), warmup, predictor.horizon()));
+  }
+  // A sequence belongs to one group, and its steps come in order: appends stay in order.
+  RunPredictionPass(reservoir, predictor, sequences, options, parallelism, phase_readout, phases,
+                    [&](int t, int sequence, const float* column) {
+                      DecodeOutputColumn(predictor, column, truth[sequence], t, result[sequence]);
+                    });
+  return result;
+}
+
 PredictionEvaluation EvaluatePrediction(const std::vector<MatrixXf>& predicted,
                                         std::span<const PredictionTruth> truth,
                                         const PrimitivePredictor& predictor,
                                         const MarkovChain& arm_chain, const MarkovChain& hand_chain,
                                         const NeuronPhaseTable& phases, MapWidths widths,
                                         int warmup_steps, const Parallelism& parallelism) {
-  NB_DEMAND(predicted.size() == truth.size());
+  return EvaluateDecodedPrediction(
+      DecodePredictions(predicted, truth, predictor, warmup_steps, parallelism), truth, predictor,
+      arm_chain, hand_chain, phases, widths, warmup_steps, parallelism);
+}
+
+PredictionEvaluation EvaluateDecodedPrediction(const std::vector<DecodedPredictions>& decoded,
+                                               std::span<const PredictionTruth> truth,
+                                               const PrimitivePredictor& predictor,
+                                               const MarkovChain& arm_chain,
+                                               const MarkovChain& hand_chain,
+                                               const NeuronPhaseTable& phases, MapWidths widths,
+                                               int warmup_steps, const Parallelism& parallelism,
+                                               const PredictionEvaluation* baselines) {
+  NB_DEMAND(decoded.size() == truth.size());
   const int horizon = predictor.horizon();
+  NB_DEMAND(baselines == nullptr || (static_cast<int>(baselines->persistence.size()) == horizon &&
+                                     static_cast<int>(baselines->markov.size()) == horizon));
+  const bool with_baselines = baselines == nullptr;
   const int dims = predictor.target_dims();
   const SomCodebook& arm = predictor.arm();
   const SomCodebook& hand = predictor.hand();
   // [trial][method * H + h - 1], merged in trial order afterwards.
   std::vector<std::vector<HorizonSums>> per_trial(truth.size(),
                                                   std::vector<HorizonSums>(3 * horizon));
-  auto score = [&](HorizonSums& s, int arm_bmu, int hand_bmu, const float* vector, int arm_true,
-                   int hand_true, int phase_true) {
+  auto score = [&](HorizonSums& s, int arm_bmu, int hand_bmu, double squared_error,
+                   double snap_error, int arm_now, int hand_now, int arm_true, int hand_true,
+                   int phase_true) {
     ++s.samples;
+    s.arm_changes += arm_true != arm_now;
+    s.hand_changes += hand_true != hand_now;
+    s.arm_change_hits += arm_true != arm_now && arm_bmu == arm_true;
+    s.hand_change_hits += hand_true != hand_now && hand_bmu == hand_true;
+    s.arm_stays += arm_bmu == arm_now;
+    s.hand_stays += hand_bmu == hand_now;
+    s.snap_error += snap_error;
     s.arm_hits += arm_bmu == arm_true;
     s.hand_hits += hand_bmu == hand_true;
     s.both_hits += arm_bmu == arm_true && hand_bmu == hand_true;
     s.phase_hits += phases.Dominant(arm_bmu, hand_bmu) == phase_true;
     s.arm_distance += GridDistance(arm_bmu, arm_true, widths.arm);
     s.hand_distance += GridDistance(hand_bmu, hand_true, widths.hand);
-    s.squared_error += SquaredError(vector, arm, hand, arm_true, hand_true);
+    s.squared_error += squared_error;
   };
 #pragma omp parallel for schedule(dynamic, 4) num_threads(parallelism.num_threads())
   for (std::size_t i = 0; i < truth.size(); ++i) {
@@ -284,24 +444,26 @@ PredictionEvaluation EvaluatePrediction(const std::vector<MatrixXf>& predicted,
     const std::vector<int>& hb = *truth[i].hand_bmu;
     const std::vector<int>& ph = *truth[i].phase;
     const int steps = static_cast<int>(a.size());
-    NB_DEMAND(predicted[i].cols() == std::max(0, steps - warmup_steps));
+    const DecodedPredictions& d = decoded[i];
+    NB_DEMAND(d.size() == DecodedEntries(steps, warmup_steps, horizon));
     VectorXf neuron_vector(dims);
-    auto neuron_vector_of = [&](int arm_bmu, int hand_bmu) {
+    auto error_of = [&](int arm_bmu, int hand_bmu, int arm_true, int hand_true) {
       neuron_vector.head(arm.dims()) = arm.codebook.col(arm_bmu);
       neuron_vector.tail(hand.dims()) = hand.codebook.col(hand_bmu);
-      return neuron_vector.data();
+      return SquaredError(neuron_vector.data(), arm, hand, arm_true, hand_true);
     };
+    std::size_t k = 0;
     for (int t = warmup_steps; t < steps; ++t) {
-      for (int h = 1; h <= horizon && t + h < steps; ++h) {
+      for (int h = 1; h <= horizon && t + h < steps; ++h, ++k) {
         const int at = a[t + h], ht = hb[t + h], pt = ph[t + h];
-        const float* block = predicted[i].col(t - warmup_steps).data() + (h - 1) * dims;
-        int pa = 0, phd = 0;
-        predictor.NearestBmus(block, &pa, &phd);
-        score(per_trial[i][h - 1], pa, phd, block, at, ht, pt);
-        score(per_trial[i][horizon + h - 1], a[t], hb[t], neuron_vector_of(a[t], hb[t]), at, ht,
-              pt);
+        score(per_trial[i][h - 1], d.arm_bmu[k], d.hand_bmu[k], d.squared_error[k],
+              d.snap_error[k], a[t], hb[t], at, ht, pt);
+        if (!with_baselines) continue;
+        score(per_trial[i][horizon + h - 1], a[t], hb[t], error_of(a[t], hb[t], at, ht), 0.0,
+              a[t], hb[t], at, ht, pt);
         const int ma = arm_chain.Predict(a[t], h), mh = hand_chain.Predict(hb[t], h);
-        score(per_trial[i][2 * horizon + h - 1], ma, mh, neuron_vector_of(ma, mh), at, ht, pt);
+        score(per_trial[i][2 * horizon + h - 1], ma, mh, error_of(ma, mh, at, ht), 0.0, a[t],
+              hb[t], at, ht, pt);
       }
     }
   }
@@ -312,8 +474,13 @@ PredictionEvaluation EvaluatePrediction(const std::vector<MatrixXf>& predicted,
   PredictionEvaluation e;
   for (int h = 1; h <= horizon; ++h) {
     e.model.push_back(Finish(total[h - 1], h, dims));
+    if (!with_baselines) continue;
     e.persistence.push_back(Finish(total[horizon + h - 1], h, dims));
     e.markov.push_back(Finish(total[2 * horizon + h - 1], h, dims));
+  }
+  if (!with_baselines) {
+    e.persistence = baselines->persistence;
+    e.markov = baselines->markov;
   }
   return e;
 }

@@ -104,7 +104,9 @@ class NeuronPhaseTable {
   const MatrixXd& hand_counts() const { return hand_; }
 
  private:
-  MatrixXd arm_, hand_;  // [neurons x phases]
+  MatrixXd arm_, hand_;              // [neurons x phases]
+  MatrixXd arm_share_, hand_share_;  // [phases x neurons]: counts / the neuron's total
+  std::vector<char> arm_won_, hand_won_;
 };
 
 // A first-order Markov chain over one map's BMU indices, counted on training sequences
@@ -136,6 +138,15 @@ struct HorizonMetrics {
   double arm_grid_distance = 0.0, hand_grid_distance = 0.0;  // mean, neurons
   double rmse = 0.0;                                          // z-units
   double phase_accuracy = 0.0;
+  // Where the BMU moves: the share of samples whose true BMU at t+h differs from the BMU at
+  // t ("change" samples; persistence is right exactly on the others), and top-1 on them.
+  double arm_change_fraction = 0.0, hand_change_fraction = 0.0;
+  double arm_change_top1 = 0.0, hand_change_top1 = 0.0;
+  // The share of samples whose predicted BMU is the BMU at t (persistence: 1).
+  double arm_predicted_stay = 0.0, hand_predicted_stay = 0.0;
+  // RMS distance of the predicted vector to the neurons it snaps to (z-units, over the d
+  // rows; 0 for the baselines, whose vectors are neurons): how far between neurons it falls.
+  double snap_rmse = 0.0;
 };
 
 struct PredictionEvaluation {
@@ -154,7 +165,55 @@ struct MapWidths {
   int arm = 1, hand = 1;
 };
 
-// Scores the predictions (PredictPrimitivesLockstep) and both baselines.
+// The predictions of one test sequence decoded against its truth: for every scored step
+// t >= warm-up and every h = 1..H with t + h < steps, in that order (t outer), the
+// predicted BMUs (NearestBmus of the h block), the squared error of the predicted vector
+// against the true BMUs' weight vectors at t + h, and its squared distance to the predicted
+// BMUs' vectors. What the scoring needs of the outputs,
+// without keeping them.
+struct DecodedPredictions {
+  std::vector<int> arm_bmu, hand_bmu;
+  std::vector<double> squared_error;
+  std::vector<double> snap_error;  // squared distance to the predicted BMUs' vectors
+  std::size_t size() const { return arm_bmu.size(); }
+};
+
+// Appends the decoding of the output column of step t (t >= warm-up) to `out`.
+void DecodeOutputColumn(const PrimitivePredictor& predictor, const float* column,
+                        const PredictionTruth& truth, int t, DecodedPredictions& out);
+
+// DecodeOutputColumn over every column of the batch outputs (PredictPrimitivesLockstep).
+// @pre predicted[i] has max(0, steps_i - warmup) columns.
+std::vector<DecodedPredictions> DecodePredictions(const std::vector<MatrixXf>& predicted,
+                                                  std::span<const PredictionTruth> truth,
+                                                  const PrimitivePredictor& predictor,
+                                                  int warmup_steps, const Parallelism& parallelism);
+
+// The test pass of PredictPrimitivesLockstep that decodes each output column as it is made
+// (result[i] equals DecodePredictions of its outputs bit for bit), so the outputs are never
+// stored. truth[i] belongs to sequences[i]. With `phase_readout` and `phases`, as there.
+std::vector<DecodedPredictions> DecodePrimitivesLockstep(
+    const Reservoir& reservoir, const PrimitivePredictor& predictor,
+    std::span<const SequenceRef> sequences, std::span<const PredictionTruth> truth,
+    const LockstepOptions& options, const Parallelism& parallelism,
+    const RidgeReadout* phase_readout = nullptr, std::vector<std::vector<int>>* phases = nullptr);
+
+// Scores decoded predictions and both baselines (the baselines' vectors are the
+// predictor's codebooks' neurons). @pre decoded[i] is DecodePredictions's for truth[i].
+// The baselines do not depend on the readout: with `baselines` (an evaluation of the same
+// truth, codebooks, chains, phases, widths, warm-up and horizon, e.g. another run's), their
+// persistence and Markov scores are taken instead of computed again.
+PredictionEvaluation EvaluateDecodedPrediction(const std::vector<DecodedPredictions>& decoded,
+                                               std::span<const PredictionTruth> truth,
+                                               const PrimitivePredictor& predictor,
+                                               const MarkovChain& arm_chain,
+                                               const MarkovChain& hand_chain,
+                                               const NeuronPhaseTable& phases, MapWidths widths,
+                                               int warmup_steps, const Parallelism& parallelism,
+                                               const PredictionEvaluation* baselines = nullptr);
+
+// Scores the predictions (PredictPrimitivesLockstep) and both baselines: DecodePredictions,
+// then EvaluateDecodedPrediction.
 // @pre predicted[i] has max(0, steps_i - warmup) columns.
 PredictionEvaluation EvaluatePrediction(const std::vector<MatrixXf>& predicted,
                                         std::span<const PredictionTruth> truth,
