@@ -333,9 +333,12 @@ void Run(const ImagineOptions& o) {
   const esn::TrialSplit split =
       stored ? SplitOfModel(*stored, inputs.trials.size()) : GridSplit(inputs.trials, grid);
   NB_THROW_UNLESS(std::binary_search(split.test.begin(), split.test.end(), r.position),
-                  "--trial: expected a test trial of the " << (stored ? "model's" : "grid's")
-                                                           << " split, got " << o.trial
-                                                           << " (a training trial)");
+                  "--trial: expected a test trial of the "
+                      << (stored ? "model's split"
+                                 : "grid's split (seed " + std::to_string(grid.seed) +
+                                       "; a reproduce run splits with its run "
+                                       "seed: pass its esn/ as --esn)")
+                      << ", got " << o.trial << " (a training trial)");
   const esn::InputEncoder encoder(
       inputs.arm, inputs.hand,
       stored ? stored->distance : esn::FitDistanceNormaliser(inputs.trials, split.train));
