@@ -199,6 +199,22 @@ Trained Train(const Data& s, int horizon) {
           std::move(phases)};
 }
 
+// The Markov chains of the training trials' arm and hand BMUs, up to `horizon`.
+struct Chains {
+  MarkovChain arm;
+  MarkovChain hand;
+};
+
+Chains TrainingChains(const Data& s, int horizon) {
+  std::vector<const std::vector<int>*> arm_seqs, hand_seqs;
+  for (int i : s.split.train) {
+    arm_seqs.push_back(&s.encoded[i].arm_bmu);
+    hand_seqs.push_back(&s.encoded[i].hand_bmu);
+  }
+  return {MarkovChain(arm_seqs, s.encoder.arm().neurons(), horizon),
+          MarkovChain(hand_seqs, s.encoder.hand().neurons(), horizon)};
+}
+
 // Raw frames in one at a time: the streaming forecast equals the lockstep batch outputs bit
 // for bit, and its BMUs are the outputs' nearest neurons.
 TEST(PrimitivePredictionTest, StreamingEqualsBatch) {
@@ -265,13 +281,9 @@ TEST(PrimitivePredictionTest, EvaluationBeatsPersistenceAndIsThreadIndependent) 
   const Trained m = Train(s, 3);
   const std::vector<MatrixXf> batch =
       PredictPrimitivesLockstep(m.reservoir, m.predictor, s.test, {}, Parallelism(1));
-  std::vector<const std::vector<int>*> arm_seqs, hand_seqs;
-  for (int i : s.split.train) {
-    arm_seqs.push_back(&s.encoded[i].arm_bmu);
-    hand_seqs.push_back(&s.encoded[i].hand_bmu);
-  }
-  const MarkovChain arm_chain(arm_seqs, s.encoder.arm().neurons(), 3);
-  const MarkovChain hand_chain(hand_seqs, s.encoder.hand().neurons(), 3);
+  const Chains chains = TrainingChains(s, 3);
+  const MarkovChain& arm_chain = chains.arm;
+  const MarkovChain& hand_chain = chains.hand;
   std::vector<PredictionTruth> truth;
   for (int i : s.split.test) {
     truth.push_back({&s.encoded[i].arm_bmu, &s.encoded[i].hand_bmu, &s.encoded[i].phase});
@@ -353,13 +365,9 @@ TEST(PrimitivePredictionTest, DecodingPassEqualsDecodedBatchOutputs) {
   m.predictor.NearestBmus(batch[0].col(0).data() + m.predictor.target_dims(), &a, &h);
   EXPECT_EQ(reference[0].arm_bmu[1], a);
   EXPECT_EQ(reference[0].hand_bmu[1], h);
-  std::vector<const std::vector<int>*> arm_seqs, hand_seqs;
-  for (int i : s.split.train) {
-    arm_seqs.push_back(&s.encoded[i].arm_bmu);
-    hand_seqs.push_back(&s.encoded[i].hand_bmu);
-  }
-  const MarkovChain arm_chain(arm_seqs, s.encoder.arm().neurons(), 3);
-  const MarkovChain hand_chain(hand_seqs, s.encoder.hand().neurons(), 3);
+  const Chains chains = TrainingChains(s, 3);
+  const MarkovChain& arm_chain = chains.arm;
+  const MarkovChain& hand_chain = chains.hand;
   const PredictionEvaluation direct = EvaluatePrediction(
       batch, truth, m.predictor, arm_chain, hand_chain, m.phases, {9, 6}, kDefaultWarmupSteps,
       Parallelism(2));
@@ -398,13 +406,9 @@ TEST(ImaginationTest, ScoresOnHandMadeSequences) {
 TEST(ImaginationTest, ClosedLoopStartsFromTheBatchPrediction) {
   const Data s = MakeData(60);
   const Trained m = Train(s, 2);
-  std::vector<const std::vector<int>*> arm_seqs, hand_seqs;
-  for (int i : s.split.train) {
-    arm_seqs.push_back(&s.encoded[i].arm_bmu);
-    hand_seqs.push_back(&s.encoded[i].hand_bmu);
-  }
-  const MarkovChain arm_chain(arm_seqs, s.encoder.arm().neurons(), 1);
-  const MarkovChain hand_chain(hand_seqs, s.encoder.hand().neurons(), 1);
+  const Chains chains = TrainingChains(s, 1);
+  const MarkovChain& arm_chain = chains.arm;
+  const MarkovChain& hand_chain = chains.hand;
   const int trial = s.split.test[0];
   const EncodedTrial& e = s.encoded[trial];
   const int prefix = kDefaultWarmupSteps + 4;
@@ -435,13 +439,9 @@ TEST(ImaginationTest, ClosedLoopStartsFromTheBatchPrediction) {
 TEST(ImaginationTest, ManyTrialsInLockstepEqualOneAtATime) {
   const Data s = MakeData(60);
   const Trained m = Train(s, 2);
-  std::vector<const std::vector<int>*> arm_seqs, hand_seqs;
-  for (int i : s.split.train) {
-    arm_seqs.push_back(&s.encoded[i].arm_bmu);
-    hand_seqs.push_back(&s.encoded[i].hand_bmu);
-  }
-  const MarkovChain arm_chain(arm_seqs, s.encoder.arm().neurons(), 1);
-  const MarkovChain hand_chain(hand_seqs, s.encoder.hand().neurons(), 1);
+  const Chains chains = TrainingChains(s, 1);
+  const MarkovChain& arm_chain = chains.arm;
+  const MarkovChain& hand_chain = chains.hand;
   const int prefix = kDefaultWarmupSteps + 3;
   std::vector<ImaginationTrial> trials;
   std::vector<Imagination> single;
