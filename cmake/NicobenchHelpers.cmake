@@ -22,6 +22,16 @@ function(nicobench_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   nicobench_target_defaults(${name})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  # The simulator's recorded fingerprints (hashes of frames) hold for the release build's
+  # floating point: -O3 on the default architecture. Other optimisation levels or
+  # instrumentation contract a * b + c into FMAs elsewhere, so the frames differ in the
+  # last bits there and the tests that compare fingerprints skip them.
+  if(CMAKE_BUILD_TYPE STREQUAL "Release" AND CMAKE_CXX_FLAGS_RELEASE MATCHES "-O3"
+     AND NICOBENCH_ARCH STREQUAL "x86-64-v3" AND NOT NICOBENCH_SANITIZE)
+    target_compile_definitions(${name} PRIVATE NICOBENCH_FINGERPRINT_BUILD=1)
+  else()
+    target_compile_definitions(${name} PRIVATE NICOBENCH_FINGERPRINT_BUILD=0)
+  endif()
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
@@ -74,6 +84,12 @@ function(nicobench_add_mpi_test name)
     # vader's single-copy path needs ptrace rights that containers often lack.
     set_tests_properties(${name} PROPERTIES ENVIRONMENT
       "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;NICOBENCH_EXPECT_RANKS=${ARG_RANKS};NICOBENCH_MPIRUN=${MPIEXEC_EXECUTABLE} --oversubscribe")
+    if(NICOBENCH_SANITIZE)
+      # OpenMPI's leaks past MPI_Finalize start in components it has unloaded: only a full
+      # unwind reaches the libraries tests/sanitizers/lsan.supp names.
+      set_property(TEST ${name} APPEND PROPERTY ENVIRONMENT
+                   "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0")
+    endif()
   else()
     add_test(NAME ${name}
              COMMAND sh -c "echo 'skipped: nicobench was built without MPI (NICOBENCH_MPI; install libopenmpi-dev and openmpi-bin)'; exit 77")

@@ -25,6 +25,10 @@ TEST(MemoryHighWaterTest, PeakFollowsAnAllocationAndResets) {
     EXPECT_EQ(block[kBytes - 1], 1);
   }
   if (!resettable) GTEST_SKIP() << "/proc/self/clear_refs refused: the mark cannot be reset";
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer keeps freed blocks in its quarantine, still resident.
+  GTEST_SKIP() << "under AddressSanitizer a freed block stays resident (quarantine)";
+#endif
   ASSERT_TRUE(ResetPeakMemory());
   const MemoryUsage after = ReadMemoryUsage();
   EXPECT_LT(after.peak_bytes, start.current_bytes + static_cast<std::int64_t>(kBytes) / 2);

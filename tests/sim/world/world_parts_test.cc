@@ -1,7 +1,8 @@
 // Each part of the World step with its mechanism switched off behaves exactly as the
 // simulator did before the parts had their own switches: the same bytes as recorded
 // from that simulator (FNV-1a hashes of a scripted World run and of whole trials).
-// The hashes hold for this build's compiler flags (x86-64-v3, -O3) and ODE; a change to
+// The hashes hold for the release build's compiler flags (x86-64-v3, -O3) and ODE (other
+// builds skip them: NICOBENCH_FINGERPRINT_BUILD); a change to
 // the physics or the trial code changes them on purpose, and they are re-recorded then.
 #include <gtest/gtest.h>
 
@@ -13,6 +14,11 @@
 
 namespace nicobench::sim {
 namespace {
+
+// Why a fingerprint comparison is skipped (NICOBENCH_FINGERPRINT_BUILD, set by CMake).
+constexpr const char* kNotTheFingerprintBuild =
+    "the fingerprints were recorded by the release build (-O3, x86-64-v3); this build's "
+    "floating point differs in the last bits";
 
 std::uint64_t Fnv(std::uint64_t h, const void* data, std::size_t n) {
   const auto* p = static_cast<const unsigned char*>(data);
@@ -64,12 +70,14 @@ WorldOptions ServoOff() {
 }
 
 TEST(WorldParts, IdealServoGivesThePreviousWorld) {
+  if (!NICOBENCH_FINGERPRINT_BUILD) GTEST_SKIP() << kNotTheFingerprintBuild;
   EXPECT_EQ(ScriptedRun(ServoOff()), 13439371582360396817ull);
 }
 
 TEST(WorldParts, GravityCompensationOffGivesThePreviousWorld) {
   WorldOptions o = ServoOff();
   o.gravity_compensation = false;
+  if (!NICOBENCH_FINGERPRINT_BUILD) GTEST_SKIP() << kNotTheFingerprintBuild;
   EXPECT_EQ(ScriptedRun(o), 14681961336256339477ull);
 }
 
@@ -92,8 +100,11 @@ TEST(WorldParts, ServoAndSensorOffLogThePreviousTrials) {
   for (int t = 0; t < 3; ++t) {
     const TrialResult r = runner.Run(0, t);
     EXPECT_EQ(r.length(), lengths[t]) << t;
-    EXPECT_EQ(HashFrames(r), expected[t]) << t;
+    if (NICOBENCH_FINGERPRINT_BUILD) {
+      EXPECT_EQ(HashFrames(r), expected[t]) << t;
+    }
   }
+  if (!NICOBENCH_FINGERPRINT_BUILD) GTEST_SKIP() << kNotTheFingerprintBuild;
 }
 
 // Gravity compensation off and grasp assist off, each alone (with the servo and sensor
@@ -110,13 +121,18 @@ TEST(WorldParts, GravityCompensationAndGraspAssistOffLogThePreviousAttempt) {
     if (variant == 0) {
       EXPECT_EQ(outcome.failure, FailureCause::kNone) << outcome.reason;
       EXPECT_EQ(r.length(), 335);
-      EXPECT_EQ(HashFrames(r), 14114251064396601362ull);
+      if (NICOBENCH_FINGERPRINT_BUILD) {
+        EXPECT_EQ(HashFrames(r), 14114251064396601362ull);
+      }
     } else {
       EXPECT_EQ(outcome.failure, FailureCause::kObjectDropped) << outcome.reason;
       EXPECT_EQ(r.length(), 259);
-      EXPECT_EQ(HashFrames(r), 7904480828761029614ull);
+      if (NICOBENCH_FINGERPRINT_BUILD) {
+        EXPECT_EQ(HashFrames(r), 7904480828761029614ull);
+      }
     }
   }
+  if (!NICOBENCH_FINGERPRINT_BUILD) GTEST_SKIP() << kNotTheFingerprintBuild;
 }
 
 }  // namespace
