@@ -15,6 +15,18 @@ function(nicobench_target_defaults target)
   target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
 endfunction()
 
+# nicobench_test_timeout(OUT seconds): a test's time limit for this build. The sanitizers'
+# instrumented code (at the asan preset's -O1) ran the end-to-end tests 10-19x slower than
+# the release build on this 2-core machine (e2e.reproduce_small 12 s against 129 s,
+# e2e.study_small 9 s against 170 s), past the release limits' margins, so their limits
+# are 4x as long there.
+function(nicobench_test_timeout out seconds)
+  if(NICOBENCH_SANITIZE)
+    math(EXPR seconds "${seconds} * 4")
+  endif()
+  set(${out} ${seconds} PARENT_SCOPE)
+endfunction()
+
 # nicobench_add_test(NAME SOURCES a.cc b.cc LIBS x y [TIMEOUT s])
 # One GoogleTest binary; every TEST becomes a ctest entry.
 function(nicobench_add_test name)
@@ -35,6 +47,7 @@ function(nicobench_add_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
+  nicobench_test_timeout(ARG_TIMEOUT ${ARG_TIMEOUT})
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     PROPERTIES TIMEOUT ${ARG_TIMEOUT}
@@ -55,7 +68,8 @@ function(nicobench_add_benchmark name)
     add_test(NAME smoke.${name}
              COMMAND ${name} --benchmark_min_time=0.001 --benchmark_repetitions=1
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-    set_tests_properties(smoke.${name} PROPERTIES TIMEOUT 300 LABELS smoke)
+    nicobench_test_timeout(timeout 300)
+    set_tests_properties(smoke.${name} PROPERTIES TIMEOUT ${timeout} LABELS smoke)
   endif()
 endfunction()
 
@@ -72,6 +86,7 @@ function(nicobench_add_mpi_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
+  nicobench_test_timeout(ARG_TIMEOUT ${ARG_TIMEOUT})
   if(NICOBENCH_HAVE_MPI)
     if(ARG_SCRIPT)
       add_test(NAME ${name} COMMAND ${ARG_COMMAND} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

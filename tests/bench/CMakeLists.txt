@@ -65,7 +65,8 @@ add_test(NAME e2e.reproduce_small
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/reproduce_small_e2e.sh
                  $<TARGET_FILE:nicobench> ${PROJECT_BINARY_DIR}/e2e-small
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(e2e.reproduce_small PROPERTIES TIMEOUT 900 LABELS e2e RUN_SERIAL TRUE
+nicobench_test_timeout(e2e_timeout 900)
+set_tests_properties(e2e.reproduce_small PROPERTIES TIMEOUT ${e2e_timeout} LABELS e2e RUN_SERIAL TRUE
                      FIXTURES_SETUP small_run)
 # Checks on that run's results.json and report.md; they run after it.
 add_executable(bench_reproduce_small_results_test reproduce_small_results_test.cc)
@@ -94,7 +95,7 @@ add_test(NAME e2e.study_small
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/study_small_e2e.sh
                  $<TARGET_FILE:nicobench> ${PROJECT_BINARY_DIR}/e2e-study-small
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(e2e.study_small PROPERTIES TIMEOUT 900 LABELS e2e RUN_SERIAL TRUE)
+set_tests_properties(e2e.study_small PROPERTIES TIMEOUT ${e2e_timeout} LABELS e2e RUN_SERIAL TRUE)
 nicobench_add_test(bench_cli_field_options_test
   SOURCES cli/field_options_test.cc ${PROJECT_SOURCE_DIR}/bench/cli/field_options.cc
   LIBS nicobench::core)

@@ -17,7 +17,8 @@ foreach(name IN LISTS NICOBENCH_FUZZ_TARGETS)
   target_link_libraries(fuzz_${name}_replay PRIVATE ${NICOBENCH_FUZZ_LIBS_${name}})
   add_test(NAME fuzz.${name}
            COMMAND fuzz_${name}_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
-  set_tests_properties(fuzz.${name} PROPERTIES TIMEOUT 120 LABELS fuzz)
+  nicobench_test_timeout(timeout 120)
+  set_tests_properties(fuzz.${name} PROPERTIES TIMEOUT ${timeout} LABELS fuzz)
 endforeach()
 
 if(NOT NICOBENCH_FUZZ)

@@ -16,4 +16,5 @@ add_test(NAME core.common.git_info
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/git_info_test -DGIT=${GIT_EXECUTABLE}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/git_info_test.cmake)
-set_tests_properties(core.common.git_info PROPERTIES TIMEOUT 60)
+nicobench_test_timeout(timeout 60)
+set_tests_properties(core.common.git_info PROPERTIES TIMEOUT ${timeout})
