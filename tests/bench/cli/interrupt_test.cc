@@ -143,9 +143,13 @@ TEST_F(InterruptTest, SigtermMidReproduceLeavesNoTemporaryFileAndNoStaleResults)
 }
 
 TEST_F(InterruptTest, ADamagedCachedDatasetIsSetAsideAndRegenerated) {
-  // A seed no other test uses: its cache file is this test's own.
+  // A seed no other test uses: its cache files are this test's own, and a run of it that was
+  // stopped before its clean-up (a timeout) or a build of other simulator code left some.
   const std::string args = "reproduce --preset small --no-snapshots --threads 2 --trials 35 "
                            "--seed 424203 --out ";
+  for (const std::string& stale : FilesNamed("datasets/generated", "dataset-35-s424203-")) {
+    fs::remove(stale);
+  }
   CommandResult run = RunNicobench(args + (dir_ / "a").string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   std::vector<std::string> cached = FilesNamed("datasets/generated", "dataset-35-s424203-");
