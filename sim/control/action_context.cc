@@ -122,6 +122,12 @@ void AppendReachAndGrasp(const ActionContext& context, ActionScript* script) {
   if (context.plan.grasp == GraspKind::kPrecision && context.pinch_aim.enabled) {
     reach.arm.aim_point_T = GraspPointInPalm(*context.object, GraspType::kPrecision);
   }
+  // The power grasp's site lies 28 mm along the fingers from the palm centre: a spin of
+  // 25 deg, which the IK may choose, moved the object 12 mm towards the thumb, whose open
+  // pose then landed on the object's face on the approach.
+  if (context.plan.grasp == GraspKind::kPower && context.power_aim) {
+    reach.arm.aim_point_T = GraspPointInPalm(*context.object, GraspType::kPower);
+  }
   script->phases.push_back(reach);
 
   PhaseSpec closing;

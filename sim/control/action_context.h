@@ -39,6 +39,10 @@ struct ActionContext {
   // part in the pinch follow the index (pinch_posture.h). Off: the original centred palm
   // goal and curled fingers. Set from SimulatorOptions::pinch_aim (off by default).
   PinchAimOptions pinch_aim;
+  // The power_aim mechanism (SimulatorOptions): the move to a power grasp aims the
+  // object's site in the palm (GraspPointInPalm) for the spin the palm takes, as pinch_aim
+  // does for the pinch point (ArmGoal::aim_point_T). Off: the palm goal of the planned spin.
+  bool power_aim = false;
 };
 
 // The grasp type of a Pick, Eat or Place grasp label (Power or Precision).

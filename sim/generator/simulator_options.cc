@@ -86,6 +86,7 @@ bool* Switch(SimulatorOptions* options, std::string_view name) {
   if (name == "learned_ik") return &options->learned_ik.enabled;
   if (name == "servo") return &options->servo.enabled;
   if (name == "sensor") return &options->sensor.enabled;
+  if (name == "power_aim") return &options->power_aim.enabled;
   if (name == "pinch_aim") return &options->pinch_aim.enabled;
   if (name == "synergy_timing") return &options->synergy_timing.enabled;
   if (name == "reach_variability") return &options->reach_variability.enabled;
@@ -99,7 +100,7 @@ const std::vector<std::string>& MechanismNames() {
   static const std::vector<std::string> kNames = {"learned_ik",        "servo",
                                                   "synergy_timing",    "reach_variability",
                                                   "sensor",            "reachable_sampling",
-                                                  "pinch_aim"};
+                                                  "power_aim",         "pinch_aim"};
   return kNames;
 }
 
@@ -151,6 +152,7 @@ nlohmann::ordered_json SimulatorOptionsToJson(const SimulatorOptions& o) {
   j["learned_ik"] = {{"enabled", o.learned_ik.enabled}};
   j["servo"] = {{"enabled", o.servo.enabled}};
   j["sensor"] = {{"enabled", o.sensor.enabled}};
+  j["power_aim"] = {{"enabled", o.power_aim.enabled}};
   j["pinch_aim"] = {{"enabled", o.pinch_aim.enabled},
                     {"finger_coupling", o.pinch_aim.finger_coupling}};
   const SynergyTimingOptions& s = o.synergy_timing;
@@ -176,7 +178,7 @@ SimulatorOptions SimulatorOptionsFromJson(const nlohmann::json& json, const std:
                                           const SimulatorOptions& base) {
   SimulatorOptions o = base;
   Reader root(json, source);
-  for (const char* name : {"learned_ik", "servo", "sensor"}) {
+  for (const char* name : {"learned_ik", "servo", "sensor", "power_aim"}) {
     if (const Json* node = root.Object(name)) {
       Reader r(*node, root.Where(name));
       r.Bool("enabled", Switch(&o, name));

@@ -155,6 +155,9 @@ bool TrialRunner::PlanGrasp(ActionContext* context) const {
   constexpr std::array<double, 5> kTilts = {60.0, 45.0, 75.0, 30.0, 90.0};
   IkOptions ik = WaypointIkOptions(options_);
   context->grasp_preshape = GraspPreshape(context->plan.grasp, context->pinch_aim);
+  if (context->plan.grasp == GraspKind::kPower && context->power_aim) {
+    context->grasp_preshape = PowerPreshape(model_, *context->object);
+  }
   context->grasp_closed = GraspClosed(context->plan.grasp, context->pinch_aim);
   for (double tilt : kTilts) {
     const Eigen::Isometry3d X_grasp = GraspPoseAtTilt(*context, tilt);
@@ -189,6 +192,7 @@ AttemptOutcome TrialRunner::PrepareAttempt(const TrialPlan& plan, const Eigen::I
   context.p_W_shoulder = p_W_shoulder;
   context.p_W_mouth = MouthPosition();
   context.pinch_aim = options_.simulator.pinch_aim;
+  context.power_aim = options_.simulator.power_aim.enabled;
   if (plan.action == ActionKind::kPick || plan.action == ActionKind::kEat ||
       plan.action == ActionKind::kPlace) {
     if (!PlanGrasp(&context)) {

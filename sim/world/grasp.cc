@@ -1,6 +1,8 @@
 #include "sim/world/grasp.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "sim/control/action.h"
 #include "sim/model/kinematics.h"
@@ -25,6 +27,30 @@ PrecisionPinch PrecisionPinchInPalm(const RobotModel& model) {
   pinch.point_T = 0.5 * (pinch.thumb_tip_T + pinch.index_tip_T);
   pinch.axis_T = (pinch.index_tip_T - pinch.thumb_tip_T).normalized();
   return pinch;
+}
+
+double OpenHandThumbClearance(const RobotModel& model) {
+  const FingerVector q_finger = FingerTargets(SynergyFor(HandConfiguration::kOpen));
+  const std::vector<Eigen::Isometry3d> X_WL = LinkPoses(model, ArmVector::Zero(), q_finger);
+  const Eigen::Isometry3d X_TW = TcpPose(model, X_WL, Tcp::kPalm).inverse();
+  double clearance = std::numeric_limits<double>::infinity();
+  double radius = 0.0;
+  for (const char* name : {"r_thumb_base", "r_thumb_proximal", "r_thumb_middle", "r_thumb_distal"}) {
+    const int link = model.LinkIndex(name);
+    for (const CollisionPrimitive& c : model.links()[static_cast<std::size_t>(link)].collisions) {
+      radius = std::max(radius, c.size.x());
+    }
+    clearance = std::min(clearance, std::abs((X_TW * X_WL[static_cast<std::size_t>(link)].translation()).y()));
+  }
+  clearance = std::min(clearance,
+                       std::abs((X_TW * TcpPose(model, X_WL, Tcp::kThumbTip).translation()).y()));
+  return clearance - radius;
+}
+
+Synergy PowerPreshape(const RobotModel& model, const ObjectSpec& object) {
+  Synergy preshape = SynergyFor(HandConfiguration::kOpen);
+  if (0.5 * object.grasp_width_m > OpenHandThumbClearance(model)) preshape.thumb_rotation = kThumbInPalmPlaneDeg;
+  return preshape;
 }
 
 Eigen::Vector3d GraspPointInPalm(const ObjectSpec& object, GraspType type) {

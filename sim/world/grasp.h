@@ -65,6 +65,24 @@ struct PrecisionPinch {
 };
 PrecisionPinch PrecisionPinchInPalm(const RobotModel& model);
 
+// How far the thumb of the open hand (SynergyFor(kOpen)) stays from the palm's centre
+// line [m]: the smallest lateral distance |y_T| from the palm TCP's x axis to the surface
+// of a thumb segment (its joints and tip by forward kinematics, less the segments'
+// capsule radius). An object centred on the palm and wider than twice this meets the
+// thumb on the final approach along the palm normal.
+double OpenHandThumbClearance(const RobotModel& model);
+
+// The thumb rotation [deg] that lays the (uncurled) thumb in the palm plane: the thumb's
+// joints then stand at the palm's own depth, behind the grasping surface (a test checks it
+// by forward kinematics).
+inline constexpr double kThumbInPalmPlaneDeg = 0.0;
+
+// The power grasp's pre-shape for `object` (the power_aim mechanism): the open hand, with
+// the thumb laid into the palm plane when the object is wider than twice
+// OpenHandThumbClearance (the hand's aperture opens beyond the object's width on the
+// reach, Jeannerod 1984, J Mot Behav 16:235; Marteniuk et al. 1990, Can J Psychol 44:491).
+Synergy PowerPreshape(const RobotModel& model, const ObjectSpec& object);
+
 // The precision grasp point of the original simulator (near the thumb tip of the
 // precision posture), kept for the pinch_aim mechanism switched off.
 inline const Eigen::Vector3d kOriginalPinchPointInPalm(0.043, -0.015, 0.030);
