@@ -277,5 +277,36 @@ TEST(SpinCorrectionTest, PinchPointLiesOnTheDiscAndOnTheBar) {
   }
 }
 
+// power_aim: the move to a power grasp aims the object's site in the palm, so a palm
+// that takes another spin about its normal still brings the object's centre there (the
+// runner measures the spin each frame); off, the move aims the palm alone.
+TEST(SpinCorrectionTest, PowerAimKeepsTheObjectAtItsSiteInThePalm) {
+  const ObjectSpec& object = ObjectByName("cube_small");
+  TrialPlan plan;
+  plan.action = ActionKind::kPick;
+  plan.grasp = GraspKind::kPower;
+  plan.object_x = 0.20;
+  plan.object_y = -0.25;
+  ActionContext context = TestContext(plan, object);
+  context.X_WO.translation().z() = context.table_top_z + object.rest_height_m;
+  context.X_WT_grasp = GraspPoseAtTilt(context, 60.0);
+  const Eigen::Vector3d p_T = GraspPointInPalm(object, GraspType::kPower);
+  for (bool on : {false, true}) {
+    context.power_aim = on;
+    const ActionScript script = MakeAction(context);
+    const PhaseSpec& reach = script.phases[1];
+    ASSERT_EQ(reach.label, Phase::kMoveToGrasp);
+    EXPECT_EQ(reach.arm.aim_point_T, on ? p_T : Eigen::Vector3d::Zero());
+  }
+  // The site is off the palm normal (along the fingers), so a spin moves it unless aimed.
+  const Eigen::Isometry3d& X = context.X_WT_grasp;
+  const Eigen::Matrix3d R_spun =
+      Eigen::AngleAxisd(25.0 * M_PI / 180.0, X.linear().col(2)).toRotationMatrix() * X.linear();
+  const Eigen::Vector3d site_unaimed = X.translation() + R_spun * p_T;
+  const Eigen::Vector3d site_aimed = site_unaimed + SpinCorrection(X.linear(), R_spun, p_T);
+  EXPECT_GT((site_unaimed - context.X_WO.translation()).norm(), 0.010);
+  EXPECT_LT((site_aimed - context.X_WO.translation()).norm(), 1e-9);
+}
+
 }  // namespace
 }  // namespace nicobench::sim

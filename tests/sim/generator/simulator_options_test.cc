@@ -27,6 +27,7 @@ TEST(SimulatorOptionsTest, JsonRoundTrips) {
   options.reachable_sampling.max_draws = 12;
   options.pinch_aim.enabled = true;
   options.pinch_aim.finger_coupling = 0.25;
+  options.power_aim.enabled = false;
   const nlohmann::json json = nlohmann::json::parse(SimulatorOptionsToJson(options).dump());
   EXPECT_EQ(SimulatorOptionsFromJson(json, "test"), options);
   EXPECT_EQ(SimulatorOptionsFromJson(nlohmann::json::object(), "test"), SimulatorOptions{});

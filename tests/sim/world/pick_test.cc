@@ -3,6 +3,7 @@
 // 1 s of holding.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -201,4 +202,59 @@ TEST(PrecisionPinchTest, ThumbMeetsIndexAndTheOtherFingersStayBehind) {
 }
 
 }  // namespace
+// The power pre-shape's thumb (power_aim) from the hand's kinematics: the open hand's
+// thumb clearance is the smallest distance of a thumb capsule's surface from the palm's
+// centre line; with PowerPreshape every object, centred at its power grasp site, clears
+// the thumb on the approach: it is narrower than the clearance, or the thumb lies in the
+// palm plane, behind the object's face.
+TEST(PowerPreshapeTest, TheThumbClearsEveryObjectOnTheApproach) {
+  const RobotModel& model = DefaultRobotModel();
+  const char* kThumb[] = {"r_thumb_base", "r_thumb_proximal", "r_thumb_middle", "r_thumb_distal"};
+  // The thumb capsules' lateral distance and depth (their surfaces) in the palm frame.
+  auto thumb_extent = [&](const Synergy& hand, double* lateral, double* depth) {
+    const std::vector<Eigen::Isometry3d> X_WL = LinkPoses(model, ArmVector::Zero(), FingerTargets(hand));
+    const Eigen::Isometry3d X_TW = TcpPose(model, X_WL, Tcp::kPalm).inverse();
+    *lateral = 1.0;
+    *depth = -1.0;
+    for (const char* name : kThumb) {
+      const int link = model.LinkIndex(name);
+      for (const CollisionPrimitive& c : model.links()[link].collisions) {
+        const Eigen::Isometry3d X = X_TW * X_WL[link] * c.X_LG;
+        for (double end : {-0.5, 0.5}) {
+          const Eigen::Vector3d p = X * Eigen::Vector3d(0, 0, end * c.size.y());
+          *lateral = std::min(*lateral, std::abs(p.y()) - c.size.x());
+          *depth = std::max(*depth, p.z() + c.size.x());
+        }
+      }
+    }
+  };
+  double lateral = 0.0, depth = 0.0;
+  thumb_extent(SynergyFor(HandConfiguration::kOpen), &lateral, &depth);
+  const double clearance = OpenHandThumbClearance(model);
+  EXPECT_GT(clearance, 0.010);
+  EXPECT_LT(clearance, 0.025);  // inside the palm's half width
+  EXPECT_NEAR(lateral, clearance, 1e-6);
+
+  int palm_plane = 0;
+  for (const ObjectSpec& object : AllObjects()) {
+    if (!object.allows_power) continue;
+    const Synergy preshape = PowerPreshape(model, object);
+    SCOPED_TRACE(object.name);
+    // Only the thumb's rotation differs from the open hand.
+    Synergy open = SynergyFor(HandConfiguration::kOpen);
+    open.thumb_rotation = preshape.thumb_rotation;
+    EXPECT_EQ(preshape, open);
+    thumb_extent(preshape, &lateral, &depth);
+    const double half_width = 0.5 * object.grasp_width_m;
+    const double near_face = GraspPointInPalm(object, GraspType::kPower).z() - half_width;
+    EXPECT_TRUE(half_width <= lateral || depth < near_face)
+        << "half width " << half_width << ", thumb at " << lateral << " m lateral, "
+        << depth << " m deep; object face at " << near_face;
+    palm_plane += preshape.thumb_rotation == kThumbInPalmPlaneDeg;
+  }
+  // Both cases occur among the objects.
+  EXPECT_GT(palm_plane, 0);
+  EXPECT_LT(palm_plane, 11);
+}
+
 }  // namespace nicobench::sim
