@@ -43,6 +43,9 @@ struct ActionContext {
   // object's site in the palm (GraspPointInPalm) for the spin the palm takes, as pinch_aim
   // does for the pinch point (ArmGoal::aim_point_T). Off: the palm goal of the planned spin.
   bool power_aim = false;
+  // Its open_thumb part: the pre-shape's thumb in the palm plane for a wide object
+  // (PowerPreshape); set by the trial runner, which plans the pre-shape.
+  bool power_open_thumb = false;
 };
 
 // The grasp type of a Pick, Eat or Place grasp label (Power or Precision).

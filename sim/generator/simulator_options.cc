@@ -152,7 +152,7 @@ nlohmann::ordered_json SimulatorOptionsToJson(const SimulatorOptions& o) {
   j["learned_ik"] = {{"enabled", o.learned_ik.enabled}};
   j["servo"] = {{"enabled", o.servo.enabled}};
   j["sensor"] = {{"enabled", o.sensor.enabled}};
-  j["power_aim"] = {{"enabled", o.power_aim.enabled}};
+  j["power_aim"] = {{"enabled", o.power_aim.enabled}, {"open_thumb", o.power_aim.open_thumb}};
   j["pinch_aim"] = {{"enabled", o.pinch_aim.enabled},
                     {"finger_coupling", o.pinch_aim.finger_coupling}};
   const SynergyTimingOptions& s = o.synergy_timing;
@@ -178,12 +178,18 @@ SimulatorOptions SimulatorOptionsFromJson(const nlohmann::json& json, const std:
                                           const SimulatorOptions& base) {
   SimulatorOptions o = base;
   Reader root(json, source);
-  for (const char* name : {"learned_ik", "servo", "sensor", "power_aim"}) {
+  for (const char* name : {"learned_ik", "servo", "sensor"}) {
     if (const Json* node = root.Object(name)) {
       Reader r(*node, root.Where(name));
       r.Bool("enabled", Switch(&o, name));
       r.Finish();
     }
+  }
+  if (const Json* node = root.Object("power_aim")) {
+    Reader r(*node, root.Where("power_aim"));
+    r.Bool("enabled", &o.power_aim.enabled);
+    r.Bool("open_thumb", &o.power_aim.open_thumb);
+    r.Finish();
   }
   if (const Json* node = root.Object("pinch_aim")) {
     Reader r(*node, root.Where("pinch_aim"));

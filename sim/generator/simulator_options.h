@@ -6,10 +6,11 @@
 //   reach_variability   lateral path bows, per-trial duration, elbow swivel
 //   sensor              encoder quantisation, noise and filtered velocities in the log
 //   reachable_sampling  object poses drawn from where the arm can grasp them
-//   power_aim           a power grasp aims the object's site in the palm's hollow for
-//                       the spin the palm takes, and opens the thumb into the palm plane
-//                       for an object wider than the open hand's thumb clearance (off:
-//                       the palm aimed for the planned spin, the open hand's thumb)
+//   power_aim           a power grasp aims the object's site in the palm for the spin
+//                       the palm takes (off: the palm aimed for the planned spin); its
+//                       `open_thumb` part (off by default, see the member below) lays
+//                       the pre-shape's thumb into the palm plane for an object wider
+//                       than the open hand's thumb clearance
 //   pinch_aim           a precision grasp aims its pinch point (not the palm) at the
 //                       object, for the palm's spin, the other fingers following the
 //                       index by motion enslaving (off: the palm aimed for the planned
@@ -50,6 +51,16 @@ struct ReachableSamplingOptions {
   bool operator==(const ReachableSamplingOptions&) const = default;
 };
 
+struct PowerAimOptions {
+  bool enabled = true;
+  // Off by default: the thumb laid into the palm plane makes the power pre-shape of the
+  // wide objects the flat hand of Push, and the H-SOM's grasp purity, the paper's headline
+  // figure (97.2 %), fell from 97.5 to 94.5 % (sim/README.md, power_aim).
+  bool open_thumb = false;
+
+  bool operator==(const PowerAimOptions&) const = default;
+};
+
 // A mechanism whose parameters live with its component (WorldOptions, SensorModelOptions,
 // the IK network's training options): only its switch is here.
 struct MechanismSwitch {
@@ -61,7 +72,7 @@ struct SimulatorOptions {
   MechanismSwitch learned_ik;
   MechanismSwitch servo;
   MechanismSwitch sensor;
-  MechanismSwitch power_aim;
+  PowerAimOptions power_aim;
   // Off by default: its (nearly) extended middle and pinky fingers make the precision hand
   // look like the power pre-shape's open hand during the reach, and the H-SOM's grasp
   // purity, the paper's headline figure (97.2 %), falls from 97.5 to 91.0 % (sim/README.md,

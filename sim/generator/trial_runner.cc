@@ -155,7 +155,8 @@ bool TrialRunner::PlanGrasp(ActionContext* context) const {
   constexpr std::array<double, 5> kTilts = {60.0, 45.0, 75.0, 30.0, 90.0};
   IkOptions ik = WaypointIkOptions(options_);
   context->grasp_preshape = GraspPreshape(context->plan.grasp, context->pinch_aim);
-  if (context->plan.grasp == GraspKind::kPower && context->power_aim) {
+  if (context->plan.grasp == GraspKind::kPower && context->power_aim &&
+      context->power_open_thumb) {
     context->grasp_preshape = PowerPreshape(model_, *context->object);
   }
   context->grasp_closed = GraspClosed(context->plan.grasp, context->pinch_aim);
@@ -193,6 +194,7 @@ AttemptOutcome TrialRunner::PrepareAttempt(const TrialPlan& plan, const Eigen::I
   context.p_W_mouth = MouthPosition();
   context.pinch_aim = options_.simulator.pinch_aim;
   context.power_aim = options_.simulator.power_aim.enabled;
+  context.power_open_thumb = options_.simulator.power_aim.open_thumb;
   if (plan.action == ActionKind::kPick || plan.action == ActionKind::kEat ||
       plan.action == ActionKind::kPlace) {
     if (!PlanGrasp(&context)) {
