@@ -72,9 +72,10 @@ PrecisionPinch PrecisionPinchInPalm(const RobotModel& model);
 // thumb on the final approach along the palm normal.
 double OpenHandThumbClearance(const RobotModel& model);
 
-// The thumb rotation [deg] that lays the (uncurled) thumb in the palm plane: the thumb's
-// joints then stand at the palm's own depth, behind the grasping surface (a test checks it
-// by forward kinematics).
+// The thumb rotation [deg] that lays the (uncurled) thumb in the palm plane: its joints
+// then stand at one depth inside the palm's thickness, the capsules' surface 2.5 mm in
+// front of the palm, behind the face of an object at its power grasp site (a test checks
+// it by forward kinematics).
 inline constexpr double kThumbInPalmPlaneDeg = 0.0;
 
 // The power grasp's pre-shape for `object` (the power_aim mechanism): the open hand, with
