@@ -97,10 +97,9 @@ bool* Switch(SimulatorOptions* options, std::string_view name) {
 }  // namespace
 
 const std::vector<std::string>& MechanismNames() {
-  static const std::vector<std::string> kNames = {"learned_ik",        "servo",
-                                                  "synergy_timing",    "reach_variability",
-                                                  "sensor",            "reachable_sampling",
-                                                  "power_aim",         "pinch_aim"};
+  static const std::vector<std::string> kNames = {
+      "learned_ik",         "servo",     "synergy_timing", "reach_variability", "sensor",
+      "reachable_sampling", "power_aim", "pinch_aim"};
   return kNames;
 }
 

@@ -155,8 +155,7 @@ bool TrialRunner::PlanGrasp(ActionContext* context) const {
   constexpr std::array<double, 5> kTilts = {60.0, 45.0, 75.0, 30.0, 90.0};
   IkOptions ik = WaypointIkOptions(options_);
   context->grasp_preshape = GraspPreshape(context->plan.grasp, context->pinch_aim);
-  if (context->plan.grasp == GraspKind::kPower && context->power_aim &&
-      context->power_open_thumb) {
+  if (context->plan.grasp == GraspKind::kPower && context->power_aim && context->power_open_thumb) {
     context->grasp_preshape = PowerPreshape(model_, *context->object);
   }
   context->grasp_closed = GraspClosed(context->plan.grasp, context->pinch_aim);

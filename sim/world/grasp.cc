@@ -35,12 +35,14 @@ double OpenHandThumbClearance(const RobotModel& model) {
   const Eigen::Isometry3d X_TW = TcpPose(model, X_WL, Tcp::kPalm).inverse();
   double clearance = std::numeric_limits<double>::infinity();
   double radius = 0.0;
-  for (const char* name : {"r_thumb_base", "r_thumb_proximal", "r_thumb_middle", "r_thumb_distal"}) {
+  for (const char* name :
+       {"r_thumb_base", "r_thumb_proximal", "r_thumb_middle", "r_thumb_distal"}) {
     const int link = model.LinkIndex(name);
     for (const CollisionPrimitive& c : model.links()[static_cast<std::size_t>(link)].collisions) {
       radius = std::max(radius, c.size.x());
     }
-    clearance = std::min(clearance, std::abs((X_TW * X_WL[static_cast<std::size_t>(link)].translation()).y()));
+    clearance = std::min(clearance,
+                         std::abs((X_TW * X_WL[static_cast<std::size_t>(link)].translation()).y()));
   }
   clearance = std::min(clearance,
                        std::abs((X_TW * TcpPose(model, X_WL, Tcp::kThumbTip).translation()).y()));
@@ -49,7 +51,8 @@ double OpenHandThumbClearance(const RobotModel& model) {
 
 Synergy PowerPreshape(const RobotModel& model, const ObjectSpec& object) {
   Synergy preshape = SynergyFor(HandConfiguration::kOpen);
-  if (0.5 * object.grasp_width_m > OpenHandThumbClearance(model)) preshape.thumb_rotation = kThumbInPalmPlaneDeg;
+  if (0.5 * object.grasp_width_m > OpenHandThumbClearance(model))
+    preshape.thumb_rotation = kThumbInPalmPlaneDeg;
   return preshape;
 }
 

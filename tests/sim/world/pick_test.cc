@@ -212,7 +212,8 @@ TEST(PowerPreshapeTest, TheThumbClearsEveryObjectOnTheApproach) {
   const char* kThumb[] = {"r_thumb_base", "r_thumb_proximal", "r_thumb_middle", "r_thumb_distal"};
   // The thumb capsules' lateral distance and depth (their surfaces) in the palm frame.
   auto thumb_extent = [&](const Synergy& hand, double* lateral, double* depth) {
-    const std::vector<Eigen::Isometry3d> X_WL = LinkPoses(model, ArmVector::Zero(), FingerTargets(hand));
+    const std::vector<Eigen::Isometry3d> X_WL =
+        LinkPoses(model, ArmVector::Zero(), FingerTargets(hand));
     const Eigen::Isometry3d X_TW = TcpPose(model, X_WL, Tcp::kPalm).inverse();
     *lateral = 1.0;
     *depth = -1.0;
@@ -248,8 +249,8 @@ TEST(PowerPreshapeTest, TheThumbClearsEveryObjectOnTheApproach) {
     const double half_width = 0.5 * object.grasp_width_m;
     const double near_face = GraspPointInPalm(object, GraspType::kPower).z() - half_width;
     EXPECT_TRUE(half_width <= lateral || depth < near_face)
-        << "half width " << half_width << ", thumb at " << lateral << " m lateral, "
-        << depth << " m deep; object face at " << near_face;
+        << "half width " << half_width << ", thumb at " << lateral << " m lateral, " << depth
+        << " m deep; object face at " << near_face;
     palm_plane += preshape.thumb_rotation == kThumbInPalmPlaneDeg;
   }
   // Both cases occur among the objects.
