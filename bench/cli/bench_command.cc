@@ -1,8 +1,9 @@
 // nicobench bench --dataset FILE [--preset paper|small | --config FILE] [--repetitions R]
 //                 [--threads-list 1,2] [--stages LIST] [--out DIR | --into FILE] [--seed S]
-//                 [--no-warmup] [--generate-trials 56] [--no-peaks]
+//                 [--no-warmup] [--generate-trials 56] [--no-peaks] [--slice-trials 588]
 // Runs the stages of the configuration once, untimed, on the dataset, then times them at
-// each thread count on those artifacts (bench/pipeline/stage_bench.h), prints a table and
+// each thread count on the dataset's first --slice-trials trials with those artifacts
+// (bench/pipeline/bench_slice.h, stage_bench.h; 0: every trial), prints a table and
 // writes `throughput`, `scaling`, `throughput_config`, `machine_peaks` and `peak_fractions`
 // to DIR/results.json (default results/runs/bench-<UTC>/), or merges them into an existing
 // results.json (--into). --no-warmup, --generate-trials N and --no-peaks trade the
@@ -46,6 +47,7 @@ struct BenchArgs {
   bool warmup = true;
   int generate_trials = 56;
   bool peaks = true;
+  int slice_trials = pipeline::ReproduceConfig().bench_slice_trials;
 };
 
 // "2026-12-14T23:40:00Z" -> "20261214T234000Z" (no ':' in directory names).
@@ -110,9 +112,14 @@ void RunBench(const BenchArgs& args) {
   const Parallelism all(
       *std::max_element(options.threads_list.begin(), options.threads_list.end()));
   const pipeline::BenchArtifacts artifacts = pipeline::PrepareBenchArtifacts(dataset, config, all);
+  const pipeline::BenchSlice slice =
+      pipeline::MakeBenchSlice(dataset, artifacts.features, artifacts.esn, args.slice_trials);
+  std::cerr << "bench: the slice: trials 0.." << slice.trials - 1 << " of "
+            << slice.run_trials << ", " << slice.dataset.header.frame_count << " frames, "
+            << slice.windows.size() << " SOM windows\n";
   const pipeline::StageBenchResult result = pipeline::RunStageBench(
-      pipeline::StageBenchInputsOf(dataset, artifacts.features, artifacts.som, artifacts.esn,
-                                   artifacts.grid, config),
+      pipeline::StageBenchInputsOf(slice, artifacts.features, artifacts.som, artifacts.grid,
+                                   config),
       options);
   std::cout << pipeline::StageBenchTable(result, options.threads_list);
   PutMeasurements(result, &document);
@@ -133,6 +140,7 @@ void RunBench(const BenchArgs& args) {
                    {"repetitions", options.repetitions},
                    {"threads_list", options.threads_list},
                    {"stages", options.stages},
+                   {"slice_trials", args.slice_trials},
                    {"stage_config", config.ToJson()},
                    {"setup_seconds", result.setup_seconds}};
     for (const auto& [stage, why] : result.skipped) meta.config["skipped"][stage] = why;
@@ -178,6 +186,10 @@ void AddBenchCommand(CLI::App& app, CommandContext& /*context*/) {
   sub->add_option("--generate-trials", args->generate_trials,
                   "trials simulated per generate repetition")
       ->check(IntegerIn(14, 4200))
+      ->capture_default_str();
+  sub->add_option("--slice-trials", args->slice_trials,
+                  "the dataset's first trials the stages are timed on (0: every trial)")
+      ->check(IntegerIn(0, pipeline::limits::kMaxTrials))
       ->capture_default_str();
   sub->add_flag("!--no-peaks", args->peaks,
                 "skip the machine peaks (SGEMM, DGEMM, triad) and the share of each stage");

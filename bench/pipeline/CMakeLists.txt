@@ -1,5 +1,6 @@
 # nicobench::pipeline - the stages tied together for 'reproduce' and 'bench'.
 add_library(nicobench_pipeline STATIC
+  bench_slice.cc
   config_reader.cc
   distributed_esn.cc
   distributed_esn_grid.cc

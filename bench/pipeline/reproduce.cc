@@ -10,6 +10,7 @@
 #include <sstream>
 #include <vector>
 
+#include "bench/pipeline/bench_slice.h"
 #include "bench/pipeline/distributed_esn.h"
 #include "bench/pipeline/distributed_features.h"
 #include "bench/pipeline/distributed_som.h"
@@ -83,6 +84,10 @@ class StageLog {
   void Begin(const std::string& stage, const std::string& what) {
     ++index_;
     stage_ = stage;
+    // The hand-over since the last stage (one stage's outputs made into the next one's
+    // inputs) counts toward the run's peak, though toward no stage's.
+    memory_->peak_rss_bytes =
+        std::max(memory_->peak_rss_bytes.value_or(0), ReadMemoryUsage().peak_bytes);
     if (!ResetPeakMemory()) memory_->stage_reset = false;
     start_ = StageClock::now();
     cpu_start_ = ProcessCpuSeconds();
@@ -369,7 +374,8 @@ fs::path ProduceDataset(const ReproduceOptions& options, const fs::path& out,
   return path;
 }
 
-// One contact sheet per action; without EGL the run goes on without them.
+// One contact sheet per action, from `dataset`: the run's dataset or any subset holding the
+// first trial of each action (SnapshotTrials); without EGL the run goes on without them.
 std::string WriteSnapshots(const ReproduceConfig& config, const Dataset& dataset,
                            const fs::path& out) {
   if (!config.snapshots) return "disabled by the configuration";
@@ -399,6 +405,8 @@ std::string MeasureThroughput(const ReproduceConfig& config, const StageBenchInp
   const StageBenchResult measured = RunStageBench(inputs, bench);
   PutMeasurements(measured, results);
   std::cerr << StageBenchTable(measured, bench.threads_list);
+  std::cerr << "throughput: setup " << measured.setup_seconds << " s, machine peaks "
+            << measured.peaks_seconds << " s\n";
   return std::to_string(measured.throughput.size()) + " measurements";
 }
 
@@ -624,14 +632,23 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   const SomArtifacts som = RunSomOfRun(config, features, place, parallelism, world, log, &results);
   const EsnGrid grid = EsnGridOf(config);
   const EsnInputs esn_inputs = EsnInputsOfRun(dataset, features, som, grid, parallelism, world);
-  // The ESN stage's inputs hold every trial's steps: after them only the throughput stage and
-  // the snapshots (one process only) read the frame matrix, so without both its memory goes
-  // back before the ESN stage, which held the run's peak over it.
-  if (ranks || (!config.bench && !config.snapshots)) {
-    dataset.held.whole.reset();
-    dataset.held.part.frames = RowMatrixXf();
-    dataset.held.part.phases = Eigen::VectorXi();
+  // The ESN stage's inputs hold every trial's steps: after them only the throughput stage (on
+  // its slice) and the snapshots (on the first trial of each action) read frames, one process
+  // only, so those trials are copied out and the frame matrix's memory goes back before the
+  // ESN stage, which held the run's peak over it.
+  std::optional<BenchSlice> bench_slice;
+  std::optional<Dataset> snapshot_trials;
+  if (!ranks && config.bench) {
+    bench_slice = MakeBenchSlice(*dataset.held.whole, features, esn_inputs,
+                                 config.bench_slice_trials);
   }
+  if (!ranks && config.snapshots) {
+    snapshot_trials = SubsetDataset(*dataset.held.whole,
+                                    FirstTrialOfEachAction(dataset.held.whole->header));
+  }
+  dataset.held.whole.reset();
+  dataset.held.part.frames = RowMatrixXf();
+  dataset.held.part.phases = Eigen::VectorXi();
   EsnArtifacts esn =
       RunEsnOfRun(options, esn_inputs, grid, place, parallelism, world, log, &results);
 
@@ -642,19 +659,21 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   esn.result.encoded.reset();
   for (EsnRunResult& run : esn.result.runs) run.prediction.reset();
 
-  // The throughput stage times one process's stages on the whole dataset and the snapshots
-  // render from it: under mpirun no rank holds it, so both are skipped. The throughput
-  // stage goes first: its generation forks workers, best done before EGL starts threads.
+  // The throughput stage times one process's stages and the snapshots render in one process:
+  // under mpirun both are skipped. The throughput stage goes first: its generation forks
+  // workers, best done before EGL starts threads.
   log.Begin("throughput", "every stage at 1 and 2 threads, median of " +
                               std::to_string(config.bench_repetitions));
   log.End(ranks ? std::string("skipped under mpirun (it times one process)")
-                : MeasureThroughput(config,
-                                    StageBenchInputsOf(*dataset.held.whole, features, som,
-                                                       esn_inputs, grid, config),
-                                    options.progress, &results));
+          : !bench_slice
+              ? std::string("disabled by the configuration")
+              : MeasureThroughput(config, StageBenchInputsOf(*bench_slice, features, som, grid, config),
+                                  options.progress, &results));
+  bench_slice.reset();
   log.Begin("snapshots", "one contact sheet per action");
-  log.End(ranks ? std::string("skipped under mpirun (no rank holds the whole dataset)")
-                : WriteSnapshots(config, *dataset.held.whole, out));
+  log.End(ranks ? std::string("skipped under mpirun (it renders in one process)")
+          : !snapshot_trials ? std::string("disabled by the configuration")
+                             : WriteSnapshots(config, *snapshot_trials, out));
 
   log.Begin("report", "results.json, report.md, figures");
   results.memory->peak_over_frame_matrix =

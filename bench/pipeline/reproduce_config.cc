@@ -87,7 +87,8 @@ nlohmann::json ReproduceConfig::ToJson() const {
         {"repetitions", bench_repetitions},
         {"warmup", bench_warmup},
         {"generate_trials", bench_generate_trials},
-        {"machine_peaks", bench_peaks}}},
+        {"machine_peaks", bench_peaks},
+        {"slice_trials", bench_slice_trials}}},
       {"simulator", sim::SimulatorOptionsToJson(simulator)},
   };
 }
@@ -172,6 +173,8 @@ ReproduceConfig ParseReproduceConfig(const std::string& text, const std::string&
   config.bench_generate_trials = static_cast<int>(
       throughput.Int("generate_trials", config.bench_generate_trials, 14, limits::kMaxTrials));
   config.bench_peaks = throughput.Bool("machine_peaks", config.bench_peaks);
+  config.bench_slice_trials = static_cast<int>(
+      throughput.Int("slice_trials", config.bench_slice_trials, 0, limits::kMaxTrials));
   throughput.RejectUnknownKeys();
 
   if (root.Has("simulator")) {

@@ -90,12 +90,12 @@ const EsnRunSpec& LargestRun(const EsnGrid& grid) {
 // solve's cost depends only on N and C.
 esn::RidgeAccumulator RidgeStatistics(const StageBenchInputs& in, const Parallelism& all) {
   const EsnRunSpec& spec = LargestRun(in.grid);
-  const int dims = static_cast<int>(in.esn->layout.arm.size());
+  const int dims = static_cast<int>(in.slice->esn.layout.arm.size());
   const esn::Reservoir reservoir = esn::Reservoir::Create(spec.reservoir, dims);
   std::vector<esn::SequenceRef> refs;
-  const std::size_t count = std::min<std::size_t>(in.esn->trials.size(), kRidgeTrials);
+  const std::size_t count = std::min<std::size_t>(in.slice->esn.trials.size(), kRidgeTrials);
   for (std::size_t i = 0; i < count; ++i) {
-    refs.push_back({&in.esn->trials[i].arm, &in.esn->trials[i].phase});
+    refs.push_back({&in.slice->esn.trials[i].arm, &in.slice->esn.trials[i].phase});
   }
   esn::LockstepOptions options;
   options.warmup_steps = in.grid.warmup_steps;
@@ -111,7 +111,7 @@ esn::RidgeAccumulator RidgeStatistics(const StageBenchInputs& in, const Parallel
 // dominates both the BMU search and each batch epoch), in GFLOP.
 double GemmGigaflopsPerSample(const StageBenchInputs& in) {
   const SomStageOptions& c = in.som->config;
-  return 2.0 * c.arm_rows * c.arm_cols * static_cast<double>(in.features->som_inputs.arm.rows()) /
+  return 2.0 * c.arm_rows * c.arm_cols * static_cast<double>(in.slice->arm.rows()) /
          1e9;
 }
 
@@ -121,7 +121,7 @@ double GemmGigaflopsPerSample(const StageBenchInputs& in) {
 double EsnGigaflopsPerStep(const EsnGrid& one, const StageBenchInputs& in) {
   const esn::ReservoirConfig& r = one.runs.front().reservoir;
   const double n = r.units;
-  const double d = static_cast<double>(in.esn->layout.arm.size() + in.esn->layout.hand.size());
+  const double d = static_cast<double>(in.slice->esn.layout.arm.size() + in.slice->esn.layout.hand.size());
   return (2.0 * r.connectivity * n * n + 2.0 * n * d + (n + 1.0) * (n + 1.0)) / 1e9;
 }
 
@@ -149,7 +149,7 @@ BenchSpec GenerateSpec(const StageBenchInputs& in, int trials) {
 
 BenchSpec CorrelationSpec(const StageBenchInputs& in) {
   return {"correlation", "GB/s", [&in](const Parallelism& p) {
-            const auto frames = in.dataset->FrameColumns();
+            const auto frames = in.slice->dataset.FrameColumns();
             const FeatureAnalysis a = AnalyseFeatures(frames, in.features->config.tau, p);
             NB_DEMAND(a.correlation.frames == frames.cols());
             return Timed{static_cast<double>(a.candidate_columns.size()) *
@@ -161,7 +161,7 @@ BenchSpec CorrelationSpec(const StageBenchInputs& in) {
 
 BenchSpec SomSpec(const StageBenchInputs& in) {
   return {"som", "samples/s", [&in](const Parallelism& p) {
-            const SomInputs& s = in.features->som_inputs;
+            const BenchSlice& s = *in.slice;
             const SomStageOptions& config = in.som->config;
             const TrainedMap map = TrainSomMap("arm", s.arm, config.arm_rows, config.arm_cols,
                                                config, WindowLabels(s.windows), p);
@@ -173,7 +173,7 @@ BenchSpec SomSpec(const StageBenchInputs& in) {
 
 BenchSpec SomBmuSpec(const StageBenchInputs& in) {
   return {"som_bmu", "samples/s", [&in](const Parallelism& p) {
-            const MatrixXf& arm = in.features->som_inputs.arm;
+            const MatrixXf& arm = in.slice->arm;
             const auto start = StageClock::now();
             const som::BmuResult bmus = som::FindBmus(in.som->maps.arm.trained.map, arm, p);
             const double seconds = SecondsSince(start);
@@ -223,7 +223,7 @@ std::shared_ptr<const EsnTrainingPass> MakeEsnTrainingPass(const EsnGrid& one,
 // not per repetition.
 BenchSpec EsnSpec(const StageBenchInputs& in, const Parallelism& all) {
   const EsnGrid one = SingleRunGrid(in.grid);
-  auto pass = MakeEsnTrainingPass(one, *in.esn, all);
+  auto pass = MakeEsnTrainingPass(one, in.slice->esn, all);
   return {"esn", "steps/s", [pass](const Parallelism& p) {
             const auto start = StageClock::now();
             esn::RidgeAccumulator acc = esn::CollectRidgeStatistics(
@@ -267,7 +267,7 @@ BenchSpec SnapshotSpec(const StageBenchInputs& in) {
                   *renderer->egl, sim::DefaultRobotModel(),
                   render::RenderOptions{.width = in.snapshot_width, .height = in.snapshot_height});
             }
-            const Dataset& dataset = *in.dataset;
+            const Dataset& dataset = in.slice->dataset;
             const render::Camera camera =
                 render::WorkspaceCamera(sim::DefaultRobotModel(), in.snapshot_camera);
             // 30 consecutive frames, continuing into the next trials if needed.
@@ -295,6 +295,7 @@ struct Registered {
   std::exception_ptr error;
   bool egl_missing = false;
   std::string egl_why;
+  double wall_seconds = 0.0;  // the warm-up, the repetitions and what they do untimed
 };
 
 void Register(Registered* r, int repetitions, bool warmup) {
@@ -303,6 +304,7 @@ void Register(Registered* r, int repetitions, bool warmup) {
   benchmark::RegisterBenchmark(name.c_str(),
                                [r, warmed](benchmark::State& state) {
                                  const Parallelism p(r->threads);
+                                 const auto call_start = StageClock::now();
                                  try {
                                    if (!*warmed) r->spec->call(p);  // untimed warm-up
                                    *warmed = true;
@@ -320,6 +322,7 @@ void Register(Registered* r, int repetitions, bool warmup) {
                                    r->error = std::current_exception();
                                    state.SkipWithError("exception");
                                  }
+                                 r->wall_seconds += SecondsSince(call_start);
                                })
       ->UseManualTime()
       ->Iterations(1)
@@ -341,7 +344,7 @@ nlohmann::json RunRegistered() {
 // The measurement of registration `index` from the report: every repetition's rate and
 // seconds, and the median aggregate (the single rate when there is one repetition).
 StageMeasurement MeasurementOf(const nlohmann::json& report, const Registered& r, int index) {
-  StageMeasurement m{r.spec->name, r.spec->unit, r.threads, 0.0, {}, {}, "", -1.0};
+  StageMeasurement m{r.spec->name, r.spec->unit, r.threads, 0.0, {}, {}, r.wall_seconds, "", -1.0};
   bool has_median = false;
   for (const nlohmann::json& b : report.at("benchmarks")) {
     if (b.at("family_index").get<int>() != index) continue;
@@ -376,7 +379,8 @@ void PrintMeasurement(const StageMeasurement& m) {
   std::sort(seconds.begin(), seconds.end());
   std::cerr << "bench: " << m.stage << " at " << m.threads << " thread"
             << (m.threads == 1 ? "" : "s") << ": " << m.value << " " << m.unit << " (median of "
-            << m.values.size() << ", " << seconds[seconds.size() / 2] << " s each)\n";
+            << m.values.size() << ", " << seconds[seconds.size() / 2] << " s each, "
+            << m.wall_seconds << " s in all)\n";
 }
 
 }  // namespace
@@ -418,6 +422,10 @@ report::ThroughputConfig StageBenchConfig(const StageBenchInputs& in) {
                 .stride = one.stride,
                 .warmup_steps = one.warmup_steps};
   config.ridge = {.run = largest.name, .N = largest.reservoir.units};
+  config.slice = {.trials = in.slice->trials,
+                  .run_trials = in.slice->run_trials,
+                  .frames = in.slice->dataset.header.frame_count,
+                  .windows = static_cast<std::int64_t>(in.slice->windows.size())};
   return config;
 }
 
@@ -428,9 +436,10 @@ StageBenchResult RunStageBench(const StageBenchInputs& in, const StageBenchOptio
   NB_THROW_UNLESS(options.generate_trials >= kMinGenerateTrials,
                   "generate trials: expected at least " << kMinGenerateTrials << ", got "
                                                         << options.generate_trials);
-  NB_DEMAND(in.dataset && in.features && in.som && in.esn);
-  NB_THROW_UNLESS(in.dataset->frames.rows() >= 2,
-                  "dataset: expected at least 2 frames, got " << in.dataset->frames.rows());
+  NB_DEMAND(in.slice && in.features && in.som);
+  NB_THROW_UNLESS(in.slice->dataset.frames.rows() >= 2,
+                  "dataset: expected at least 2 frames in the slice, got "
+                      << in.slice->dataset.frames.rows());
   StageBenchResult result;
   result.config = StageBenchConfig(in);
   const Parallelism all(
@@ -466,7 +475,9 @@ StageBenchResult RunStageBench(const StageBenchInputs& in, const StageBenchOptio
   if (options.machine_peaks) {
     MachinePeakOptions peak_options = options.peak_options;
     peak_options.threads_list = options.threads_list;
+    const auto peaks_start = StageClock::now();
     result.peaks = MeasureMachinePeaks(peak_options);
+    result.peaks_seconds = SecondsSince(peaks_start);
     for (std::size_t k = 0; k < result.throughput.size(); ++k) {
       StageMeasurement& m = result.throughput[k];
       const BenchSpec* spec = nullptr;
@@ -499,10 +510,13 @@ void PutMeasurements(const StageBenchResult& result, report::Results* results) {
                        .value = m.value,
                        .repetitions = static_cast<int>(m.values.size()),
                        .values = m.values,
-                       .seconds = m.seconds});
+                       .seconds = m.seconds,
+                       .wall_seconds = m.wall_seconds});
   }
   results->scaling = result.scaling;
   results->throughput_config = result.config;
+  results->throughput_config->setup_seconds = result.setup_seconds;
+  if (!result.peaks.empty()) results->throughput_config->peaks_seconds = result.peaks_seconds;
   if (result.peaks.empty()) return;
   std::vector<report::MachinePeakEntry>& peaks = results->machine_peaks.emplace();
   for (const PeakMeasurement& p : result.peaks) {

@@ -40,14 +40,13 @@ BenchArtifacts PrepareBenchArtifacts(const Dataset& dataset, const ReproduceConf
   return BenchArtifacts{std::move(features), std::move(som), std::move(esn), std::move(grid)};
 }
 
-StageBenchInputs StageBenchInputsOf(const Dataset& dataset, const FeatureArtifacts& features,
-                                    const SomArtifacts& som, const EsnInputs& esn,
-                                    const EsnGrid& grid, const ReproduceConfig& config) {
+StageBenchInputs StageBenchInputsOf(const BenchSlice& slice, const FeatureArtifacts& features,
+                                    const SomArtifacts& som, const EsnGrid& grid,
+                                    const ReproduceConfig& config) {
   StageBenchInputs in;
-  in.dataset = &dataset;
+  in.slice = &slice;
   in.features = &features;
   in.som = &som;
-  in.esn = &esn;
   in.grid = grid;
   in.seed = config.seed;
   in.snapshot_camera = config.snapshot_camera;

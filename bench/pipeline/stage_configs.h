@@ -29,10 +29,10 @@ struct BenchArtifacts {
 BenchArtifacts PrepareBenchArtifacts(const Dataset& dataset, const ReproduceConfig& config,
                                      const Parallelism& parallelism);
 
-// The measurements' inputs: `dataset` and the artifacts of one run (kept alive by the
+// The measurements' inputs: the slice and the artifacts of one run (kept alive by the
 // caller), with the configuration's grid and snapshot settings.
-StageBenchInputs StageBenchInputsOf(const Dataset& dataset, const FeatureArtifacts& features,
-                                    const SomArtifacts& som, const EsnInputs& esn,
-                                    const EsnGrid& grid, const ReproduceConfig& config);
+StageBenchInputs StageBenchInputsOf(const BenchSlice& slice, const FeatureArtifacts& features,
+                                    const SomArtifacts& som, const EsnGrid& grid,
+                                    const ReproduceConfig& config);
 
 }  // namespace nicobench::pipeline

@@ -255,10 +255,12 @@ struct ThroughputEntry {
   Field<int> repetitions{};
   Field<std::vector<double>> values{};   // one rate per timed repetition
   Field<std::vector<double>> seconds{};  // one duration per timed repetition
+  Field<double> wall_seconds{};  // the whole measurement: warm-up, repetitions, untimed parts
   template <typename Self, typename V>
   static void Visit(Self& s, V&& v) {
     v("stage", s.stage), v("threads", s.threads), v("unit", s.unit), v("value", s.value);
     v("repetitions", s.repetitions), v("values", s.values), v("seconds", s.seconds);
+    v("wall_seconds", s.wall_seconds);
   }
 };
 
@@ -355,15 +357,32 @@ struct ThroughputConfig {
       v("run", s.run), v("N", s.N);
     }
   };
+  // The run's first `trials` trials (bench_slice.h), which every measurement but generate
+  // reads.
+  struct Slice {
+    Field<std::int64_t> trials{};
+    Field<std::int64_t> run_trials{};
+    Field<std::int64_t> frames{};
+    Field<std::int64_t> windows{};  // the run's SOM windows of those trials
+    template <typename Self, typename V>
+    static void Visit(Self& s, V&& v) {
+      v("trials", s.trials), v("run_trials", s.run_trials), v("frames", s.frames);
+      v("windows", s.windows);
+    }
+  };
   Field<double> tau{};
   Field<Windows> windows{};
   Field<Som> som{};
   Field<Esn> esn{};
   Field<Ridge> ridge{};
+  Field<Slice> slice{};
+  Field<double> setup_seconds{};  // the measurements' inputs, made before them
+  Field<double> peaks_seconds{};  // the machine peaks
   template <typename Self, typename V>
   static void Visit(Self& s, V&& v) {
     v("tau", s.tau), v("windows", s.windows), v("som", s.som), v("esn", s.esn);
-    v("ridge", s.ridge);
+    v("ridge", s.ridge), v("slice", s.slice), v("setup_seconds", s.setup_seconds);
+    v("peaks_seconds", s.peaks_seconds);
   }
 };
 

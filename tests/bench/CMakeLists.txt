@@ -52,7 +52,7 @@ add_dependencies(bench_cli_esn_test nicobench)
 # nicobench bench: per-stage throughput
 nicobench_add_test(bench_stage_bench_test
   SOURCES pipeline/stage_bench_test.cc pipeline/machine_peaks_test.cc
-          pipeline/memory_high_water_test.cc
+          pipeline/memory_high_water_test.cc pipeline/bench_slice_test.cc
   LIBS nicobench::pipeline)
 nicobench_add_test(bench_cli_bench_test
   SOURCES cli/bench_command_test.cc

@@ -61,6 +61,8 @@ TEST_F(BenchCommandTest, WritesThroughputAndScalingForBothThreadCounts) {
         << e.dump();
     EXPECT_GT(e["value"].get<double>(), 0.0) << e.dump();
     EXPECT_EQ(e["repetitions"], 1) << e.dump();
+    // The whole measurement holds its timed repetition.
+    EXPECT_GE(e["wall_seconds"].get<double>(), e["seconds"][0].get<double>()) << e.dump();
     seen.insert({e["stage"].get<std::string>(), e["threads"].get<int>()});
   }
   for (const std::string& stage : stages) {
@@ -75,6 +77,41 @@ TEST_F(BenchCommandTest, WritesThroughputAndScalingForBothThreadCounts) {
     }
     EXPECT_NEAR(doc["scaling"][stage].get<double>(), two / one, 1e-9 * two / one) << stage;
   }
+}
+
+TEST_F(BenchCommandTest, TimesTheStagesOnTheFirstTrialsOfTheDataset) {
+  WriteSyntheticDataset(Path("data.h5"), 35, 0.1);
+  const Dataset dataset = ReadDataset(Path("data.h5"));
+  std::int64_t frames = 0;
+  for (int t = 0; t < 14; ++t) frames += dataset.header.trials[t].length;
+  for (const char* out : {"a", "b"}) {
+    const CommandResult run = RunNicobench(
+        "bench --dataset " + Path("data.h5").string() +
+        " --preset small --repetitions 1 --threads-list 1 --stages correlation,som --no-peaks"
+        " --slice-trials 14 --out " + Path(out).string());
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+  }
+  const nlohmann::json a = ReadJson(Path("a") / "results.json");
+  const nlohmann::json b = ReadJson(Path("b") / "results.json");
+  const nlohmann::json& slice = a["throughput_config"]["slice"];
+  EXPECT_EQ(slice["trials"], 14) << slice.dump();
+  EXPECT_EQ(slice["run_trials"], 35) << slice.dump();
+  EXPECT_EQ(slice["frames"], frames) << slice.dump();
+  EXPECT_GT(slice["windows"].get<int>(), 0) << slice.dump();
+  EXPECT_EQ(b["throughput_config"]["slice"], slice);  // the same slice every time
+  EXPECT_EQ(a["meta"]["config"]["slice_trials"], 14);
+  EXPECT_GE(a["throughput_config"]["setup_seconds"].get<double>(), 0.0);
+  EXPECT_FALSE(a["throughput_config"].contains("peaks_seconds"));  // --no-peaks
+
+  // 0: every trial.
+  const CommandResult all = RunNicobench("bench --dataset " + Path("data.h5").string() +
+                                         " --preset small --repetitions 1 --threads-list 1"
+                                         " --stages correlation --no-peaks --slice-trials 0"
+                                         " --out " + Path("all").string());
+  ASSERT_EQ(all.exit_code, 0) << all.output;
+  const nlohmann::json whole = ReadJson(Path("all") / "results.json");
+  EXPECT_EQ(whole["throughput_config"]["slice"]["trials"], 35);
+  EXPECT_EQ(whole["throughput_config"]["slice"]["frames"], dataset.header.frame_count);
 }
 
 TEST_F(BenchCommandTest, IntoMergesIntoAnExistingResultsJson) {
@@ -135,6 +172,11 @@ TEST_F(BenchCommandTest, BadThreadsListAndMissingDatasetAreErrors) {
                    Path("out").string());
   EXPECT_EQ(threads.exit_code, 2) << threads.output;
   EXPECT_NE(threads.output.find("--threads-list"), std::string::npos) << threads.output;
+  const CommandResult slice = RunNicobench("bench --dataset " + Path("data.h5").string() +
+                                           " --slice-trials -1 --out " + Path("out").string());
+  EXPECT_EQ(slice.exit_code, 2) << slice.output;
+  EXPECT_EQ(slice.output.rfind("error: ", 0), 0u) << slice.output;
+  EXPECT_NE(slice.output.find("--slice-trials"), std::string::npos) << slice.output;
   const CommandResult missing = RunNicobench("bench --dataset " + Path("none.h5").string() +
                                              " --out " + Path("out").string());
   EXPECT_EQ(missing.exit_code, 2) << missing.output;
