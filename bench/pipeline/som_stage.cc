@@ -109,9 +109,29 @@ SomStageResult RunSomStage(const SomInputs& inputs, const SomStageOptions& optio
   double grid_search_seconds = 0.0;
   if (!options.arm_grid_search.empty()) {
     const auto start = StageClock::now();
-    grid_search =
-        som::RunGridSearch(inputs.arm, labels, options.arm_grid_search, arm.config, parallelism,
-                           search);
+    // The row at the A-SOM's own size is the A-SOM: RunGridSearch would train it with the
+    // same configuration (sigma.start reset to the value the A-SOM has, the history off,
+    // which changes no weight), so its evaluation is taken instead of training it again.
+    const som::SomConfig& a = arm.config;
+    const bool arm_size_known =
+        a.sigma.start == std::max(1.0, std::max(a.rows, a.cols) / 2.0);
+    std::vector<std::pair<int, int>> to_train;
+    for (const auto& size : options.arm_grid_search) {
+      if (!arm_size_known || size != std::pair<int, int>(a.rows, a.cols)) to_train.push_back(size);
+    }
+    const std::vector<som::GridSearchRow> trained =
+        to_train.empty() ? std::vector<som::GridSearchRow>()
+                         : som::RunGridSearch(inputs.arm, labels, to_train, a, parallelism, search);
+    std::size_t next = 0;
+    for (const auto& [rows, cols] : options.arm_grid_search) {
+      if (arm_size_known && rows == a.rows && cols == a.cols) {
+        const metrics::SomReport& r = arm.report;
+        grid_search.push_back({rows, cols, r.active, r.phase_purity, r.action_purity,
+                               r.grasp_purity, r.quantization_error, r.topographic_error});
+      } else {
+        grid_search.push_back(trained[next++]);
+      }
+    }
     grid_search_seconds = SecondsSince(start);
   }
   std::optional<TrainedMap> combined;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/common/random.h"
+#include "core/som/grid_search.h"
 
 namespace nicobench::pipeline {
 namespace {
@@ -55,6 +56,38 @@ TEST(SomStageTest, CombinedMapOnTheConcatenatedWindows) {
   EXPECT_EQ(with.arm_codebook.codebook, plain.arm_codebook.codebook);
   EXPECT_EQ(with.hand_codebook.codebook, plain.hand_codebook.codebook);
   EXPECT_EQ(SomStageToJson(with.maps, options)["combined"]["rows"], 5);
+}
+
+// The grid search's row at the A-SOM's size is taken from the A-SOM, not trained again: every
+// row, in the configured order, equals the grid search trained from scratch, for both
+// algorithms.
+TEST(SomStageTest, GridSearchRowsEqualTrainingEverySizeAgain) {
+  const FeatureArtifacts f = Features();
+  for (const som::Algorithm algorithm : {som::Algorithm::kBatch, som::Algorithm::kOnline}) {
+    SomStageOptions options;
+    options.algorithm = algorithm;
+    options.arm_rows = options.arm_cols = 5;
+    options.hand_rows = options.hand_cols = 3;
+    options.epochs = 3;
+    options.arm_grid_search = {{4, 4}, {5, 5}, {3, 6}};
+    const SomArtifacts stage = SomStage().Run(f, options, Parallelism(1));
+    const std::vector<som::GridSearchRow> fresh =
+        som::RunGridSearch(f.som_inputs.arm, WindowLabels(f.som_inputs.windows),
+                           options.arm_grid_search, stage.maps.arm.config, Parallelism(1));
+    ASSERT_EQ(stage.maps.grid_search.size(), fresh.size());
+    for (std::size_t i = 0; i < fresh.size(); ++i) {
+      const som::GridSearchRow& a = stage.maps.grid_search[i];
+      const som::GridSearchRow& b = fresh[i];
+      EXPECT_EQ(a.rows, b.rows) << i;
+      EXPECT_EQ(a.cols, b.cols) << i;
+      EXPECT_EQ(a.active, b.active) << i;
+      EXPECT_EQ(a.phase_purity, b.phase_purity) << i;
+      EXPECT_EQ(a.action_purity, b.action_purity) << i;
+      EXPECT_EQ(a.grasp_purity, b.grasp_purity) << i;
+      EXPECT_EQ(a.quantization_error, b.quantization_error) << i;
+      EXPECT_EQ(a.topographic_error, b.topographic_error) << i;
+    }
+  }
 }
 
 }  // namespace
