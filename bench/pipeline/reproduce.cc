@@ -400,6 +400,7 @@ std::string MeasureThroughput(const ReproduceConfig& config, const StageBenchInp
   bench.repetitions = config.bench_repetitions;
   bench.warmup = config.bench_warmup;
   bench.generate_trials = config.bench_generate_trials;
+  bench.generate_repetitions = config.bench_generate_repetitions;
   bench.machine_peaks = config.bench_peaks;
   // n = 1,024 products (2.1 GFLOP each) instead of bench's 1,536: the same SGEMM and DGEMM
   // peaks within the noise (medians of 3 side by side, 1 and 2 threads) in half the time.

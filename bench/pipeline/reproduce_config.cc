@@ -87,6 +87,7 @@ nlohmann::json ReproduceConfig::ToJson() const {
         {"repetitions", bench_repetitions},
         {"warmup", bench_warmup},
         {"generate_trials", bench_generate_trials},
+        {"generate_repetitions", bench_generate_repetitions},
         {"machine_peaks", bench_peaks},
         {"slice_trials", bench_slice_trials}}},
       {"simulator", sim::SimulatorOptionsToJson(simulator)},
@@ -172,6 +173,8 @@ ReproduceConfig ParseReproduceConfig(const std::string& text, const std::string&
   config.bench_warmup = throughput.Bool("warmup", config.bench_warmup);
   config.bench_generate_trials = static_cast<int>(
       throughput.Int("generate_trials", config.bench_generate_trials, 14, limits::kMaxTrials));
+  config.bench_generate_repetitions = static_cast<int>(throughput.Int(
+      "generate_repetitions", config.bench_generate_repetitions, 0, limits::kMaxRepetitions));
   config.bench_peaks = throughput.Bool("machine_peaks", config.bench_peaks);
   config.bench_slice_trials = static_cast<int>(
       throughput.Int("slice_trials", config.bench_slice_trials, 0, limits::kMaxTrials));

@@ -80,11 +80,14 @@ struct ReproduceConfig {
   // first `bench_slice_trials` trials (bench_slice.h), the median of `bench_repetitions`
   // timed runs each. Lighter than `bench`'s defaults (3 repetitions after a warm-up call, 56
   // generate trials): the run's artifacts are warm already (every stage just ran), and
-  // generation, the longest measurement, is timed on 28 trials.
+  // generation, the longest measurement, is timed once on 28 trials.
   bool bench = true;
   int bench_repetitions = 2;
   bool bench_warmup = false;       // an untimed call before each stage's repetitions
   int bench_generate_trials = 28;  // trials simulated per generate repetition
+  // Timed repetitions of generate (0: bench_repetitions): one, as generate takes about half
+  // the stage's time at two.
+  int bench_generate_repetitions = 1;
   bool bench_peaks = true;         // machine peaks and each stage's share of its peak
   // 3 x 196 trials: every action, object and grasp equally often (bench_slice.h), about
   // 14 % of the paper's run; 0: every trial of the run.

@@ -432,6 +432,9 @@ report::ThroughputConfig StageBenchConfig(const StageBenchInputs& in) {
 StageBenchResult RunStageBench(const StageBenchInputs& in, const StageBenchOptions& options) {
   NB_THROW_UNLESS(options.repetitions >= 1,
                   "repetitions: expected at least 1, got " << options.repetitions);
+  NB_THROW_UNLESS(options.generate_repetitions >= 0,
+                  "generate repetitions: expected at least 0, got "
+                      << options.generate_repetitions);
   NB_THROW_UNLESS(!options.threads_list.empty(), "threads_list: expected at least one thread count");
   NB_THROW_UNLESS(options.generate_trials >= kMinGenerateTrials,
                   "generate trials: expected at least " << kMinGenerateTrials << ", got "
@@ -457,7 +460,9 @@ StageBenchResult RunStageBench(const StageBenchInputs& in, const StageBenchOptio
       registered.push_back(std::make_unique<Registered>());
       registered.back()->spec = &spec;
       registered.back()->threads = threads;
-      Register(registered.back().get(), options.repetitions, options.warmup);
+      const bool generate = spec.name == "generate" && options.generate_repetitions > 0;
+      Register(registered.back().get(),
+               generate ? options.generate_repetitions : options.repetitions, options.warmup);
     }
   }
   const nlohmann::json report = registered.empty() ? nlohmann::json() : RunRegistered();

@@ -84,6 +84,8 @@ struct StageBenchOptions {
   bool warmup = true;
   // Trials simulated per generate repetition (>= 14).
   int generate_trials = 56;
+  // Timed repetitions of generate, the longest measurement; 0: `repetitions`.
+  int generate_repetitions = 0;
   // The machine peaks (machine_peaks.h) at the same thread counts, and every stage with a
   // bounding peak set against it.
   bool machine_peaks = true;

@@ -30,6 +30,8 @@ TEST(ReproduceConfigTest, PaperPresetHasThePapersParameters) {
   EXPECT_EQ(c.bench_repetitions, 2);
   EXPECT_FALSE(c.bench_warmup);
   EXPECT_EQ(c.bench_generate_trials, 28);
+  EXPECT_EQ(c.bench_generate_repetitions, 1);
+  EXPECT_EQ(c.bench_slice_trials, 588);
 }
 
 TEST(ReproduceConfigTest, FileOverridesItsPreset) {
@@ -54,6 +56,8 @@ TEST(ReproduceConfigTest, BadInputNamesFileAndKey) {
             "cfg.json: features.tau: expected a number in (0, 2], got 2.5");
   EXPECT_EQ(ErrorOf(R"({"features": {"tau": 0}})"),
             "cfg.json: features.tau: expected a number in (0, 2], got 0");
+  EXPECT_EQ(ErrorOf(R"({"throughput": {"slice_trials": -1}})"),
+            "cfg.json: throughput.slice_trials: expected an integer in [0, 1000000], got -1");
   EXPECT_EQ(ErrorOf(R"({"trails": 10})"), "cfg.json: trails: unknown key");
   EXPECT_EQ(ErrorOf(R"({"esn": {"stirde": 5}})"), "cfg.json: esn.stirde: unknown key");
   EXPECT_EQ(ErrorOf(R"({"trials": "many"})"),
