@@ -545,6 +545,15 @@ class Writer {
            << Format(&repetitions, Kind::kCount) << " |\n";
     }
     out_ << "\n";
+    if (ours_.throughput_config && ours_.throughput_config->slice) {
+      const ThroughputConfig::Slice& slice = *ours_.throughput_config->slice;
+      const json trials = Value(slice.trials), run = Value(slice.run_trials),
+                 frames = Value(slice.frames), windows = Value(slice.windows);
+      out_ << "Every stage but generate ran on the run's first " << Format(&trials, Kind::kCount)
+           << " of " << Format(&run, Kind::kCount) << " trials ("
+           << Format(&frames, Kind::kCount) << " frames, " << Format(&windows, Kind::kCount)
+           << " SOM windows).\n\n";
+    }
     Figures("throughput");
   }
 

@@ -86,6 +86,14 @@ TEST(ReproduceSmallResults, ThroughputRunsOnTheAccuracyConfiguration) {
   EXPECT_EQ(esn_matches, 1);
   EXPECT_GE(ridge_matches, 1);
   EXPECT_EQ(tc.at("esn").at("run"), results.at("single_trial").at("run"));
+  // The slice: the run's first trials, as many as configured or the run has.
+  const nlohmann::json& slice = tc.at("slice");
+  const std::int64_t trials = results.at("dataset").at("trials").get<std::int64_t>();
+  EXPECT_EQ(slice.at("run_trials"), trials);
+  EXPECT_EQ(slice.at("trials").get<std::int64_t>(),
+            std::min(trials, config.at("throughput").at("slice_trials").get<std::int64_t>()));
+  EXPECT_LE(slice.at("frames").get<std::int64_t>(), results.at("dataset").at("frames").get<std::int64_t>());
+  EXPECT_LE(slice.at("windows").get<std::int64_t>(), results.at("windows").at("total").get<std::int64_t>());
 }
 
 TEST(ReproduceSmallResults, ReportRendersEveryTable) {
@@ -94,7 +102,7 @@ TEST(ReproduceSmallResults, ReportRendersEveryTable) {
   text << in.rdbuf();
   for (const char* heading :
        {"(paper Table 1)", "Table 2:", "Table 3:", "**R5 ctx-no**", "**R5 ctx-all**",
-        "## Throughput and scaling"}) {
+        "## Throughput and scaling", "Every stage but generate ran on the run's first"}) {
     EXPECT_NE(text.str().find(heading), std::string::npos) << heading;
   }
   EXPECT_EQ(text.str().find("_not run_"), std::string::npos);
