@@ -85,9 +85,8 @@ class StageLog {
     ++index_;
     stage_ = stage;
     // The hand-over since the last stage (one stage's outputs made into the next one's
-    // inputs) counts toward the run's peak, though toward no stage's.
-    memory_->peak_rss_bytes =
-        std::max(memory_->peak_rss_bytes.value_or(0), ReadMemoryUsage().peak_bytes);
+    // inputs) counts toward the run's peak and the rank's, though toward no stage's.
+    handover_peak_ = ReadMemoryUsage().peak_bytes;
     if (!ResetPeakMemory()) memory_->stage_reset = false;
     start_ = StageClock::now();
     cpu_start_ = ProcessCpuSeconds();
@@ -101,19 +100,26 @@ class StageLog {
     (*cpu_seconds_)[stage_] = ProcessCpuSeconds() - cpu_start_;
     const std::int64_t peak = ReadMemoryUsage().peak_bytes;
     std::int64_t largest = peak;
+    std::int64_t run_peak = std::max(peak, handover_peak_);
     if (world_.distributed()) {
-      // Each rank's peak in its slot; the sum fills every slot on every rank.
-      std::vector<std::int64_t> peaks(world_.size(), 0);
+      // Each rank's stage peak in its slot, its hand-over peak in slot size + rank; the sum
+      // fills every slot on every rank.
+      const int n = world_.size();
+      std::vector<std::int64_t> peaks(2 * n, 0);
       peaks[world_.rank()] = peak;
+      peaks[n + world_.rank()] = handover_peak_;
       world_.OrderedSum(std::span<std::int64_t>(peaks));
-      largest = *std::max_element(peaks.begin(), peaks.end());
-      for (int r = 0; r < world_.size(); ++r) {
-        (*memory_->rank_peak_rss_bytes)[r] = std::max((*memory_->rank_peak_rss_bytes)[r], peaks[r]);
+      largest = *std::max_element(peaks.begin(), peaks.begin() + n);
+      run_peak = *std::max_element(peaks.begin(), peaks.end());
+      for (int r = 0; r < n; ++r) {
+        (*memory_->rank_peak_rss_bytes)[r] =
+            std::max({(*memory_->rank_peak_rss_bytes)[r], peaks[r], peaks[n + r]});
       }
+      peaks.resize(n);
       (*memory_->rank_stage_peak_rss_bytes)[stage_] = std::move(peaks);
     }
     (*memory_->stage_peak_rss_bytes)[stage_] = largest;
-    memory_->peak_rss_bytes = std::max(memory_->peak_rss_bytes.value_or(0), largest);
+    memory_->peak_rss_bytes = std::max(memory_->peak_rss_bytes.value_or(0), run_peak);
     if (world_.is_root()) {
       char line[64];
       std::snprintf(line, sizeof line, "%.1f s", s);
@@ -132,6 +138,7 @@ class StageLog {
   std::string stage_;
   StageClock::time_point start_;
   double cpu_start_ = 0.0;
+  std::int64_t handover_peak_ = 0;  // the peak between the last stage and this one
 };
 
 report::DatasetSection DatasetSectionOf(const DatasetHeader& h, const fs::path& path,

@@ -239,7 +239,7 @@ std::vector<ResultsKey> ThroughputKeys() {
        "user + system CPU time of all threads during that stage"},
       {"memory", "object", "", "peak resident memory (reproduce)"},
       {"memory.frame_matrix_bytes", "integer", "bytes", "the dataset's frame matrix, frames x 108 floats"},
-      {"memory.peak_rss_bytes", "integer", "bytes", "the run's peak RSS (VmHWM)"},
+      {"memory.peak_rss_bytes", "integer", "bytes", "the run's peak RSS (VmHWM): its stages and the hand-overs between them"},
       {"memory.peak_over_frame_matrix", "number", "x", "peak_rss_bytes / frame_matrix_bytes"},
       {"memory.stage_reset", "boolean", "",
        "true: each stage's own peak (mark reset per stage); false: the running mark"},
