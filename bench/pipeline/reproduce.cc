@@ -10,6 +10,7 @@
 #include <sstream>
 #include <vector>
 
+#include "bench/pipeline/bench_slice.h"
 #include "bench/pipeline/distributed_esn.h"
 #include "bench/pipeline/distributed_features.h"
 #include "bench/pipeline/distributed_som.h"
@@ -83,6 +84,9 @@ class StageLog {
   void Begin(const std::string& stage, const std::string& what) {
     ++index_;
     stage_ = stage;
+    // The hand-over since the last stage (one stage's outputs made into the next one's
+    // inputs) counts toward the run's peak and the rank's, though toward no stage's.
+    handover_peak_ = ReadMemoryUsage().peak_bytes;
     if (!ResetPeakMemory()) memory_->stage_reset = false;
     start_ = StageClock::now();
     cpu_start_ = ProcessCpuSeconds();
@@ -96,19 +100,26 @@ class StageLog {
     (*cpu_seconds_)[stage_] = ProcessCpuSeconds() - cpu_start_;
     const std::int64_t peak = ReadMemoryUsage().peak_bytes;
     std::int64_t largest = peak;
+    std::int64_t run_peak = std::max(peak, handover_peak_);
     if (world_.distributed()) {
-      // Each rank's peak in its slot; the sum fills every slot on every rank.
-      std::vector<std::int64_t> peaks(world_.size(), 0);
+      // Each rank's stage peak in its slot, its hand-over peak in slot size + rank; the sum
+      // fills every slot on every rank.
+      const int n = world_.size();
+      std::vector<std::int64_t> peaks(2 * n, 0);
       peaks[world_.rank()] = peak;
+      peaks[n + world_.rank()] = handover_peak_;
       world_.OrderedSum(std::span<std::int64_t>(peaks));
-      largest = *std::max_element(peaks.begin(), peaks.end());
-      for (int r = 0; r < world_.size(); ++r) {
-        (*memory_->rank_peak_rss_bytes)[r] = std::max((*memory_->rank_peak_rss_bytes)[r], peaks[r]);
+      largest = *std::max_element(peaks.begin(), peaks.begin() + n);
+      run_peak = *std::max_element(peaks.begin(), peaks.end());
+      for (int r = 0; r < n; ++r) {
+        (*memory_->rank_peak_rss_bytes)[r] =
+            std::max({(*memory_->rank_peak_rss_bytes)[r], peaks[r], peaks[n + r]});
       }
+      peaks.resize(n);
       (*memory_->rank_stage_peak_rss_bytes)[stage_] = std::move(peaks);
     }
     (*memory_->stage_peak_rss_bytes)[stage_] = largest;
-    memory_->peak_rss_bytes = std::max(memory_->peak_rss_bytes.value_or(0), largest);
+    memory_->peak_rss_bytes = std::max(memory_->peak_rss_bytes.value_or(0), run_peak);
     if (world_.is_root()) {
       char line[64];
       std::snprintf(line, sizeof line, "%.1f s", s);
@@ -127,6 +138,7 @@ class StageLog {
   std::string stage_;
   StageClock::time_point start_;
   double cpu_start_ = 0.0;
+  std::int64_t handover_peak_ = 0;  // the peak between the last stage and this one
 };
 
 report::DatasetSection DatasetSectionOf(const DatasetHeader& h, const fs::path& path,
@@ -369,7 +381,8 @@ fs::path ProduceDataset(const ReproduceOptions& options, const fs::path& out,
   return path;
 }
 
-// One contact sheet per action; without EGL the run goes on without them.
+// One contact sheet per action, from `dataset`: the run's dataset or any subset holding the
+// first trial of each action (SnapshotTrials); without EGL the run goes on without them.
 std::string WriteSnapshots(const ReproduceConfig& config, const Dataset& dataset,
                            const fs::path& out) {
   if (!config.snapshots) return "disabled by the configuration";
@@ -394,11 +407,17 @@ std::string MeasureThroughput(const ReproduceConfig& config, const StageBenchInp
   bench.repetitions = config.bench_repetitions;
   bench.warmup = config.bench_warmup;
   bench.generate_trials = config.bench_generate_trials;
+  bench.generate_repetitions = config.bench_generate_repetitions;
   bench.machine_peaks = config.bench_peaks;
+  // n = 1,024 products (2.1 GFLOP each) instead of bench's 1,536: the same SGEMM and DGEMM
+  // peaks within the noise (medians of 3 side by side, 1 and 2 threads) in half the time.
+  bench.peak_options.gemm_size = 1024;
   bench.show_progress = progress;
   const StageBenchResult measured = RunStageBench(inputs, bench);
   PutMeasurements(measured, results);
   std::cerr << StageBenchTable(measured, bench.threads_list);
+  std::cerr << "throughput: setup " << measured.setup_seconds << " s, machine peaks "
+            << measured.peaks_seconds << " s\n";
   return std::to_string(measured.throughput.size()) + " measurements";
 }
 
@@ -624,14 +643,23 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   const SomArtifacts som = RunSomOfRun(config, features, place, parallelism, world, log, &results);
   const EsnGrid grid = EsnGridOf(config);
   const EsnInputs esn_inputs = EsnInputsOfRun(dataset, features, som, grid, parallelism, world);
-  // The ESN stage's inputs hold every trial's steps: after them only the throughput stage and
-  // the snapshots (one process only) read the frame matrix, so without both its memory goes
-  // back before the ESN stage, which held the run's peak over it.
-  if (ranks || (!config.bench && !config.snapshots)) {
-    dataset.held.whole.reset();
-    dataset.held.part.frames = RowMatrixXf();
-    dataset.held.part.phases = Eigen::VectorXi();
+  // The ESN stage's inputs hold every trial's steps: after them only the throughput stage (on
+  // its slice) and the snapshots (on the first trial of each action) read frames, one process
+  // only, so those trials are copied out and the frame matrix's memory goes back before the
+  // ESN stage, which held the run's peak over it.
+  std::optional<BenchSlice> bench_slice;
+  std::optional<Dataset> snapshot_trials;
+  if (!ranks && config.bench) {
+    bench_slice = MakeBenchSlice(*dataset.held.whole, features, esn_inputs,
+                                 config.bench_slice_trials);
   }
+  if (!ranks && config.snapshots) {
+    snapshot_trials = SubsetDataset(*dataset.held.whole,
+                                    FirstTrialOfEachAction(dataset.held.whole->header));
+  }
+  dataset.held.whole.reset();
+  dataset.held.part.frames = RowMatrixXf();
+  dataset.held.part.phases = Eigen::VectorXi();
   EsnArtifacts esn =
       RunEsnOfRun(options, esn_inputs, grid, place, parallelism, world, log, &results);
 
@@ -642,19 +670,21 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   esn.result.encoded.reset();
   for (EsnRunResult& run : esn.result.runs) run.prediction.reset();
 
-  // The throughput stage times one process's stages on the whole dataset and the snapshots
-  // render from it: under mpirun no rank holds it, so both are skipped. The throughput
-  // stage goes first: its generation forks workers, best done before EGL starts threads.
+  // The throughput stage times one process's stages and the snapshots render in one process:
+  // under mpirun both are skipped. The throughput stage goes first: its generation forks
+  // workers, best done before EGL starts threads.
   log.Begin("throughput", "every stage at 1 and 2 threads, median of " +
                               std::to_string(config.bench_repetitions));
   log.End(ranks ? std::string("skipped under mpirun (it times one process)")
-                : MeasureThroughput(config,
-                                    StageBenchInputsOf(*dataset.held.whole, features, som,
-                                                       esn_inputs, grid, config),
-                                    options.progress, &results));
+          : !bench_slice
+              ? std::string("disabled by the configuration")
+              : MeasureThroughput(config, StageBenchInputsOf(*bench_slice, features, som, grid, config),
+                                  options.progress, &results));
+  bench_slice.reset();
   log.Begin("snapshots", "one contact sheet per action");
-  log.End(ranks ? std::string("skipped under mpirun (no rank holds the whole dataset)")
-                : WriteSnapshots(config, *dataset.held.whole, out));
+  log.End(ranks ? std::string("skipped under mpirun (it renders in one process)")
+          : !snapshot_trials ? std::string("disabled by the configuration")
+                             : WriteSnapshots(config, *snapshot_trials, out));
 
   log.Begin("report", "results.json, report.md, figures");
   results.memory->peak_over_frame_matrix =
