@@ -132,7 +132,8 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
                     double w_res_seconds, const esn::InputEncoder& encoder,
                     const EncodedTrials& encoded, const esn::TrialSplit& split, const EsnGrid& grid,
                     const Parallelism& parallelism, const Communicator* ranks,
-                    CommunicationVolume* volume, const PredictionStatisticsRequest* prediction) {
+                    CommunicationVolume* volume, const PredictionStatisticsRequest* prediction,
+                    const esn::TransitionSupport* support) {
   const StageClock::time_point run_start = StageClock::now();
   EsnRunResult run;
   run.run = spec.name;
@@ -211,7 +212,7 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
       truth.push_back({&e.arm_bmu, &e.hand_bmu, &e.phase});
     }
     predicted->test = esn::DecodePrimitivesLockstep(reservoir, *predictor, test, truth, options,
-                                                    parallelism, &*readout, &phases);
+                                                    parallelism, &*readout, &phases, support);
   } else {
     phases = esn::PredictLockstep(reservoir, *readout, test, options, parallelism);
   }
@@ -380,6 +381,20 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
   if (distributed) result.plan = plan;
   const std::int64_t my_units =
       std::count(plan.team_of_unit.begin(), plan.team_of_unit.end(), my_team);
+  // The support decoder's chains (the training trials' BMU transitions), for the prediction
+  // readout's test pass.
+  std::optional<esn::MarkovChain> arm_chain, hand_chain;
+  if (!distributed && prediction != nullptr && grid.input.IsDefault()) {
+    std::vector<const std::vector<int>*> arm_seqs, hand_seqs;
+    for (int i : result.split.train) {
+      arm_seqs.push_back(&encoded.trials[i].arm_bmu);
+      hand_seqs.push_back(&encoded.trials[i].hand_bmu);
+    }
+    arm_chain.emplace(arm_seqs, arm.neurons(), prediction->horizon);
+    hand_chain.emplace(hand_seqs, hand.neurons(), prediction->horizon);
+  }
+  const esn::TransitionSupport support{arm_chain ? &*arm_chain : nullptr,
+                                       hand_chain ? &*hand_chain : nullptr};
   Progress progress("esn", my_units, "runs", show_progress && StderrIsTerminal());
   std::size_t unit = 0;
   for (const EsnRunSpec& spec : grid.runs) {
@@ -395,7 +410,8 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
       CommunicationVolume volume;
       result.runs.push_back(RunOne(
           spec, context, w_res, w_res_seconds, encoder, encoded, result.split, grid, parallelism,
-          team.has_value() ? &*team : nullptr, &volume, distributed ? nullptr : prediction));
+          team.has_value() ? &*team : nullptr, &volume, distributed ? nullptr : prediction,
+          arm_chain ? &support : nullptr));
       result.communication_bytes += volume.bytes;
       result.communication_seconds += volume.seconds;
       progress.Advance();

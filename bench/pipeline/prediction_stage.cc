@@ -170,9 +170,10 @@ PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const M
     lockstep.warmup_steps = grid.warmup_steps;
     lockstep.batch_size = grid.batch_size;
     std::vector<std::vector<int>> recognised;
+    const esn::TransitionSupport support{&arm_chain, &hand_chain};
     decoded = esn::DecodePrimitivesLockstep(trained->reservoir, trained->predictor, test, truth,
                                             lockstep, parallelism, &trained->phase_readout,
-                                            &recognised);
+                                            &recognised, &support);
     for (std::size_t k = 0; k < split.test.size(); ++k) {
       const esn::EncodedTrial& e = encoded.trials[split.test[k]];
       esn::TrialPredictions tp;
@@ -346,6 +347,7 @@ nlohmann::json PredictionStageToJson(const PredictionStageResult& r,
                     {"model", MethodJson(run.evaluation.model)},
                     {"persistence", MethodJson(run.evaluation.persistence)},
                     {"markov", MethodJson(run.evaluation.markov)},
+                    {"model_support", MethodJson(run.evaluation.support)},
                     {"imagination",
                      {{"trials", run.imagination.trials},
                       {"mean_imagined_steps", run.imagination.mean_imagined_steps},

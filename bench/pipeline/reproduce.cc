@@ -282,6 +282,9 @@ report::PredictionSection PredictionSectionOf(const PredictionArtifacts& p) {
       run.horizons->push_back(HorizonEntryOf(r.evaluation.model[h], "model"));
       run.horizons->push_back(HorizonEntryOf(r.evaluation.persistence[h], "persistence"));
       run.horizons->push_back(HorizonEntryOf(r.evaluation.markov[h], "markov"));
+      if (!r.evaluation.support.empty()) {
+        run.horizons->push_back(HorizonEntryOf(r.evaluation.support[h], "model_support"));
+      }
     }
     if (p.options.imagine_prefix > 0) {
       const ImaginationSummary& im = r.imagination;

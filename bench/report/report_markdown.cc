@@ -437,19 +437,21 @@ class Writer {
             "maps' BMU weight vectors at t+1..t+" << Format(&horizon, Kind::kCount)
          << " (steps of the ESN stride); the predicted BMU is the nearest neuron. Beside it: "
             "persistence (BMU(t+h) = BMU(t)) and a first-order Markov chain of BMU transitions "
-            "counted on the training trials. Top-1 is the share of test steps whose predicted "
+            "counted on the training trials. \"support\" is the same readout's vector snapped "
+            "instead to the nearest of the neurons that chain reaches from the current BMU in h "
+            "steps (plus the current BMU). Top-1 is the share of test steps whose predicted "
             "BMU is the true one; phase is the predicted BMUs' dominant phase against the true "
             "phase at t+h.\n\n";
-    const std::vector<std::string> methods = {"model", "persistence", "markov"};
+    const std::vector<std::string> methods = {"model", "model_support", "persistence", "markov"};
     for (const char* shown : {"R5", "R9"}) {
       for (const PredictionRunEntry& run : *p.runs) {
         if (run.run != shown || !run.horizons) continue;
         const json n = Value(run.N);
         out_ << "**" << shown << " " << run.context.value_or("?") << "** (N = "
              << Format(&n, Kind::kCount) << ")\n\n"
-             << "| h | A-SOM top-1 | persistence | Markov | H-SOM top-1 | persistence | Markov | "
-                "phase | persistence | Markov | RMSE (z) |\n"
-             << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+             << "| h | A-SOM top-1 | support | persistence | Markov | H-SOM top-1 | support | "
+                "persistence | Markov | phase | support | persistence | Markov | RMSE (z) |\n"
+             << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
         for (int h = 1; h <= p.horizon.value_or(0); ++h) {
           out_ << "| " << h << " |";
           for (Field<double> PredictionHorizonEntry::*field :

@@ -157,7 +157,9 @@ std::vector<ResultsKey> PredictionKeys() {
       {"prediction.runs[].horizons", "array", "", "one entry per horizon and method"},
       {"prediction.runs[].horizons[].h", "integer", "steps", "horizon h = 1..H"},
       {"prediction.runs[].horizons[].method", "string", "",
-       "model (the ESN readout), persistence or markov"},
+       "model (the ESN readout), model_support (the same readout decoded among the neurons "
+       "the training Markov chain reaches from the current BMU in h steps, plus it), "
+       "persistence or markov"},
       {"prediction.runs[].horizons[].samples", "integer", "steps", "test steps scored at h"},
       {"prediction.runs[].horizons[].arm_top1", "fraction", "",
        "predicted A-SOM BMU = true BMU at t+h"},

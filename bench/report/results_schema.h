@@ -183,7 +183,7 @@ struct SingleTrialSection {
 // One method (the model or a baseline) at one horizon of next-primitive prediction.
 struct PredictionHorizonEntry {
   Field<int> h{};
-  Field<std::string> method{};  // "model", "persistence" or "markov"
+  Field<std::string> method{};  // "model", "model_support", "persistence" or "markov"
   Field<std::int64_t> samples{};
   Field<double> arm_top1{};
   Field<double> hand_top1{};

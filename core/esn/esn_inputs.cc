@@ -74,19 +74,43 @@ void ValidateSomCodebook(const SomCodebook& som, std::string_view name) {
                   name << ": codebook and mean: expected finite values");
 }
 
-int FindBmu(const SomCodebook& som, const float* x) {
+namespace {
+
+// An explicit FMA per feature: the compiler may not contract or split it differently here
+// and in FindBmuTransposed, so both give the same bits.
+float SquaredDistance(const SomCodebook& som, int neuron, const float* x) {
   const int d = som.dims();
+  const float* w = som.codebook.data() + static_cast<long>(neuron) * d;
+  float sum = 0.0f;
+  for (int k = 0; k < d; ++k) {
+    const float diff = w[k] - x[k];
+    sum = std::fma(diff, diff, sum);
+  }
+  return sum;
+}
+
+}  // namespace
+
+int FindBmuAmong(const SomCodebook& som, std::span<const int> among, int also, const float* x) {
+  int best = -1;
+  float best_distance = std::numeric_limits<float>::infinity();
+  auto consider = [&](int i) {
+    const float sum = SquaredDistance(som, i, x);
+    if (best < 0 || sum < best_distance || (sum == best_distance && i < best)) {
+      best_distance = sum;
+      best = i;
+    }
+  };
+  for (int i : among) consider(i);
+  if (also >= 0) consider(also);
+  return best;
+}
+
+int FindBmu(const SomCodebook& som, const float* x) {
   int best = 0;
   float best_distance = std::numeric_limits<float>::infinity();
   for (int i = 0; i < som.neurons(); ++i) {
-    const float* w = som.codebook.data() + static_cast<long>(i) * d;
-    float sum = 0.0f;
-    // An explicit FMA per feature: the compiler may not contract or split it differently
-    // here and in FindBmuTransposed, so both give the same bits.
-    for (int k = 0; k < d; ++k) {
-      const float diff = w[k] - x[k];
-      sum = std::fma(diff, diff, sum);
-    }
+    const float sum = SquaredDistance(som, i, x);
     if (sum < best_distance) {  // strict: ties keep the lowest index
       best_distance = sum;
       best = i;

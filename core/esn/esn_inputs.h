@@ -75,6 +75,12 @@ void ValidateSomCodebook(const SomCodebook& som, std::string_view name);
 // feature in feature order), so batch and streaming agree bit for bit.
 int FindBmu(const SomCodebook& som, const float* z_scored);
 
+// FindBmu restricted to the neurons `among` (ascending, may be empty) and `also` (one more
+// neuron, anywhere in that order; -1: none): the same squared distances, ties to the lowest
+// index, so over all neurons it is FindBmu. @return -1 when both are empty.
+int FindBmuAmong(const SomCodebook& som, std::span<const int> among, int also,
+                 const float* z_scored);
+
 // FindBmu on the transposed codebook wt [neurons x dims] (column-major: feature k of all
 // neurons contiguous), 8 neurons per instruction, a group of 8 abandoned after 4, 8, ...
 // features once none of its partial sums is below its lane's best (partial sums only

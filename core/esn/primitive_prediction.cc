@@ -199,6 +199,16 @@ void PrimitivePredictor::NearestBmus(const float* block, int* arm_bmu, int* hand
                                 block + arm_->dims());
 }
 
+void PrimitivePredictor::SupportBmus(const float* block, int h, int arm_now, int hand_now,
+                                     const TransitionSupport& support, int* arm_bmu,
+                                     int* hand_bmu) const {
+  NB_DEMAND(support.arm != nullptr && support.hand != nullptr);
+  NB_DEMAND(support.arm->states() == arm_->neurons() && support.hand->states() == hand_->neurons());
+  *arm_bmu = FindBmuAmong(*arm_, support.arm->Reachable(arm_now, h), arm_now, block);
+  *hand_bmu =
+      FindBmuAmong(*hand_, support.hand->Reachable(hand_now, h), hand_now, block + arm_->dims());
+}
+
 std::vector<MatrixXf> PredictPrimitivesLockstep(
     const Reservoir& reservoir, const PrimitivePredictor& predictor,
     std::span<const SequenceRef> sequences, const LockstepOptions& options,
@@ -286,7 +296,10 @@ MarkovChain::MarkovChain(const std::vector<const std::vector<int>*>& sequences, 
     for (const auto& [to, c] : counts[s]) rows[s].push_back({to, c / total});
   }
   // e_s T^h for every s by sparse propagation of the distribution (states with mass only).
+  // Its support is exact: a reached state's mass is a product of at most H positive
+  // probabilities >= 1 / transitions, far above double's underflow.
   table_.assign(static_cast<std::size_t>(states) * max_horizon, 0);
+  reachable_offsets_.assign(1, 0);
   VectorXd p(states), next(states);
   for (int s = 0; s < states; ++s) {
     p.setZero();
@@ -301,6 +314,10 @@ MarkovChain::MarkovChain(const std::vector<const std::vector<int>*>& sequences, 
       Eigen::Index best = 0;
       p.maxCoeff(&best);  // first maximum: ties to the lowest index
       table_[static_cast<std::size_t>(s) * max_horizon + h - 1] = static_cast<int>(best);
+      for (int to = 0; to < states; ++to) {
+        if (p[to] > 0.0) reachable_.push_back(to);
+      }
+      reachable_offsets_.push_back(reachable_.size());
     }
   }
 }
@@ -310,8 +327,15 @@ int MarkovChain::Predict(int state, int h) const {
   return table_[static_cast<std::size_t>(state) * max_horizon_ + h - 1];
 }
 
+std::span<const int> MarkovChain::Reachable(int state, int h) const {
+  NB_DEMAND(state >= 0 && state < states_ && h >= 1 && h <= max_horizon_);
+  const std::size_t k = static_cast<std::size_t>(state) * max_horizon_ + h - 1;
+  return {reachable_.data() + reachable_offsets_[k], reachable_offsets_[k + 1] - reachable_offsets_[k]};
+}
+
 void DecodeOutputColumn(const PrimitivePredictor& predictor, const float* column,
-                        const PredictionTruth& truth, int t, DecodedPredictions& out) {
+                        const PredictionTruth& truth, int t, DecodedPredictions& out,
+                        const TransitionSupport* support) {
   const std::vector<int>& a = *truth.arm_bmu;
   const std::vector<int>& hb = *truth.hand_bmu;
   const int steps = static_cast<int>(a.size());
@@ -325,6 +349,12 @@ void DecodeOutputColumn(const PrimitivePredictor& predictor, const float* column
     out.squared_error.push_back(
         SquaredError(block, predictor.arm(), predictor.hand(), a[t + h], hb[t + h]));
     out.snap_error.push_back(SquaredError(block, predictor.arm(), predictor.hand(), pa, ph));
+    if (support == nullptr) continue;
+    predictor.SupportBmus(block, h, a[t], hb[t], *support, &pa, &ph);
+    out.support_arm_bmu.push_back(pa);
+    out.support_hand_bmu.push_back(ph);
+    out.support_snap_error.push_back(
+        SquaredError(block, predictor.arm(), predictor.hand(), pa, ph));
   }
 }
 
@@ -337,11 +367,15 @@ std::size_t DecodedEntries(int steps, int warmup, int horizon) {
   return n;
 }
 
-void ReserveDecoded(DecodedPredictions& d, std::size_t n) {
+void ReserveDecoded(DecodedPredictions& d, std::size_t n, bool support) {
   d.arm_bmu.reserve(n);
   d.hand_bmu.reserve(n);
   d.squared_error.reserve(n);
   d.snap_error.reserve(n);
+  if (!support) return;
+  d.support_arm_bmu.reserve(n);
+  d.support_hand_bmu.reserve(n);
+  d.support_snap_error.reserve(n);
 }
 
 }  // namespace
@@ -350,17 +384,19 @@ std::vector<DecodedPredictions> DecodePredictions(const std::vector<MatrixXf>& p
                                                   std::span<const PredictionTruth> truth,
                                                   const PrimitivePredictor& predictor,
                                                   int warmup_steps,
-                                                  const Parallelism& parallelism) {
+                                                  const Parallelism& parallelism,
+                                                  const TransitionSupport* support) {
   NB_DEMAND(predicted.size() == truth.size());
   std::vector<DecodedPredictions> out(truth.size());
 #pragma omp parallel for schedule(dynamic, 4) num_threads(parallelism.num_threads())
   for (std::size_t i = 0; i < truth.size(); ++i) {
     const int steps = static_cast<int>(truth[i].arm_bmu->size());
     NB_DEMAND(predicted[i].cols() == std::max(0, steps - warmup_steps));
-    ReserveDecoded(out[i], DecodedEntries(steps, warmup_steps, predictor.horizon()));
+    ReserveDecoded(out[i], DecodedEntries(steps, warmup_steps, predictor.horizon()),
+                   support != nullptr);
     for (int t = warmup_steps; t < steps; ++t) {
       DecodeOutputColumn(predictor, predicted[i].col(t - warmup_steps).data(), truth[i], t,
-                         out[i]);
+                         out[i], support);
     }
   }
   return out;
@@ -370,7 +406,8 @@ std::vector<DecodedPredictions> DecodePrimitivesLockstep(
     const Reservoir& reservoir, const PrimitivePredictor& predictor,
     std::span<const SequenceRef> sequences, std::span<const PredictionTruth> truth,
     const LockstepOptions& options, const Parallelism& parallelism,
-    const RidgeReadout* phase_readout, std::vector<std::vector<int>>* phases) {
+    const RidgeReadout* phase_readout, std::vector<std::vector<int>>* phases,
+    const TransitionSupport* support) {
   NB_DEMAND(truth.size() == sequences.size());
   ValidatePredictionPass(reservoir, predictor, sequences);
   const int warmup = options.warmup_steps;
@@ -379,12 +416,14 @@ std::vector<DecodedPredictions> DecodePrimitivesLockstep(
     NB_THROW_UNLESS(static_cast<int>(truth[i].arm_bmu->size()) == Steps(sequences[i]) &&
                         static_cast<int>(truth[i].hand_bmu->size()) == Steps(sequences[i]),
                     "prediction: sequence " << i << ": expected one true BMU per step");
-    ReserveDecoded(result[i], DecodedEntries(Steps(sequences[i]), warmup, predictor.horizon()));
+    ReserveDecoded(result[i], DecodedEntries(Steps(sequences[i]), warmup, predictor.horizon()),
+                   support != nullptr);
   }
   // A sequence belongs to one group, and its steps come in order: appends stay in order.
   RunPredictionPass(reservoir, predictor, sequences, options, parallelism, phase_readout, phases,
                     [&](int t, int sequence, const float* column) {
-                      DecodeOutputColumn(predictor, column, truth[sequence], t, result[sequence]);
+                      DecodeOutputColumn(predictor, column, truth[sequence], t, result[sequence],
+                                         support);
                     });
   return result;
 }
@@ -394,9 +433,11 @@ PredictionEvaluation EvaluatePrediction(const std::vector<MatrixXf>& predicted,
                                         const PrimitivePredictor& predictor,
                                         const MarkovChain& arm_chain, const MarkovChain& hand_chain,
                                         const NeuronPhaseTable& phases, MapWidths widths,
-                                        int warmup_steps, const Parallelism& parallelism) {
+                                        int warmup_steps, const Parallelism& parallelism,
+                                        const TransitionSupport* support) {
   return EvaluateDecodedPrediction(
-      DecodePredictions(predicted, truth, predictor, warmup_steps, parallelism), truth, predictor,
+      DecodePredictions(predicted, truth, predictor, warmup_steps, parallelism, support), truth,
+      predictor,
       arm_chain, hand_chain, phases, widths, warmup_steps, parallelism);
 }
 
@@ -413,12 +454,15 @@ PredictionEvaluation EvaluateDecodedPrediction(const std::vector<DecodedPredicti
   NB_DEMAND(baselines == nullptr || (static_cast<int>(baselines->persistence.size()) == horizon &&
                                      static_cast<int>(baselines->markov.size()) == horizon));
   const bool with_baselines = baselines == nullptr;
+  const bool with_support = std::any_of(decoded.begin(), decoded.end(),
+                                        [](const DecodedPredictions& d) { return d.has_support(); });
   const int dims = predictor.target_dims();
   const SomCodebook& arm = predictor.arm();
   const SomCodebook& hand = predictor.hand();
-  // [trial][method * H + h - 1], merged in trial order afterwards.
+  // [trial][method * H + h - 1] (model, persistence, Markov, support), merged in trial order
+  // afterwards.
   std::vector<std::vector<HorizonSums>> per_trial(truth.size(),
-                                                  std::vector<HorizonSums>(3 * horizon));
+                                                  std::vector<HorizonSums>(4 * horizon));
   auto score = [&](HorizonSums& s, int arm_bmu, int hand_bmu, double squared_error,
                    double snap_error, int arm_now, int hand_now, int arm_true, int hand_true,
                    int phase_true) {
@@ -446,6 +490,7 @@ PredictionEvaluation EvaluateDecodedPrediction(const std::vector<DecodedPredicti
     const int steps = static_cast<int>(a.size());
     const DecodedPredictions& d = decoded[i];
     NB_DEMAND(d.size() == DecodedEntries(steps, warmup_steps, horizon));
+    NB_DEMAND(!with_support || d.support_arm_bmu.size() == d.size());
     VectorXf neuron_vector(dims);
     auto error_of = [&](int arm_bmu, int hand_bmu, int arm_true, int hand_true) {
       neuron_vector.head(arm.dims()) = arm.codebook.col(arm_bmu);
@@ -458,6 +503,10 @@ PredictionEvaluation EvaluateDecodedPrediction(const std::vector<DecodedPredicti
         const int at = a[t + h], ht = hb[t + h], pt = ph[t + h];
         score(per_trial[i][h - 1], d.arm_bmu[k], d.hand_bmu[k], d.squared_error[k],
               d.snap_error[k], a[t], hb[t], at, ht, pt);
+        if (with_support) {
+          score(per_trial[i][3 * horizon + h - 1], d.support_arm_bmu[k], d.support_hand_bmu[k],
+                d.squared_error[k], d.support_snap_error[k], a[t], hb[t], at, ht, pt);
+        }
         if (!with_baselines) continue;
         score(per_trial[i][horizon + h - 1], a[t], hb[t], error_of(a[t], hb[t], at, ht), 0.0,
               a[t], hb[t], at, ht, pt);
@@ -467,13 +516,14 @@ PredictionEvaluation EvaluateDecodedPrediction(const std::vector<DecodedPredicti
       }
     }
   }
-  std::vector<HorizonSums> total(3 * horizon);
+  std::vector<HorizonSums> total(4 * horizon);
   for (const std::vector<HorizonSums>& t : per_trial) {
-    for (int k = 0; k < 3 * horizon; ++k) total[k].Add(t[k]);
+    for (int k = 0; k < 4 * horizon; ++k) total[k].Add(t[k]);
   }
   PredictionEvaluation e;
   for (int h = 1; h <= horizon; ++h) {
     e.model.push_back(Finish(total[h - 1], h, dims));
+    if (with_support) e.support.push_back(Finish(total[3 * horizon + h - 1], h, dims));
     if (!with_baselines) continue;
     e.persistence.push_back(Finish(total[horizon + h - 1], h, dims));
     e.markov.push_back(Finish(total[2 * horizon + h - 1], h, dims));

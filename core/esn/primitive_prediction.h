@@ -51,6 +51,8 @@ RidgeAccumulator CollectPredictionStatistics(const Reservoir& reservoir,
                                              bool readout_input = false,
                                              RidgeAccumulator* phase_statistics = nullptr);
 
+struct TransitionSupport;
+
 // The trained predictor: the readout plus the two codebooks it snaps to.
 class PrimitivePredictor {
  public:
@@ -73,6 +75,11 @@ class PrimitivePredictor {
   // The nearest neurons of one horizon's block [target_dims] of an output column (FindBmu's
   // neurons, found 8 at a time on transposed copies of the codebooks).
   void NearestBmus(const float* block, int* arm_bmu, int* hand_bmu) const;
+  // The support decoder: the nearest neurons of the horizon-h block among each chain's
+  // neurons reached from the current BMUs in h transitions, plus the current BMUs
+  // (FindBmuAmong's distances and ties). @pre both chains cover h and the maps' neurons.
+  void SupportBmus(const float* block, int h, int arm_now, int hand_now,
+                   const TransitionSupport& support, int* arm_bmu, int* hand_bmu) const;
 
  private:
   RidgeReadout readout_;
@@ -121,7 +128,11 @@ class MarkovChain {
   int Predict(int state, int h) const;
   // The most probable single transition (the greedy rollout's step).
   int Next(int state) const { return Predict(state, 1); }
+  // The support of e_s T^h: every state the chain reaches from s in exactly h transitions
+  // (ascending; never empty, as every row of T has mass).
+  std::span<const int> Reachable(int state, int h) const;
   int states() const { return states_; }
+  int max_horizon() const { return max_horizon_; }
   std::int64_t transitions() const { return transitions_; }
 
  private:
@@ -129,6 +140,19 @@ class MarkovChain {
   int max_horizon_;
   std::int64_t transitions_ = 0;
   std::vector<int> table_;  // [states x max_horizon], table_[s * H + h - 1]
+  // Reachable(s, h) = reachable_[offsets_[k], offsets_[k + 1]), k = s * H + h - 1.
+  std::vector<int> reachable_;
+  std::vector<std::size_t> reachable_offsets_;
+};
+
+// The chains of the support decoder: the predicted BMU of each map at horizon h is the
+// neuron nearest to its part of the predicted vector among the neurons its chain (counted on
+// the training trials) reaches from the current BMU in h transitions, plus the current BMU
+// (PrimitivePredictor::SupportBmus). The SOM's BMU sequence moves along observed transitions;
+// the readout's vector carries the context the chain does not.
+struct TransitionSupport {
+  const MarkovChain* arm = nullptr;
+  const MarkovChain* hand = nullptr;
 };
 
 struct HorizonMetrics {
@@ -151,6 +175,9 @@ struct HorizonMetrics {
 
 struct PredictionEvaluation {
   std::vector<HorizonMetrics> model, persistence, markov;  // [H] each
+  // The same readout decoded on the chains' support (TransitionSupport); empty when the
+  // predictions were decoded without one.
+  std::vector<HorizonMetrics> support;
 };
 
 // What the scoring needs of a test sequence.
@@ -171,23 +198,31 @@ struct MapWidths {
 // against the true BMUs' weight vectors at t + h, and its squared distance to the predicted
 // BMUs' vectors. What the scoring needs of the outputs,
 // without keeping them.
+// With a TransitionSupport, also the support decoder's BMUs (SupportBmus, the current BMUs
+// those of the truth at t) and their squared distance to the vector; else those stay empty.
 struct DecodedPredictions {
   std::vector<int> arm_bmu, hand_bmu;
   std::vector<double> squared_error;
   std::vector<double> snap_error;  // squared distance to the predicted BMUs' vectors
+  std::vector<int> support_arm_bmu, support_hand_bmu;
+  std::vector<double> support_snap_error;
   std::size_t size() const { return arm_bmu.size(); }
+  bool has_support() const { return !support_arm_bmu.empty(); }
 };
 
-// Appends the decoding of the output column of step t (t >= warm-up) to `out`.
+// Appends the decoding of the output column of step t (t >= warm-up) to `out`, with
+// `support` also the support decoder's.
 void DecodeOutputColumn(const PrimitivePredictor& predictor, const float* column,
-                        const PredictionTruth& truth, int t, DecodedPredictions& out);
+                        const PredictionTruth& truth, int t, DecodedPredictions& out,
+                        const TransitionSupport* support = nullptr);
 
 // DecodeOutputColumn over every column of the batch outputs (PredictPrimitivesLockstep).
 // @pre predicted[i] has max(0, steps_i - warmup) columns.
 std::vector<DecodedPredictions> DecodePredictions(const std::vector<MatrixXf>& predicted,
                                                   std::span<const PredictionTruth> truth,
                                                   const PrimitivePredictor& predictor,
-                                                  int warmup_steps, const Parallelism& parallelism);
+                                                  int warmup_steps, const Parallelism& parallelism,
+                                                  const TransitionSupport* support = nullptr);
 
 // The test pass of PredictPrimitivesLockstep that decodes each output column as it is made
 // (result[i] equals DecodePredictions of its outputs bit for bit), so the outputs are never
@@ -196,10 +231,13 @@ std::vector<DecodedPredictions> DecodePrimitivesLockstep(
     const Reservoir& reservoir, const PrimitivePredictor& predictor,
     std::span<const SequenceRef> sequences, std::span<const PredictionTruth> truth,
     const LockstepOptions& options, const Parallelism& parallelism,
-    const RidgeReadout* phase_readout = nullptr, std::vector<std::vector<int>>* phases = nullptr);
+    const RidgeReadout* phase_readout = nullptr, std::vector<std::vector<int>>* phases = nullptr,
+    const TransitionSupport* support = nullptr);
 
 // Scores decoded predictions and both baselines (the baselines' vectors are the
-// predictor's codebooks' neurons). @pre decoded[i] is DecodePredictions's for truth[i].
+// predictor's codebooks' neurons), and the support decoder's BMUs where they were decoded
+// (PredictionEvaluation::support; its RMSE is the model's, the vector being the same).
+// @pre decoded[i] is DecodePredictions's for truth[i].
 // The baselines do not depend on the readout: with `baselines` (an evaluation of the same
 // truth, codebooks, chains, phases, widths, warm-up and horizon, e.g. another run's), their
 // persistence and Markov scores are taken instead of computed again.
@@ -212,14 +250,16 @@ PredictionEvaluation EvaluateDecodedPrediction(const std::vector<DecodedPredicti
                                                int warmup_steps, const Parallelism& parallelism,
                                                const PredictionEvaluation* baselines = nullptr);
 
-// Scores the predictions (PredictPrimitivesLockstep) and both baselines: DecodePredictions,
-// then EvaluateDecodedPrediction.
+// Scores the predictions (PredictPrimitivesLockstep) and both baselines: DecodePredictions
+// (with `support`, also the support decoder: PredictionEvaluation::support), then
+// EvaluateDecodedPrediction.
 // @pre predicted[i] has max(0, steps_i - warmup) columns.
 PredictionEvaluation EvaluatePrediction(const std::vector<MatrixXf>& predicted,
                                         std::span<const PredictionTruth> truth,
                                         const PrimitivePredictor& predictor,
                                         const MarkovChain& arm_chain, const MarkovChain& hand_chain,
                                         const NeuronPhaseTable& phases, MapWidths widths,
-                                        int warmup_steps, const Parallelism& parallelism);
+                                        int warmup_steps, const Parallelism& parallelism,
+                                        const TransitionSupport* support = nullptr);
 
 }  // namespace nicobench::esn

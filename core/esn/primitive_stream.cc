@@ -11,11 +11,14 @@ PredictingRecognizer::PredictingRecognizer(const Reservoir& reservoir,
                                            const PrimitivePredictor& predictor,
                                            const NeuronPhaseTable& phases,
                                            const InputEncoder& encoder, Context context,
-                                           int stride, int warmup_steps)
+                                           int stride, int warmup_steps,
+                                           const TransitionSupport* support)
     : recognizer_(reservoir, phase_readout, encoder, context, stride, warmup_steps),
       reservoir_(&reservoir),
       predictor_(&predictor),
       phases_(&phases),
+      support_(support != nullptr ? *support : TransitionSupport{}),
+      with_support_(support != nullptr),
       outputs_(VectorXf::Zero(predictor.output_rows())) {
   NB_THROW_UNLESS(predictor.readout().units() == reservoir.units(),
                   "predicting recogniser: predictor has " << predictor.readout().units()
@@ -26,6 +29,17 @@ PredictingRecognizer::PredictingRecognizer(const Reservoir& reservoir,
   forecast_.arm_bmu.assign(predictor.horizon(), -1);
   forecast_.hand_bmu.assign(predictor.horizon(), -1);
   forecast_.phase_at.assign(predictor.horizon(), -1);
+  if (!with_support_) return;
+  NB_THROW_UNLESS(support_.arm != nullptr && support_.hand != nullptr &&
+                      support_.arm->states() == predictor.arm().neurons() &&
+                      support_.hand->states() == predictor.hand().neurons() &&
+                      support_.arm->max_horizon() >= predictor.horizon() &&
+                      support_.hand->max_horizon() >= predictor.horizon(),
+                  "predicting recogniser: support: expected both maps' chains up to horizon "
+                      << predictor.horizon());
+  forecast_.support_arm_bmu.assign(predictor.horizon(), -1);
+  forecast_.support_hand_bmu.assign(predictor.horizon(), -1);
+  forecast_.support_phase_at.assign(predictor.horizon(), -1);
 }
 
 void PredictingRecognizer::Reset() {
@@ -34,6 +48,9 @@ void PredictingRecognizer::Reset() {
   std::fill(forecast_.arm_bmu.begin(), forecast_.arm_bmu.end(), -1);
   std::fill(forecast_.hand_bmu.begin(), forecast_.hand_bmu.end(), -1);
   std::fill(forecast_.phase_at.begin(), forecast_.phase_at.end(), -1);
+  std::fill(forecast_.support_arm_bmu.begin(), forecast_.support_arm_bmu.end(), -1);
+  std::fill(forecast_.support_hand_bmu.begin(), forecast_.support_hand_bmu.end(), -1);
+  std::fill(forecast_.support_phase_at.begin(), forecast_.support_phase_at.end(), -1);
 }
 
 const PrimitiveForecast& PredictingRecognizer::Push(const float* arm_raw, const float* hand_raw,
@@ -47,6 +64,12 @@ const PrimitiveForecast& PredictingRecognizer::Push(const float* arm_raw, const 
     predictor_->NearestBmus(outputs_.data() + h * dims, &forecast_.arm_bmu[h],
                             &forecast_.hand_bmu[h]);
     forecast_.phase_at[h] = phases_->Dominant(forecast_.arm_bmu[h], forecast_.hand_bmu[h]);
+    if (!with_support_) continue;
+    predictor_->SupportBmus(outputs_.data() + h * dims, h + 1, forecast_.phase.arm_bmu,
+                            forecast_.phase.hand_bmu, support_, &forecast_.support_arm_bmu[h],
+                            &forecast_.support_hand_bmu[h]);
+    forecast_.support_phase_at[h] =
+        phases_->Dominant(forecast_.support_arm_bmu[h], forecast_.support_hand_bmu[h]);
   }
   return forecast_;
 }

@@ -18,16 +18,21 @@ struct PrimitiveForecast {
   std::vector<int> arm_bmu;    // [H] predicted A-SOM BMU at steps t+1 .. t+H
   std::vector<int> hand_bmu;   // [H] predicted H-SOM BMU
   std::vector<int> phase_at;   // [H] their dominant phase (NeuronPhaseTable), -1 if unknown
+  // With a TransitionSupport, the support decoder's BMUs and phases (SupportBmus from the
+  // current BMUs); else empty.
+  std::vector<int> support_arm_bmu, support_hand_bmu, support_phase_at;
 };
 
 class PredictingRecognizer {
  public:
-  // Keeps references to all arguments. @throws InputError as PhaseRecognizer, or if the
-  // predictor's readout does not fit the reservoir.
+  // Keeps references to all arguments (and to the chains of `support`, which may be null).
+  // @throws InputError as PhaseRecognizer, or if the predictor's readout does not fit the
+  // reservoir, or the support's chains do not cover the maps and the horizon.
   PredictingRecognizer(const Reservoir& reservoir, const RidgeReadout& phase_readout,
                        const PrimitivePredictor& predictor, const NeuronPhaseTable& phases,
                        const InputEncoder& encoder, Context context,
-                       int stride = kDefaultStride, int warmup_steps = kDefaultWarmupSteps);
+                       int stride = kDefaultStride, int warmup_steps = kDefaultWarmupSteps,
+                       const TransitionSupport* support = nullptr);
 
   void Reset();
   // Feeds the next raw frame; on a reservoir step also refreshes the forecast.
@@ -42,6 +47,8 @@ class PredictingRecognizer {
   const Reservoir* reservoir_;
   const PrimitivePredictor* predictor_;
   const NeuronPhaseTable* phases_;
+  TransitionSupport support_;
+  bool with_support_ = false;
   PrimitiveForecast forecast_;
   VectorXf outputs_;
 };

@@ -63,6 +63,37 @@ TEST(EsnInputsTest, BmuUsesZScoresAndTiesGoToLowestIndex) {
   EXPECT_EQ(FindBmu(s, &z), 1);
 }
 
+// Over all neurons the restricted search is FindBmu (many exact ties); restricted, it is the
+// nearest of the set, the extra neuron taking its place in index order.
+TEST(EsnInputsTest, BmuAmongASetIsFindBmuOnThatSet) {
+  Rng rng(22, 0);
+  SomCodebook s;
+  s.codebook.resize(3, 40);
+  for (int i = 0; i < s.codebook.size(); ++i) {
+    s.codebook.data()[i] = static_cast<float>(rng.UniformInt(3)) * 0.5f;
+  }
+  std::vector<int> all(40);
+  for (int i = 0; i < 40; ++i) all[i] = i;
+  for (int trial = 0; trial < 200; ++trial) {
+    VectorXf z(3);
+    for (int k = 0; k < 3; ++k) z[k] = static_cast<float>(rng.UniformInt(3)) * 0.5f;
+    ASSERT_EQ(FindBmuAmong(s, all, -1, z.data()), FindBmu(s, z.data())) << trial;
+    ASSERT_EQ(FindBmuAmong(s, std::span<const int>(all).subspan(1), 0, z.data()),
+              FindBmu(s, z.data()))
+        << trial;
+  }
+  SomCodebook line;
+  line.codebook.resize(1, 5);
+  line.codebook << 0.0f, 1.0f, 2.0f, 3.0f, 1.0f;  // neurons 1 and 4 tie
+  const float x = 2.9f;
+  const std::vector<int> low = {0, 1}, tie = {4};
+  EXPECT_EQ(FindBmuAmong(line, low, -1, &x), 1);
+  EXPECT_EQ(FindBmuAmong(line, low, 3, &x), 3);
+  EXPECT_EQ(FindBmuAmong(line, tie, 1, &x), 1);  // tie: the lower index, whichever came first
+  EXPECT_EQ(FindBmuAmong(line, {}, 2, &x), 2);
+  EXPECT_EQ(FindBmuAmong(line, {}, -1, &x), -1);
+}
+
 // The vectorised search (8 or 16 lanes) returns FindBmu's neuron for any size, including many exact ties
 // (values on a coarse grid) and neurons past the last full group of 8.
 TEST(EsnInputsTest, TransposedBmuSearchEqualsFindBmu) {

@@ -29,6 +29,60 @@ TEST(MarkovChainTest, CountsTransitionsAndPropagates) {
   EXPECT_THROW(MarkovChain({&bad}, 4, 1), InputError);
 }
 
+// The support of e_s T^h on the same chain, by hand.
+TEST(MarkovChainTest, ReachableStatesAreTheSupportOfThePropagation) {
+  const std::vector<int> a = {0, 1, 2, 0, 1, 2}, b = {0, 1, 1};
+  const MarkovChain chain({&a, &b}, 4, 3);
+  using V = std::vector<int>;
+  auto reach = [&](int s, int h) {
+    const std::span<const int> r = chain.Reachable(s, h);
+    return V(r.begin(), r.end());
+  };
+  EXPECT_EQ(reach(0, 1), V({1}));
+  EXPECT_EQ(reach(0, 2), V({1, 2}));
+  EXPECT_EQ(reach(0, 3), V({0, 1, 2}));  // 1->1->1, 1->1->2, 1->2->0
+  EXPECT_EQ(reach(1, 1), V({1, 2}));
+  EXPECT_EQ(reach(2, 1), V({0}));
+  EXPECT_EQ(reach(2, 2), V({1}));
+  EXPECT_EQ(reach(3, 1), V({3}));  // never left: stays
+  EXPECT_EQ(reach(3, 3), V({3}));
+}
+
+// The support decoder on a hand-made chain and 1-D maps: the nearest neuron among those the
+// chain reaches from the current BMU in h steps, plus the current BMU.
+TEST(MarkovChainTest, SupportDecoderPicksTheNearestReachableNeuron) {
+  SomCodebook arm, hand;
+  arm.codebook.resize(1, 4);
+  arm.codebook << 0.0f, 1.0f, 2.0f, 3.0f;
+  hand.codebook.resize(1, 2);
+  hand.codebook << 0.0f, 1.0f;
+  arm.mean = hand.mean = VectorXf::Zero(1);
+  arm.stddev = hand.stddev = VectorXf::Ones(1);
+  // Arm: 0->1, 1->{1, 2}, 2->0, 3 never seen; hand: 0->0 only, 1 never seen.
+  const std::vector<int> a = {0, 1, 2, 0, 1, 2}, b = {0, 1, 1};
+  const std::vector<int> h0 = {0, 0, 0};
+  const MarkovChain arm_chain({&a, &b}, 4, 3), hand_chain({&h0}, 2, 3);
+  const TransitionSupport support{&arm_chain, &hand_chain};
+  // A readout of one unit with zero weights: only the decoder matters here.
+  const PrimitivePredictor predictor(RidgeReadout(1, false, MatrixXd::Zero(1, 3 * 2)), arm, hand,
+                                     3);
+  const float block[2] = {2.9f, 0.8f};
+  int pa = -1, ph = -1;
+  predictor.NearestBmus(block, &pa, &ph);
+  EXPECT_EQ(pa, 3);
+  EXPECT_EQ(ph, 1);
+  predictor.SupportBmus(block, 1, 0, 0, support, &pa, &ph);
+  EXPECT_EQ(pa, 1);  // {1} + current 0
+  EXPECT_EQ(ph, 0);  // {0} + current 0
+  predictor.SupportBmus(block, 2, 0, 1, support, &pa, &ph);
+  EXPECT_EQ(pa, 2);  // {1, 2} + 0
+  EXPECT_EQ(ph, 1);  // hand 1 never left: {1} + current 1
+  predictor.SupportBmus(block, 1, 2, 0, support, &pa, &ph);
+  EXPECT_EQ(pa, 2);  // {0} + current 2: the current BMU is always a candidate
+  predictor.SupportBmus(block, 3, 3, 0, support, &pa, &ph);
+  EXPECT_EQ(pa, 3);
+}
+
 TEST(NeuronPhaseTableTest, DominantPhaseSumsBothMaps) {
   NeuronPhaseTable t(3, 2, 4);
   t.Add(0, 0, 1);
@@ -215,6 +269,15 @@ Chains TrainingChains(const Data& s, int horizon) {
           MarkovChain(hand_seqs, s.encoder.hand().neurons(), horizon)};
 }
 
+// The test trials' truth, in test order.
+std::vector<PredictionTruth> TestTruth(const Data& s) {
+  std::vector<PredictionTruth> truth;
+  for (int i : s.split.test) {
+    truth.push_back({&s.encoded[i].arm_bmu, &s.encoded[i].hand_bmu, &s.encoded[i].phase});
+  }
+  return truth;
+}
+
 // Raw frames in one at a time: the streaming forecast equals the lockstep batch outputs bit
 // for bit, and its BMUs are the outputs' nearest neurons.
 TEST(PrimitivePredictionTest, StreamingEqualsBatch) {
@@ -222,12 +285,19 @@ TEST(PrimitivePredictionTest, StreamingEqualsBatch) {
   const Trained m = Train(s, 4);
   const std::vector<MatrixXf> batch =
       PredictPrimitivesLockstep(m.reservoir, m.predictor, s.test, {}, Parallelism(2));
+  const Chains chains = TrainingChains(s, 4);
+  const TransitionSupport support{&chains.arm, &chains.hand};
   PredictingRecognizer stream(m.reservoir, m.phase_readout, m.predictor, m.phases, s.encoder,
-                              Context::kAll);
+                              Context::kAll, kDefaultStride, kDefaultWarmupSteps, &support);
+  const std::vector<DecodedPredictions> decoded =
+      DecodePredictions(batch, TestTruth(s), m.predictor, kDefaultWarmupSteps, Parallelism(2),
+                        &support);
   const int rows = m.predictor.output_rows();
+  int support_differs = 0;
   std::int64_t compared = 0;
   for (std::size_t k = 0; k < s.split.test.size(); ++k) {
     const RawTrialSteps& raw = s.problem.trials[s.split.test[k]];
+    std::size_t entry = 0;  // into decoded[k]: (t, h) with t + h < steps, t outer
     stream.Reset();
     for (int st = 0; st < raw.steps(); ++st) {
       for (int f = 0; f < kDefaultStride; ++f) {
@@ -246,10 +316,21 @@ TEST(PrimitivePredictionTest, StreamingEqualsBatch) {
                               &a, &h);
       EXPECT_EQ(stream.forecast().arm_bmu[2], a);
       EXPECT_EQ(stream.forecast().hand_bmu[2], h);
+      // The support decoder from the streamed current BMUs: the batch decoding's.
+      const PrimitiveForecast& fc = stream.forecast();
+      ASSERT_EQ(fc.phase.arm_bmu, s.encoded[s.split.test[k]].arm_bmu[st]);
+      for (int hz = 0; hz < 4 && st + hz + 1 < raw.steps(); ++hz, ++entry) {
+        ASSERT_EQ(fc.support_arm_bmu[hz], decoded[k].support_arm_bmu[entry]) << k << " " << st;
+        ASSERT_EQ(fc.support_hand_bmu[hz], decoded[k].support_hand_bmu[entry]) << k << " " << st;
+        EXPECT_EQ(fc.support_phase_at[hz],
+                  m.phases.Dominant(fc.support_arm_bmu[hz], fc.support_hand_bmu[hz]));
+        support_differs += fc.support_arm_bmu[hz] != fc.arm_bmu[hz];
+      }
       ++compared;
     }
   }
   EXPECT_GT(compared, 200);
+  EXPECT_GT(support_differs, 0);  // the support restricts somewhere
 }
 
 // The predictor's nearest neurons (transposed, 8 at a time) are FindBmu's on every block,
@@ -336,13 +417,17 @@ TEST(PrimitivePredictionTest, DecodingPassEqualsDecodedBatchOutputs) {
   std::vector<std::vector<int>> batch_phases, phases;
   const std::vector<MatrixXf> batch = PredictPrimitivesLockstep(
       m.reservoir, m.predictor, s.test, {}, Parallelism(1), &m.phase_readout, &batch_phases);
-  const std::vector<DecodedPredictions> reference =
-      DecodePredictions(batch, truth, m.predictor, kDefaultWarmupSteps, Parallelism(1));
+  const Chains chains = TrainingChains(s, 3);
+  const MarkovChain& arm_chain = chains.arm;
+  const MarkovChain& hand_chain = chains.hand;
+  const TransitionSupport support{&arm_chain, &hand_chain};
+  const std::vector<DecodedPredictions> reference = DecodePredictions(
+      batch, truth, m.predictor, kDefaultWarmupSteps, Parallelism(1), &support);
   std::size_t entries = 0;
   for (int threads : {1, 2}) {
     const std::vector<DecodedPredictions> streamed =
         DecodePrimitivesLockstep(m.reservoir, m.predictor, s.test, truth, {}, Parallelism(threads),
-                                 &m.phase_readout, &phases);
+                                 &m.phase_readout, &phases, &support);
     EXPECT_EQ(phases, batch_phases);
     ASSERT_EQ(streamed.size(), reference.size());
     entries = 0;
@@ -351,6 +436,10 @@ TEST(PrimitivePredictionTest, DecodingPassEqualsDecodedBatchOutputs) {
       EXPECT_EQ(streamed[i].hand_bmu, reference[i].hand_bmu) << i;
       EXPECT_EQ(streamed[i].squared_error, reference[i].squared_error) << i;
       EXPECT_EQ(streamed[i].snap_error, reference[i].snap_error) << i;
+      EXPECT_EQ(streamed[i].support_arm_bmu, reference[i].support_arm_bmu) << i;
+      EXPECT_EQ(streamed[i].support_hand_bmu, reference[i].support_hand_bmu) << i;
+      EXPECT_EQ(streamed[i].support_snap_error, reference[i].support_snap_error) << i;
+      ASSERT_EQ(reference[i].support_arm_bmu.size(), reference[i].size());
       entries += reference[i].size();
     }
   }
@@ -365,12 +454,15 @@ TEST(PrimitivePredictionTest, DecodingPassEqualsDecodedBatchOutputs) {
   m.predictor.NearestBmus(batch[0].col(0).data() + m.predictor.target_dims(), &a, &h);
   EXPECT_EQ(reference[0].arm_bmu[1], a);
   EXPECT_EQ(reference[0].hand_bmu[1], h);
-  const Chains chains = TrainingChains(s, 3);
-  const MarkovChain& arm_chain = chains.arm;
-  const MarkovChain& hand_chain = chains.hand;
+  // The support decoder of that block: from the BMUs at t = warm-up, h = 2.
+  m.predictor.SupportBmus(batch[0].col(0).data() + m.predictor.target_dims(), 2,
+                          (*truth[0].arm_bmu)[kDefaultWarmupSteps],
+                          (*truth[0].hand_bmu)[kDefaultWarmupSteps], support, &a, &h);
+  EXPECT_EQ(reference[0].support_arm_bmu[1], a);
+  EXPECT_EQ(reference[0].support_hand_bmu[1], h);
   const PredictionEvaluation direct = EvaluatePrediction(
       batch, truth, m.predictor, arm_chain, hand_chain, m.phases, {9, 6}, kDefaultWarmupSteps,
-      Parallelism(2));
+      Parallelism(2), &support);
   const PredictionEvaluation decoded = EvaluateDecodedPrediction(
       reference, truth, m.predictor, arm_chain, hand_chain, m.phases, {9, 6}, kDefaultWarmupSteps,
       Parallelism(1));
@@ -387,6 +479,15 @@ TEST(PrimitivePredictionTest, DecodingPassEqualsDecodedBatchOutputs) {
     EXPECT_EQ(direct.model[k].both_top1, decoded.model[k].both_top1);
     EXPECT_EQ(direct.model[k].phase_accuracy, decoded.model[k].phase_accuracy);
     EXPECT_EQ(direct.markov[k].arm_grid_distance, decoded.markov[k].arm_grid_distance);
+    // The support variant: the same vector (same RMSE), snapped to a subset of the neurons
+    // (never nearer than the nearest of all), scored on the same steps.
+    ASSERT_EQ(direct.support.size(), 3u);
+    EXPECT_EQ(direct.support[k].rmse, direct.model[k].rmse);
+    EXPECT_EQ(direct.support[k].samples, direct.model[k].samples);
+    EXPECT_GE(direct.support[k].snap_rmse, direct.model[k].snap_rmse);
+    EXPECT_EQ(direct.support[k].arm_change_fraction, direct.model[k].arm_change_fraction);
+    EXPECT_EQ(direct.support[k].both_top1, decoded.support[k].both_top1);
+    EXPECT_EQ(reused.support[k].phase_accuracy, decoded.support[k].phase_accuracy);
   }
 }
 
