@@ -339,11 +339,26 @@ void BM_StreamingLatency(benchmark::State& state) {
 }
 BENCHMARK(BM_StreamingLatency)->Arg(300)->Arg(1000)->ArgName("N")->Unit(benchmark::kMicrosecond);
 
+// A BMU walk on a width x width grid: each step moves by up to 3 cells in each direction
+// (the real A-SOM BMU moves 4.9 cells a step on average), for the support decoder's chains.
+std::vector<int> GridWalk(Rng& rng, int width, int steps) {
+  std::vector<int> walk;
+  int r = width / 2, c = width / 2;
+  for (int t = 0; t < steps; ++t) {
+    r = std::clamp(r + static_cast<int>(rng.UniformInt(7)) - 3, 0, width - 1);
+    c = std::clamp(c + static_cast<int>(rng.UniformInt(7)) - 3, 0, width - 1);
+    walk.push_back(r * width + c);
+  }
+  return walk;
+}
+
 // One reservoir step of the streaming recogniser and predictor: the recogniser's step, the
 // prediction readout on [x(t); u(t)] (H = 5 horizons of 22 rows) and 2 x 5 nearest-neuron
-// searches, with the paper's map sizes.
+// searches, with the paper's map sizes; with support 1, also the support decoder (chains of
+// grid walks of 200,000 steps).
 void BM_StreamingPrediction(benchmark::State& state) {
   const int units = static_cast<int>(state.range(0));
+  const bool with_support = state.range(1) == 1;
   const int horizon = kDefaultHorizon;
   Rng rng(4, 0);
   const InputEncoder encoder(RandomSom(rng, 13, 35 * 35), RandomSom(rng, 9, 18 * 18), {});
@@ -358,8 +373,12 @@ void BM_StreamingPrediction(benchmark::State& state) {
                                      encoder.hand(), horizon);
   NeuronPhaseTable phases(35 * 35, 18 * 18);
   for (int k = 0; k < 35 * 35; ++k) phases.Add(k, k % (18 * 18), k % kPhaseCount);
+  const std::vector<int> arm_walk = GridWalk(rng, 35, 200000), hand_walk = GridWalk(rng, 18, 200000);
+  const MarkovChain arm_chain({&arm_walk}, 35 * 35, horizon), hand_chain({&hand_walk}, 18 * 18, horizon);
+  const TransitionSupport support{&arm_chain, &hand_chain};
   PredictingRecognizer recognizer(r, readout, predictor, phases, encoder, Context::kAll,
-                                  /*stride=*/1);
+                                  /*stride=*/1, kDefaultWarmupSteps,
+                                  with_support ? &support : nullptr);
   VectorXf arm(13), hand(9);
   for (int k = 0; k < 13; ++k) arm[k] = static_cast<float>(rng.Normal());
   for (int k = 0; k < 9; ++k) hand[k] = static_cast<float>(rng.Normal());
@@ -369,6 +388,9 @@ void BM_StreamingPrediction(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_StreamingPrediction)->Arg(300)->Arg(1000)->ArgName("N")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StreamingPrediction)
+    ->ArgsProduct({{300, 1000}, {0, 1}})
+    ->ArgNames({"N", "support"})
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/common/check.h"
+#include "core/esn/fixed_order_product.h"
 #include "core/esn/group_reduction.h"
 
 namespace nicobench::esn {
@@ -17,11 +18,29 @@ PredictionStatistics::PredictionStatistics(int units, int inputs, int outputs, b
   NB_DEMAND(units >= 1 && inputs >= 0 && outputs >= 1 && block >= 1);
   cross_ = MatrixXd::Zero(lead(), side());
   side_gram_ = MatrixXd::Zero(inputs_, side());
+  if (mixed()) {
+    const int stacked = (lead() + inputs_ + 7) / 8 * 8;
+    pending_stack_f_ = MatrixXf::Zero(stacked, block);
+    pending_side_tf_ = MatrixXf::Zero(block, side());
+    product_f_.resize(stacked, side());
+    return;
+  }
   pending_a_.resize(lead(), block);
   pending_side_.resize(side(), block);
 }
 
 void PredictionStatistics::Add(const float* x, const float* u, const float* y) {
+  if (mixed()) {
+    float* a = pending_stack_f_.col(pending_count_).data();
+    std::copy_n(x, units_, a);
+    if (bias_) a[units_] = 1.0f;
+    std::copy_n(u, inputs_, a + lead());
+    for (int i = 0; i < inputs_; ++i) pending_side_tf_(pending_count_, i) = u[i];
+    for (int i = 0; i < outputs_; ++i) pending_side_tf_(pending_count_, inputs_ + i) = y[i];
+    ++samples_;
+    if (++pending_count_ == pending_stack_f_.cols()) Flush();
+    return;
+  }
   double* a = pending_a_.col(pending_count_).data();
   for (int i = 0; i < units_; ++i) a[i] = x[i];
   if (bias_) a[units_] = 1.0;
@@ -37,6 +56,16 @@ void PredictionStatistics::AddTail(const float* x) { tail_.Add(x, 0); }
 void PredictionStatistics::Flush() {
   tail_.Flush();
   if (pending_count_ == 0) return;
+  if (mixed()) {
+    const int stacked = static_cast<int>(pending_stack_f_.rows());
+    FixedOrderProduct(pending_stack_f_.data(), stacked, pending_side_tf_.data(),
+                      static_cast<int>(pending_side_tf_.rows()), product_f_.data(), stacked,
+                      stacked, pending_count_, side());
+    cross_ += product_f_.topRows(lead()).cast<double>();
+    if (inputs_ > 0) side_gram_ += product_f_.middleRows(lead(), inputs_).cast<double>();
+    pending_count_ = 0;
+    return;
+  }
   const auto side = pending_side_.leftCols(pending_count_).transpose();
   cross_.noalias() += pending_a_.leftCols(pending_count_) * side;
   if (inputs_ > 0) {

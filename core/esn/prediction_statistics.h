@@ -15,9 +15,11 @@
 // double X^T X of the N + D + 1 features.
 //
 // Precision: the shared block is the recognition accumulator's (kMixed by default: float
-// block sums added in double, ridge_readout.h); the narrow blocks are double (float samples,
-// exact products). With kDouble the equations are those of an all-double accumulation up to
-// the rounding of the subtraction.
+// block sums added in double, ridge_readout.h), and so are the narrow blocks: with kMixed
+// each block of samples' sum a [u; y]^T and sum u [u; y]^T is one float product, every
+// element one FMA chain over the block's samples (FixedOrderProduct), added in double; with
+// kDouble they are double products (float samples, exact products), and the equations are
+// those of an all-double accumulation up to the rounding of the subtraction.
 //
 // All sums are additive: Merge adds another pass's (a group, a rank) sums; the order of
 // merges fixes the bits.
@@ -38,7 +40,8 @@ class PredictionStatistics {
  public:
   // @param units N. @param inputs D of the u part of the sample (0: the readout sees x
   // only). @param outputs H x target dims. @param bias as the recognition accumulator's.
-  // @param precision of the tails' a a^T: the recognition accumulator's.
+  // @param precision of the tails' a a^T (the recognition accumulator's) and of the narrow
+  // blocks.
   PredictionStatistics(int units, int inputs, int outputs, bool bias, int block = 256,
                        XtxPrecision precision = XtxPrecision::kMixed);
 
@@ -69,14 +72,21 @@ class PredictionStatistics {
  private:
   int lead() const { return units_ + (bias_ ? 1 : 0); }  // rows of a = [x; 1]
   int side() const { return inputs_ + outputs_; }       // rows of [u; y]
+  bool mixed() const { return tail_.precision() == XtxPrecision::kMixed; }
 
   int units_, inputs_, outputs_;
   bool bias_;
   MatrixXd cross_;          // sum a [u; y]^T  [lead x side]
   MatrixXd side_gram_;      // sum u [u; y]^T  [inputs x side]
   RidgeAccumulator tail_;   // the tails' a a^T (one class)
+  // kDouble: the block's samples in double.
   MatrixXd pending_a_;      // [lead x block]
   MatrixXd pending_side_;   // [side x block]
+  // kMixed: the block's [x; 1; u] (rows padded to 8 with zeros) and [u; y]^T in float, and
+  // their product [stacked rows x side].
+  MatrixXf pending_stack_f_;
+  MatrixXf pending_side_tf_;  // [block x side]
+  MatrixXf product_f_;
   int pending_count_ = 0;
   std::int64_t samples_ = 0;
 };

@@ -80,6 +80,53 @@ TEST(PredictionStatisticsTest, EquationsEqualADirectDoubleAccumulation) {
   }
 }
 
+// The narrow blocks in mixed precision: float block sums added in double. With small
+// integers every float chain is exact, so they equal the double sums bit for bit; with
+// random samples they agree to float rounding over one block (relative ~1e-6), for full
+// and partial blocks.
+TEST(PredictionStatisticsTest, MixedNarrowBlocksAreFloatBlockSumsInDouble) {
+  const int units = 11, inputs = 3, outputs = 4, samples = 23;
+  for (bool integers : {true, false}) {
+    Rng rng(integers ? 7 : 8, 0);
+    auto draw = [&] {
+      return integers ? static_cast<float>(static_cast<int>(rng.UniformInt(9)) - 4)
+                      : static_cast<float>(rng.Normal());
+    };
+    MatrixXf x(units, samples), u(inputs, samples), y(outputs, samples);
+    for (MatrixXf* m : {&x, &u, &y}) {
+      for (int i = 0; i < m->size(); ++i) m->data()[i] = draw();
+    }
+    PredictionStatistics mixed(units, inputs, outputs, true, /*block=*/5, XtxPrecision::kMixed);
+    PredictionStatistics exact(units, inputs, outputs, true, /*block=*/5, XtxPrecision::kDouble);
+    RidgeAccumulator phase_mixed(units, 1, true, 5, XtxPrecision::kMixed);
+    RidgeAccumulator phase_exact(units, 1, true, 5, XtxPrecision::kDouble);
+    for (int t = 0; t < samples; ++t) {
+      mixed.Add(x.col(t).data(), u.col(t).data(), y.col(t).data());
+      exact.Add(x.col(t).data(), u.col(t).data(), y.col(t).data());
+      phase_mixed.Add(x.col(t).data(), 0);
+      phase_exact.Add(x.col(t).data(), 0);
+    }
+    const RidgeAccumulator m = mixed.NormalEquations(phase_mixed);
+    const RidgeAccumulator e = exact.NormalEquations(phase_exact);
+    // The u rows of X^T X and every row of X^T Y come from the narrow blocks.
+    const MatrixXd mu = m.xtx_lower().block(units, 0, inputs, units + inputs);
+    const MatrixXd eu = e.xtx_lower().block(units, 0, inputs, units + inputs);
+    if (integers) {
+      EXPECT_EQ(m.xty(), e.xty());
+      EXPECT_EQ(Lower(m.xtx_lower()), Lower(e.xtx_lower()));
+    } else {
+      const double scale = e.xty().cwiseAbs().maxCoeff();
+      EXPECT_LT((m.xty() - e.xty()).cwiseAbs().maxCoeff(), 1e-6 * scale);
+      EXPECT_NE(m.xty(), e.xty());  // float rounding shows somewhere
+      EXPECT_LT((mu - eu).cwiseAbs().maxCoeff(), 1e-6 * eu.cwiseAbs().maxCoeff());
+    }
+    // The bias row is the sum of the targets.
+    for (int j = 0; j < outputs; ++j) {
+      EXPECT_NEAR(m.xty()(units + inputs, j), y.row(j).cast<double>().sum(), 1e-4);
+    }
+  }
+}
+
 // The recognition sums of the fused pass are CollectRidgeStatistics's bit for bit, in both
 // precisions, and the whole pass does not depend on the thread count.
 TEST(PredictionStatisticsTest, RecognitionSumsAreBitIdenticalAndThreadIndependent) {
