@@ -1,7 +1,12 @@
 #include "core/esn/primitive_prediction.h"
 
+#if defined(__AVX2__) && defined(__FMA__)
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "core/common/check.h"
@@ -11,6 +16,61 @@ namespace nicobench::esn {
 namespace {
 
 int Steps(const SequenceRef& s) { return static_cast<int>(s.inputs->cols()); }
+
+// Every neuron's squared distance to x on the transposed codebook wt [neurons x dims], 8
+// neurons per instruction: per lane FindBmu's chain (one FMA per feature, in feature order,
+// from +0), so each distance has FindBmu's bits.
+void SquaredDistances(const float* wt, int neurons, int dims, const float* x, float* out) {
+  int i = 0;
+#if defined(__AVX2__) && defined(__FMA__)
+  for (; i + 8 <= neurons; i += 8) {
+    __m256 sum = _mm256_setzero_ps();
+    for (int k = 0; k < dims; ++k) {
+      const __m256 diff = _mm256_sub_ps(_mm256_loadu_ps(wt + static_cast<long>(k) * neurons + i),
+                                        _mm256_set1_ps(x[k]));
+      sum = _mm256_fmadd_ps(diff, diff, sum);
+    }
+    _mm256_storeu_ps(out + i, sum);
+  }
+#endif
+  for (; i < neurons; ++i) {
+    float sum = 0.0f;
+    for (int k = 0; k < dims; ++k) {
+      const float diff = wt[static_cast<long>(k) * neurons + i] - x[k];
+      sum = std::fma(diff, diff, sum);
+    }
+    out[i] = sum;
+  }
+}
+
+// FindBmuAmong on precomputed distances: the same minimum and tie rule.
+int NearestAmong(const float* distances, std::span<const int> among, int also) {
+  int best = -1;
+  float best_distance = std::numeric_limits<float>::infinity();
+  auto consider = [&](int i) {
+    if (best < 0 || distances[i] < best_distance ||
+        (distances[i] == best_distance && i < best)) {
+      best_distance = distances[i];
+      best = i;
+    }
+  };
+  for (int i : among) consider(i);
+  if (also >= 0) consider(also);
+  return best;
+}
+
+// The support decoder of one map: a small support is searched neuron by neuron, a large one
+// through all distances at once (8 per instruction); both give FindBmuAmong's neuron.
+int SupportBmu(const SomCodebook& som, const MatrixXf& som_t, std::span<const int> among,
+               int also, const float* x) {
+  if (among.size() * 4 < static_cast<std::size_t>(som.neurons())) {
+    return FindBmuAmong(som, among, also, x);
+  }
+  thread_local std::vector<float> distances;  // grows once per thread
+  if (distances.size() < static_cast<std::size_t>(som.neurons())) distances.resize(som.neurons());
+  SquaredDistances(som_t.data(), som.neurons(), som.dims(), x, distances.data());
+  return NearestAmong(distances.data(), among, also);
+}
 
 double GridDistance(int a, int b, int width) {
   const double dr = a / width - b / width;
@@ -204,9 +264,9 @@ void PrimitivePredictor::SupportBmus(const float* block, int h, int arm_now, int
                                      int* hand_bmu) const {
   NB_DEMAND(support.arm != nullptr && support.hand != nullptr);
   NB_DEMAND(support.arm->states() == arm_->neurons() && support.hand->states() == hand_->neurons());
-  *arm_bmu = FindBmuAmong(*arm_, support.arm->Reachable(arm_now, h), arm_now, block);
-  *hand_bmu =
-      FindBmuAmong(*hand_, support.hand->Reachable(hand_now, h), hand_now, block + arm_->dims());
+  *arm_bmu = SupportBmu(*arm_, arm_t_, support.arm->Reachable(arm_now, h), arm_now, block);
+  *hand_bmu = SupportBmu(*hand_, hand_t_, support.hand->Reachable(hand_now, h), hand_now,
+                         block + arm_->dims());
 }
 
 std::vector<MatrixXf> PredictPrimitivesLockstep(

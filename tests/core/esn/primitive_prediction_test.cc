@@ -179,9 +179,9 @@ TEST(PrimitivePredictionTest, LockstepStatisticsMatchExplicitProblem) {
   const MatrixXd direct_w = FitRidgeVector(xu, y, true, 1e-3).w_out();
   EXPECT_LT((extended.w_out() - direct_w).cwiseAbs().maxCoeff(), 1e-6);
 
-  // The default mixed precision (float block sums in the shared x block): W_out moves along
-  // the ill-conditioned directions of [x; u], the fitted outputs on the training samples
-  // stay within 1e-3 of the outputs' range.
+  // The default mixed precision (float block sums in the shared x block and the narrow
+  // blocks): W_out moves along the ill-conditioned directions of [x; u], the fitted outputs
+  // on the training samples stay within 1e-3 of the outputs' range.
   options.xtx_precision = XtxPrecision::kMixed;
   RidgeAccumulator mixed = CollectPredictionStatistics(reservoir, s.train, d, horizon, true,
                                                        options, Parallelism(2), true);
@@ -340,6 +340,9 @@ TEST(PrimitivePredictionTest, NearestBmusEqualFindBmu) {
   const Trained m = Train(s, 2);
   const SomCodebook& arm = s.encoder.arm();
   const SomCodebook& hand = s.encoder.hand();
+  const Chains chains = TrainingChains(s, 2);
+  const TransitionSupport support{&chains.arm, &chains.hand};
+  int small_supports = 0;
   Rng rng(3, 0);
   VectorXf block(arm.dims() + hand.dims());
   for (int trial = 0; trial < 500; ++trial) {
@@ -353,7 +356,18 @@ TEST(PrimitivePredictionTest, NearestBmusEqualFindBmu) {
     m.predictor.NearestBmus(block.data(), &a, &h);
     ASSERT_EQ(a, FindBmu(arm, block.data())) << trial;
     ASSERT_EQ(h, FindBmu(hand, block.data() + arm.dims())) << trial;
+    // The support decoder (small supports one by one, large ones through all distances) is
+    // FindBmuAmong on the chain's support, whichever route it takes.
+    const int now_a = trial % arm.neurons(), now_h = trial % hand.neurons(), hz = 1 + trial % 2;
+    m.predictor.SupportBmus(block.data(), hz, now_a, now_h, support, &a, &h);
+    ASSERT_EQ(a, FindBmuAmong(arm, chains.arm.Reachable(now_a, hz), now_a, block.data())) << trial;
+    ASSERT_EQ(h, FindBmuAmong(hand, chains.hand.Reachable(now_h, hz), now_h,
+                              block.data() + arm.dims()))
+        << trial;
+    small_supports += chains.arm.Reachable(now_a, hz).size() * 4 < std::size_t(arm.neurons());
   }
+  EXPECT_GT(small_supports, 0);
+  EXPECT_LT(small_supports, 500);
 }
 
 // On the synthetic task the metrics are in range, the readout beats persistence on RMSE, and the evaluation does not depend on the thread count.
