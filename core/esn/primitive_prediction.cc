@@ -59,6 +59,26 @@ int NearestAmong(const float* distances, std::span<const int> among, int also) {
   return best;
 }
 
+// FindBmu on precomputed distances: the first minimum.
+int NearestOfAll(const float* distances, int neurons) {
+  int best = 0;
+  for (int i = 1; i < neurons; ++i) {
+    if (distances[i] < distances[best]) best = i;
+  }
+  return best;
+}
+
+// The nearest neuron of all and of the support of one map from one pass over the distances.
+void NearestAndSupportBmu(const SomCodebook& som, const MatrixXf& som_t,
+                          std::span<const int> among, int also, const float* x, int* nearest,
+                          int* supported) {
+  thread_local std::vector<float> distances;  // grows once per thread
+  if (distances.size() < static_cast<std::size_t>(som.neurons())) distances.resize(som.neurons());
+  SquaredDistances(som_t.data(), som.neurons(), som.dims(), x, distances.data());
+  *nearest = NearestOfAll(distances.data(), som.neurons());
+  *supported = NearestAmong(distances.data(), among, also);
+}
+
 // The support decoder of one map: a small support is searched neuron by neuron, a large one
 // through all distances at once (8 per instruction); both give FindBmuAmong's neuron.
 int SupportBmu(const SomCodebook& som, const MatrixXf& som_t, std::span<const int> among,
@@ -259,6 +279,18 @@ void PrimitivePredictor::NearestBmus(const float* block, int* arm_bmu, int* hand
                                 block + arm_->dims());
 }
 
+void PrimitivePredictor::NearestAndSupportBmus(const float* block, int h, int arm_now,
+                                               int hand_now, const TransitionSupport& support,
+                                               int* arm_bmu, int* hand_bmu, int* support_arm_bmu,
+                                               int* support_hand_bmu) const {
+  NB_DEMAND(support.arm != nullptr && support.hand != nullptr);
+  NB_DEMAND(support.arm->states() == arm_->neurons() && support.hand->states() == hand_->neurons());
+  NearestAndSupportBmu(*arm_, arm_t_, support.arm->Reachable(arm_now, h), arm_now, block, arm_bmu,
+                       support_arm_bmu);
+  NearestAndSupportBmu(*hand_, hand_t_, support.hand->Reachable(hand_now, h), hand_now,
+                       block + arm_->dims(), hand_bmu, support_hand_bmu);
+}
+
 void PrimitivePredictor::SupportBmus(const float* block, int h, int arm_now, int hand_now,
                                      const TransitionSupport& support, int* arm_bmu,
                                      int* hand_bmu) const {
@@ -402,19 +434,22 @@ void DecodeOutputColumn(const PrimitivePredictor& predictor, const float* column
   const int dims = predictor.target_dims();
   for (int h = 1; h <= predictor.horizon() && t + h < steps; ++h) {
     const float* block = column + (h - 1) * dims;
-    int pa = 0, ph = 0;
-    predictor.NearestBmus(block, &pa, &ph);
+    int pa = 0, ph = 0, sa = 0, sh = 0;
+    if (support == nullptr) {
+      predictor.NearestBmus(block, &pa, &ph);
+    } else {
+      predictor.NearestAndSupportBmus(block, h, a[t], hb[t], *support, &pa, &ph, &sa, &sh);
+    }
     out.arm_bmu.push_back(pa);
     out.hand_bmu.push_back(ph);
     out.squared_error.push_back(
         SquaredError(block, predictor.arm(), predictor.hand(), a[t + h], hb[t + h]));
     out.snap_error.push_back(SquaredError(block, predictor.arm(), predictor.hand(), pa, ph));
     if (support == nullptr) continue;
-    predictor.SupportBmus(block, h, a[t], hb[t], *support, &pa, &ph);
-    out.support_arm_bmu.push_back(pa);
-    out.support_hand_bmu.push_back(ph);
+    out.support_arm_bmu.push_back(sa);
+    out.support_hand_bmu.push_back(sh);
     out.support_snap_error.push_back(
-        SquaredError(block, predictor.arm(), predictor.hand(), pa, ph));
+        SquaredError(block, predictor.arm(), predictor.hand(), sa, sh));
   }
 }
 

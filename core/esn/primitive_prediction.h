@@ -80,6 +80,11 @@ class PrimitivePredictor {
   // (FindBmuAmong's distances and ties). @pre both chains cover h and the maps' neurons.
   void SupportBmus(const float* block, int h, int arm_now, int hand_now,
                    const TransitionSupport& support, int* arm_bmu, int* hand_bmu) const;
+  // NearestBmus and SupportBmus of one block from one pass over every neuron's distance
+  // (the same neurons as the two calls, bit for bit).
+  void NearestAndSupportBmus(const float* block, int h, int arm_now, int hand_now,
+                             const TransitionSupport& support, int* arm_bmu, int* hand_bmu,
+                             int* support_arm_bmu, int* support_hand_bmu) const;
 
  private:
   RidgeReadout readout_;

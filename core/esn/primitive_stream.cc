@@ -61,13 +61,17 @@ const PrimitiveForecast& PredictingRecognizer::Push(const float* arm_raw, const 
                       outputs_.data());
   const int dims = predictor_->target_dims();
   for (int h = 0; h < predictor_->horizon(); ++h) {
-    predictor_->NearestBmus(outputs_.data() + h * dims, &forecast_.arm_bmu[h],
-                            &forecast_.hand_bmu[h]);
+    const float* block = outputs_.data() + h * dims;
+    if (with_support_) {
+      predictor_->NearestAndSupportBmus(block, h + 1, forecast_.phase.arm_bmu,
+                                        forecast_.phase.hand_bmu, support_, &forecast_.arm_bmu[h],
+                                        &forecast_.hand_bmu[h], &forecast_.support_arm_bmu[h],
+                                        &forecast_.support_hand_bmu[h]);
+    } else {
+      predictor_->NearestBmus(block, &forecast_.arm_bmu[h], &forecast_.hand_bmu[h]);
+    }
     forecast_.phase_at[h] = phases_->Dominant(forecast_.arm_bmu[h], forecast_.hand_bmu[h]);
     if (!with_support_) continue;
-    predictor_->SupportBmus(outputs_.data() + h * dims, h + 1, forecast_.phase.arm_bmu,
-                            forecast_.phase.hand_bmu, support_, &forecast_.support_arm_bmu[h],
-                            &forecast_.support_hand_bmu[h]);
     forecast_.support_phase_at[h] =
         phases_->Dominant(forecast_.support_arm_bmu[h], forecast_.support_hand_bmu[h]);
   }

@@ -365,6 +365,12 @@ TEST(PrimitivePredictionTest, NearestBmusEqualFindBmu) {
                               block.data() + arm.dims()))
         << trial;
     small_supports += chains.arm.Reachable(now_a, hz).size() * 4 < std::size_t(arm.neurons());
+    int na = -1, nh = -1, sa = -1, sh = -1;
+    m.predictor.NearestAndSupportBmus(block.data(), hz, now_a, now_h, support, &na, &nh, &sa, &sh);
+    ASSERT_EQ(na, FindBmu(arm, block.data())) << trial;
+    ASSERT_EQ(nh, FindBmu(hand, block.data() + arm.dims())) << trial;
+    ASSERT_EQ(sa, a) << trial;
+    ASSERT_EQ(sh, h) << trial;
   }
   EXPECT_GT(small_supports, 0);
   EXPECT_LT(small_supports, 500);
