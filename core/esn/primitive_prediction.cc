@@ -1,7 +1,12 @@
 #include "core/esn/primitive_prediction.h"
 
+#if defined(__AVX2__) && defined(__FMA__)
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "core/common/check.h"
@@ -11,6 +16,81 @@ namespace nicobench::esn {
 namespace {
 
 int Steps(const SequenceRef& s) { return static_cast<int>(s.inputs->cols()); }
+
+// Every neuron's squared distance to x on the transposed codebook wt [neurons x dims], 8
+// neurons per instruction: per lane FindBmu's chain (one FMA per feature, in feature order,
+// from +0), so each distance has FindBmu's bits.
+void SquaredDistances(const float* wt, int neurons, int dims, const float* x, float* out) {
+  int i = 0;
+#if defined(__AVX2__) && defined(__FMA__)
+  for (; i + 8 <= neurons; i += 8) {
+    __m256 sum = _mm256_setzero_ps();
+    for (int k = 0; k < dims; ++k) {
+      const __m256 diff = _mm256_sub_ps(_mm256_loadu_ps(wt + static_cast<long>(k) * neurons + i),
+                                        _mm256_set1_ps(x[k]));
+      sum = _mm256_fmadd_ps(diff, diff, sum);
+    }
+    _mm256_storeu_ps(out + i, sum);
+  }
+#endif
+  for (; i < neurons; ++i) {
+    float sum = 0.0f;
+    for (int k = 0; k < dims; ++k) {
+      const float diff = wt[static_cast<long>(k) * neurons + i] - x[k];
+      sum = std::fma(diff, diff, sum);
+    }
+    out[i] = sum;
+  }
+}
+
+// FindBmuAmong on precomputed distances: the same minimum and tie rule.
+int NearestAmong(const float* distances, std::span<const int> among, int also) {
+  int best = -1;
+  float best_distance = std::numeric_limits<float>::infinity();
+  auto consider = [&](int i) {
+    if (best < 0 || distances[i] < best_distance ||
+        (distances[i] == best_distance && i < best)) {
+      best_distance = distances[i];
+      best = i;
+    }
+  };
+  for (int i : among) consider(i);
+  if (also >= 0) consider(also);
+  return best;
+}
+
+// FindBmu on precomputed distances: the first minimum.
+int NearestOfAll(const float* distances, int neurons) {
+  int best = 0;
+  for (int i = 1; i < neurons; ++i) {
+    if (distances[i] < distances[best]) best = i;
+  }
+  return best;
+}
+
+// The nearest neuron of all and of the support of one map from one pass over the distances.
+void NearestAndSupportBmu(const SomCodebook& som, const MatrixXf& som_t,
+                          std::span<const int> among, int also, const float* x, int* nearest,
+                          int* supported) {
+  thread_local std::vector<float> distances;  // grows once per thread
+  if (distances.size() < static_cast<std::size_t>(som.neurons())) distances.resize(som.neurons());
+  SquaredDistances(som_t.data(), som.neurons(), som.dims(), x, distances.data());
+  *nearest = NearestOfAll(distances.data(), som.neurons());
+  *supported = NearestAmong(distances.data(), among, also);
+}
+
+// The support decoder of one map: a small support is searched neuron by neuron, a large one
+// through all distances at once (8 per instruction); both give FindBmuAmong's neuron.
+int SupportBmu(const SomCodebook& som, const MatrixXf& som_t, std::span<const int> among,
+               int also, const float* x) {
+  if (among.size() * 4 < static_cast<std::size_t>(som.neurons())) {
+    return FindBmuAmong(som, among, also, x);
+  }
+  thread_local std::vector<float> distances;  // grows once per thread
+  if (distances.size() < static_cast<std::size_t>(som.neurons())) distances.resize(som.neurons());
+  SquaredDistances(som_t.data(), som.neurons(), som.dims(), x, distances.data());
+  return NearestAmong(distances.data(), among, also);
+}
 
 double GridDistance(int a, int b, int width) {
   const double dr = a / width - b / width;
@@ -199,6 +279,28 @@ void PrimitivePredictor::NearestBmus(const float* block, int* arm_bmu, int* hand
                                 block + arm_->dims());
 }
 
+void PrimitivePredictor::NearestAndSupportBmus(const float* block, int h, int arm_now,
+                                               int hand_now, const TransitionSupport& support,
+                                               int* arm_bmu, int* hand_bmu, int* support_arm_bmu,
+                                               int* support_hand_bmu) const {
+  NB_DEMAND(support.arm != nullptr && support.hand != nullptr);
+  NB_DEMAND(support.arm->states() == arm_->neurons() && support.hand->states() == hand_->neurons());
+  NearestAndSupportBmu(*arm_, arm_t_, support.arm->Reachable(arm_now, h), arm_now, block, arm_bmu,
+                       support_arm_bmu);
+  NearestAndSupportBmu(*hand_, hand_t_, support.hand->Reachable(hand_now, h), hand_now,
+                       block + arm_->dims(), hand_bmu, support_hand_bmu);
+}
+
+void PrimitivePredictor::SupportBmus(const float* block, int h, int arm_now, int hand_now,
+                                     const TransitionSupport& support, int* arm_bmu,
+                                     int* hand_bmu) const {
+  NB_DEMAND(support.arm != nullptr && support.hand != nullptr);
+  NB_DEMAND(support.arm->states() == arm_->neurons() && support.hand->states() == hand_->neurons());
+  *arm_bmu = SupportBmu(*arm_, arm_t_, support.arm->Reachable(arm_now, h), arm_now, block);
+  *hand_bmu = SupportBmu(*hand_, hand_t_, support.hand->Reachable(hand_now, h), hand_now,
+                         block + arm_->dims());
+}
+
 std::vector<MatrixXf> PredictPrimitivesLockstep(
     const Reservoir& reservoir, const PrimitivePredictor& predictor,
     std::span<const SequenceRef> sequences, const LockstepOptions& options,
@@ -286,7 +388,10 @@ MarkovChain::MarkovChain(const std::vector<const std::vector<int>*>& sequences, 
     for (const auto& [to, c] : counts[s]) rows[s].push_back({to, c / total});
   }
   // e_s T^h for every s by sparse propagation of the distribution (states with mass only).
+  // Its support is exact: a reached state's mass is a product of at most H positive
+  // probabilities >= 1 / transitions, far above double's underflow.
   table_.assign(static_cast<std::size_t>(states) * max_horizon, 0);
+  reachable_offsets_.assign(1, 0);
   VectorXd p(states), next(states);
   for (int s = 0; s < states; ++s) {
     p.setZero();
@@ -301,6 +406,10 @@ MarkovChain::MarkovChain(const std::vector<const std::vector<int>*>& sequences, 
       Eigen::Index best = 0;
       p.maxCoeff(&best);  // first maximum: ties to the lowest index
       table_[static_cast<std::size_t>(s) * max_horizon + h - 1] = static_cast<int>(best);
+      for (int to = 0; to < states; ++to) {
+        if (p[to] > 0.0) reachable_.push_back(to);
+      }
+      reachable_offsets_.push_back(reachable_.size());
     }
   }
 }
@@ -310,21 +419,37 @@ int MarkovChain::Predict(int state, int h) const {
   return table_[static_cast<std::size_t>(state) * max_horizon_ + h - 1];
 }
 
+std::span<const int> MarkovChain::Reachable(int state, int h) const {
+  NB_DEMAND(state >= 0 && state < states_ && h >= 1 && h <= max_horizon_);
+  const std::size_t k = static_cast<std::size_t>(state) * max_horizon_ + h - 1;
+  return {reachable_.data() + reachable_offsets_[k], reachable_offsets_[k + 1] - reachable_offsets_[k]};
+}
+
 void DecodeOutputColumn(const PrimitivePredictor& predictor, const float* column,
-                        const PredictionTruth& truth, int t, DecodedPredictions& out) {
+                        const PredictionTruth& truth, int t, DecodedPredictions& out,
+                        const TransitionSupport* support) {
   const std::vector<int>& a = *truth.arm_bmu;
   const std::vector<int>& hb = *truth.hand_bmu;
   const int steps = static_cast<int>(a.size());
   const int dims = predictor.target_dims();
   for (int h = 1; h <= predictor.horizon() && t + h < steps; ++h) {
     const float* block = column + (h - 1) * dims;
-    int pa = 0, ph = 0;
-    predictor.NearestBmus(block, &pa, &ph);
+    int pa = 0, ph = 0, sa = 0, sh = 0;
+    if (support == nullptr) {
+      predictor.NearestBmus(block, &pa, &ph);
+    } else {
+      predictor.NearestAndSupportBmus(block, h, a[t], hb[t], *support, &pa, &ph, &sa, &sh);
+    }
     out.arm_bmu.push_back(pa);
     out.hand_bmu.push_back(ph);
     out.squared_error.push_back(
         SquaredError(block, predictor.arm(), predictor.hand(), a[t + h], hb[t + h]));
     out.snap_error.push_back(SquaredError(block, predictor.arm(), predictor.hand(), pa, ph));
+    if (support == nullptr) continue;
+    out.support_arm_bmu.push_back(sa);
+    out.support_hand_bmu.push_back(sh);
+    out.support_snap_error.push_back(
+        SquaredError(block, predictor.arm(), predictor.hand(), sa, sh));
   }
 }
 
@@ -337,11 +462,15 @@ std::size_t DecodedEntries(int steps, int warmup, int horizon) {
   return n;
 }
 
-void ReserveDecoded(DecodedPredictions& d, std::size_t n) {
+void ReserveDecoded(DecodedPredictions& d, std::size_t n, bool support) {
   d.arm_bmu.reserve(n);
   d.hand_bmu.reserve(n);
   d.squared_error.reserve(n);
   d.snap_error.reserve(n);
+  if (!support) return;
+  d.support_arm_bmu.reserve(n);
+  d.support_hand_bmu.reserve(n);
+  d.support_snap_error.reserve(n);
 }
 
 }  // namespace
@@ -350,17 +479,19 @@ std::vector<DecodedPredictions> DecodePredictions(const std::vector<MatrixXf>& p
                                                   std::span<const PredictionTruth> truth,
                                                   const PrimitivePredictor& predictor,
                                                   int warmup_steps,
-                                                  const Parallelism& parallelism) {
+                                                  const Parallelism& parallelism,
+                                                  const TransitionSupport* support) {
   NB_DEMAND(predicted.size() == truth.size());
   std::vector<DecodedPredictions> out(truth.size());
 #pragma omp parallel for schedule(dynamic, 4) num_threads(parallelism.num_threads())
   for (std::size_t i = 0; i < truth.size(); ++i) {
     const int steps = static_cast<int>(truth[i].arm_bmu->size());
     NB_DEMAND(predicted[i].cols() == std::max(0, steps - warmup_steps));
-    ReserveDecoded(out[i], DecodedEntries(steps, warmup_steps, predictor.horizon()));
+    ReserveDecoded(out[i], DecodedEntries(steps, warmup_steps, predictor.horizon()),
+                   support != nullptr);
     for (int t = warmup_steps; t < steps; ++t) {
       DecodeOutputColumn(predictor, predicted[i].col(t - warmup_steps).data(), truth[i], t,
-                         out[i]);
+                         out[i], support);
     }
   }
   return out;
@@ -370,7 +501,8 @@ std::vector<DecodedPredictions> DecodePrimitivesLockstep(
     const Reservoir& reservoir, const PrimitivePredictor& predictor,
     std::span<const SequenceRef> sequences, std::span<const PredictionTruth> truth,
     const LockstepOptions& options, const Parallelism& parallelism,
-    const RidgeReadout* phase_readout, std::vector<std::vector<int>>* phases) {
+    const RidgeReadout* phase_readout, std::vector<std::vector<int>>* phases,
+    const TransitionSupport* support) {
   NB_DEMAND(truth.size() == sequences.size());
   ValidatePredictionPass(reservoir, predictor, sequences);
   const int warmup = options.warmup_steps;
@@ -379,12 +511,14 @@ std::vector<DecodedPredictions> DecodePrimitivesLockstep(
     NB_THROW_UNLESS(static_cast<int>(truth[i].arm_bmu->size()) == Steps(sequences[i]) &&
                         static_cast<int>(truth[i].hand_bmu->size()) == Steps(sequences[i]),
                     "prediction: sequence " << i << ": expected one true BMU per step");
-    ReserveDecoded(result[i], DecodedEntries(Steps(sequences[i]), warmup, predictor.horizon()));
+    ReserveDecoded(result[i], DecodedEntries(Steps(sequences[i]), warmup, predictor.horizon()),
+                   support != nullptr);
   }
   // A sequence belongs to one group, and its steps come in order: appends stay in order.
   RunPredictionPass(reservoir, predictor, sequences, options, parallelism, phase_readout, phases,
                     [&](int t, int sequence, const float* column) {
-                      DecodeOutputColumn(predictor, column, truth[sequence], t, result[sequence]);
+                      DecodeOutputColumn(predictor, column, truth[sequence], t, result[sequence],
+                                         support);
                     });
   return result;
 }
@@ -394,9 +528,11 @@ PredictionEvaluation EvaluatePrediction(const std::vector<MatrixXf>& predicted,
                                         const PrimitivePredictor& predictor,
                                         const MarkovChain& arm_chain, const MarkovChain& hand_chain,
                                         const NeuronPhaseTable& phases, MapWidths widths,
-                                        int warmup_steps, const Parallelism& parallelism) {
+                                        int warmup_steps, const Parallelism& parallelism,
+                                        const TransitionSupport* support) {
   return EvaluateDecodedPrediction(
-      DecodePredictions(predicted, truth, predictor, warmup_steps, parallelism), truth, predictor,
+      DecodePredictions(predicted, truth, predictor, warmup_steps, parallelism, support), truth,
+      predictor,
       arm_chain, hand_chain, phases, widths, warmup_steps, parallelism);
 }
 
@@ -413,12 +549,15 @@ PredictionEvaluation EvaluateDecodedPrediction(const std::vector<DecodedPredicti
   NB_DEMAND(baselines == nullptr || (static_cast<int>(baselines->persistence.size()) == horizon &&
                                      static_cast<int>(baselines->markov.size()) == horizon));
   const bool with_baselines = baselines == nullptr;
+  const bool with_support = std::any_of(decoded.begin(), decoded.end(),
+                                        [](const DecodedPredictions& d) { return d.has_support(); });
   const int dims = predictor.target_dims();
   const SomCodebook& arm = predictor.arm();
   const SomCodebook& hand = predictor.hand();
-  // [trial][method * H + h - 1], merged in trial order afterwards.
+  // [trial][method * H + h - 1] (model, persistence, Markov, support), merged in trial order
+  // afterwards.
   std::vector<std::vector<HorizonSums>> per_trial(truth.size(),
-                                                  std::vector<HorizonSums>(3 * horizon));
+                                                  std::vector<HorizonSums>(4 * horizon));
   auto score = [&](HorizonSums& s, int arm_bmu, int hand_bmu, double squared_error,
                    double snap_error, int arm_now, int hand_now, int arm_true, int hand_true,
                    int phase_true) {
@@ -446,6 +585,7 @@ PredictionEvaluation EvaluateDecodedPrediction(const std::vector<DecodedPredicti
     const int steps = static_cast<int>(a.size());
     const DecodedPredictions& d = decoded[i];
     NB_DEMAND(d.size() == DecodedEntries(steps, warmup_steps, horizon));
+    NB_DEMAND(!with_support || d.support_arm_bmu.size() == d.size());
     VectorXf neuron_vector(dims);
     auto error_of = [&](int arm_bmu, int hand_bmu, int arm_true, int hand_true) {
       neuron_vector.head(arm.dims()) = arm.codebook.col(arm_bmu);
@@ -458,6 +598,10 @@ PredictionEvaluation EvaluateDecodedPrediction(const std::vector<DecodedPredicti
         const int at = a[t + h], ht = hb[t + h], pt = ph[t + h];
         score(per_trial[i][h - 1], d.arm_bmu[k], d.hand_bmu[k], d.squared_error[k],
               d.snap_error[k], a[t], hb[t], at, ht, pt);
+        if (with_support) {
+          score(per_trial[i][3 * horizon + h - 1], d.support_arm_bmu[k], d.support_hand_bmu[k],
+                d.squared_error[k], d.support_snap_error[k], a[t], hb[t], at, ht, pt);
+        }
         if (!with_baselines) continue;
         score(per_trial[i][horizon + h - 1], a[t], hb[t], error_of(a[t], hb[t], at, ht), 0.0,
               a[t], hb[t], at, ht, pt);
@@ -467,13 +611,14 @@ PredictionEvaluation EvaluateDecodedPrediction(const std::vector<DecodedPredicti
       }
     }
   }
-  std::vector<HorizonSums> total(3 * horizon);
+  std::vector<HorizonSums> total(4 * horizon);
   for (const std::vector<HorizonSums>& t : per_trial) {
-    for (int k = 0; k < 3 * horizon; ++k) total[k].Add(t[k]);
+    for (int k = 0; k < 4 * horizon; ++k) total[k].Add(t[k]);
   }
   PredictionEvaluation e;
   for (int h = 1; h <= horizon; ++h) {
     e.model.push_back(Finish(total[h - 1], h, dims));
+    if (with_support) e.support.push_back(Finish(total[3 * horizon + h - 1], h, dims));
     if (!with_baselines) continue;
     e.persistence.push_back(Finish(total[horizon + h - 1], h, dims));
     e.markov.push_back(Finish(total[2 * horizon + h - 1], h, dims));
