@@ -114,13 +114,13 @@ void RunBench(const BenchArgs& args) {
   const pipeline::BenchArtifacts artifacts = pipeline::PrepareBenchArtifacts(dataset, config, all);
   const pipeline::BenchSlice slice =
       pipeline::MakeBenchSlice(dataset, artifacts.features, artifacts.esn, args.slice_trials);
-  std::cerr << "bench: the slice: trials 0.." << slice.trials - 1 << " of "
-            << slice.run_trials << ", " << slice.dataset.header.frame_count << " frames, "
-            << slice.windows.size() << " SOM windows\n";
-  const pipeline::StageBenchResult result = pipeline::RunStageBench(
-      pipeline::StageBenchInputsOf(slice, artifacts.features, artifacts.som, artifacts.grid,
-                                   config),
-      options);
+  std::cerr << "bench: the slice: trials 0.." << slice.trials - 1 << " of " << slice.run_trials
+            << ", " << slice.dataset.header.frame_count << " frames, " << slice.windows.size()
+            << " SOM windows\n";
+  const pipeline::StageBenchResult result =
+      pipeline::RunStageBench(pipeline::StageBenchInputsOf(slice, artifacts.features, artifacts.som,
+                                                           artifacts.grid, config),
+                              options);
   std::cout << pipeline::StageBenchTable(result, options.threads_list);
   PutMeasurements(result, &document);
 

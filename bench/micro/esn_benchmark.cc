@@ -373,8 +373,10 @@ void BM_StreamingPrediction(benchmark::State& state) {
                                      encoder.hand(), horizon);
   NeuronPhaseTable phases(35 * 35, 18 * 18);
   for (int k = 0; k < 35 * 35; ++k) phases.Add(k, k % (18 * 18), k % kPhaseCount);
-  const std::vector<int> arm_walk = GridWalk(rng, 35, 200000), hand_walk = GridWalk(rng, 18, 200000);
-  const MarkovChain arm_chain({&arm_walk}, 35 * 35, horizon), hand_chain({&hand_walk}, 18 * 18, horizon);
+  const std::vector<int> arm_walk = GridWalk(rng, 35, 200000),
+                         hand_walk = GridWalk(rng, 18, 200000);
+  const MarkovChain arm_chain({&arm_walk}, 35 * 35, horizon),
+      hand_chain({&hand_walk}, 18 * 18, horizon);
   const TransitionSupport support{&arm_chain, &hand_chain};
   PredictingRecognizer recognizer(r, readout, predictor, phases, encoder, Context::kAll,
                                   /*stride=*/1, kDefaultWarmupSteps,

@@ -23,7 +23,8 @@ Dataset SubsetDataset(const Dataset& dataset, std::span<const std::int64_t> posi
   std::int64_t row = 0;
   for (const std::int64_t p : positions) {
     TrialRecord trial = dataset.header.trials[static_cast<std::size_t>(p)];
-    subset.frames.middleRows(row, trial.length) = dataset.frames.middleRows(trial.start, trial.length);
+    subset.frames.middleRows(row, trial.length) =
+        dataset.frames.middleRows(trial.start, trial.length);
     subset.phases.segment(row, trial.length) = dataset.phases.segment(trial.start, trial.length);
     trial.start = row;
     row += trial.length;
@@ -65,8 +66,8 @@ BenchSlice MakeBenchSlice(const Dataset& dataset, const FeatureArtifacts& featur
   for (Eigen::Index w = 0; w < som.windows.size(); ++w) {
     if (som.windows.trial[static_cast<std::size_t>(w)] < slice.trials) kept.push_back(w);
   }
-  NB_THROW_UNLESS(!kept.empty(), "bench slice: the first " << slice.trials
-                                                           << " trials have no SOM window");
+  NB_THROW_UNLESS(!kept.empty(),
+                  "bench slice: the first " << slice.trials << " trials have no SOM window");
   slice.windows = windowing::SelectWindows(som.windows, kept);
   slice.arm.resize(som.arm.rows(), static_cast<Eigen::Index>(kept.size()));
   for (std::size_t k = 0; k < kept.size(); ++k) {

@@ -21,12 +21,12 @@
 namespace nicobench::pipeline {
 
 struct BenchSlice {
-  std::int64_t trials = 0;       // the run's trials at positions [0, trials)
-  std::int64_t run_trials = 0;   // the run's trial count
-  Dataset dataset;               // those trials' frames, phases and trial records
-  windowing::Windows windows;    // the run's (stratified) SOM windows of those trials
-  MatrixXf arm;                  // their z-scored arm rows, as the run's SOM inputs have them
-  EsnInputs esn;                 // their ESN steps, with the run's layout and codebooks
+  std::int64_t trials = 0;      // the run's trials at positions [0, trials)
+  std::int64_t run_trials = 0;  // the run's trial count
+  Dataset dataset;              // those trials' frames, phases and trial records
+  windowing::Windows windows;   // the run's (stratified) SOM windows of those trials
+  MatrixXf arm;                 // their z-scored arm rows, as the run's SOM inputs have them
+  EsnInputs esn;                // their ESN steps, with the run's layout and codebooks
 };
 
 // The trials at `positions` (into dataset.header.trials, each once, any order) as a dataset

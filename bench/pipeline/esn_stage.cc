@@ -408,10 +408,10 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
         w_res_seconds = SecondsSince(t0);
       }
       CommunicationVolume volume;
-      result.runs.push_back(RunOne(
-          spec, context, w_res, w_res_seconds, encoder, encoded, result.split, grid, parallelism,
-          team.has_value() ? &*team : nullptr, &volume, distributed ? nullptr : prediction,
-          arm_chain ? &support : nullptr));
+      result.runs.push_back(
+          RunOne(spec, context, w_res, w_res_seconds, encoder, encoded, result.split, grid,
+                 parallelism, team.has_value() ? &*team : nullptr, &volume,
+                 distributed ? nullptr : prediction, arm_chain ? &support : nullptr));
       result.communication_bytes += volume.bytes;
       result.communication_seconds += volume.seconds;
       progress.Advance();

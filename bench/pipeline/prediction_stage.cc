@@ -171,9 +171,9 @@ PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const M
     lockstep.batch_size = grid.batch_size;
     std::vector<std::vector<int>> recognised;
     const esn::TransitionSupport support{&arm_chain, &hand_chain};
-    decoded = esn::DecodePrimitivesLockstep(trained->reservoir, trained->predictor, test, truth,
-                                            lockstep, parallelism, &trained->phase_readout,
-                                            &recognised, &support);
+    decoded =
+        esn::DecodePrimitivesLockstep(trained->reservoir, trained->predictor, test, truth, lockstep,
+                                      parallelism, &trained->phase_readout, &recognised, &support);
     for (std::size_t k = 0; k < split.test.size(); ++k) {
       const esn::EncodedTrial& e = encoded.trials[split.test[k]];
       esn::TrialPredictions tp;

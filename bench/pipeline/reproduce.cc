@@ -653,12 +653,12 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   std::optional<BenchSlice> bench_slice;
   std::optional<Dataset> snapshot_trials;
   if (!ranks && config.bench) {
-    bench_slice = MakeBenchSlice(*dataset.held.whole, features, esn_inputs,
-                                 config.bench_slice_trials);
+    bench_slice =
+        MakeBenchSlice(*dataset.held.whole, features, esn_inputs, config.bench_slice_trials);
   }
   if (!ranks && config.snapshots) {
-    snapshot_trials = SubsetDataset(*dataset.held.whole,
-                                    FirstTrialOfEachAction(dataset.held.whole->header));
+    snapshot_trials =
+        SubsetDataset(*dataset.held.whole, FirstTrialOfEachAction(dataset.held.whole->header));
   }
   dataset.held.whole.reset();
   dataset.held.part.frames = RowMatrixXf();
@@ -681,11 +681,12 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   log.End(ranks ? std::string("skipped under mpirun (it times one process)")
           : !bench_slice
               ? std::string("disabled by the configuration")
-              : MeasureThroughput(config, StageBenchInputsOf(*bench_slice, features, som, grid, config),
+              : MeasureThroughput(config,
+                                  StageBenchInputsOf(*bench_slice, features, som, grid, config),
                                   options.progress, &results));
   bench_slice.reset();
   log.Begin("snapshots", "one contact sheet per action");
-  log.End(ranks ? std::string("skipped under mpirun (it renders in one process)")
+  log.End(ranks              ? std::string("skipped under mpirun (it renders in one process)")
           : !snapshot_trials ? std::string("disabled by the configuration")
                              : WriteSnapshots(config, *snapshot_trials, out));
 

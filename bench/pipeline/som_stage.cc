@@ -113,8 +113,7 @@ SomStageResult RunSomStage(const SomInputs& inputs, const SomStageOptions& optio
     // same configuration (sigma.start reset to the value the A-SOM has, the history off,
     // which changes no weight), so its evaluation is taken instead of training it again.
     const som::SomConfig& a = arm.config;
-    const bool arm_size_known =
-        a.sigma.start == std::max(1.0, std::max(a.rows, a.cols) / 2.0);
+    const bool arm_size_known = a.sigma.start == std::max(1.0, std::max(a.rows, a.cols) / 2.0);
     std::vector<std::pair<int, int>> to_train;
     for (const auto& size : options.arm_grid_search) {
       if (!arm_size_known || size != std::pair<int, int>(a.rows, a.cols)) to_train.push_back(size);

@@ -111,8 +111,7 @@ esn::RidgeAccumulator RidgeStatistics(const StageBenchInputs& in, const Parallel
 // dominates both the BMU search and each batch epoch), in GFLOP.
 double GemmGigaflopsPerSample(const StageBenchInputs& in) {
   const SomStageOptions& c = in.som->config;
-  return 2.0 * c.arm_rows * c.arm_cols * static_cast<double>(in.slice->arm.rows()) /
-         1e9;
+  return 2.0 * c.arm_rows * c.arm_cols * static_cast<double>(in.slice->arm.rows()) / 1e9;
 }
 
 // One training step of the esn measurement's run: the reservoir product (2 nnz(W_res) +
@@ -121,7 +120,8 @@ double GemmGigaflopsPerSample(const StageBenchInputs& in) {
 double EsnGigaflopsPerStep(const EsnGrid& one, const StageBenchInputs& in) {
   const esn::ReservoirConfig& r = one.runs.front().reservoir;
   const double n = r.units;
-  const double d = static_cast<double>(in.slice->esn.layout.arm.size() + in.slice->esn.layout.hand.size());
+  const double d =
+      static_cast<double>(in.slice->esn.layout.arm.size() + in.slice->esn.layout.hand.size());
   return (2.0 * r.connectivity * n * n + 2.0 * n * d + (n + 1.0) * (n + 1.0)) / 1e9;
 }
 
@@ -148,7 +148,9 @@ BenchSpec GenerateSpec(const StageBenchInputs& in, int trials) {
 }
 
 BenchSpec CorrelationSpec(const StageBenchInputs& in) {
-  return {"correlation", "GB/s", [&in](const Parallelism& p) {
+  return {"correlation",
+          "GB/s",
+          [&in](const Parallelism& p) {
             const auto frames = in.slice->dataset.FrameColumns();
             const FeatureAnalysis a = AnalyseFeatures(frames, in.features->config.tau, p);
             NB_DEMAND(a.correlation.frames == frames.cols());
@@ -156,11 +158,15 @@ BenchSpec CorrelationSpec(const StageBenchInputs& in) {
                              static_cast<double>(frames.cols()) * sizeof(float) / 1e9,
                          a.correlation_seconds};
           },
-          true, "triad", 1.0};
+          true,
+          "triad",
+          1.0};
 }
 
 BenchSpec SomSpec(const StageBenchInputs& in) {
-  return {"som", "samples/s", [&in](const Parallelism& p) {
+  return {"som",
+          "samples/s",
+          [&in](const Parallelism& p) {
             const BenchSlice& s = *in.slice;
             const SomStageOptions& config = in.som->config;
             const TrainedMap map = TrainSomMap("arm", s.arm, config.arm_rows, config.arm_cols,
@@ -168,11 +174,15 @@ BenchSpec SomSpec(const StageBenchInputs& in) {
             NB_DEMAND(map.trained.map.codebook().cols() == config.arm_rows * config.arm_cols);
             return Timed{static_cast<double>(s.arm.cols()) * config.epochs, map.train_seconds};
           },
-          true, "sgemm", GemmGigaflopsPerSample(in)};
+          true,
+          "sgemm",
+          GemmGigaflopsPerSample(in)};
 }
 
 BenchSpec SomBmuSpec(const StageBenchInputs& in) {
-  return {"som_bmu", "samples/s", [&in](const Parallelism& p) {
+  return {"som_bmu",
+          "samples/s",
+          [&in](const Parallelism& p) {
             const MatrixXf& arm = in.slice->arm;
             const auto start = StageClock::now();
             const som::BmuResult bmus = som::FindBmus(in.som->maps.arm.trained.map, arm, p);
@@ -180,7 +190,9 @@ BenchSpec SomBmuSpec(const StageBenchInputs& in) {
             NB_DEMAND(bmus.bmu.size() == arm.cols());
             return Timed{static_cast<double>(arm.cols()), seconds};
           },
-          true, "sgemm", GemmGigaflopsPerSample(in)};
+          true,
+          "sgemm",
+          GemmGigaflopsPerSample(in)};
 }
 
 // What the esn measurement's training pass reads, made once as EsnStage makes it: the
@@ -432,17 +444,17 @@ report::ThroughputConfig StageBenchConfig(const StageBenchInputs& in) {
 StageBenchResult RunStageBench(const StageBenchInputs& in, const StageBenchOptions& options) {
   NB_THROW_UNLESS(options.repetitions >= 1,
                   "repetitions: expected at least 1, got " << options.repetitions);
-  NB_THROW_UNLESS(options.generate_repetitions >= 0,
-                  "generate repetitions: expected at least 0, got "
-                      << options.generate_repetitions);
+  NB_THROW_UNLESS(
+      options.generate_repetitions >= 0,
+      "generate repetitions: expected at least 0, got " << options.generate_repetitions);
   NB_THROW_UNLESS(!options.threads_list.empty(), "threads_list: expected at least one thread count");
   NB_THROW_UNLESS(options.generate_trials >= kMinGenerateTrials,
                   "generate trials: expected at least " << kMinGenerateTrials << ", got "
                                                         << options.generate_trials);
   NB_DEMAND(in.slice && in.features && in.som);
-  NB_THROW_UNLESS(in.slice->dataset.frames.rows() >= 2,
-                  "dataset: expected at least 2 frames in the slice, got "
-                      << in.slice->dataset.frames.rows());
+  NB_THROW_UNLESS(
+      in.slice->dataset.frames.rows() >= 2,
+      "dataset: expected at least 2 frames in the slice, got " << in.slice->dataset.frames.rows());
   StageBenchResult result;
   result.config = StageBenchConfig(in);
   const Parallelism all(

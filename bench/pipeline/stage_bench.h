@@ -7,8 +7,8 @@
 //
 // Measurements and units (value = work / seconds of the timed part):
 //   generate     frames/s   frames / wall seconds of sim::GenerateDataset of generate_trials
-//                           (56; run seed, trials 0..55) into a scratch file, workers = threads (worker
-//                           processes, see generator.h); the run's own dataset is far too
+//                           (56; run seed, trials 0..55) into a scratch file, workers = threads
+//                           (worker processes, see generator.h); the run's own dataset is far too
 //                           large to simulate again per repetition.
 //   correlation  GB/s       FeatureStage's analysis (AnalyseFeatures at the feature stage's
 //                           tau) of the slice's frames; timed: the correlation, which reads
@@ -28,9 +28,9 @@
 //                           that run's reservoir driven by the raw arm features of the first
 //                           <= 64 trials of the slice, collected once in the setup.
 //   snapshots    frames/s   30 frames / seconds of render::TrialSnapshots::RenderFrame of the
-//                           slice's first frames at the run's snapshot size and camera. llvmpipe's thread count is
-//                           process-wide, so measured at 1 thread only and not scaled;
-//                           skipped without EGL.
+//                           slice's first frames at the run's snapshot size and camera. llvmpipe's
+//                           thread count is process-wide, so measured at 1 thread only and not
+//                           scaled; skipped without EGL.
 // The ridge solve runs in Eigen with EIGEN_DONT_PARALLELIZE, so it is expected not to scale.
 //
 // Against the machine's peaks (machine_peaks.h, same thread count): correlation against the
@@ -110,8 +110,8 @@ struct StageBenchResult {
   std::map<std::string, std::string> skipped;  // stage -> why it did not run
   report::ThroughputConfig config;             // StageBenchConfig of the inputs
   std::vector<PeakMeasurement> peaks;          // empty unless options.machine_peaks
-  double setup_seconds = 0.0;  // what the measurements read, made before them
-  double peaks_seconds = 0.0;  // the machine peaks
+  double setup_seconds = 0.0;                  // what the measurements read, made before them
+  double peaks_seconds = 0.0;                  // the machine peaks
 };
 
 // Floating-point operations of a ridge solve with n unknowns and c right-hand sides:

@@ -434,7 +434,8 @@ class Writer {
     const PredictionSection& p = *ours_.prediction;
     const json horizon = Value(p.horizon);
     out_ << "A ridge readout of the reservoir state (and the current input) predicts both "
-            "maps' BMU weight vectors at t+1..t+" << Format(&horizon, Kind::kCount)
+            "maps' BMU weight vectors at t+1..t+"
+         << Format(&horizon, Kind::kCount)
          << " (steps of the ESN stride); the predicted BMU is the nearest neuron. Beside it: "
             "persistence (BMU(t+h) = BMU(t)) and a first-order Markov chain of BMU transitions "
             "counted on the training trials. \"support\" is the same readout's vector snapped "
@@ -447,8 +448,8 @@ class Writer {
       for (const PredictionRunEntry& run : *p.runs) {
         if (run.run != shown || !run.horizons) continue;
         const json n = Value(run.N);
-        out_ << "**" << shown << " " << run.context.value_or("?") << "** (N = "
-             << Format(&n, Kind::kCount) << ")\n\n"
+        out_ << "**" << shown << " " << run.context.value_or("?")
+             << "** (N = " << Format(&n, Kind::kCount) << ")\n\n"
              << "| h | A-SOM top-1 | support | persistence | Markov | H-SOM top-1 | support | "
                 "persistence | Markov | phase | support | persistence | Markov | RMSE (z) |\n"
              << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
@@ -552,9 +553,8 @@ class Writer {
       const json trials = Value(slice.trials), run = Value(slice.run_trials),
                  frames = Value(slice.frames), windows = Value(slice.windows);
       out_ << "Every stage but generate ran on the run's first " << Format(&trials, Kind::kCount)
-           << " of " << Format(&run, Kind::kCount) << " trials ("
-           << Format(&frames, Kind::kCount) << " frames, " << Format(&windows, Kind::kCount)
-           << " SOM windows).\n\n";
+           << " of " << Format(&run, Kind::kCount) << " trials (" << Format(&frames, Kind::kCount)
+           << " frames, " << Format(&windows, Kind::kCount) << " SOM windows).\n\n";
     }
     Figures("throughput");
   }

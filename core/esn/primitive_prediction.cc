@@ -48,8 +48,7 @@ int NearestAmong(const float* distances, std::span<const int> among, int also) {
   int best = -1;
   float best_distance = std::numeric_limits<float>::infinity();
   auto consider = [&](int i) {
-    if (best < 0 || distances[i] < best_distance ||
-        (distances[i] == best_distance && i < best)) {
+    if (best < 0 || distances[i] < best_distance || (distances[i] == best_distance && i < best)) {
       best_distance = distances[i];
       best = i;
     }
@@ -69,9 +68,8 @@ int NearestOfAll(const float* distances, int neurons) {
 }
 
 // The nearest neuron of all and of the support of one map from one pass over the distances.
-void NearestAndSupportBmu(const SomCodebook& som, const MatrixXf& som_t,
-                          std::span<const int> among, int also, const float* x, int* nearest,
-                          int* supported) {
+void NearestAndSupportBmu(const SomCodebook& som, const MatrixXf& som_t, std::span<const int> among,
+                          int also, const float* x, int* nearest, int* supported) {
   thread_local std::vector<float> distances;  // grows once per thread
   if (distances.size() < static_cast<std::size_t>(som.neurons())) distances.resize(som.neurons());
   SquaredDistances(som_t.data(), som.neurons(), som.dims(), x, distances.data());
@@ -81,8 +79,8 @@ void NearestAndSupportBmu(const SomCodebook& som, const MatrixXf& som_t,
 
 // The support decoder of one map: a small support is searched neuron by neuron, a large one
 // through all distances at once (8 per instruction); both give FindBmuAmong's neuron.
-int SupportBmu(const SomCodebook& som, const MatrixXf& som_t, std::span<const int> among,
-               int also, const float* x) {
+int SupportBmu(const SomCodebook& som, const MatrixXf& som_t, std::span<const int> among, int also,
+               const float* x) {
   if (among.size() * 4 < static_cast<std::size_t>(som.neurons())) {
     return FindBmuAmong(som, among, also, x);
   }
@@ -279,9 +277,9 @@ void PrimitivePredictor::NearestBmus(const float* block, int* arm_bmu, int* hand
                                 block + arm_->dims());
 }
 
-void PrimitivePredictor::NearestAndSupportBmus(const float* block, int h, int arm_now,
-                                               int hand_now, const TransitionSupport& support,
-                                               int* arm_bmu, int* hand_bmu, int* support_arm_bmu,
+void PrimitivePredictor::NearestAndSupportBmus(const float* block, int h, int arm_now, int hand_now,
+                                               const TransitionSupport& support, int* arm_bmu,
+                                               int* hand_bmu, int* support_arm_bmu,
                                                int* support_hand_bmu) const {
   NB_DEMAND(support.arm != nullptr && support.hand != nullptr);
   NB_DEMAND(support.arm->states() == arm_->neurons() && support.hand->states() == hand_->neurons());
@@ -422,7 +420,8 @@ int MarkovChain::Predict(int state, int h) const {
 std::span<const int> MarkovChain::Reachable(int state, int h) const {
   NB_DEMAND(state >= 0 && state < states_ && h >= 1 && h <= max_horizon_);
   const std::size_t k = static_cast<std::size_t>(state) * max_horizon_ + h - 1;
-  return {reachable_.data() + reachable_offsets_[k], reachable_offsets_[k + 1] - reachable_offsets_[k]};
+  return {reachable_.data() + reachable_offsets_[k],
+          reachable_offsets_[k + 1] - reachable_offsets_[k]};
 }
 
 void DecodeOutputColumn(const PrimitivePredictor& predictor, const float* column,
@@ -478,8 +477,7 @@ void ReserveDecoded(DecodedPredictions& d, std::size_t n, bool support) {
 std::vector<DecodedPredictions> DecodePredictions(const std::vector<MatrixXf>& predicted,
                                                   std::span<const PredictionTruth> truth,
                                                   const PrimitivePredictor& predictor,
-                                                  int warmup_steps,
-                                                  const Parallelism& parallelism,
+                                                  int warmup_steps, const Parallelism& parallelism,
                                                   const TransitionSupport* support) {
   NB_DEMAND(predicted.size() == truth.size());
   std::vector<DecodedPredictions> out(truth.size());
@@ -490,8 +488,8 @@ std::vector<DecodedPredictions> DecodePredictions(const std::vector<MatrixXf>& p
     ReserveDecoded(out[i], DecodedEntries(steps, warmup_steps, predictor.horizon()),
                    support != nullptr);
     for (int t = warmup_steps; t < steps; ++t) {
-      DecodeOutputColumn(predictor, predicted[i].col(t - warmup_steps).data(), truth[i], t,
-                         out[i], support);
+      DecodeOutputColumn(predictor, predicted[i].col(t - warmup_steps).data(), truth[i], t, out[i],
+                         support);
     }
   }
   return out;
@@ -532,8 +530,7 @@ PredictionEvaluation EvaluatePrediction(const std::vector<MatrixXf>& predicted,
                                         const TransitionSupport* support) {
   return EvaluateDecodedPrediction(
       DecodePredictions(predicted, truth, predictor, warmup_steps, parallelism, support), truth,
-      predictor,
-      arm_chain, hand_chain, phases, widths, warmup_steps, parallelism);
+      predictor, arm_chain, hand_chain, phases, widths, warmup_steps, parallelism);
 }
 
 PredictionEvaluation EvaluateDecodedPrediction(const std::vector<DecodedPredictions>& decoded,
@@ -549,8 +546,8 @@ PredictionEvaluation EvaluateDecodedPrediction(const std::vector<DecodedPredicti
   NB_DEMAND(baselines == nullptr || (static_cast<int>(baselines->persistence.size()) == horizon &&
                                      static_cast<int>(baselines->markov.size()) == horizon));
   const bool with_baselines = baselines == nullptr;
-  const bool with_support = std::any_of(decoded.begin(), decoded.end(),
-                                        [](const DecodedPredictions& d) { return d.has_support(); });
+  const bool with_support = std::any_of(
+      decoded.begin(), decoded.end(), [](const DecodedPredictions& d) { return d.has_support(); });
   const int dims = predictor.target_dims();
   const SomCodebook& arm = predictor.arm();
   const SomCodebook& hand = predictor.hand();

@@ -10,9 +10,8 @@ PredictingRecognizer::PredictingRecognizer(const Reservoir& reservoir,
                                            const RidgeReadout& phase_readout,
                                            const PrimitivePredictor& predictor,
                                            const NeuronPhaseTable& phases,
-                                           const InputEncoder& encoder, Context context,
-                                           int stride, int warmup_steps,
-                                           const TransitionSupport* support)
+                                           const InputEncoder& encoder, Context context, int stride,
+                                           int warmup_steps, const TransitionSupport* support)
     : recognizer_(reservoir, phase_readout, encoder, context, stride, warmup_steps),
       reservoir_(&reservoir),
       predictor_(&predictor),

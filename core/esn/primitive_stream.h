@@ -30,8 +30,8 @@ class PredictingRecognizer {
   // reservoir, or the support's chains do not cover the maps and the horizon.
   PredictingRecognizer(const Reservoir& reservoir, const RidgeReadout& phase_readout,
                        const PrimitivePredictor& predictor, const NeuronPhaseTable& phases,
-                       const InputEncoder& encoder, Context context,
-                       int stride = kDefaultStride, int warmup_steps = kDefaultWarmupSteps,
+                       const InputEncoder& encoder, Context context, int stride = kDefaultStride,
+                       int warmup_steps = kDefaultWarmupSteps,
                        const TransitionSupport* support = nullptr);
 
   void Reset();

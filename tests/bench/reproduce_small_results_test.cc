@@ -92,8 +92,10 @@ TEST(ReproduceSmallResults, ThroughputRunsOnTheAccuracyConfiguration) {
   EXPECT_EQ(slice.at("run_trials"), trials);
   EXPECT_EQ(slice.at("trials").get<std::int64_t>(),
             std::min(trials, config.at("throughput").at("slice_trials").get<std::int64_t>()));
-  EXPECT_LE(slice.at("frames").get<std::int64_t>(), results.at("dataset").at("frames").get<std::int64_t>());
-  EXPECT_LE(slice.at("windows").get<std::int64_t>(), results.at("windows").at("total").get<std::int64_t>());
+  EXPECT_LE(slice.at("frames").get<std::int64_t>(),
+            results.at("dataset").at("frames").get<std::int64_t>());
+  EXPECT_LE(slice.at("windows").get<std::int64_t>(),
+            results.at("windows").at("total").get<std::int64_t>());
 }
 
 TEST(ReproduceSmallResults, ReportRendersEveryTable) {

@@ -88,7 +88,8 @@ TEST_F(BenchCommandTest, TimesTheStagesOnTheFirstTrialsOfTheDataset) {
     const CommandResult run = RunNicobench(
         "bench --dataset " + Path("data.h5").string() +
         " --preset small --repetitions 1 --threads-list 1 --stages correlation,som --no-peaks"
-        " --slice-trials 14 --out " + Path(out).string());
+        " --slice-trials 14 --out " +
+        Path(out).string());
     ASSERT_EQ(run.exit_code, 0) << run.output;
   }
   const nlohmann::json a = ReadJson(Path("a") / "results.json");
@@ -107,7 +108,8 @@ TEST_F(BenchCommandTest, TimesTheStagesOnTheFirstTrialsOfTheDataset) {
   const CommandResult all = RunNicobench("bench --dataset " + Path("data.h5").string() +
                                          " --preset small --repetitions 1 --threads-list 1"
                                          " --stages correlation --no-peaks --slice-trials 0"
-                                         " --out " + Path("all").string());
+                                         " --out " +
+                                         Path("all").string());
   ASSERT_EQ(all.exit_code, 0) << all.output;
   const nlohmann::json whole = ReadJson(Path("all") / "results.json");
   EXPECT_EQ(whole["throughput_config"]["slice"]["trials"], 35);

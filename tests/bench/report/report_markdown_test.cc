@@ -36,8 +36,9 @@ TEST(ReportMarkdownTest, FullResultsGivePaperOursDifference) {
   // Prediction: R5 and R9 per horizon, the support decoder and both baselines beside the
   // model (a method the results lack is "-"); the imagination summary.
   EXPECT_TRUE(Contains(md, "**R9 ctx-all** (N = 1,000)")) << md;
-  EXPECT_TRUE(Contains(md, "| 1 | 61.0 % | 63.0 % | 50.0 % | 52.0 % | 70.0 % | 72.0 % | 65.0 % | "
-                           "64.0 % | 85.0 % | 86.0 % | 80.0 % | 81.0 % | 0.5 |"))
+  EXPECT_TRUE(Contains(md,
+                       "| 1 | 61.0 % | 63.0 % | 50.0 % | 52.0 % | 70.0 % | 72.0 % | 65.0 % | "
+                       "64.0 % | 85.0 % | 86.0 % | 80.0 % | 81.0 % | 0.5 |"))
       << md;
   EXPECT_TRUE(Contains(md, "| 2 | 51.0 % | - | 40.0 % |")) << md;
   EXPECT_TRUE(Contains(md, "| R5 | ctx-no | 830 | 47.5 | 6.25 | 4.5 | 55.0 % | 41.0 % |")) << md;

@@ -289,9 +289,8 @@ TEST(PrimitivePredictionTest, StreamingEqualsBatch) {
   const TransitionSupport support{&chains.arm, &chains.hand};
   PredictingRecognizer stream(m.reservoir, m.phase_readout, m.predictor, m.phases, s.encoder,
                               Context::kAll, kDefaultStride, kDefaultWarmupSteps, &support);
-  const std::vector<DecodedPredictions> decoded =
-      DecodePredictions(batch, TestTruth(s), m.predictor, kDefaultWarmupSteps, Parallelism(2),
-                        &support);
+  const std::vector<DecodedPredictions> decoded = DecodePredictions(
+      batch, TestTruth(s), m.predictor, kDefaultWarmupSteps, Parallelism(2), &support);
   const int rows = m.predictor.output_rows();
   int support_differs = 0;
   std::int64_t compared = 0;
@@ -361,8 +360,8 @@ TEST(PrimitivePredictionTest, NearestBmusEqualFindBmu) {
     const int now_a = trial % arm.neurons(), now_h = trial % hand.neurons(), hz = 1 + trial % 2;
     m.predictor.SupportBmus(block.data(), hz, now_a, now_h, support, &a, &h);
     ASSERT_EQ(a, FindBmuAmong(arm, chains.arm.Reachable(now_a, hz), now_a, block.data())) << trial;
-    ASSERT_EQ(h, FindBmuAmong(hand, chains.hand.Reachable(now_h, hz), now_h,
-                              block.data() + arm.dims()))
+    ASSERT_EQ(
+        h, FindBmuAmong(hand, chains.hand.Reachable(now_h, hz), now_h, block.data() + arm.dims()))
         << trial;
     small_supports += chains.arm.Reachable(now_a, hz).size() * 4 < std::size_t(arm.neurons());
     int na = -1, nh = -1, sa = -1, sh = -1;
@@ -441,8 +440,8 @@ TEST(PrimitivePredictionTest, DecodingPassEqualsDecodedBatchOutputs) {
   const MarkovChain& arm_chain = chains.arm;
   const MarkovChain& hand_chain = chains.hand;
   const TransitionSupport support{&arm_chain, &hand_chain};
-  const std::vector<DecodedPredictions> reference = DecodePredictions(
-      batch, truth, m.predictor, kDefaultWarmupSteps, Parallelism(1), &support);
+  const std::vector<DecodedPredictions> reference =
+      DecodePredictions(batch, truth, m.predictor, kDefaultWarmupSteps, Parallelism(1), &support);
   std::size_t entries = 0;
   for (int threads : {1, 2}) {
     const std::vector<DecodedPredictions> streamed =
@@ -480,9 +479,9 @@ TEST(PrimitivePredictionTest, DecodingPassEqualsDecodedBatchOutputs) {
                           (*truth[0].hand_bmu)[kDefaultWarmupSteps], support, &a, &h);
   EXPECT_EQ(reference[0].support_arm_bmu[1], a);
   EXPECT_EQ(reference[0].support_hand_bmu[1], h);
-  const PredictionEvaluation direct = EvaluatePrediction(
-      batch, truth, m.predictor, arm_chain, hand_chain, m.phases, {9, 6}, kDefaultWarmupSteps,
-      Parallelism(2), &support);
+  const PredictionEvaluation direct =
+      EvaluatePrediction(batch, truth, m.predictor, arm_chain, hand_chain, m.phases, {9, 6},
+                         kDefaultWarmupSteps, Parallelism(2), &support);
   const PredictionEvaluation decoded = EvaluateDecodedPrediction(
       reference, truth, m.predictor, arm_chain, hand_chain, m.phases, {9, 6}, kDefaultWarmupSteps,
       Parallelism(1));
