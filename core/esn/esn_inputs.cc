@@ -13,6 +13,7 @@
 #include "core/common/isa.h"
 #include "core/common/random.h"
 #include "core/esn/simd_kernels.h"
+#include "core/esn/squared_distance.h"
 
 namespace nicobench::esn {
 
@@ -76,17 +77,9 @@ void ValidateSomCodebook(const SomCodebook& som, std::string_view name) {
 
 namespace {
 
-// An explicit FMA per feature: the compiler may not contract or split it differently here
-// and in FindBmuTransposed, so both give the same bits.
 float SquaredDistance(const SomCodebook& som, int neuron, const float* x) {
   const int d = som.dims();
-  const float* w = som.codebook.data() + static_cast<long>(neuron) * d;
-  float sum = 0.0f;
-  for (int k = 0; k < d; ++k) {
-    const float diff = w[k] - x[k];
-    sum = std::fma(diff, diff, sum);
-  }
-  return sum;
+  return esn::SquaredDistance(som.codebook.data() + static_cast<long>(neuron) * d, 1, d, x);
 }
 
 }  // namespace
@@ -172,11 +165,7 @@ int FindBmuTransposed(const float* wt, int neurons, int dims, const float* x) {
   }
 #endif
   for (; i < neurons; ++i) {
-    float sum = 0.0f;
-    for (int k = 0; k < dims; ++k) {
-      const float diff = wt[static_cast<long>(k) * neurons + i] - x[k];
-      sum = std::fma(diff, diff, sum);
-    }
+    const float sum = SquaredDistance(wt + i, neurons, dims, x);
     if (sum < best_distance) {
       best_distance = sum;
       best = i;

@@ -11,6 +11,7 @@
 
 #include "core/common/check.h"
 #include "core/esn/prediction_statistics.h"
+#include "core/esn/squared_distance.h"
 
 namespace nicobench::esn {
 namespace {
@@ -33,14 +34,7 @@ void SquaredDistances(const float* wt, int neurons, int dims, const float* x, fl
     _mm256_storeu_ps(out + i, sum);
   }
 #endif
-  for (; i < neurons; ++i) {
-    float sum = 0.0f;
-    for (int k = 0; k < dims; ++k) {
-      const float diff = wt[static_cast<long>(k) * neurons + i] - x[k];
-      sum = std::fma(diff, diff, sum);
-    }
-    out[i] = sum;
-  }
+  for (; i < neurons; ++i) out[i] = SquaredDistance(wt + i, neurons, dims, x);
 }
 
 // FindBmuAmong on precomputed distances: the same minimum and tie rule.
