@@ -618,9 +618,9 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   const bool ranks = world.distributed();
   const bool root = world.is_root();
   const fs::path out = RunDirectoryName(options, world);
+  CheckBeforeStages(config);  // before the directory exists: a refused run leaves none
   std::optional<RunDirectory> run_directory;  // the directory's lock, rank 0's
   if (root) run_directory.emplace(out);
-  CheckBeforeStages(config);
   if (root) {
     fs::create_directories(out / "figures");
     PrintRunLine(config, out, parallelism, world);

@@ -114,7 +114,7 @@ TEST_F(EarlyValidationTest, AConfigThatFailsAtTheLastStageFailsBeforeTheFirst) {
   EXPECT_NE(run.output.find("error: snapshots.camera: expected one of front, "), std::string::npos)
       << run.output;
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(30));
-  EXPECT_FALSE(fs::exists(dir_ / "run" / "dataset.h5"));
+  EXPECT_FALSE(fs::exists(dir_ / "run"));  // refused before the run directory was made
 }
 
 TEST_F(EarlyValidationTest, OutputPathsAreCheckedFirst) {
