@@ -11,6 +11,7 @@ add_library(nicobench_sim STATIC
   world/fault_detector.cc
   world/world.cc
   world/grasp.cc
+  world/hand_clearance.cc
   control/hand_synergy.cc
   control/pinch_posture.cc
   control/reach_variability.cc

@@ -88,6 +88,7 @@ bool* Switch(SimulatorOptions* options, std::string_view name) {
   if (name == "sensor") return &options->sensor.enabled;
   if (name == "power_aim") return &options->power_aim.enabled;
   if (name == "pinch_aim") return &options->pinch_aim.enabled;
+  if (name == "pinch_clearance") return &options->pinch_clearance.enabled;
   if (name == "synergy_timing") return &options->synergy_timing.enabled;
   if (name == "reach_variability") return &options->reach_variability.enabled;
   if (name == "reachable_sampling") return &options->reachable_sampling.enabled;
@@ -99,7 +100,7 @@ bool* Switch(SimulatorOptions* options, std::string_view name) {
 const std::vector<std::string>& MechanismNames() {
   static const std::vector<std::string> kNames = {
       "learned_ik",         "servo",     "synergy_timing", "reach_variability", "sensor",
-      "reachable_sampling", "power_aim", "pinch_aim"};
+      "reachable_sampling", "power_aim", "pinch_aim", "pinch_clearance"};
   return kNames;
 }
 
@@ -154,6 +155,7 @@ nlohmann::ordered_json SimulatorOptionsToJson(const SimulatorOptions& o) {
   j["power_aim"] = {{"enabled", o.power_aim.enabled}, {"open_thumb", o.power_aim.open_thumb}};
   j["pinch_aim"] = {{"enabled", o.pinch_aim.enabled},
                     {"finger_coupling", o.pinch_aim.finger_coupling}};
+  j["pinch_clearance"] = {{"enabled", o.pinch_clearance.enabled}};
   const SynergyTimingOptions& s = o.synergy_timing;
   j["synergy_timing"] = {{"enabled", s.enabled},
                          {"preshape", TimingJson(s.preshape)},
@@ -177,7 +179,7 @@ SimulatorOptions SimulatorOptionsFromJson(const nlohmann::json& json, const std:
                                           const SimulatorOptions& base) {
   SimulatorOptions o = base;
   Reader root(json, source);
-  for (const char* name : {"learned_ik", "servo", "sensor"}) {
+  for (const char* name : {"learned_ik", "servo", "sensor", "pinch_clearance"}) {
     if (const Json* node = root.Object(name)) {
       Reader r(*node, root.Where(name));
       r.Bool("enabled", Switch(&o, name));

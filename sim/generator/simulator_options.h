@@ -78,6 +78,7 @@ struct SimulatorOptions {
   // purity, the paper's headline figure (97.2 %), falls from 97.5 to 91.0 % (sim/README.md,
   // pinch_aim).
   PinchAimOptions pinch_aim;
+  MechanismSwitch pinch_clearance;
   SynergyTimingOptions synergy_timing;
   ReachVariabilityOptions reach_variability;
   ReachableSamplingOptions reachable_sampling;

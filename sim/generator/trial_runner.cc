@@ -13,6 +13,8 @@
 #include "sim/control/ik.h"
 #include "sim/control/min_jerk.h"
 #include "sim/model/kinematics.h"
+#include "sim/world/hand_clearance.h"
+#include "sim/world/scenario.h"
 
 namespace nicobench::sim {
 namespace {
@@ -150,6 +152,21 @@ int TrialRunner::SampleReachablePose(TrialPlan* plan) const {
 
 TrialRunner::~TrialRunner() = default;
 
+bool TrialRunner::PinchClearsTable(const ActionContext& context, const ArmVector& q_grasp) const {
+  // The hand as it arrives (the pre-shape, its thumb still abducted under synergy timing)
+  // and as it closes.
+  Synergy arriving = context.grasp_preshape;
+  if (options_.simulator.synergy_timing.enabled) {
+    arriving.thumb_rotation = SynergyFor(HandConfiguration::kOpen).thumb_rotation;
+  }
+  for (const Synergy& hand : {arriving, context.grasp_closed}) {
+    if (HandHeightAbovePlane(model_, q_grasp, FingerTargets(hand), context.table_top_z) < 0.0) {
+      return false;
+    }
+  }
+  return true;
+}
+
 bool TrialRunner::PlanGrasp(ActionContext* context) const {
   // Tilts tried in order (the first reachable wins): a grasp from the right and above.
   constexpr std::array<double, 5> kTilts = {60.0, 45.0, 75.0, 30.0, 90.0};
@@ -169,6 +186,10 @@ bool TrialRunner::PlanGrasp(ActionContext* context) const {
     const IkResult pre = ik_->Solve(X_pre, grasp.q, ik);
     const IkResult lift = ik_->Solve(X_lift, grasp.q, ik);
     if (!GraspReachable(pre, options_) || !GraspReachable(lift, options_)) continue;
+    if (context->plan.grasp == GraspKind::kPrecision && options_.simulator.pinch_clearance.enabled &&
+        !PinchClearsTable(*context, grasp.q)) {
+      continue;
+    }
     context->X_WT_grasp = X_grasp;
     context->X_WT_pregrasp = X_pre;
     return true;
@@ -308,6 +329,7 @@ AttemptOutcome TrialRunner::RunAttempt(const TrialPlan& plan, TrialResult* resul
     logger_.Log(world, labels, row);
     result->frames.insert(result->frames.end(), row.begin(), row.end());
     result->phases.push_back(labels.phase);
+    if (frame_observer_) frame_observer_(world, frame, runner.phase());
 
     // The next frame's targets.
     const ControlCommand command = runner.CommandAt(t + kFramePeriod);

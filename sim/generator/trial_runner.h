@@ -20,6 +20,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -105,6 +106,12 @@ class TrialRunner {
   // Runs one attempt of `plan`, filling `result->frames` / `phases` (cleared first).
   AttemptOutcome RunAttempt(const TrialPlan& plan, TrialResult* result);
 
+  // Called after each logged frame of RunAttempt with the World as the controller sensed
+  // it, the frame index and its phase (for diagnostics that need more than the log, such
+  // as which hand part touches). Empty by default; it must not change the World.
+  using FrameObserver = std::function<void(const World& world, int frame, Phase phase)>;
+  void set_frame_observer(FrameObserver observer) { frame_observer_ = std::move(observer); }
+
   // Builds the attempt's script (grasp planning, synergy timing, reach variation) and
   // checks every absolute waypoint with IK, without physics. A failure is the attempt's
   // target_unreachable outcome.
@@ -125,6 +132,9 @@ class TrialRunner {
   // Chooses the grasp of context->plan (palm tilt with reachable pre-grasp, grasp and
   // lift poses) and fills the context's grasp fields. False when none is reachable.
   bool PlanGrasp(ActionContext* context) const;
+  // The pinch_clearance rule: with the arm at q_grasp, the hand of context's precision
+  // grasp, as it arrives and as it closes, stays above the table top.
+  bool PinchClearsTable(const ActionContext& context, const ArmVector& q_grasp) const;
   World& world() { return *world_; }
 
  private:
@@ -133,6 +143,7 @@ class TrialRunner {
   std::unique_ptr<World> world_;
   std::unique_ptr<IkSolver> ik_;
   FrameLogger logger_;
+  FrameObserver frame_observer_;
   Eigen::Vector3d ShoulderPosition(const World& world) const;
 
   ArmVector q_home_ = ArmVector::Zero();
