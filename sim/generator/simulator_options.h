@@ -16,6 +16,8 @@
 //                       index by motion enslaving (off: the palm aimed for the planned
 //                       spin, other fingers curled); the one mechanism off by default
 //                       (see the member below)
+//   pinch_clearance     a precision grasp's palm tilt keeps the hand above the table top
+//                       (off: any reachable tilt)
 //
 // Every mechanism switched off gives back the simulator without it; all off is the
 // original simulator (the same frames for the same seed). The options are written as
@@ -78,6 +80,9 @@ struct SimulatorOptions {
   // purity, the paper's headline figure (97.2 %), falls from 97.5 to 91.0 % (sim/README.md,
   // pinch_aim).
   PinchAimOptions pinch_aim;
+  // Grasp planning rejects a precision grasp's palm tilt when, at the planned grasp
+  // configuration, some part of the arriving or closed hand lies below the table top
+  // (sim/world/hand_clearance.h, sim/README.md).
   MechanismSwitch pinch_clearance;
   SynergyTimingOptions synergy_timing;
   ReachVariabilityOptions reach_variability;

@@ -36,15 +36,19 @@ double LowestZ(const CollisionPrimitive& c, const Eigen::Isometry3d& X_WG) {
 
 }  // namespace
 
-double HandHeightAbovePlane(const RobotModel& model, const ArmVector& q_arm,
-                            const FingerVector& q_finger, double plane_z) {
-  const std::vector<Eigen::Isometry3d> X_WL = LinkPoses(model, q_arm, q_finger);
+std::vector<int> HandLinks(const RobotModel& model) {
   std::vector<int> links = {model.palm_link(),
                             model.joints()[model.arm_joints()[kNumArmJoints - 1]].parent_link};
   for (int i = 0; i < kNumFingerJoints; ++i)
     links.push_back(model.joints()[model.finger_joints()[i]].child_link);
+  return links;
+}
+
+double HandHeightAbovePlane(const RobotModel& model, const ArmVector& q_arm,
+                            const FingerVector& q_finger, double plane_z) {
+  const std::vector<Eigen::Isometry3d> X_WL = LinkPoses(model, q_arm, q_finger);
   double lowest = std::numeric_limits<double>::infinity();
-  for (int link : links) {
+  for (int link : HandLinks(model)) {
     const auto l = static_cast<std::size_t>(link);
     for (const CollisionPrimitive& c : model.links()[l].collisions)
       lowest = std::min(lowest, LowestZ(c, X_WL[l] * c.X_LG));

@@ -7,9 +7,15 @@
 // the hand stops there, short of the object.
 #pragma once
 
+#include <vector>
+
 #include "sim/model/robot_model.h"
 
 namespace nicobench::sim {
+
+// The links of the hand, whose touch counts as the hand's (sim/world/hand_contacts.h): the
+// palm, the wrist link (the hand's base) and every finger segment.
+std::vector<int> HandLinks(const RobotModel& model);
 
 // The lowest point of the hand (the palm, every finger segment and the wrist link, the
 // links whose touch counts as the hand's, sim/world/hand_contacts.h) above the plane

@@ -130,5 +130,36 @@ TEST(TrialRunnerTest, PrecisionPinchesTheDiscAndTheDumbbell) {
   }
 }
 
+// pinch_clearance: the first attempts of seed 0's trials 385, 483 and 875 (small disc,
+// precision pick) planned the palm at a tilt of 31-44 deg, where the pinch's curled little
+// finger lies below the table top, and timed out in the closing: the hand stopped on the
+// table short of the disc. With the rule the planner takes a steeper tilt (or another
+// position) and the attempt succeeds.
+TEST(TrialRunnerTest, PinchClearanceKeepsTheSmallDiscsPinchOffTheTable) {
+  TrialRunnerOptions off;
+  off.simulator.pinch_clearance.enabled = false;
+  TrialRunner without(DefaultRobotModel(), off);
+  TrialRunner with(DefaultRobotModel(), TrialRunnerOptions{});
+  for (std::int64_t trial : {385, 483, 875}) {
+    TrialPlan plan = PlanTrial(0, trial, 0, AllObjects(), with.region());
+    ASSERT_EQ(plan.object, ObjectIndex("disc_small"));
+    ASSERT_EQ(plan.grasp, GraspKind::kPrecision);
+    TrialPlan plan_without = plan, plan_with = plan;
+    without.SampleReachablePose(&plan_without);
+    with.SampleReachablePose(&plan_with);
+    TrialResult result;
+    const AttemptOutcome a = without.RunAttempt(plan_without, &result);
+    int observed = 0;
+    with.set_frame_observer([&](const World&, int frame, Phase) { EXPECT_EQ(frame, observed++); });
+    const AttemptOutcome b = with.RunAttempt(plan_with, &result);
+    with.set_frame_observer(nullptr);
+    SCOPED_TRACE("trial " + std::to_string(trial) + ": " + a.reason + " / " + b.reason);
+    EXPECT_EQ(a.failure, FailureCause::kTimeout);
+    EXPECT_EQ(a.failed_phase, static_cast<int>(Phase::kClosing));
+    EXPECT_EQ(b.failure, FailureCause::kNone);
+    EXPECT_EQ(observed, result.length());  // the observer sees every logged frame
+  }
+}
+
 }  // namespace
 }  // namespace nicobench::sim

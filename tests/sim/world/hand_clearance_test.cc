@@ -22,13 +22,9 @@ namespace {
 // The lowest of many points on the surface of every hand primitive.
 double SampledLowest(const RobotModel& model, const ArmVector& q_arm, const FingerVector& q_finger) {
   const std::vector<Eigen::Isometry3d> X_WL = LinkPoses(model, q_arm, q_finger);
-  std::vector<int> links = {model.palm_link(),
-                            model.joints()[model.arm_joints()[kNumArmJoints - 1]].parent_link};
-  for (int i = 0; i < kNumFingerJoints; ++i)
-    links.push_back(model.joints()[model.finger_joints()[i]].child_link);
   double lowest = std::numeric_limits<double>::infinity();
   constexpr int kN = 24;
-  for (int link : links) {
+  for (int link : HandLinks(model)) {
     for (const CollisionPrimitive& c : model.links()[static_cast<std::size_t>(link)].collisions) {
       const Eigen::Isometry3d X = X_WL[static_cast<std::size_t>(link)] * c.X_LG;
       for (int i = 0; i <= kN; ++i) {
