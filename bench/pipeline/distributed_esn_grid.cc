@@ -1,5 +1,7 @@
 #include "bench/pipeline/distributed_esn_grid.h"
 
+#include <cstdint>
+#include <memory>
 #include <utility>
 
 #include "bench/pipeline/stopwatch.h"
@@ -8,9 +10,68 @@
 #include "core/esn/state_collection.h"
 
 namespace nicobench::pipeline {
+namespace {
+
+void PutDecoded(ByteWriter& out, const esn::DecodedPredictions& d) {
+  out.PutVector(d.arm_bmu);
+  out.PutVector(d.hand_bmu);
+  out.PutVector(d.squared_error);
+  out.PutVector(d.snap_error);
+  out.PutVector(d.support_arm_bmu);
+  out.PutVector(d.support_hand_bmu);
+  out.PutVector(d.support_snap_error);
+}
+
+esn::DecodedPredictions GetDecoded(ByteReader& in) {
+  esn::DecodedPredictions d;
+  d.arm_bmu = in.GetVector<int>();
+  d.hand_bmu = in.GetVector<int>();
+  d.squared_error = in.GetVector<double>();
+  d.snap_error = in.GetVector<double>();
+  d.support_arm_bmu = in.GetVector<int>();
+  d.support_hand_bmu = in.GetVector<int>();
+  d.support_snap_error = in.GetVector<double>();
+  return d;
+}
+
+// The prediction readout and its decoded test predictions, after a flag (0: none).
+void PutPrediction(ByteWriter& out, const EsnPredictionResult* p) {
+  out.Put(static_cast<std::uint8_t>(p != nullptr));
+  if (p == nullptr) return;
+  out.Put(p->readout.units());
+  out.Put(p->readout.inputs());
+  out.Put(static_cast<std::uint8_t>(p->readout.bias()));
+  PutMatrix(out, p->readout.w_out());
+  out.Put(p->horizon);
+  out.Put(static_cast<std::uint8_t>(p->readout_input));
+  out.Put(p->lambda);
+  out.Put(p->train_samples);
+  out.Put(p->seconds_solve);
+  out.Put(static_cast<std::uint64_t>(p->test.size()));
+  for (const esn::DecodedPredictions& d : p->test) PutDecoded(out, d);
+}
+
+std::shared_ptr<const EsnPredictionResult> GetPrediction(ByteReader& in) {
+  if (in.Get<std::uint8_t>() == 0) return nullptr;
+  const int units = in.Get<int>();
+  const int inputs = in.Get<int>();
+  const bool bias = in.Get<std::uint8_t>() != 0;
+  MatrixXd w_out = GetMatrix<MatrixXd>(in);
+  auto p = std::make_shared<EsnPredictionResult>(EsnPredictionResult{
+      esn::RidgeReadout(units, inputs, bias, std::move(w_out)), 0, false, 0.0, 0, 0.0, {}});
+  p->horizon = in.Get<int>();
+  p->readout_input = in.Get<std::uint8_t>() != 0;
+  p->lambda = in.Get<double>();
+  p->train_samples = in.Get<std::int64_t>();
+  p->seconds_solve = in.Get<double>();
+  p->test.resize(static_cast<std::size_t>(in.Get<std::uint64_t>()));
+  for (esn::DecodedPredictions& d : p->test) d = GetDecoded(in);
+  return p;
+}
+
+}  // namespace
 
 std::string PackEsnRun(const EsnRunResult& run) {
-  NB_DEMAND(run.prediction == nullptr);  // one process only (esn_stage.h)
   ByteWriter out;
   out.Put(run.dims);
   out.Put(run.train_steps);
@@ -29,6 +90,7 @@ std::string PackEsnRun(const EsnRunResult& run) {
     out.PutVector(tp.truth);
     out.PutVector(tp.predicted);
   }
+  PutPrediction(out, run.prediction.get());
   return std::move(out.data());
 }
 
@@ -57,6 +119,7 @@ EsnRunResult UnpackEsnRun(const std::string& bytes, const EsnRunSpec& spec, esn:
     tp.truth = in.GetVector<int>();
     tp.predicted = in.GetVector<int>();
   }
+  run.prediction = GetPrediction(in);
   NB_DEMAND(in.done());
   // What the rank that ran it computed from the same predictions (EvaluatePhases is a
   // deterministic function of them).

@@ -160,8 +160,8 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
                                prediction->Wants(spec.name, context);
   std::optional<esn::RidgeAccumulator> prediction_equations;
   if (distributed) {
-    // The training pass and Eq. 4 over the ranks; seconds_train holds both there. The
-    // prediction stage gathers its own statistics under mpirun.
+    // The training pass and Eq. 4 over the team's ranks; seconds_train holds both there.
+    // Such a unit trains no prediction readout (the prediction stage trains its own).
     readout.emplace(TrainReadoutOverRanks(reservoir, train, kPhaseCount, grid.readout_bias, options,
                                           spec.lambda, parallelism, *ranks, volume,
                                           &run.train_steps, &run.seconds_solve));
@@ -384,7 +384,7 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
   // The support decoder's chains (the training trials' BMU transitions), for the prediction
   // readout's test pass.
   std::optional<esn::MarkovChain> arm_chain, hand_chain;
-  if (!distributed && prediction != nullptr && grid.input.IsDefault()) {
+  if (prediction != nullptr && grid.input.IsDefault()) {
     std::vector<const std::vector<int>*> arm_seqs, hand_seqs;
     for (int i : result.split.train) {
       arm_seqs.push_back(&encoded.trials[i].arm_bmu);
@@ -410,8 +410,8 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
       CommunicationVolume volume;
       result.runs.push_back(
           RunOne(spec, context, w_res, w_res_seconds, encoder, encoded, result.split, grid,
-                 parallelism, team.has_value() ? &*team : nullptr, &volume,
-                 distributed ? nullptr : prediction, arm_chain ? &support : nullptr));
+                 parallelism, team.has_value() ? &*team : nullptr, &volume, prediction,
+                 arm_chain ? &support : nullptr));
       result.communication_bytes += volume.bytes;
       result.communication_seconds += volume.seconds;
       progress.Advance();

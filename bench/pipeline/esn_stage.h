@@ -173,7 +173,9 @@ struct EsnStageResult {
 // @throws InputError if there are no trials, dimensions disagree with the SOMs, or the
 // split leaves no training or no test trial.
 // `prediction` (may be null): the runs and contexts that also train and run the prediction
-// readout (one process only: with more than one rank the prediction stage makes its own).
+// readout, in one process and under mpirun on a team of one rank (its result is gathered
+// with the unit's); a unit split over a team of several ranks trains none (the prediction
+// stage then trains its own).
 EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
                            const esn::SomCodebook& arm, const esn::SomCodebook& hand,
                            const EsnGrid& grid, const Parallelism& parallelism,

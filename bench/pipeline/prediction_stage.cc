@@ -157,6 +157,7 @@ PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const M
         esn::PrimitivePredictor(done->readout, encoder.arm(), encoder.hand(), options.horizon),
         done->train_samples});
     r.seconds_train = SecondsSince(t0);  // solved in the ESN stage
+    r.from_esn_stage = true;
     scored = trained_run->test_predictions;
   } else {
     trained.emplace(TrainPrediction(spec, context, w_res, encoder, encoded, split.train, grid,
@@ -344,6 +345,7 @@ nlohmann::json PredictionStageToJson(const PredictionStageResult& r,
                     {"lambda", run.lambda},
                     {"train_samples", run.train_samples},
                     {"pra", run.pra},
+                    {"from_esn_stage", run.from_esn_stage},
                     {"model", MethodJson(run.evaluation.model)},
                     {"persistence", MethodJson(run.evaluation.persistence)},
                     {"markov", MethodJson(run.evaluation.markov)},

@@ -48,6 +48,8 @@ struct PredictionRunResult {
   double lambda = 0.0;
   std::int64_t train_samples = 0;
   double pra = 0.0;  // recognition on the same pass (equals the ESN stage's run)
+  // The readouts and test outputs came from the ESN stage's passes (only scored here).
+  bool from_esn_stage = false;
   esn::PredictionEvaluation evaluation;
   ImaginationSummary imagination;
   double seconds_imagine = 0.0;

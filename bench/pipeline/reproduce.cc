@@ -566,8 +566,8 @@ SomArtifacts RunSomOfRun(const ReproduceConfig& config, const FeatureArtifacts& 
   return som;
 }
 
-// One process gathers the prediction stage's training statistics in the ESN stage's own
-// pass; under mpirun the prediction stage gathers its own on rank 0.
+// The prediction stage's training statistics are gathered in the ESN stage's own pass (under
+// mpirun by the rank that runs the unit, when its team is one rank).
 EsnArtifacts RunEsnOfRun(const ReproduceOptions& options, const EsnInputs& inputs,
                          const EsnGrid& grid, const RunPlace& place, const Parallelism& parallelism,
                          const Communicator& world, StageLog& log, report::Results* results) {
@@ -578,7 +578,7 @@ EsnArtifacts RunEsnOfRun(const ReproduceOptions& options, const EsnInputs& input
                         : PredictionStatisticsRequest{};
   EsnArtifacts esn =
       EsnStage().Run(inputs, grid, parallelism, options.progress && world.is_root(), &world,
-                     config.prediction && !world.distributed() ? &statistics : nullptr);
+                     config.prediction ? &statistics : nullptr);
   if (place.writes) esn.Write(place.out / "esn", place.provenance, /*models=*/true);
   results->esn = EsnSectionOf(esn.result);
   if (esn.result.single_trial.present) {

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # reproduce --preset small under mpirun on 2 ranks: the accuracy figures of results.json
 # (dataset, features, windows, SOMs, ESN runs, single trial, prediction) equal those of the
-# one-process run of e2e.reproduce_small, and the SOM and ESN files are the same bits;
+# one-process run of e2e.reproduce_small, and the SOM, ESN and prediction files are the same
+# bits, the prediction stage reusing the ESN stage's passes as in one process;
 # results.json records every rank's peak RSS. Timings, the throughput stage and the
 # snapshots (skipped under mpirun) are not compared.
 # Usage: mpi_reproduce_e2e.sh NICOBENCH ONE_PROCESS_RUN_DIR WORK_DIR   (NICOBENCH_MPIRUN)
@@ -20,6 +21,19 @@ grep -q "x 2 ranks" "$dir.log"
   '**/*seconds*' '**/frames_per_second' '**/file'
 /usr/bin/python3 "$here/same_h5.py" "$one/som/som.h5" "$dir/som/som.h5"
 /usr/bin/python3 "$here/same_h5.py" "$one/esn/models/R5_ctx-all.h5" "$dir/esn/models/R5_ctx-all.h5"
+# The prediction stage: the same prediction.json and model files, and every run's readouts
+# and test outputs from the ESN stage's passes (its units run whole on a rank here), as in
+# one process: nothing trained again.
+/usr/bin/python3 "$here/same_json.py" "$one/esn/prediction.json" "$dir/esn/prediction.json" \
+  dataset git_commit '**/*seconds*'
+for model in "$one"/esn/prediction_models/*.h5; do
+  /usr/bin/python3 "$here/same_h5.py" "$model" "$dir/esn/prediction_models/$(basename "$model")"
+done
+/usr/bin/python3 - "$dir/esn/prediction.json" <<'PY'
+import json, sys
+runs = json.load(open(sys.argv[1]))["runs"]
+assert runs and all(run["from_esn_stage"] for run in runs), [run["from_esn_stage"] for run in runs]
+PY
 /usr/bin/python3 - "$dir/results.json" <<'PY'
 import json, sys
 memory = json.load(open(sys.argv[1]))["memory"]

@@ -53,11 +53,44 @@ void ExpectSameRun(const EsnRunResult& a, const EsnRunResult& b) {
   EXPECT_EQ(a.evaluation.overall_mean_delay, b.evaluation.overall_mean_delay);
 }
 
+// Two runs' prediction readouts beside their recognition ones (horizon 2).
+PredictionStatisticsRequest TwoRunPrediction() {
+  return {{"S", "U"}, {esn::Context::kNone, esn::Context::kAll}, 2, true, -1.0};
+}
+
+void ExpectSamePrediction(const EsnPredictionResult* a, const EsnPredictionResult* b) {
+  ASSERT_EQ(a == nullptr, b == nullptr);
+  if (a == nullptr) return;
+  EXPECT_EQ(a->readout.units(), b->readout.units());
+  EXPECT_EQ(a->readout.inputs(), b->readout.inputs());
+  EXPECT_EQ(a->readout.bias(), b->readout.bias());
+  EXPECT_TRUE(SameBits(a->readout.w_out(), b->readout.w_out()));
+  EXPECT_EQ(a->horizon, b->horizon);
+  EXPECT_EQ(a->readout_input, b->readout_input);
+  EXPECT_EQ(a->lambda, b->lambda);
+  EXPECT_EQ(a->train_samples, b->train_samples);
+  ASSERT_EQ(a->test.size(), b->test.size());
+  for (std::size_t k = 0; k < a->test.size(); ++k) {
+    const esn::DecodedPredictions& x = a->test[k];
+    const esn::DecodedPredictions& y = b->test[k];
+    EXPECT_EQ(x.arm_bmu, y.arm_bmu);
+    EXPECT_EQ(x.hand_bmu, y.hand_bmu);
+    EXPECT_EQ(x.squared_error, y.squared_error);
+    EXPECT_EQ(x.snap_error, y.snap_error);
+    EXPECT_EQ(x.support_arm_bmu, y.support_arm_bmu);
+    EXPECT_EQ(x.support_hand_bmu, y.support_hand_bmu);
+    EXPECT_EQ(x.support_snap_error, y.support_snap_error);
+  }
+}
+
 TEST(EsnGridOverRanksTest, PackedRunsUnpackToTheSameBits) {
   const esn::testing::SyntheticProblem p = esn::testing::MakeSyntheticProblem(60, 3);
   const EsnGrid grid = ThreeRunGrid();
-  const EsnStageResult result = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false);
+  const PredictionStatisticsRequest prediction = TwoRunPrediction();
+  const EsnStageResult result = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false,
+                                            nullptr, nullptr, &prediction);
   ASSERT_EQ(result.runs.size(), 12u);
+  int with_prediction = 0;
   std::size_t k = 0;
   for (const EsnRunSpec& spec : grid.runs) {
     for (esn::Context context : grid.contexts) {
@@ -68,8 +101,11 @@ TEST(EsnGridOverRanksTest, PackedRunsUnpackToTheSameBits) {
       EXPECT_EQ(back.lambda, run.lambda);
       EXPECT_EQ(back.seconds_train, run.seconds_train);
       EXPECT_EQ(back.seconds, run.seconds);
+      ExpectSamePrediction(run.prediction.get(), back.prediction.get());
+      with_prediction += run.prediction != nullptr;
     }
   }
+  EXPECT_EQ(with_prediction, 4);
 }
 
 // Under mpirun (ctest mpi.esn_grid.n2, .n3) every rank runs this: whole runs per rank,
@@ -79,13 +115,15 @@ TEST(EsnGridOverRanksTest, AnyTeamsGiveRankZeroTheRunsOfOneProcess) {
   const Communicator& world = Communicator::World();
   const esn::testing::SyntheticProblem p = esn::testing::MakeSyntheticProblem(90, 5);
   const EsnGrid grid = ThreeRunGrid();
-  const EsnStageResult one = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false);
+  const PredictionStatisticsRequest prediction = TwoRunPrediction();
+  const EsnStageResult one = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false,
+                                         nullptr, nullptr, &prediction);
   // 0: the planned teams; 1: every run over all ranks; on 3 ranks also teams of 1 and 2.
   std::vector<int> team_counts = {0, 1};
   if (world.size() >= 3) team_counts.push_back(world.size() - 1);
   for (int teams : team_counts) {
     const EsnStageResult over = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false,
-                                            nullptr, &world, nullptr, teams);
+                                            nullptr, &world, &prediction, teams);
     ASSERT_EQ(over.plan.has_value(), world.distributed());
     if (world.distributed()) {
       EXPECT_EQ(over.plan->automatic, teams == 0);
@@ -100,7 +138,19 @@ TEST(EsnGridOverRanksTest, AnyTeamsGiveRankZeroTheRunsOfOneProcess) {
       continue;
     }
     ASSERT_EQ(over.runs.size(), one.runs.size()) << teams;
-    for (std::size_t k = 0; k < one.runs.size(); ++k) ExpectSameRun(one.runs[k], over.runs[k]);
+    std::size_t unit = 0;
+    for (std::size_t k = 0; k < one.runs.size(); ++k) {
+      ExpectSameRun(one.runs[k], over.runs[k]);
+      // A unit run whole on one rank trains the prediction readout of one process; a unit
+      // split over a team trains none (the prediction stage trains it).
+      const int team = world.distributed() ? over.plan->team_of_unit[unit++] : 0;
+      const bool whole = !world.distributed() || over.plan->team_size[team] == 1;
+      if (whole) {
+        ExpectSamePrediction(one.runs[k].prediction.get(), over.runs[k].prediction.get());
+      } else {
+        EXPECT_EQ(over.runs[k].prediction, nullptr);
+      }
+    }
     ASSERT_TRUE(over.single_trial.present);
     EXPECT_EQ(over.single_trial.ctx_all, one.single_trial.ctx_all);
     EXPECT_EQ(over.single_trial.ctx_no_accuracy, one.single_trial.ctx_no_accuracy);

@@ -87,7 +87,7 @@ TEST(EsnStageTest, PredictionStatisticsFromTheEsnPassEqualAPassOfTheirOwn) {
     j.erase("seconds_total");
     for (nlohmann::json& run : j["runs"]) {
       for (const char* key : {"seconds", "seconds_imagine", "seconds_train", "seconds_test",
-                              "seconds_score"}) {
+                              "seconds_score", "from_esn_stage"}) {
         run.erase(key);
       }
     }
@@ -99,6 +99,8 @@ TEST(EsnStageTest, PredictionStatisticsFromTheEsnPassEqualAPassOfTheirOwn) {
     EXPECT_EQ(shared.runs[k].phase_w_out, own.runs[k].phase_w_out) << k;
     EXPECT_EQ(shared.runs[k].train_samples, own.runs[k].train_samples);
     EXPECT_EQ(shared.runs[k].seconds_test, 0.0);  // no test pass of its own
+    EXPECT_TRUE(shared.runs[k].from_esn_stage);
+    EXPECT_FALSE(own.runs[k].from_esn_stage);
     for (int h = 0; h < 3; ++h) {
       EXPECT_EQ(shared.runs[k].evaluation.model[h].both_top1, own.runs[k].evaluation.model[h].both_top1);
       EXPECT_EQ(shared.runs[k].evaluation.model[h].rmse, own.runs[k].evaluation.model[h].rmse);
@@ -119,6 +121,7 @@ TEST(EsnStageTest, PredictionStatisticsFromTheEsnPassEqualAPassOfTheirOwn) {
       RunPredictionStage(inputs, grid, other, {3, 3}, Parallelism(1));
   ASSERT_EQ(retrained.runs.size(), 2u);
   EXPECT_GT(retrained.runs[0].seconds_test, 0.0);
+  EXPECT_FALSE(retrained.runs[0].from_esn_stage);
   EXPECT_EQ(retrained.runs[0].evaluation.model[1].rmse,
             retrained_own.runs[0].evaluation.model[1].rmse);
   EXPECT_EQ(retrained.runs[0].prediction_w_out, retrained_own.runs[0].prediction_w_out);
