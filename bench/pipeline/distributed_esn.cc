@@ -77,6 +77,14 @@ std::vector<esn::RawTrialSteps> ReadTrialStepsDistributed(const std::filesystem:
                                                           CommunicationVolume* volume) {
   const RankRows plan = PlanRankRows(ReadDatasetHeader(path), world.rank(), world.size());
   const DatasetRows part = ReadDatasetRows(path, plan.begin, plan.read_end);
+  return GatherTrialSteps(part, plan, layout, stride, world, volume);
+}
+
+std::vector<esn::RawTrialSteps> GatherTrialSteps(const DatasetRows& part, const RankRows& plan,
+                                                 const EsnColumnLayout& layout, int stride,
+                                                 const Communicator& world,
+                                                 CommunicationVolume* volume) {
+  NB_DEMAND(part.first_row == plan.begin);
   std::vector<std::int64_t> starts, lengths;
   std::vector<int> actions;
   for (std::int64_t i = plan.first_trial; i < plan.end_trial; ++i) {

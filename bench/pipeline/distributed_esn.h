@@ -36,6 +36,12 @@ std::vector<esn::RawTrialSteps> ReadTrialStepsDistributed(const std::filesystem:
                                                           const Parallelism& parallelism,
                                                           const Communicator& world,
                                                           CommunicationVolume* volume = nullptr);
+// The same from the rows this rank already holds (HoldDataset's `part` and `plan`), so a
+// caller that holds them does not read them a second time beside them.
+std::vector<esn::RawTrialSteps> GatherTrialSteps(const DatasetRows& part, const RankRows& plan,
+                                                 const EsnColumnLayout& layout, int stride,
+                                                 const Communicator& world,
+                                                 CommunicationVolume* volume = nullptr);
 
 // EncodeTrials with the BMU searches split: rank r encodes its contiguous share of the
 // trials (ContiguousRange), the encoded trials (BMUs, distances, contact, and the

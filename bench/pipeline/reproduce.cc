@@ -487,16 +487,16 @@ RunDataset LoadRunDataset(const ReproduceOptions& options, const fs::path& out,
 }
 
 // The ESN stage's inputs: under mpirun every rank gathers all trials' steps (small) from
-// the ranks' rows.
+// the rows it holds (not read again: a second copy beside them doubled a rank's peak).
 EsnInputs EsnInputsOfRun(const RunDataset& dataset, const FeatureArtifacts& features,
                          const SomArtifacts& som, const EsnGrid& grid,
-                         const Parallelism& parallelism, const Communicator& world) {
+                         const Communicator& world) {
   if (!world.distributed())
     return MakeEsnInputs(*dataset.held.whole, features.sets, som, grid.stride);
   EsnInputs inputs;
   inputs.layout = LayoutOfFeatureSets(features.sets);
   inputs.trials =
-      ReadTrialStepsDistributed(dataset.path, inputs.layout, grid.stride, parallelism, world);
+      GatherTrialSteps(dataset.held.part, dataset.held.plan, inputs.layout, grid.stride, world);
   inputs.arm = som.arm_codebook;
   inputs.hand = som.hand_codebook;
   inputs.combined = som.combined_codebook;
@@ -645,7 +645,7 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
       RunFeaturesOfRun(config, dataset, place, parallelism, world, log, &results);
   const SomArtifacts som = RunSomOfRun(config, features, place, parallelism, world, log, &results);
   const EsnGrid grid = EsnGridOf(config);
-  const EsnInputs esn_inputs = EsnInputsOfRun(dataset, features, som, grid, parallelism, world);
+  const EsnInputs esn_inputs = EsnInputsOfRun(dataset, features, som, grid, world);
   // The ESN stage's inputs hold every trial's steps: after them only the throughput stage (on
   // its slice) and the snapshots (on the first trial of each action) read frames, one process
   // only, so those trials are copied out and the frame matrix's memory goes back before the
