@@ -8,6 +8,7 @@
 #include "bench/pipeline/stopwatch.h"
 #include "core/common/check.h"
 #include "core/common/output_file.h"
+#include "core/distributed/byte_buffer.h"
 #include "core/esn/imagination.h"
 #include "core/esn/phase_evaluation.h"
 #include "core/esn/state_collection.h"
@@ -202,15 +203,134 @@ PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const M
   r.phase_w_out = trained->phase_readout.w_out();
   r.prediction_w_out = predictor.readout().w_out();
   r.test_predictions = std::move(scored);
-  if (options.imagine_prefix > 0) {
-    t0 = StageClock::now();
-    r.imagination =
-        ImagineTestTrials(reservoir, predictor, arm_chain, hand_chain, phases, u, encoded, split,
-                          grid, grid.warmup_steps + options.imagine_prefix, parallelism);
-    r.seconds_imagine = SecondsSince(t0);
-  }
   r.seconds = SecondsSince(start);
   return r;
+}
+
+// The ranks that imagine the predicted runs (one process: all on rank 0): longest first
+// (a step costs about N^2, the reservoir product), each to the least loaded rank, ties to
+// the lower index; from the runs' sizes alone, so every rank computes the same.
+std::vector<int> ImaginationRanks(const std::vector<int>& units, int ranks) {
+  std::vector<int> order(units.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return units[a] > units[b]; });
+  std::vector<double> load(static_cast<std::size_t>(ranks), 0.0);
+  std::vector<int> rank_of(units.size(), 0);
+  for (int k : order) {
+    const auto least = std::min_element(load.begin(), load.end()) - load.begin();
+    rank_of[k] = static_cast<int>(least);
+    load[least] += static_cast<double>(units[k]) * units[k];
+  }
+  return rank_of;
+}
+
+// Closed-loop imagination of every predicted run (result->runs on the scoring rank, in run
+// order). Under mpirun each run is imagined on one rank (ImaginationRanks): rank 0 sends
+// the others their runs' W_res and prediction readouts and gathers the summaries, which
+// are those of one process bit for bit (the same call on the same trials; W_in is drawn
+// again, a function of the run's seed).
+void ImagineRuns(const std::vector<const EsnRunSpec*>& specs,
+                 const std::vector<esn::Context>& contexts, const esn::InputEncoder& encoder,
+                 const EncodedTrials& encoded, const esn::TrialSplit& split, const EsnGrid& grid,
+                 const PredictionOptions& options, const PredictionBaselines& baselines,
+                 const Parallelism& parallelism, const Communicator* ranks,
+                 PredictionStageResult* result) {
+  const std::size_t n = specs.size();
+  const bool distributed = ranks != nullptr && ranks->distributed();
+  const bool root = !distributed || ranks->is_root();
+  std::vector<int> units;
+  for (const EsnRunSpec* spec : specs) units.push_back(spec->reservoir.units);
+  const std::vector<int> rank_of = ImaginationRanks(units, distributed ? ranks->size() : 1);
+  const int me = distributed ? ranks->rank() : 0;
+  NB_DEMAND(!root || result->runs.size() == n);
+  std::vector<MatrixXf> w_res(n);
+  std::vector<MatrixXd> w_out(n);
+  CommunicationVolume volume;
+  if (distributed) {
+    ByteWriter models;
+    for (std::size_t k = 0; root && k < n; ++k) {
+      if (rank_of[k] == 0) continue;
+      PutMatrix(models, result->runs[k].w_res);
+      PutMatrix(models, result->runs[k].prediction_w_out);
+    }
+    std::string bytes = std::move(models.data());
+    const auto start = StageClock::now();
+    ranks->Broadcast(&bytes);
+    volume.bytes += static_cast<std::int64_t>(bytes.size()) * (root ? ranks->size() - 1 : 1);
+    volume.seconds += SecondsSince(start);
+    if (!root) {
+      ByteReader in(bytes);
+      for (std::size_t k = 0; k < n; ++k) {
+        if (rank_of[k] == 0) continue;
+        MatrixXf res = GetMatrix<MatrixXf>(in);
+        MatrixXd out = GetMatrix<MatrixXd>(in);
+        if (rank_of[k] != me) continue;
+        w_res[k] = std::move(res);
+        w_out[k] = std::move(out);
+      }
+      NB_DEMAND(in.done());
+    }
+  }
+  ByteWriter mine;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (rank_of[k] != me) continue;
+    const EsnRunSpec& spec = *specs[k];
+    const esn::Context context = contexts[k];
+    const MatrixXf& res = root ? result->runs[k].w_res : w_res[k];
+    const MatrixXd& out = root ? result->runs[k].prediction_w_out : w_out[k];
+    const StageClock::time_point t0 = StageClock::now();
+    const esn::Reservoir reservoir(spec.reservoir, res,
+                                   esn::MakeInputMatrix(spec.reservoir, encoder.dims(context)));
+    const int inputs =
+        static_cast<int>(out.rows()) - spec.reservoir.units - (grid.readout_bias ? 1 : 0);
+    const esn::PrimitivePredictor predictor(
+        esn::RidgeReadout(spec.reservoir.units, inputs, grid.readout_bias, out), encoder.arm(),
+        encoder.hand(), options.horizon);
+    const ImaginationSummary im = ImagineTestTrials(
+        reservoir, predictor, baselines.arm_chain, baselines.hand_chain, baselines.phases,
+        encoded.inputs[static_cast<int>(context)], encoded, split, grid,
+        grid.warmup_steps + options.imagine_prefix, parallelism);
+    const double seconds = SecondsSince(t0);
+    if (root) {
+      result->runs[k].imagination = im;
+      result->runs[k].seconds_imagine = seconds;
+      result->runs[k].seconds += seconds;
+      continue;
+    }
+    mine.Put(static_cast<std::uint64_t>(k));
+    mine.Put(im.trials);
+    for (double v : {im.esn_steps_until_wrong, im.markov_steps_until_wrong,
+                     im.esn_in_order_fraction, im.markov_in_order_fraction,
+                     im.mean_imagined_steps, seconds}) {
+      mine.Put(v);
+    }
+  }
+  if (!distributed) return;
+  const auto start = StageClock::now();
+  const std::vector<std::string> parts = ranks->GatherToRoot(mine.data());
+  volume.bytes += static_cast<std::int64_t>(root ? 0 : mine.data().size());
+  for (const std::string& part : parts) volume.bytes += static_cast<std::int64_t>(part.size());
+  volume.seconds += SecondsSince(start);
+  result->imagine_communication_bytes = volume.bytes;
+  result->imagine_communication_seconds = volume.seconds;
+  if (!root) return;
+  for (std::size_t r = 1; r < parts.size(); ++r) {
+    ByteReader in(parts[r]);
+    while (!in.done()) {
+      const auto k = static_cast<std::size_t>(in.Get<std::uint64_t>());
+      NB_DEMAND(k < n && rank_of[k] == static_cast<int>(r));
+      PredictionRunResult& run = result->runs[k];
+      run.imagination.trials = in.Get<int>();
+      for (double* v : {&run.imagination.esn_steps_until_wrong,
+                        &run.imagination.markov_steps_until_wrong,
+                        &run.imagination.esn_in_order_fraction,
+                        &run.imagination.markov_in_order_fraction,
+                        &run.imagination.mean_imagined_steps, &run.seconds_imagine}) {
+        *v = in.Get<double>();
+      }
+      run.seconds += run.seconds_imagine;
+    }
+  }
 }
 
 nlohmann::json HorizonJson(const esn::HorizonMetrics& m) {
@@ -273,7 +393,8 @@ MatrixXf ReservoirMatrixOf(const EsnRunSpec& spec, const EsnStageResult* recogni
 PredictionStageResult RunPredictionStage(const EsnInputs& inputs, const EsnGrid& grid,
                                          const PredictionOptions& options, esn::MapWidths widths,
                                          const Parallelism& parallelism,
-                                         const EsnStageResult* recognition) {
+                                         const EsnStageResult* recognition,
+                                         const Communicator* ranks) {
   const StageClock::time_point start = StageClock::now();
   NB_THROW_UNLESS(!inputs.trials.empty(), "prediction: the dataset has no trials");
   NB_THROW_UNLESS(options.horizon >= 1,
@@ -310,7 +431,19 @@ PredictionStageResult RunPredictionStage(const EsnInputs& inputs, const EsnGrid&
   result.markov_arm_transitions = arm_chain.transitions();
   result.markov_hand_transitions = hand_chain.transitions();
 
+  // Under mpirun rank 0 scores every run; the imagination is divided over the ranks.
+  const bool scores = ranks == nullptr || ranks->is_root();
+  std::vector<const EsnRunSpec*> specs;
+  std::vector<esn::Context> contexts;
   for (const std::string& name : options.runs) {
+    const EsnRunSpec& spec = FindEsnRun(grid, name);
+    for (esn::Context context : options.contexts) {
+      specs.push_back(&spec);
+      contexts.push_back(context);
+    }
+  }
+  for (std::size_t n = 0; scores && n < options.runs.size(); ++n) {
+    const std::string& name = options.runs[n];
     const EsnRunSpec& spec = FindEsnRun(grid, name);
     const MatrixXf w_res = ReservoirMatrixOf(spec, recognition);
     const double lambda = options.lambda >= 0.0 ? options.lambda : spec.lambda;
@@ -330,6 +463,10 @@ PredictionStageResult RunPredictionStage(const EsnInputs& inputs, const EsnGrid&
           phases, widths, parallelism, trained_run, as_asked ? p : nullptr,
           result.runs.empty() ? nullptr : &result.runs.front().evaluation));
     }
+  }
+  if (options.imagine_prefix > 0) {
+    ImagineRuns(specs, contexts, encoder, encoded, split, grid, options, baselines, parallelism,
+                ranks, &result);
   }
   result.seconds_total = SecondsSince(start);
   return result;
@@ -365,7 +502,7 @@ nlohmann::json PredictionStageToJson(const PredictionStageResult& r,
   }
   std::vector<std::string> contexts;
   for (esn::Context c : options.contexts) contexts.emplace_back(esn::ContextName(c));
-  return {{"horizon", r.horizon},
+  nlohmann::json out = {{"horizon", r.horizon},
           {"runs_selected", options.runs},
           {"contexts", contexts},
           {"lambda", options.lambda},
@@ -377,6 +514,12 @@ nlohmann::json PredictionStageToJson(const PredictionStageResult& r,
           {"seconds_encode", r.seconds_encode},
           {"seconds_total", r.seconds_total},
           {"runs", runs}};
+  if (r.imagine_communication_bytes > 0) {
+    // Under mpirun: the models sent for the imagination and the summaries gathered.
+    out["mpi_imagination"] = {{"bytes", r.imagine_communication_bytes},
+                              {"seconds", r.imagine_communication_seconds}};
+  }
+  return out;
 }
 
 std::string PredictionModelFile(const std::string& run, esn::Context context) {
@@ -410,9 +553,10 @@ nlohmann::json PredictionArtifacts::Write(const std::filesystem::path& dir,
 PredictionArtifacts PredictionStage::Run(const EsnInputs& inputs, const EsnGrid& grid,
                                          const PredictionOptions& options, esn::MapWidths widths,
                                          const Parallelism& parallelism,
-                                         const EsnStageResult* recognition) const {
+                                         const EsnStageResult* recognition,
+                                         const Communicator* ranks) const {
   return {grid, inputs.layout, options,
-          RunPredictionStage(inputs, grid, options, widths, parallelism, recognition)};
+          RunPredictionStage(inputs, grid, options, widths, parallelism, recognition, ranks)};
 }
 
 }  // namespace nicobench::pipeline

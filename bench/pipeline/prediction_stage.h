@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/pipeline/distributed_features.h"
 #include "bench/pipeline/esn_grid.h"
 #include "bench/pipeline/esn_stage.h"
 #include "core/common/parallelism.h"
@@ -69,6 +70,9 @@ struct PredictionStageResult {
   std::int64_t markov_arm_transitions = 0, markov_hand_transitions = 0;
   std::vector<PredictionRunResult> runs;
   double seconds_encode = 0.0, seconds_total = 0.0;
+  // Under mpirun: the runs' models sent for the imagination and its summaries gathered.
+  std::int64_t imagine_communication_bytes = 0;
+  double imagine_communication_seconds = 0.0;
 };
 
 // The neurons' phases and the two Markov chains, from the training trials' steps.
@@ -107,12 +111,17 @@ PredictionStatisticsRequest StatisticsRequestOf(const PredictionOptions& options
 // readouts and W_res are reused instead of made again, and where it also trained and ran
 // the prediction readout (StatisticsRequestOf(options)) its decoded test predictions are
 // only scored here: no reservoir pass over the training or test trials.
+// With `ranks` (every rank calls, each with its own ESN stage result as `recognition`),
+// rank 0 scores every run and gets the result of one process; the closed-loop imagination,
+// most of the stage's time, is divided over the ranks by whole runs (the others return no
+// runs).
 // @throws InputError for a run name not in the grid, a context the grid lacks inputs for,
 // or the ESN stage's errors.
 PredictionStageResult RunPredictionStage(const EsnInputs& inputs, const EsnGrid& grid,
                                          const PredictionOptions& options, esn::MapWidths widths,
                                          const Parallelism& parallelism,
-                                         const EsnStageResult* recognition = nullptr);
+                                         const EsnStageResult* recognition = nullptr,
+                                         const Communicator* ranks = nullptr);
 
 nlohmann::json PredictionStageToJson(const PredictionStageResult& result,
                                      const PredictionOptions& options);
@@ -137,7 +146,8 @@ class PredictionStage {
   PredictionArtifacts Run(const EsnInputs& inputs, const EsnGrid& grid,
                           const PredictionOptions& options, esn::MapWidths widths,
                           const Parallelism& parallelism,
-                          const EsnStageResult* recognition = nullptr) const;
+                          const EsnStageResult* recognition = nullptr,
+                          const Communicator* ranks = nullptr) const;
 };
 
 }  // namespace nicobench::pipeline

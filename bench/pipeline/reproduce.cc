@@ -516,18 +516,18 @@ std::string PredictionStageDescription(const ReproduceConfig& config) {
          " runs, H = " + std::to_string(config.prediction_horizon);
 }
 
-// The prediction stage, on rank 0 alone under mpirun (on the ESN stage's inputs, which every
-// rank holds); returns the stage's log line.
+// The prediction stage on the ESN stage's inputs, which every rank holds: under mpirun rank 0
+// scores and writes, the imagination is divided over the ranks; returns the stage's log line.
 std::string RunPredictionStageOfRun(const ReproduceConfig& config, const EsnInputs& inputs,
                                     const EsnGrid& grid, const SomArtifacts& som,
                                     const EsnArtifacts& esn, const RunPlace& place,
                                     const Parallelism& parallelism, const Communicator& world,
                                     report::Results* results) {
   if (!config.prediction) return "skipped";
-  if (!world.is_root()) return "on rank 0";
   const PredictionArtifacts prediction = PredictionStage().Run(
       inputs, grid, PredictionOptionsOf(config),
-      {som.maps.arm.config.cols, som.maps.hand.config.cols}, parallelism, &esn.result);
+      {som.maps.arm.config.cols, som.maps.hand.config.cols}, parallelism, &esn.result, &world);
+  if (!world.is_root()) return "on rank 0";
   prediction.Write(place.out / "esn", place.provenance);
   results->prediction = PredictionSectionOf(prediction);
   return std::to_string(prediction.result.runs.size()) + " runs -> esn/prediction.json";

@@ -25,7 +25,7 @@ grep -q "x 2 ranks" "$dir.log"
 # and test outputs from the ESN stage's passes (its units run whole on a rank here), as in
 # one process: nothing trained again.
 /usr/bin/python3 "$here/same_json.py" "$one/esn/prediction.json" "$dir/esn/prediction.json" \
-  dataset git_commit '**/*seconds*'
+  dataset git_commit mpi_imagination '**/*seconds*'
 for model in "$one"/esn/prediction_models/*.h5; do
   /usr/bin/python3 "$here/same_h5.py" "$model" "$dir/esn/prediction_models/$(basename "$model")"
 done

@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "bench/pipeline/distributed_esn.h"
+#include "bench/pipeline/prediction_stage.h"
 #include "core/common/check.h"
 #include "core/common/label_counts.h"
 #include "tests/core/esn/esn_test_data.h"
@@ -154,6 +155,56 @@ TEST(EsnGridOverRanksTest, AnyTeamsGiveRankZeroTheRunsOfOneProcess) {
     ASSERT_TRUE(over.single_trial.present);
     EXPECT_EQ(over.single_trial.ctx_all, one.single_trial.ctx_all);
     EXPECT_EQ(over.single_trial.ctx_no_accuracy, one.single_trial.ctx_no_accuracy);
+  }
+}
+
+// The prediction stage on the ESN stage's result over the ranks (every rank calls it with its
+// own): rank 0 gets the document of one process (the imagination divided over the ranks by
+// whole runs, the readouts reused from the units run whole on a rank), the others no runs.
+TEST(EsnGridOverRanksTest, PredictionStageOverRanksGivesRankZeroTheResultOfOneProcess) {
+  const Communicator& world = Communicator::World();
+  const esn::testing::SyntheticProblem p = esn::testing::MakeSyntheticProblem(90, 5);
+  const EsnGrid grid = ThreeRunGrid();
+  PredictionOptions options;
+  options.runs = {"S", "U", "T"};
+  options.horizon = 2;
+  options.imagine_prefix = 2;
+  const PredictionStatisticsRequest request = StatisticsRequestOf(options);
+  const EsnInputs inputs{{}, p.trials, p.arm, p.hand, {}};
+  const EsnStageResult one_esn = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false,
+                                             nullptr, nullptr, &request);
+  const PredictionStageResult one =
+      RunPredictionStage(inputs, grid, options, {3, 3}, Parallelism(1), &one_esn);
+  const EsnStageResult esn = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false,
+                                         nullptr, &world, &request);
+  const PredictionStageResult over =
+      RunPredictionStage(inputs, grid, options, {3, 3}, Parallelism(1), &esn, &world);
+  EXPECT_EQ(over.imagine_communication_bytes > 0, world.distributed());
+  if (!world.is_root()) {
+    EXPECT_TRUE(over.runs.empty());
+    return;
+  }
+  auto without_timings = [&](const PredictionStageResult& r) {
+    nlohmann::json j = PredictionStageToJson(r, options);
+    j.erase("seconds_encode");
+    j.erase("seconds_total");
+    j.erase("mpi_imagination");
+    for (nlohmann::json& run : j["runs"]) {
+      for (const char* key : {"seconds", "seconds_imagine", "seconds_train", "seconds_test",
+                              "seconds_score"}) {
+        run.erase(key);
+      }
+    }
+    return j;
+  };
+  const nlohmann::json a = without_timings(one), b = without_timings(over);
+  EXPECT_EQ(a, b);
+  ASSERT_EQ(over.runs.size(), 6u);
+  for (std::size_t k = 0; k < over.runs.size(); ++k) {
+    EXPECT_GT(over.runs[k].imagination.trials, 0) << k;
+    EXPECT_TRUE(over.runs[k].from_esn_stage) << k;  // the planned teams here are of one rank
+    EXPECT_EQ(over.runs[k].imagination.esn_steps_until_wrong,
+              one.runs[k].imagination.esn_steps_until_wrong);
   }
 }
 
