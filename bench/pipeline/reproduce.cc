@@ -489,18 +489,29 @@ RunDataset LoadRunDataset(const ReproduceOptions& options, const fs::path& out,
 // The ESN stage's inputs: under mpirun every rank gathers all trials' steps (small) from
 // the rows it holds (not read again: a second copy beside them doubled a rank's peak).
 EsnInputs EsnInputsOfRun(const RunDataset& dataset, const FeatureArtifacts& features,
-                         const SomArtifacts& som, const EsnGrid& grid,
-                         const Communicator& world) {
+                         const SomArtifacts& som, const EsnGrid& grid, const Communicator& world,
+                         CommunicationVolume* volume) {
   if (!world.distributed())
     return MakeEsnInputs(*dataset.held.whole, features.sets, som, grid.stride);
   EsnInputs inputs;
   inputs.layout = LayoutOfFeatureSets(features.sets);
   inputs.trials =
-      GatherTrialSteps(dataset.held.part, dataset.held.plan, inputs.layout, grid.stride, world);
+      GatherTrialSteps(dataset.held.part, dataset.held.plan, inputs.layout, grid.stride, world,
+                       volume);
   inputs.arm = som.arm_codebook;
   inputs.hand = som.hand_codebook;
   inputs.combined = som.combined_codebook;
   return inputs;
+}
+
+// Under mpirun, the stage's collectives as rank 0 saw them (CommunicationVolume), for its log
+// line; nothing in one process.
+std::string CollectivesText(const CommunicationVolume& volume, const Communicator& world) {
+  if (!world.distributed()) return "";
+  char text[96];
+  std::snprintf(text, sizeof text, "; collectives %.1f MB, %.1f s on rank 0",
+                static_cast<double>(volume.bytes) / 1e6, volume.seconds);
+  return text;
 }
 
 // Where a run's stages write, and who writes: rank 0 alone under mpirun.
@@ -530,7 +541,10 @@ std::string RunPredictionStageOfRun(const ReproduceConfig& config, const EsnInpu
   if (!world.is_root()) return "on rank 0";
   prediction.Write(place.out / "esn", place.provenance);
   results->prediction = PredictionSectionOf(prediction);
-  return std::to_string(prediction.result.runs.size()) + " runs -> esn/prediction.json";
+  return std::to_string(prediction.result.runs.size()) + " runs -> esn/prediction.json" +
+         CollectivesText({prediction.result.imagine_communication_bytes,
+                          prediction.result.imagine_communication_seconds},
+                         world);
 }
 
 FeatureArtifacts RunFeaturesOfRun(const ReproduceConfig& config, const RunDataset& dataset,
@@ -538,10 +552,11 @@ FeatureArtifacts RunFeaturesOfRun(const ReproduceConfig& config, const RunDatase
                                   const Communicator& world, StageLog& log,
                                   report::Results* results) {
   log.Begin("features", "|Pearson r| over all frames, Ward linkage, cut at tau");
+  CommunicationVolume volume;
   const FeatureArtifacts features =
       world.distributed()
           ? RunFeatureStageDistributed(dataset.held.part, dataset.held.plan,
-                                       FeatureStageConfigOf(config), parallelism, world)
+                                       FeatureStageConfigOf(config), parallelism, world, &volume)
           : FeatureStage().Run(*dataset.held.whole, FeatureStageConfigOf(config), parallelism);
   if (place.writes)
     features.Write(place.out / "features", dataset.path.string(), dataset.held.header());
@@ -549,7 +564,8 @@ FeatureArtifacts RunFeaturesOfRun(const ReproduceConfig& config, const RunDatase
   results->windows = WindowsSectionOf(features);
   log.End(std::to_string(features.sets.arm_names.size()) + " arm + " +
           std::to_string(features.sets.hand_names.size()) + " hand features, " +
-          std::to_string(features.som_inputs.windows.size()) + " windows");
+          std::to_string(features.som_inputs.windows.size()) + " windows" +
+          CollectivesText(volume, world));
   return features;
 }
 
@@ -557,19 +573,22 @@ SomArtifacts RunSomOfRun(const ReproduceConfig& config, const FeatureArtifacts& 
                          const RunPlace& place, const Parallelism& parallelism,
                          const Communicator& world, StageLog& log, report::Results* results) {
   log.Begin("som", "A-SOM, H-SOM and the A-SOM grid search");
+  CommunicationVolume volume;
   SomArtifacts som = SomStage().Run(features, SomStageConfigOf(config), parallelism,
-                                    RankSplitBmuSearch(world, nullptr));
+                                    RankSplitBmuSearch(world, &volume));
   if (place.writes) som.Write(place.out / "som", features, place.provenance);
   results->som = SomSectionOf(som);
   log.End("phase purity arm " + std::to_string(som.maps.arm.report.phase_purity) + ", hand " +
-          std::to_string(som.maps.hand.report.phase_purity));
+          std::to_string(som.maps.hand.report.phase_purity) + CollectivesText(volume, world));
   return som;
 }
 
 // The prediction stage's training statistics are gathered in the ESN stage's own pass (under
 // mpirun by the rank that runs the unit, when its team is one rank).
+// `inputs_volume`: the collectives that made `inputs` (the trial steps), counted here.
 EsnArtifacts RunEsnOfRun(const ReproduceOptions& options, const EsnInputs& inputs,
-                         const EsnGrid& grid, const RunPlace& place, const Parallelism& parallelism,
+                         const CommunicationVolume& inputs_volume, const EsnGrid& grid,
+                         const RunPlace& place, const Parallelism& parallelism,
                          const Communicator& world, StageLog& log, report::Results* results) {
   const ReproduceConfig& config = options.config;
   log.Begin("esn", std::to_string(grid.runs.size() * grid.contexts.size()) + " runs");
@@ -584,7 +603,11 @@ EsnArtifacts RunEsnOfRun(const ReproduceOptions& options, const EsnInputs& input
   if (esn.result.single_trial.present) {
     results->single_trial = SingleTrialSectionOf(esn.result.single_trial);
   }
-  log.End("best PRA " + std::to_string(BestPra(esn.result)));
+  const CommunicationVolume volume{
+      inputs_volume.bytes + esn.result.encode_communication_bytes + esn.result.communication_bytes,
+      inputs_volume.seconds + esn.result.encode_communication_seconds +
+          esn.result.communication_seconds};
+  log.End("best PRA " + std::to_string(BestPra(esn.result)) + CollectivesText(volume, world));
   return esn;
 }
 
@@ -645,7 +668,9 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
       RunFeaturesOfRun(config, dataset, place, parallelism, world, log, &results);
   const SomArtifacts som = RunSomOfRun(config, features, place, parallelism, world, log, &results);
   const EsnGrid grid = EsnGridOf(config);
-  const EsnInputs esn_inputs = EsnInputsOfRun(dataset, features, som, grid, world);
+  CommunicationVolume esn_inputs_volume;
+  const EsnInputs esn_inputs =
+      EsnInputsOfRun(dataset, features, som, grid, world, &esn_inputs_volume);
   // The ESN stage's inputs hold every trial's steps: after them only the throughput stage (on
   // its slice) and the snapshots (on the first trial of each action) read frames, one process
   // only, so those trials are copied out and the frame matrix's memory goes back before the
@@ -664,7 +689,8 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   dataset.held.part.frames = RowMatrixXf();
   dataset.held.part.phases = Eigen::VectorXi();
   EsnArtifacts esn =
-      RunEsnOfRun(options, esn_inputs, grid, place, parallelism, world, log, &results);
+      RunEsnOfRun(options, esn_inputs, esn_inputs_volume, grid, place, parallelism, world, log,
+                  &results);
 
   log.Begin("prediction", PredictionStageDescription(config));
   log.End(RunPredictionStageOfRun(config, esn_inputs, grid, som, esn, place, parallelism, world,
