@@ -59,6 +59,30 @@ std::size_t AllGatherBytes(const Communicator& world, const std::vector<std::str
                          : local.size() + all;
 }
 
+// An accumulator's samples, the lower triangle of X^T X column by column and X^T Y; and back.
+void PutAccumulator(ByteWriter& out, const esn::RidgeAccumulator& acc) {
+  const int features = acc.features();
+  out.Put(acc.samples());
+  for (int j = 0; j < features; ++j) {
+    out.Put(acc.xtx_lower().col(j).data() + j, static_cast<std::size_t>(features - j));
+  }
+  out.Put(acc.xty().data(), static_cast<std::size_t>(acc.xty().size()));
+}
+
+esn::RidgeAccumulator GetAccumulator(ByteReader& in, int units, int classes, bool bias,
+                                     esn::XtxPrecision precision) {
+  const int features = units + (bias ? 1 : 0);
+  const auto n = in.Get<std::int64_t>();
+  MatrixXd xtx = MatrixXd::Zero(features, features);
+  for (int j = 0; j < features; ++j) {
+    in.Get(xtx.col(j).data() + j, static_cast<std::size_t>(features - j));
+  }
+  MatrixXd xty(features, classes);
+  in.Get(xty.data(), static_cast<std::size_t>(xty.size()));
+  return esn::RidgeAccumulator::FromSums(units, bias, std::move(xtx), std::move(xty), n,
+                                         precision);
+}
+
 // The lockstep groups of `rank`: r, r + size, r + 2 size, ... Groups hold the trials
 // sorted longest first, so interleaving balances the ranks' steps better than contiguous
 // shares; rank 0 merges by group index whatever the assignment.
@@ -193,15 +217,8 @@ esn::RidgeReadout TrainReadoutOverRanks(const esn::Reservoir& reservoir,
       esn::CollectGroupRidgeStatistics(reservoir, train, classes, bias, options, parallelism,
                                        GroupsOfRank(world.rank(), world.size()));
   const int features = reservoir.units() + (bias ? 1 : 0);
-  // Each group: its samples, the lower triangle of X^T X column by column, X^T Y.
   ByteWriter local;
-  for (const esn::RidgeAccumulator& acc : mine) {
-    local.Put(acc.samples());
-    for (int j = 0; j < features; ++j) {
-      local.Put(acc.xtx_lower().col(j).data() + j, static_cast<std::size_t>(features - j));
-    }
-    local.Put(acc.xty().data(), static_cast<std::size_t>(acc.xty().size()));
-  }
+  for (const esn::RidgeAccumulator& acc : mine) PutAccumulator(local, acc);
   mine.clear();
   const auto start = StageClock::now();
   const std::vector<std::string> parts = world.GatherToRoot(local.data());
@@ -212,15 +229,8 @@ esn::RidgeReadout TrainReadoutOverRanks(const esn::Reservoir& reservoir,
     for (int r = 0; r < world.size(); ++r) {
       ByteReader in(parts[static_cast<std::size_t>(r)]);
       for (int g : GroupsOfRank(r, world.size())) {
-        const auto n = in.Get<std::int64_t>();
-        MatrixXd xtx = MatrixXd::Zero(features, features);
-        for (int j = 0; j < features; ++j) {
-          in.Get(xtx.col(j).data() + j, static_cast<std::size_t>(features - j));
-        }
-        MatrixXd xty(features, classes);
-        in.Get(xty.data(), static_cast<std::size_t>(xty.size()));
-        groups[static_cast<std::size_t>(g)].emplace(esn::RidgeAccumulator::FromSums(
-            reservoir.units(), bias, std::move(xtx), std::move(xty), n, options.xtx_precision));
+        groups[static_cast<std::size_t>(g)].emplace(
+            GetAccumulator(in, reservoir.units(), classes, bias, options.xtx_precision));
       }
       NB_DEMAND(in.done());
     }
@@ -272,6 +282,159 @@ std::vector<std::vector<int>> PredictLockstepOverRanks(const esn::Reservoir& res
     ByteReader in(parts[static_cast<std::size_t>(r)]);
     for (int g : GroupsOfRank(r, world.size())) {
       for (int i : groups[static_cast<std::size_t>(g)]) in.Get(result[i].data(), result[i].size());
+    }
+    NB_DEMAND(in.done());
+  }
+  Count(volume, AllGatherBytes(world, parts, local.data()), start);
+  return result;
+}
+
+void PutDecodedPredictions(ByteWriter& out, const esn::DecodedPredictions& d) {
+  out.PutVector(d.arm_bmu);
+  out.PutVector(d.hand_bmu);
+  out.PutVector(d.squared_error);
+  out.PutVector(d.snap_error);
+  out.PutVector(d.support_arm_bmu);
+  out.PutVector(d.support_hand_bmu);
+  out.PutVector(d.support_snap_error);
+}
+
+esn::DecodedPredictions GetDecodedPredictions(ByteReader& in) {
+  esn::DecodedPredictions d;
+  d.arm_bmu = in.GetVector<int>();
+  d.hand_bmu = in.GetVector<int>();
+  d.squared_error = in.GetVector<double>();
+  d.snap_error = in.GetVector<double>();
+  d.support_arm_bmu = in.GetVector<int>();
+  d.support_hand_bmu = in.GetVector<int>();
+  d.support_snap_error = in.GetVector<double>();
+  return d;
+}
+
+ReadoutsOverRanks TrainReadoutsOverRanks(const esn::Reservoir& reservoir,
+                                         std::span<const esn::SequenceRef> train, int classes,
+                                         bool bias, const esn::PredictionTargets& targets,
+                                         const esn::LockstepOptions& options, double lambda,
+                                         double prediction_lambda, const Parallelism& parallelism,
+                                         const Communicator& world, CommunicationVolume* volume) {
+  // Errors every rank sees alike, before any collective.
+  NB_THROW_UNLESS(lambda >= 0.0, "readout.lambda: expected >= 0, got " << lambda);
+  NB_THROW_UNLESS(prediction_lambda >= 0.0,
+                  "prediction.lambda: expected >= 0, got " << prediction_lambda);
+  const std::int64_t steps = esn::CountScoredSteps(train, options.warmup_steps);
+  NB_THROW_UNLESS(steps > 0, "readout: no training samples were collected");
+  const int units = reservoir.units();
+  std::vector<esn::TrainingStatistics> mine = esn::CollectGroupTrainingStatistics(
+      reservoir, train, classes, bias, targets, options, parallelism,
+      GroupsOfRank(world.rank(), world.size()));
+  // Each group: recognition's accumulator, then the prediction statistics' samples, sums
+  // and tails.
+  ByteWriter local;
+  for (const esn::TrainingStatistics& stats : mine) {
+    PutAccumulator(local, stats.phase);
+    const esn::PredictionStatistics& p = stats.prediction;
+    local.Put(p.samples());
+    PutMatrix(local, p.cross());
+    PutMatrix(local, p.side_gram());
+    PutAccumulator(local, p.tail());
+  }
+  const int inputs = mine.empty() ? 0 : mine.front().prediction.inputs();
+  const int outputs = mine.empty() ? 0 : mine.front().prediction.outputs();
+  mine.clear();
+  const auto start = StageClock::now();
+  const std::vector<std::string> parts = world.GatherToRoot(local.data());
+  ByteWriter solved;
+  if (world.is_root()) {
+    NB_DEMAND(outputs > 0);  // rank 0 always holds group 0
+    std::vector<std::optional<esn::TrainingStatistics>> groups(esn::kLockstepGroups);
+    for (int r = 0; r < world.size(); ++r) {
+      ByteReader in(parts[static_cast<std::size_t>(r)]);
+      for (int g : GroupsOfRank(r, world.size())) {
+        esn::RidgeAccumulator phase =
+            GetAccumulator(in, units, classes, bias, options.xtx_precision);
+        const auto samples = in.Get<std::int64_t>();
+        MatrixXd cross = GetMatrix<MatrixXd>(in);
+        MatrixXd side = GetMatrix<MatrixXd>(in);
+        esn::RidgeAccumulator tail = GetAccumulator(in, units, 1, bias, options.xtx_precision);
+        groups[static_cast<std::size_t>(g)].emplace(esn::TrainingStatistics{
+            std::move(phase),
+            esn::PredictionStatistics::FromSums(units, inputs, outputs, bias, std::move(cross),
+                                                std::move(side), std::move(tail), samples)});
+      }
+      NB_DEMAND(in.done());
+    }
+    // Group order, as one process merges.
+    std::optional<esn::TrainingStatistics> total = std::move(groups[0]);
+    for (int g = 1; g < esn::kLockstepGroups; ++g) {
+      total->Merge(*groups[static_cast<std::size_t>(g)]);
+      groups[static_cast<std::size_t>(g)].reset();
+    }
+    NB_DEMAND(total->phase.samples() == steps);
+    esn::RidgeAccumulator equations = total->PredictionEquations();
+    auto solve_start = StageClock::now();
+    const esn::RidgeReadout phase = esn::SolveRidge(total->phase, lambda);
+    const double phase_seconds = SecondsSince(solve_start);
+    solve_start = StageClock::now();
+    const esn::RidgeReadout prediction =
+        esn::SolveRidgeExtended(equations, units, prediction_lambda);
+    const double prediction_seconds = SecondsSince(solve_start);
+    solved.Put(equations.samples());
+    solved.Put(phase_seconds);
+    solved.Put(prediction_seconds);
+    PutMatrix(solved, phase.w_out());
+    PutMatrix(solved, prediction.w_out());
+  }
+  std::string bytes = std::move(solved.data());
+  world.Broadcast(&bytes);
+  Count(volume,
+        world.is_root() ? TotalSize(parts) + bytes.size() * (world.size() - 1)
+                        : local.data().size() + bytes.size(),
+        start);
+  ByteReader in(bytes);
+  const auto prediction_samples = in.Get<std::int64_t>();
+  const auto phase_seconds = in.Get<double>();
+  const auto prediction_seconds = in.Get<double>();
+  MatrixXd phase_w_out = GetMatrix<MatrixXd>(in);
+  MatrixXd prediction_w_out = GetMatrix<MatrixXd>(in);
+  NB_DEMAND(in.done());
+  const int readout_inputs = static_cast<int>(prediction_w_out.rows()) - units - (bias ? 1 : 0);
+  return {esn::RidgeReadout(units, bias, std::move(phase_w_out)),
+          esn::RidgeReadout(units, readout_inputs, bias, std::move(prediction_w_out)),
+          steps,
+          prediction_samples,
+          phase_seconds,
+          prediction_seconds};
+}
+
+std::vector<esn::DecodedPredictions> DecodeLockstepOverRanks(
+    const esn::Reservoir& reservoir, const esn::PrimitivePredictor& predictor,
+    std::span<const esn::SequenceRef> test, std::span<const esn::PredictionTruth> truth,
+    const esn::LockstepOptions& options, const Parallelism& parallelism,
+    const esn::RidgeReadout& phase_readout, std::vector<std::vector<int>>* phases,
+    const esn::TransitionSupport* support, const Communicator& world,
+    CommunicationVolume* volume) {
+  const std::vector<int> mine = GroupsOfRank(world.rank(), world.size());
+  std::vector<esn::DecodedPredictions> result = esn::DecodePrimitivesLockstep(
+      reservoir, predictor, test, truth, options, parallelism, &phase_readout, phases, support,
+      mine);
+  const std::vector<std::vector<int>> groups = esn::LockstepGroups(test, options.batch_size);
+  ByteWriter local;
+  for (int g : mine) {
+    for (int i : groups[static_cast<std::size_t>(g)]) {
+      local.Put((*phases)[i].data(), (*phases)[i].size());
+      PutDecodedPredictions(local, result[i]);
+    }
+  }
+  const auto start = StageClock::now();
+  const std::vector<std::string> parts = world.AllGather(local.data());
+  for (int r = 0; r < world.size(); ++r) {
+    if (r == world.rank()) continue;
+    ByteReader in(parts[static_cast<std::size_t>(r)]);
+    for (int g : GroupsOfRank(r, world.size())) {
+      for (int i : groups[static_cast<std::size_t>(g)]) {
+        in.Get((*phases)[i].data(), (*phases)[i].size());
+        result[i] = GetDecodedPredictions(in);
+      }
     }
     NB_DEMAND(in.done());
   }

@@ -11,6 +11,9 @@
 //     does, solves Eq. 4 and broadcasts W_out: the same bits as one process for any K.
 //   - Test pass: rank r predicts its test groups the same way; the predictions (ints) are
 //     gathered to every rank, which then scores them (PRA) as one process does.
+//   - With the prediction readout (TrainReadoutsOverRanks, DecodeLockstepOverRanks): the
+//     groups' prediction statistics travel beside X^T X and are merged in the same order;
+//     the decoded test predictions are gathered like the phases.
 #pragma once
 
 #include <cstdint>
@@ -20,8 +23,11 @@
 
 #include "bench/pipeline/distributed_features.h"
 #include "bench/pipeline/esn_stage.h"
+#include "core/distributed/byte_buffer.h"
 #include "core/distributed/communicator.h"
 #include "core/esn/esn_inputs.h"
+#include "core/esn/prediction_statistics.h"
+#include "core/esn/primitive_prediction.h"
 #include "core/esn/reservoir.h"
 #include "core/esn/ridge_readout.h"
 #include "core/esn/state_collection.h"
@@ -65,6 +71,27 @@ esn::RidgeReadout TrainReadoutOverRanks(const esn::Reservoir& reservoir,
                                         const Communicator& world, CommunicationVolume* volume,
                                         std::int64_t* samples, double* solve_seconds);
 
+// TrainReadoutOverRanks that also trains the prediction readout in the same pass
+// (CollectGroupTrainingStatistics, `targets`): rank 0 merges every group's statistics in
+// group order, as one process's pass does, and solves both (Eq. 4 with `lambda`, the
+// extended readout with `prediction_lambda`); every rank gets both readouts: the bits of
+// one process. @throws InputError (every rank) as TrainReadoutOverRanks and
+// CollectTrainingStatistics.
+struct ReadoutsOverRanks {
+  esn::RidgeReadout phase;
+  esn::RidgeReadout prediction;
+  std::int64_t samples = 0;             // recognition's training steps
+  std::int64_t prediction_samples = 0;  // steps with all H targets
+  double solve_seconds = 0.0;           // Eq. 4 on rank 0
+  double prediction_solve_seconds = 0.0;
+};
+ReadoutsOverRanks TrainReadoutsOverRanks(const esn::Reservoir& reservoir,
+                                         std::span<const esn::SequenceRef> train, int classes,
+                                         bool bias, const esn::PredictionTargets& targets,
+                                         const esn::LockstepOptions& options, double lambda,
+                                         double prediction_lambda, const Parallelism& parallelism,
+                                         const Communicator& world, CommunicationVolume* volume);
+
 // PredictLockstep split over the ranks by lockstep groups; every rank gets every result.
 std::vector<std::vector<int>> PredictLockstepOverRanks(const esn::Reservoir& reservoir,
                                                        const esn::RidgeReadout& readout,
@@ -73,5 +100,19 @@ std::vector<std::vector<int>> PredictLockstepOverRanks(const esn::Reservoir& res
                                                        const Parallelism& parallelism,
                                                        const Communicator& world,
                                                        CommunicationVolume* volume);
+
+// DecodePrimitivesLockstep (with the recognition readout's `phases`) split over the ranks
+// by lockstep groups; every rank gets every sequence's decoded predictions and phases.
+std::vector<esn::DecodedPredictions> DecodeLockstepOverRanks(
+    const esn::Reservoir& reservoir, const esn::PrimitivePredictor& predictor,
+    std::span<const esn::SequenceRef> test, std::span<const esn::PredictionTruth> truth,
+    const esn::LockstepOptions& options, const Parallelism& parallelism,
+    const esn::RidgeReadout& phase_readout, std::vector<std::vector<int>>* phases,
+    const esn::TransitionSupport* support, const Communicator& world,
+    CommunicationVolume* volume);
+
+// One sequence's decoded predictions as bytes, and back (the same bits).
+void PutDecodedPredictions(ByteWriter& out, const esn::DecodedPredictions& d);
+esn::DecodedPredictions GetDecodedPredictions(ByteReader& in);
 
 }  // namespace nicobench::pipeline

@@ -4,6 +4,7 @@
 #include <memory>
 #include <utility>
 
+#include "bench/pipeline/distributed_esn.h"
 #include "bench/pipeline/stopwatch.h"
 #include "core/common/check.h"
 #include "core/distributed/byte_buffer.h"
@@ -11,28 +12,6 @@
 
 namespace nicobench::pipeline {
 namespace {
-
-void PutDecoded(ByteWriter& out, const esn::DecodedPredictions& d) {
-  out.PutVector(d.arm_bmu);
-  out.PutVector(d.hand_bmu);
-  out.PutVector(d.squared_error);
-  out.PutVector(d.snap_error);
-  out.PutVector(d.support_arm_bmu);
-  out.PutVector(d.support_hand_bmu);
-  out.PutVector(d.support_snap_error);
-}
-
-esn::DecodedPredictions GetDecoded(ByteReader& in) {
-  esn::DecodedPredictions d;
-  d.arm_bmu = in.GetVector<int>();
-  d.hand_bmu = in.GetVector<int>();
-  d.squared_error = in.GetVector<double>();
-  d.snap_error = in.GetVector<double>();
-  d.support_arm_bmu = in.GetVector<int>();
-  d.support_hand_bmu = in.GetVector<int>();
-  d.support_snap_error = in.GetVector<double>();
-  return d;
-}
 
 // The prediction readout and its decoded test predictions, after a flag (0: none).
 void PutPrediction(ByteWriter& out, const EsnPredictionResult* p) {
@@ -48,7 +27,7 @@ void PutPrediction(ByteWriter& out, const EsnPredictionResult* p) {
   out.Put(p->train_samples);
   out.Put(p->seconds_solve);
   out.Put(static_cast<std::uint64_t>(p->test.size()));
-  for (const esn::DecodedPredictions& d : p->test) PutDecoded(out, d);
+  for (const esn::DecodedPredictions& d : p->test) PutDecodedPredictions(out, d);
 }
 
 std::shared_ptr<const EsnPredictionResult> GetPrediction(ByteReader& in) {
@@ -65,7 +44,7 @@ std::shared_ptr<const EsnPredictionResult> GetPrediction(ByteReader& in) {
   p->train_samples = in.Get<std::int64_t>();
   p->seconds_solve = in.Get<double>();
   p->test.resize(static_cast<std::size_t>(in.Get<std::uint64_t>()));
-  for (esn::DecodedPredictions& d : p->test) d = GetDecoded(in);
+  for (esn::DecodedPredictions& d : p->test) d = GetDecodedPredictions(in);
   return p;
 }
 

@@ -156,12 +156,29 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
   const bool distributed = ranks != nullptr && ranks->distributed();
   t0 = StageClock::now();
   std::optional<esn::RidgeReadout> readout;
-  const bool with_prediction = !distributed && prediction != nullptr && grid.input.IsDefault() &&
+  const bool with_prediction = prediction != nullptr && grid.input.IsDefault() &&
                                prediction->Wants(spec.name, context);
+  const double prediction_lambda =
+      prediction != nullptr && prediction->lambda >= 0.0 ? prediction->lambda : spec.lambda;
+  const esn::PredictionTargets targets{
+      encoder.bmu_dims(), prediction != nullptr ? prediction->horizon : 1,
+      prediction != nullptr && prediction->readout_input};
   std::optional<esn::RidgeAccumulator> prediction_equations;
-  if (distributed) {
+  std::shared_ptr<EsnPredictionResult> predicted;
+  if (distributed && with_prediction) {
+    // Both readouts' training pass and solves over the team's ranks.
+    ReadoutsOverRanks both = TrainReadoutsOverRanks(
+        reservoir, train, kPhaseCount, grid.readout_bias, targets, options, spec.lambda,
+        prediction_lambda, parallelism, *ranks, volume);
+    run.train_steps = both.samples;
+    run.seconds_solve = both.solve_seconds;
+    run.seconds_train = SecondsSince(t0) - both.solve_seconds - both.prediction_solve_seconds;
+    readout.emplace(std::move(both.phase));
+    predicted = std::make_shared<EsnPredictionResult>(EsnPredictionResult{
+        std::move(both.prediction), prediction->horizon, prediction->readout_input,
+        prediction_lambda, both.prediction_samples, both.prediction_solve_seconds, {}});
+  } else if (distributed) {
     // The training pass and Eq. 4 over the team's ranks; seconds_train holds both there.
-    // Such a unit trains no prediction readout (the prediction stage trains its own).
     readout.emplace(TrainReadoutOverRanks(reservoir, train, kPhaseCount, grid.readout_bias, options,
                                           spec.lambda, parallelism, *ranks, volume,
                                           &run.train_steps, &run.seconds_solve));
@@ -174,9 +191,7 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
       }
       // The same recognition sums, bit for bit, and the prediction readout's beside them.
       esn::TrainingStatistics stats = esn::CollectTrainingStatistics(
-          reservoir, train, kPhaseCount, grid.readout_bias,
-          {encoder.bmu_dims(), prediction->horizon, prediction->readout_input}, options,
-          parallelism);
+          reservoir, train, kPhaseCount, grid.readout_bias, targets, options, parallelism);
       prediction_equations.emplace(stats.PredictionEquations());
       return std::move(stats.phase);
     }();
@@ -186,31 +201,37 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
     readout.emplace(esn::SolveRidge(acc, spec.lambda));
     run.seconds_solve = SecondsSince(t0);
   }
-  std::shared_ptr<EsnPredictionResult> predicted;
   std::optional<esn::PrimitivePredictor> predictor;
   if (prediction_equations.has_value()) {
     t0 = StageClock::now();
-    const double lambda = prediction->lambda >= 0.0 ? prediction->lambda : spec.lambda;
     predicted = std::make_shared<EsnPredictionResult>(EsnPredictionResult{
-        esn::SolveRidgeExtended(*prediction_equations, reservoir.units(), lambda),
-        prediction->horizon, prediction->readout_input, lambda, prediction_equations->samples(),
-        0.0, {}});
+        esn::SolveRidgeExtended(*prediction_equations, reservoir.units(), prediction_lambda),
+        prediction->horizon, prediction->readout_input, prediction_lambda,
+        prediction_equations->samples(), 0.0, {}});
     prediction_equations.reset();
-    predictor.emplace(predicted->readout, encoder.arm(), encoder.hand(), prediction->horizon);
     predicted->seconds_solve = SecondsSince(t0);
+  }
+  if (predicted != nullptr) {
+    predictor.emplace(predicted->readout, encoder.arm(), encoder.hand(), prediction->horizon);
   }
   t0 = StageClock::now();
   std::vector<std::vector<int>> phases;
-  if (distributed) {
-    phases = PredictLockstepOverRanks(reservoir, *readout, test, options, parallelism, *ranks,
-                                      volume);
-  } else if (predicted != nullptr) {
-    // The prediction readout on the same states: one more product per step.
-    std::vector<esn::PredictionTruth> truth;
+  std::vector<esn::PredictionTruth> truth;
+  if (predicted != nullptr) {
     for (int i : split.test) {
       const esn::EncodedTrial& e = encoded.trials[i];
       truth.push_back({&e.arm_bmu, &e.hand_bmu, &e.phase});
     }
+  }
+  if (distributed && predicted != nullptr) {
+    predicted->test = DecodeLockstepOverRanks(reservoir, *predictor, test, truth, options,
+                                              parallelism, *readout, &phases, support, *ranks,
+                                              volume);
+  } else if (distributed) {
+    phases = PredictLockstepOverRanks(reservoir, *readout, test, options, parallelism, *ranks,
+                                      volume);
+  } else if (predicted != nullptr) {
+    // The prediction readout on the same states: one more product per step.
     predicted->test = esn::DecodePrimitivesLockstep(reservoir, *predictor, test, truth, options,
                                                     parallelism, &*readout, &phases, support);
   } else {

@@ -173,9 +173,8 @@ struct EsnStageResult {
 // @throws InputError if there are no trials, dimensions disagree with the SOMs, or the
 // split leaves no training or no test trial.
 // `prediction` (may be null): the runs and contexts that also train and run the prediction
-// readout, in one process and under mpirun on a team of one rank (its result is gathered
-// with the unit's); a unit split over a team of several ranks trains none (the prediction
-// stage then trains its own).
+// readout (under mpirun by the unit's team, split like recognition's readout when the team
+// has several ranks; the result is gathered with the unit's).
 EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
                            const esn::SomCodebook& arm, const esn::SomCodebook& hand,
                            const EsnGrid& grid, const Parallelism& parallelism,

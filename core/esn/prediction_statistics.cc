@@ -85,6 +85,20 @@ void PredictionStatistics::Merge(PredictionStatistics& other) {
   samples_ += other.samples_;
 }
 
+PredictionStatistics PredictionStatistics::FromSums(int units, int inputs, int outputs, bool bias,
+                                                   MatrixXd cross, MatrixXd side_gram,
+                                                   RidgeAccumulator tail, std::int64_t samples) {
+  NB_DEMAND(tail.units() == units && tail.classes() == 1 && tail.bias() == bias);
+  PredictionStatistics s(units, inputs, outputs, bias, /*block=*/256, tail.precision());
+  NB_DEMAND(cross.rows() == s.cross_.rows() && cross.cols() == s.cross_.cols() &&
+            side_gram.rows() == s.side_gram_.rows() && side_gram.cols() == s.side_gram_.cols());
+  s.cross_ = std::move(cross);
+  s.side_gram_ = std::move(side_gram);
+  s.tail_ = std::move(tail);
+  s.samples_ = samples;
+  return s;
+}
+
 void PredictionStatistics::Reset() {
   cross_.setZero();
   side_gram_.setZero();
@@ -129,55 +143,99 @@ int Steps(const SequenceRef& s) { return static_cast<int>(s.inputs->cols()); }
 
 }  // namespace
 
+namespace {
+
+// The checks of CollectTrainingStatistics and the shape of its statistics.
+struct TrainingShape {
+  int units, inputs, outputs, classes;
+  bool bias;
+};
+
+TrainingShape CheckTrainingPass(const Reservoir& reservoir, std::span<const SequenceRef> sequences,
+                                int classes, bool bias, const PredictionTargets& targets) {
+  NB_THROW_UNLESS(targets.horizon >= 1,
+                  "prediction.horizon: expected >= 1, got " << targets.horizon);
+  NB_THROW_UNLESS(targets.target_dims >= 1 && targets.target_dims <= reservoir.input_dims(),
+                  "prediction: target dims: expected 1.." << reservoir.input_dims() << ", got "
+                                                          << targets.target_dims);
+  ValidateLockstepSequences(reservoir, sequences, /*need_labels=*/true, classes);
+  return {reservoir.units(), targets.readout_input ? reservoir.input_dims() : 0,
+          targets.target_dims * targets.horizon, classes, bias};
+}
+
+TrainingStatistics MakeTrainingStatistics(const TrainingShape& shape,
+                                          const LockstepOptions& options) {
+  return TrainingStatistics{
+      RidgeAccumulator(shape.units, shape.classes, shape.bias, /*block=*/256,
+                       options.xtx_precision),
+      PredictionStatistics(shape.units, shape.inputs, shape.outputs, shape.bias, /*block=*/256,
+                           options.xtx_precision)};
+}
+
+// One group's steps into `acc` (flushed).
+void RunTrainingGroup(const Reservoir& reservoir, std::span<const SequenceRef> sequences,
+                      std::span<const int> group, const PredictionTargets& targets,
+                      const LockstepOptions& options, TrainingStatistics& acc) {
+  const int horizon = targets.horizon;
+  const int target_dims = targets.target_dims;
+  const int stride = reservoir.column_stride();
+  const int input_row = reservoir.input_row();
+  const int warmup = options.warmup_steps;
+  VectorXf y(target_dims * horizon);
+  RunLockstep(reservoir, sequences, group, options.batch_size,
+              [&](int t, int active, const float* z, const int* seq) {
+                if (t < warmup) return;
+                for (int j = 0; j < active; ++j) {
+                  const float* column = z + static_cast<long>(j) * stride;
+                  const SequenceRef& s = sequences[seq[j]];
+                  acc.phase.Add(column, (*s.labels)[t]);
+                  if (t + horizon >= Steps(s)) {
+                    acc.prediction.AddTail(column);
+                    continue;
+                  }
+                  for (int h = 1; h <= horizon; ++h) {
+                    std::copy_n(s.inputs->col(t + h).data(), target_dims,
+                                y.data() + (h - 1) * target_dims);
+                  }
+                  acc.prediction.Add(column, column + input_row, y.data());
+                }
+              });
+  acc.phase.Flush();
+  acc.prediction.Flush();
+}
+
+}  // namespace
+
 TrainingStatistics CollectTrainingStatistics(const Reservoir& reservoir,
                                              std::span<const SequenceRef> sequences, int classes,
                                              bool bias, const PredictionTargets& targets,
                                              const LockstepOptions& options,
                                              const Parallelism& parallelism) {
-  const int horizon = targets.horizon;
-  const int target_dims = targets.target_dims;
-  NB_THROW_UNLESS(horizon >= 1, "prediction.horizon: expected >= 1, got " << horizon);
-  NB_THROW_UNLESS(target_dims >= 1 && target_dims <= reservoir.input_dims(),
-                  "prediction: target dims: expected 1.." << reservoir.input_dims() << ", got "
-                                                          << target_dims);
-  ValidateLockstepSequences(reservoir, sequences, /*need_labels=*/true, classes);
-  const int units = reservoir.units();
-  const int inputs = targets.readout_input ? reservoir.input_dims() : 0;
-  const int outputs = target_dims * horizon;
-  const int stride = reservoir.column_stride();
-  const int input_row = reservoir.input_row();
-  const int warmup = options.warmup_steps;
+  const TrainingShape shape = CheckTrainingPass(reservoir, sequences, classes, bias, targets);
   const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
-  auto make = [&] {
-    return TrainingStatistics{
-        RidgeAccumulator(units, classes, bias, /*block=*/256, options.xtx_precision),
-        PredictionStatistics(units, inputs, outputs, bias, /*block=*/256,
-                             options.xtx_precision)};
-  };
-  auto run_group = [&](int g, TrainingStatistics& acc) {
-    VectorXf y(outputs);
-    RunLockstep(reservoir, sequences, groups[g], options.batch_size,
-                [&](int t, int active, const float* z, const int* seq) {
-                  if (t < warmup) return;
-                  for (int j = 0; j < active; ++j) {
-                    const float* column = z + static_cast<long>(j) * stride;
-                    const SequenceRef& s = sequences[seq[j]];
-                    acc.phase.Add(column, (*s.labels)[t]);
-                    if (t + horizon >= Steps(s)) {
-                      acc.prediction.AddTail(column);
-                      continue;
-                    }
-                    for (int h = 1; h <= horizon; ++h) {
-                      std::copy_n(s.inputs->col(t + h).data(), target_dims,
-                                  y.data() + (h - 1) * target_dims);
-                    }
-                    acc.prediction.Add(column, column + input_row, y.data());
-                  }
-                });
-    acc.phase.Flush();
-    acc.prediction.Flush();
-  };
-  return ReduceGroupsInOrder<TrainingStatistics>(kLockstepGroups, parallelism, make, run_group);
+  return ReduceGroupsInOrder<TrainingStatistics>(
+      kLockstepGroups, parallelism, [&] { return MakeTrainingStatistics(shape, options); },
+      [&](int g, TrainingStatistics& acc) {
+        RunTrainingGroup(reservoir, sequences, groups[g], targets, options, acc);
+      });
+}
+
+std::vector<TrainingStatistics> CollectGroupTrainingStatistics(
+    const Reservoir& reservoir, std::span<const SequenceRef> sequences, int classes, bool bias,
+    const PredictionTargets& targets, const LockstepOptions& options,
+    const Parallelism& parallelism, std::span<const int> which) {
+  for (int g : which) NB_DEMAND(0 <= g && g < kLockstepGroups);
+  const TrainingShape shape = CheckTrainingPass(reservoir, sequences, classes, bias, targets);
+  const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
+  const int count = static_cast<int>(which.size());
+  std::vector<TrainingStatistics> partial;
+  partial.reserve(count);
+  for (int k = 0; k < count; ++k) partial.push_back(MakeTrainingStatistics(shape, options));
+#pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
+  for (int k = 0; k < count; ++k) {
+    RunTrainingGroup(reservoir, sequences, groups[which[k]], targets, options, partial[k]);
+  }
+  return partial;
 }
 
 }  // namespace nicobench::esn

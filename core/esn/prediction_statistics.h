@@ -27,6 +27,7 @@
 
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "core/common/eigen_types.h"
 #include "core/common/parallelism.h"
@@ -61,6 +62,18 @@ class PredictionStatistics {
   bool bias() const { return bias_; }
   std::int64_t samples() const { return samples_; }
   std::int64_t tail_samples() const { return tail_.samples(); }
+
+  // The sums, after Flush, for a pass whose sums are merged elsewhere (another MPI rank):
+  // sum a [u; y]^T, sum u [u; y]^T and the tails' accumulator. FromSums makes statistics
+  // holding given sums, which merge as the pass's own would.
+  const MatrixXd& cross() const { return cross_; }
+  const MatrixXd& side_gram() const { return side_gram_; }
+  const RidgeAccumulator& tail() const { return tail_; }
+  // @pre cross is [units + bias x inputs + outputs], side_gram [inputs x inputs + outputs],
+  // tail an accumulator of units, 1 class and bias (its precision is the statistics').
+  static PredictionStatistics FromSums(int units, int inputs, int outputs, bool bias,
+                                       MatrixXd cross, MatrixXd side_gram, RidgeAccumulator tail,
+                                       std::int64_t samples);
 
   // The extended readout's normal equations (features units + inputs + bias, rows x, u, 1;
   // solve with SolveRidgeExtended), from these sums and `phase`, the recognition
@@ -127,5 +140,15 @@ TrainingStatistics CollectTrainingStatistics(const Reservoir& reservoir,
                                              bool bias, const PredictionTargets& targets,
                                              const LockstepOptions& options,
                                              const Parallelism& parallelism);
+
+// The same pass over the listed groups of LockstepGroups only (indices in [0,
+// kLockstepGroups)): one flushed TrainingStatistics per listed group, in list order, as
+// CollectGroupRidgeStatistics. CollectTrainingStatistics is their merge over all groups in
+// group order, so a data-parallel run that merges everyone's groups in group order gets
+// the same bits. @throws InputError as CollectTrainingStatistics.
+std::vector<TrainingStatistics> CollectGroupTrainingStatistics(
+    const Reservoir& reservoir, std::span<const SequenceRef> sequences, int classes, bool bias,
+    const PredictionTargets& targets, const LockstepOptions& options,
+    const Parallelism& parallelism, std::span<const int> groups);
 
 }  // namespace nicobench::esn

@@ -183,7 +183,9 @@ template <typename OnColumn>
 void RunPredictionPass(const Reservoir& reservoir, const PrimitivePredictor& predictor,
                        std::span<const SequenceRef> sequences, const LockstepOptions& options,
                        const Parallelism& parallelism, const RidgeReadout* phase_readout,
-                       std::vector<std::vector<int>>* phases, const OnColumn& on_column) {
+                       std::vector<std::vector<int>>* phases, std::span<const int> which,
+                       const OnColumn& on_column) {
+  for (int g : which) NB_DEMAND(0 <= g && g < kLockstepGroups);
   NB_DEMAND((phase_readout == nullptr) == (phases == nullptr));
   const int warmup = options.warmup_steps;
   if (phases != nullptr) {
@@ -195,13 +197,14 @@ void RunPredictionPass(const Reservoir& reservoir, const PrimitivePredictor& pre
   const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
   const int stride = reservoir.column_stride();
   const int rows = predictor.output_rows();
+  const int count = static_cast<int>(which.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
-  for (int g = 0; g < kLockstepGroups; ++g) {
+  for (int k = 0; k < count; ++k) {
     MatrixXf out(rows, options.batch_size);
     MatrixXf scores(phase_readout != nullptr ? phase_readout->padded_classes() : 1,
                     options.batch_size);
     std::vector<int> labels(options.batch_size);
-    RunLockstep(reservoir, sequences, groups[g], options.batch_size,
+    RunLockstep(reservoir, sequences, groups[which[k]], options.batch_size,
                 [&](int t, int active, const float* z, const int* seq) {
                   if (t < warmup) return;
                   predictor.Outputs(z, stride, active, out.data());
@@ -305,7 +308,7 @@ std::vector<MatrixXf> PredictPrimitivesLockstep(
     result[i].resize(predictor.output_rows(), std::max(0, Steps(sequences[i]) - warmup));
   }
   RunPredictionPass(reservoir, predictor, sequences, options, parallelism, phase_readout, phases,
-                    [&](int t, int sequence, const float* column) {
+                    AllLockstepGroups(), [&](int t, int sequence, const float* column) {
                       std::copy_n(column, predictor.output_rows(),
                                   result[sequence].col(t - warmup).data());
                     });
@@ -495,6 +498,16 @@ std::vector<DecodedPredictions> DecodePrimitivesLockstep(
     const LockstepOptions& options, const Parallelism& parallelism,
     const RidgeReadout* phase_readout, std::vector<std::vector<int>>* phases,
     const TransitionSupport* support) {
+  return DecodePrimitivesLockstep(reservoir, predictor, sequences, truth, options, parallelism,
+                                  phase_readout, phases, support, AllLockstepGroups());
+}
+
+std::vector<DecodedPredictions> DecodePrimitivesLockstep(
+    const Reservoir& reservoir, const PrimitivePredictor& predictor,
+    std::span<const SequenceRef> sequences, std::span<const PredictionTruth> truth,
+    const LockstepOptions& options, const Parallelism& parallelism,
+    const RidgeReadout* phase_readout, std::vector<std::vector<int>>* phases,
+    const TransitionSupport* support, std::span<const int> groups) {
   NB_DEMAND(truth.size() == sequences.size());
   ValidatePredictionPass(reservoir, predictor, sequences);
   const int warmup = options.warmup_steps;
@@ -508,7 +521,7 @@ std::vector<DecodedPredictions> DecodePrimitivesLockstep(
   }
   // A sequence belongs to one group, and its steps come in order: appends stay in order.
   RunPredictionPass(reservoir, predictor, sequences, options, parallelism, phase_readout, phases,
-                    [&](int t, int sequence, const float* column) {
+                    groups, [&](int t, int sequence, const float* column) {
                       DecodeOutputColumn(predictor, column, truth[sequence], t, result[sequence],
                                          support);
                     });

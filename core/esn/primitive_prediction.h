@@ -238,6 +238,15 @@ std::vector<DecodedPredictions> DecodePrimitivesLockstep(
     const LockstepOptions& options, const Parallelism& parallelism,
     const RidgeReadout* phase_readout = nullptr, std::vector<std::vector<int>>* phases = nullptr,
     const TransitionSupport* support = nullptr);
+// The same for the sequences of the listed groups of LockstepGroups only (the others'
+// entries are left empty, their phases at -1): a sequence's results do not depend on which
+// groups run (PredictLockstep's groups).
+std::vector<DecodedPredictions> DecodePrimitivesLockstep(
+    const Reservoir& reservoir, const PrimitivePredictor& predictor,
+    std::span<const SequenceRef> sequences, std::span<const PredictionTruth> truth,
+    const LockstepOptions& options, const Parallelism& parallelism,
+    const RidgeReadout* phase_readout, std::vector<std::vector<int>>* phases,
+    const TransitionSupport* support, std::span<const int> groups);
 
 // Scores decoded predictions and both baselines (the baselines' vectors are the
 // predictor's codebooks' neurons), and the support decoder's BMUs where they were decoded

@@ -111,7 +111,8 @@ TEST(EsnGridOverRanksTest, PackedRunsUnpackToTheSameBits) {
 
 // Under mpirun (ctest mpi.esn_grid.n2, .n3) every rank runs this: whole runs per rank,
 // every run over all ranks, and a mixed split, each equal bit for bit to one process on
-// rank 0. On one rank the stage runs as one process whatever the teams.
+// rank 0, the prediction readouts and their decoded test outputs included. On one rank
+// the stage runs as one process whatever the teams.
 TEST(EsnGridOverRanksTest, AnyTeamsGiveRankZeroTheRunsOfOneProcess) {
   const Communicator& world = Communicator::World();
   const esn::testing::SyntheticProblem p = esn::testing::MakeSyntheticProblem(90, 5);
@@ -139,18 +140,11 @@ TEST(EsnGridOverRanksTest, AnyTeamsGiveRankZeroTheRunsOfOneProcess) {
       continue;
     }
     ASSERT_EQ(over.runs.size(), one.runs.size()) << teams;
-    std::size_t unit = 0;
+    // Whole on one rank or split over a team, a unit trains the prediction readout of one
+    // process.
     for (std::size_t k = 0; k < one.runs.size(); ++k) {
       ExpectSameRun(one.runs[k], over.runs[k]);
-      // A unit run whole on one rank trains the prediction readout of one process; a unit
-      // split over a team trains none (the prediction stage trains it).
-      const int team = world.distributed() ? over.plan->team_of_unit[unit++] : 0;
-      const bool whole = !world.distributed() || over.plan->team_size[team] == 1;
-      if (whole) {
-        ExpectSamePrediction(one.runs[k].prediction.get(), over.runs[k].prediction.get());
-      } else {
-        EXPECT_EQ(over.runs[k].prediction, nullptr);
-      }
+      ExpectSamePrediction(one.runs[k].prediction.get(), over.runs[k].prediction.get());
     }
     ASSERT_TRUE(over.single_trial.present);
     EXPECT_EQ(over.single_trial.ctx_all, one.single_trial.ctx_all);
@@ -171,40 +165,43 @@ TEST(EsnGridOverRanksTest, PredictionStageOverRanksGivesRankZeroTheResultOfOnePr
   options.imagine_prefix = 2;
   const PredictionStatisticsRequest request = StatisticsRequestOf(options);
   const EsnInputs inputs{{}, p.trials, p.arm, p.hand, {}};
-  const EsnStageResult one_esn = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false,
-                                             nullptr, nullptr, &request);
+  const EsnStageResult one_esn =
+      RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false, nullptr, nullptr, &request);
   const PredictionStageResult one =
       RunPredictionStage(inputs, grid, options, {3, 3}, Parallelism(1), &one_esn);
-  const EsnStageResult esn = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false,
-                                         nullptr, &world, &request);
-  const PredictionStageResult over =
-      RunPredictionStage(inputs, grid, options, {3, 3}, Parallelism(1), &esn, &world);
-  EXPECT_EQ(over.imagine_communication_bytes > 0, world.distributed());
-  if (!world.is_root()) {
-    EXPECT_TRUE(over.runs.empty());
-    return;
-  }
-  auto without_timings = [&](const PredictionStageResult& r) {
-    nlohmann::json j = PredictionStageToJson(r, options);
-    j.erase("seconds_encode");
-    j.erase("seconds_total");
-    j.erase("mpi_imagination");
-    for (nlohmann::json& run : j["runs"]) {
-      for (const char* key : {"seconds", "seconds_imagine", "seconds_train", "seconds_test",
-                              "seconds_score"}) {
-        run.erase(key);
-      }
+  // The planned teams (of one rank here) and every run split over all ranks.
+  for (int teams : {0, 1}) {
+    const EsnStageResult esn = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false,
+                                           nullptr, &world, &request, teams);
+    const PredictionStageResult over =
+        RunPredictionStage(inputs, grid, options, {3, 3}, Parallelism(1), &esn, &world);
+    EXPECT_EQ(over.imagine_communication_bytes > 0, world.distributed());
+    if (!world.is_root()) {
+      EXPECT_TRUE(over.runs.empty());
+      continue;
     }
-    return j;
-  };
-  const nlohmann::json a = without_timings(one), b = without_timings(over);
-  EXPECT_EQ(a, b);
-  ASSERT_EQ(over.runs.size(), 6u);
-  for (std::size_t k = 0; k < over.runs.size(); ++k) {
-    EXPECT_GT(over.runs[k].imagination.trials, 0) << k;
-    EXPECT_TRUE(over.runs[k].from_esn_stage) << k;  // the planned teams here are of one rank
-    EXPECT_EQ(over.runs[k].imagination.esn_steps_until_wrong,
-              one.runs[k].imagination.esn_steps_until_wrong);
+    auto without_timings = [&](const PredictionStageResult& r) {
+      nlohmann::json j = PredictionStageToJson(r, options);
+      j.erase("seconds_encode");
+      j.erase("seconds_total");
+      j.erase("mpi_imagination");
+      for (nlohmann::json& run : j["runs"]) {
+        for (const char* key :
+             {"seconds", "seconds_imagine", "seconds_train", "seconds_test", "seconds_score"}) {
+          run.erase(key);
+        }
+      }
+      return j;
+    };
+    const nlohmann::json a = without_timings(one), b = without_timings(over);
+    EXPECT_EQ(a, b);
+    ASSERT_EQ(over.runs.size(), 6u);
+    for (std::size_t k = 0; k < over.runs.size(); ++k) {
+      EXPECT_GT(over.runs[k].imagination.trials, 0) << k;
+      EXPECT_TRUE(over.runs[k].from_esn_stage) << k;
+      EXPECT_EQ(over.runs[k].imagination.esn_steps_until_wrong,
+                one.runs[k].imagination.esn_steps_until_wrong);
+    }
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <vector>
 
 #include "core/common/check.h"
@@ -108,9 +109,10 @@ TEST(PredictionStatisticsTest, MixedNarrowBlocksAreFloatBlockSumsInDouble) {
     }
     const RidgeAccumulator m = mixed.NormalEquations(phase_mixed);
     const RidgeAccumulator e = exact.NormalEquations(phase_exact);
-    // The u rows of X^T X and every row of X^T Y come from the narrow blocks.
-    const MatrixXd mu = m.xtx_lower().block(units, 0, inputs, units + inputs);
-    const MatrixXd eu = e.xtx_lower().block(units, 0, inputs, units + inputs);
+    // The u rows of X^T X and every row of X^T Y come from the narrow blocks (the lower
+    // triangle: the upper part is unspecified).
+    const MatrixXd mu = Lower(m.xtx_lower()).block(units, 0, inputs, units + inputs);
+    const MatrixXd eu = Lower(e.xtx_lower()).block(units, 0, inputs, units + inputs);
     if (integers) {
       EXPECT_EQ(m.xty(), e.xty());
       EXPECT_EQ(Lower(m.xtx_lower()), Lower(e.xtx_lower()));
@@ -221,6 +223,48 @@ TEST(PredictionStatisticsTest, MergedHalvesEqualTheWhole) {
   EXPECT_LT((Lower(a.xtx_lower()) - Lower(b.xtx_lower())).cwiseAbs().maxCoeff(),
             1e-12 * a.xtx_lower().cwiseAbs().maxCoeff());
   EXPECT_LT((a.xty() - b.xty()).cwiseAbs().maxCoeff(), 1e-12 * a.xty().cwiseAbs().maxCoeff());
+}
+
+// A data-parallel pass: each share of the groups collected apart, its sums copied through
+// FromSums (as sent to another rank) and merged in group order, gives the whole pass's
+// statistics bit for bit, with the default mixed precision.
+TEST(PredictionStatisticsTest, GroupSharesCopiedAndMergedInOrderEqualTheWhole) {
+  const Sequences s = MakeSequences(40, 5, 6);
+  const Reservoir r = MakeReservoir(31, 5);
+  const LockstepOptions o;
+  const std::span<const SequenceRef> all(s.refs);
+  const PredictionTargets targets{5, 2, true};
+  TrainingStatistics whole =
+      CollectTrainingStatistics(r, all, kPhaseCount, true, targets, o, Parallelism(2));
+  const std::vector<std::vector<int>> share = {{0, 3, 4, 7}, {1, 2, 5, 6}};
+  std::vector<std::optional<TrainingStatistics>> by_group(kLockstepGroups);
+  for (int k = 0; k < 2; ++k) {
+    std::vector<TrainingStatistics> part = CollectGroupTrainingStatistics(
+        r, all, kPhaseCount, true, targets, o, Parallelism(k + 1), share[k]);
+    ASSERT_EQ(part.size(), share[k].size());
+    for (std::size_t i = 0; i < part.size(); ++i) {
+      const RidgeAccumulator& phase = part[i].phase;
+      const PredictionStatistics& p = part[i].prediction;
+      const RidgeAccumulator& tail = p.tail();
+      by_group[share[k][i]].emplace(TrainingStatistics{
+          RidgeAccumulator::FromSums(phase.units(), phase.bias(), Lower(phase.xtx_lower()),
+                                     phase.xty(), phase.samples(), phase.precision()),
+          PredictionStatistics::FromSums(
+              p.units(), p.inputs(), p.outputs(), p.bias(), p.cross(), p.side_gram(),
+              RidgeAccumulator::FromSums(tail.units(), tail.bias(), Lower(tail.xtx_lower()),
+                                         tail.xty(), tail.samples(), tail.precision()),
+              p.samples())});
+    }
+  }
+  std::optional<TrainingStatistics> total = std::move(by_group[0]);
+  for (int g = 1; g < kLockstepGroups; ++g) total->Merge(*by_group[g]);
+  EXPECT_EQ(Lower(total->phase.xtx_lower()), Lower(whole.phase.xtx_lower()));
+  EXPECT_EQ(total->phase.xty(), whole.phase.xty());
+  RidgeAccumulator a = whole.PredictionEquations(), b = total->PredictionEquations();
+  EXPECT_EQ(a.samples(), b.samples());
+  EXPECT_GT(a.samples(), 0);
+  EXPECT_EQ(Lower(a.xtx_lower()), Lower(b.xtx_lower()));
+  EXPECT_EQ(a.xty(), b.xty());
 }
 
 TEST(PredictionStatisticsTest, RejectsBadTargetsAndLabels) {

@@ -462,6 +462,35 @@ TEST(PrimitivePredictionTest, DecodingPassEqualsDecodedBatchOutputs) {
       entries += reference[i].size();
     }
   }
+  // Two shares of the lockstep groups (a data-parallel test pass) give their sequences' entries
+  // of the whole pass, the others left empty (phases -1).
+  const std::vector<std::vector<int>> members =
+      LockstepGroups(s.test, LockstepOptions{}.batch_size);
+  std::vector<int> share_of(s.test.size(), -1);
+  const std::vector<std::vector<int>> share = {{0, 2, 4, 6}, {1, 3, 5, 7}};
+  for (int k = 0; k < 2; ++k) {
+    for (int g : share[k]) {
+      for (int i : members[g]) share_of[i] = k;
+    }
+  }
+  for (int k = 0; k < 2; ++k) {
+    std::vector<std::vector<int>> part_phases;
+    const std::vector<DecodedPredictions> part =
+        DecodePrimitivesLockstep(m.reservoir, m.predictor, s.test, truth, {}, Parallelism(1),
+                                 &m.phase_readout, &part_phases, &support, share[k]);
+    ASSERT_EQ(part.size(), reference.size());
+    for (std::size_t i = 0; i < reference.size(); ++i) {
+      if (share_of[i] == k) {
+        EXPECT_EQ(part_phases[i], batch_phases[i]) << i;
+        EXPECT_EQ(part[i].arm_bmu, reference[i].arm_bmu) << i;
+        EXPECT_EQ(part[i].squared_error, reference[i].squared_error) << i;
+        EXPECT_EQ(part[i].support_snap_error, reference[i].support_snap_error) << i;
+      } else {
+        EXPECT_EQ(part[i].size(), 0u) << i;
+        for (int label : part_phases[i]) EXPECT_EQ(label, -1);
+      }
+    }
+  }
   // Every (t, h) with t + h < steps after the warm-up, and the blocks' nearest neurons.
   std::size_t expected = 0;
   for (int i : s.split.test) {
