@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/pipeline/distributed_features.h"
 #include "bench/pipeline/esn_grid.h"
 #include "bench/pipeline/esn_stage.h"
 #include "core/common/parallelism.h"
@@ -48,6 +49,8 @@ struct PredictionRunResult {
   double lambda = 0.0;
   std::int64_t train_samples = 0;
   double pra = 0.0;  // recognition on the same pass (equals the ESN stage's run)
+  // The readouts and test outputs came from the ESN stage's passes (only scored here).
+  bool from_esn_stage = false;
   esn::PredictionEvaluation evaluation;
   ImaginationSummary imagination;
   double seconds_imagine = 0.0;
@@ -67,6 +70,9 @@ struct PredictionStageResult {
   std::int64_t markov_arm_transitions = 0, markov_hand_transitions = 0;
   std::vector<PredictionRunResult> runs;
   double seconds_encode = 0.0, seconds_total = 0.0;
+  // Under mpirun: the runs' models sent for the imagination and its summaries gathered.
+  std::int64_t imagine_communication_bytes = 0;
+  double imagine_communication_seconds = 0.0;
 };
 
 // The neurons' phases and the two Markov chains, from the training trials' steps.
@@ -105,12 +111,17 @@ PredictionStatisticsRequest StatisticsRequestOf(const PredictionOptions& options
 // readouts and W_res are reused instead of made again, and where it also trained and ran
 // the prediction readout (StatisticsRequestOf(options)) its decoded test predictions are
 // only scored here: no reservoir pass over the training or test trials.
+// With `ranks` (every rank calls, each with its own ESN stage result as `recognition`),
+// rank 0 scores every run and gets the result of one process; the closed-loop imagination,
+// most of the stage's time, is divided over the ranks by whole runs (the others return no
+// runs).
 // @throws InputError for a run name not in the grid, a context the grid lacks inputs for,
 // or the ESN stage's errors.
 PredictionStageResult RunPredictionStage(const EsnInputs& inputs, const EsnGrid& grid,
                                          const PredictionOptions& options, esn::MapWidths widths,
                                          const Parallelism& parallelism,
-                                         const EsnStageResult* recognition = nullptr);
+                                         const EsnStageResult* recognition = nullptr,
+                                         const Communicator* ranks = nullptr);
 
 nlohmann::json PredictionStageToJson(const PredictionStageResult& result,
                                      const PredictionOptions& options);
@@ -135,7 +146,8 @@ class PredictionStage {
   PredictionArtifacts Run(const EsnInputs& inputs, const EsnGrid& grid,
                           const PredictionOptions& options, esn::MapWidths widths,
                           const Parallelism& parallelism,
-                          const EsnStageResult* recognition = nullptr) const;
+                          const EsnStageResult* recognition = nullptr,
+                          const Communicator* ranks = nullptr) const;
 };
 
 }  // namespace nicobench::pipeline

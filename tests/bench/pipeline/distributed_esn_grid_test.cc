@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "bench/pipeline/distributed_esn.h"
+#include "bench/pipeline/prediction_stage.h"
 #include "core/common/check.h"
 #include "core/common/label_counts.h"
 #include "tests/core/esn/esn_test_data.h"
@@ -53,11 +54,44 @@ void ExpectSameRun(const EsnRunResult& a, const EsnRunResult& b) {
   EXPECT_EQ(a.evaluation.overall_mean_delay, b.evaluation.overall_mean_delay);
 }
 
+// Two runs' prediction readouts beside their recognition ones (horizon 2).
+PredictionStatisticsRequest TwoRunPrediction() {
+  return {{"S", "U"}, {esn::Context::kNone, esn::Context::kAll}, 2, true, -1.0};
+}
+
+void ExpectSamePrediction(const EsnPredictionResult* a, const EsnPredictionResult* b) {
+  ASSERT_EQ(a == nullptr, b == nullptr);
+  if (a == nullptr) return;
+  EXPECT_EQ(a->readout.units(), b->readout.units());
+  EXPECT_EQ(a->readout.inputs(), b->readout.inputs());
+  EXPECT_EQ(a->readout.bias(), b->readout.bias());
+  EXPECT_TRUE(SameBits(a->readout.w_out(), b->readout.w_out()));
+  EXPECT_EQ(a->horizon, b->horizon);
+  EXPECT_EQ(a->readout_input, b->readout_input);
+  EXPECT_EQ(a->lambda, b->lambda);
+  EXPECT_EQ(a->train_samples, b->train_samples);
+  ASSERT_EQ(a->test.size(), b->test.size());
+  for (std::size_t k = 0; k < a->test.size(); ++k) {
+    const esn::DecodedPredictions& x = a->test[k];
+    const esn::DecodedPredictions& y = b->test[k];
+    EXPECT_EQ(x.arm_bmu, y.arm_bmu);
+    EXPECT_EQ(x.hand_bmu, y.hand_bmu);
+    EXPECT_EQ(x.squared_error, y.squared_error);
+    EXPECT_EQ(x.snap_error, y.snap_error);
+    EXPECT_EQ(x.support_arm_bmu, y.support_arm_bmu);
+    EXPECT_EQ(x.support_hand_bmu, y.support_hand_bmu);
+    EXPECT_EQ(x.support_snap_error, y.support_snap_error);
+  }
+}
+
 TEST(EsnGridOverRanksTest, PackedRunsUnpackToTheSameBits) {
   const esn::testing::SyntheticProblem p = esn::testing::MakeSyntheticProblem(60, 3);
   const EsnGrid grid = ThreeRunGrid();
-  const EsnStageResult result = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false);
+  const PredictionStatisticsRequest prediction = TwoRunPrediction();
+  const EsnStageResult result = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false,
+                                            nullptr, nullptr, &prediction);
   ASSERT_EQ(result.runs.size(), 12u);
+  int with_prediction = 0;
   std::size_t k = 0;
   for (const EsnRunSpec& spec : grid.runs) {
     for (esn::Context context : grid.contexts) {
@@ -68,24 +102,30 @@ TEST(EsnGridOverRanksTest, PackedRunsUnpackToTheSameBits) {
       EXPECT_EQ(back.lambda, run.lambda);
       EXPECT_EQ(back.seconds_train, run.seconds_train);
       EXPECT_EQ(back.seconds, run.seconds);
+      ExpectSamePrediction(run.prediction.get(), back.prediction.get());
+      with_prediction += run.prediction != nullptr;
     }
   }
+  EXPECT_EQ(with_prediction, 4);
 }
 
 // Under mpirun (ctest mpi.esn_grid.n2, .n3) every rank runs this: whole runs per rank,
 // every run over all ranks, and a mixed split, each equal bit for bit to one process on
-// rank 0. On one rank the stage runs as one process whatever the teams.
+// rank 0, the prediction readouts and their decoded test outputs included. On one rank
+// the stage runs as one process whatever the teams.
 TEST(EsnGridOverRanksTest, AnyTeamsGiveRankZeroTheRunsOfOneProcess) {
   const Communicator& world = Communicator::World();
   const esn::testing::SyntheticProblem p = esn::testing::MakeSyntheticProblem(90, 5);
   const EsnGrid grid = ThreeRunGrid();
-  const EsnStageResult one = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false);
+  const PredictionStatisticsRequest prediction = TwoRunPrediction();
+  const EsnStageResult one = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false,
+                                         nullptr, nullptr, &prediction);
   // 0: the planned teams; 1: every run over all ranks; on 3 ranks also teams of 1 and 2.
   std::vector<int> team_counts = {0, 1};
   if (world.size() >= 3) team_counts.push_back(world.size() - 1);
   for (int teams : team_counts) {
     const EsnStageResult over = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false,
-                                            nullptr, &world, nullptr, teams);
+                                            nullptr, &world, &prediction, teams);
     ASSERT_EQ(over.plan.has_value(), world.distributed());
     if (world.distributed()) {
       EXPECT_EQ(over.plan->automatic, teams == 0);
@@ -100,10 +140,68 @@ TEST(EsnGridOverRanksTest, AnyTeamsGiveRankZeroTheRunsOfOneProcess) {
       continue;
     }
     ASSERT_EQ(over.runs.size(), one.runs.size()) << teams;
-    for (std::size_t k = 0; k < one.runs.size(); ++k) ExpectSameRun(one.runs[k], over.runs[k]);
+    // Whole on one rank or split over a team, a unit trains the prediction readout of one
+    // process.
+    for (std::size_t k = 0; k < one.runs.size(); ++k) {
+      ExpectSameRun(one.runs[k], over.runs[k]);
+      ExpectSamePrediction(one.runs[k].prediction.get(), over.runs[k].prediction.get());
+    }
     ASSERT_TRUE(over.single_trial.present);
     EXPECT_EQ(over.single_trial.ctx_all, one.single_trial.ctx_all);
     EXPECT_EQ(over.single_trial.ctx_no_accuracy, one.single_trial.ctx_no_accuracy);
+  }
+}
+
+// The prediction stage on the ESN stage's result over the ranks (every rank calls it with its
+// own): rank 0 gets the document of one process (the imagination divided over the ranks by
+// whole runs, the readouts reused from the units run whole on a rank), the others no runs.
+TEST(EsnGridOverRanksTest, PredictionStageOverRanksGivesRankZeroTheResultOfOneProcess) {
+  const Communicator& world = Communicator::World();
+  const esn::testing::SyntheticProblem p = esn::testing::MakeSyntheticProblem(90, 5);
+  const EsnGrid grid = ThreeRunGrid();
+  PredictionOptions options;
+  options.runs = {"S", "U", "T"};
+  options.horizon = 2;
+  options.imagine_prefix = 2;
+  const PredictionStatisticsRequest request = StatisticsRequestOf(options);
+  const EsnInputs inputs{{}, p.trials, p.arm, p.hand, {}};
+  const EsnStageResult one_esn =
+      RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false, nullptr, nullptr, &request);
+  const PredictionStageResult one =
+      RunPredictionStage(inputs, grid, options, {3, 3}, Parallelism(1), &one_esn);
+  // The planned teams (of one rank here) and every run split over all ranks.
+  for (int teams : {0, 1}) {
+    const EsnStageResult esn = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false,
+                                           nullptr, &world, &request, teams);
+    const PredictionStageResult over =
+        RunPredictionStage(inputs, grid, options, {3, 3}, Parallelism(1), &esn, &world);
+    EXPECT_EQ(over.imagine_communication_bytes > 0, world.distributed());
+    if (!world.is_root()) {
+      EXPECT_TRUE(over.runs.empty());
+      continue;
+    }
+    auto without_timings = [&](const PredictionStageResult& r) {
+      nlohmann::json j = PredictionStageToJson(r, options);
+      j.erase("seconds_encode");
+      j.erase("seconds_total");
+      j.erase("mpi_imagination");
+      for (nlohmann::json& run : j["runs"]) {
+        for (const char* key :
+             {"seconds", "seconds_imagine", "seconds_train", "seconds_test", "seconds_score"}) {
+          run.erase(key);
+        }
+      }
+      return j;
+    };
+    const nlohmann::json a = without_timings(one), b = without_timings(over);
+    EXPECT_EQ(a, b);
+    ASSERT_EQ(over.runs.size(), 6u);
+    for (std::size_t k = 0; k < over.runs.size(); ++k) {
+      EXPECT_GT(over.runs[k].imagination.trials, 0) << k;
+      EXPECT_TRUE(over.runs[k].from_esn_stage) << k;
+      EXPECT_EQ(over.runs[k].imagination.esn_steps_until_wrong,
+                one.runs[k].imagination.esn_steps_until_wrong);
+    }
   }
 }
 
