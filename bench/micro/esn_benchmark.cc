@@ -237,19 +237,23 @@ void BM_GramBlockKernel(benchmark::State& state) {
 }
 BENCHMARK(BM_GramBlockKernel)->Arg(3)->Arg(4)->ArgName("isa")->Unit(benchmark::kMillisecond);
 
-// The reservoir's sparse product for one lockstep step of 64 trials: W = [W_res | W_in],
-// N = 1000 at 10 % plus 31 dense input columns; 2 x nnz x 64 flops.
+// The reservoir's sparse matrix for the CSR benchmarks: W = [W_res | W_in], N = 1000 at
+// 10 % plus 31 dense input columns, in column blocks of block_cols (0: one block, the
+// earlier unblocked layout).
+CsrMatrix ReservoirCsr(int block_cols) {
+  const Reservoir r = MakeReservoir(1000, kDims);
+  MatrixXf w = MatrixXf::Zero(1000, 1000 + kDims);
+  w.leftCols(1000) = r.w_res();
+  w.rightCols(kDims) = r.w_in();
+  return ToCsr(w.data(), 1000, 1000, 1000 + kDims, block_cols);
+}
+
+// The panel kernel for one lockstep step of 64 trials; 2 x nnz x 64 flops. arg isa: 3 or
+// 4; arg block: columns per CSR block (0: unblocked, the earlier kernel; 128: ToCsr's).
 void BM_CsrPanelKernel(benchmark::State& state) {
   const int isa = static_cast<int>(state.range(0));
   if (SkipUnlessIsa(state, isa)) return;
-  const Reservoir r = MakeReservoir(1000, kDims);
-  const MatrixXf packed = [&] {
-    MatrixXf w = MatrixXf::Zero(1000, 1000 + kDims);
-    w.leftCols(1000) = r.w_res();
-    w.rightCols(kDims) = r.w_in();
-    return w;
-  }();
-  const CsrMatrix csr = ToCsr(packed.data(), 1000, 1000, 1000 + kDims);
+  const CsrMatrix csr = ReservoirCsr(static_cast<int>(state.range(1)));
   const int width = 64;
   Rng rng(6, 0);
   std::vector<float> bt(static_cast<std::size_t>(csr.cols) * width), ct(1000 * width);
@@ -257,21 +261,47 @@ void BM_CsrPanelKernel(benchmark::State& state) {
   for (auto _ : state) {
 #if defined(NICOBENCH_HAVE_V4_KERNELS)
     if (isa == 4) {
-      v4::CsrPanel(csr.rows, csr.row_start.data(), csr.col.data(), csr.value.data(), bt.data(),
-                   width, ct.data());
+      v4::CsrPanel(csr.rows, csr.blocks(), csr.row_start.data(), csr.col.data(),
+                   csr.value.data(), bt.data(), width, ct.data());
       benchmark::DoNotOptimize(ct.data());
       continue;
     }
 #endif
-    v3::CsrPanel(csr.rows, csr.row_start.data(), csr.col.data(), csr.value.data(), bt.data(), width,
-                 ct.data());
+    v3::CsrPanel(csr.rows, csr.blocks(), csr.row_start.data(), csr.col.data(), csr.value.data(),
+                 bt.data(), width, ct.data());
     benchmark::DoNotOptimize(ct.data());
   }
   state.counters["GFLOP/s"] = benchmark::Counter(2.0 * csr.nonzeros() * width * state.iterations(),
                                                  benchmark::Counter::kIsRate,
                                                  benchmark::Counter::kIs1000);
 }
-BENCHMARK(BM_CsrPanelKernel)->Arg(3)->Arg(4)->ArgName("isa")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CsrPanelKernel)
+    ->ArgsProduct({{3, 4}, {0, 64, 128, 256}})
+    ->ArgNames({"isa", "block"})
+    ->Unit(benchmark::kMicrosecond);
+
+// The whole CsrProduct of one lockstep step (64 state columns of the reservoir's layout in,
+// 64 columns out: the panel kernel plus both transposes), the active ISA; arg block as
+// above. 2 x nnz x 64 flops.
+void BM_CsrProduct(benchmark::State& state) {
+  const CsrMatrix csr = ReservoirCsr(static_cast<int>(state.range(0)));
+  const int n = 64, ldb = 1040, ldc = 1000;
+  Rng rng(6, 1);
+  MatrixXf b = MatrixXf::Zero(ldb, n);
+  for (int j = 0; j < n; ++j) {
+    for (int p = 0; p < csr.cols; ++p) b(p, j) = static_cast<float>(rng.Uniform(-1, 1));
+  }
+  MatrixXf c(ldc, n);
+  std::vector<float> work(CsrProductWorkspace(csr, n));
+  for (auto _ : state) {
+    CsrProduct(csr, b.data(), ldb, c.data(), ldc, n, work.data());
+    benchmark::DoNotOptimize(c.data());
+  }
+  state.counters["GFLOP/s"] = benchmark::Counter(2.0 * csr.nonzeros() * n * state.iterations(),
+                                                 benchmark::Counter::kIsRate,
+                                                 benchmark::Counter::kIs1000);
+}
+BENCHMARK(BM_CsrProduct)->Arg(0)->Arg(128)->ArgName("block")->Unit(benchmark::kMicrosecond);
 
 // The encoder's BMU lookup on the 35 x 35 x 13 A-SOM: arg 0 the scalar reference FindBmu,
 // 1 FindBmuTransposed (the same neuron, 8 neurons per instruction). 3 flops per weight.

@@ -27,17 +27,32 @@ void FixedOrderProduct(const float* a, int lda, const float* b, int ldb, float* 
 // does not change any bit: every chain starts at +0, the sum never becomes -0 (round to
 // nearest gives -0 only for -0 + -0), and fma(0, b, s) == s for finite b and s != -0.
 // So CsrProduct equals FixedOrderProduct bit for bit on finite inputs.
+//
+// The nonzeros are grouped by blocks of `block_cols` columns (block-major, then row, then
+// column): the product runs block by block, so the rows of B one block reads stay in the
+// L1 cache instead of every row of A fetching its ~k/10 rows of B from L2. Each element
+// continues its chain from block to block, in ascending column order: the blocking changes
+// no bit.
 struct CsrMatrix {
   int rows = 0;
   int cols = 0;
-  std::vector<int> row_start;  // [rows + 1]
-  std::vector<int> col;        // [nnz], ascending within a row
+  int block_cols = 0;          // columns per block (>= cols: one block, plain CSR)
+  std::vector<int> row_start;  // [blocks() * rows + 1]: block b, row i is
+                               // [row_start[b * rows + i], row_start[b * rows + i + 1])
+  std::vector<int> col;        // [nnz], ascending within a block's row
   std::vector<float> value;    // [nnz]
   int nonzeros() const { return static_cast<int>(value.size()); }
+  int blocks() const { return cols <= block_cols ? 1 : (cols + block_cols - 1) / block_cols; }
 };
 
-// The nonzeros of A [m x k] (column-major, lda).
-CsrMatrix ToCsr(const float* a, int lda, int m, int k);
+// Columns per block of ToCsr: 128 rows of a 64-wide float panel are 32 KiB, which stays
+// in the 48 KiB L1 data cache of a Zen 4/5 core (32 KiB on most Intel cores: still a
+// quarter of the L2 traffic of the unblocked product).
+inline constexpr int kCsrBlockCols = 128;
+
+// The nonzeros of A [m x k] (column-major, lda), in blocks of block_cols columns
+// (0: one block). @pre block_cols >= 0.
+CsrMatrix ToCsr(const float* a, int lda, int m, int k, int block_cols = kCsrBlockCols);
 
 // Bytes of workspace CsrProduct needs for n columns, in floats.
 int CsrProductWorkspace(const CsrMatrix& a, int n);

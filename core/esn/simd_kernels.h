@@ -12,10 +12,10 @@
 namespace nicobench::esn {
 
 #define NICOBENCH_SIMD_KERNEL_DECLARATIONS                                                  \
-  /* ct [rows x width] (row-major) = A (CSR) * bt [cols x width] (row-major);            */ \
-  /* width % 8 == 0, 8 <= width <= 64.                                                     */ \
-  void CsrPanel(int rows, const int* row_start, const int* col, const float* value,         \
-                const float* bt, int width, float* ct);                                     \
+  /* ct [rows x width] (row-major) = A (CSR in `blocks` column blocks, CsrMatrix)        */ \
+  /* * bt [cols x width] (row-major); width % 8 == 0, 8 <= width <= 64.                    */ \
+  void CsrPanel(int rows, int blocks, const int* row_start, const int* col,                 \
+                const float* value, const float* bt, int width, float* ct);                 \
   /* c[n x n] (double, column-major, ldc) += the lower tiles of A A^T, A [n x k] float    */ \
   /* (column-major, lda); each element summed over k in float by one FMA chain. `work`    */ \
   /* holds GramWorkspace(n, k) floats.                                                     */ \

@@ -48,41 +48,50 @@ using Wide = Zmm;
 using Wide = Ymm;
 #endif
 
-// Rows of a CSR matrix times a row-major panel: kWide vectors of Wide lanes and kNarrow
-// of Ymm lanes per row of the panel.
+// Rows of a column-blocked CSR matrix times a row-major panel: kWide vectors of Wide lanes
+// and kNarrow of Ymm lanes per row of the panel. Block b's nonzeros of row i continue the
+// FMA chain its earlier blocks left in ct (block 0 starts it at +0), so every element is
+// one chain over the columns in ascending order whatever the blocking.
 template <int kWide, int kNarrow>
-void CsrRows(int rows, const int* row_start, const int* col, const float* value, const float* bt,
-             int width, float* ct) {
-  for (int i = 0; i < rows; ++i) {
-    Wide::V acc[kWide > 0 ? kWide : 1];
-    Ymm::V tail[kNarrow > 0 ? kNarrow : 1];
-    for (int q = 0; q < kWide; ++q) acc[q] = Wide::Zero();
-    for (int q = 0; q < kNarrow; ++q) tail[q] = Ymm::Zero();
-    for (int e = row_start[i]; e < row_start[i + 1]; ++e) {
-      const float* row = bt + static_cast<long>(col[e]) * width;
-      const Wide::V w = Wide::Set1(value[e]);
+void CsrRows(int rows, int blocks, const int* row_start, const int* col, const float* value,
+             const float* bt, int width, float* ct) {
+  for (int b = 0; b < blocks; ++b) {
+    const int* starts = row_start + static_cast<long>(b) * rows;
+    for (int i = 0; i < rows; ++i) {
+      float* out = ct + static_cast<long>(i) * width;
+      Wide::V acc[kWide > 0 ? kWide : 1];
+      Ymm::V tail[kNarrow > 0 ? kNarrow : 1];
       for (int q = 0; q < kWide; ++q) {
-        acc[q] = Wide::Fma(w, Wide::Load(row + Wide::kWidth * q), acc[q]);
+        acc[q] = b == 0 ? Wide::Zero() : Wide::Load(out + Wide::kWidth * q);
       }
-      if constexpr (kNarrow > 0) {
-        const Ymm::V wn = Ymm::Set1(value[e]);
-        for (int q = 0; q < kNarrow; ++q) {
-          tail[q] = Ymm::Fma(wn, Ymm::Load(row + Wide::kWidth * kWide + 8 * q), tail[q]);
+      for (int q = 0; q < kNarrow; ++q) {
+        tail[q] = b == 0 ? Ymm::Zero() : Ymm::Load(out + Wide::kWidth * kWide + 8 * q);
+      }
+      for (int e = starts[i]; e < starts[i + 1]; ++e) {
+        const float* row = bt + static_cast<long>(col[e]) * width;
+        const Wide::V w = Wide::Set1(value[e]);
+        for (int q = 0; q < kWide; ++q) {
+          acc[q] = Wide::Fma(w, Wide::Load(row + Wide::kWidth * q), acc[q]);
+        }
+        if constexpr (kNarrow > 0) {
+          const Ymm::V wn = Ymm::Set1(value[e]);
+          for (int q = 0; q < kNarrow; ++q) {
+            tail[q] = Ymm::Fma(wn, Ymm::Load(row + Wide::kWidth * kWide + 8 * q), tail[q]);
+          }
         }
       }
+      for (int q = 0; q < kWide; ++q) Wide::Store(out + Wide::kWidth * q, acc[q]);
+      for (int q = 0; q < kNarrow; ++q) Ymm::Store(out + Wide::kWidth * kWide + 8 * q, tail[q]);
     }
-    float* out = ct + static_cast<long>(i) * width;
-    for (int q = 0; q < kWide; ++q) Wide::Store(out + Wide::kWidth * q, acc[q]);
-    for (int q = 0; q < kNarrow; ++q) Ymm::Store(out + Wide::kWidth * kWide + 8 * q, tail[q]);
   }
 }
 
 template <int kEights>
-void CsrRowsOfWidth(int rows, const int* row_start, const int* col, const float* value,
-                    const float* bt, float* ct) {
+void CsrRowsOfWidth(int rows, int blocks, const int* row_start, const int* col,
+                    const float* value, const float* bt, float* ct) {
   constexpr int kPerWide = Wide::kWidth / 8;
-  CsrRows<kEights / kPerWide, kEights % kPerWide>(rows, row_start, col, value, bt, 8 * kEights,
-                                                  ct);
+  CsrRows<kEights / kPerWide, kEights % kPerWide>(rows, blocks, row_start, col, value, bt,
+                                                  8 * kEights, ct);
 }
 
 // Rows per Gram tile: with 4 columns, 3 x 4 accumulators in AVX-512's 32 registers, 2 x 4
@@ -134,25 +143,25 @@ void GramTile(const float* packed, int k, int t, int j0, int n, double* c, int l
 
 }  // namespace
 
-void CsrPanel(int rows, const int* row_start, const int* col, const float* value, const float* bt,
-              int width, float* ct) {
+void CsrPanel(int rows, int blocks, const int* row_start, const int* col, const float* value,
+              const float* bt, int width, float* ct) {
   switch (width / 8) {
     case 1:
-      return CsrRowsOfWidth<1>(rows, row_start, col, value, bt, ct);
+      return CsrRowsOfWidth<1>(rows, blocks, row_start, col, value, bt, ct);
     case 2:
-      return CsrRowsOfWidth<2>(rows, row_start, col, value, bt, ct);
+      return CsrRowsOfWidth<2>(rows, blocks, row_start, col, value, bt, ct);
     case 3:
-      return CsrRowsOfWidth<3>(rows, row_start, col, value, bt, ct);
+      return CsrRowsOfWidth<3>(rows, blocks, row_start, col, value, bt, ct);
     case 4:
-      return CsrRowsOfWidth<4>(rows, row_start, col, value, bt, ct);
+      return CsrRowsOfWidth<4>(rows, blocks, row_start, col, value, bt, ct);
     case 5:
-      return CsrRowsOfWidth<5>(rows, row_start, col, value, bt, ct);
+      return CsrRowsOfWidth<5>(rows, blocks, row_start, col, value, bt, ct);
     case 6:
-      return CsrRowsOfWidth<6>(rows, row_start, col, value, bt, ct);
+      return CsrRowsOfWidth<6>(rows, blocks, row_start, col, value, bt, ct);
     case 7:
-      return CsrRowsOfWidth<7>(rows, row_start, col, value, bt, ct);
+      return CsrRowsOfWidth<7>(rows, blocks, row_start, col, value, bt, ct);
     default:
-      return CsrRowsOfWidth<8>(rows, row_start, col, value, bt, ct);
+      return CsrRowsOfWidth<8>(rows, blocks, row_start, col, value, bt, ct);
   }
 }
 

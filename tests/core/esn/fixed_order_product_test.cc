@@ -60,7 +60,9 @@ TEST(FixedOrderProductTest, HonoursLeadingDimensions) {
   EXPECT_TRUE((c.bottomRows(8).array() == 7.0f).all());
 }
 
-// Skipping zeros changes no bit: the CSR product equals the dense fixed-order product.
+// Skipping zeros changes no bit: the CSR product equals the dense fixed-order product,
+// whatever the column blocking (one block, blocks that split the columns unevenly, blocks
+// of one column) and the leading dimensions.
 TEST(FixedOrderProductTest, CsrProductEqualsDenseBitForBit) {
   const int m = 104, k = 131;
   MatrixXf a = RandomMatrix(m, k, 7);
@@ -69,14 +71,23 @@ TEST(FixedOrderProductTest, CsrProductEqualsDenseBitForBit) {
     if (rng.Uniform() < 0.85) a.data()[i] = 0.0f;
   }
   a.row(5).setZero();  // an empty row
-  const CsrMatrix csr = ToCsr(a.data(), m, m, k);
-  for (int n : {1, 7, 8, 30, 64, 70}) {
-    const MatrixXf b = RandomMatrix(k, n, 8);
-    MatrixXf dense(m, n), sparse(m, n);
-    std::vector<float> work(CsrProductWorkspace(csr, n));
-    FixedOrderProduct(a.data(), m, b.data(), k, dense.data(), m, m, k, n);
-    CsrProduct(csr, b.data(), k, sparse.data(), m, n, work.data());
-    EXPECT_EQ(0, std::memcmp(dense.data(), sparse.data(), dense.size() * sizeof(float))) << n;
+  a.col(3).setZero();  // an empty column
+  for (int block_cols : {0, 1, 16, 40, 128, 131, 500}) {
+    const CsrMatrix csr = ToCsr(a.data(), m, m, k, block_cols);
+    EXPECT_EQ(csr.row_start.size(), static_cast<std::size_t>(csr.blocks() * m + 1));
+    EXPECT_EQ(csr.nonzeros(), (a.array() != 0.0f).count());
+    for (int n : {1, 7, 8, 30, 64, 70, 130}) {
+      const MatrixXf b = RandomMatrix(k + 5, n, 8);  // ldb k + 5
+      MatrixXf dense(m, n), sparse = MatrixXf::Constant(m + 3, n, 7.0f);  // ldc m + 3
+      std::vector<float> work(CsrProductWorkspace(csr, n));
+      FixedOrderProduct(a.data(), m, b.data(), k + 5, dense.data(), m, m, k, n);
+      CsrProduct(csr, b.data(), k + 5, sparse.data(), m + 3, n, work.data());
+      for (int j = 0; j < n; ++j) {
+        ASSERT_EQ(0, std::memcmp(dense.col(j).data(), sparse.col(j).data(), m * sizeof(float)))
+            << block_cols << " " << n << " " << j;
+      }
+      EXPECT_TRUE((sparse.bottomRows(3).array() == 7.0f).all()) << block_cols << " " << n;
+    }
   }
 }
 
@@ -142,14 +153,15 @@ TEST(SimdKernelsTest, V3AndV4GiveIdenticalBits) {
   for (int i = 0; i < w.size(); ++i) {
     if (rng.Uniform() < 0.9) w.data()[i] = 0.0f;
   }
-  const CsrMatrix csr = ToCsr(w.data(), 96, 96, 131);
+  const CsrMatrix csr = ToCsr(w.data(), 96, 96, 131, /*block_cols=*/40);
+  ASSERT_EQ(csr.blocks(), 4);
   for (int width = 8; width <= 64; width += 8) {
     const MatrixXf bt = RandomMatrix(width, 131, 16);  // row-major [131 x width]
     MatrixXf out3(width, 96), out4(width, 96);
-    v3::CsrPanel(96, csr.row_start.data(), csr.col.data(), csr.value.data(), bt.data(), width,
-                 out3.data());
-    v4::CsrPanel(96, csr.row_start.data(), csr.col.data(), csr.value.data(), bt.data(), width,
-                 out4.data());
+    v3::CsrPanel(96, csr.blocks(), csr.row_start.data(), csr.col.data(), csr.value.data(),
+                 bt.data(), width, out3.data());
+    v4::CsrPanel(96, csr.blocks(), csr.row_start.data(), csr.col.data(), csr.value.data(),
+                 bt.data(), width, out4.data());
     EXPECT_EQ(0, std::memcmp(out3.data(), out4.data(), out3.size() * sizeof(float))) << width;
   }
 }
