@@ -303,6 +303,39 @@ void BM_CsrProduct(benchmark::State& state) {
 }
 BENCHMARK(BM_CsrProduct)->Arg(0)->Arg(128)->ArgName("block")->Unit(benchmark::kMicrosecond);
 
+// FixedOrderProduct's dense kernel, v3 and v4 side by side, on the ESN stage's two hot
+// shapes: arg shape 0 one block of the prediction sums (A [1032 x 256] stacked [x; 1; u]
+// samples times their [u; y]^T [256 x 141]); 1 one lockstep step of the prediction
+// readout (W_out^T [112 x 1040] times 64 state columns). 2 m k n flops.
+void BM_DenseProduct(benchmark::State& state) {
+  const int isa = static_cast<int>(state.range(0));
+  if (SkipUnlessIsa(state, isa)) return;
+  const bool block = state.range(1) == 0;
+  const int m = block ? 1032 : 112, k = block ? 256 : 1040, n = block ? 141 : 64;
+  Rng rng(8, 0);
+  MatrixXf a(m, k), b(k, n), c(m, n);
+  for (int i = 0; i < a.size(); ++i) a.data()[i] = static_cast<float>(rng.Uniform(-1, 1));
+  for (int i = 0; i < b.size(); ++i) b.data()[i] = static_cast<float>(rng.Uniform(-1, 1));
+  for (auto _ : state) {
+#if defined(NICOBENCH_HAVE_V4_KERNELS)
+    if (isa == 4) {
+      v4::DenseProduct(a.data(), m, b.data(), k, c.data(), m, m, k, n);
+      benchmark::DoNotOptimize(c.data());
+      continue;
+    }
+#endif
+    v3::DenseProduct(a.data(), m, b.data(), k, c.data(), m, m, k, n);
+    benchmark::DoNotOptimize(c.data());
+  }
+  state.counters["GFLOP/s"] = benchmark::Counter(2.0 * m * k * n * state.iterations(),
+                                                 benchmark::Counter::kIsRate,
+                                                 benchmark::Counter::kIs1000);
+}
+BENCHMARK(BM_DenseProduct)
+    ->ArgsProduct({{3, 4}, {0, 1}})
+    ->ArgNames({"isa", "shape"})
+    ->Unit(benchmark::kMicrosecond);
+
 // The encoder's BMU lookup on the 35 x 35 x 13 A-SOM: arg 0 the scalar reference FindBmu,
 // 1 FindBmuTransposed (the same neuron, 8 neurons per instruction). 3 flops per weight.
 void BM_EncodeBmu(benchmark::State& state) {

@@ -7,10 +7,10 @@
 // Eigen's GEMM does not promise that (its k-blocking and its GEMV path depend on the
 // sizes), which is why the reservoir and the readout use this kernel.
 //
-// Speed: register-blocked AVX2/FMA micro-kernels (24 x 4, 8 x 4, 64 x 1, 8 x 1); without
-// AVX2/FMA a scalar std::fma loop gives the same bits, only slower. CsrProduct and
-// AddGramLower run the AVX-512 copy of their kernels on a v4 CPU (simd_kernels.h), with
-// the same bits.
+// Speed: register-blocked micro-kernels (AVX2/FMA 24 x 4, AVX-512 48 x 8, and narrower
+// ones for the edges); without AVX2/FMA a scalar std::fma loop gives the same bits, only
+// slower. FixedOrderProduct, CsrProduct and AddGramLower run the AVX-512 copy of their
+// kernels on a v4 CPU (simd_kernels.h), with the same bits.
 #pragma once
 
 #include <vector>

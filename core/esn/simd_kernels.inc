@@ -48,6 +48,28 @@ using Wide = Zmm;
 using Wide = Ymm;
 #endif
 
+// kV vectors of L lanes by kCols columns of C = A B, the accumulators in registers over the
+// whole k loop; every element one FMA chain over p = 0..k-1 from +0.
+template <typename L, int kV, int kCols>
+void DenseTile(const float* a, int lda, const float* b, int ldb, float* c, int ldc, int k) {
+  typename L::V acc[kV][kCols];
+  for (int v = 0; v < kV; ++v) {
+    for (int j = 0; j < kCols; ++j) acc[v][j] = L::Zero();
+  }
+  for (int p = 0; p < k; ++p) {
+    const float* ap = a + static_cast<long>(p) * lda;
+    typename L::V av[kV];
+    for (int v = 0; v < kV; ++v) av[v] = L::Load(ap + L::kWidth * v);
+    for (int j = 0; j < kCols; ++j) {
+      const typename L::V bv = L::Broadcast(b + static_cast<long>(j) * ldb + p);
+      for (int v = 0; v < kV; ++v) acc[v][j] = L::Fma(av[v], bv, acc[v][j]);
+    }
+  }
+  for (int j = 0; j < kCols; ++j) {
+    for (int v = 0; v < kV; ++v) L::Store(c + static_cast<long>(j) * ldc + L::kWidth * v, acc[v][j]);
+  }
+}
+
 // Rows of a column-blocked CSR matrix times a row-major panel: kWide vectors of Wide lanes
 // and kNarrow of Ymm lanes per row of the panel. Block b's nonzeros of row i continue the
 // FMA chain its earlier blocks left in ct (block 0 starts it at +0), so every element is
@@ -162,6 +184,41 @@ void CsrPanel(int rows, int blocks, const int* row_start, const int* col, const 
       return CsrRowsOfWidth<7>(rows, blocks, row_start, col, value, bt, ct);
     default:
       return CsrRowsOfWidth<8>(rows, blocks, row_start, col, value, bt, ct);
+  }
+}
+
+void DenseProduct(const float* a, int lda, const float* b, int ldb, float* c, int ldc, int m,
+                  int k, int n) {
+  // 3 vectors by 4 columns (AVX2: 12 of 16 registers) or by 8 (AVX-512: 24 of 32); row
+  // blocks outside, column panels inside, so a strip of A stays in cache over B's panels.
+  constexpr int kW = Wide::kWidth;
+  constexpr int kCols = kW == 16 ? 8 : 4;
+  const int panels = n / kCols;
+  auto rows_of = [&](auto tile, int rows, int& i) __attribute__((always_inline)) {
+    for (; i + rows <= m; i += rows) {
+      for (int q = 0; q < panels; ++q) {
+        tile(a + i, b + static_cast<long>(kCols * q) * ldb, c + static_cast<long>(kCols * q) * ldc + i);
+      }
+    }
+  };
+  int i = 0;
+  rows_of([&](const float* ai, const float* bq, float* cq) {
+    DenseTile<Wide, 3, kCols>(ai, lda, bq, ldb, cq, ldc, k);
+  }, 3 * kW, i);
+  rows_of([&](const float* ai, const float* bq, float* cq) {
+    DenseTile<Wide, 1, kCols>(ai, lda, bq, ldb, cq, ldc, k);
+  }, kW, i);
+  rows_of([&](const float* ai, const float* bq, float* cq) {
+    DenseTile<Ymm, 1, kCols>(ai, lda, bq, ldb, cq, ldc, k);
+  }, 8, i);
+  // The remaining columns one at a time, with as many independent accumulators as fit.
+  for (int j = kCols * panels; j < n; ++j) {
+    const float* bj = b + static_cast<long>(j) * ldb;
+    float* cj = c + static_cast<long>(j) * ldc;
+    int r = 0;
+    for (; r + 8 * kW <= m; r += 8 * kW) DenseTile<Wide, 8, 1>(a + r, lda, bj, ldb, cj + r, ldc, k);
+    for (; r + kW <= m; r += kW) DenseTile<Wide, 1, 1>(a + r, lda, bj, ldb, cj + r, ldc, k);
+    for (; r < m; r += 8) DenseTile<Ymm, 1, 1>(a + r, lda, bj, ldb, cj + r, ldc, k);
   }
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <algorithm>
 #include <cstring>
+#include <tuple>
 #include <vector>
 
 #include "core/common/eigen_types.h"
@@ -23,9 +24,9 @@ MatrixXf RandomMatrix(int rows, int cols, std::uint64_t stream) {
 }
 
 TEST(FixedOrderProductTest, MatchesDoubleProduct) {
-  for (int m : {8, 24, 40, 64, 136}) {
-    for (int k : {1, 7, 100}) {
-      for (int n : {1, 3, 4, 9}) {
+  for (int m : {8, 16, 24, 40, 64, 136}) {
+    for (int k : {1, 5, 7, 100}) {
+      for (int n : {1, 3, 4, 7, 9, 17}) {
         const MatrixXf a = RandomMatrix(m, k, 1), b = RandomMatrix(k, n, 2);
         MatrixXf c(m, n);
         FixedOrderProduct(a.data(), m, b.data(), k, c.data(), m, m, k, n);
@@ -146,6 +147,17 @@ TEST(SimdKernelsTest, V3AndV4GiveIdenticalBits) {
   v4::AddGramLower(a.data(), lda, n, k, c4.data(), n, work.data());
   for (int j = 0; j < n; ++j) {  // the lower triangle (the upper one is unspecified)
     ASSERT_EQ(0, std::memcmp(&c3(j, j), &c4(j, j), (n - j) * sizeof(double))) << j;
+  }
+
+  // The dense kernel on the shapes of the prediction blocks, a readout step and a single
+  // streaming column.
+  for (const auto& [m, k, nc] : {std::tuple{1032, 256, 141}, {112, 1040, 64}, {1000, 1040, 1},
+                                 {40, 9, 13}}) {
+    const MatrixXf a = RandomMatrix(m, k, 17), b = RandomMatrix(k, nc, 18);
+    MatrixXf d3(m, nc), d4(m, nc);
+    v3::DenseProduct(a.data(), m, b.data(), k, d3.data(), m, m, k, nc);
+    v4::DenseProduct(a.data(), m, b.data(), k, d4.data(), m, m, k, nc);
+    EXPECT_EQ(0, std::memcmp(d3.data(), d4.data(), d3.size() * sizeof(float))) << m << " " << nc;
   }
 
   MatrixXf w = RandomMatrix(96, 131, 14);

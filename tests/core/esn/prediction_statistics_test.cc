@@ -108,9 +108,10 @@ TEST(PredictionStatisticsTest, MixedNarrowBlocksAreFloatBlockSumsInDouble) {
     }
     const RidgeAccumulator m = mixed.NormalEquations(phase_mixed);
     const RidgeAccumulator e = exact.NormalEquations(phase_exact);
-    // The u rows of X^T X and every row of X^T Y come from the narrow blocks.
-    const MatrixXd mu = m.xtx_lower().block(units, 0, inputs, units + inputs);
-    const MatrixXd eu = e.xtx_lower().block(units, 0, inputs, units + inputs);
+    // The u rows of X^T X and every row of X^T Y come from the narrow blocks (the lower
+    // triangle: the upper one is unspecified).
+    const MatrixXd mu = Lower(m.xtx_lower()).block(units, 0, inputs, units + inputs);
+    const MatrixXd eu = Lower(e.xtx_lower()).block(units, 0, inputs, units + inputs);
     if (integers) {
       EXPECT_EQ(m.xty(), e.xty());
       EXPECT_EQ(Lower(m.xtx_lower()), Lower(e.xtx_lower()));
