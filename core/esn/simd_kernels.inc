@@ -116,36 +116,39 @@ void CsrRowsOfWidth(int rows, int blocks, const int* row_start, const int* col,
                                                   8 * kEights, ct);
 }
 
-// Rows per Gram tile: with 4 columns, 3 x 4 accumulators in AVX-512's 32 registers, 2 x 4
-// in AVX2's 16 (3 x 4 + 3 loads + 1 broadcast would spill).
+// Rows and columns per Gram tile: 3 x 8 accumulators in AVX-512's 32 registers (with 3
+// loads and 1 broadcast; 8 columns halve the passes over the row tile against 4), 2 x 4 in
+// AVX2's 16 (3 x 4 + 3 loads + 1 broadcast would spill).
 constexpr int kGramTileRows = (Wide::kWidth == 16 ? 3 : 2) * Wide::kWidth;
+constexpr int kGramTileCols = Wide::kWidth == 16 ? 8 : 4;
 
 // One tile of A A^T from the packed block (tile-major: tile t holds rows [t H, t H + H) of
-// every sample, sample after sample): rows of tile `t` by columns [j0, j0 + 4), each element
+// every sample, sample after sample): rows of tile `t` by columns [j0, j0 + C), each element
 // one FMA chain over p = 0..k-1, then added in double to the elements of c with row and
 // column < n.
 void GramTile(const float* packed, int k, int t, int j0, int n, double* c, int ldc) {
   constexpr int kH = kGramTileRows;
   constexpr int kV = kH / Wide::kWidth;
+  constexpr int kC = kGramTileCols;
   const float* at = packed + static_cast<long>(t) * kH * k;
   const float* bt = packed + static_cast<long>(j0 / kH) * kH * k + j0 % kH;
-  Wide::V acc[kV][4];
+  Wide::V acc[kV][kC];
   for (int v = 0; v < kV; ++v) {
-    for (int j = 0; j < 4; ++j) acc[v][j] = Wide::Zero();
+    for (int j = 0; j < kC; ++j) acc[v][j] = Wide::Zero();
   }
   for (int p = 0; p < k; ++p) {
     const float* ap = at + static_cast<long>(p) * kH;
     const float* bp = bt + static_cast<long>(p) * kH;
     Wide::V av[kV];
     for (int v = 0; v < kV; ++v) av[v] = Wide::Load(ap + Wide::kWidth * v);
-    for (int j = 0; j < 4; ++j) {
+    for (int j = 0; j < kC; ++j) {
       const Wide::V bv = Wide::Broadcast(bp + j);
       for (int v = 0; v < kV; ++v) acc[v][j] = Wide::Fma(av[v], bv, acc[v][j]);
     }
   }
   const int i0 = t * kH;
-  if (i0 + kH <= n && j0 + 4 <= n) {
-    for (int j = 0; j < 4; ++j) {
+  if (i0 + kH <= n && j0 + kC <= n) {
+    for (int j = 0; j < kC; ++j) {
       double* cj = c + static_cast<long>(j0 + j) * ldc + i0;
       for (int v = 0; v < kV; ++v) Wide::AddToDouble(cj + Wide::kWidth * v, acc[v][j]);
     }
@@ -153,11 +156,11 @@ void GramTile(const float* packed, int k, int t, int j0, int n, double* c, int l
   }
   // The tile crosses row or column n: through a buffer, so that acc is only ever indexed
   // by constants (otherwise the compiler keeps it in memory inside the loop above).
-  float tile[4][kH];
-  for (int j = 0; j < 4; ++j) {
+  float tile[kC][kH];
+  for (int j = 0; j < kC; ++j) {
     for (int v = 0; v < kV; ++v) Wide::Store(&tile[j][Wide::kWidth * v], acc[v][j]);
   }
-  for (int j = 0; j < 4 && j0 + j < n; ++j) {
+  for (int j = 0; j < kC && j0 + j < n; ++j) {
     double* cj = c + static_cast<long>(j0 + j) * ldc;
     for (int r = 0; r < kH && i0 + r < n; ++r) cj[i0 + r] += tile[j][r];
   }
@@ -243,7 +246,9 @@ void AddGramLower(const float* a, int lda, int n, int k, double* c, int ldc, flo
   }
   for (int t = 0; t < tiles; ++t) {
     // Column panels that reach the lower triangle of this row tile.
-    for (int j0 = 0; j0 < (t + 1) * kH && j0 < n; j0 += 4) GramTile(work, k, t, j0, n, c, ldc);
+    for (int j0 = 0; j0 < (t + 1) * kH && j0 < n; j0 += kGramTileCols) {
+      GramTile(work, k, t, j0, n, c, ldc);
+    }
   }
 }
 
