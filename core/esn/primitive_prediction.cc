@@ -53,12 +53,49 @@ int NearestAmong(const float* distances, std::span<const int> among, int also) {
 }
 
 // FindBmu on precomputed distances: the first minimum.
-int NearestOfAll(const float* distances, int neurons) {
+int NearestOfAllScalar(const float* distances, int neurons) {
   int best = 0;
   for (int i = 1; i < neurons; ++i) {
     if (distances[i] < distances[best]) best = i;
   }
   return best;
+}
+
+// The same neuron without a branch per neuron: the minimum first (8 lanes), then its first
+// occurrence. Equal to the scalar scan when no distance is NaN (the distances are sums of
+// squares from +0, so never -0); with a NaN, the scalar scan decides.
+int NearestOfAll(const float* distances, int neurons) {
+#if defined(__AVX2__) && defined(__FMA__)
+  if (neurons < 8) return NearestOfAllScalar(distances, neurons);
+  __m256 least8 = _mm256_loadu_ps(distances);
+  __m256 nan8 = _mm256_cmp_ps(least8, least8, _CMP_UNORD_Q);
+  int i = 8;
+  for (; i + 8 <= neurons; i += 8) {
+    const __m256 d = _mm256_loadu_ps(distances + i);
+    least8 = _mm256_min_ps(least8, d);
+    nan8 = _mm256_or_ps(nan8, _mm256_cmp_ps(d, d, _CMP_UNORD_Q));
+  }
+  if (_mm256_movemask_ps(nan8) != 0) return NearestOfAllScalar(distances, neurons);
+  alignas(32) float lanes[8];
+  _mm256_store_ps(lanes, least8);
+  float least = lanes[0];
+  for (float v : lanes) least = v < least ? v : least;
+  for (; i < neurons; ++i) {
+    if (std::isnan(distances[i])) return NearestOfAllScalar(distances, neurons);
+    least = distances[i] < least ? distances[i] : least;
+  }
+  const __m256 target = _mm256_set1_ps(least);
+  int first = 0;
+  for (; first + 8 <= neurons; first += 8) {
+    const int mask = _mm256_movemask_ps(
+        _mm256_cmp_ps(_mm256_loadu_ps(distances + first), target, _CMP_EQ_OQ));
+    if (mask != 0) return first + __builtin_ctz(mask);
+  }
+  for (; first < neurons; ++first) {
+    if (distances[first] == least) return first;
+  }
+#endif
+  return NearestOfAllScalar(distances, neurons);
 }
 
 // The nearest neuron of all and of the support of one map from one pass over the distances.
