@@ -48,73 +48,107 @@ using Wide = Zmm;
 using Wide = Ymm;
 #endif
 
-// Rows of a CSR matrix times a row-major panel: kWide vectors of Wide lanes and kNarrow
-// of Ymm lanes per row of the panel.
+// kV vectors of L lanes by kCols columns of C = A B, the accumulators in registers over the
+// whole k loop; every element one FMA chain over p = 0..k-1 from +0.
+template <typename L, int kV, int kCols>
+void DenseTile(const float* a, int lda, const float* b, int ldb, float* c, int ldc, int k) {
+  typename L::V acc[kV][kCols];
+  for (int v = 0; v < kV; ++v) {
+    for (int j = 0; j < kCols; ++j) acc[v][j] = L::Zero();
+  }
+  for (int p = 0; p < k; ++p) {
+    const float* ap = a + static_cast<long>(p) * lda;
+    typename L::V av[kV];
+    for (int v = 0; v < kV; ++v) av[v] = L::Load(ap + L::kWidth * v);
+    for (int j = 0; j < kCols; ++j) {
+      const typename L::V bv = L::Broadcast(b + static_cast<long>(j) * ldb + p);
+      for (int v = 0; v < kV; ++v) acc[v][j] = L::Fma(av[v], bv, acc[v][j]);
+    }
+  }
+  for (int j = 0; j < kCols; ++j) {
+    for (int v = 0; v < kV; ++v) L::Store(c + static_cast<long>(j) * ldc + L::kWidth * v, acc[v][j]);
+  }
+}
+
+// Rows of a column-blocked CSR matrix times a row-major panel: kWide vectors of Wide lanes
+// and kNarrow of Ymm lanes per row of the panel. Block b's nonzeros of row i continue the
+// FMA chain its earlier blocks left in ct (block 0 starts it at +0), so every element is
+// one chain over the columns in ascending order whatever the blocking.
 template <int kWide, int kNarrow>
-void CsrRows(int rows, const int* row_start, const int* col, const float* value, const float* bt,
-             int width, float* ct) {
-  for (int i = 0; i < rows; ++i) {
-    Wide::V acc[kWide > 0 ? kWide : 1];
-    Ymm::V tail[kNarrow > 0 ? kNarrow : 1];
-    for (int q = 0; q < kWide; ++q) acc[q] = Wide::Zero();
-    for (int q = 0; q < kNarrow; ++q) tail[q] = Ymm::Zero();
-    for (int e = row_start[i]; e < row_start[i + 1]; ++e) {
-      const float* row = bt + static_cast<long>(col[e]) * width;
-      const Wide::V w = Wide::Set1(value[e]);
+void CsrRows(int rows, int blocks, const int* row_start, const int* col, const float* value,
+             const float* bt, int width, float* ct) {
+  for (int b = 0; b < blocks; ++b) {
+    const int* starts = row_start + static_cast<long>(b) * rows;
+    for (int i = 0; i < rows; ++i) {
+      float* out = ct + static_cast<long>(i) * width;
+      Wide::V acc[kWide > 0 ? kWide : 1];
+      Ymm::V tail[kNarrow > 0 ? kNarrow : 1];
       for (int q = 0; q < kWide; ++q) {
-        acc[q] = Wide::Fma(w, Wide::Load(row + Wide::kWidth * q), acc[q]);
+        acc[q] = b == 0 ? Wide::Zero() : Wide::Load(out + Wide::kWidth * q);
       }
-      if constexpr (kNarrow > 0) {
-        const Ymm::V wn = Ymm::Set1(value[e]);
-        for (int q = 0; q < kNarrow; ++q) {
-          tail[q] = Ymm::Fma(wn, Ymm::Load(row + Wide::kWidth * kWide + 8 * q), tail[q]);
+      for (int q = 0; q < kNarrow; ++q) {
+        tail[q] = b == 0 ? Ymm::Zero() : Ymm::Load(out + Wide::kWidth * kWide + 8 * q);
+      }
+      for (int e = starts[i]; e < starts[i + 1]; ++e) {
+        const float* row = bt + static_cast<long>(col[e]) * width;
+        const Wide::V w = Wide::Set1(value[e]);
+        for (int q = 0; q < kWide; ++q) {
+          acc[q] = Wide::Fma(w, Wide::Load(row + Wide::kWidth * q), acc[q]);
+        }
+        if constexpr (kNarrow > 0) {
+          const Ymm::V wn = Ymm::Set1(value[e]);
+          for (int q = 0; q < kNarrow; ++q) {
+            tail[q] = Ymm::Fma(wn, Ymm::Load(row + Wide::kWidth * kWide + 8 * q), tail[q]);
+          }
         }
       }
+      for (int q = 0; q < kWide; ++q) Wide::Store(out + Wide::kWidth * q, acc[q]);
+      for (int q = 0; q < kNarrow; ++q) Ymm::Store(out + Wide::kWidth * kWide + 8 * q, tail[q]);
     }
-    float* out = ct + static_cast<long>(i) * width;
-    for (int q = 0; q < kWide; ++q) Wide::Store(out + Wide::kWidth * q, acc[q]);
-    for (int q = 0; q < kNarrow; ++q) Ymm::Store(out + Wide::kWidth * kWide + 8 * q, tail[q]);
   }
 }
 
 template <int kEights>
-void CsrRowsOfWidth(int rows, const int* row_start, const int* col, const float* value,
-                    const float* bt, float* ct) {
+void CsrRowsOfWidth(int rows, int blocks, const int* row_start, const int* col,
+                    const float* value, const float* bt, float* ct) {
   constexpr int kPerWide = Wide::kWidth / 8;
-  CsrRows<kEights / kPerWide, kEights % kPerWide>(rows, row_start, col, value, bt, 8 * kEights,
-                                                  ct);
+  CsrRows<kEights / kPerWide, kEights % kPerWide>(rows, blocks, row_start, col, value, bt,
+                                                  8 * kEights, ct);
 }
 
-// Rows per Gram tile: with 4 columns, 3 x 4 accumulators in AVX-512's 32 registers, 2 x 4
-// in AVX2's 16 (3 x 4 + 3 loads + 1 broadcast would spill).
+// Rows and columns per Gram tile: 3 x 8 accumulators in AVX-512's 32 registers (with 3
+// loads and 1 broadcast; 8 columns halve the passes over the row tile against 4), 2 x 4 in
+// AVX2's 16 (3 x 4 + 3 loads + 1 broadcast would spill).
 constexpr int kGramTileRows = (Wide::kWidth == 16 ? 3 : 2) * Wide::kWidth;
+constexpr int kGramTileCols = Wide::kWidth == 16 ? 8 : 4;
 
 // One tile of A A^T from the packed block (tile-major: tile t holds rows [t H, t H + H) of
-// every sample, sample after sample): rows of tile `t` by columns [j0, j0 + 4), each element
+// every sample, sample after sample): rows of tile `t` by columns [j0, j0 + C), each element
 // one FMA chain over p = 0..k-1, then added in double to the elements of c with row and
 // column < n.
 void GramTile(const float* packed, int k, int t, int j0, int n, double* c, int ldc) {
   constexpr int kH = kGramTileRows;
   constexpr int kV = kH / Wide::kWidth;
+  constexpr int kC = kGramTileCols;
   const float* at = packed + static_cast<long>(t) * kH * k;
   const float* bt = packed + static_cast<long>(j0 / kH) * kH * k + j0 % kH;
-  Wide::V acc[kV][4];
+  Wide::V acc[kV][kC];
   for (int v = 0; v < kV; ++v) {
-    for (int j = 0; j < 4; ++j) acc[v][j] = Wide::Zero();
+    for (int j = 0; j < kC; ++j) acc[v][j] = Wide::Zero();
   }
   for (int p = 0; p < k; ++p) {
     const float* ap = at + static_cast<long>(p) * kH;
     const float* bp = bt + static_cast<long>(p) * kH;
     Wide::V av[kV];
     for (int v = 0; v < kV; ++v) av[v] = Wide::Load(ap + Wide::kWidth * v);
-    for (int j = 0; j < 4; ++j) {
+    for (int j = 0; j < kC; ++j) {
       const Wide::V bv = Wide::Broadcast(bp + j);
       for (int v = 0; v < kV; ++v) acc[v][j] = Wide::Fma(av[v], bv, acc[v][j]);
     }
   }
   const int i0 = t * kH;
-  if (i0 + kH <= n && j0 + 4 <= n) {
-    for (int j = 0; j < 4; ++j) {
+  if (i0 + kH <= n && j0 + kC <= n) {
+    for (int j = 0; j < kC; ++j) {
       double* cj = c + static_cast<long>(j0 + j) * ldc + i0;
       for (int v = 0; v < kV; ++v) Wide::AddToDouble(cj + Wide::kWidth * v, acc[v][j]);
     }
@@ -122,11 +156,11 @@ void GramTile(const float* packed, int k, int t, int j0, int n, double* c, int l
   }
   // The tile crosses row or column n: through a buffer, so that acc is only ever indexed
   // by constants (otherwise the compiler keeps it in memory inside the loop above).
-  float tile[4][kH];
-  for (int j = 0; j < 4; ++j) {
+  float tile[kC][kH];
+  for (int j = 0; j < kC; ++j) {
     for (int v = 0; v < kV; ++v) Wide::Store(&tile[j][Wide::kWidth * v], acc[v][j]);
   }
-  for (int j = 0; j < 4 && j0 + j < n; ++j) {
+  for (int j = 0; j < kC && j0 + j < n; ++j) {
     double* cj = c + static_cast<long>(j0 + j) * ldc;
     for (int r = 0; r < kH && i0 + r < n; ++r) cj[i0 + r] += tile[j][r];
   }
@@ -134,25 +168,60 @@ void GramTile(const float* packed, int k, int t, int j0, int n, double* c, int l
 
 }  // namespace
 
-void CsrPanel(int rows, const int* row_start, const int* col, const float* value, const float* bt,
-              int width, float* ct) {
+void CsrPanel(int rows, int blocks, const int* row_start, const int* col, const float* value,
+              const float* bt, int width, float* ct) {
   switch (width / 8) {
     case 1:
-      return CsrRowsOfWidth<1>(rows, row_start, col, value, bt, ct);
+      return CsrRowsOfWidth<1>(rows, blocks, row_start, col, value, bt, ct);
     case 2:
-      return CsrRowsOfWidth<2>(rows, row_start, col, value, bt, ct);
+      return CsrRowsOfWidth<2>(rows, blocks, row_start, col, value, bt, ct);
     case 3:
-      return CsrRowsOfWidth<3>(rows, row_start, col, value, bt, ct);
+      return CsrRowsOfWidth<3>(rows, blocks, row_start, col, value, bt, ct);
     case 4:
-      return CsrRowsOfWidth<4>(rows, row_start, col, value, bt, ct);
+      return CsrRowsOfWidth<4>(rows, blocks, row_start, col, value, bt, ct);
     case 5:
-      return CsrRowsOfWidth<5>(rows, row_start, col, value, bt, ct);
+      return CsrRowsOfWidth<5>(rows, blocks, row_start, col, value, bt, ct);
     case 6:
-      return CsrRowsOfWidth<6>(rows, row_start, col, value, bt, ct);
+      return CsrRowsOfWidth<6>(rows, blocks, row_start, col, value, bt, ct);
     case 7:
-      return CsrRowsOfWidth<7>(rows, row_start, col, value, bt, ct);
+      return CsrRowsOfWidth<7>(rows, blocks, row_start, col, value, bt, ct);
     default:
-      return CsrRowsOfWidth<8>(rows, row_start, col, value, bt, ct);
+      return CsrRowsOfWidth<8>(rows, blocks, row_start, col, value, bt, ct);
+  }
+}
+
+void DenseProduct(const float* a, int lda, const float* b, int ldb, float* c, int ldc, int m,
+                  int k, int n) {
+  // 3 vectors by 4 columns (AVX2: 12 of 16 registers) or by 8 (AVX-512: 24 of 32); row
+  // blocks outside, column panels inside, so a strip of A stays in cache over B's panels.
+  constexpr int kW = Wide::kWidth;
+  constexpr int kCols = kW == 16 ? 8 : 4;
+  const int panels = n / kCols;
+  auto rows_of = [&](auto tile, int rows, int& i) __attribute__((always_inline)) {
+    for (; i + rows <= m; i += rows) {
+      for (int q = 0; q < panels; ++q) {
+        tile(a + i, b + static_cast<long>(kCols * q) * ldb, c + static_cast<long>(kCols * q) * ldc + i);
+      }
+    }
+  };
+  int i = 0;
+  rows_of([&](const float* ai, const float* bq, float* cq) {
+    DenseTile<Wide, 3, kCols>(ai, lda, bq, ldb, cq, ldc, k);
+  }, 3 * kW, i);
+  rows_of([&](const float* ai, const float* bq, float* cq) {
+    DenseTile<Wide, 1, kCols>(ai, lda, bq, ldb, cq, ldc, k);
+  }, kW, i);
+  rows_of([&](const float* ai, const float* bq, float* cq) {
+    DenseTile<Ymm, 1, kCols>(ai, lda, bq, ldb, cq, ldc, k);
+  }, 8, i);
+  // The remaining columns one at a time, with as many independent accumulators as fit.
+  for (int j = kCols * panels; j < n; ++j) {
+    const float* bj = b + static_cast<long>(j) * ldb;
+    float* cj = c + static_cast<long>(j) * ldc;
+    int r = 0;
+    for (; r + 8 * kW <= m; r += 8 * kW) DenseTile<Wide, 8, 1>(a + r, lda, bj, ldb, cj + r, ldc, k);
+    for (; r + kW <= m; r += kW) DenseTile<Wide, 1, 1>(a + r, lda, bj, ldb, cj + r, ldc, k);
+    for (; r < m; r += 8) DenseTile<Ymm, 1, 1>(a + r, lda, bj, ldb, cj + r, ldc, k);
   }
 }
 
@@ -177,7 +246,9 @@ void AddGramLower(const float* a, int lda, int n, int k, double* c, int ldc, flo
   }
   for (int t = 0; t < tiles; ++t) {
     // Column panels that reach the lower triangle of this row tile.
-    for (int j0 = 0; j0 < (t + 1) * kH && j0 < n; j0 += 4) GramTile(work, k, t, j0, n, c, ldc);
+    for (int j0 = 0; j0 < (t + 1) * kH && j0 < n; j0 += kGramTileCols) {
+      GramTile(work, k, t, j0, n, c, ldc);
+    }
   }
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <algorithm>
 #include <cstring>
+#include <tuple>
 #include <vector>
 
 #include "core/common/eigen_types.h"
@@ -23,9 +24,9 @@ MatrixXf RandomMatrix(int rows, int cols, std::uint64_t stream) {
 }
 
 TEST(FixedOrderProductTest, MatchesDoubleProduct) {
-  for (int m : {8, 24, 40, 64, 136}) {
-    for (int k : {1, 7, 100}) {
-      for (int n : {1, 3, 4, 9}) {
+  for (int m : {8, 16, 24, 40, 64, 136}) {
+    for (int k : {1, 5, 7, 100}) {
+      for (int n : {1, 3, 4, 7, 9, 17}) {
         const MatrixXf a = RandomMatrix(m, k, 1), b = RandomMatrix(k, n, 2);
         MatrixXf c(m, n);
         FixedOrderProduct(a.data(), m, b.data(), k, c.data(), m, m, k, n);
@@ -60,7 +61,9 @@ TEST(FixedOrderProductTest, HonoursLeadingDimensions) {
   EXPECT_TRUE((c.bottomRows(8).array() == 7.0f).all());
 }
 
-// Skipping zeros changes no bit: the CSR product equals the dense fixed-order product.
+// Skipping zeros changes no bit: the CSR product equals the dense fixed-order product,
+// whatever the column blocking (one block, blocks that split the columns unevenly, blocks
+// of one column) and the leading dimensions.
 TEST(FixedOrderProductTest, CsrProductEqualsDenseBitForBit) {
   const int m = 104, k = 131;
   MatrixXf a = RandomMatrix(m, k, 7);
@@ -69,14 +72,23 @@ TEST(FixedOrderProductTest, CsrProductEqualsDenseBitForBit) {
     if (rng.Uniform() < 0.85) a.data()[i] = 0.0f;
   }
   a.row(5).setZero();  // an empty row
-  const CsrMatrix csr = ToCsr(a.data(), m, m, k);
-  for (int n : {1, 7, 8, 30, 64, 70}) {
-    const MatrixXf b = RandomMatrix(k, n, 8);
-    MatrixXf dense(m, n), sparse(m, n);
-    std::vector<float> work(CsrProductWorkspace(csr, n));
-    FixedOrderProduct(a.data(), m, b.data(), k, dense.data(), m, m, k, n);
-    CsrProduct(csr, b.data(), k, sparse.data(), m, n, work.data());
-    EXPECT_EQ(0, std::memcmp(dense.data(), sparse.data(), dense.size() * sizeof(float))) << n;
+  a.col(3).setZero();  // an empty column
+  for (int block_cols : {0, 1, 16, 40, 128, 131, 500}) {
+    const CsrMatrix csr = ToCsr(a.data(), m, m, k, block_cols);
+    EXPECT_EQ(csr.row_start.size(), static_cast<std::size_t>(csr.blocks() * m + 1));
+    EXPECT_EQ(csr.nonzeros(), (a.array() != 0.0f).count());
+    for (int n : {1, 7, 8, 30, 64, 70, 130}) {
+      const MatrixXf b = RandomMatrix(k + 5, n, 8);  // ldb k + 5
+      MatrixXf dense(m, n), sparse = MatrixXf::Constant(m + 3, n, 7.0f);  // ldc m + 3
+      std::vector<float> work(CsrProductWorkspace(csr, n));
+      FixedOrderProduct(a.data(), m, b.data(), k + 5, dense.data(), m, m, k, n);
+      CsrProduct(csr, b.data(), k + 5, sparse.data(), m + 3, n, work.data());
+      for (int j = 0; j < n; ++j) {
+        ASSERT_EQ(0, std::memcmp(dense.col(j).data(), sparse.col(j).data(), m * sizeof(float)))
+            << block_cols << " " << n << " " << j;
+      }
+      EXPECT_TRUE((sparse.bottomRows(3).array() == 7.0f).all()) << block_cols << " " << n;
+    }
   }
 }
 
@@ -137,19 +149,31 @@ TEST(SimdKernelsTest, V3AndV4GiveIdenticalBits) {
     ASSERT_EQ(0, std::memcmp(&c3(j, j), &c4(j, j), (n - j) * sizeof(double))) << j;
   }
 
+  // The dense kernel on the shapes of the prediction blocks, a readout step and a single
+  // streaming column.
+  for (const auto& [m, k, nc] : {std::tuple{1032, 256, 141}, {112, 1040, 64}, {1000, 1040, 1},
+                                 {40, 9, 13}}) {
+    const MatrixXf a = RandomMatrix(m, k, 17), b = RandomMatrix(k, nc, 18);
+    MatrixXf d3(m, nc), d4(m, nc);
+    v3::DenseProduct(a.data(), m, b.data(), k, d3.data(), m, m, k, nc);
+    v4::DenseProduct(a.data(), m, b.data(), k, d4.data(), m, m, k, nc);
+    EXPECT_EQ(0, std::memcmp(d3.data(), d4.data(), d3.size() * sizeof(float))) << m << " " << nc;
+  }
+
   MatrixXf w = RandomMatrix(96, 131, 14);
   Rng rng(15, 0);
   for (int i = 0; i < w.size(); ++i) {
     if (rng.Uniform() < 0.9) w.data()[i] = 0.0f;
   }
-  const CsrMatrix csr = ToCsr(w.data(), 96, 96, 131);
+  const CsrMatrix csr = ToCsr(w.data(), 96, 96, 131, /*block_cols=*/40);
+  ASSERT_EQ(csr.blocks(), 4);
   for (int width = 8; width <= 64; width += 8) {
     const MatrixXf bt = RandomMatrix(width, 131, 16);  // row-major [131 x width]
     MatrixXf out3(width, 96), out4(width, 96);
-    v3::CsrPanel(96, csr.row_start.data(), csr.col.data(), csr.value.data(), bt.data(), width,
-                 out3.data());
-    v4::CsrPanel(96, csr.row_start.data(), csr.col.data(), csr.value.data(), bt.data(), width,
-                 out4.data());
+    v3::CsrPanel(96, csr.blocks(), csr.row_start.data(), csr.col.data(), csr.value.data(),
+                 bt.data(), width, out3.data());
+    v4::CsrPanel(96, csr.blocks(), csr.row_start.data(), csr.col.data(), csr.value.data(),
+                 bt.data(), width, out4.data());
     EXPECT_EQ(0, std::memcmp(out3.data(), out4.data(), out3.size() * sizeof(float))) << width;
   }
 }
