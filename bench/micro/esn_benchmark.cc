@@ -261,8 +261,8 @@ void BM_CsrPanelKernel(benchmark::State& state) {
   for (auto _ : state) {
 #if defined(NICOBENCH_HAVE_V4_KERNELS)
     if (isa == 4) {
-      v4::CsrPanel(csr.rows, csr.blocks(), csr.row_start.data(), csr.col.data(),
-                   csr.value.data(), bt.data(), width, ct.data());
+      v4::CsrPanel(csr.rows, csr.blocks(), csr.row_start.data(), csr.col.data(), csr.value.data(),
+                   bt.data(), width, ct.data());
       benchmark::DoNotOptimize(ct.data());
       continue;
     }
@@ -297,9 +297,9 @@ void BM_CsrProduct(benchmark::State& state) {
     CsrProduct(csr, b.data(), ldb, c.data(), ldc, n, work.data());
     benchmark::DoNotOptimize(c.data());
   }
-  state.counters["GFLOP/s"] = benchmark::Counter(2.0 * csr.nonzeros() * n * state.iterations(),
-                                                 benchmark::Counter::kIsRate,
-                                                 benchmark::Counter::kIs1000);
+  state.counters["GFLOP/s"] =
+      benchmark::Counter(2.0 * csr.nonzeros() * n * state.iterations(), benchmark::Counter::kIsRate,
+                         benchmark::Counter::kIs1000);
 }
 BENCHMARK(BM_CsrProduct)->Arg(0)->Arg(128)->ArgName("block")->Unit(benchmark::kMicrosecond);
 
@@ -327,9 +327,9 @@ void BM_DenseProduct(benchmark::State& state) {
     v3::DenseProduct(a.data(), m, b.data(), k, c.data(), m, m, k, n);
     benchmark::DoNotOptimize(c.data());
   }
-  state.counters["GFLOP/s"] = benchmark::Counter(2.0 * m * k * n * state.iterations(),
-                                                 benchmark::Counter::kIsRate,
-                                                 benchmark::Counter::kIs1000);
+  state.counters["GFLOP/s"] =
+      benchmark::Counter(2.0 * m * k * n * state.iterations(), benchmark::Counter::kIsRate,
+                         benchmark::Counter::kIs1000);
 }
 BENCHMARK(BM_DenseProduct)
     ->ArgsProduct({{3, 4}, {0, 1}})

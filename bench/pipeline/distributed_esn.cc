@@ -79,8 +79,7 @@ esn::RidgeAccumulator GetAccumulator(ByteReader& in, int units, int classes, boo
   }
   MatrixXd xty(features, classes);
   in.Get(xty.data(), static_cast<std::size_t>(xty.size()));
-  return esn::RidgeAccumulator::FromSums(units, bias, std::move(xtx), std::move(xty), n,
-                                         precision);
+  return esn::RidgeAccumulator::FromSums(units, bias, std::move(xtx), std::move(xty), n, precision);
 }
 
 // The lockstep groups of `rank`: r, r + size, r + 2 size, ... Groups hold the trials
@@ -324,9 +323,9 @@ ReadoutsOverRanks TrainReadoutsOverRanks(const esn::Reservoir& reservoir,
   const std::int64_t steps = esn::CountScoredSteps(train, options.warmup_steps);
   NB_THROW_UNLESS(steps > 0, "readout: no training samples were collected");
   const int units = reservoir.units();
-  std::vector<esn::TrainingStatistics> mine = esn::CollectGroupTrainingStatistics(
-      reservoir, train, classes, bias, targets, options, parallelism,
-      GroupsOfRank(world.rank(), world.size()));
+  std::vector<esn::TrainingStatistics> mine =
+      esn::CollectGroupTrainingStatistics(reservoir, train, classes, bias, targets, options,
+                                          parallelism, GroupsOfRank(world.rank(), world.size()));
   // Each group: recognition's accumulator, then the prediction statistics' samples, sums
   // and tails.
   ByteWriter local;
@@ -411,12 +410,11 @@ std::vector<esn::DecodedPredictions> DecodeLockstepOverRanks(
     std::span<const esn::SequenceRef> test, std::span<const esn::PredictionTruth> truth,
     const esn::LockstepOptions& options, const Parallelism& parallelism,
     const esn::RidgeReadout& phase_readout, std::vector<std::vector<int>>* phases,
-    const esn::TransitionSupport* support, const Communicator& world,
-    CommunicationVolume* volume) {
+    const esn::TransitionSupport* support, const Communicator& world, CommunicationVolume* volume) {
   const std::vector<int> mine = GroupsOfRank(world.rank(), world.size());
-  std::vector<esn::DecodedPredictions> result = esn::DecodePrimitivesLockstep(
-      reservoir, predictor, test, truth, options, parallelism, &phase_readout, phases, support,
-      mine);
+  std::vector<esn::DecodedPredictions> result =
+      esn::DecodePrimitivesLockstep(reservoir, predictor, test, truth, options, parallelism,
+                                    &phase_readout, phases, support, mine);
   const std::vector<std::vector<int>> groups = esn::LockstepGroups(test, options.batch_size);
   ByteWriter local;
   for (int g : mine) {

@@ -108,8 +108,7 @@ std::vector<esn::DecodedPredictions> DecodeLockstepOverRanks(
     std::span<const esn::SequenceRef> test, std::span<const esn::PredictionTruth> truth,
     const esn::LockstepOptions& options, const Parallelism& parallelism,
     const esn::RidgeReadout& phase_readout, std::vector<std::vector<int>>* phases,
-    const esn::TransitionSupport* support, const Communicator& world,
-    CommunicationVolume* volume);
+    const esn::TransitionSupport* support, const Communicator& world, CommunicationVolume* volume);
 
 // One sequence's decoded predictions as bytes, and back (the same bits).
 void PutDecodedPredictions(ByteWriter& out, const esn::DecodedPredictions& d);

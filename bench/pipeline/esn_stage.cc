@@ -156,27 +156,32 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
   const bool distributed = ranks != nullptr && ranks->distributed();
   t0 = StageClock::now();
   std::optional<esn::RidgeReadout> readout;
-  const bool with_prediction = prediction != nullptr && grid.input.IsDefault() &&
-                               prediction->Wants(spec.name, context);
+  const bool with_prediction =
+      prediction != nullptr && grid.input.IsDefault() && prediction->Wants(spec.name, context);
   const double prediction_lambda =
       prediction != nullptr && prediction->lambda >= 0.0 ? prediction->lambda : spec.lambda;
-  const esn::PredictionTargets targets{
-      encoder.bmu_dims(), prediction != nullptr ? prediction->horizon : 1,
-      prediction != nullptr && prediction->readout_input};
+  const esn::PredictionTargets targets{encoder.bmu_dims(),
+                                       prediction != nullptr ? prediction->horizon : 1,
+                                       prediction != nullptr && prediction->readout_input};
   std::optional<esn::RidgeAccumulator> prediction_equations;
   std::shared_ptr<EsnPredictionResult> predicted;
   if (distributed && with_prediction) {
     // Both readouts' training pass and solves over the team's ranks.
-    ReadoutsOverRanks both = TrainReadoutsOverRanks(
-        reservoir, train, kPhaseCount, grid.readout_bias, targets, options, spec.lambda,
-        prediction_lambda, parallelism, *ranks, volume);
+    ReadoutsOverRanks both =
+        TrainReadoutsOverRanks(reservoir, train, kPhaseCount, grid.readout_bias, targets, options,
+                               spec.lambda, prediction_lambda, parallelism, *ranks, volume);
     run.train_steps = both.samples;
     run.seconds_solve = both.solve_seconds;
     run.seconds_train = SecondsSince(t0) - both.solve_seconds - both.prediction_solve_seconds;
     readout.emplace(std::move(both.phase));
-    predicted = std::make_shared<EsnPredictionResult>(EsnPredictionResult{
-        std::move(both.prediction), prediction->horizon, prediction->readout_input,
-        prediction_lambda, both.prediction_samples, both.prediction_solve_seconds, {}});
+    predicted =
+        std::make_shared<EsnPredictionResult>(EsnPredictionResult{std::move(both.prediction),
+                                                                  prediction->horizon,
+                                                                  prediction->readout_input,
+                                                                  prediction_lambda,
+                                                                  both.prediction_samples,
+                                                                  both.prediction_solve_seconds,
+                                                                  {}});
   } else if (distributed) {
     // The training pass and Eq. 4 over the team's ranks; seconds_train holds both there.
     readout.emplace(TrainReadoutOverRanks(reservoir, train, kPhaseCount, grid.readout_bias, options,
@@ -206,8 +211,12 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
     t0 = StageClock::now();
     predicted = std::make_shared<EsnPredictionResult>(EsnPredictionResult{
         esn::SolveRidgeExtended(*prediction_equations, reservoir.units(), prediction_lambda),
-        prediction->horizon, prediction->readout_input, prediction_lambda,
-        prediction_equations->samples(), 0.0, {}});
+        prediction->horizon,
+        prediction->readout_input,
+        prediction_lambda,
+        prediction_equations->samples(),
+        0.0,
+        {}});
     prediction_equations.reset();
     predicted->seconds_solve = SecondsSince(t0);
   }
@@ -224,12 +233,12 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
     }
   }
   if (distributed && predicted != nullptr) {
-    predicted->test = DecodeLockstepOverRanks(reservoir, *predictor, test, truth, options,
-                                              parallelism, *readout, &phases, support, *ranks,
-                                              volume);
+    predicted->test =
+        DecodeLockstepOverRanks(reservoir, *predictor, test, truth, options, parallelism, *readout,
+                                &phases, support, *ranks, volume);
   } else if (distributed) {
-    phases = PredictLockstepOverRanks(reservoir, *readout, test, options, parallelism, *ranks,
-                                      volume);
+    phases =
+        PredictLockstepOverRanks(reservoir, *readout, test, options, parallelism, *ranks, volume);
   } else if (predicted != nullptr) {
     // The prediction readout on the same states: one more product per step.
     predicted->test = esn::DecodePrimitivesLockstep(reservoir, *predictor, test, truth, options,
@@ -429,10 +438,10 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
         w_res_seconds = SecondsSince(t0);
       }
       CommunicationVolume volume;
-      result.runs.push_back(
-          RunOne(spec, context, w_res, w_res_seconds, encoder, encoded, result.split, grid,
-                 parallelism, team.has_value() ? &*team : nullptr, &volume, prediction,
-                 arm_chain ? &support : nullptr));
+      result.runs.push_back(RunOne(spec, context, w_res, w_res_seconds, encoder, encoded,
+                                   result.split, grid, parallelism,
+                                   team.has_value() ? &*team : nullptr, &volume, prediction,
+                                   arm_chain ? &support : nullptr));
       result.communication_bytes += volume.bytes;
       result.communication_seconds += volume.seconds;
       progress.Advance();

@@ -167,8 +167,8 @@ struct EsnStageResult {
 // `combined` (may be null) is the combined map, needed when grid.input.maps is kCombined.
 // `ranks` (may be null: this process alone): every rank of it calls with the same trials;
 // the runs (each with one context) are divided over `rank_teams` teams of ranks (0: the
-// plan of least predicted time, esn_team_plan.h), each run split over its team's ranks by lockstep groups
-// (bench/pipeline/distributed_esn_grid.h). Rank 0 gets the result of one process; another
+// plan of least predicted time, esn_team_plan.h), each run split over its team's ranks by lockstep
+// groups (bench/pipeline/distributed_esn_grid.h). Rank 0 gets the result of one process; another
 // rank gets its team's runs only (and no single-trial analysis).
 // @throws InputError if there are no trials, dimensions disagree with the SOMs, or the
 // split leaves no training or no test trial.

@@ -286,10 +286,10 @@ void ImagineRuns(const std::vector<const EsnRunSpec*>& specs,
     const esn::PrimitivePredictor predictor(
         esn::RidgeReadout(spec.reservoir.units, inputs, grid.readout_bias, out), encoder.arm(),
         encoder.hand(), options.horizon);
-    const ImaginationSummary im = ImagineTestTrials(
-        reservoir, predictor, baselines.arm_chain, baselines.hand_chain, baselines.phases,
-        encoded.inputs[static_cast<int>(context)], encoded, split, grid,
-        grid.warmup_steps + options.imagine_prefix, parallelism);
+    const ImaginationSummary im =
+        ImagineTestTrials(reservoir, predictor, baselines.arm_chain, baselines.hand_chain,
+                          baselines.phases, encoded.inputs[static_cast<int>(context)], encoded,
+                          split, grid, grid.warmup_steps + options.imagine_prefix, parallelism);
     const double seconds = SecondsSince(t0);
     if (root) {
       result->runs[k].imagination = im;
@@ -299,9 +299,9 @@ void ImagineRuns(const std::vector<const EsnRunSpec*>& specs,
     }
     mine.Put(static_cast<std::uint64_t>(k));
     mine.Put(im.trials);
-    for (double v : {im.esn_steps_until_wrong, im.markov_steps_until_wrong,
-                     im.esn_in_order_fraction, im.markov_in_order_fraction,
-                     im.mean_imagined_steps, seconds}) {
+    for (double v :
+         {im.esn_steps_until_wrong, im.markov_steps_until_wrong, im.esn_in_order_fraction,
+          im.markov_in_order_fraction, im.mean_imagined_steps, seconds}) {
       mine.Put(v);
     }
   }
@@ -321,11 +321,10 @@ void ImagineRuns(const std::vector<const EsnRunSpec*>& specs,
       NB_DEMAND(k < n && rank_of[k] == static_cast<int>(r));
       PredictionRunResult& run = result->runs[k];
       run.imagination.trials = in.Get<int>();
-      for (double* v : {&run.imagination.esn_steps_until_wrong,
-                        &run.imagination.markov_steps_until_wrong,
-                        &run.imagination.esn_in_order_fraction,
-                        &run.imagination.markov_in_order_fraction,
-                        &run.imagination.mean_imagined_steps, &run.seconds_imagine}) {
+      for (double* v :
+           {&run.imagination.esn_steps_until_wrong, &run.imagination.markov_steps_until_wrong,
+            &run.imagination.esn_in_order_fraction, &run.imagination.markov_in_order_fraction,
+            &run.imagination.mean_imagined_steps, &run.seconds_imagine}) {
         *v = in.Get<double>();
       }
       run.seconds += run.seconds_imagine;
@@ -503,17 +502,17 @@ nlohmann::json PredictionStageToJson(const PredictionStageResult& r,
   std::vector<std::string> contexts;
   for (esn::Context c : options.contexts) contexts.emplace_back(esn::ContextName(c));
   nlohmann::json out = {{"horizon", r.horizon},
-          {"runs_selected", options.runs},
-          {"contexts", contexts},
-          {"lambda", options.lambda},
-          {"readout_input", options.readout_input},
-          {"imagine_prefix", options.imagine_prefix},
-          {"targets", "A-SOM then H-SOM BMU weight vectors (z-units) at t+1..t+H"},
-          {"markov_transitions", {{"arm", r.markov_arm_transitions},
-                                  {"hand", r.markov_hand_transitions}}},
-          {"seconds_encode", r.seconds_encode},
-          {"seconds_total", r.seconds_total},
-          {"runs", runs}};
+                        {"runs_selected", options.runs},
+                        {"contexts", contexts},
+                        {"lambda", options.lambda},
+                        {"readout_input", options.readout_input},
+                        {"imagine_prefix", options.imagine_prefix},
+                        {"targets", "A-SOM then H-SOM BMU weight vectors (z-units) at t+1..t+H"},
+                        {"markov_transitions",
+                         {{"arm", r.markov_arm_transitions}, {"hand", r.markov_hand_transitions}}},
+                        {"seconds_encode", r.seconds_encode},
+                        {"seconds_total", r.seconds_total},
+                        {"runs", runs}};
   if (r.imagine_communication_bytes > 0) {
     // Under mpirun: the models sent for the imagination and the summaries gathered.
     out["mpi_imagination"] = {{"bytes", r.imagine_communication_bytes},

@@ -495,9 +495,8 @@ EsnInputs EsnInputsOfRun(const RunDataset& dataset, const FeatureArtifacts& feat
     return MakeEsnInputs(*dataset.held.whole, features.sets, som, grid.stride);
   EsnInputs inputs;
   inputs.layout = LayoutOfFeatureSets(features.sets);
-  inputs.trials =
-      GatherTrialSteps(dataset.held.part, dataset.held.plan, inputs.layout, grid.stride, world,
-                       volume);
+  inputs.trials = GatherTrialSteps(dataset.held.part, dataset.held.plan, inputs.layout, grid.stride,
+                                   world, volume);
   inputs.arm = som.arm_codebook;
   inputs.hand = som.hand_codebook;
   inputs.combined = som.combined_codebook;
@@ -595,9 +594,8 @@ EsnArtifacts RunEsnOfRun(const ReproduceOptions& options, const EsnInputs& input
   const PredictionStatisticsRequest statistics =
       config.prediction ? StatisticsRequestOf(PredictionOptionsOf(config))
                         : PredictionStatisticsRequest{};
-  EsnArtifacts esn =
-      EsnStage().Run(inputs, grid, parallelism, options.progress && world.is_root(), &world,
-                     config.prediction ? &statistics : nullptr);
+  EsnArtifacts esn = EsnStage().Run(inputs, grid, parallelism, options.progress && world.is_root(),
+                                    &world, config.prediction ? &statistics : nullptr);
   if (place.writes) esn.Write(place.out / "esn", place.provenance, /*models=*/true);
   results->esn = EsnSectionOf(esn.result);
   if (esn.result.single_trial.present) {
@@ -688,9 +686,8 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   dataset.held.whole.reset();
   dataset.held.part.frames = RowMatrixXf();
   dataset.held.part.phases = Eigen::VectorXi();
-  EsnArtifacts esn =
-      RunEsnOfRun(options, esn_inputs, esn_inputs_volume, grid, place, parallelism, world, log,
-                  &results);
+  EsnArtifacts esn = RunEsnOfRun(options, esn_inputs, esn_inputs_volume, grid, place, parallelism,
+                                 world, log, &results);
 
   log.Begin("prediction", PredictionStageDescription(config));
   log.End(RunPredictionStageOfRun(config, esn_inputs, grid, som, esn, place, parallelism, world,

@@ -148,8 +148,8 @@ void CsrProduct(const CsrMatrix& a, const float* b, int ldb, float* c, int ldc, 
     float* ct = workspace + static_cast<long>(a.cols) * width;  // [m x width], row-major
     TransposeInto(b + static_cast<long>(j0) * ldb, ldb, a.cols, cols, bt, width);
 #if NICOBENCH_ESN_AVX2
-    NICOBENCH_DISPATCH(CsrPanel(a.rows, blocks, a.row_start.data(), a.col.data(),
-                                a.value.data(), bt, width, ct));
+    NICOBENCH_DISPATCH(
+        CsrPanel(a.rows, blocks, a.row_start.data(), a.col.data(), a.value.data(), bt, width, ct));
 #else
     for (int blk = 0; blk < blocks; ++blk) {
       for (int i = 0; i < a.rows; ++i) {

@@ -86,8 +86,8 @@ void PredictionStatistics::Merge(PredictionStatistics& other) {
 }
 
 PredictionStatistics PredictionStatistics::FromSums(int units, int inputs, int outputs, bool bias,
-                                                   MatrixXd cross, MatrixXd side_gram,
-                                                   RidgeAccumulator tail, std::int64_t samples) {
+                                                    MatrixXd cross, MatrixXd side_gram,
+                                                    RidgeAccumulator tail, std::int64_t samples) {
   NB_DEMAND(tail.units() == units && tail.classes() == 1 && tail.bias() == bias);
   PredictionStatistics s(units, inputs, outputs, bias, /*block=*/256, tail.precision());
   NB_DEMAND(cross.rows() == s.cross_.rows() && cross.cols() == s.cross_.cols() &&
@@ -165,11 +165,10 @@ TrainingShape CheckTrainingPass(const Reservoir& reservoir, std::span<const Sequ
 
 TrainingStatistics MakeTrainingStatistics(const TrainingShape& shape,
                                           const LockstepOptions& options) {
-  return TrainingStatistics{
-      RidgeAccumulator(shape.units, shape.classes, shape.bias, /*block=*/256,
-                       options.xtx_precision),
-      PredictionStatistics(shape.units, shape.inputs, shape.outputs, shape.bias, /*block=*/256,
-                           options.xtx_precision)};
+  return TrainingStatistics{RidgeAccumulator(shape.units, shape.classes, shape.bias, /*block=*/256,
+                                             options.xtx_precision),
+                            PredictionStatistics(shape.units, shape.inputs, shape.outputs,
+                                                 shape.bias, /*block=*/256, options.xtx_precision)};
 }
 
 // One group's steps into `acc` (flushed).

@@ -87,8 +87,8 @@ int NearestOfAll(const float* distances, int neurons) {
   const __m256 target = _mm256_set1_ps(least);
   int first = 0;
   for (; first + 8 <= neurons; first += 8) {
-    const int mask = _mm256_movemask_ps(
-        _mm256_cmp_ps(_mm256_loadu_ps(distances + first), target, _CMP_EQ_OQ));
+    const int mask =
+        _mm256_movemask_ps(_mm256_cmp_ps(_mm256_loadu_ps(distances + first), target, _CMP_EQ_OQ));
     if (mask != 0) return first + __builtin_ctz(mask);
   }
   for (; first < neurons; ++first) {

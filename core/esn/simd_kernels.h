@@ -5,25 +5,25 @@
 // the same order; only the number of lanes per instruction differs. Lanes are independent
 // and FMA is correctly rounded, so v3 and v4 give identical bits (tested).
 //
-// Internal to core/esn: callers use FixedOrderProduct, CsrProduct and AddGramLower (fixed_order_product.h) and
-// FindBmuTransposed (esn_inputs.h).
+// Internal to core/esn: callers use FixedOrderProduct, CsrProduct and AddGramLower
+// (fixed_order_product.h) and FindBmuTransposed (esn_inputs.h).
 #pragma once
 
 namespace nicobench::esn {
 
-#define NICOBENCH_SIMD_KERNEL_DECLARATIONS                                                  \
-  /* ct [rows x width] (row-major) = A (CSR in `blocks` column blocks, CsrMatrix)        */ \
-  /* * bt [cols x width] (row-major); width % 8 == 0, 8 <= width <= 64.                    */ \
-  void CsrPanel(int rows, int blocks, const int* row_start, const int* col,                 \
-                const float* value, const float* bt, int width, float* ct);                 \
-  /* FixedOrderProduct's dense kernel (fixed_order_product.h): C = A B, every element     */ \
-  /* one FMA chain over k in order. @pre m % 8 == 0.                                       */ \
-  void DenseProduct(const float* a, int lda, const float* b, int ldb, float* c, int ldc,    \
-                    int m, int k, int n);                                                   \
-  /* c[n x n] (double, column-major, ldc) += the lower tiles of A A^T, A [n x k] float    */ \
-  /* (column-major, lda); each element summed over k in float by one FMA chain. `work`    */ \
-  /* holds GramWorkspace(n, k) floats.                                                     */ \
-  int GramWorkspace(int n, int k);                                                          \
+#define NICOBENCH_SIMD_KERNEL_DECLARATIONS                                                      \
+  /* ct [rows x width] (row-major) = A (CSR in `blocks` column blocks, CsrMatrix)        */     \
+  /* * bt [cols x width] (row-major); width % 8 == 0, 8 <= width <= 64.                    */   \
+  void CsrPanel(int rows, int blocks, const int* row_start, const int* col, const float* value, \
+                const float* bt, int width, float* ct);                                         \
+  /* FixedOrderProduct's dense kernel (fixed_order_product.h): C = A B, every element     */    \
+  /* one FMA chain over k in order. @pre m % 8 == 0.                                       */   \
+  void DenseProduct(const float* a, int lda, const float* b, int ldb, float* c, int ldc, int m, \
+                    int k, int n);                                                              \
+  /* c[n x n] (double, column-major, ldc) += the lower tiles of A A^T, A [n x k] float    */    \
+  /* (column-major, lda); each element summed over k in float by one FMA chain. `work`    */    \
+  /* holds GramWorkspace(n, k) floats.                                                     */   \
+  int GramWorkspace(int n, int k);                                                              \
   void AddGramLower(const float* a, int lda, int n, int k, double* c, int ldc, float* work);
 
 namespace v3 {

@@ -1,7 +1,5 @@
 #include "sim/generator/trial_runner.h"
 
-#include "sim/generator/generator.h"
-
 #include <Eigen/SVD>
 #include <cmath>
 #include <numbers>
@@ -12,6 +10,7 @@
 #include "sim/control/hand_synergy.h"
 #include "sim/control/ik.h"
 #include "sim/control/min_jerk.h"
+#include "sim/generator/generator.h"
 #include "sim/model/kinematics.h"
 #include "sim/world/hand_clearance.h"
 #include "sim/world/scenario.h"
@@ -186,8 +185,8 @@ bool TrialRunner::PlanGrasp(ActionContext* context) const {
     const IkResult pre = ik_->Solve(X_pre, grasp.q, ik);
     const IkResult lift = ik_->Solve(X_lift, grasp.q, ik);
     if (!GraspReachable(pre, options_) || !GraspReachable(lift, options_)) continue;
-    if (context->plan.grasp == GraspKind::kPrecision && options_.simulator.pinch_clearance.enabled &&
-        !PinchClearsTable(*context, grasp.q)) {
+    if (context->plan.grasp == GraspKind::kPrecision &&
+        options_.simulator.pinch_clearance.enabled && !PinchClearsTable(*context, grasp.q)) {
       continue;
     }
     context->X_WT_grasp = X_grasp;

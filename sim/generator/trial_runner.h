@@ -27,11 +27,11 @@
 
 #include "sim/control/action.h"
 #include "sim/control/action_context.h"
+#include "sim/control/ik_solver.h"
+#include "sim/control/network_ik.h"
 #include "sim/control/trial_plan.h"
 #include "sim/generator/simulator_options.h"
 #include "sim/logger/frame_logger.h"
-#include "sim/control/ik_solver.h"
-#include "sim/control/network_ik.h"
 #include "sim/model/robot_model.h"
 #include "sim/world/world.h"
 

@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <tuple>
 #include <vector>
@@ -78,7 +78,7 @@ TEST(FixedOrderProductTest, CsrProductEqualsDenseBitForBit) {
     EXPECT_EQ(csr.row_start.size(), static_cast<std::size_t>(csr.blocks() * m + 1));
     EXPECT_EQ(csr.nonzeros(), (a.array() != 0.0f).count());
     for (int n : {1, 7, 8, 30, 64, 70, 130}) {
-      const MatrixXf b = RandomMatrix(k + 5, n, 8);  // ldb k + 5
+      const MatrixXf b = RandomMatrix(k + 5, n, 8);                       // ldb k + 5
       MatrixXf dense(m, n), sparse = MatrixXf::Constant(m + 3, n, 7.0f);  // ldc m + 3
       std::vector<float> work(CsrProductWorkspace(csr, n));
       FixedOrderProduct(a.data(), m, b.data(), k + 5, dense.data(), m, m, k, n);
@@ -151,8 +151,8 @@ TEST(SimdKernelsTest, V3AndV4GiveIdenticalBits) {
 
   // The dense kernel on the shapes of the prediction blocks, a readout step and a single
   // streaming column.
-  for (const auto& [m, k, nc] : {std::tuple{1032, 256, 141}, {112, 1040, 64}, {1000, 1040, 1},
-                                 {40, 9, 13}}) {
+  for (const auto& [m, k, nc] :
+       {std::tuple{1032, 256, 141}, {112, 1040, 64}, {1000, 1040, 1}, {40, 9, 13}}) {
     const MatrixXf a = RandomMatrix(m, k, 17), b = RandomMatrix(k, nc, 18);
     MatrixXf d3(m, nc), d4(m, nc);
     v3::DenseProduct(a.data(), m, b.data(), k, d3.data(), m, m, k, nc);

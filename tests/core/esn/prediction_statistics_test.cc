@@ -8,8 +8,8 @@
 #include "core/common/check.h"
 #include "core/common/label_counts.h"
 #include "core/common/random.h"
-#include "tests/core/esn/esn_test_data.h"
 #include "core/esn/group_reduction.h"
+#include "tests/core/esn/esn_test_data.h"
 
 namespace nicobench::esn {
 namespace {

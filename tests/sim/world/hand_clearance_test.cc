@@ -20,7 +20,8 @@ namespace nicobench::sim {
 namespace {
 
 // The lowest of many points on the surface of every hand primitive.
-double SampledLowest(const RobotModel& model, const ArmVector& q_arm, const FingerVector& q_finger) {
+double SampledLowest(const RobotModel& model, const ArmVector& q_arm,
+                     const FingerVector& q_finger) {
   const std::vector<Eigen::Isometry3d> X_WL = LinkPoses(model, q_arm, q_finger);
   double lowest = std::numeric_limits<double>::infinity();
   constexpr int kN = 24;
@@ -31,8 +32,8 @@ double SampledLowest(const RobotModel& model, const ArmVector& q_arm, const Fing
         for (int j = 0; j < 2 * kN; ++j) {
           const double u = static_cast<double>(i) / kN, phi = M_PI * j / kN;
           const double theta = M_PI * u;  // polar angle on a sphere
-          const Eigen::Vector3d dir(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
-                                    std::cos(theta));
+          const Eigen::Vector3d dir(std::sin(theta) * std::cos(phi),
+                                    std::sin(theta) * std::sin(phi), std::cos(theta));
           Eigen::Vector3d p = Eigen::Vector3d::Zero();
           switch (c.shape) {
             case ShapeType::kSphere:
@@ -41,14 +42,16 @@ double SampledLowest(const RobotModel& model, const ArmVector& q_arm, const Fing
             case ShapeType::kCapsule:  // a sphere swept between the cap centres
               p = c.size.x() * dir + Eigen::Vector3d(0, 0, (u - 0.5) * c.size.y());
               for (double e : {-0.5, 0.5})
-                lowest = std::min(lowest, (X * (c.size.x() * dir + Eigen::Vector3d(0, 0, e * c.size.y()))).z());
+                lowest = std::min(
+                    lowest, (X * (c.size.x() * dir + Eigen::Vector3d(0, 0, e * c.size.y()))).z());
               break;
             case ShapeType::kCylinder:  // the two rims
               p = Eigen::Vector3d(c.size.x() * std::cos(phi), c.size.x() * std::sin(phi),
                                   (u < 0.5 ? -0.5 : 0.5) * c.size.y());
               break;
             case ShapeType::kBox:  // the corners and edge points
-              p = 0.5 * Eigen::Vector3d((j & 1 ? 1 : -1) * c.size.x(), (j & 2 ? 1 : -1) * c.size.y(),
+              p = 0.5 * Eigen::Vector3d((j & 1 ? 1 : -1) * c.size.x(),
+                                        (j & 2 ? 1 : -1) * c.size.y(),
                                         (j & 4 ? 1 : -1) * c.size.z());
               break;
           }
