@@ -12,6 +12,7 @@ add_library(nicobench_sim STATIC
   world/world.cc
   world/grasp.cc
   world/hand_clearance.cc
+  world/grasp_spin.cc
   control/hand_synergy.cc
   control/pinch_posture.cc
   control/reach_variability.cc

@@ -24,16 +24,19 @@ double Envelope(double t, double duration, double ramp) {
 
 }  // namespace
 
-Eigen::Vector3d SpinCorrection(const Eigen::Matrix3d& R_goal, const Eigen::Matrix3d& R_actual,
-                               const Eigen::Vector3d& p_T) {
+Eigen::Matrix3d WithSpinOf(const Eigen::Matrix3d& R_goal, const Eigen::Matrix3d& R_actual) {
   const Eigen::Vector3d z = R_goal.col(2);
   const Eigen::Vector3d x_goal = R_goal.col(0);
   Eigen::Vector3d x = R_actual.col(0);
   x -= x.dot(z) * z;
-  if (x.norm() < 1e-9) return Eigen::Vector3d::Zero();
+  if (x.norm() < 1e-9) return R_goal;
   const double spin = std::atan2(x_goal.cross(x).dot(z), x_goal.dot(x));
-  const Eigen::Matrix3d R_spun = Eigen::AngleAxisd(spin, z).toRotationMatrix() * R_goal;
-  return (R_goal - R_spun) * p_T;
+  return Eigen::AngleAxisd(spin, z).toRotationMatrix() * R_goal;
+}
+
+Eigen::Vector3d SpinCorrection(const Eigen::Matrix3d& R_goal, const Eigen::Matrix3d& R_actual,
+                               const Eigen::Vector3d& p_T) {
+  return (R_goal - WithSpinOf(R_goal, R_actual)) * p_T;
 }
 
 // Names come from the dataset vocabulary (datasets/labels.h), so there is one list.
@@ -80,7 +83,7 @@ HandConfiguration HandConfigurationFor(GraspKind grasp) {
 
 ActionRunner::ActionRunner(ActionScript script, const Eigen::Isometry3d& X_WT_initial,
                            const Synergy& hand_initial)
-    : script_(std::move(script)) {
+    : script_(std::move(script)), R_WT_sensed_(X_WT_initial.linear()) {
   NB_DEMAND(!script_.phases.empty());
   ControlCommand start;
   start.X_WT = X_WT_initial;
@@ -114,6 +117,10 @@ void ActionRunner::Enter(int index, double time, const ControlCommand& from) {
     via_time_ = 0.0;
     segment_ = MinJerkPose(from.X_WT, X_W_end, spec.arm.duration);
   }
+  holding_spin_ = false;
+  if (spec.arm.fixed_spin && spec.arm.mode == ArmGoal::Mode::kAbsolute && via_time_ == 0.0) {
+    HoldSpinFrom(from.X_WT, spec.arm.duration);
+  }
   hand_start_ = from.hand;
   hand_end_ = spec.hand.keep ? from.hand : spec.hand.target;
   hand_duration_ = spec.hand.keep ? 0.0 : spec.hand.duration;
@@ -136,6 +143,15 @@ void ActionRunner::Enter(int index, double time, const ControlCommand& from) {
       bow_offset_ = spec.arm.lateral_bow_ratio * chord.norm() * side.normalized();
     }
   }
+}
+
+void ActionRunner::HoldSpinFrom(const Eigen::Isometry3d& X_start, double duration) {
+  // The free IK before chose a spin the command's rotation does not know: start from the
+  // palm's measured spin, keeping the command's position and normal.
+  Eigen::Isometry3d from = X_start;
+  from.linear() = WithSpinOf(X_start.linear(), R_WT_sensed_);
+  segment_ = MinJerkPose(from, segment_.end(), duration);
+  holding_spin_ = true;
 }
 
 ControlCommand ActionRunner::CommandAt(double t) const {
@@ -233,6 +249,11 @@ void ActionRunner::Update(const SensedState& state) {
       failure_reason_ = reason.str();
       return;
     }
+  }
+  if (spec.arm.fixed_spin && spec.arm.mode == ArmGoal::Mode::kAbsolute && !holding_spin_ &&
+      phase_time >= via_time_) {
+    // The approach from the via point holds the spin; the transport to it leaves it free.
+    HoldSpinFrom(spec.arm.via, spec.arm.duration - via_time_);
   }
   if (spec.hand.stop_on_contact && !spec.hand.keep) {
     // Fingers stop one by one: a channel whose digit touches the object holds its value.

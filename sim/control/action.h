@@ -172,6 +172,12 @@ struct ArmGoal {
   // and moves the goal so the point stays on target (blended in over the phase by its
   // minimum-jerk progress). Zero aims the TCP itself, which no spin moves.
   Eigen::Vector3d aim_point_T = Eigen::Vector3d::Zero();
+  // The IK holds the palm's whole orientation, its spin about the normal included
+  // (kAbsolute; a precision grasp's chosen spin, sim/world/grasp_spin.h), from the via
+  // point on (the whole phase without one): the transport to the via leaves the spin free,
+  // and the segment from there turns the palm from its measured spin to the goal's, so
+  // the hand turns smoothly. False: the spin is left to the IK.
+  bool fixed_spin = false;
 };
 
 // The hand part of a phase: a minimum-jerk blend from the entry synergy to `target`.
@@ -213,10 +219,14 @@ struct ControlCommand {
   Synergy hand{};
 };
 
+// R_goal turned about its normal so that its x axis is R_actual's projected on the palm
+// plane: R_goal's normal with R_actual's spin (R_goal when R_actual's x axis lies along
+// the normal).
+Eigen::Matrix3d WithSpinOf(const Eigen::Matrix3d& R_goal, const Eigen::Matrix3d& R_actual);
+
 // The shift of a palm goal R_goal that keeps the palm point p_T where R_goal puts it
-// when the palm takes the spin about R_goal's normal that R_actual has: (R_goal - R_spun)
-// p_T, R_spun = R_goal turned about its normal by the spin from R_goal's x axis to
-// R_actual's (projected on the palm plane). Zero when the spins agree.
+// when the palm takes the spin about R_goal's normal that R_actual has:
+// (R_goal - WithSpinOf(R_goal, R_actual)) p_T. Zero when the spins agree.
 Eigen::Vector3d SpinCorrection(const Eigen::Matrix3d& R_goal, const Eigen::Matrix3d& R_actual,
                                const Eigen::Vector3d& p_T);
 
@@ -253,11 +263,16 @@ class ActionRunner {
 
   // The arm goal of the current phase, with its oscillation excluded.
   const Eigen::Isometry3d& arm_goal() const { return segment_.end(); }
+  // True while the IK must hold the command's whole orientation (ArmGoal::fixed_spin).
+  bool holding_spin() const { return holding_spin_; }
 
  private:
   // Enters phase `index` at `time`, starting its trajectories from the given command.
   void Enter(int index, double time, const ControlCommand& from);
   bool ExitHolds(const SensedState& state, double phase_time);
+  // Restarts the segment to the goal from X_start's position with the palm's measured
+  // spin, over `duration`, and holds the spin from now on.
+  void HoldSpinFrom(const Eigen::Isometry3d& X_start, double duration);
 
   ActionScript script_;
   int index_ = 0;
@@ -281,6 +296,7 @@ class ActionRunner {
   Eigen::Vector3d bow_offset_ = Eigen::Vector3d::Zero();  // peak lateral displacement [m]
   // The palm rotation of the last Update (for ArmGoal::aim_point_T).
   Eigen::Matrix3d R_WT_sensed_ = Eigen::Matrix3d::Identity();
+  bool holding_spin_ = false;
 };
 
 }  // namespace nicobench::sim

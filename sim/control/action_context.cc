@@ -68,17 +68,23 @@ Synergy GraspPreshape(GraspKind grasp, const PinchAimOptions& pinch_aim) {
 }
 
 Eigen::Isometry3d GraspPoseAtTilt(const ActionContext& context, double tilt_deg) {
-  const Eigen::Matrix3d R = TiltedPalm(tilt_deg);
+  return GraspPoseFor(context, TiltedPalm(tilt_deg));
+}
+
+Eigen::Vector3d GraspSiteInPalm(const ActionContext& context) {
   const GraspType type = GraspTypeOf(context.plan.grasp);
-  const Eigen::Vector3d p_TO = type == GraspType::kPrecision && !context.pinch_aim.enabled
-                                   ? kOriginalPinchPointInPalm
-                                   : GraspPointInPalm(*context.object, type);
-  return PoseAt(context.X_WO.translation() - R * p_TO, R);
+  return type == GraspType::kPrecision && !context.pinch_aim.enabled
+             ? kOriginalPinchPointInPalm
+             : GraspPointInPalm(*context.object, type);
+}
+
+Eigen::Isometry3d GraspPoseFor(const ActionContext& context, const Eigen::Matrix3d& R) {
+  return PoseAt(context.X_WO.translation() - R * GraspSiteInPalm(context), R);
 }
 
 Eigen::Isometry3d PregraspPose(const Eigen::Isometry3d& X_WT_grasp) {
   Eigen::Isometry3d X = X_WT_grasp;
-  X.translation() -= 0.05 * X_WT_grasp.linear().col(2);
+  X.translation() -= kPregraspDistanceM * X_WT_grasp.linear().col(2);
   return X;
 }
 
@@ -117,6 +123,7 @@ void AppendReachAndGrasp(const ActionContext& context, ActionScript* script) {
   reach.exit = ExitCondition::kMotionDone;
   reach.hold = 0.05;
   reach.timeout = 3.0;
+  reach.arm.fixed_spin = context.grasp_fixed_spin;
   // A pinch aims its pinch point, not the palm, at the grasp site: the point lies ~4 cm
   // from the palm centre, so the free spin of the palm about its normal would move it.
   if (context.plan.grasp == GraspKind::kPrecision && context.pinch_aim.enabled) {

@@ -34,6 +34,9 @@ struct ActionContext {
   Eigen::Isometry3d X_WT_grasp = Eigen::Isometry3d::Identity();
   Synergy grasp_preshape{};
   Synergy grasp_closed{};
+  // The grasp's palm spin about its normal was chosen (pinch_spin, sim/world/grasp_spin.h):
+  // the move to the grasp holds X_WT_grasp's whole orientation (ArmGoal::fixed_spin).
+  bool grasp_fixed_spin = false;
   // The pinch_aim mechanism (SimulatorOptions): a precision grasp aims its pinch point,
   // from the hand's kinematics, for the spin the palm takes, and the fingers that take no
   // part in the pinch follow the index (pinch_posture.h). Off: the original centred palm
@@ -77,7 +80,12 @@ Eigen::Vector3d ReachDirection(const ActionContext& context, const Eigen::Vector
 // (for Precision, the pinch point; the move-to-grasp phase aims that point, see
 // ArmGoal::aim_point_T).
 Eigen::Isometry3d GraspPoseAtTilt(const ActionContext& context, double tilt_deg);
-// The pre-grasp: the grasp pose backed off 5 cm along the palm normal.
+// The same for a given palm rotation R_WT (a tilt with a chosen spin).
+Eigen::Isometry3d GraspPoseFor(const ActionContext& context, const Eigen::Matrix3d& R_WT);
+// Where those poses put the object's centre in the palm TCP frame [m].
+Eigen::Vector3d GraspSiteInPalm(const ActionContext& context);
+// The pre-grasp: the grasp pose backed off kPregraspDistanceM along the palm normal.
+inline constexpr double kPregraspDistanceM = 0.05;
 Eigen::Isometry3d PregraspPose(const Eigen::Isometry3d& X_WT_grasp);
 
 // The common preshape goal: the palm raised a little and turned towards the workspace.

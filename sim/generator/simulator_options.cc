@@ -89,6 +89,7 @@ bool* Switch(SimulatorOptions* options, std::string_view name) {
   if (name == "power_aim") return &options->power_aim.enabled;
   if (name == "pinch_aim") return &options->pinch_aim.enabled;
   if (name == "pinch_clearance") return &options->pinch_clearance.enabled;
+  if (name == "pinch_spin") return &options->pinch_spin.enabled;
   if (name == "synergy_timing") return &options->synergy_timing.enabled;
   if (name == "reach_variability") return &options->reach_variability.enabled;
   if (name == "reachable_sampling") return &options->reachable_sampling.enabled;
@@ -100,7 +101,7 @@ bool* Switch(SimulatorOptions* options, std::string_view name) {
 const std::vector<std::string>& MechanismNames() {
   static const std::vector<std::string> kNames = {
       "learned_ik",         "servo",     "synergy_timing", "reach_variability", "sensor",
-      "reachable_sampling", "power_aim", "pinch_aim",      "pinch_clearance"};
+      "reachable_sampling", "power_aim", "pinch_aim",      "pinch_clearance", "pinch_spin"};
   return kNames;
 }
 
@@ -156,6 +157,7 @@ nlohmann::ordered_json SimulatorOptionsToJson(const SimulatorOptions& o) {
   j["pinch_aim"] = {{"enabled", o.pinch_aim.enabled},
                     {"finger_coupling", o.pinch_aim.finger_coupling}};
   j["pinch_clearance"] = {{"enabled", o.pinch_clearance.enabled}};
+  j["pinch_spin"] = {{"enabled", o.pinch_spin.enabled}};
   const SynergyTimingOptions& s = o.synergy_timing;
   j["synergy_timing"] = {{"enabled", s.enabled},
                          {"preshape", TimingJson(s.preshape)},
@@ -179,7 +181,7 @@ SimulatorOptions SimulatorOptionsFromJson(const nlohmann::json& json, const std:
                                           const SimulatorOptions& base) {
   SimulatorOptions o = base;
   Reader root(json, source);
-  for (const char* name : {"learned_ik", "servo", "sensor", "pinch_clearance"}) {
+  for (const char* name : {"learned_ik", "servo", "sensor", "pinch_clearance", "pinch_spin"}) {
     if (const Json* node = root.Object(name)) {
       Reader r(*node, root.Where(name));
       r.Bool("enabled", Switch(&o, name));

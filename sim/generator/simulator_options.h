@@ -18,6 +18,9 @@
 //                       (see the member below)
 //   pinch_clearance     a precision grasp's palm tilt keeps the hand above the table top
 //                       (off: any reachable tilt)
+//   pinch_spin          a precision grasp of an object with a long axis chooses the palm's
+//                       spin about its normal from that axis and the approach holds it
+//                       (off: the spin left to the IK)
 //
 // Every mechanism switched off gives back the simulator without it; all off is the
 // original simulator (the same frames for the same seed). The options are written as
@@ -84,6 +87,10 @@ struct SimulatorOptions {
   // configuration, some part of the arriving or closed hand lies below the table top
   // (sim/world/hand_clearance.h, sim/README.md).
   MechanismSwitch pinch_clearance;
+  // Grasp planning turns a precision grasp's palm about its normal so an elongated
+  // object's long axis lies across the fingers or along them, and the move to the grasp
+  // holds that spin (sim/world/grasp_spin.h, sim/README.md).
+  MechanismSwitch pinch_spin;
   SynergyTimingOptions synergy_timing;
   ReachVariabilityOptions reach_variability;
   ReachableSamplingOptions reachable_sampling;

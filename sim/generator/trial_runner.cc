@@ -12,6 +12,7 @@
 #include "sim/control/min_jerk.h"
 #include "sim/generator/generator.h"
 #include "sim/model/kinematics.h"
+#include "sim/world/grasp_spin.h"
 #include "sim/world/hand_clearance.h"
 #include "sim/world/scenario.h"
 
@@ -41,6 +42,12 @@ IkOptions WaypointIkOptions(const TrialRunnerOptions& options) {
   ik.free_rotation_about_z = true;
   ik.max_iterations = 60;
   ik.restarts = 4;
+  return ik;
+}
+
+// The same solve with the palm's spin about its normal held (ArmGoal::fixed_spin).
+IkOptions HoldingSpin(IkOptions ik) {
+  ik.free_rotation_about_z = false;
   return ik;
 }
 
@@ -175,10 +182,17 @@ bool TrialRunner::PlanGrasp(ActionContext* context) const {
     context->grasp_preshape = PowerPreshape(model_, *context->object);
   }
   context->grasp_closed = GraspClosed(context->plan.grasp, context->pinch_aim);
+  const bool choose_spin = context->plan.grasp == GraspKind::kPrecision &&
+                           options_.simulator.pinch_spin.enabled &&
+                           HorizontalLongAxis(*context->object).has_value();
   for (double tilt : kTilts) {
     const Eigen::Isometry3d X_grasp = GraspPoseAtTilt(*context, tilt);
     const IkResult grasp = ik_->Solve(X_grasp, q_home_, ik);
     if (!GraspReachable(grasp, options_)) continue;
+    if (choose_spin) {
+      if (PlanGraspWithChosenSpin(context, X_grasp, grasp.q)) return true;
+      continue;
+    }
     const Eigen::Isometry3d X_pre = PregraspPose(X_grasp);
     Eigen::Isometry3d X_lift = X_grasp;
     X_lift.translation().z() += 0.10;
@@ -191,6 +205,40 @@ bool TrialRunner::PlanGrasp(ActionContext* context) const {
     }
     context->X_WT_grasp = X_grasp;
     context->X_WT_pregrasp = X_pre;
+    return true;
+  }
+  return false;
+}
+
+bool TrialRunner::PlanGraspWithChosenSpin(ActionContext* context,
+                                          const Eigen::Isometry3d& X_grasp_tilted,
+                                          const ArmVector& q_free) const {
+  const IkOptions free = WaypointIkOptions(options_);
+  IkOptions held = HoldingSpin(free);
+  // Warm-started from the free solution a few degrees of spin away: no restarts.
+  held.restarts = 0;
+  const Eigen::Matrix3d R_free = WithSpinOf(
+      X_grasp_tilted.linear(), TcpPose(model_, q_free, FingerVector::Zero(), Tcp::kPalm).linear());
+  const std::vector<Eigen::Matrix3d> spins = PinchSpinCandidates(
+      model_, FingerTargets(context->grasp_preshape), *context->object, context->X_WO.linear(),
+      GraspSiteInPalm(*context), R_free, kPregraspDistanceM);
+  for (const Eigen::Matrix3d& R : spins) {
+    const Eigen::Isometry3d X_grasp = GraspPoseFor(*context, R);
+    const IkResult grasp = ik_->Solve(X_grasp, q_free, held);
+    if (!GraspReachable(grasp, options_)) continue;
+    const Eigen::Isometry3d X_pre = PregraspPose(X_grasp);
+    Eigen::Isometry3d X_lift = X_grasp;
+    X_lift.translation().z() += 0.10;
+    // The approach holds the spin; the lift leaves it free, as it runs.
+    const IkResult pre = ik_->Solve(X_pre, grasp.q, held);
+    const IkResult lift = ik_->Solve(X_lift, grasp.q, free);
+    if (!GraspReachable(pre, options_) || !GraspReachable(lift, options_)) continue;
+    if (options_.simulator.pinch_clearance.enabled && !PinchClearsTable(*context, grasp.q)) {
+      continue;
+    }
+    context->X_WT_grasp = X_grasp;
+    context->X_WT_pregrasp = X_pre;
+    context->grasp_fixed_spin = true;
     return true;
   }
   return false;
@@ -230,11 +278,13 @@ AttemptOutcome TrialRunner::PrepareAttempt(const TrialPlan& plan, const Eigen::I
   // Every absolute waypoint must be reachable (chained warm starts, as executed).
   {
     ArmVector q = q_home_;
-    const IkOptions ik = WaypointIkOptions(options_);
+    const IkOptions free = WaypointIkOptions(options_);
+    const IkOptions held = HoldingSpin(free);
     for (const PhaseSpec& spec : script->phases) {
       if (spec.arm.mode != ArmGoal::Mode::kAbsolute) continue;
+      const IkOptions& ik = spec.arm.fixed_spin ? held : free;
       if (spec.arm.has_via) {
-        const IkResult via = ik_->Solve(spec.arm.via, q, ik);
+        const IkResult via = ik_->Solve(spec.arm.via, q, free);
         if (WithinPathTolerance(via, options_)) q = via.q;
       }
       const IkResult r = ik_->Solve(spec.arm.pose, q, ik);
@@ -279,7 +329,8 @@ AttemptOutcome TrialRunner::RunAttempt(const TrialPlan& plan, TrialResult* resul
   ActionRunner runner(std::move(script), X_WT_home, hand_open);
   logger_.BeginTrial(Rng(plan.trial_seed, static_cast<std::uint64_t>(plan.trial)).DeriveSeed(kSensorSalt),
                      plan.trial);
-  const IkOptions ik_options = PathIkOptions(options_);
+  const IkOptions ik_free = PathIkOptions(options_);
+  const IkOptions ik_held = HoldingSpin(ik_free);
   ArmVector q_target = q_home_;
   FingerVector finger_target = q_open;
   std::vector<float> row(kColumnCount);
@@ -332,7 +383,8 @@ AttemptOutcome TrialRunner::RunAttempt(const TrialPlan& plan, TrialResult* resul
 
     // The next frame's targets.
     const ControlCommand command = runner.CommandAt(t + kFramePeriod);
-    const IkResult ik = ik_->Solve(command.X_WT, q_target, ik_options);
+    const IkResult ik =
+        ik_->Solve(command.X_WT, q_target, runner.holding_spin() ? ik_held : ik_free);
     if (!WithinPathTolerance(ik, options_)) {
       outcome.failure = FailureCause::kTargetUnreachable;
       std::ostringstream reason;

@@ -132,6 +132,13 @@ class TrialRunner {
   // Chooses the grasp of context->plan (palm tilt with reachable pre-grasp, grasp and
   // lift poses) and fills the context's grasp fields. False when none is reachable.
   bool PlanGrasp(ActionContext* context) const;
+  // The pinch_spin mechanism for PlanGrasp's tilt with grasp pose X_grasp_tilted, reached
+  // at q_free with the spin free: the first of PinchSpinCandidates whose grasp and
+  // pre-grasp the IK reaches with the spin held (and the lift with it free, as it runs),
+  // within pinch_clearance's rule when that is on. Fills the context's grasp fields and
+  // sets grasp_fixed_spin; false when no candidate is reachable.
+  bool PlanGraspWithChosenSpin(ActionContext* context, const Eigen::Isometry3d& X_grasp_tilted,
+                               const ArmVector& q_free) const;
   // The pinch_clearance rule: with the arm at q_grasp, the hand of context's precision
   // grasp, as it arrives and as it closes, stays above the table top.
   bool PinchClearsTable(const ActionContext& context, const ArmVector& q_grasp) const;
