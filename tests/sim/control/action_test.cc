@@ -224,6 +224,57 @@ TEST(ActionTest, WaveOscillatesAndReturnsToItsGoal) {
   EXPECT_NEAR(runner.CommandAt(0.0).X_WT.translation().y(), 0.0, 1e-12);
 }
 
+// A fixed-spin phase with a via point: the transport to the via leaves the spin to the IK
+// (holding_spin false); from the via on the IK holds it, and the approach turns the palm
+// from the spin it measured there (20 deg off the goal's, as a free IK may leave it) to
+// the goal's, keeping the normal and the via's position: no jump in the command.
+TEST(ActionTest, FixedSpinHoldsFromTheViaAndTurnsFromTheMeasuredSpin) {
+  const Eigen::Matrix3d R_goal = TiltedPalm(60.0);
+  const Eigen::Vector3d z = R_goal.col(2);
+  const Eigen::Matrix3d R_arrived = Eigen::AngleAxisd(0.35, z).toRotationMatrix() * R_goal;
+  PhaseSpec reach;
+  reach.label = Phase::kMoveToGrasp;
+  reach.arm.mode = ArmGoal::Mode::kAbsolute;
+  reach.arm.pose.linear() = R_goal;
+  reach.arm.pose.translation() = Eigen::Vector3d(0.3, -0.1, 0.8);
+  reach.arm.has_via = true;
+  reach.arm.via = reach.arm.pose;
+  reach.arm.via.translation() -= 0.05 * z;
+  reach.arm.via_fraction = 0.5;
+  reach.arm.duration = 1.0;
+  reach.arm.fixed_spin = true;
+  reach.timeout = 5.0;
+  ActionScript script;
+  script.phases.push_back(reach);
+  Eigen::Isometry3d X_start = reach.arm.via;
+  X_start.translation() += Eigen::Vector3d(0.0, 0.0, 0.1);
+  ActionRunner runner(script, X_start, Synergy{});
+  SensedState s;
+  s.X_WT = X_start;
+  s.X_WT.linear() = R_arrived;  // the palm's spin, as the free IK left it
+  for (int frame = 0; frame * kDt < 0.5 - 1e-9; ++frame) {
+    s.time = frame * kDt;
+    runner.Update(s);
+    EXPECT_FALSE(runner.holding_spin()) << s.time;
+  }
+  s.time = 0.5;
+  s.X_WT.translation() = reach.arm.via.translation();
+  runner.Update(s);
+  ASSERT_TRUE(runner.holding_spin());
+  const ControlCommand at_via = runner.CommandAt(0.5);
+  EXPECT_NEAR((at_via.X_WT.translation() - reach.arm.via.translation()).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(at_via.X_WT.linear().col(0).dot(R_arrived.col(0)), 1.0, 1e-12);
+  EXPECT_NEAR(at_via.X_WT.linear().col(2).dot(z), 1.0, 1e-12);
+  const ControlCommand at_goal = runner.CommandAt(1.0);
+  EXPECT_NEAR((at_goal.X_WT.linear() - R_goal).norm(), 0.0, 1e-9);
+  // Without fixed_spin the runner never asks for it.
+  script.phases[0].arm.fixed_spin = false;
+  ActionRunner free_runner(script, X_start, Synergy{});
+  s.time = 0.6;
+  free_runner.Update(s);
+  EXPECT_FALSE(free_runner.holding_spin());
+}
+
 // SpinCorrection keeps a palm point where the goal puts it, whatever spin the palm takes
 // about its normal (analytic: the corrected palm turned by the spin puts the point there).
 TEST(SpinCorrectionTest, KeepsThePointOnTargetForAnySpin) {

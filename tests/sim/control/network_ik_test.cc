@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
 #include <cmath>
 
 #include "core/common/check.h"
@@ -187,6 +188,58 @@ TEST(NetworkIk, RefinementStartsFromTheWarmStartWhenItIsCloser) {
     EXPECT_LT((r.q - q_true).norm(), 0.05) << "left the warm start's branch";
   }
   EXPECT_GE(converged, poses - 1);
+}
+
+// The fixed-spin mode (free_rotation_about_z off, as the pinch_spin approach solves): from
+// a start on the target's position and normal but with another spin (0.15 rad along the
+// arm's null space of the palm position and normal, which turns the palm about its
+// normal), both the DLS reference and the refined network reach the target's whole
+// orientation, its spin included (FK of the answer); the free mode keeps the start's spin.
+// Starts that turn the spin by less than 0.05 rad are skipped.
+TEST(NetworkIk, BothSolversHoldAGivenSpin) {
+  const RobotModel& model = DefaultRobotModel();
+  const NetworkIkSolver refined(model, SmallNetwork().network, {.refine = true});
+  const DlsIkSolver dls(model);
+  IkOptions held;
+  held.free_rotation_about_z = false;
+  IkOptions free = held;
+  free.free_rotation_about_z = true;
+  auto spin_error = [&](const ArmVector& q, const Eigen::Isometry3d& X) {
+    const Eigen::Matrix3d R = TcpPose(model, q, FingerVector::Zero(), Tcp::kPalm).linear();
+    return std::acos(std::clamp(R.col(0).dot(X.linear().col(0)), -1.0, 1.0));
+  };
+  int held_ok[2] = {0, 0}, free_kept_spin = 0, poses = 0;
+  for (const auto& [q_true, X] : FreshPoses(200)) {
+    Eigen::Isometry3d X_q;
+    TcpJacobian J = ComputeTcpJacobian(model, q_true, FingerVector::Zero(), Tcp::kPalm, &X_q);
+    const Eigen::Vector3d z = X_q.linear().col(2);
+    TcpJacobian J_task = J;
+    J_task.bottomRows<3>() = (Eigen::Matrix3d::Identity() - z * z.transpose()) * J.bottomRows<3>();
+    const Eigen::JacobiSVD<TcpJacobian> svd(J_task, Eigen::ComputeFullV);
+    const ArmVector v = svd.matrixV().col(5);
+    // A step along v that turns the palm by about 0.15 rad about its normal.
+    const double spin_rate = z.dot(J.bottomRows<3>() * v);
+    if (std::abs(spin_rate) < 0.2) continue;
+    const ArmVector q_start = q_true + (0.15 / spin_rate) * v;
+    if ((q_start.array() < model.arm_lower().array()).any() ||
+        (q_start.array() > model.arm_upper().array()).any() || spin_error(q_start, X) < 0.05)
+      continue;
+    ++poses;
+    const IkSolver* solvers[2] = {&dls, &refined};
+    for (int k = 0; k < 2; ++k) {
+      const IkResult r = solvers[k]->Solve(X, q_start, held);
+      if (!r.converged) continue;
+      EXPECT_LT(spin_error(r.q, X), 2e-3 + held.orientation_tolerance_rad);
+      held_ok[k] += 1;
+    }
+    // The free mode is already there: it keeps the start's spin.
+    const IkResult f = dls.Solve(X, q_start, free);
+    if (f.converged && spin_error(f.q, X) > 0.5 * spin_error(q_start, X)) ++free_kept_spin;
+  }
+  ASSERT_GE(poses, 20);
+  EXPECT_GE(held_ok[0], poses - 3);
+  EXPECT_GE(held_ok[1], held_ok[0] - 2);
+  EXPECT_GE(free_kept_spin, poses - 3);
 }
 
 TEST(NetworkIk, MethodNames) {

@@ -59,6 +59,34 @@ TEST(GeneratorTest, OneAndTwoWorkersGiveIdenticalBytes) {
   std::filesystem::remove(two);
 }
 
+// With pinch_spin (on by default) a precision grasp of the dumbbell plans a chosen spin
+// and holds it on the approach: one and two workers still give the same bytes (seed 77's
+// first such trial and the one before it).
+TEST(GeneratorTest, OneAndTwoWorkersAgreeWithAChosenSpin) {
+  GenerateOptions options = SmallRun(1);
+  std::int64_t dumbbell = -1;
+  for (std::int64_t t = 1; dumbbell < 0 && t < 400; ++t) {
+    TrialPlan plan;
+    AssignTrial(options.seed, t, AllObjects(), plan);
+    if (plan.object == ObjectIndex("irregular_dumbbell") && plan.grasp == GraspKind::kPrecision)
+      dumbbell = t;
+  }
+  ASSERT_GT(dumbbell, 0);
+  ASSERT_TRUE(options.runner.simulator.pinch_spin.enabled);
+  std::vector<float> frames[2];
+  for (int workers : {1, 2}) {
+    options.workers = workers;
+    GenerateTrials(DefaultRobotModel(), options, dumbbell - 1, dumbbell + 1,
+                   [&](TrialResult&& r) {
+                     auto& f = frames[workers - 1];
+                     f.insert(f.end(), r.frames.begin(), r.frames.end());
+                   });
+  }
+  ASSERT_GT(frames[0].size(), 0u);
+  ASSERT_EQ(frames[0].size(), frames[1].size());
+  EXPECT_EQ(0, std::memcmp(frames[0].data(), frames[1].data(), frames[0].size() * sizeof(float)));
+}
+
 TEST(GeneratorTest, FileHoldsExactlyWhatTheWorkersProduced) {
   const auto path = TempPath("roundtrip.h5");
   GenerateOptions options = SmallRun(2);

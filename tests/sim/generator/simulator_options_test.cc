@@ -30,6 +30,7 @@ TEST(SimulatorOptionsTest, JsonRoundTrips) {
   options.power_aim.enabled = false;
   options.power_aim.open_thumb = true;
   options.pinch_clearance.enabled = false;
+  options.pinch_spin.enabled = false;
   const nlohmann::json json = nlohmann::json::parse(SimulatorOptionsToJson(options).dump());
   EXPECT_EQ(SimulatorOptionsFromJson(json, "test"), options);
   EXPECT_EQ(SimulatorOptionsFromJson(nlohmann::json::object(), "test"), SimulatorOptions{});

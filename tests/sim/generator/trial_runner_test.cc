@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <set>
 
 #include "datasets/schema.h"
@@ -159,6 +161,65 @@ TEST(TrialRunnerTest, PinchClearanceKeepsTheSmallDiscsPinchOffTheTable) {
     EXPECT_EQ(b.failure, FailureCause::kNone);
     EXPECT_EQ(observed, result.length());  // the observer sees every logged frame
   }
+}
+
+// pinch_spin: the first attempts of seed 0's trials 2059 (eat) and 2170 (pick), precision
+// grasps of the dumbbell, with the spin left to the IK put the bar at -72 and -45 deg to
+// the palm's x axis, a ball over the curled little finger, which touched it first on the
+// approach, and timed out in the closing. With the mechanism the planner turns the palm
+// and the approach holds the turn: at the first closing frame the bar lies at a positive
+// angle (the clear diagonal), and the attempt succeeds.
+TEST(TrialRunnerTest, PinchSpinTurnsTheDumbbellOffTheCurledFingers) {
+  TrialRunnerOptions off;
+  off.simulator.pinch_spin.enabled = false;
+  TrialRunner without(DefaultRobotModel(), off);
+  TrialRunner with(DefaultRobotModel(), TrialRunnerOptions{});
+  for (std::int64_t trial : {2059, 2170}) {
+    TrialPlan plan = PlanTrial(0, trial, 0, AllObjects(), with.region());
+    ASSERT_EQ(plan.object, ObjectIndex("irregular_dumbbell"));
+    ASSERT_EQ(plan.grasp, GraspKind::kPrecision);
+    TrialPlan plan_without = plan, plan_with = plan;
+    without.SampleReachablePose(&plan_without);
+    with.SampleReachablePose(&plan_with);
+    TrialResult result;
+    const AttemptOutcome a = without.RunAttempt(plan_without, &result);
+    double bar_angle_deg = NAN;
+    with.set_frame_observer([&](const World& world, int, Phase phase) {
+      if (phase != Phase::kClosing || !std::isnan(bar_angle_deg)) return;
+      const Eigen::Matrix3d R_TO =
+          world.TcpPose(Tcp::kPalm).linear().transpose() * world.ObjectPose().linear();
+      double angle = std::atan2(R_TO(1, 0), R_TO(0, 0)) * 180.0 / M_PI;
+      if (angle > 90.0) angle -= 180.0;  // the bar is symmetric under a half turn
+      if (angle <= -90.0) angle += 180.0;
+      bar_angle_deg = angle;
+    });
+    const AttemptOutcome b = with.RunAttempt(plan_with, &result);
+    with.set_frame_observer(nullptr);
+    SCOPED_TRACE("trial " + std::to_string(trial) + ": " + a.reason + " / " + b.reason);
+    EXPECT_EQ(a.failure, FailureCause::kTimeout);
+    EXPECT_EQ(a.failed_phase, static_cast<int>(Phase::kClosing));
+    EXPECT_EQ(b.failure, FailureCause::kNone);
+    EXPECT_GT(bar_angle_deg, 0.0);
+  }
+}
+
+// The mechanism touches only precision grasps of objects with a long axis: a precision
+// pick of the small disc gives the same bytes with it on and off.
+TEST(TrialRunnerTest, PinchSpinLeavesRoundObjectsAlone) {
+  TrialRunnerOptions off;
+  off.simulator.pinch_spin.enabled = false;
+  TrialRunner without(DefaultRobotModel(), off);
+  TrialRunner with(DefaultRobotModel(), TrialRunnerOptions{});
+  TrialPlan plan = PlanTrial(0, 385, 0, AllObjects(), with.region());
+  ASSERT_EQ(plan.object, ObjectIndex("disc_small"));
+  ASSERT_EQ(plan.grasp, GraspKind::kPrecision);
+  with.SampleReachablePose(&plan);
+  TrialResult a, b;
+  without.RunAttempt(plan, &a);
+  with.RunAttempt(plan, &b);
+  ASSERT_GT(a.length(), 0);
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  EXPECT_EQ(0, std::memcmp(a.frames.data(), b.frames.data(), a.frames.size() * sizeof(float)));
 }
 
 }  // namespace
