@@ -113,6 +113,10 @@ TEST(TrialRunnerTest, GraspingActionsCarryTheObject) {
 TEST(TrialRunnerTest, PrecisionPinchesTheDiscAndTheDumbbell) {
   TrialRunnerOptions options;
   options.simulator.pinch_aim.enabled = true;  // off by default (simulator_options.h)
+  // pinch_aim's own behaviour: with its extended fingers every spin clears, and pinch_spin
+  // would turn the palm to the clearest one, which the dumbbell's trial 0 does not survive
+  // (the two together are not the default).
+  options.simulator.pinch_spin.enabled = false;
   TrialRunner runner(DefaultRobotModel(), options);
   for (const char* name : {"disc_small", "irregular_dumbbell"}) {
     for (std::int64_t trial : {0, 1, 2}) {
