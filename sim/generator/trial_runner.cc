@@ -193,28 +193,32 @@ bool TrialRunner::PlanGrasp(ActionContext* context) const {
       if (PlanGraspWithChosenSpin(context, X_grasp, grasp.q)) return true;
       continue;
     }
-    const Eigen::Isometry3d X_pre = PregraspPose(X_grasp);
-    Eigen::Isometry3d X_lift = X_grasp;
-    X_lift.translation().z() += 0.10;
-    const IkResult pre = ik_->Solve(X_pre, grasp.q, ik);
-    const IkResult lift = ik_->Solve(X_lift, grasp.q, ik);
-    if (!GraspReachable(pre, options_) || !GraspReachable(lift, options_)) continue;
-    if (context->plan.grasp == GraspKind::kPrecision &&
-        options_.simulator.pinch_clearance.enabled && !PinchClearsTable(*context, grasp.q)) {
-      continue;
-    }
-    context->X_WT_grasp = X_grasp;
-    context->X_WT_pregrasp = X_pre;
-    return true;
+    if (CompleteGrasp(context, X_grasp, grasp.q, ik)) return true;
   }
   return false;
+}
+
+bool TrialRunner::CompleteGrasp(ActionContext* context, const Eigen::Isometry3d& X_grasp,
+                                const ArmVector& q_grasp, const IkOptions& approach) const {
+  const Eigen::Isometry3d X_pre = PregraspPose(X_grasp);
+  Eigen::Isometry3d X_lift = X_grasp;
+  X_lift.translation().z() += 0.10;
+  const IkResult pre = ik_->Solve(X_pre, q_grasp, approach);
+  const IkResult lift = ik_->Solve(X_lift, q_grasp, WaypointIkOptions(options_));
+  if (!GraspReachable(pre, options_) || !GraspReachable(lift, options_)) return false;
+  if (context->plan.grasp == GraspKind::kPrecision &&
+      options_.simulator.pinch_clearance.enabled && !PinchClearsTable(*context, q_grasp)) {
+    return false;
+  }
+  context->X_WT_grasp = X_grasp;
+  context->X_WT_pregrasp = X_pre;
+  return true;
 }
 
 bool TrialRunner::PlanGraspWithChosenSpin(ActionContext* context,
                                           const Eigen::Isometry3d& X_grasp_tilted,
                                           const ArmVector& q_free) const {
-  const IkOptions free = WaypointIkOptions(options_);
-  IkOptions held = HoldingSpin(free);
+  IkOptions held = HoldingSpin(WaypointIkOptions(options_));
   // Warm-started from the free solution a few degrees of spin away: no restarts.
   held.restarts = 0;
   const Eigen::Matrix3d R_free = WithSpinOf(
@@ -226,20 +230,11 @@ bool TrialRunner::PlanGraspWithChosenSpin(ActionContext* context,
     const Eigen::Isometry3d X_grasp = GraspPoseFor(*context, R);
     const IkResult grasp = ik_->Solve(X_grasp, q_free, held);
     if (!GraspReachable(grasp, options_)) continue;
-    const Eigen::Isometry3d X_pre = PregraspPose(X_grasp);
-    Eigen::Isometry3d X_lift = X_grasp;
-    X_lift.translation().z() += 0.10;
     // The approach holds the spin; the lift leaves it free, as it runs.
-    const IkResult pre = ik_->Solve(X_pre, grasp.q, held);
-    const IkResult lift = ik_->Solve(X_lift, grasp.q, free);
-    if (!GraspReachable(pre, options_) || !GraspReachable(lift, options_)) continue;
-    if (options_.simulator.pinch_clearance.enabled && !PinchClearsTable(*context, grasp.q)) {
-      continue;
+    if (CompleteGrasp(context, X_grasp, grasp.q, held)) {
+      context->grasp_fixed_spin = true;
+      return true;
     }
-    context->X_WT_grasp = X_grasp;
-    context->X_WT_pregrasp = X_pre;
-    context->grasp_fixed_spin = true;
-    return true;
   }
   return false;
 }

@@ -132,6 +132,12 @@ class TrialRunner {
   // Chooses the grasp of context->plan (palm tilt with reachable pre-grasp, grasp and
   // lift poses) and fills the context's grasp fields. False when none is reachable.
   bool PlanGrasp(ActionContext* context) const;
+  // The rest of a grasp's plan once its pose X_grasp is reached at q_grasp: the pre-grasp
+  // (solved with `approach`) and the lift (the spin free) reachable, within
+  // pinch_clearance's rule for a precision grasp when that is on. Fills the context's grasp
+  // poses when they hold.
+  bool CompleteGrasp(ActionContext* context, const Eigen::Isometry3d& X_grasp,
+                     const ArmVector& q_grasp, const IkOptions& approach) const;
   // The pinch_spin mechanism for PlanGrasp's tilt with grasp pose X_grasp_tilted, reached
   // at q_free with the spin free: the first of PinchSpinCandidates whose grasp and
   // pre-grasp the IK reaches with the spin held (and the lift with it free, as it runs),

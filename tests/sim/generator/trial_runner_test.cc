@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <set>
+#include <utility>
 
 #include "datasets/schema.h"
 #include "sim/world/objects.h"
@@ -136,6 +137,20 @@ TEST(TrialRunnerTest, PrecisionPinchesTheDiscAndTheDumbbell) {
   }
 }
 
+// Seed 0's first attempt of `trial`, a precision grasp of `object`, its object pose
+// sampled by each runner (the mechanism off, on).
+std::pair<TrialPlan, TrialPlan> FirstPrecisionAttempts(const TrialRunner& without,
+                                                       const TrialRunner& with,
+                                                       std::int64_t trial, const char* object) {
+  TrialPlan plan = PlanTrial(0, trial, 0, AllObjects(), with.region());
+  EXPECT_EQ(plan.object, ObjectIndex(object));
+  EXPECT_EQ(plan.grasp, GraspKind::kPrecision);
+  TrialPlan plan_without = plan, plan_with = plan;
+  without.SampleReachablePose(&plan_without);
+  with.SampleReachablePose(&plan_with);
+  return {plan_without, plan_with};
+}
+
 // pinch_clearance: the first attempts of seed 0's trials 385, 483 and 875 (small disc,
 // precision pick) planned the palm at a tilt of 31-44 deg, where the pinch's curled little
 // finger lies below the table top, and timed out in the closing: the hand stopped on the
@@ -147,12 +162,7 @@ TEST(TrialRunnerTest, PinchClearanceKeepsTheSmallDiscsPinchOffTheTable) {
   TrialRunner without(DefaultRobotModel(), off);
   TrialRunner with(DefaultRobotModel(), TrialRunnerOptions{});
   for (std::int64_t trial : {385, 483, 875}) {
-    TrialPlan plan = PlanTrial(0, trial, 0, AllObjects(), with.region());
-    ASSERT_EQ(plan.object, ObjectIndex("disc_small"));
-    ASSERT_EQ(plan.grasp, GraspKind::kPrecision);
-    TrialPlan plan_without = plan, plan_with = plan;
-    without.SampleReachablePose(&plan_without);
-    with.SampleReachablePose(&plan_with);
+    const auto [plan_without, plan_with] = FirstPrecisionAttempts(without, with, trial, "disc_small");
     TrialResult result;
     const AttemptOutcome a = without.RunAttempt(plan_without, &result);
     int observed = 0;
@@ -179,12 +189,8 @@ TEST(TrialRunnerTest, PinchSpinTurnsTheDumbbellOffTheCurledFingers) {
   TrialRunner without(DefaultRobotModel(), off);
   TrialRunner with(DefaultRobotModel(), TrialRunnerOptions{});
   for (std::int64_t trial : {2059, 2170}) {
-    TrialPlan plan = PlanTrial(0, trial, 0, AllObjects(), with.region());
-    ASSERT_EQ(plan.object, ObjectIndex("irregular_dumbbell"));
-    ASSERT_EQ(plan.grasp, GraspKind::kPrecision);
-    TrialPlan plan_without = plan, plan_with = plan;
-    without.SampleReachablePose(&plan_without);
-    with.SampleReachablePose(&plan_with);
+    const auto [plan_without, plan_with] =
+        FirstPrecisionAttempts(without, with, trial, "irregular_dumbbell");
     TrialResult result;
     const AttemptOutcome a = without.RunAttempt(plan_without, &result);
     double bar_angle_deg = NAN;
