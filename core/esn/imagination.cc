@@ -58,11 +58,31 @@ double InOrderFraction(const std::vector<int>& imagined, const std::vector<int>&
   return static_cast<double>(previous[im.size()]) / static_cast<double>(t.size());
 }
 
+namespace {
+
+// The BMUs a closed loop feeds back after its h = 1 block `next`: the nearest neurons, or with
+// `support` the support decoder's from the loop's current BMUs (its last, else the last
+// observed ones).
+void Decode(const PrimitivePredictor& predictor, const float* next,
+            const TransitionSupport* support, const ImaginedRun& run, int observed_arm,
+            int observed_hand, int* arm, int* hand) {
+  if (support == nullptr) {
+    predictor.NearestBmus(next, arm, hand);
+    return;
+  }
+  const int now_arm = run.arm_bmu.empty() ? observed_arm : run.arm_bmu.back();
+  const int now_hand = run.hand_bmu.empty() ? observed_hand : run.hand_bmu.back();
+  predictor.SupportBmus(next, 1, now_arm, now_hand, *support, arm, hand);
+}
+
+}  // namespace
+
 Imagination Imagine(const Reservoir& reservoir, const PrimitivePredictor& predictor,
                     const NeuronPhaseTable& phases, const MarkovChain& arm_chain,
                     const MarkovChain& hand_chain, ConstRef<MatrixXf> inputs,
                     const std::vector<int>& arm_bmu, const std::vector<int>& hand_bmu,
-                    const std::vector<int>& truth_phase, int prefix) {
+                    const std::vector<int>& truth_phase, int prefix,
+                    const TransitionSupport* support) {
   const int steps = static_cast<int>(inputs.cols());
   NB_THROW_UNLESS(prefix >= 1 && prefix < steps, "imagine: prefix: expected 1.." << steps - 1
                                                                                  << " steps, got "
@@ -73,35 +93,42 @@ Imagination Imagine(const Reservoir& reservoir, const PrimitivePredictor& predic
   const int d = predictor.target_dims();
   Imagination out;
   out.prefix = prefix;
-  ReservoirState state(reservoir);
-  for (int t = 0; t < prefix; ++t) state.Step(inputs.col(t));
-  VectorXf u = inputs.col(prefix - 1);  // context rows stay at their last observed values
-  VectorXf outputs(predictor.output_rows());
-  for (int t = prefix; t < steps; ++t) {
-    predictor.Outputs(state.column(), reservoir.column_stride(), 1, outputs.data());
-    int a = 0, h = 0;
-    predictor.NearestBmus(outputs.data(), &a, &h);  // the h = 1 block
-    out.esn.arm_bmu.push_back(a);
-    out.esn.hand_bmu.push_back(h);
-    out.esn.phase.push_back(phases.Dominant(a, h));
-    u.head(arm.dims()) = arm.codebook.col(a);
-    u.segment(arm.dims(), d - arm.dims()) = hand.codebook.col(h);
-    state.Step(u);
-  }
+  const std::vector<int> truth(truth_phase.begin() + prefix, truth_phase.end());
+  // One closed loop per decoder, from the same prefix.
+  auto close_loop = [&](const TransitionSupport* decoder, ImaginedRun& run) {
+    ReservoirState state(reservoir);
+    for (int t = 0; t < prefix; ++t) state.Step(inputs.col(t));
+    VectorXf u = inputs.col(prefix - 1);  // context rows stay at their last observed values
+    VectorXf next(predictor.next_rows());
+    for (int t = prefix; t < steps; ++t) {
+      predictor.NextOutputs(state.column(), reservoir.column_stride(), 1, next.data());
+      int a = 0, h = 0;
+      Decode(predictor, next.data(), decoder, run, arm_bmu[prefix - 1], hand_bmu[prefix - 1], &a,
+             &h);
+      run.arm_bmu.push_back(a);
+      run.hand_bmu.push_back(h);
+      run.phase.push_back(phases.Dominant(a, h));
+      u.head(arm.dims()) = arm.codebook.col(a);
+      u.segment(arm.dims(), d - arm.dims()) = hand.codebook.col(h);
+      state.Step(u);
+    }
+    Score(run, truth);
+  };
+  close_loop(nullptr, out.esn);
+  if (support != nullptr) close_loop(support, out.esn_support);
   MarkovRollout(arm_chain, hand_chain, phases, arm_bmu[prefix - 1], hand_bmu[prefix - 1],
                 steps - prefix, &out.markov);
-  const std::vector<int> truth(truth_phase.begin() + prefix, truth_phase.end());
-  Score(out.esn, truth);
   Score(out.markov, truth);
   return out;
 }
 
 std::vector<Imagination> ImagineMany(const Reservoir& reservoir,
                                      const PrimitivePredictor& predictor,
-                                     const NeuronPhaseTable& phases,
-                                     const MarkovChain& arm_chain, const MarkovChain& hand_chain,
+                                     const NeuronPhaseTable& phases, const MarkovChain& arm_chain,
+                                     const MarkovChain& hand_chain,
                                      std::span<const ImaginationTrial> trials, int prefix,
-                                     int batch_size, const Parallelism& parallelism) {
+                                     int batch_size, const Parallelism& parallelism,
+                                     const TransitionSupport* support) {
   NB_DEMAND(batch_size >= 1);
   const auto steps_of = [&](int i) { return static_cast<int>(trials[i].inputs->cols()); };
   for (std::size_t i = 0; i < trials.size(); ++i) {
@@ -111,11 +138,14 @@ std::vector<Imagination> ImagineMany(const Reservoir& reservoir,
     NB_DEMAND(static_cast<int>(trials[i].truth_phase->size()) == steps &&
               trials[i].inputs->rows() == reservoir.input_dims());
   }
-  // Longest first (ties by index): the trials still running are a prefix of a batch.
-  std::vector<int> order(trials.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  // The closed loops: loop l is trial l / loops with decoder l % loops (0: nearest neurons,
+  // 1: the support decoder). Longest first (ties by index): the loops still running are a
+  // prefix of a batch.
+  const int loops = support != nullptr ? 2 : 1;
+  std::vector<int> order(trials.size() * loops);
+  for (std::size_t l = 0; l < order.size(); ++l) order[l] = static_cast<int>(l);
   std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return steps_of(a) > steps_of(b); });
+                   [&](int a, int b) { return steps_of(a / loops) > steps_of(b / loops); });
   const int batches = static_cast<int>((order.size() + batch_size - 1) / batch_size);
   const SomCodebook& arm = predictor.arm();
   const SomCodebook& hand = predictor.hand();
@@ -123,6 +153,7 @@ std::vector<Imagination> ImagineMany(const Reservoir& reservoir,
   const int input_row = reservoir.input_row();
   const int dims = reservoir.input_dims();
   std::vector<Imagination> out(trials.size());
+  for (Imagination& im : out) im.prefix = prefix;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
   for (int b = 0; b < batches; ++b) {
     const int begin = b * batch_size;
@@ -130,31 +161,34 @@ std::vector<Imagination> ImagineMany(const Reservoir& reservoir,
     const int* members = order.data() + begin;
     MatrixXf z(stride, size);
     VectorXf workspace(reservoir.workspace_floats(size));
-    MatrixXf outputs(predictor.output_rows(), size);
+    MatrixXf next(predictor.next_rows(), size);
     reservoir.ResetColumns(z.data(), size);
-    for (int j = 0; j < size; ++j) out[members[j]].prefix = prefix;
     int active = size;
     for (int t = 0;; ++t) {
-      while (active > 0 && steps_of(members[active - 1]) <= t) --active;
+      while (active > 0 && steps_of(members[active - 1] / loops) <= t) --active;
       if (active == 0) break;
       if (t < prefix) {
         for (int j = 0; j < active; ++j) {
-          std::copy_n(trials[members[j]].inputs->col(t).data(), dims,
+          std::copy_n(trials[members[j] / loops].inputs->col(t).data(), dims,
                       z.data() + static_cast<long>(j) * stride + input_row);
         }
       } else {
-        // The h = 1 prediction of every running trial becomes its next BMU input; the
+        // The h = 1 prediction of every running loop becomes its next BMU input; the
         // context rows keep their last observed values.
-        predictor.Outputs(z.data(), stride, active, outputs.data());
+        predictor.NextOutputs(z.data(), stride, active, next.data());
         for (int j = 0; j < active; ++j) {
+          const int i = members[j] / loops;
+          const bool on_support = members[j] % loops == 1;
+          const ImaginationTrial& trial = trials[i];
+          ImaginedRun& run = on_support ? out[i].esn_support : out[i].esn;
           int a = 0, h = 0;
-          predictor.NearestBmus(outputs.col(j).data(), &a, &h);
-          ImaginedRun& run = out[members[j]].esn;
+          Decode(predictor, next.col(j).data(), on_support ? support : nullptr, run,
+                 (*trial.arm_bmu)[prefix - 1], (*trial.hand_bmu)[prefix - 1], &a, &h);
           run.arm_bmu.push_back(a);
           run.hand_bmu.push_back(h);
           run.phase.push_back(phases.Dominant(a, h));
           float* u = z.data() + static_cast<long>(j) * stride + input_row;
-          std::copy_n(trials[members[j]].inputs->col(prefix - 1).data(), dims, u);
+          std::copy_n(trial.inputs->col(prefix - 1).data(), dims, u);
           std::copy_n(arm.codebook.col(a).data(), arm.dims(), u);
           std::copy_n(hand.codebook.col(h).data(), hand.dims(), u + arm.dims());
         }
@@ -170,6 +204,7 @@ std::vector<Imagination> ImagineMany(const Reservoir& reservoir,
     const std::vector<int> truth(trial.truth_phase->begin() + prefix, trial.truth_phase->end());
     Score(out[i].esn, truth);
     Score(out[i].markov, truth);
+    if (support != nullptr) Score(out[i].esn_support, truth);
   }
   return out;
 }

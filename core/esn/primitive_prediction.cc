@@ -10,7 +10,9 @@
 #include <map>
 
 #include "core/common/check.h"
+#include "core/common/isa.h"
 #include "core/esn/prediction_statistics.h"
+#include "core/esn/simd_kernels.h"
 #include "core/esn/squared_distance.h"
 
 namespace nicobench::esn {
@@ -53,7 +55,7 @@ int NearestAmong(const float* distances, std::span<const int> among, int also) {
 }
 
 // FindBmu on precomputed distances: the first minimum.
-int NearestOfAllScalar(const float* distances, int neurons) {
+int NearestOfAll(const float* distances, int neurons) {
   int best = 0;
   for (int i = 1; i < neurons; ++i) {
     if (distances[i] < distances[best]) best = i;
@@ -61,64 +63,51 @@ int NearestOfAllScalar(const float* distances, int neurons) {
   return best;
 }
 
-// The same neuron without a branch per neuron: the minimum first (8 lanes), then its first
-// occurrence. Equal to the scalar scan when no distance is NaN (the distances are sums of
-// squares from +0, so never -0); with a NaN, the scalar scan decides.
-int NearestOfAll(const float* distances, int neurons) {
-#if defined(__AVX2__) && defined(__FMA__)
-  if (neurons < 8) return NearestOfAllScalar(distances, neurons);
-  __m256 least8 = _mm256_loadu_ps(distances);
-  __m256 nan8 = _mm256_cmp_ps(least8, least8, _CMP_UNORD_Q);
-  int i = 8;
-  for (; i + 8 <= neurons; i += 8) {
-    const __m256 d = _mm256_loadu_ps(distances + i);
-    least8 = _mm256_min_ps(least8, d);
-    nan8 = _mm256_or_ps(nan8, _mm256_cmp_ps(d, d, _CMP_UNORD_Q));
-  }
-  if (_mm256_movemask_ps(nan8) != 0) return NearestOfAllScalar(distances, neurons);
-  alignas(32) float lanes[8];
-  _mm256_store_ps(lanes, least8);
-  float least = lanes[0];
-  for (float v : lanes) least = v < least ? v : least;
-  for (; i < neurons; ++i) {
-    if (std::isnan(distances[i])) return NearestOfAllScalar(distances, neurons);
-    least = distances[i] < least ? distances[i] : least;
-  }
-  const __m256 target = _mm256_set1_ps(least);
-  int first = 0;
-  for (; first + 8 <= neurons; first += 8) {
-    const int mask =
-        _mm256_movemask_ps(_mm256_cmp_ps(_mm256_loadu_ps(distances + first), target, _CMP_EQ_OQ));
-    if (mask != 0) return first + __builtin_ctz(mask);
-  }
-  for (; first < neurons; ++first) {
-    if (distances[first] == least) return first;
+// The dispatched one-pass kernel (simd_kernels.h); false where it does not decide.
+bool NearestAndMasked(const float* wt, int neurons, int dims, const float* x,
+                      std::span<const std::uint64_t> mask, float* distances, int* nearest,
+                      int* masked) {
+  NB_DEMAND(static_cast<int>(mask.size()) * 64 >= neurons);
+#if defined(NICOBENCH_HAVE_V4_KERNELS)
+  if (ActiveIsa() == Isa::kV4) {
+    return v4::NearestAndMaskedNearest(wt, neurons, dims, x, mask.data(), distances, nearest,
+                                       masked);
   }
 #endif
-  return NearestOfAllScalar(distances, neurons);
+#if defined(__AVX2__) && defined(__FMA__)
+  return v3::NearestAndMaskedNearest(wt, neurons, dims, x, mask.data(), distances, nearest, masked);
+#else
+  return false;
+#endif
 }
 
-// The nearest neuron of all and of the support of one map from one pass over the distances.
+// The nearest neuron of all and of the chain's support (`among` plus `also`, as the bit mask
+// `mask`) of one map: one vectorised pass over every neuron's distance that keeps both minima;
+// where it does not decide (a NaN distance), the scalar scans of the same distances.
 void NearestAndSupportBmu(const SomCodebook& som, const MatrixXf& som_t, std::span<const int> among,
-                          int also, const float* x, int* nearest, int* supported) {
+                          int also, std::span<const std::uint64_t> mask, const float* x,
+                          int* nearest, int* supported) {
   thread_local std::vector<float> distances;  // grows once per thread
   if (distances.size() < static_cast<std::size_t>(som.neurons())) distances.resize(som.neurons());
+  if (NearestAndMasked(som_t.data(), som.neurons(), som.dims(), x, mask, distances.data(), nearest,
+                       supported)) {
+    return;
+  }
   SquaredDistances(som_t.data(), som.neurons(), som.dims(), x, distances.data());
   *nearest = NearestOfAll(distances.data(), som.neurons());
   *supported = NearestAmong(distances.data(), among, also);
 }
 
 // The support decoder of one map: a small support is searched neuron by neuron, a large one
-// through all distances at once (8 per instruction); both give FindBmuAmong's neuron.
+// through all distances at once (NearestAndSupportBmu); both give FindBmuAmong's neuron.
 int SupportBmu(const SomCodebook& som, const MatrixXf& som_t, std::span<const int> among, int also,
-               const float* x) {
+               std::span<const std::uint64_t> mask, const float* x) {
   if (among.size() * 4 < static_cast<std::size_t>(som.neurons())) {
     return FindBmuAmong(som, among, also, x);
   }
-  thread_local std::vector<float> distances;  // grows once per thread
-  if (distances.size() < static_cast<std::size_t>(som.neurons())) distances.resize(som.neurons());
-  SquaredDistances(som_t.data(), som.neurons(), som.dims(), x, distances.data());
-  return NearestAmong(distances.data(), among, also);
+  int nearest = 0, supported = 0;
+  NearestAndSupportBmu(som, som_t, among, also, mask, x, &nearest, &supported);
+  return supported;
 }
 
 double GridDistance(int a, int b, int width) {
@@ -305,6 +294,10 @@ void PrimitivePredictor::Outputs(const float* z, int ldz, int n, float* out) con
   readout_.Outputs(z, ldz, n, out);
 }
 
+void PrimitivePredictor::NextOutputs(const float* z, int ldz, int n, float* out) const {
+  readout_.LeadingOutputs(z, ldz, n, next_rows(), out);
+}
+
 void PrimitivePredictor::NearestBmus(const float* block, int* arm_bmu, int* hand_bmu) const {
   *arm_bmu = FindBmuTransposed(arm_t_.data(), arm_->neurons(), arm_->dims(), block);
   *hand_bmu = FindBmuTransposed(hand_t_.data(), hand_->neurons(), hand_->dims(),
@@ -317,10 +310,11 @@ void PrimitivePredictor::NearestAndSupportBmus(const float* block, int h, int ar
                                                int* support_hand_bmu) const {
   NB_DEMAND(support.arm != nullptr && support.hand != nullptr);
   NB_DEMAND(support.arm->states() == arm_->neurons() && support.hand->states() == hand_->neurons());
-  NearestAndSupportBmu(*arm_, arm_t_, support.arm->Reachable(arm_now, h), arm_now, block, arm_bmu,
-                       support_arm_bmu);
+  NearestAndSupportBmu(*arm_, arm_t_, support.arm->Reachable(arm_now, h), arm_now,
+                       support.arm->SupportMask(arm_now, h), block, arm_bmu, support_arm_bmu);
   NearestAndSupportBmu(*hand_, hand_t_, support.hand->Reachable(hand_now, h), hand_now,
-                       block + arm_->dims(), hand_bmu, support_hand_bmu);
+                       support.hand->SupportMask(hand_now, h), block + arm_->dims(), hand_bmu,
+                       support_hand_bmu);
 }
 
 void PrimitivePredictor::SupportBmus(const float* block, int h, int arm_now, int hand_now,
@@ -328,9 +322,10 @@ void PrimitivePredictor::SupportBmus(const float* block, int h, int arm_now, int
                                      int* hand_bmu) const {
   NB_DEMAND(support.arm != nullptr && support.hand != nullptr);
   NB_DEMAND(support.arm->states() == arm_->neurons() && support.hand->states() == hand_->neurons());
-  *arm_bmu = SupportBmu(*arm_, arm_t_, support.arm->Reachable(arm_now, h), arm_now, block);
+  *arm_bmu = SupportBmu(*arm_, arm_t_, support.arm->Reachable(arm_now, h), arm_now,
+                        support.arm->SupportMask(arm_now, h), block);
   *hand_bmu = SupportBmu(*hand_, hand_t_, support.hand->Reachable(hand_now, h), hand_now,
-                         block + arm_->dims());
+                         support.hand->SupportMask(hand_now, h), block + arm_->dims());
 }
 
 std::vector<MatrixXf> PredictPrimitivesLockstep(
@@ -424,6 +419,7 @@ MarkovChain::MarkovChain(const std::vector<const std::vector<int>*>& sequences, 
   // probabilities >= 1 / transitions, far above double's underflow.
   table_.assign(static_cast<std::size_t>(states) * max_horizon, 0);
   reachable_offsets_.assign(1, 0);
+  support_masks_.assign(static_cast<std::size_t>(states) * max_horizon * mask_words(), 0);
   VectorXd p(states), next(states);
   for (int s = 0; s < states; ++s) {
     p.setZero();
@@ -438,8 +434,14 @@ MarkovChain::MarkovChain(const std::vector<const std::vector<int>*>& sequences, 
       Eigen::Index best = 0;
       p.maxCoeff(&best);  // first maximum: ties to the lowest index
       table_[static_cast<std::size_t>(s) * max_horizon + h - 1] = static_cast<int>(best);
+      std::uint64_t* mask = support_masks_.data() +
+                            (static_cast<std::size_t>(s) * max_horizon + h - 1) * mask_words();
+      mask[s / 64] |= std::uint64_t{1} << (s % 64);
       for (int to = 0; to < states; ++to) {
-        if (p[to] > 0.0) reachable_.push_back(to);
+        if (p[to] > 0.0) {
+          reachable_.push_back(to);
+          mask[to / 64] |= std::uint64_t{1} << (to % 64);
+        }
       }
       reachable_offsets_.push_back(reachable_.size());
     }
@@ -456,6 +458,13 @@ std::span<const int> MarkovChain::Reachable(int state, int h) const {
   const std::size_t k = static_cast<std::size_t>(state) * max_horizon_ + h - 1;
   return {reachable_.data() + reachable_offsets_[k],
           reachable_offsets_[k + 1] - reachable_offsets_[k]};
+}
+
+std::span<const std::uint64_t> MarkovChain::SupportMask(int state, int h) const {
+  NB_DEMAND(state >= 0 && state < states_ && h >= 1 && h <= max_horizon_);
+  const std::size_t words = static_cast<std::size_t>(mask_words());
+  return {support_masks_.data() + (static_cast<std::size_t>(state) * max_horizon_ + h - 1) * words,
+          words};
 }
 
 void DecodeOutputColumn(const PrimitivePredictor& predictor, const float* column,

@@ -18,6 +18,7 @@
 // predicted vector: persistence (BMU(t+h) = BMU(t)) and a first-order Markov chain per map.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -72,6 +73,10 @@ class PrimitivePredictor {
   // Predicted vectors of n state columns (reservoir layout, leading dimension ldz) into
   // out [output_rows() x n].
   void Outputs(const float* z, int ldz, int n, float* out) const;
+  // The h = 1 block of Outputs alone, into out [next_rows() x n] (target_dims() rounded up
+  // to 8 rows): the same bits as Outputs's first rows, at a fifth of its cost for H = 5.
+  void NextOutputs(const float* z, int ldz, int n, float* out) const;
+  int next_rows() const { return (target_dims() + 7) / 8 * 8; }
   // The nearest neurons of one horizon's block [target_dims] of an output column (FindBmu's
   // neurons, found 8 at a time on transposed copies of the codebooks).
   void NearestBmus(const float* block, int* arm_bmu, int* hand_bmu) const;
@@ -136,6 +141,10 @@ class MarkovChain {
   // The support of e_s T^h: every state the chain reaches from s in exactly h transitions
   // (ascending; never empty, as every row of T has mass).
   std::span<const int> Reachable(int state, int h) const;
+  // Reachable(state, h) and `state` itself as a bit mask over the states: bit s % 64 of word
+  // s / 64, mask_words() words (the support decoder's candidates, PrimitivePredictor).
+  std::span<const std::uint64_t> SupportMask(int state, int h) const;
+  int mask_words() const { return (states_ + 63) / 64; }
   int states() const { return states_; }
   int max_horizon() const { return max_horizon_; }
   std::int64_t transitions() const { return transitions_; }
@@ -148,6 +157,7 @@ class MarkovChain {
   // Reachable(s, h) = reachable_[offsets_[k], offsets_[k + 1]), k = s * H + h - 1.
   std::vector<int> reachable_;
   std::vector<std::size_t> reachable_offsets_;
+  std::vector<std::uint64_t> support_masks_;  // [states x max_horizon x mask_words()]
 };
 
 // The chains of the support decoder: the predicted BMU of each map at horizon h is the

@@ -153,6 +153,13 @@ void RidgeReadout::Outputs(const float* z, int ldz, int n, float* scores) const 
   FixedOrderProduct(packed_.data(), m, z, ldz, scores, m, m, static_cast<int>(packed_.cols()), n);
 }
 
+void RidgeReadout::LeadingOutputs(const float* z, int ldz, int n, int rows, float* scores) const {
+  NB_DEMAND(rows % 8 == 0 && rows >= 8 && rows <= padded_classes());
+  // Each element is one FMA chain over the same columns, whichever rows are computed.
+  FixedOrderProduct(packed_.data(), padded_classes(), z, ldz, scores, rows, rows,
+                    static_cast<int>(packed_.cols()), n);
+}
+
 void RidgeReadout::Predict(const float* z, int ldz, int n, float* scores, int* labels) const {
   const int m = padded_classes();
   Outputs(z, ldz, n, scores);

@@ -109,6 +109,9 @@ class RidgeReadout {
   // The outputs W_out^T x alone (vector targets): scores [padded_classes() x n], the same
   // bits as Predict's scores.
   void Outputs(const float* z, int ldz, int n, float* scores) const;
+  // The first `rows` rows of Outputs alone: scores [rows x n], the same bits as those rows
+  // of Outputs's. @pre rows % 8 == 0, 8 <= rows <= padded_classes().
+  void LeadingOutputs(const float* z, int ldz, int n, int rows, float* scores) const;
   int padded_classes() const { return static_cast<int>(packed_.rows()); }
 
  private:

@@ -6,8 +6,11 @@
 // and FMA is correctly rounded, so v3 and v4 give identical bits (tested).
 //
 // Internal to core/esn: callers use FixedOrderProduct, CsrProduct and AddGramLower
-// (fixed_order_product.h) and FindBmuTransposed (esn_inputs.h).
+// (fixed_order_product.h), FindBmuTransposed (esn_inputs.h) and the prediction decoders
+// (primitive_prediction.h).
 #pragma once
+
+#include <cstdint>
 
 namespace nicobench::esn {
 
@@ -24,7 +27,15 @@ namespace nicobench::esn {
   /* (column-major, lda); each element summed over k in float by one FMA chain. `work`    */    \
   /* holds GramWorkspace(n, k) floats.                                                     */   \
   int GramWorkspace(int n, int k);                                                              \
-  void AddGramLower(const float* a, int lda, int n, int k, double* c, int ldc, float* work);
+  void AddGramLower(const float* a, int lda, int n, int k, double* c, int ldc, float* work);    \
+  /* Every neuron's squared distance to x on the transposed codebook wt [neurons x dims]   */   \
+  /* (FindBmu's FMA chain per lane) into distances [neurons]; the first nearest neuron     */   \
+  /* into *nearest (FindBmu's), the first nearest of those whose bit is set in `mask`     */    \
+  /* (bit i % 64 of word i / 64) into *masked (FindBmuAmong's). @return false, the two    */    \
+  /* unspecified, when a distance is NaN or no bit is set.                                 */   \
+  bool NearestAndMaskedNearest(const float* wt, int neurons, int dims, const float* x,          \
+                               const std::uint64_t* mask, float* distances, int* nearest,       \
+                               int* masked);
 
 namespace v3 {
 NICOBENCH_SIMD_KERNEL_DECLARATIONS

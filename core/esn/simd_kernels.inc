@@ -308,3 +308,108 @@ int FindBmuTransposed16(const float* wt, int neurons, int dims, const float* x) 
   return best;
 }
 #endif
+
+namespace {
+
+// The first neuron i >= 0 whose distance equals `least` and, with `mask`, whose bit is set.
+// @pre one exists.
+int FirstEqual(const float* distances, int neurons, float least, const std::uint64_t* mask) {
+  const __m256 target = _mm256_set1_ps(least);
+  int i = 0;
+  for (; i + 8 <= neurons; i += 8) {
+    int hits = _mm256_movemask_ps(_mm256_cmp_ps(_mm256_loadu_ps(distances + i), target, _CMP_EQ_OQ));
+    if (mask != nullptr) hits &= static_cast<int>((mask[i >> 6] >> (i & 63)) & 0xffu);
+    if (hits != 0) return i + __builtin_ctz(static_cast<unsigned>(hits));
+  }
+  for (; i < neurons; ++i) {
+    if (distances[i] == least && (mask == nullptr || ((mask[i >> 6] >> (i & 63)) & 1u) != 0)) {
+      return i;
+    }
+  }
+  return -1;
+}
+
+}  // namespace
+
+bool NearestAndMaskedNearest(const float* wt, int neurons, int dims, const float* x,
+                             const std::uint64_t* mask, float* distances, int* nearest,
+                             int* masked) {
+  const float inf = __builtin_inff();
+  float least = inf, least_masked = inf;
+  bool nan = false;
+  int i = 0;
+#if defined(__AVX512F__)
+  {
+    __m512 least16 = _mm512_set1_ps(inf), masked16 = least16;
+    __mmask16 nan16 = 0;
+    for (; i + 16 <= neurons; i += 16) {
+      __m512 sum = _mm512_setzero_ps();
+      for (int k = 0; k < dims; ++k) {
+        const __m512 diff = _mm512_sub_ps(_mm512_loadu_ps(wt + static_cast<long>(k) * neurons + i),
+                                          _mm512_set1_ps(x[k]));
+        sum = _mm512_fmadd_ps(diff, diff, sum);
+      }
+      _mm512_storeu_ps(distances + i, sum);
+      // i % 16 == 0: the 16 bits lie in one word.
+      const __mmask16 in = static_cast<__mmask16>(mask[i >> 6] >> (i & 63));
+      least16 = _mm512_min_ps(least16, sum);
+      masked16 = _mm512_mask_min_ps(masked16, in, masked16, sum);
+      nan16 = static_cast<__mmask16>(nan16 | _mm512_cmp_ps_mask(sum, sum, _CMP_UNORD_Q));
+    }
+    nan = nan16 != 0;
+    alignas(64) float lanes[16], masked_lanes[16];
+    _mm512_store_ps(lanes, least16);
+    _mm512_store_ps(masked_lanes, masked16);
+    for (int j = 0; j < 16; ++j) {
+      least = lanes[j] < least ? lanes[j] : least;
+      least_masked = masked_lanes[j] < least_masked ? masked_lanes[j] : least_masked;
+    }
+  }
+#endif
+  {
+    __m256 least8 = _mm256_set1_ps(least), masked8 = _mm256_set1_ps(least_masked);
+    __m256 nan8 = _mm256_setzero_ps();
+    const __m256 inf8 = _mm256_set1_ps(inf);
+    const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    for (; i + 8 <= neurons; i += 8) {
+      __m256 sum = _mm256_setzero_ps();
+      for (int k = 0; k < dims; ++k) {
+        const __m256 diff = _mm256_sub_ps(_mm256_loadu_ps(wt + static_cast<long>(k) * neurons + i),
+                                          _mm256_set1_ps(x[k]));
+        sum = _mm256_fmadd_ps(diff, diff, sum);
+      }
+      _mm256_storeu_ps(distances + i, sum);
+      // i % 8 == 0: the 8 bits lie in one word; each lane's bit spread over the lane.
+      const int byte = static_cast<int>((mask[i >> 6] >> (i & 63)) & 0xffu);
+      const __m256 in = _mm256_castsi256_ps(
+          _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(byte), bit), bit));
+      least8 = _mm256_min_ps(least8, sum);
+      masked8 = _mm256_min_ps(masked8, _mm256_blendv_ps(inf8, sum, in));
+      nan8 = _mm256_or_ps(nan8, _mm256_cmp_ps(sum, sum, _CMP_UNORD_Q));
+    }
+    nan = nan || _mm256_movemask_ps(nan8) != 0;
+    alignas(32) float lanes[8], masked_lanes[8];
+    _mm256_store_ps(lanes, least8);
+    _mm256_store_ps(masked_lanes, masked8);
+    for (int j = 0; j < 8; ++j) {
+      least = lanes[j] < least ? lanes[j] : least;
+      least_masked = masked_lanes[j] < least_masked ? masked_lanes[j] : least_masked;
+    }
+  }
+  for (; i < neurons; ++i) {
+    float sum = 0.0f;
+    for (int k = 0; k < dims; ++k) {
+      const float diff = wt[static_cast<long>(k) * neurons + i] - x[k];
+      sum = __builtin_fmaf(diff, diff, sum);
+    }
+    distances[i] = sum;
+    nan = nan || sum != sum;
+    least = sum < least ? sum : least;
+    if (((mask[i >> 6] >> (i & 63)) & 1u) != 0) least_masked = sum < least_masked ? sum : least_masked;
+  }
+  if (nan) return false;
+  // Ties to the lowest index, as FindBmu and FindBmuAmong (the minimum may be +inf).
+  *nearest = FirstEqual(distances, neurons, least, nullptr);
+  *masked = FirstEqual(distances, neurons, least_masked, mask);
+  return *masked >= 0;
+}

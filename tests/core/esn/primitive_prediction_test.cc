@@ -3,11 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <limits>
 
 #include "core/common/check.h"
+#include "core/common/isa.h"
 #include "core/common/random.h"
 #include "core/esn/imagination.h"
 #include "core/esn/primitive_stream.h"
+#include "core/esn/simd_kernels.h"
 #include "tests/core/esn/esn_test_data.h"
 
 namespace nicobench::esn {
@@ -81,6 +84,88 @@ TEST(MarkovChainTest, SupportDecoderPicksTheNearestReachableNeuron) {
   EXPECT_EQ(pa, 2);  // {0} + current 2: the current BMU is always a candidate
   predictor.SupportBmus(block, 3, 3, 0, support, &pa, &ph);
   EXPECT_EQ(pa, 3);
+}
+
+// The support masks are Reachable plus the state itself, bit for bit.
+TEST(MarkovChainTest, SupportMaskIsReachablePlusTheState) {
+  Rng rng(8, 0);
+  std::vector<int> walk;
+  for (int t = 0; t < 3000; ++t) walk.push_back(static_cast<int>(rng.UniformInt(70)));
+  const MarkovChain chain({&walk}, 130, 3);  // states 70..129 never seen: they stay
+  ASSERT_EQ(chain.mask_words(), 3);
+  for (int s = 0; s < 130; ++s) {
+    for (int h = 1; h <= 3; ++h) {
+      std::vector<std::uint64_t> expected(3, 0);
+      for (int to : chain.Reachable(s, h)) expected[to / 64] |= std::uint64_t{1} << (to % 64);
+      expected[s / 64] |= std::uint64_t{1} << (s % 64);
+      const std::span<const std::uint64_t> mask = chain.SupportMask(s, h);
+      ASSERT_EQ(std::vector<std::uint64_t>(mask.begin(), mask.end()), expected) << s << " " << h;
+    }
+  }
+}
+
+// The one-pass kernel of the support decoder, both ISA copies: FindBmu's neuron of all and
+// FindBmuAmong's among the mask's neurons, on exact ties, infinite distances and map sizes
+// that leave 16-, 8-lane and scalar remainders; a NaN distance or an empty mask is left to
+// the caller.
+TEST(SimdKernelsTest, OnePassDecoderEqualsFindBmuAndFindBmuAmong) {
+  using Kernel =
+      bool (*)(const float*, int, int, const float*, const std::uint64_t*, float*, int*, int*);
+  std::vector<Kernel> kernels = {&v3::NearestAndMaskedNearest};
+#if defined(NICOBENCH_HAVE_V4_KERNELS)
+  if (CpuHasV4()) kernels.push_back(&v4::NearestAndMaskedNearest);
+#endif
+  Rng rng(9, 0);
+  int checked = 0;
+  for (const int neurons : {1, 5, 8, 16, 37, 63, 64, 65, 324, 1225}) {
+    const int dims = neurons % 2 == 0 ? 9 : 13;
+    SomCodebook som;
+    som.codebook.resize(dims, neurons);
+    for (int i = 0; i < som.codebook.size(); ++i) {
+      som.codebook.data()[i] = static_cast<float>(rng.Uniform(-1, 1));
+    }
+    // Duplicated neurons: exact ties, to be broken to the lowest index.
+    for (int i = 3; i + 2 < neurons; i += 7) som.codebook.col(i + 2) = som.codebook.col(i);
+    som.mean = VectorXf::Zero(dims);
+    som.stddev = VectorXf::Ones(dims);
+    const MatrixXf wt = som.codebook.transpose();
+    const int words = (neurons + 63) / 64;
+    std::vector<float> distances(neurons);
+    for (int trial = 0; trial < 60; ++trial) {
+      VectorXf x(dims);
+      for (int k = 0; k < dims; ++k) x[k] = static_cast<float>(rng.Uniform(-1.5, 1.5));
+      if (trial % 5 == 0) x = som.codebook.col(static_cast<int>(rng.UniformInt(neurons)));
+      if (trial == 7) x.setConstant(1e30f);  // every distance +inf
+      std::vector<std::uint64_t> mask(words, 0);
+      std::vector<int> among;
+      const double density = trial % 4 == 0 ? 0.02 : trial % 4 == 1 ? 0.3 : 0.9;
+      for (int i = 0; i < neurons; ++i) {
+        if (rng.Uniform() < density) among.push_back(i);
+      }
+      if (trial % 6 == 0) among = {neurons - 1};
+      if (among.empty()) among.push_back(static_cast<int>(rng.UniformInt(neurons)));
+      for (int i : among) mask[i / 64] |= std::uint64_t{1} << (i % 64);
+      for (Kernel kernel : kernels) {
+        int nearest = -1, masked = -1;
+        ASSERT_TRUE(kernel(wt.data(), neurons, dims, x.data(), mask.data(), distances.data(),
+                           &nearest, &masked));
+        ASSERT_EQ(nearest, FindBmu(som, x.data())) << neurons << " " << trial;
+        ASSERT_EQ(masked, FindBmuAmong(som, among, -1, x.data())) << neurons << " " << trial;
+        ++checked;
+      }
+    }
+    VectorXf nan_x = VectorXf::Zero(dims);
+    nan_x[0] = std::numeric_limits<float>::quiet_NaN();
+    std::vector<std::uint64_t> all(words, ~std::uint64_t{0}), none(words, 0);
+    for (Kernel kernel : kernels) {
+      int nearest = -1, masked = -1;
+      EXPECT_FALSE(kernel(wt.data(), neurons, dims, nan_x.data(), all.data(), distances.data(),
+                          &nearest, &masked));
+      EXPECT_FALSE(kernel(wt.data(), neurons, dims, som.codebook.col(0).data(), none.data(),
+                          distances.data(), &nearest, &masked));
+    }
+  }
+  EXPECT_GE(checked, 600);
 }
 
 TEST(NeuronPhaseTableTest, DominantPhaseSumsBothMaps) {
@@ -576,6 +661,26 @@ TEST(ImaginationTest, ClosedLoopStartsFromTheBatchPrediction) {
   EXPECT_EQ(a.esn.arm_bmu[0], arm_bmu);
   EXPECT_EQ(a.esn.hand_bmu[0], hand_bmu);
   EXPECT_EQ(a.markov.arm_bmu[0], arm_chain.Next(e.arm_bmu[prefix - 1]));
+  EXPECT_TRUE(a.esn_support.phase.empty());
+  // The support decoder's loop: its first step is the support decoder of the same column from
+  // the last observed BMUs, then each step is among the neurons the chain reaches in one step
+  // from the loop's previous BMUs; the nearest-neuron loop is unchanged beside it.
+  const TransitionSupport support{&arm_chain, &hand_chain};
+  const Imagination c = Imagine(m.reservoir, m.predictor, m.phases, arm_chain, hand_chain,
+                                s.inputs[trial], e.arm_bmu, e.hand_bmu, e.phase, prefix, &support);
+  EXPECT_EQ(c.esn.arm_bmu, a.esn.arm_bmu);
+  EXPECT_EQ(c.esn.phase, a.esn.phase);
+  ASSERT_EQ(c.esn_support.arm_bmu.size(), a.esn.arm_bmu.size());
+  m.predictor.SupportBmus(batch[0].col(prefix - 1 - kDefaultWarmupSteps).data(), 1,
+                          e.arm_bmu[prefix - 1], e.hand_bmu[prefix - 1], support, &arm_bmu,
+                          &hand_bmu);
+  EXPECT_EQ(c.esn_support.arm_bmu[0], arm_bmu);
+  EXPECT_EQ(c.esn_support.hand_bmu[0], hand_bmu);
+  for (std::size_t k = 1; k < c.esn_support.arm_bmu.size(); ++k) {
+    const int from = c.esn_support.arm_bmu[k - 1], to = c.esn_support.arm_bmu[k];
+    const std::span<const int> reach = arm_chain.Reachable(from, 1);
+    EXPECT_TRUE(to == from || std::find(reach.begin(), reach.end(), to) != reach.end()) << k;
+  }
   EXPECT_GE(a.esn.in_order_fraction, 0.0);
   EXPECT_LE(a.esn.in_order_fraction, 1.0);
   EXPECT_THROW(Imagine(m.reservoir, m.predictor, m.phases, arm_chain, hand_chain, s.inputs[trial],
@@ -618,6 +723,38 @@ TEST(ImaginationTest, ManyTrialsInLockstepEqualOneAtATime) {
       }
     }
   }
+  // With the support decoder's loops as more columns of the same batches.
+  const TransitionSupport support{&arm_chain, &hand_chain};
+  std::vector<Imagination> single_support;
+  for (const ImaginationTrial& t : trials) {
+    single_support.push_back(Imagine(m.reservoir, m.predictor, m.phases, arm_chain, hand_chain,
+                                     *t.inputs, *t.arm_bmu, *t.hand_bmu, *t.truth_phase, prefix,
+                                     &support));
+  }
+  int differing = 0;
+  for (int batch : {3, 16}) {
+    for (int threads : {1, 2}) {
+      const std::vector<Imagination> many =
+          ImagineMany(m.reservoir, m.predictor, m.phases, arm_chain, hand_chain, trials, prefix,
+                      batch, Parallelism(threads), &support);
+      ASSERT_EQ(many.size(), single_support.size());
+      for (std::size_t k = 0; k < many.size(); ++k) {
+        EXPECT_EQ(many[k].esn.arm_bmu, single[k].esn.arm_bmu) << k << " batch " << batch;
+        EXPECT_EQ(many[k].esn.steps_until_wrong, single[k].esn.steps_until_wrong) << k;
+        EXPECT_EQ(many[k].esn_support.arm_bmu, single_support[k].esn_support.arm_bmu) << k;
+        EXPECT_EQ(many[k].esn_support.hand_bmu, single_support[k].esn_support.hand_bmu) << k;
+        EXPECT_EQ(many[k].esn_support.phase, single_support[k].esn_support.phase) << k;
+        EXPECT_EQ(many[k].esn_support.steps_until_wrong,
+                  single_support[k].esn_support.steps_until_wrong)
+            << k;
+        EXPECT_EQ(many[k].esn_support.in_order_fraction,
+                  single_support[k].esn_support.in_order_fraction)
+            << k;
+        differing += many[k].esn_support.arm_bmu != many[k].esn.arm_bmu;
+      }
+    }
+  }
+  EXPECT_GT(differing, 0);  // the two loops are not the same loop
 }
 
 }  // namespace
