@@ -3,8 +3,11 @@
 // Sizes follow the paper: 31-D inputs (ctx-all), ~62 steps per trial, A-SOM 35x35x13,
 // H-SOM 18x18x9.
 #include <benchmark/benchmark.h>
+#include <immintrin.h>
 
 #include <algorithm>
+#include <limits>
+#include <span>
 #include <vector>
 
 #include "core/common/isa.h"
@@ -13,6 +16,7 @@
 #include "core/esn/prediction_statistics.h"
 #include "core/esn/primitive_stream.h"
 #include "core/esn/simd_kernels.h"
+#include "core/esn/squared_distance.h"
 #include "core/esn/state_collection.h"
 
 namespace {
@@ -457,5 +461,150 @@ BENCHMARK(BM_StreamingPrediction)
     ->ArgsProduct({{300, 1000}, {0, 1}})
     ->ArgNames({"N", "support"})
     ->Unit(benchmark::kMicrosecond);
+
+// The support decoder's previous form, measured beside the one-pass kernel: every neuron's
+// distance stored (8 per instruction), the first minimum of all (8-lane minimum, then its
+// first occurrence), then a scan of the support's index list over the stored distances.
+int PreviousNearestOfAll(const float* distances, int neurons) {
+  __m256 least8 = _mm256_loadu_ps(distances);
+  int i = 8;
+  for (; i + 8 <= neurons; i += 8) least8 = _mm256_min_ps(least8, _mm256_loadu_ps(distances + i));
+  alignas(32) float lanes[8];
+  _mm256_store_ps(lanes, least8);
+  float least = lanes[0];
+  for (float v : lanes) least = v < least ? v : least;
+  for (; i < neurons; ++i) least = distances[i] < least ? distances[i] : least;
+  const __m256 target = _mm256_set1_ps(least);
+  int first = 0;
+  for (; first + 8 <= neurons; first += 8) {
+    const int mask =
+        _mm256_movemask_ps(_mm256_cmp_ps(_mm256_loadu_ps(distances + first), target, _CMP_EQ_OQ));
+    if (mask != 0) return first + __builtin_ctz(mask);
+  }
+  for (; first < neurons; ++first) {
+    if (distances[first] == least) return first;
+  }
+  return 0;
+}
+
+void PreviousNearestAndSupport(const MatrixXf& wt, std::span<const int> among, int also,
+                               const float* x, float* distances, int* nearest, int* supported) {
+  const int neurons = static_cast<int>(wt.rows()), dims = static_cast<int>(wt.cols());
+  for (int i = 0; i + 8 <= neurons; i += 8) {
+    __m256 sum = _mm256_setzero_ps();
+    for (int k = 0; k < dims; ++k) {
+      const __m256 diff = _mm256_sub_ps(
+          _mm256_loadu_ps(wt.data() + static_cast<long>(k) * neurons + i), _mm256_set1_ps(x[k]));
+      sum = _mm256_fmadd_ps(diff, diff, sum);
+    }
+    _mm256_storeu_ps(distances + i, sum);
+  }
+  for (int i = neurons / 8 * 8; i < neurons; ++i) {
+    distances[i] = SquaredDistance(wt.data() + i, neurons, dims, x);
+  }
+  *nearest = PreviousNearestOfAll(distances, neurons);
+  int best = -1;
+  float best_distance = std::numeric_limits<float>::infinity();
+  auto consider = [&](int i) {
+    if (best < 0 || distances[i] < best_distance || (distances[i] == best_distance && i < best)) {
+      best_distance = distances[i];
+      best = i;
+    }
+  };
+  for (int i : among) consider(i);
+  consider(also);
+  *supported = best;
+}
+
+// The test pass's decoding of one output column: both maps at h = 1..5 (the paper's map
+// sizes; chains of 200,000-step grid walks, the column's current BMUs walking with them),
+// both decoders. arg onepass = 1: PrimitivePredictor::NearestAndSupportBmus (one pass that
+// keeps both minima, the support a bit mask); 0: the previous form above, in the same run.
+// The two give the same neurons (checked before timing).
+void BM_SupportDecoding(benchmark::State& state) {
+  const bool one_pass = state.range(0) == 1;
+  const int horizon = kDefaultHorizon;
+  Rng rng(6, 0);
+  const SomCodebook arm = RandomSom(rng, 13, 35 * 35), hand = RandomSom(rng, 9, 18 * 18);
+  const int dims = 22;
+  const PrimitivePredictor predictor(RidgeReadout(1, false, MatrixXd::Zero(1, horizon * dims)), arm,
+                                     hand, horizon);
+  const std::vector<int> arm_walk = GridWalk(rng, 35, 200000),
+                         hand_walk = GridWalk(rng, 18, 200000);
+  const MarkovChain arm_chain({&arm_walk}, 35 * 35, horizon),
+      hand_chain({&hand_walk}, 18 * 18, horizon);
+  const TransitionSupport support{&arm_chain, &hand_chain};
+  const MatrixXf arm_t = arm.codebook.transpose(), hand_t = hand.codebook.transpose();
+  constexpr int kColumns = 256;
+  MatrixXf columns(horizon * dims, kColumns);
+  for (int i = 0; i < columns.size(); ++i) columns.data()[i] = static_cast<float>(rng.Normal());
+  std::vector<float> distances(arm.neurons());
+  auto decode = [&](int c, int* out) {
+    const int arm_now = arm_walk[c], hand_now = hand_walk[c];
+    for (int h = 1; h <= horizon; ++h) {
+      const float* block = columns.col(c).data() + (h - 1) * dims;
+      int* o = out + 4 * (h - 1);
+      if (one_pass) {
+        predictor.NearestAndSupportBmus(block, h, arm_now, hand_now, support, o, o + 1, o + 2,
+                                        o + 3);
+        continue;
+      }
+      PreviousNearestAndSupport(arm_t, arm_chain.Reachable(arm_now, h), arm_now, block,
+                                distances.data(), o, o + 2);
+      PreviousNearestAndSupport(hand_t, hand_chain.Reachable(hand_now, h), hand_now,
+                                block + arm.dims(), distances.data(), o + 1, o + 3);
+    }
+  };
+  std::vector<int> out(4 * horizon), reference(4 * horizon);
+  for (int c = 0; c < kColumns; ++c) {  // both forms decode the same neurons
+    decode(c, out.data());
+    for (int h = 1; h <= horizon; ++h) {
+      int* r = reference.data() + 4 * (h - 1);
+      predictor.NearestAndSupportBmus(columns.col(c).data() + (h - 1) * dims, h, arm_walk[c],
+                                      hand_walk[c], support, r, r + 1, r + 2, r + 3);
+    }
+    if (out != reference) state.SkipWithError("the two decoders disagree");
+  }
+  int c = 0;
+  for (auto _ : state) {
+    decode(c, out.data());
+    benchmark::DoNotOptimize(out.data());
+    c = (c + 1) % kColumns;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(IsaName(ActiveIsa()));
+}
+BENCHMARK(BM_SupportDecoding)->Arg(0)->Arg(1)->ArgName("onepass")->Unit(benchmark::kMicrosecond);
+
+// The readout product of a lockstep batch of 8 columns at N = 1,000 ([x; u] of 31 inputs,
+// H = 5 horizons of 22 rows): arg rows = 0, every horizon (Outputs, 112 rows, what the
+// imagination computed); 1, the h = 1 block alone (NextOutputs, 24 rows, what it needs).
+void BM_PredictionReadoutRows(benchmark::State& state) {
+  const bool next_only = state.range(0) == 1;
+  const int units = 1000, horizon = kDefaultHorizon;
+  Rng rng(7, 0);
+  const InputEncoder encoder(RandomSom(rng, 13, 35 * 35), RandomSom(rng, 9, 18 * 18), {});
+  const int dims = encoder.dims(Context::kAll);
+  const Reservoir r = MakeReservoir(units, dims);
+  MatrixXd w_pred(units + dims + 1, horizon * encoder.bmu_dims());
+  for (int i = 0; i < w_pred.size(); ++i) w_pred.data()[i] = 0.05 * rng.Normal();
+  const PrimitivePredictor predictor(RidgeReadout(units, dims, true, w_pred), encoder.arm(),
+                                     encoder.hand(), horizon);
+  constexpr int kBatch = 8;
+  MatrixXf z(r.column_stride(), kBatch);
+  for (int i = 0; i < z.size(); ++i) z.data()[i] = static_cast<float>(rng.Uniform(-1, 1));
+  MatrixXf out(predictor.output_rows(), kBatch);
+  for (auto _ : state) {
+    if (next_only) {
+      predictor.NextOutputs(z.data(), r.column_stride(), kBatch, out.data());
+    } else {
+      predictor.Outputs(z.data(), r.column_stride(), kBatch, out.data());
+    }
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations() * kBatch);
+  state.SetLabel(IsaName(ActiveIsa()));
+}
+BENCHMARK(BM_PredictionReadoutRows)->Arg(0)->Arg(1)->ArgName("rows")->Unit(benchmark::kMicrosecond);
 
 }  // namespace
