@@ -88,9 +88,10 @@ ImaginationSummary ImagineTestTrials(const esn::Reservoir& reservoir,
     const esn::EncodedTrial& e = encoded.trials[i];
     if (e.steps() > prefix) trials.push_back({&u[i], &e.arm_bmu, &e.hand_bmu, &e.phase});
   }
+  const esn::TransitionSupport support{&arm_chain, &hand_chain};
   const std::vector<esn::Imagination> runs =
       esn::ImagineMany(reservoir, predictor, phases, arm_chain, hand_chain, trials, prefix,
-                       grid.batch_size, parallelism);
+                       grid.batch_size, parallelism, &support);
   ImaginationSummary im;
   im.trials = static_cast<int>(runs.size());
   for (const esn::Imagination& run : runs) {
@@ -99,6 +100,8 @@ ImaginationSummary ImagineTestTrials(const esn::Reservoir& reservoir,
     im.esn_in_order_fraction += run.esn.in_order_fraction;
     im.markov_in_order_fraction += run.markov.in_order_fraction;
     im.mean_imagined_steps += static_cast<double>(run.esn.phase.size());
+    im.esn_support_steps_until_wrong += run.esn_support.steps_until_wrong;
+    im.esn_support_in_order_fraction += run.esn_support.in_order_fraction;
   }
   if (im.trials > 0) {
     const double n = im.trials;
@@ -107,6 +110,8 @@ ImaginationSummary ImagineTestTrials(const esn::Reservoir& reservoir,
     im.esn_in_order_fraction /= n;
     im.markov_in_order_fraction /= n;
     im.mean_imagined_steps /= n;
+    im.esn_support_steps_until_wrong /= n;
+    im.esn_support_in_order_fraction /= n;
   }
   return im;
 }
@@ -299,9 +304,9 @@ void ImagineRuns(const std::vector<const EsnRunSpec*>& specs,
     }
     mine.Put(static_cast<std::uint64_t>(k));
     mine.Put(im.trials);
-    for (double v :
-         {im.esn_steps_until_wrong, im.markov_steps_until_wrong, im.esn_in_order_fraction,
-          im.markov_in_order_fraction, im.mean_imagined_steps, seconds}) {
+    for (double v : {im.esn_steps_until_wrong, im.markov_steps_until_wrong,
+                     im.esn_in_order_fraction, im.markov_in_order_fraction, im.mean_imagined_steps,
+                     im.esn_support_steps_until_wrong, im.esn_support_in_order_fraction, seconds}) {
       mine.Put(v);
     }
   }
@@ -324,7 +329,8 @@ void ImagineRuns(const std::vector<const EsnRunSpec*>& specs,
       for (double* v :
            {&run.imagination.esn_steps_until_wrong, &run.imagination.markov_steps_until_wrong,
             &run.imagination.esn_in_order_fraction, &run.imagination.markov_in_order_fraction,
-            &run.imagination.mean_imagined_steps, &run.seconds_imagine}) {
+            &run.imagination.mean_imagined_steps, &run.imagination.esn_support_steps_until_wrong,
+            &run.imagination.esn_support_in_order_fraction, &run.seconds_imagine}) {
         *v = in.Get<double>();
       }
       run.seconds += run.seconds_imagine;
@@ -475,29 +481,32 @@ nlohmann::json PredictionStageToJson(const PredictionStageResult& r,
                                      const PredictionOptions& options) {
   nlohmann::json runs = nlohmann::json::array();
   for (const PredictionRunResult& run : r.runs) {
-    runs.push_back({{"run", run.run},
-                    {"context", std::string(esn::ContextName(run.context))},
-                    {"N", run.units},
-                    {"lambda", run.lambda},
-                    {"train_samples", run.train_samples},
-                    {"pra", run.pra},
-                    {"from_esn_stage", run.from_esn_stage},
-                    {"model", MethodJson(run.evaluation.model)},
-                    {"persistence", MethodJson(run.evaluation.persistence)},
-                    {"markov", MethodJson(run.evaluation.markov)},
-                    {"model_support", MethodJson(run.evaluation.support)},
-                    {"imagination",
-                     {{"trials", run.imagination.trials},
-                      {"mean_imagined_steps", run.imagination.mean_imagined_steps},
-                      {"esn_steps_until_wrong", run.imagination.esn_steps_until_wrong},
-                      {"markov_steps_until_wrong", run.imagination.markov_steps_until_wrong},
-                      {"esn_in_order_fraction", run.imagination.esn_in_order_fraction},
-                      {"markov_in_order_fraction", run.imagination.markov_in_order_fraction}}},
-                    {"seconds_imagine", run.seconds_imagine},
-                    {"seconds", run.seconds},
-                    {"seconds_train", run.seconds_train},
-                    {"seconds_test", run.seconds_test},
-                    {"seconds_score", run.seconds_score}});
+    runs.push_back(
+        {{"run", run.run},
+         {"context", std::string(esn::ContextName(run.context))},
+         {"N", run.units},
+         {"lambda", run.lambda},
+         {"train_samples", run.train_samples},
+         {"pra", run.pra},
+         {"from_esn_stage", run.from_esn_stage},
+         {"model", MethodJson(run.evaluation.model)},
+         {"persistence", MethodJson(run.evaluation.persistence)},
+         {"markov", MethodJson(run.evaluation.markov)},
+         {"model_support", MethodJson(run.evaluation.support)},
+         {"imagination",
+          {{"trials", run.imagination.trials},
+           {"mean_imagined_steps", run.imagination.mean_imagined_steps},
+           {"esn_steps_until_wrong", run.imagination.esn_steps_until_wrong},
+           {"markov_steps_until_wrong", run.imagination.markov_steps_until_wrong},
+           {"esn_in_order_fraction", run.imagination.esn_in_order_fraction},
+           {"markov_in_order_fraction", run.imagination.markov_in_order_fraction},
+           {"esn_support_steps_until_wrong", run.imagination.esn_support_steps_until_wrong},
+           {"esn_support_in_order_fraction", run.imagination.esn_support_in_order_fraction}}},
+         {"seconds_imagine", run.seconds_imagine},
+         {"seconds", run.seconds},
+         {"seconds_train", run.seconds_train},
+         {"seconds_test", run.seconds_test},
+         {"seconds_score", run.seconds_score}});
   }
   std::vector<std::string> contexts;
   for (esn::Context c : options.contexts) contexts.emplace_back(esn::ContextName(c));

@@ -34,12 +34,15 @@ struct PredictionOptions {
   int imagine_prefix = 10;
 };
 
-// Means over the test trials long enough for the prefix.
+// Means over the test trials long enough for the prefix: the ESN's closed loop decoded to
+// the nearest neurons (esn_*), the same readout's loop with the support decoder
+// (esn_support_*, esn::Imagination::esn_support) and the greedy Markov rollout (markov_*).
 struct ImaginationSummary {
   int trials = 0;
   double esn_steps_until_wrong = 0.0, markov_steps_until_wrong = 0.0;
   double esn_in_order_fraction = 0.0, markov_in_order_fraction = 0.0;
   double mean_imagined_steps = 0.0;
+  double esn_support_steps_until_wrong = 0.0, esn_support_in_order_fraction = 0.0;
 };
 
 struct PredictionRunResult {

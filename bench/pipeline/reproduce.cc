@@ -300,9 +300,14 @@ report::PredictionSection PredictionSectionOf(const PredictionArtifacts& p) {
     }
     if (p.options.imagine_prefix > 0) {
       const ImaginationSummary& im = r.imagination;
-      run.imagination = report::ImaginationEntry{
-          im.trials,           im.mean_imagined_steps,     im.esn_steps_until_wrong,
-          im.markov_steps_until_wrong, im.esn_in_order_fraction, im.markov_in_order_fraction};
+      run.imagination = report::ImaginationEntry{im.trials,
+                                                 im.mean_imagined_steps,
+                                                 im.esn_steps_until_wrong,
+                                                 im.markov_steps_until_wrong,
+                                                 im.esn_in_order_fraction,
+                                                 im.markov_in_order_fraction,
+                                                 im.esn_support_steps_until_wrong,
+                                                 im.esn_support_in_order_fraction};
     }
     run.seconds = r.seconds;
   }

@@ -474,11 +474,13 @@ class Writer {
     const json prefix = Value(p.imagine_prefix);
     out_ << "Imagination: from the warm-up plus " << Format(&prefix, Kind::kCount)
          << " observed steps of each test trial the ESN runs closed-loop (its predicted BMU "
-            "vectors fed back, the context held) to the trial's end; a greedy Markov rollout "
-            "from the same prefix beside it. Means over the test trials.\n\n"
+            "vectors fed back, the context held) to the trial's end, once decoded to the "
+            "nearest neurons (ESN) and once with the support decoder (support: the nearest of "
+            "the neurons the chain reaches in one step from the BMUs fed back last); a greedy "
+            "Markov rollout from the same prefix beside them. Means over the test trials.\n\n"
          << "| run | context | trials | imagined steps | steps until the first wrong phase, ESN "
-            "| Markov | true phase sequence in order, ESN | Markov |\n"
-         << "|---|---|---:|---:|---:|---:|---:|---:|\n";
+            "| support | Markov | true phase sequence in order, ESN | support | Markov |\n"
+         << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     for (const PredictionRunEntry& run : *p.runs) {
       if (!run.imagination) continue;
       const ImaginationEntry& im = *run.imagination;
@@ -486,12 +488,15 @@ class Writer {
                  esn_wrong = Value(im.esn_steps_until_wrong),
                  markov_wrong = Value(im.markov_steps_until_wrong),
                  esn_order = Value(im.esn_in_order_fraction),
-                 markov_order = Value(im.markov_in_order_fraction);
+                 markov_order = Value(im.markov_in_order_fraction),
+                 support_wrong = Value(im.esn_support_steps_until_wrong),
+                 support_order = Value(im.esn_support_in_order_fraction);
       out_ << "| " << run.run.value_or("?") << " | " << run.context.value_or("?") << " | "
            << Format(&trials, Kind::kCount) << " | " << Format(&steps, Kind::kNumber) << " | "
-           << Format(&esn_wrong, Kind::kNumber) << " | " << Format(&markov_wrong, Kind::kNumber)
-           << " | " << Format(&esn_order, Kind::kPercent) << " | "
-           << Format(&markov_order, Kind::kPercent) << " |\n";
+           << Format(&esn_wrong, Kind::kNumber) << " | " << Format(&support_wrong, Kind::kNumber)
+           << " | " << Format(&markov_wrong, Kind::kNumber) << " | "
+           << Format(&esn_order, Kind::kPercent) << " | " << Format(&support_order, Kind::kPercent)
+           << " | " << Format(&markov_order, Kind::kPercent) << " |\n";
     }
     out_ << "\n";
     if (ours_.stage_seconds && ours_.stage_seconds->count("prediction") &&

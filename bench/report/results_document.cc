@@ -185,6 +185,11 @@ std::vector<ResultsKey> PredictionKeys() {
        "ESN: share of the true phase sequence visited in order"},
       {"prediction.runs[].imagination.markov_in_order_fraction", "fraction", "",
        "Markov rollout: the same"},
+      {"prediction.runs[].imagination.esn_support_steps_until_wrong", "number", "steps",
+       "ESN decoded on the Markov support (model_support) in the loop: steps until the first "
+       "wrong phase"},
+      {"prediction.runs[].imagination.esn_support_in_order_fraction", "fraction", "",
+       "the same loop: share of the true phase sequence visited in order"},
       {"prediction.runs[].seconds", "seconds", "s", "wall time of the run and context"},
   };
 }

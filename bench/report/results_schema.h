@@ -209,6 +209,9 @@ struct ImaginationEntry {
   Field<double> markov_steps_until_wrong{};
   Field<double> esn_in_order_fraction{};
   Field<double> markov_in_order_fraction{};
+  // The same readout's closed loop with the support decoder.
+  Field<double> esn_support_steps_until_wrong{};
+  Field<double> esn_support_in_order_fraction{};
   template <typename Self, typename V>
   static void Visit(Self& s, V&& v) {
     v("trials", s.trials), v("mean_imagined_steps", s.mean_imagined_steps);
@@ -216,6 +219,8 @@ struct ImaginationEntry {
     v("markov_steps_until_wrong", s.markov_steps_until_wrong);
     v("esn_in_order_fraction", s.esn_in_order_fraction);
     v("markov_in_order_fraction", s.markov_in_order_fraction);
+    v("esn_support_steps_until_wrong", s.esn_support_steps_until_wrong);
+    v("esn_support_in_order_fraction", s.esn_support_in_order_fraction);
   }
 };
 
