@@ -81,6 +81,11 @@ ToleranceRule DefaultRule(const std::string& path, const nlohmann::json& baselin
       EndsWith(leaf, "_top1") || leaf == "active") {
     return {Direction::kHigherIsBetter, {0.005, 0.0}};
   }
+  // The imagination's share of the true phase sequence visited in order, a fraction as the
+  // accuracies; its steps until the first wrong phase, a mean over the test trials.
+  if (EndsWith(leaf, "_in_order_fraction")) return {Direction::kHigherIsBetter, {0.005, 0.0}};
+  if (EndsWith(leaf, "_steps_until_wrong")) return {Direction::kHigherIsBetter, {0.05, 0.0}};
+  if (EndsWith(leaf, "_grid_distance")) return {Direction::kLowerIsBetter, {0.02, 0.0}};
   if (leaf == "quantization_error") return {Direction::kLowerIsBetter, {0.0, 0.05}};
   if (leaf == "topographic_error") return {Direction::kLowerIsBetter, {0.01, 0.0}};
   if (EndsWith(leaf, "seconds") || StartsWith(path, "stage_seconds") ||
@@ -383,28 +388,40 @@ std::vector<std::string> BaselinePathsOf(const nlohmann::json& results) {
           ",context=" + run["context"].get<std::string>() + "].pra");
     }
   }
-  // Prediction: top-1 of both maps and the phase accuracy of the model at every horizon,
-  // R5 and R9 (the runs report.md tabulates).
+  // Prediction, R5 and R9 (the runs report.md tabulates): both decoders of the readout
+  // (model, model_support) at every horizon, their top-1 on both maps, phase accuracy and
+  // grid distances; the imagination's summary of each decoder's closed loop.
   const nlohmann::json* predicted =
       results.is_object() ? FindJsonPath(results, "prediction.runs") : nullptr;
   if (predicted != nullptr && predicted->is_array()) {
     for (const nlohmann::json& run : *predicted) {
       if (!run.is_object() || !run.contains("run") || !run.contains("context") ||
           !run["run"].is_string() || !run["context"].is_string() ||
-          (run["run"] != "R5" && run["run"] != "R9") || !run.contains("horizons") ||
-          !run["horizons"].is_array()) {
+          (run["run"] != "R5" && run["run"] != "R9")) {
         continue;
       }
-      for (const nlohmann::json& entry : run["horizons"]) {
-        if (!entry.is_object() || entry.value("method", "") != "model" ||
-            !entry.contains("h") || !entry["h"].is_number_integer()) {
-          continue;
+      const std::string selector = "prediction.runs[run=" + run["run"].get<std::string>() +
+                                   ",context=" + run["context"].get<std::string>() + "].";
+      if (run.contains("horizons") && run["horizons"].is_array()) {
+        for (const char* method : {"model", "model_support"}) {
+          for (const nlohmann::json& entry : run["horizons"]) {
+            if (!entry.is_object() || entry.value("method", "") != method || !entry.contains("h") ||
+                !entry["h"].is_number_integer()) {
+              continue;
+            }
+            const std::string prefix = selector +
+                                       "horizons[h=" + std::to_string(entry["h"].get<int>()) +
+                                       ",method=" + method + "].";
+            for (const char* leaf : {"arm_top1", "hand_top1", "phase_accuracy", "arm_grid_distance",
+                                     "hand_grid_distance"}) {
+              add(prefix + leaf);
+            }
+          }
         }
-        const std::string prefix = "prediction.runs[run=" + run["run"].get<std::string>() +
-                                   ",context=" + run["context"].get<std::string>() +
-                                   "].horizons[h=" + std::to_string(entry["h"].get<int>()) +
-                                   ",method=model].";
-        for (const char* leaf : {"arm_top1", "hand_top1", "phase_accuracy"}) add(prefix + leaf);
+      }
+      for (const char* leaf : {"esn_steps_until_wrong", "esn_in_order_fraction",
+                               "esn_support_steps_until_wrong", "esn_support_in_order_fraction"}) {
+        add(selector + "imagination." + leaf);
       }
     }
   }

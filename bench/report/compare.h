@@ -108,7 +108,10 @@ const std::vector<std::string>& DefaultBaselinePaths();
 
 // The paths a baseline of `results` tracks: DefaultBaselinePaths(), and for every reported
 // accuracy figure present in `results`, its path: the PRA of every ESN run and context
-// (esn.runs[run=R,context=C].pra), the single-trial figures, both maps' Table 1 rows.
+// (esn.runs[run=R,context=C].pra), the single-trial figures, both maps' Table 1 rows, and
+// for R5 and R9 the prediction readout's two decoders (model, model_support) at every
+// horizon (top-1 of both maps, phase accuracy, grid distances) and their imagination
+// summaries (steps until the first wrong phase, phase sequence in order).
 std::vector<std::string> BaselinePathsOf(const nlohmann::json& results);
 
 // True for a baseline document ("format": "nicobench-baseline" or a `metrics` list), false

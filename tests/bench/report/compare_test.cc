@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "bench/report/json_path.h"
@@ -81,6 +82,46 @@ TEST(CompareTest, ChangedCountsAndNamesFail) {
   EXPECT_EQ(Row(comparison, "features.selected_names").verdict, Verdict::kRegressed);
 }
 
+// A run compared with another tracks both decoders of the prediction readout and both
+// closed loops of the imagination for R5 and R9: a support decoder's top-1 half a point
+// lower, a grid distance 0.05 cells longer or an imagination 0.1 steps shorter fails.
+TEST(CompareTest, MovedPredictionAndImaginationFiguresFail) {
+  const nlohmann::json reference = Results();
+  const Baseline baseline = BaselineFromResults(reference, "results_full.json");
+  const std::string support_top1 =
+      "prediction.runs[run=R9,context=ctx-all].horizons[h=1,method=model_support].arm_top1";
+  const std::string grid =
+      "prediction.runs[run=R5,context=ctx-no].horizons[h=3,method=model].arm_grid_distance";
+  const std::string steps =
+      "prediction.runs[run=R5,context=ctx-all].imagination.esn_support_steps_until_wrong";
+  const std::string order =
+      "prediction.runs[run=R9,context=ctx-no].imagination.esn_in_order_fraction";
+  for (const std::string& path : {support_top1, grid, steps, order}) {
+    EXPECT_NE(std::find_if(baseline.metrics.begin(), baseline.metrics.end(),
+                           [&](const BaselineMetric& m) { return m.path == path; }),
+              baseline.metrics.end())
+        << path;
+  }
+  EXPECT_FALSE(CompareResults(baseline, reference).Failed());
+  const std::vector<std::pair<std::string, double>> moves = {
+      {support_top1, -0.0051}, {grid, +0.05}, {steps, -0.1}, {order, -0.01}};
+  for (const auto& [path, move] : moves) {
+    nlohmann::json results = reference;
+    auto* value = const_cast<nlohmann::json*>(FindJsonPath(results, path));
+    ASSERT_NE(value, nullptr) << path;
+    *value = value->get<double>() + move;
+    const Comparison comparison = CompareResults(baseline, results);
+    EXPECT_TRUE(comparison.Failed()) << path;
+    EXPECT_EQ(Row(comparison, path).verdict, Verdict::kRegressed) << path;
+    EXPECT_EQ(comparison.Count(Verdict::kRegressed), 1) << path;
+    // Within the tolerance, or the other way, passes.
+    *value = value->get<double>() - move + move / 4;
+    EXPECT_FALSE(CompareResults(baseline, results).Failed()) << path;
+    *value = value->get<double>() - move / 4 - move;
+    EXPECT_EQ(Row(CompareResults(baseline, results), path).verdict, Verdict::kImproved) << path;
+  }
+}
+
 // Dyadic numbers so every sum and product below is exact in binary floating point.
 Baseline OneMetric(const char* extra) {
   return ParseBaseline(
@@ -129,6 +170,15 @@ TEST(CompareTest, DefaultRulesByMetricName) {
             Direction::kHigherIsBetter);
   EXPECT_EQ(DefaultRule("features.selected", 22).tolerance.For(22), 0.0);
   EXPECT_EQ(DefaultRule("features.selected", 22).direction, Direction::kBoth);
+  const std::string run = "prediction.runs[run=R5,context=ctx-no].";
+  EXPECT_EQ(DefaultRule(run + "horizons[h=1,method=model].arm_grid_distance", 3.5).direction,
+            Direction::kLowerIsBetter);
+  EXPECT_EQ(
+      DefaultRule(run + "horizons[h=1,method=model].arm_grid_distance", 3.5).tolerance.For(3.5),
+      0.02);
+  EXPECT_EQ(DefaultRule(run + "imagination.esn_steps_until_wrong", 4.6).tolerance.For(4.6), 0.05);
+  EXPECT_EQ(DefaultRule(run + "imagination.esn_in_order_fraction", 0.5).direction,
+            Direction::kHigherIsBetter);
   // A baseline without tolerances uses exactly these defaults.
   const Baseline baseline = ParseBaseline(
       nlohmann::json::parse(R"({"metrics": [{"path": "a.pra", "value": 0.5}]})"), "b");
