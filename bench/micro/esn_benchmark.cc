@@ -6,6 +6,7 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <span>
 #include <vector>
@@ -516,16 +517,38 @@ void PreviousNearestAndSupport(const MatrixXf& wt, std::span<const int> among, i
   *supported = best;
 }
 
+// A trained map's shape: a smooth sheet through the d-dimensional space over a width x width
+// grid (each feature a sum of slow waves along the rows and the columns), identity z-scoring.
+SomCodebook SheetSom(Rng& rng, int d, int width) {
+  SomCodebook s;
+  s.codebook.resize(d, width * width);
+  for (int k = 0; k < d; ++k) {
+    const double a = rng.Uniform(0.5, 2.0), b = rng.Uniform(0.5, 2.0);
+    const double phase_a = rng.Uniform(0.0, 6.28), phase_b = rng.Uniform(0.0, 6.28);
+    for (int r = 0; r < width; ++r) {
+      for (int c = 0; c < width; ++c) {
+        s.codebook(k, r * width + c) =
+            static_cast<float>(std::sin(3.14159 * a * r / width + phase_a) +
+                               std::cos(3.14159 * b * c / width + phase_b) + 0.05 * rng.Normal());
+      }
+    }
+  }
+  s.mean = VectorXf::Zero(d);
+  s.stddev = VectorXf::Ones(d);
+  return s;
+}
+
 // The test pass's decoding of one output column: both maps at h = 1..5 (the paper's map
-// sizes; chains of 200,000-step grid walks, the column's current BMUs walking with them),
-// both decoders. arg onepass = 1: PrimitivePredictor::NearestAndSupportBmus (one pass that
-// keeps both minima, the support a bit mask); 0: the previous form above, in the same run.
-// The two give the same neurons (checked before timing).
+// sizes, smooth sheets as codebooks; chains of 200,000-step grid walks, the column's current
+// BMUs and predicted vectors following the walks), both decoders. arg onepass = 1:
+// PrimitivePredictor::NearestAndSupportBmus (one pass that keeps both minima, the support a bit
+// mask); 0: the previous form above, in the same run. The two give the same neurons (checked before
+// timing).
 void BM_SupportDecoding(benchmark::State& state) {
   const bool one_pass = state.range(0) == 1;
   const int horizon = kDefaultHorizon;
   Rng rng(6, 0);
-  const SomCodebook arm = RandomSom(rng, 13, 35 * 35), hand = RandomSom(rng, 9, 18 * 18);
+  const SomCodebook arm = SheetSom(rng, 13, 35), hand = SheetSom(rng, 9, 18);
   const int dims = 22;
   const PrimitivePredictor predictor(RidgeReadout(1, false, MatrixXd::Zero(1, horizon * dims)), arm,
                                      hand, horizon);
@@ -535,9 +558,22 @@ void BM_SupportDecoding(benchmark::State& state) {
       hand_chain({&hand_walk}, 18 * 18, horizon);
   const TransitionSupport support{&arm_chain, &hand_chain};
   const MatrixXf arm_t = arm.codebook.transpose(), hand_t = hand.codebook.transpose();
+  // Each block near the neuron the walk reaches h steps on (0.18 z-units RMS away, what the
+  // real readout's vectors are from the neurons they snap to).
   constexpr int kColumns = 256;
   MatrixXf columns(horizon * dims, kColumns);
-  for (int i = 0; i < columns.size(); ++i) columns.data()[i] = static_cast<float>(rng.Normal());
+  for (int c = 0; c < kColumns; ++c) {
+    for (int h = 1; h <= horizon; ++h) {
+      float* block = columns.col(c).data() + (h - 1) * dims;
+      for (int k = 0; k < arm.dims(); ++k) {
+        block[k] = arm.codebook(k, arm_walk[c + h]) + static_cast<float>(0.18 * rng.Normal());
+      }
+      for (int k = 0; k < hand.dims(); ++k) {
+        block[arm.dims() + k] =
+            hand.codebook(k, hand_walk[c + h]) + static_cast<float>(0.18 * rng.Normal());
+      }
+    }
+  }
   std::vector<float> distances(arm.neurons());
   auto decode = [&](int c, int* out) {
     const int arm_now = arm_walk[c], hand_now = hand_walk[c];

@@ -65,34 +65,34 @@ int NearestOfAll(const float* distances, int neurons) {
 
 // The dispatched one-pass kernel (simd_kernels.h); false where it does not decide.
 bool NearestAndMasked(const float* wt, int neurons, int dims, const float* x,
-                      std::span<const std::uint64_t> mask, float* distances, int* nearest,
-                      int* masked) {
-  NB_DEMAND(static_cast<int>(mask.size()) * 64 >= neurons);
+                      std::span<const std::uint64_t> mask, int guess, int* nearest, int* masked) {
+  NB_DEMAND(static_cast<int>(mask.size()) * 64 >= neurons && guess >= 0 && guess < neurons);
 #if defined(NICOBENCH_HAVE_V4_KERNELS)
   if (ActiveIsa() == Isa::kV4) {
-    return v4::NearestAndMaskedNearest(wt, neurons, dims, x, mask.data(), distances, nearest,
-                                       masked);
+    return v4::NearestAndMaskedNearest(wt, neurons, dims, x, mask.data(), guess, nearest, masked);
   }
 #endif
 #if defined(__AVX2__) && defined(__FMA__)
-  return v3::NearestAndMaskedNearest(wt, neurons, dims, x, mask.data(), distances, nearest, masked);
+  return v3::NearestAndMaskedNearest(wt, neurons, dims, x, mask.data(), guess, nearest, masked);
 #else
   return false;
 #endif
 }
 
 // The nearest neuron of all and of the chain's support (`among` plus `also`, as the bit mask
-// `mask`) of one map: one vectorised pass over every neuron's distance that keeps both minima;
-// where it does not decide (a NaN distance), the scalar scans of the same distances.
+// `mask`) of one map: one vectorised pass that keeps both minima and abandons the neurons
+// that can win neither; where it does not decide (no finite minimum), the scalar scans of
+// every distance.
 void NearestAndSupportBmu(const SomCodebook& som, const MatrixXf& som_t, std::span<const int> among,
                           int also, std::span<const std::uint64_t> mask, const float* x,
                           int* nearest, int* supported) {
-  thread_local std::vector<float> distances;  // grows once per thread
-  if (distances.size() < static_cast<std::size_t>(som.neurons())) distances.resize(som.neurons());
-  if (NearestAndMasked(som_t.data(), som.neurons(), som.dims(), x, mask, distances.data(), nearest,
+  // `also`, the current BMU, is in the support: its distance bounds both searches.
+  if (NearestAndMasked(som_t.data(), som.neurons(), som.dims(), x, mask, also, nearest,
                        supported)) {
     return;
   }
+  thread_local std::vector<float> distances;  // grows once per thread
+  if (distances.size() < static_cast<std::size_t>(som.neurons())) distances.resize(som.neurons());
   SquaredDistances(som_t.data(), som.neurons(), som.dims(), x, distances.data());
   *nearest = NearestOfAll(distances.data(), som.neurons());
   *supported = NearestAmong(distances.data(), among, also);

@@ -28,14 +28,14 @@ namespace nicobench::esn {
   /* holds GramWorkspace(n, k) floats.                                                     */   \
   int GramWorkspace(int n, int k);                                                              \
   void AddGramLower(const float* a, int lda, int n, int k, double* c, int ldc, float* work);    \
-  /* Every neuron's squared distance to x on the transposed codebook wt [neurons x dims]   */   \
-  /* (FindBmu's FMA chain per lane) into distances [neurons]; the first nearest neuron     */   \
-  /* into *nearest (FindBmu's), the first nearest of those whose bit is set in `mask`     */    \
-  /* (bit i % 64 of word i / 64) into *masked (FindBmuAmong's). @return false, the two    */    \
-  /* unspecified, when a distance is NaN or no bit is set.                                 */   \
+  /* The first nearest neuron to x on the transposed codebook wt [neurons x dims] into     */   \
+  /* *nearest (FindBmu's), and the first nearest of those whose bit is set in `mask` (bit  */   \
+  /* i % 64 of word i / 64) into *masked (FindBmuAmong's): one pass, FindBmu's FMA chain   */   \
+  /* per lane, a group of neurons abandoned once none can win either; `guess`, a neuron of */   \
+  /* the mask, bounds both from the start. @return false, the two unspecified, when a      */   \
+  /* minimum is not finite (NaN or +inf distances).                                        */   \
   bool NearestAndMaskedNearest(const float* wt, int neurons, int dims, const float* x,          \
-                               const std::uint64_t* mask, float* distances, int* nearest,       \
-                               int* masked);
+                               const std::uint64_t* mask, int guess, int* nearest, int* masked);
 
 namespace v3 {
 NICOBENCH_SIMD_KERNEL_DECLARATIONS

@@ -311,105 +311,147 @@ int FindBmuTransposed16(const float* wt, int neurons, int dims, const float* x) 
 
 namespace {
 
-// The first neuron i >= 0 whose distance equals `least` and, with `mask`, whose bit is set.
-// @pre one exists.
-int FirstEqual(const float* distances, int neurons, float least, const std::uint64_t* mask) {
-  const __m256 target = _mm256_set1_ps(least);
-  int i = 0;
-  for (; i + 8 <= neurons; i += 8) {
-    int hits = _mm256_movemask_ps(_mm256_cmp_ps(_mm256_loadu_ps(distances + i), target, _CMP_EQ_OQ));
-    if (mask != nullptr) hits &= static_cast<int>((mask[i >> 6] >> (i & 63)) & 0xffu);
-    if (hits != 0) return i + __builtin_ctz(static_cast<unsigned>(hits));
+// The smaller of two (distance, neuron) candidates: ties to the lower neuron.
+void TakeIfNearer(float distance, int neuron, float* best_distance, int* best) {
+  if (distance < *best_distance || (distance == *best_distance && neuron < *best)) {
+    *best_distance = distance;
+    *best = neuron;
   }
-  for (; i < neurons; ++i) {
-    if (distances[i] == least && (mask == nullptr || ((mask[i >> 6] >> (i & 63)) & 1u) != 0)) {
-      return i;
-    }
-  }
-  return -1;
 }
 
 }  // namespace
 
 bool NearestAndMaskedNearest(const float* wt, int neurons, int dims, const float* x,
-                             const std::uint64_t* mask, float* distances, int* nearest,
-                             int* masked) {
+                             const std::uint64_t* mask, int guess, int* nearest, int* masked) {
   const float inf = __builtin_inff();
-  float least = inf, least_masked = inf;
-  bool nan = false;
+  // The guess's distance bounds both minima from the start (it is a neuron of the mask).
+  float bound = 0.0f;
+  for (int k = 0; k < dims; ++k) {
+    const float diff = wt[static_cast<long>(k) * neurons + guess] - x[k];
+    bound = __builtin_fmaf(diff, diff, bound);
+  }
+  // Per lane the first nearest neuron of all and of the mask's (strict <: ties keep the lower
+  // neuron, as the neurons come in ascending order), merged over the lanes at the end.
+  float best_all = inf, best_masked = inf;
+  int all_at = 0, masked_at = 0;
   int i = 0;
+  // A group of neurons is abandoned once no partial sum is below its lane's best of all (nor,
+  // for a neuron of the mask, below its lane's best of the mask) and at most the guess's
+  // distance: partial sums only grow, so none of them could win either minimum (a neuron as
+  // far as the guess is kept: it may come first).
 #if defined(__AVX512F__)
-  {
-    __m512 least16 = _mm512_set1_ps(inf), masked16 = least16;
-    __mmask16 nan16 = 0;
-    for (; i + 16 <= neurons; i += 16) {
+  if (neurons >= 16) {
+    __m512 lane_all = _mm512_set1_ps(inf), lane_masked = lane_all;
+    __m512i index_all = _mm512_setzero_si512(), index_masked = index_all;
+    __m512i index = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    const __m512i sixteen = _mm512_set1_epi32(16);
+    const __m512 bound16 = _mm512_set1_ps(bound);
+    for (; i + 16 <= neurons; i += 16, index = _mm512_add_epi32(index, sixteen)) {
+      // i % 16 == 0: the 16 bits lie in one word.
+      const __mmask16 in = static_cast<__mmask16>(mask[i >> 6] >> (i & 63));
       __m512 sum = _mm512_setzero_ps();
+      bool abandoned = false;
       for (int k = 0; k < dims; ++k) {
         const __m512 diff = _mm512_sub_ps(_mm512_loadu_ps(wt + static_cast<long>(k) * neurons + i),
                                           _mm512_set1_ps(x[k]));
         sum = _mm512_fmadd_ps(diff, diff, sum);
+        if ((k & 3) == 3 && k + 1 < dims &&
+            ((_mm512_cmp_ps_mask(sum, lane_all, _CMP_LT_OQ) |
+              _mm512_mask_cmp_ps_mask(in, sum, lane_masked, _CMP_LT_OQ)) &
+             _mm512_cmp_ps_mask(sum, bound16, _CMP_LE_OQ)) == 0) {
+          abandoned = true;
+          break;
+        }
       }
-      _mm512_storeu_ps(distances + i, sum);
-      // i % 16 == 0: the 16 bits lie in one word.
-      const __mmask16 in = static_cast<__mmask16>(mask[i >> 6] >> (i & 63));
-      least16 = _mm512_min_ps(least16, sum);
-      masked16 = _mm512_mask_min_ps(masked16, in, masked16, sum);
-      nan16 = static_cast<__mmask16>(nan16 | _mm512_cmp_ps_mask(sum, sum, _CMP_UNORD_Q));
+      if (abandoned) continue;
+      const __mmask16 better = _mm512_cmp_ps_mask(sum, lane_all, _CMP_LT_OQ);
+      lane_all = _mm512_mask_mov_ps(lane_all, better, sum);
+      index_all = _mm512_mask_mov_epi32(index_all, better, index);
+      const __mmask16 better_masked = _mm512_mask_cmp_ps_mask(in, sum, lane_masked, _CMP_LT_OQ);
+      lane_masked = _mm512_mask_mov_ps(lane_masked, better_masked, sum);
+      index_masked = _mm512_mask_mov_epi32(index_masked, better_masked, index);
     }
-    nan = nan16 != 0;
-    alignas(64) float lanes[16], masked_lanes[16];
-    _mm512_store_ps(lanes, least16);
-    _mm512_store_ps(masked_lanes, masked16);
+    alignas(64) float d[16], dm[16];
+    alignas(64) int n[16], nm[16];
+    _mm512_store_ps(d, lane_all);
+    _mm512_store_ps(dm, lane_masked);
+    _mm512_store_si512(n, index_all);
+    _mm512_store_si512(nm, index_masked);
     for (int j = 0; j < 16; ++j) {
-      least = lanes[j] < least ? lanes[j] : least;
-      least_masked = masked_lanes[j] < least_masked ? masked_lanes[j] : least_masked;
+      TakeIfNearer(d[j], n[j], &best_all, &all_at);
+      TakeIfNearer(dm[j], nm[j], &best_masked, &masked_at);
     }
   }
-#endif
-  {
-    __m256 least8 = _mm256_set1_ps(least), masked8 = _mm256_set1_ps(least_masked);
-    __m256 nan8 = _mm256_setzero_ps();
-    const __m256 inf8 = _mm256_set1_ps(inf);
+#else
+  if (neurons >= 8) {
+    __m256 lane_all = _mm256_set1_ps(inf), lane_masked = lane_all;
+    __m256i index_all = _mm256_setzero_si256(), index_masked = index_all;
+    __m256i index = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256i eight = _mm256_set1_epi32(8);
     const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
-    for (; i + 8 <= neurons; i += 8) {
-      __m256 sum = _mm256_setzero_ps();
-      for (int k = 0; k < dims; ++k) {
-        const __m256 diff = _mm256_sub_ps(_mm256_loadu_ps(wt + static_cast<long>(k) * neurons + i),
-                                          _mm256_set1_ps(x[k]));
-        sum = _mm256_fmadd_ps(diff, diff, sum);
-      }
-      _mm256_storeu_ps(distances + i, sum);
+    const __m256 bound8 = _mm256_set1_ps(bound);
+    for (; i + 8 <= neurons; i += 8, index = _mm256_add_epi32(index, eight)) {
       // i % 8 == 0: the 8 bits lie in one word; each lane's bit spread over the lane.
       const int byte = static_cast<int>((mask[i >> 6] >> (i & 63)) & 0xffu);
       const __m256 in = _mm256_castsi256_ps(
           _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(byte), bit), bit));
-      least8 = _mm256_min_ps(least8, sum);
-      masked8 = _mm256_min_ps(masked8, _mm256_blendv_ps(inf8, sum, in));
-      nan8 = _mm256_or_ps(nan8, _mm256_cmp_ps(sum, sum, _CMP_UNORD_Q));
+      __m256 sum = _mm256_setzero_ps();
+      bool abandoned = false;
+      for (int k = 0; k < dims; ++k) {
+        const __m256 diff = _mm256_sub_ps(_mm256_loadu_ps(wt + static_cast<long>(k) * neurons + i),
+                                          _mm256_set1_ps(x[k]));
+        sum = _mm256_fmadd_ps(diff, diff, sum);
+        if ((k & 3) == 3 && k + 1 < dims) {
+          const __m256 live = _mm256_and_ps(
+              _mm256_cmp_ps(sum, bound8, _CMP_LE_OQ),
+              _mm256_or_ps(_mm256_cmp_ps(sum, lane_all, _CMP_LT_OQ),
+                           _mm256_and_ps(in, _mm256_cmp_ps(sum, lane_masked, _CMP_LT_OQ))));
+          if (_mm256_movemask_ps(live) == 0) {
+            abandoned = true;
+            break;
+          }
+        }
+      }
+      if (abandoned) continue;
+      const __m256 better = _mm256_cmp_ps(sum, lane_all, _CMP_LT_OQ);
+      lane_all = _mm256_blendv_ps(lane_all, sum, better);
+      index_all = _mm256_castps_si256(_mm256_blendv_ps(_mm256_castsi256_ps(index_all),
+                                                       _mm256_castsi256_ps(index), better));
+      const __m256 better_masked = _mm256_and_ps(in, _mm256_cmp_ps(sum, lane_masked, _CMP_LT_OQ));
+      lane_masked = _mm256_blendv_ps(lane_masked, sum, better_masked);
+      index_masked = _mm256_castps_si256(_mm256_blendv_ps(
+          _mm256_castsi256_ps(index_masked), _mm256_castsi256_ps(index), better_masked));
     }
-    nan = nan || _mm256_movemask_ps(nan8) != 0;
-    alignas(32) float lanes[8], masked_lanes[8];
-    _mm256_store_ps(lanes, least8);
-    _mm256_store_ps(masked_lanes, masked8);
+    alignas(32) float d[8], dm[8];
+    alignas(32) int n[8], nm[8];
+    _mm256_store_ps(d, lane_all);
+    _mm256_store_ps(dm, lane_masked);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(n), index_all);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(nm), index_masked);
     for (int j = 0; j < 8; ++j) {
-      least = lanes[j] < least ? lanes[j] : least;
-      least_masked = masked_lanes[j] < least_masked ? masked_lanes[j] : least_masked;
+      TakeIfNearer(d[j], n[j], &best_all, &all_at);
+      TakeIfNearer(dm[j], nm[j], &best_masked, &masked_at);
     }
   }
+#endif
   for (; i < neurons; ++i) {
     float sum = 0.0f;
     for (int k = 0; k < dims; ++k) {
       const float diff = wt[static_cast<long>(k) * neurons + i] - x[k];
       sum = __builtin_fmaf(diff, diff, sum);
     }
-    distances[i] = sum;
-    nan = nan || sum != sum;
-    least = sum < least ? sum : least;
-    if (((mask[i >> 6] >> (i & 63)) & 1u) != 0) least_masked = sum < least_masked ? sum : least_masked;
+    if (sum < best_all) {
+      best_all = sum;
+      all_at = i;
+    }
+    if (((mask[i >> 6] >> (i & 63)) & 1u) != 0 && sum < best_masked) {
+      best_masked = sum;
+      masked_at = i;
+    }
   }
-  if (nan) return false;
-  // Ties to the lowest index, as FindBmu and FindBmuAmong (the minimum may be +inf).
-  *nearest = FirstEqual(distances, neurons, least, nullptr);
-  *masked = FirstEqual(distances, neurons, least_masked, mask);
-  return *masked >= 0;
+  // No finite minimum (a NaN or +inf distance, or an empty mask): the caller decides.
+  if (!(best_all < inf) || !(best_masked < inf)) return false;
+  *nearest = all_at;
+  *masked = masked_at;
+  return true;
 }

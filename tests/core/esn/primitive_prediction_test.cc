@@ -105,12 +105,12 @@ TEST(MarkovChainTest, SupportMaskIsReachablePlusTheState) {
 }
 
 // The one-pass kernel of the support decoder, both ISA copies: FindBmu's neuron of all and
-// FindBmuAmong's among the mask's neurons, on exact ties, infinite distances and map sizes
-// that leave 16-, 8-lane and scalar remainders; a NaN distance or an empty mask is left to
-// the caller.
+// FindBmuAmong's among the mask's neurons, whichever neuron of the mask bounds the search, on
+// exact ties and map sizes that leave 16-, 8-lane and scalar remainders; infinite or NaN
+// distances are left to the caller.
 TEST(SimdKernelsTest, OnePassDecoderEqualsFindBmuAndFindBmuAmong) {
   using Kernel =
-      bool (*)(const float*, int, int, const float*, const std::uint64_t*, float*, int*, int*);
+      bool (*)(const float*, int, int, const float*, const std::uint64_t*, int, int*, int*);
   std::vector<Kernel> kernels = {&v3::NearestAndMaskedNearest};
 #if defined(NICOBENCH_HAVE_V4_KERNELS)
   if (CpuHasV4()) kernels.push_back(&v4::NearestAndMaskedNearest);
@@ -130,7 +130,6 @@ TEST(SimdKernelsTest, OnePassDecoderEqualsFindBmuAndFindBmuAmong) {
     som.stddev = VectorXf::Ones(dims);
     const MatrixXf wt = som.codebook.transpose();
     const int words = (neurons + 63) / 64;
-    std::vector<float> distances(neurons);
     for (int trial = 0; trial < 60; ++trial) {
       VectorXf x(dims);
       for (int k = 0; k < dims; ++k) x[k] = static_cast<float>(rng.Uniform(-1.5, 1.5));
@@ -144,11 +143,25 @@ TEST(SimdKernelsTest, OnePassDecoderEqualsFindBmuAndFindBmuAmong) {
       }
       if (trial % 6 == 0) among = {neurons - 1};
       if (among.empty()) among.push_back(static_cast<int>(rng.UniformInt(neurons)));
+      // The guess: a neuron of the mask; on a duplicated pair, the later twin (the earlier
+      // one must still win the tie).
+      int guess = among[rng.UniformInt(among.size())];
+      if (trial % 5 == 0 && neurons > 5) {
+        const int j = 3 + 7 * static_cast<int>(rng.UniformInt((neurons - 6) / 7 + 1));
+        x = som.codebook.col(j);
+        among = {j, j + 2};
+        guess = j + 2;
+      }
       for (int i : among) mask[i / 64] |= std::uint64_t{1} << (i % 64);
       for (Kernel kernel : kernels) {
         int nearest = -1, masked = -1;
-        ASSERT_TRUE(kernel(wt.data(), neurons, dims, x.data(), mask.data(), distances.data(),
-                           &nearest, &masked));
+        if (trial == 7) {  // no finite minimum: the caller's scalar scans decide
+          EXPECT_FALSE(
+              kernel(wt.data(), neurons, dims, x.data(), mask.data(), guess, &nearest, &masked));
+          continue;
+        }
+        ASSERT_TRUE(
+            kernel(wt.data(), neurons, dims, x.data(), mask.data(), guess, &nearest, &masked));
         ASSERT_EQ(nearest, FindBmu(som, x.data())) << neurons << " " << trial;
         ASSERT_EQ(masked, FindBmuAmong(som, among, -1, x.data())) << neurons << " " << trial;
         ++checked;
@@ -156,13 +169,11 @@ TEST(SimdKernelsTest, OnePassDecoderEqualsFindBmuAndFindBmuAmong) {
     }
     VectorXf nan_x = VectorXf::Zero(dims);
     nan_x[0] = std::numeric_limits<float>::quiet_NaN();
-    std::vector<std::uint64_t> all(words, ~std::uint64_t{0}), none(words, 0);
+    const std::vector<std::uint64_t> all(words, ~std::uint64_t{0});
     for (Kernel kernel : kernels) {
       int nearest = -1, masked = -1;
-      EXPECT_FALSE(kernel(wt.data(), neurons, dims, nan_x.data(), all.data(), distances.data(),
-                          &nearest, &masked));
-      EXPECT_FALSE(kernel(wt.data(), neurons, dims, som.codebook.col(0).data(), none.data(),
-                          distances.data(), &nearest, &masked));
+      EXPECT_FALSE(
+          kernel(wt.data(), neurons, dims, nan_x.data(), all.data(), 0, &nearest, &masked));
     }
   }
   EXPECT_GE(checked, 600);
@@ -436,6 +447,9 @@ TEST(PrimitivePredictionTest, NearestBmusEqualFindBmu) {
       block.head(arm.dims()) = arm.codebook.col(trial % arm.neurons());
       block.tail(hand.dims()) = hand.codebook.col(trial % hand.neurons());
     }
+    // No finite distance: the decoders' scalar fall-back.
+    if (trial == 11) block.setConstant(1e30f);
+    if (trial == 13) block[2] = block[arm.dims() + 1] = std::numeric_limits<float>::quiet_NaN();
     int a = -1, h = -1;
     m.predictor.NearestBmus(block.data(), &a, &h);
     ASSERT_EQ(a, FindBmu(arm, block.data())) << trial;
