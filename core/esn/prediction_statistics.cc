@@ -21,6 +21,7 @@ PredictionStatistics::PredictionStatistics(int units, int inputs, int outputs, b
   if (mixed()) {
     const int stacked = (lead() + inputs_ + 7) / 8 * 8;
     pending_stack_f_ = MatrixXf::Zero(stacked, block);
+    pending_side_f_ = MatrixXf::Zero(side(), block);
     pending_side_tf_ = MatrixXf::Zero(block, side());
     product_f_.resize(stacked, side());
     return;
@@ -35,8 +36,9 @@ void PredictionStatistics::Add(const float* x, const float* u, const float* y) {
     std::copy_n(x, units_, a);
     if (bias_) a[units_] = 1.0f;
     std::copy_n(u, inputs_, a + lead());
-    for (int i = 0; i < inputs_; ++i) pending_side_tf_(pending_count_, i) = u[i];
-    for (int i = 0; i < outputs_; ++i) pending_side_tf_(pending_count_, inputs_ + i) = y[i];
+    float* side = pending_side_f_.col(pending_count_).data();
+    std::copy_n(u, inputs_, side);
+    std::copy_n(y, outputs_, side + inputs_);
     ++samples_;
     if (++pending_count_ == pending_stack_f_.cols()) Flush();
     return;
@@ -58,6 +60,9 @@ void PredictionStatistics::Flush() {
   if (pending_count_ == 0) return;
   if (mixed()) {
     const int stacked = static_cast<int>(pending_stack_f_.rows());
+    // The samples' [u; y] as the product's right operand (one transpose per block, not a
+    // strided store per value and sample).
+    pending_side_tf_.topRows(pending_count_) = pending_side_f_.leftCols(pending_count_).transpose();
     FixedOrderProduct(pending_stack_f_.data(), stacked, pending_side_tf_.data(),
                       static_cast<int>(pending_side_tf_.rows()), product_f_.data(), stacked,
                       stacked, pending_count_, side());

@@ -95,9 +95,10 @@ class PredictionStatistics {
   // kDouble: the block's samples in double.
   MatrixXd pending_a_;      // [lead x block]
   MatrixXd pending_side_;   // [side x block]
-  // kMixed: the block's [x; 1; u] (rows padded to 8 with zeros) and [u; y]^T in float, and
-  // their product [stacked rows x side].
+  // kMixed: the block's [x; 1; u] (rows padded to 8 with zeros) and [u; y] in float (one
+  // column per sample, transposed at the flush), and their product [stacked rows x side].
   MatrixXf pending_stack_f_;
+  MatrixXf pending_side_f_;   // [side x block]
   MatrixXf pending_side_tf_;  // [block x side]
   MatrixXf product_f_;
   int pending_count_ = 0;
