@@ -541,9 +541,9 @@ SomCodebook SheetSom(Rng& rng, int d, int width) {
 // The test pass's decoding of one output column: both maps at h = 1..5 (the paper's map
 // sizes, smooth sheets as codebooks; chains of 200,000-step grid walks, the column's current
 // BMUs and predicted vectors following the walks), both decoders. arg onepass = 1:
-// PrimitivePredictor::NearestAndSupportBmus (one pass that keeps both minima, the support a bit
-// mask); 0: the previous form above, in the same run. The two give the same neurons (checked before
-// timing).
+// PrimitivePredictor::NearestAndSupportBmus (one pass that keeps both minima, the support a
+// bit mask, the previous horizon's neurons as hints); 0: the previous form above, in the same
+// run. The two give the same neurons (checked before timing).
 void BM_SupportDecoding(benchmark::State& state) {
   const bool one_pass = state.range(0) == 1;
   const int horizon = kDefaultHorizon;
@@ -580,9 +580,10 @@ void BM_SupportDecoding(benchmark::State& state) {
     for (int h = 1; h <= horizon; ++h) {
       const float* block = columns.col(c).data() + (h - 1) * dims;
       int* o = out + 4 * (h - 1);
-      if (one_pass) {
+      if (one_pass) {  // as DecodeOutputColumn: the previous horizon's neurons as hints
+        const DecodeHints hints = h == 1 ? DecodeHints{} : DecodeHints{o[-4], o[-3], o[-2], o[-1]};
         predictor.NearestAndSupportBmus(block, h, arm_now, hand_now, support, o, o + 1, o + 2,
-                                        o + 3);
+                                        o + 3, hints);
         continue;
       }
       PreviousNearestAndSupport(arm_t, arm_chain.Reachable(arm_now, h), arm_now, block,

@@ -65,15 +65,19 @@ int NearestOfAll(const float* distances, int neurons) {
 
 // The dispatched one-pass kernel (simd_kernels.h); false where it does not decide.
 bool NearestAndMasked(const float* wt, int neurons, int dims, const float* x,
-                      std::span<const std::uint64_t> mask, int guess, int* nearest, int* masked) {
-  NB_DEMAND(static_cast<int>(mask.size()) * 64 >= neurons && guess >= 0 && guess < neurons);
+                      std::span<const std::uint64_t> mask, int guess, int masked_guess,
+                      int* nearest, int* masked) {
+  NB_DEMAND(static_cast<int>(mask.size()) * 64 >= neurons && guess >= 0 && guess < neurons &&
+            masked_guess >= 0 && masked_guess < neurons);
 #if defined(NICOBENCH_HAVE_V4_KERNELS)
   if (ActiveIsa() == Isa::kV4) {
-    return v4::NearestAndMaskedNearest(wt, neurons, dims, x, mask.data(), guess, nearest, masked);
+    return v4::NearestAndMaskedNearest(wt, neurons, dims, x, mask.data(), guess, masked_guess,
+                                       nearest, masked);
   }
 #endif
 #if defined(__AVX2__) && defined(__FMA__)
-  return v3::NearestAndMaskedNearest(wt, neurons, dims, x, mask.data(), guess, nearest, masked);
+  return v3::NearestAndMaskedNearest(wt, neurons, dims, x, mask.data(), guess, masked_guess,
+                                     nearest, masked);
 #else
   return false;
 #endif
@@ -81,14 +85,17 @@ bool NearestAndMasked(const float* wt, int neurons, int dims, const float* x,
 
 // The nearest neuron of all and of the chain's support (`among` plus `also`, as the bit mask
 // `mask`) of one map: one vectorised pass that keeps both minima and abandons the neurons
-// that can win neither; where it does not decide (no finite minimum), the scalar scans of
-// every distance.
+// that can win neither, bounded from the start by `hint` (any neuron, -1: none) and
+// `support_hint` (used if in the support, else `also`, the current BMU); where it does not
+// decide (no finite minimum), the scalar scans of every distance.
 void NearestAndSupportBmu(const SomCodebook& som, const MatrixXf& som_t, std::span<const int> among,
-                          int also, std::span<const std::uint64_t> mask, const float* x,
-                          int* nearest, int* supported) {
-  // `also`, the current BMU, is in the support: its distance bounds both searches.
-  if (NearestAndMasked(som_t.data(), som.neurons(), som.dims(), x, mask, also, nearest,
-                       supported)) {
+                          int also, std::span<const std::uint64_t> mask, const float* x, int hint,
+                          int support_hint, int* nearest, int* supported) {
+  const bool hint_in_support =
+      support_hint >= 0 && ((mask[support_hint / 64] >> (support_hint % 64)) & 1u) != 0;
+  const int masked_guess = hint_in_support ? support_hint : also;
+  if (NearestAndMasked(som_t.data(), som.neurons(), som.dims(), x, mask,
+                       hint >= 0 ? hint : masked_guess, masked_guess, nearest, supported)) {
     return;
   }
   thread_local std::vector<float> distances;  // grows once per thread
@@ -106,7 +113,7 @@ int SupportBmu(const SomCodebook& som, const MatrixXf& som_t, std::span<const in
     return FindBmuAmong(som, among, also, x);
   }
   int nearest = 0, supported = 0;
-  NearestAndSupportBmu(som, som_t, among, also, mask, x, &nearest, &supported);
+  NearestAndSupportBmu(som, som_t, among, also, mask, x, -1, -1, &nearest, &supported);
   return supported;
 }
 
@@ -307,14 +314,18 @@ void PrimitivePredictor::NearestBmus(const float* block, int* arm_bmu, int* hand
 void PrimitivePredictor::NearestAndSupportBmus(const float* block, int h, int arm_now, int hand_now,
                                                const TransitionSupport& support, int* arm_bmu,
                                                int* hand_bmu, int* support_arm_bmu,
-                                               int* support_hand_bmu) const {
+                                               int* support_hand_bmu,
+                                               const DecodeHints& hints) const {
   NB_DEMAND(support.arm != nullptr && support.hand != nullptr);
   NB_DEMAND(support.arm->states() == arm_->neurons() && support.hand->states() == hand_->neurons());
+  NB_DEMAND(hints.arm < arm_->neurons() && hints.support_arm < arm_->neurons() &&
+            hints.hand < hand_->neurons() && hints.support_hand < hand_->neurons());
   NearestAndSupportBmu(*arm_, arm_t_, support.arm->Reachable(arm_now, h), arm_now,
-                       support.arm->SupportMask(arm_now, h), block, arm_bmu, support_arm_bmu);
+                       support.arm->SupportMask(arm_now, h), block, hints.arm, hints.support_arm,
+                       arm_bmu, support_arm_bmu);
   NearestAndSupportBmu(*hand_, hand_t_, support.hand->Reachable(hand_now, h), hand_now,
-                       support.hand->SupportMask(hand_now, h), block + arm_->dims(), hand_bmu,
-                       support_hand_bmu);
+                       support.hand->SupportMask(hand_now, h), block + arm_->dims(), hints.hand,
+                       hints.support_hand, hand_bmu, support_hand_bmu);
 }
 
 void PrimitivePredictor::SupportBmus(const float* block, int h, int arm_now, int hand_now,
@@ -480,7 +491,12 @@ void DecodeOutputColumn(const PrimitivePredictor& predictor, const float* column
     if (support == nullptr) {
       predictor.NearestBmus(block, &pa, &ph);
     } else {
-      predictor.NearestAndSupportBmus(block, h, a[t], hb[t], *support, &pa, &ph, &sa, &sh);
+      // The previous horizon's neurons: usually near this block's.
+      using Hints = DecodeHints;
+      const Hints hints = h == 1 ? Hints{}
+                                 : Hints{out.arm_bmu.back(), out.hand_bmu.back(),
+                                         out.support_arm_bmu.back(), out.support_hand_bmu.back()};
+      predictor.NearestAndSupportBmus(block, h, a[t], hb[t], *support, &pa, &ph, &sa, &sh, hints);
     }
     out.arm_bmu.push_back(pa);
     out.hand_bmu.push_back(ph);

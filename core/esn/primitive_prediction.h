@@ -54,6 +54,13 @@ RidgeAccumulator CollectPredictionStatistics(const Reservoir& reservoir,
 
 struct TransitionSupport;
 
+// Neurons likely near a block (e.g. the same column's decoding at the previous horizon): they
+// bound the searches of PrimitivePredictor::NearestAndSupportBmus from the start and change
+// no result. -1: none (the current BMUs bound them).
+struct DecodeHints {
+  int arm = -1, hand = -1, support_arm = -1, support_hand = -1;
+};
+
 // The trained predictor: the readout plus the two codebooks it snaps to.
 class PrimitivePredictor {
  public:
@@ -85,11 +92,12 @@ class PrimitivePredictor {
   // (FindBmuAmong's distances and ties). @pre both chains cover h and the maps' neurons.
   void SupportBmus(const float* block, int h, int arm_now, int hand_now,
                    const TransitionSupport& support, int* arm_bmu, int* hand_bmu) const;
-  // NearestBmus and SupportBmus of one block from one pass over every neuron's distance
-  // (the same neurons as the two calls, bit for bit).
+  // NearestBmus and SupportBmus of one block from one vectorised pass over the neurons that
+  // keeps both minima (the same neurons as the two calls, bit for bit, whatever the hints).
   void NearestAndSupportBmus(const float* block, int h, int arm_now, int hand_now,
                              const TransitionSupport& support, int* arm_bmu, int* hand_bmu,
-                             int* support_arm_bmu, int* support_hand_bmu) const;
+                             int* support_arm_bmu, int* support_hand_bmu,
+                             const DecodeHints& hints = {}) const;
 
  private:
   RidgeReadout readout_;

@@ -62,10 +62,16 @@ const PrimitiveForecast& PredictingRecognizer::Push(const float* arm_raw, const 
   for (int h = 0; h < predictor_->horizon(); ++h) {
     const float* block = outputs_.data() + h * dims;
     if (with_support_) {
+      // The previous horizon's neurons bound the search (DecodeHints).
+      using Hints = DecodeHints;
+      const Hints hints =
+          h == 0 ? Hints{}
+                 : Hints{forecast_.arm_bmu[h - 1], forecast_.hand_bmu[h - 1],
+                         forecast_.support_arm_bmu[h - 1], forecast_.support_hand_bmu[h - 1]};
       predictor_->NearestAndSupportBmus(block, h + 1, forecast_.phase.arm_bmu,
                                         forecast_.phase.hand_bmu, support_, &forecast_.arm_bmu[h],
                                         &forecast_.hand_bmu[h], &forecast_.support_arm_bmu[h],
-                                        &forecast_.support_hand_bmu[h]);
+                                        &forecast_.support_hand_bmu[h], hints);
     } else {
       predictor_->NearestBmus(block, &forecast_.arm_bmu[h], &forecast_.hand_bmu[h]);
     }

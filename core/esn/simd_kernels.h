@@ -31,11 +31,13 @@ namespace nicobench::esn {
   /* The first nearest neuron to x on the transposed codebook wt [neurons x dims] into     */   \
   /* *nearest (FindBmu's), and the first nearest of those whose bit is set in `mask` (bit  */   \
   /* i % 64 of word i / 64) into *masked (FindBmuAmong's): one pass, FindBmu's FMA chain   */   \
-  /* per lane, a group of neurons abandoned once none can win either; `guess`, a neuron of */   \
-  /* the mask, bounds both from the start. @return false, the two unspecified, when a      */   \
-  /* minimum is not finite (NaN or +inf distances).                                        */   \
+  /* per lane, a group of neurons abandoned once none can win either. The distances of     */   \
+  /* `guess` (any neuron) and `masked_guess` (a neuron of the mask) bound them from the    */   \
+  /* start; no guess changes a result. @return false, the two unspecified, when a minimum  */   \
+  /* is not finite (NaN or +inf distances).                                                */   \
   bool NearestAndMaskedNearest(const float* wt, int neurons, int dims, const float* x,          \
-                               const std::uint64_t* mask, int guess, int* nearest, int* masked);
+                               const std::uint64_t* mask, int guess, int masked_guess,          \
+                               int* nearest, int* masked);
 
 namespace v3 {
 NICOBENCH_SIMD_KERNEL_DECLARATIONS

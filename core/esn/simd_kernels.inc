@@ -322,30 +322,35 @@ void TakeIfNearer(float distance, int neuron, float* best_distance, int* best) {
 }  // namespace
 
 bool NearestAndMaskedNearest(const float* wt, int neurons, int dims, const float* x,
-                             const std::uint64_t* mask, int guess, int* nearest, int* masked) {
+                             const std::uint64_t* mask, int guess, int masked_guess,
+                             int* nearest, int* masked) {
   const float inf = __builtin_inff();
-  // The guess's distance bounds both minima from the start (it is a neuron of the mask).
-  float bound = 0.0f;
+  // The guesses' distances bound the two minima from the start (a neuron of the mask is a
+  // neuron too).
+  float bound = 0.0f, masked_bound = 0.0f;
   for (int k = 0; k < dims; ++k) {
     const float diff = wt[static_cast<long>(k) * neurons + guess] - x[k];
     bound = __builtin_fmaf(diff, diff, bound);
+    const float masked_diff = wt[static_cast<long>(k) * neurons + masked_guess] - x[k];
+    masked_bound = __builtin_fmaf(masked_diff, masked_diff, masked_bound);
   }
+  bound = masked_bound < bound ? masked_bound : bound;
   // Per lane the first nearest neuron of all and of the mask's (strict <: ties keep the lower
   // neuron, as the neurons come in ascending order), merged over the lanes at the end.
   float best_all = inf, best_masked = inf;
   int all_at = 0, masked_at = 0;
   int i = 0;
-  // A group of neurons is abandoned once no partial sum is below its lane's best of all (nor,
-  // for a neuron of the mask, below its lane's best of the mask) and at most the guess's
-  // distance: partial sums only grow, so none of them could win either minimum (a neuron as
-  // far as the guess is kept: it may come first).
+  // A group of neurons is abandoned once no partial sum is both below its lane's best of all
+  // and at most the bound of all (nor, for a neuron of the mask, below its lane's best of the
+  // mask and at most the mask's bound): partial sums only grow, so none of them could win
+  // either minimum (a neuron as far as a guess is kept: it may come first).
 #if defined(__AVX512F__)
   if (neurons >= 16) {
     __m512 lane_all = _mm512_set1_ps(inf), lane_masked = lane_all;
     __m512i index_all = _mm512_setzero_si512(), index_masked = index_all;
     __m512i index = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     const __m512i sixteen = _mm512_set1_epi32(16);
-    const __m512 bound16 = _mm512_set1_ps(bound);
+    const __m512 bound16 = _mm512_set1_ps(bound), masked_bound16 = _mm512_set1_ps(masked_bound);
     for (; i + 16 <= neurons; i += 16, index = _mm512_add_epi32(index, sixteen)) {
       // i % 16 == 0: the 16 bits lie in one word.
       const __mmask16 in = static_cast<__mmask16>(mask[i >> 6] >> (i & 63));
@@ -356,9 +361,10 @@ bool NearestAndMaskedNearest(const float* wt, int neurons, int dims, const float
                                           _mm512_set1_ps(x[k]));
         sum = _mm512_fmadd_ps(diff, diff, sum);
         if ((k & 3) == 3 && k + 1 < dims &&
-            ((_mm512_cmp_ps_mask(sum, lane_all, _CMP_LT_OQ) |
-              _mm512_mask_cmp_ps_mask(in, sum, lane_masked, _CMP_LT_OQ)) &
-             _mm512_cmp_ps_mask(sum, bound16, _CMP_LE_OQ)) == 0) {
+            (_mm512_mask_cmp_ps_mask(_mm512_cmp_ps_mask(sum, bound16, _CMP_LE_OQ), sum, lane_all,
+                                     _CMP_LT_OQ) |
+             _mm512_mask_cmp_ps_mask(_mm512_mask_cmp_ps_mask(in, sum, masked_bound16, _CMP_LE_OQ),
+                                     sum, lane_masked, _CMP_LT_OQ)) == 0) {
           abandoned = true;
           break;
         }
@@ -389,7 +395,7 @@ bool NearestAndMaskedNearest(const float* wt, int neurons, int dims, const float
     __m256i index = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     const __m256i eight = _mm256_set1_epi32(8);
     const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
-    const __m256 bound8 = _mm256_set1_ps(bound);
+    const __m256 bound8 = _mm256_set1_ps(bound), masked_bound8 = _mm256_set1_ps(masked_bound);
     for (; i + 8 <= neurons; i += 8, index = _mm256_add_epi32(index, eight)) {
       // i % 8 == 0: the 8 bits lie in one word; each lane's bit spread over the lane.
       const int byte = static_cast<int>((mask[i >> 6] >> (i & 63)) & 0xffu);
@@ -402,10 +408,12 @@ bool NearestAndMaskedNearest(const float* wt, int neurons, int dims, const float
                                           _mm256_set1_ps(x[k]));
         sum = _mm256_fmadd_ps(diff, diff, sum);
         if ((k & 3) == 3 && k + 1 < dims) {
-          const __m256 live = _mm256_and_ps(
-              _mm256_cmp_ps(sum, bound8, _CMP_LE_OQ),
-              _mm256_or_ps(_mm256_cmp_ps(sum, lane_all, _CMP_LT_OQ),
-                           _mm256_and_ps(in, _mm256_cmp_ps(sum, lane_masked, _CMP_LT_OQ))));
+          const __m256 live_all = _mm256_and_ps(_mm256_cmp_ps(sum, bound8, _CMP_LE_OQ),
+                                                _mm256_cmp_ps(sum, lane_all, _CMP_LT_OQ));
+          const __m256 live_masked =
+              _mm256_and_ps(_mm256_and_ps(in, _mm256_cmp_ps(sum, masked_bound8, _CMP_LE_OQ)),
+                            _mm256_cmp_ps(sum, lane_masked, _CMP_LT_OQ));
+          const __m256 live = _mm256_or_ps(live_all, live_masked);
           if (_mm256_movemask_ps(live) == 0) {
             abandoned = true;
             break;

@@ -105,12 +105,12 @@ TEST(MarkovChainTest, SupportMaskIsReachablePlusTheState) {
 }
 
 // The one-pass kernel of the support decoder, both ISA copies: FindBmu's neuron of all and
-// FindBmuAmong's among the mask's neurons, whichever neuron of the mask bounds the search, on
+// FindBmuAmong's among the mask's neurons, whichever neurons bound the searches, on
 // exact ties and map sizes that leave 16-, 8-lane and scalar remainders; infinite or NaN
 // distances are left to the caller.
 TEST(SimdKernelsTest, OnePassDecoderEqualsFindBmuAndFindBmuAmong) {
   using Kernel =
-      bool (*)(const float*, int, int, const float*, const std::uint64_t*, int, int*, int*);
+      bool (*)(const float*, int, int, const float*, const std::uint64_t*, int, int, int*, int*);
   std::vector<Kernel> kernels = {&v3::NearestAndMaskedNearest};
 #if defined(NICOBENCH_HAVE_V4_KERNELS)
   if (CpuHasV4()) kernels.push_back(&v4::NearestAndMaskedNearest);
@@ -146,22 +146,23 @@ TEST(SimdKernelsTest, OnePassDecoderEqualsFindBmuAndFindBmuAmong) {
       // The guess: a neuron of the mask; on a duplicated pair, the later twin (the earlier
       // one must still win the tie).
       int guess = among[rng.UniformInt(among.size())];
+      int any_guess = trial % 3 == 0 ? guess : static_cast<int>(rng.UniformInt(neurons));
       if (trial % 5 == 0 && neurons > 5) {
         const int j = 3 + 7 * static_cast<int>(rng.UniformInt((neurons - 6) / 7 + 1));
         x = som.codebook.col(j);
         among = {j, j + 2};
-        guess = j + 2;
+        guess = any_guess = j + 2;
       }
       for (int i : among) mask[i / 64] |= std::uint64_t{1} << (i % 64);
       for (Kernel kernel : kernels) {
         int nearest = -1, masked = -1;
         if (trial == 7) {  // no finite minimum: the caller's scalar scans decide
-          EXPECT_FALSE(
-              kernel(wt.data(), neurons, dims, x.data(), mask.data(), guess, &nearest, &masked));
+          EXPECT_FALSE(kernel(wt.data(), neurons, dims, x.data(), mask.data(), any_guess, guess,
+                              &nearest, &masked));
           continue;
         }
-        ASSERT_TRUE(
-            kernel(wt.data(), neurons, dims, x.data(), mask.data(), guess, &nearest, &masked));
+        ASSERT_TRUE(kernel(wt.data(), neurons, dims, x.data(), mask.data(), any_guess, guess,
+                           &nearest, &masked));
         ASSERT_EQ(nearest, FindBmu(som, x.data())) << neurons << " " << trial;
         ASSERT_EQ(masked, FindBmuAmong(som, among, -1, x.data())) << neurons << " " << trial;
         ++checked;
@@ -173,7 +174,7 @@ TEST(SimdKernelsTest, OnePassDecoderEqualsFindBmuAndFindBmuAmong) {
     for (Kernel kernel : kernels) {
       int nearest = -1, masked = -1;
       EXPECT_FALSE(
-          kernel(wt.data(), neurons, dims, nan_x.data(), all.data(), 0, &nearest, &masked));
+          kernel(wt.data(), neurons, dims, nan_x.data(), all.data(), 0, 0, &nearest, &masked));
     }
   }
   EXPECT_GE(checked, 600);
@@ -465,6 +466,17 @@ TEST(PrimitivePredictionTest, NearestBmusEqualFindBmu) {
     small_supports += chains.arm.Reachable(now_a, hz).size() * 4 < std::size_t(arm.neurons());
     int na = -1, nh = -1, sa = -1, sh = -1;
     m.predictor.NearestAndSupportBmus(block.data(), hz, now_a, now_h, support, &na, &nh, &sa, &sh);
+    ASSERT_EQ(na, FindBmu(arm, block.data())) << trial;
+    ASSERT_EQ(nh, FindBmu(hand, block.data() + arm.dims())) << trial;
+    ASSERT_EQ(sa, a) << trial;
+    ASSERT_EQ(sh, h) << trial;
+    // Hints (any neurons, of the support or not) change no neuron.
+    const DecodeHints hints{static_cast<int>(rng.UniformInt(arm.neurons())),
+                            static_cast<int>(rng.UniformInt(hand.neurons())),
+                            static_cast<int>(rng.UniformInt(arm.neurons())),
+                            static_cast<int>(rng.UniformInt(hand.neurons()))};
+    m.predictor.NearestAndSupportBmus(block.data(), hz, now_a, now_h, support, &na, &nh, &sa, &sh,
+                                      hints);
     ASSERT_EQ(na, FindBmu(arm, block.data())) << trial;
     ASSERT_EQ(nh, FindBmu(hand, block.data() + arm.dims())) << trial;
     ASSERT_EQ(sa, a) << trial;
