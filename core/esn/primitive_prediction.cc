@@ -485,17 +485,21 @@ void DecodeOutputColumn(const PrimitivePredictor& predictor, const float* column
   const std::vector<int>& hb = *truth.hand_bmu;
   const int steps = static_cast<int>(a.size());
   const int dims = predictor.target_dims();
+  // The previous step's entries (steps come in order): its horizon h + 1 predicted the same
+  // step t + h, so its neurons are the best hints; else this step's horizon h - 1.
+  const int previous = out.arm_bmu.empty() ? 0 : std::min(predictor.horizon(), steps - t);
+  const std::size_t previous_begin = out.arm_bmu.size() - previous;
   for (int h = 1; h <= predictor.horizon() && t + h < steps; ++h) {
     const float* block = column + (h - 1) * dims;
     int pa = 0, ph = 0, sa = 0, sh = 0;
     if (support == nullptr) {
       predictor.NearestBmus(block, &pa, &ph);
     } else {
-      // The previous horizon's neurons: usually near this block's.
-      using Hints = DecodeHints;
-      const Hints hints = h == 1 ? Hints{}
-                                 : Hints{out.arm_bmu.back(), out.hand_bmu.back(),
-                                         out.support_arm_bmu.back(), out.support_hand_bmu.back()};
+      DecodeHints hints;
+      const std::size_t k = h + 1 <= previous ? previous_begin + h : out.arm_bmu.size() - 1;
+      if (h + 1 <= previous || h >= 2) {
+        hints = {out.arm_bmu[k], out.hand_bmu[k], out.support_arm_bmu[k], out.support_hand_bmu[k]};
+      }
       predictor.NearestAndSupportBmus(block, h, a[t], hb[t], *support, &pa, &ph, &sa, &sh, hints);
     }
     out.arm_bmu.push_back(pa);
