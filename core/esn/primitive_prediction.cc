@@ -487,7 +487,10 @@ void DecodeOutputColumn(const PrimitivePredictor& predictor, const float* column
   const int dims = predictor.target_dims();
   // The previous step's entries (steps come in order): its horizon h + 1 predicted the same
   // step t + h, so its neurons are the best hints; else this step's horizon h - 1.
-  const int previous = out.arm_bmu.empty() ? 0 : std::min(predictor.horizon(), steps - t);
+  // (Any neurons would do as hints: only the search's speed depends on them.)
+  NB_DEMAND(support == nullptr || out.support_arm_bmu.size() == out.arm_bmu.size());
+  const int previous = static_cast<int>(std::min<std::size_t>(
+      std::max(0, std::min(predictor.horizon(), steps - t)), out.arm_bmu.size()));
   const std::size_t previous_begin = out.arm_bmu.size() - previous;
   for (int h = 1; h <= predictor.horizon() && t + h < steps; ++h) {
     const float* block = column + (h - 1) * dims;

@@ -234,7 +234,8 @@ struct DecodedPredictions {
 };
 
 // Appends the decoding of the output column of step t (t >= warm-up) to `out`, with
-// `support` also the support decoder's.
+// `support` also the support decoder's. Called for a sequence's steps in order, the previous
+// step's decoding speeds up this one's (DecodeHints); the result never depends on it.
 void DecodeOutputColumn(const PrimitivePredictor& predictor, const float* column,
                         const PredictionTruth& truth, int t, DecodedPredictions& out,
                         const TransitionSupport* support = nullptr);
