@@ -40,7 +40,19 @@ TEST(ReportMarkdownTest, FullResultsGivePaperOursDifference) {
                        "| 1 | 61.0 % | 63.0 % | 50.0 % | 52.0 % | 70.0 % | 72.0 % | 65.0 % | "
                        "64.0 % | 85.0 % | 86.0 % | 80.0 % | 81.0 % | 0.5 |"))
       << md;
-  EXPECT_TRUE(Contains(md, "| 2 | 51.0 % | - | 40.0 % |")) << md;
+  EXPECT_TRUE(Contains(md, "| 2 | 51.0 % | 53.0 % | 40.0 % |")) << md;
+  {
+    nlohmann::json lacking = Fixture();
+    nlohmann::json& horizons = lacking["prediction"]["runs"][0]["horizons"];
+    for (auto it = horizons.begin(); it != horizons.end(); ++it) {
+      if ((*it)["h"] == 2 && (*it)["method"] == "model_support") {
+        horizons.erase(it);
+        break;
+      }
+    }
+    EXPECT_TRUE(Contains(RenderReportMarkdown(lacking, "/nonexistent/figures", "figures"),
+                         "| 2 | 51.0 % | - | 40.0 % |"));
+  }
   EXPECT_TRUE(Contains(md, "| R5 | ctx-no | 830 | 47.5 | 6.25 | 6.75 | 4.5 | 55.0 % | 58.0 % | 41.0 % |")) << md;
   // Throughput, scaling, stage times.
   EXPECT_TRUE(Contains(md, "| som_bmu | samples/s | 410,000 | 799,500 | 1.95x | 5 |")) << md;
