@@ -10,7 +10,9 @@
 #include <map>
 
 #include "core/common/check.h"
+#include "core/common/isa.h"
 #include "core/esn/prediction_statistics.h"
+#include "core/esn/simd_kernels.h"
 #include "core/esn/squared_distance.h"
 
 namespace nicobench::esn {
@@ -53,7 +55,7 @@ int NearestAmong(const float* distances, std::span<const int> among, int also) {
 }
 
 // FindBmu on precomputed distances: the first minimum.
-int NearestOfAllScalar(const float* distances, int neurons) {
+int NearestOfAll(const float* distances, int neurons) {
   int best = 0;
   for (int i = 1; i < neurons; ++i) {
     if (distances[i] < distances[best]) best = i;
@@ -61,46 +63,41 @@ int NearestOfAllScalar(const float* distances, int neurons) {
   return best;
 }
 
-// The same neuron without a branch per neuron: the minimum first (8 lanes), then its first
-// occurrence. Equal to the scalar scan when no distance is NaN (the distances are sums of
-// squares from +0, so never -0); with a NaN, the scalar scan decides.
-int NearestOfAll(const float* distances, int neurons) {
-#if defined(__AVX2__) && defined(__FMA__)
-  if (neurons < 8) return NearestOfAllScalar(distances, neurons);
-  __m256 least8 = _mm256_loadu_ps(distances);
-  __m256 nan8 = _mm256_cmp_ps(least8, least8, _CMP_UNORD_Q);
-  int i = 8;
-  for (; i + 8 <= neurons; i += 8) {
-    const __m256 d = _mm256_loadu_ps(distances + i);
-    least8 = _mm256_min_ps(least8, d);
-    nan8 = _mm256_or_ps(nan8, _mm256_cmp_ps(d, d, _CMP_UNORD_Q));
-  }
-  if (_mm256_movemask_ps(nan8) != 0) return NearestOfAllScalar(distances, neurons);
-  alignas(32) float lanes[8];
-  _mm256_store_ps(lanes, least8);
-  float least = lanes[0];
-  for (float v : lanes) least = v < least ? v : least;
-  for (; i < neurons; ++i) {
-    if (std::isnan(distances[i])) return NearestOfAllScalar(distances, neurons);
-    least = distances[i] < least ? distances[i] : least;
-  }
-  const __m256 target = _mm256_set1_ps(least);
-  int first = 0;
-  for (; first + 8 <= neurons; first += 8) {
-    const int mask =
-        _mm256_movemask_ps(_mm256_cmp_ps(_mm256_loadu_ps(distances + first), target, _CMP_EQ_OQ));
-    if (mask != 0) return first + __builtin_ctz(mask);
-  }
-  for (; first < neurons; ++first) {
-    if (distances[first] == least) return first;
+// The dispatched one-pass kernel (simd_kernels.h); false where it does not decide.
+bool NearestAndMasked(const float* wt, int neurons, int dims, const float* x,
+                      std::span<const std::uint64_t> mask, int guess, int masked_guess,
+                      int* nearest, int* masked) {
+  NB_DEMAND(static_cast<int>(mask.size()) * 64 >= neurons && guess >= 0 && guess < neurons &&
+            masked_guess >= 0 && masked_guess < neurons);
+#if defined(NICOBENCH_HAVE_V4_KERNELS)
+  if (ActiveIsa() == Isa::kV4) {
+    return v4::NearestAndMaskedNearest(wt, neurons, dims, x, mask.data(), guess, masked_guess,
+                                       nearest, masked);
   }
 #endif
-  return NearestOfAllScalar(distances, neurons);
+#if defined(__AVX2__) && defined(__FMA__)
+  return v3::NearestAndMaskedNearest(wt, neurons, dims, x, mask.data(), guess, masked_guess,
+                                     nearest, masked);
+#else
+  return false;
+#endif
 }
 
-// The nearest neuron of all and of the support of one map from one pass over the distances.
+// The nearest neuron of all and of the chain's support (`among` plus `also`, as the bit mask
+// `mask`) of one map: one vectorised pass that keeps both minima and abandons the neurons
+// that can win neither, bounded from the start by `hint` (any neuron, -1: none) and
+// `support_hint` (used if in the support, else `also`, the current BMU); where it does not
+// decide (no finite minimum), the scalar scans of every distance.
 void NearestAndSupportBmu(const SomCodebook& som, const MatrixXf& som_t, std::span<const int> among,
-                          int also, const float* x, int* nearest, int* supported) {
+                          int also, std::span<const std::uint64_t> mask, const float* x, int hint,
+                          int support_hint, int* nearest, int* supported) {
+  const bool hint_in_support =
+      support_hint >= 0 && ((mask[support_hint / 64] >> (support_hint % 64)) & 1u) != 0;
+  const int masked_guess = hint_in_support ? support_hint : also;
+  if (NearestAndMasked(som_t.data(), som.neurons(), som.dims(), x, mask,
+                       hint >= 0 ? hint : masked_guess, masked_guess, nearest, supported)) {
+    return;
+  }
   thread_local std::vector<float> distances;  // grows once per thread
   if (distances.size() < static_cast<std::size_t>(som.neurons())) distances.resize(som.neurons());
   SquaredDistances(som_t.data(), som.neurons(), som.dims(), x, distances.data());
@@ -109,16 +106,15 @@ void NearestAndSupportBmu(const SomCodebook& som, const MatrixXf& som_t, std::sp
 }
 
 // The support decoder of one map: a small support is searched neuron by neuron, a large one
-// through all distances at once (8 per instruction); both give FindBmuAmong's neuron.
+// through all distances at once (NearestAndSupportBmu); both give FindBmuAmong's neuron.
 int SupportBmu(const SomCodebook& som, const MatrixXf& som_t, std::span<const int> among, int also,
-               const float* x) {
+               std::span<const std::uint64_t> mask, const float* x) {
   if (among.size() * 4 < static_cast<std::size_t>(som.neurons())) {
     return FindBmuAmong(som, among, also, x);
   }
-  thread_local std::vector<float> distances;  // grows once per thread
-  if (distances.size() < static_cast<std::size_t>(som.neurons())) distances.resize(som.neurons());
-  SquaredDistances(som_t.data(), som.neurons(), som.dims(), x, distances.data());
-  return NearestAmong(distances.data(), among, also);
+  int nearest = 0, supported = 0;
+  NearestAndSupportBmu(som, som_t, among, also, mask, x, -1, -1, &nearest, &supported);
+  return supported;
 }
 
 double GridDistance(int a, int b, int width) {
@@ -305,6 +301,10 @@ void PrimitivePredictor::Outputs(const float* z, int ldz, int n, float* out) con
   readout_.Outputs(z, ldz, n, out);
 }
 
+void PrimitivePredictor::NextOutputs(const float* z, int ldz, int n, float* out) const {
+  readout_.LeadingOutputs(z, ldz, n, next_rows(), out);
+}
+
 void PrimitivePredictor::NearestBmus(const float* block, int* arm_bmu, int* hand_bmu) const {
   *arm_bmu = FindBmuTransposed(arm_t_.data(), arm_->neurons(), arm_->dims(), block);
   *hand_bmu = FindBmuTransposed(hand_t_.data(), hand_->neurons(), hand_->dims(),
@@ -314,13 +314,18 @@ void PrimitivePredictor::NearestBmus(const float* block, int* arm_bmu, int* hand
 void PrimitivePredictor::NearestAndSupportBmus(const float* block, int h, int arm_now, int hand_now,
                                                const TransitionSupport& support, int* arm_bmu,
                                                int* hand_bmu, int* support_arm_bmu,
-                                               int* support_hand_bmu) const {
+                                               int* support_hand_bmu,
+                                               const DecodeHints& hints) const {
   NB_DEMAND(support.arm != nullptr && support.hand != nullptr);
   NB_DEMAND(support.arm->states() == arm_->neurons() && support.hand->states() == hand_->neurons());
-  NearestAndSupportBmu(*arm_, arm_t_, support.arm->Reachable(arm_now, h), arm_now, block, arm_bmu,
-                       support_arm_bmu);
+  NB_DEMAND(hints.arm < arm_->neurons() && hints.support_arm < arm_->neurons() &&
+            hints.hand < hand_->neurons() && hints.support_hand < hand_->neurons());
+  NearestAndSupportBmu(*arm_, arm_t_, support.arm->Reachable(arm_now, h), arm_now,
+                       support.arm->SupportMask(arm_now, h), block, hints.arm, hints.support_arm,
+                       arm_bmu, support_arm_bmu);
   NearestAndSupportBmu(*hand_, hand_t_, support.hand->Reachable(hand_now, h), hand_now,
-                       block + arm_->dims(), hand_bmu, support_hand_bmu);
+                       support.hand->SupportMask(hand_now, h), block + arm_->dims(), hints.hand,
+                       hints.support_hand, hand_bmu, support_hand_bmu);
 }
 
 void PrimitivePredictor::SupportBmus(const float* block, int h, int arm_now, int hand_now,
@@ -328,9 +333,10 @@ void PrimitivePredictor::SupportBmus(const float* block, int h, int arm_now, int
                                      int* hand_bmu) const {
   NB_DEMAND(support.arm != nullptr && support.hand != nullptr);
   NB_DEMAND(support.arm->states() == arm_->neurons() && support.hand->states() == hand_->neurons());
-  *arm_bmu = SupportBmu(*arm_, arm_t_, support.arm->Reachable(arm_now, h), arm_now, block);
+  *arm_bmu = SupportBmu(*arm_, arm_t_, support.arm->Reachable(arm_now, h), arm_now,
+                        support.arm->SupportMask(arm_now, h), block);
   *hand_bmu = SupportBmu(*hand_, hand_t_, support.hand->Reachable(hand_now, h), hand_now,
-                         block + arm_->dims());
+                         support.hand->SupportMask(hand_now, h), block + arm_->dims());
 }
 
 std::vector<MatrixXf> PredictPrimitivesLockstep(
@@ -424,6 +430,7 @@ MarkovChain::MarkovChain(const std::vector<const std::vector<int>*>& sequences, 
   // probabilities >= 1 / transitions, far above double's underflow.
   table_.assign(static_cast<std::size_t>(states) * max_horizon, 0);
   reachable_offsets_.assign(1, 0);
+  support_masks_.assign(static_cast<std::size_t>(states) * max_horizon * mask_words(), 0);
   VectorXd p(states), next(states);
   for (int s = 0; s < states; ++s) {
     p.setZero();
@@ -438,8 +445,14 @@ MarkovChain::MarkovChain(const std::vector<const std::vector<int>*>& sequences, 
       Eigen::Index best = 0;
       p.maxCoeff(&best);  // first maximum: ties to the lowest index
       table_[static_cast<std::size_t>(s) * max_horizon + h - 1] = static_cast<int>(best);
+      std::uint64_t* mask = support_masks_.data() +
+                            (static_cast<std::size_t>(s) * max_horizon + h - 1) * mask_words();
+      mask[s / 64] |= std::uint64_t{1} << (s % 64);
       for (int to = 0; to < states; ++to) {
-        if (p[to] > 0.0) reachable_.push_back(to);
+        if (p[to] > 0.0) {
+          reachable_.push_back(to);
+          mask[to / 64] |= std::uint64_t{1} << (to % 64);
+        }
       }
       reachable_offsets_.push_back(reachable_.size());
     }
@@ -458,6 +471,13 @@ std::span<const int> MarkovChain::Reachable(int state, int h) const {
           reachable_offsets_[k + 1] - reachable_offsets_[k]};
 }
 
+std::span<const std::uint64_t> MarkovChain::SupportMask(int state, int h) const {
+  NB_DEMAND(state >= 0 && state < states_ && h >= 1 && h <= max_horizon_);
+  const std::size_t words = static_cast<std::size_t>(mask_words());
+  return {support_masks_.data() + (static_cast<std::size_t>(state) * max_horizon_ + h - 1) * words,
+          words};
+}
+
 void DecodeOutputColumn(const PrimitivePredictor& predictor, const float* column,
                         const PredictionTruth& truth, int t, DecodedPredictions& out,
                         const TransitionSupport* support) {
@@ -465,13 +485,25 @@ void DecodeOutputColumn(const PrimitivePredictor& predictor, const float* column
   const std::vector<int>& hb = *truth.hand_bmu;
   const int steps = static_cast<int>(a.size());
   const int dims = predictor.target_dims();
+  // The previous step's entries (steps come in order): its horizon h + 1 predicted the same
+  // step t + h, so its neurons are the best hints; else this step's horizon h - 1.
+  // (Any neurons would do as hints: only the search's speed depends on them.)
+  NB_DEMAND(support == nullptr || out.support_arm_bmu.size() == out.arm_bmu.size());
+  const int previous = static_cast<int>(std::min<std::size_t>(
+      std::max(0, std::min(predictor.horizon(), steps - t)), out.arm_bmu.size()));
+  const std::size_t previous_begin = out.arm_bmu.size() - previous;
   for (int h = 1; h <= predictor.horizon() && t + h < steps; ++h) {
     const float* block = column + (h - 1) * dims;
     int pa = 0, ph = 0, sa = 0, sh = 0;
     if (support == nullptr) {
       predictor.NearestBmus(block, &pa, &ph);
     } else {
-      predictor.NearestAndSupportBmus(block, h, a[t], hb[t], *support, &pa, &ph, &sa, &sh);
+      DecodeHints hints;
+      const std::size_t k = h + 1 <= previous ? previous_begin + h : out.arm_bmu.size() - 1;
+      if (h + 1 <= previous || h >= 2) {
+        hints = {out.arm_bmu[k], out.hand_bmu[k], out.support_arm_bmu[k], out.support_hand_bmu[k]};
+      }
+      predictor.NearestAndSupportBmus(block, h, a[t], hb[t], *support, &pa, &ph, &sa, &sh, hints);
     }
     out.arm_bmu.push_back(pa);
     out.hand_bmu.push_back(ph);

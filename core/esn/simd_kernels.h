@@ -6,8 +6,11 @@
 // and FMA is correctly rounded, so v3 and v4 give identical bits (tested).
 //
 // Internal to core/esn: callers use FixedOrderProduct, CsrProduct and AddGramLower
-// (fixed_order_product.h) and FindBmuTransposed (esn_inputs.h).
+// (fixed_order_product.h), FindBmuTransposed (esn_inputs.h) and the prediction decoders
+// (primitive_prediction.h).
 #pragma once
+
+#include <cstdint>
 
 namespace nicobench::esn {
 
@@ -24,7 +27,17 @@ namespace nicobench::esn {
   /* (column-major, lda); each element summed over k in float by one FMA chain. `work`    */    \
   /* holds GramWorkspace(n, k) floats.                                                     */   \
   int GramWorkspace(int n, int k);                                                              \
-  void AddGramLower(const float* a, int lda, int n, int k, double* c, int ldc, float* work);
+  void AddGramLower(const float* a, int lda, int n, int k, double* c, int ldc, float* work);    \
+  /* The first nearest neuron to x on the transposed codebook wt [neurons x dims] into     */   \
+  /* *nearest (FindBmu's), and the first nearest of those whose bit is set in `mask` (bit  */   \
+  /* i % 64 of word i / 64) into *masked (FindBmuAmong's): one pass, FindBmu's FMA chain   */   \
+  /* per lane, a group of neurons abandoned once none can win either. The distances of     */   \
+  /* `guess` (any neuron) and `masked_guess` (a neuron of the mask) bound them from the    */   \
+  /* start; no guess changes a result. @return false, the two unspecified, when a minimum  */   \
+  /* is not finite (NaN or +inf distances).                                                */   \
+  bool NearestAndMaskedNearest(const float* wt, int neurons, int dims, const float* x,          \
+                               const std::uint64_t* mask, int guess, int masked_guess,          \
+                               int* nearest, int* masked);
 
 namespace v3 {
 NICOBENCH_SIMD_KERNEL_DECLARATIONS

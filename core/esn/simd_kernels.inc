@@ -308,3 +308,158 @@ int FindBmuTransposed16(const float* wt, int neurons, int dims, const float* x) 
   return best;
 }
 #endif
+
+namespace {
+
+// The smaller of two (distance, neuron) candidates: ties to the lower neuron.
+void TakeIfNearer(float distance, int neuron, float* best_distance, int* best) {
+  if (distance < *best_distance || (distance == *best_distance && neuron < *best)) {
+    *best_distance = distance;
+    *best = neuron;
+  }
+}
+
+}  // namespace
+
+bool NearestAndMaskedNearest(const float* wt, int neurons, int dims, const float* x,
+                             const std::uint64_t* mask, int guess, int masked_guess,
+                             int* nearest, int* masked) {
+  const float inf = __builtin_inff();
+  // The guesses' distances bound the two minima from the start (a neuron of the mask is a
+  // neuron too).
+  float bound = 0.0f, masked_bound = 0.0f;
+  for (int k = 0; k < dims; ++k) {
+    const float diff = wt[static_cast<long>(k) * neurons + guess] - x[k];
+    bound = __builtin_fmaf(diff, diff, bound);
+    const float masked_diff = wt[static_cast<long>(k) * neurons + masked_guess] - x[k];
+    masked_bound = __builtin_fmaf(masked_diff, masked_diff, masked_bound);
+  }
+  bound = masked_bound < bound ? masked_bound : bound;
+  // Per lane the first nearest neuron of all and of the mask's (strict <: ties keep the lower
+  // neuron, as the neurons come in ascending order), merged over the lanes at the end.
+  float best_all = inf, best_masked = inf;
+  int all_at = 0, masked_at = 0;
+  int i = 0;
+  // A group of neurons is abandoned once no partial sum is both below its lane's best of all
+  // and at most the bound of all (nor, for a neuron of the mask, below its lane's best of the
+  // mask and at most the mask's bound): partial sums only grow, so none of them could win
+  // either minimum (a neuron as far as a guess is kept: it may come first).
+#if defined(__AVX512F__)
+  if (neurons >= 16) {
+    __m512 lane_all = _mm512_set1_ps(inf), lane_masked = lane_all;
+    __m512i index_all = _mm512_setzero_si512(), index_masked = index_all;
+    __m512i index = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    const __m512i sixteen = _mm512_set1_epi32(16);
+    const __m512 bound16 = _mm512_set1_ps(bound), masked_bound16 = _mm512_set1_ps(masked_bound);
+    for (; i + 16 <= neurons; i += 16, index = _mm512_add_epi32(index, sixteen)) {
+      // i % 16 == 0: the 16 bits lie in one word.
+      const __mmask16 in = static_cast<__mmask16>(mask[i >> 6] >> (i & 63));
+      __m512 sum = _mm512_setzero_ps();
+      bool abandoned = false;
+      for (int k = 0; k < dims; ++k) {
+        const __m512 diff = _mm512_sub_ps(_mm512_loadu_ps(wt + static_cast<long>(k) * neurons + i),
+                                          _mm512_set1_ps(x[k]));
+        sum = _mm512_fmadd_ps(diff, diff, sum);
+        if ((k & 3) == 3 && k + 1 < dims &&
+            (_mm512_mask_cmp_ps_mask(_mm512_cmp_ps_mask(sum, bound16, _CMP_LE_OQ), sum, lane_all,
+                                     _CMP_LT_OQ) |
+             _mm512_mask_cmp_ps_mask(_mm512_mask_cmp_ps_mask(in, sum, masked_bound16, _CMP_LE_OQ),
+                                     sum, lane_masked, _CMP_LT_OQ)) == 0) {
+          abandoned = true;
+          break;
+        }
+      }
+      if (abandoned) continue;
+      const __mmask16 better = _mm512_cmp_ps_mask(sum, lane_all, _CMP_LT_OQ);
+      lane_all = _mm512_mask_mov_ps(lane_all, better, sum);
+      index_all = _mm512_mask_mov_epi32(index_all, better, index);
+      const __mmask16 better_masked = _mm512_mask_cmp_ps_mask(in, sum, lane_masked, _CMP_LT_OQ);
+      lane_masked = _mm512_mask_mov_ps(lane_masked, better_masked, sum);
+      index_masked = _mm512_mask_mov_epi32(index_masked, better_masked, index);
+    }
+    alignas(64) float d[16], dm[16];
+    alignas(64) int n[16], nm[16];
+    _mm512_store_ps(d, lane_all);
+    _mm512_store_ps(dm, lane_masked);
+    _mm512_store_si512(n, index_all);
+    _mm512_store_si512(nm, index_masked);
+    for (int j = 0; j < 16; ++j) {
+      TakeIfNearer(d[j], n[j], &best_all, &all_at);
+      TakeIfNearer(dm[j], nm[j], &best_masked, &masked_at);
+    }
+  }
+#else
+  if (neurons >= 8) {
+    __m256 lane_all = _mm256_set1_ps(inf), lane_masked = lane_all;
+    __m256i index_all = _mm256_setzero_si256(), index_masked = index_all;
+    __m256i index = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256i eight = _mm256_set1_epi32(8);
+    const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    const __m256 bound8 = _mm256_set1_ps(bound), masked_bound8 = _mm256_set1_ps(masked_bound);
+    for (; i + 8 <= neurons; i += 8, index = _mm256_add_epi32(index, eight)) {
+      // i % 8 == 0: the 8 bits lie in one word; each lane's bit spread over the lane.
+      const int byte = static_cast<int>((mask[i >> 6] >> (i & 63)) & 0xffu);
+      const __m256 in = _mm256_castsi256_ps(
+          _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(byte), bit), bit));
+      __m256 sum = _mm256_setzero_ps();
+      bool abandoned = false;
+      for (int k = 0; k < dims; ++k) {
+        const __m256 diff = _mm256_sub_ps(_mm256_loadu_ps(wt + static_cast<long>(k) * neurons + i),
+                                          _mm256_set1_ps(x[k]));
+        sum = _mm256_fmadd_ps(diff, diff, sum);
+        if ((k & 3) == 3 && k + 1 < dims) {
+          const __m256 live_all = _mm256_and_ps(_mm256_cmp_ps(sum, bound8, _CMP_LE_OQ),
+                                                _mm256_cmp_ps(sum, lane_all, _CMP_LT_OQ));
+          const __m256 live_masked =
+              _mm256_and_ps(_mm256_and_ps(in, _mm256_cmp_ps(sum, masked_bound8, _CMP_LE_OQ)),
+                            _mm256_cmp_ps(sum, lane_masked, _CMP_LT_OQ));
+          const __m256 live = _mm256_or_ps(live_all, live_masked);
+          if (_mm256_movemask_ps(live) == 0) {
+            abandoned = true;
+            break;
+          }
+        }
+      }
+      if (abandoned) continue;
+      const __m256 better = _mm256_cmp_ps(sum, lane_all, _CMP_LT_OQ);
+      lane_all = _mm256_blendv_ps(lane_all, sum, better);
+      index_all = _mm256_castps_si256(_mm256_blendv_ps(_mm256_castsi256_ps(index_all),
+                                                       _mm256_castsi256_ps(index), better));
+      const __m256 better_masked = _mm256_and_ps(in, _mm256_cmp_ps(sum, lane_masked, _CMP_LT_OQ));
+      lane_masked = _mm256_blendv_ps(lane_masked, sum, better_masked);
+      index_masked = _mm256_castps_si256(_mm256_blendv_ps(
+          _mm256_castsi256_ps(index_masked), _mm256_castsi256_ps(index), better_masked));
+    }
+    alignas(32) float d[8], dm[8];
+    alignas(32) int n[8], nm[8];
+    _mm256_store_ps(d, lane_all);
+    _mm256_store_ps(dm, lane_masked);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(n), index_all);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(nm), index_masked);
+    for (int j = 0; j < 8; ++j) {
+      TakeIfNearer(d[j], n[j], &best_all, &all_at);
+      TakeIfNearer(dm[j], nm[j], &best_masked, &masked_at);
+    }
+  }
+#endif
+  for (; i < neurons; ++i) {
+    float sum = 0.0f;
+    for (int k = 0; k < dims; ++k) {
+      const float diff = wt[static_cast<long>(k) * neurons + i] - x[k];
+      sum = __builtin_fmaf(diff, diff, sum);
+    }
+    if (sum < best_all) {
+      best_all = sum;
+      all_at = i;
+    }
+    if (((mask[i >> 6] >> (i & 63)) & 1u) != 0 && sum < best_masked) {
+      best_masked = sum;
+      masked_at = i;
+    }
+  }
+  // No finite minimum (a NaN or +inf distance, or an empty mask): the caller decides.
+  if (!(best_all < inf) || !(best_masked < inf)) return false;
+  *nearest = all_at;
+  *masked = masked_at;
+  return true;
+}
