@@ -3,6 +3,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "bench/report/json_text.h"
 #include "core/common/check.h"
 #include "core/common/input_file.h"
 
@@ -18,12 +19,7 @@ ConfigNode::ConfigNode(const nlohmann::json& value, std::string source, std::str
 }
 
 ConfigNode ConfigNode::Parse(const std::string& text, std::string source) {
-  auto document = std::make_shared<nlohmann::json>();
-  try {
-    *document = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {  // also out_of_range: a number such as 1e400
-    throw InputError(source + ": not valid JSON: " + e.what());
-  }
+  auto document = std::make_shared<nlohmann::json>(report::ParseJsonText(text, source));
   ConfigNode node(*document, std::move(source), "");
   node.owner_ = document;
   return node;

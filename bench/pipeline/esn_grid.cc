@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "bench/report/json_text.h"
 #include "core/common/build_info.h"
 #include "core/common/check.h"
 #include "core/common/input_file.h"
@@ -177,13 +178,7 @@ EsnGrid LoadEsnGrid(const std::filesystem::path& given) {
   // The shipped grids (bench/configs/) are found from any working directory.
   const std::filesystem::path path = InstalledDataPath(given);
   const std::string text = ReadInputFile(path, "an ESN grid file (JSON)");
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {  // also out_of_range: a number such as 1e400
-    throw InputError(path.string() + ": not valid JSON: " + e.what());
-  }
-  return ParseEsnGrid(j, path.string());
+  return ParseEsnGrid(report::ParseJsonText(text, path.string()), path.string());
 }
 
 json EsnGridToJson(const EsnGrid& g) {

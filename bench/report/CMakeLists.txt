@@ -7,6 +7,7 @@ add_library(nicobench_report STATIC
   figures_som.cc
   figures_timeline.cc
   json_path.cc
+  json_text.cc
   palette.cc
   paper_values.cc
   plot.cc

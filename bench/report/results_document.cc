@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "bench/report/json_path.h"
+#include "bench/report/json_text.h"
 #include "core/common/build_info.h"
 #include "core/common/check.h"
 #include "core/common/input_file.h"
@@ -302,12 +303,7 @@ void WriteResultsJson(const std::filesystem::path& path, nlohmann::json results,
 
 nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
   const std::string text = ReadInputFile(path, "a JSON file");
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {  // also out_of_range: a number such as 1e400
-    NB_THROW_UNLESS(false, path.string() << ": not valid JSON: " << e.what());
-  }
-  return {};
+  return ParseJsonText(text, path.string());
 }
 
 namespace {

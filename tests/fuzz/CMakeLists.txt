@@ -51,13 +51,13 @@ set(NICOBENCH_FUZZ_SOURCES_dataset_reader
 set(NICOBENCH_FUZZ_SOURCES_config_reader
   ${src}/bench/pipeline/config_reader.cc ${src}/bench/pipeline/feature_selection_mode.cc
   ${src}/bench/pipeline/reproduce_config.cc ${src}/core/esn/context.cc
-  ${src}/sim/generator/simulator_options.cc)
+  ${src}/sim/generator/simulator_options.cc ${src}/bench/report/json_text.cc)
 set(NICOBENCH_FUZZ_SOURCES_esn_grid_reader
   ${src}/bench/pipeline/esn_grid.cc ${src}/core/esn/context.cc ${src}/core/esn/esn_inputs.cc
-  ${src}/core/esn/reservoir_config.cc)
+  ${src}/core/esn/reservoir_config.cc ${src}/bench/report/json_text.cc)
 set(NICOBENCH_FUZZ_SOURCES_results_reader
   ${src}/bench/report/compare.cc ${src}/bench/report/json_path.cc
-  ${src}/bench/report/results_document.cc)
+  ${src}/bench/report/results_document.cc ${src}/bench/report/json_text.cc)
 set(NICOBENCH_FUZZ_SOURCES_urdf_loader ${src}/sim/model/robot_model.cc)
 
 foreach(name IN LISTS NICOBENCH_FUZZ_TARGETS)

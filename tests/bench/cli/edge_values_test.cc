@@ -138,7 +138,10 @@ TEST_F(EarlyValidationTest, ConfigValuesAreOneLineErrorsNamingTheFile) {
   std::ofstream(dir_ / "big.json") << R"({"trials": 1e400})";
   CommandResult run = RunHere("reproduce --config big.json --out run");
   EXPECT_EQ(run.exit_code, 2) << run.output;
-  EXPECT_EQ(run.output.rfind("error: big.json: not valid JSON: ", 0), 0u) << run.output;
+  EXPECT_EQ(run.output.rfind("error: big.json: not valid JSON: number overflow parsing '1e400'", 0),
+            0u)
+      << run.output;
+  EXPECT_EQ(run.output.find("json.exception"), std::string::npos) << run.output;
   run = RunHere("reproduce --config /dev/zero --out run");
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_NE(run.output.find("error: /dev/zero: is a character device, expected a JSON config"),
