@@ -503,10 +503,18 @@ EsnInputs EsnInputsOfRun(const RunDataset& dataset, const FeatureArtifacts& feat
   return inputs;
 }
 
-// Under mpirun, the stage's collectives as rank 0 saw them (CommunicationVolume), for its log
-// line; nothing in one process.
-std::string CollectivesText(const CommunicationVolume& volume, const Communicator& world) {
+// Under mpirun, the stage's collectives as rank 0 saw them (CommunicationVolume): recorded in
+// results.json's `communication` and returned for the stage's log line; nothing in one process.
+std::string CollectivesOfStage(const std::string& stage, const CommunicationVolume& volume,
+                               const Communicator& world, report::Results* results) {
   if (!world.distributed()) return "";
+  report::CommunicationSection& section =
+      results->communication ? *results->communication : results->communication.emplace();
+  section.ranks = world.size();
+  if (!section.stage_bytes) section.stage_bytes.emplace();
+  if (!section.stage_seconds) section.stage_seconds.emplace();
+  (*section.stage_bytes)[stage] = volume.bytes;
+  (*section.stage_seconds)[stage] = volume.seconds;
   char text[96];
   std::snprintf(text, sizeof text, "; collectives %.1f MB, %.1f s on rank 0",
                 static_cast<double>(volume.bytes) / 1e6, volume.seconds);
@@ -541,9 +549,10 @@ std::string RunPredictionStageOfRun(const ReproduceConfig& config, const EsnInpu
   prediction.Write(place.out / "esn", place.provenance);
   results->prediction = PredictionSectionOf(prediction);
   return std::to_string(prediction.result.runs.size()) + " runs -> esn/prediction.json" +
-         CollectivesText({prediction.result.imagine_communication_bytes,
-                          prediction.result.imagine_communication_seconds},
-                         world);
+         CollectivesOfStage("prediction",
+                            {prediction.result.imagine_communication_bytes,
+                             prediction.result.imagine_communication_seconds},
+                            world, results);
 }
 
 FeatureArtifacts RunFeaturesOfRun(const ReproduceConfig& config, const RunDataset& dataset,
@@ -564,7 +573,7 @@ FeatureArtifacts RunFeaturesOfRun(const ReproduceConfig& config, const RunDatase
   log.End(std::to_string(features.sets.arm_names.size()) + " arm + " +
           std::to_string(features.sets.hand_names.size()) + " hand features, " +
           std::to_string(features.som_inputs.windows.size()) + " windows" +
-          CollectivesText(volume, world));
+          CollectivesOfStage("features", volume, world, results));
   return features;
 }
 
@@ -578,7 +587,8 @@ SomArtifacts RunSomOfRun(const ReproduceConfig& config, const FeatureArtifacts& 
   if (place.writes) som.Write(place.out / "som", features, place.provenance);
   results->som = SomSectionOf(som);
   log.End("phase purity arm " + std::to_string(som.maps.arm.report.phase_purity) + ", hand " +
-          std::to_string(som.maps.hand.report.phase_purity) + CollectivesText(volume, world));
+          std::to_string(som.maps.hand.report.phase_purity) +
+          CollectivesOfStage("som", volume, world, results));
   return som;
 }
 
@@ -605,7 +615,8 @@ EsnArtifacts RunEsnOfRun(const ReproduceOptions& options, const EsnInputs& input
       inputs_volume.bytes + esn.result.encode_communication_bytes + esn.result.communication_bytes,
       inputs_volume.seconds + esn.result.encode_communication_seconds +
           esn.result.communication_seconds};
-  log.End("best PRA " + std::to_string(BestPra(esn.result)) + CollectivesText(volume, world));
+  log.End("best PRA " + std::to_string(BestPra(esn.result)) +
+          CollectivesOfStage("esn", volume, world, results));
   return esn;
 }
 

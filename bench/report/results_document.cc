@@ -260,6 +260,14 @@ std::vector<ResultsKey> ThroughputKeys() {
       {"memory.rank_stage_peak_rss_bytes", "object", "", "per stage: the ranks' peak RSS"},
       {"memory.rank_stage_peak_rss_bytes.<stage>", "array", "bytes",
        "per rank: its peak RSS during that stage"},
+      {"communication", "object", "", "the MPI collectives per stage (mpirun only)"},
+      {"communication.ranks", "integer", "", "MPI ranks of the run"},
+      {"communication.stage_bytes", "object", "", "per stage: bytes rank 0 sent and received"},
+      {"communication.stage_bytes.<stage>", "integer", "bytes",
+       "in that stage's collectives (the ESN stage's include its inputs' trial steps)"},
+      {"communication.stage_seconds", "object", "", "per stage: rank 0's time in collectives"},
+      {"communication.stage_seconds.<stage>", "seconds", "s",
+       "wall time rank 0 spent in that stage's collectives, waits included"},
   };
 }
 

@@ -290,6 +290,18 @@ struct PeakFractionEntry {
   }
 };
 
+// Under mpirun: the collectives of each stage as rank 0 took part in them (what it sent and
+// received, and the seconds it spent in them), for the scaling model of the README's "MPI".
+struct CommunicationSection {
+  Field<int> ranks{};
+  Field<std::map<std::string, std::int64_t>> stage_bytes{};
+  Field<std::map<std::string, double>> stage_seconds{};
+  template <typename Self, typename V>
+  static void Visit(Self& s, V&& v) {
+    v("ranks", s.ranks), v("stage_bytes", s.stage_bytes), v("stage_seconds", s.stage_seconds);
+  }
+};
+
 // Peak resident memory of the run and of each stage (bench/pipeline/memory_high_water.h).
 struct MemorySection {
   Field<std::int64_t> frame_matrix_bytes{};
@@ -404,6 +416,7 @@ struct Results {
   Field<std::vector<MachinePeakEntry>> machine_peaks{};
   Field<std::vector<PeakFractionEntry>> peak_fractions{};
   Field<MemorySection> memory{};
+  Field<CommunicationSection> communication{};
   template <typename Self, typename V>
   static void Visit(Self& s, V&& v) {
     v("meta", s.meta), v("dataset", s.dataset), v("features", s.features);
@@ -413,7 +426,7 @@ struct Results {
     v("throughput_config", s.throughput_config), v("stage_seconds", s.stage_seconds);
     v("stage_cpu_seconds", s.stage_cpu_seconds);
     v("machine_peaks", s.machine_peaks), v("peak_fractions", s.peak_fractions);
-    v("memory", s.memory);
+    v("memory", s.memory), v("communication", s.communication);
   }
 };
 

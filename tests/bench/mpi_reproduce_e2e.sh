@@ -3,7 +3,7 @@
 # (dataset, features, windows, SOMs, ESN runs, single trial, prediction) equal those of the
 # one-process run of e2e.reproduce_small, and the SOM, ESN and prediction files are the same
 # bits, the prediction stage reusing the ESN stage's passes as in one process;
-# results.json records every rank's peak RSS. Timings, the throughput stage and the
+# results.json records every rank's peak RSS and each stage's collectives. Timings, the throughput stage and the
 # snapshots (skipped under mpirun) are not compared.
 # Usage: mpi_reproduce_e2e.sh NICOBENCH ONE_PROCESS_RUN_DIR WORK_DIR   (NICOBENCH_MPIRUN)
 set -euo pipefail
@@ -17,7 +17,7 @@ $mpirun -n 2 "$nicobench" reproduce --preset small --no-reuse --threads 1 --out 
   >"$dir.log" 2>&1 || { cat "$dir.log" >&2; exit 1; }
 grep -q "x 2 ranks" "$dir.log"
 /usr/bin/python3 "$here/same_json.py" "$one/results.json" "$dir/results.json" \
-  meta stage_seconds memory throughput throughput_config scaling machine_peaks peak_fractions \
+  meta stage_seconds memory communication throughput throughput_config scaling machine_peaks peak_fractions \
   '**/*seconds*' '**/frames_per_second' '**/file'
 /usr/bin/python3 "$here/same_h5.py" "$one/som/som.h5" "$dir/som/som.h5"
 /usr/bin/python3 "$here/same_h5.py" "$one/esn/models/R5_ctx-all.h5" "$dir/esn/models/R5_ctx-all.h5"
@@ -44,6 +44,16 @@ assert memory["peak_rss_bytes"] == max(peaks), memory
 for stage, per_rank in memory["rank_stage_peak_rss_bytes"].items():
     assert len(per_rank) == 2 and memory["stage_peak_rss_bytes"][stage] == max(per_rank), stage
 print("mpi reproduce: peak RSS per rank", peaks)
+PY
+/usr/bin/python3 - "$dir/results.json" "$one/results.json" <<'PY'
+import json, sys
+mpi, one = (json.load(open(path)) for path in sys.argv[1:])
+assert "communication" not in one, "one process has no collectives"
+c = mpi["communication"]
+assert c["ranks"] == 2, c
+for stage in ("features", "som", "esn", "prediction"):
+    assert c["stage_bytes"][stage] > 0 and c["stage_seconds"][stage] >= 0, (stage, c)
+print("mpi reproduce: collectives per stage (bytes)", c["stage_bytes"])
 PY
 test -s "$dir/report.md"
 echo "mpi reproduce: 2 ranks give the accuracy figures of one process"

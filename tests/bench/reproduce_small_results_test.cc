@@ -20,8 +20,11 @@ const std::filesystem::path kRun = NICOBENCH_SMALL_RUN_DIR;
 TEST(ReproduceSmallResults, HoldEveryDocumentedKey) {
   const nlohmann::json results = ReadJsonFile(kRun / "results.json");
   std::vector<std::string> missing = MissingResultsKeys(results);
-  // The per-rank memory keys are written under mpirun only (ctest mpi.reproduce checks them).
-  std::erase_if(missing, [](const std::string& key) { return key.starts_with("memory.rank"); });
+  // The per-rank memory keys and the collectives are written under mpirun only (ctest
+  // mpi.reproduce checks them).
+  std::erase_if(missing, [](const std::string& key) {
+    return key.starts_with("memory.rank") || key.starts_with("communication");
+  });
   std::string all;
   for (const std::string& key : missing) all += " " + key;
   EXPECT_TRUE(missing.empty()) << "missing:" << all;
