@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "bench/report/json_path.h"
+#include "bench/report/json_text.h"
 #include "core/common/build_info.h"
 #include "core/common/check.h"
 #include "core/common/input_file.h"
@@ -264,6 +265,14 @@ std::vector<ResultsKey> ThroughputKeys() {
       {"memory.rank_stage_peak_rss_bytes", "object", "", "per stage: the ranks' peak RSS"},
       {"memory.rank_stage_peak_rss_bytes.<stage>", "array", "bytes",
        "per rank: its peak RSS during that stage"},
+      {"communication", "object", "", "the MPI collectives per stage (mpirun only)"},
+      {"communication.ranks", "integer", "", "MPI ranks of the run"},
+      {"communication.stage_bytes", "object", "", "per stage: bytes rank 0 sent and received"},
+      {"communication.stage_bytes.<stage>", "integer", "bytes",
+       "in that stage's collectives (the ESN stage's include its inputs' trial steps)"},
+      {"communication.stage_seconds", "object", "", "per stage: rank 0's time in collectives"},
+      {"communication.stage_seconds.<stage>", "seconds", "s",
+       "wall time rank 0 spent in that stage's collectives, waits included"},
   };
 }
 
@@ -307,12 +316,7 @@ void WriteResultsJson(const std::filesystem::path& path, nlohmann::json results,
 
 nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
   const std::string text = ReadInputFile(path, "a JSON file");
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {  // also out_of_range: a number such as 1e400
-    NB_THROW_UNLESS(false, path.string() << ": not valid JSON: " << e.what());
-  }
-  return {};
+  return ParseJsonText(text, path.string());
 }
 
 namespace {
