@@ -101,7 +101,7 @@ bool* Switch(SimulatorOptions* options, std::string_view name) {
 const std::vector<std::string>& MechanismNames() {
   static const std::vector<std::string> kNames = {
       "learned_ik",         "servo",     "synergy_timing", "reach_variability", "sensor",
-      "reachable_sampling", "power_aim", "pinch_aim",      "pinch_clearance", "pinch_spin"};
+      "reachable_sampling", "power_aim", "pinch_aim",      "pinch_clearance",   "pinch_spin"};
   return kNames;
 }
 

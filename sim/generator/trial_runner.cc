@@ -206,8 +206,8 @@ bool TrialRunner::CompleteGrasp(ActionContext* context, const Eigen::Isometry3d&
   const IkResult pre = ik_->Solve(X_pre, q_grasp, approach);
   const IkResult lift = ik_->Solve(X_lift, q_grasp, WaypointIkOptions(options_));
   if (!GraspReachable(pre, options_) || !GraspReachable(lift, options_)) return false;
-  if (context->plan.grasp == GraspKind::kPrecision &&
-      options_.simulator.pinch_clearance.enabled && !PinchClearsTable(*context, q_grasp)) {
+  if (context->plan.grasp == GraspKind::kPrecision && options_.simulator.pinch_clearance.enabled &&
+      !PinchClearsTable(*context, q_grasp)) {
     return false;
   }
   context->X_WT_grasp = X_grasp;

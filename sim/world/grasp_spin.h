@@ -58,7 +58,6 @@ std::vector<Eigen::Matrix3d> PinchSpinCandidates(const RobotModel& model,
                                                  const ObjectSpec& object,
                                                  const Eigen::Matrix3d& R_WO,
                                                  const Eigen::Vector3d& p_TO,
-                                                 const Eigen::Matrix3d& R_free,
-                                                 double approach_m);
+                                                 const Eigen::Matrix3d& R_free, double approach_m);
 
 }  // namespace nicobench::sim

@@ -53,7 +53,9 @@ TEST(ReportMarkdownTest, FullResultsGivePaperOursDifference) {
     EXPECT_TRUE(Contains(RenderReportMarkdown(lacking, "/nonexistent/figures", "figures"),
                          "| 2 | 51.0 % | - | 40.0 % |"));
   }
-  EXPECT_TRUE(Contains(md, "| R5 | ctx-no | 830 | 47.5 | 6.25 | 6.75 | 4.5 | 55.0 % | 58.0 % | 41.0 % |")) << md;
+  EXPECT_TRUE(
+      Contains(md, "| R5 | ctx-no | 830 | 47.5 | 6.25 | 6.75 | 4.5 | 55.0 % | 58.0 % | 41.0 % |"))
+      << md;
   // Throughput, scaling, stage times.
   EXPECT_TRUE(Contains(md, "| som_bmu | samples/s | 410,000 | 799,500 | 1.95x | 5 |")) << md;
   EXPECT_TRUE(Contains(md, "| esn | 120.5 s |")) << md;

@@ -76,11 +76,10 @@ TEST(GeneratorTest, OneAndTwoWorkersAgreeWithAChosenSpin) {
   std::vector<float> frames[2];
   for (int workers : {1, 2}) {
     options.workers = workers;
-    GenerateTrials(DefaultRobotModel(), options, dumbbell - 1, dumbbell + 1,
-                   [&](TrialResult&& r) {
-                     auto& f = frames[workers - 1];
-                     f.insert(f.end(), r.frames.begin(), r.frames.end());
-                   });
+    GenerateTrials(DefaultRobotModel(), options, dumbbell - 1, dumbbell + 1, [&](TrialResult&& r) {
+      auto& f = frames[workers - 1];
+      f.insert(f.end(), r.frames.begin(), r.frames.end());
+    });
   }
   ASSERT_GT(frames[0].size(), 0u);
   ASSERT_EQ(frames[0].size(), frames[1].size());

@@ -140,8 +140,8 @@ TEST(TrialRunnerTest, PrecisionPinchesTheDiscAndTheDumbbell) {
 // Seed 0's first attempt of `trial`, a precision grasp of `object`, its object pose
 // sampled by each runner (the mechanism off, on).
 std::pair<TrialPlan, TrialPlan> FirstPrecisionAttempts(const TrialRunner& without,
-                                                       const TrialRunner& with,
-                                                       std::int64_t trial, const char* object) {
+                                                       const TrialRunner& with, std::int64_t trial,
+                                                       const char* object) {
   TrialPlan plan = PlanTrial(0, trial, 0, AllObjects(), with.region());
   EXPECT_EQ(plan.object, ObjectIndex(object));
   EXPECT_EQ(plan.grasp, GraspKind::kPrecision);
@@ -162,7 +162,8 @@ TEST(TrialRunnerTest, PinchClearanceKeepsTheSmallDiscsPinchOffTheTable) {
   TrialRunner without(DefaultRobotModel(), off);
   TrialRunner with(DefaultRobotModel(), TrialRunnerOptions{});
   for (std::int64_t trial : {385, 483, 875}) {
-    const auto [plan_without, plan_with] = FirstPrecisionAttempts(without, with, trial, "disc_small");
+    const auto [plan_without, plan_with] =
+        FirstPrecisionAttempts(without, with, trial, "disc_small");
     TrialResult result;
     const AttemptOutcome a = without.RunAttempt(plan_without, &result);
     int observed = 0;

@@ -42,7 +42,8 @@ TEST(GraspSpinTest, OnlyTheElongatedObjectsHaveALongAxis) {
   }
   // A dumbbell turned by 30 deg about z has its axis turned with it.
   ObjectSpec turned = ObjectByName("irregular_dumbbell");
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(30 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(30 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   turned.inertia = R * turned.inertia * R.transpose();
   const Eigen::Vector3d axis = *HorizontalLongAxis(turned);
   EXPECT_NEAR(std::abs(axis.dot(R.col(0))), 1.0, 1e-9);
@@ -143,9 +144,8 @@ TEST(GraspSpinTest, CandidatesTurnTheBarOffTheCurledFingers) {
   EXPECT_NEAR(ApproachClearance(model, hand, dumbbell, site, R_TO_first, 0.05), best, 1e-12);
   EXPECT_NEAR(std::atan2(R_TO_first(1, 0), R_TO_first(0, 0)) / kDeg, best_angle, 1e-6);
   // Turned the other way, the bar at -40 deg: no candidate clears.
-  EXPECT_TRUE(
-      PinchSpinCandidates(model, hand, dumbbell, R_free * InPlane(-45), site, R_free, 0.05)
-          .empty());
+  EXPECT_TRUE(PinchSpinCandidates(model, hand, dumbbell, R_free * InPlane(-45), site, R_free, 0.05)
+                  .empty());
 }
 
 }  // namespace
