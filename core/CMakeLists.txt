@@ -10,7 +10,8 @@ add_library(nicobench_core STATIC
   common/parallelism.cc
   common/progress.cc
   common/random.cc
-  common/run_directory.cc)
+  common/run_directory.cc
+  common/utf8_text.cc)
 add_library(nicobench::core ALIAS nicobench_core)
 nicobench_target_defaults(nicobench_core)
 target_link_libraries(nicobench_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -5,11 +5,13 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <utility>
 
 #include "core/common/check.h"
 #include "core/common/input_file.h"
+#include "core/common/utf8_text.h"
 
 #ifndef NICOBENCH_SOURCE_DIR
 #error "NICOBENCH_SOURCE_DIR must be defined by the build"
@@ -114,6 +116,9 @@ RobotModel RobotModel::Load(const std::filesystem::path& urdf_path) {
 
 RobotModel RobotModel::FromUrdfString(std::string_view xml, std::string source_name) {
   const std::string& source = source_name;
+  const std::optional<std::size_t> bad_byte = FirstInvalidUtf8Byte(xml);
+  NB_THROW_UNLESS(!bad_byte, source << ": malformed URDF: byte " << *bad_byte
+                                    << " is not UTF-8 text (expected XML in UTF-8)");
   urdf::ModelInterfaceSharedPtr urdf_model;
   try {
     urdf_model = urdf::parseURDF(std::string(xml));

@@ -35,7 +35,8 @@ add_library(nicobench_fuzz_common STATIC
   ${src}/core/common/output_file.cc
   ${src}/core/common/parallelism.cc
   ${src}/core/common/progress.cc
-  ${src}/core/common/random.cc)
+  ${src}/core/common/random.cc
+  ${src}/core/common/utf8_text.cc)
 nicobench_target_defaults(nicobench_fuzz_common)
 target_compile_definitions(nicobench_fuzz_common PRIVATE NICOBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(nicobench_fuzz_common nicobench_git_info)

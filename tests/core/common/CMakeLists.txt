@@ -10,6 +10,7 @@ nicobench_add_test(core_common_test
     progress_test.cc
     random_test.cc
     run_directory_test.cc
+    utf8_text_test.cc
   LIBS nicobench::core)
 find_package(Git QUIET)
 add_test(NAME core.common.git_info

@@ -154,6 +154,16 @@ TEST(RobotModel, MalformedXmlNamesTheSource) {
   EXPECT_NE(error.find("malformed"), std::string::npos) << error;
 }
 
+// A multi-byte sequence cut off at the end made TinyXML read past the text (fuzz
+// urdf_loader): such text is refused before the parser sees it.
+TEST(RobotModel, TextThatIsNotUtf8IsRefusedBeforeParsing) {
+  const std::string error = ErrorOf(
+      "<?xml version='1.0'?>\n<robot name='x'>\xf2"
+      "7");
+  EXPECT_NE(error.find("inline.urdf: malformed URDF: byte 38 is not UTF-8 text"), std::string::npos)
+      << error;
+}
+
 TEST(RobotModel, UnsupportedJointTypeNamesTheJoint) {
   const std::string xml = Replace(DefaultUrdfText(), "<joint name=\"r_index_2\" type=\"revolute\">",
                                   "<joint name=\"r_index_2\" type=\"prismatic\">");
