@@ -1,9 +1,11 @@
 // nicobench imagine --dataset FILE --som DIR --trial K --out DIR [--esn DIR] [--grid FILE]
-//                   [--run R5] [--context ctx-all] [--prefix P] [--panels 8] [--threads T]
+//                   [--run R5] [--context ctx-all] [--prefix P] [--decoder nearest]
+//                   [--panels 8] [--threads T]
 // Closed-loop imagination of one test trial (core/esn/imagination.h) with the prediction
 // readout loaded from --esn DIR (the model files `nicobench predict` and `reproduce` write:
 // the model's own split, normaliser and readouts) or trained as `nicobench predict` trains
-// it, decoded into robot motion by retrieval:
+// it. Both closed loops run (the nearest-neuron decoder and the support decoder,
+// core/esn/imagination.h); --decoder chooses the one decoded into robot motion by retrieval:
 // for each imagined step the training step whose z-scored arm + hand features are nearest
 // to the imagined BMU weight vectors, and the logged arm and finger joint angles of that
 // frame, smoothed with a centred 3-step moving average. Writes DIR/imagine_sheet.png (one
@@ -49,6 +51,7 @@ struct ImagineOptions {
   std::string context = "ctx-all";
   std::int64_t trial = -1;
   int prefix = 10;
+  std::string decoder = "nearest";  // or "support"
   std::string esn_dir;  // with prediction_models/ (nicobench predict, reproduce's esn/)
   int panels = 8;
   int threads = 0;
@@ -170,8 +173,14 @@ struct ImagineRun {
   int warmup = 0, prefix = 0;
   const esn::EncodedTrial* trial = nullptr;
   esn::Imagination imagination;
+  bool support_decoder = false;  // --decoder support
   std::vector<int> recognised;  // phase per step after the warm-up
   RetrievedMotion motion;
+
+  // The loop --decoder chose: the one rendered, retrieved and drawn.
+  const esn::ImaginedRun& Imagined() const {
+    return support_decoder ? imagination.esn_support : imagination.esn;
+  }
 };
 
 std::string PhaseName(const Dataset& dataset, int phase) {
@@ -190,7 +199,7 @@ std::vector<int> WriteContactSheet(const ImagineOptions& o, const Dataset& datas
   render::TrialSnapshots snapshots(egl, model, {.width = 320, .height = 240});
   const TrialRecord& trial = dataset.header.trials[static_cast<std::size_t>(r.position)];
   const sim::ObjectSpec& object = render::TrialObject(dataset, r.position);
-  const esn::ImaginedRun& im = r.imagination.esn;
+  const esn::ImaginedRun& im = r.Imagined();
   const int imagined = static_cast<int>(im.phase.size());
   const int panels = std::max(1, std::min(o.panels, imagined));
   std::vector<int> shown;
@@ -220,7 +229,7 @@ std::vector<int> WriteContactSheet(const ImagineOptions& o, const Dataset& datas
       render::ComposeContactSheet(
           sheet, {.title = render::TrialSnapshots::SheetTitle(dataset, r.position, "front") +
                            ": real (top) and imagined (bottom), " + o.run + " " + o.context +
-                           ", prefix " + std::to_string(r.prefix) + " steps",
+                           ", " + o.decoder + " decoder, prefix " + std::to_string(r.prefix) + " steps",
                   .columns = panels}),
       std::filesystem::path(o.out_dir) / "imagine_sheet.png");
   return shown;
@@ -234,7 +243,7 @@ report::PhaseTimelineFigure TimelineFigure(const ImagineOptions& o, const Datase
     for (int& p : v) p = std::max(p, 0);
     return v;
   };
-  const esn::ImaginedRun& im = r.imagination.esn;
+  const esn::ImaginedRun& im = r.Imagined();
   const int imagined = static_cast<int>(im.phase.size());
   report::PhaseTimelineFigure figure;
   figure.ground_truth.assign(r.trial->phase.begin() + r.prefix, r.trial->phase.end());
@@ -263,12 +272,17 @@ nlohmann::json ImagineJson(const ImagineOptions& o, const Dataset& dataset, cons
     retrieved_trial.push_back(static_cast<int>(dataset.header.trials[t].index));
     retrieved_frame.push_back(f);
   }
-  const esn::ImaginedRun& im = r.imagination.esn;
+  const esn::ImaginedRun& im = r.Imagined();
   const esn::ImaginedRun& markov = r.imagination.markov;
+  auto scores = [](const esn::ImaginedRun& run) {
+    return nlohmann::json{{"steps_until_wrong", run.steps_until_wrong},
+                          {"in_order_fraction", run.in_order_fraction}};
+  };
   return {{"trial", o.trial},
           {"run", o.run},
           {"context", o.context},
           {"prefix_steps", r.prefix},
+          {"decoder", o.decoder},
           {"steps", r.trial->steps()},
           {"truth", figure.ground_truth},
           {"recognised", figure.predictions[0].labels},
@@ -282,6 +296,8 @@ nlohmann::json ImagineJson(const ImagineOptions& o, const Dataset& dataset, cons
            {{"phase", markov.phase},
             {"steps_until_wrong", markov.steps_until_wrong},
             {"in_order_fraction", markov.in_order_fraction}}},
+          {"decoders",
+           {{"nearest", scores(r.imagination.esn)}, {"support", scores(r.imagination.esn_support)}}},
           {"retrieved_trial", retrieved_trial},
           {"retrieved_frame", retrieved_frame},
           {"panels_steps", shown},
@@ -355,15 +371,17 @@ void Run(const ImagineOptions& o) {
   r.trial = &encoded.trials[r.position];
   const MatrixXf& u = encoded.inputs[static_cast<int>(context)][r.position];
   r.prefix = r.warmup + o.prefix;
+  r.support_decoder = o.decoder == "support";
+  const esn::TransitionSupport support{&baselines.arm_chain, &baselines.hand_chain};
   r.imagination = esn::Imagine(trained.reservoir, trained.predictor, baselines.phases,
                                baselines.arm_chain, baselines.hand_chain, u, r.trial->arm_bmu,
-                               r.trial->hand_bmu, r.trial->phase, r.prefix);
+                               r.trial->hand_bmu, r.trial->phase, r.prefix, &support);
   esn::LockstepOptions lockstep;
   lockstep.warmup_steps = r.warmup;
   const esn::SequenceRef seq{&u, &r.trial->phase};
   r.recognised = esn::PredictLockstep(trained.reservoir, trained.phase_readout, std::span(&seq, 1),
                                       lockstep, parallelism)[0];
-  r.motion = RetrieveMotion(dataset, inputs, split, r.imagination.esn);
+  r.motion = RetrieveMotion(dataset, inputs, split, r.Imagined());
 
   const std::filesystem::path out(o.out_dir);
   const std::vector<int> shown = WriteContactSheet(o, dataset, r);
@@ -372,9 +390,9 @@ void Run(const ImagineOptions& o) {
   const double seconds = pipeline::SecondsSince(start);
   WriteFileAtomically(out / "imagine.json",
                       ImagineJson(o, dataset, r, figure, shown, seconds).dump(2) + "\n");
-  const esn::ImaginedRun& im = r.imagination.esn;
-  std::cout << "imagine: trial " << o.trial << ", " << im.phase.size()
-            << " imagined steps: " << im.steps_until_wrong
+  const esn::ImaginedRun& im = r.Imagined();
+  std::cout << "imagine: trial " << o.trial << ", " << im.phase.size() << " imagined steps ("
+            << o.decoder << " decoder): " << im.steps_until_wrong
             << " until the first wrong phase (Markov " << r.imagination.markov.steps_until_wrong
             << "), in order " << im.in_order_fraction << " (Markov "
             << r.imagination.markov.in_order_fraction << "); wrote " << out.string() << " in "
@@ -399,6 +417,12 @@ void AddImagineCommand(CLI::App& app, CommandContext& /*context*/) {
   sub->add_option("--context", o->context, "context")->capture_default_str();
   sub->add_option("--prefix", o->prefix, "observed steps after the warm-up")
       ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
+  sub->add_option("--decoder", o->decoder,
+                  "the closed loop decoded into motion and drawn: nearest (the nearest neuron "
+                  "to the predicted vector) or support (the nearest among those the training "
+                  "chain reaches); imagine.json scores both")
+      ->check(CLI::IsMember({"nearest", "support"}))
       ->capture_default_str();
   sub->add_option("--panels", o->panels, "steps shown on the contact sheet")
       ->check(CLI::Range(1, 32))

@@ -221,6 +221,48 @@ TEST_F(EsnCommandTest, ImagineFromALoadedModelEqualsTrainingInPlace) {
       << missing.output;
 }
 
+// Both closed loops run whatever --decoder says; it chooses the one imagine.json's
+// "imagined", the sheet and the timeline show.
+TEST_F(EsnCommandTest, ImagineDecoderChoosesTheLoopShown) {
+  const std::string common = " --dataset " + Path("data.h5").string() + " --som " +
+                             Path("som").string() + " --grid " + Path("grid.json").string();
+  ASSERT_EQ(RunNicobench("predict" + common + " --out " + Path("pred").string() +
+                         " --runs A --contexts ctx-no --prefix 3")
+                .exit_code,
+            0);
+  const datasets::EsnModel m =
+      datasets::ReadEsnModel(Path("pred") / "prediction_models" / "A_ctx-no.h5");
+  const int trial = m.test.front().trial_id;
+  auto imagine = [&](const std::string& decoder) {
+    return RunNicobench("imagine" + common + " --esn " + Path("pred").string() +
+                        " --run A --context ctx-no --trial " + std::to_string(trial) +
+                        " --prefix 3 --panels 2 --decoder " + decoder + " --out " +
+                        Path("dec_" + decoder).string());
+  };
+  const CommandResult nearest = imagine("nearest");
+  if (nearest.exit_code != 0 && nearest.output.find("EGL") != std::string::npos) {
+    GTEST_SKIP() << "EGL unavailable: " << nearest.output;
+  }
+  ASSERT_EQ(nearest.exit_code, 0) << nearest.output;
+  const CommandResult support = imagine("support");
+  ASSERT_EQ(support.exit_code, 0) << support.output;
+  auto json_of = [&](const std::string& decoder) {
+    return nlohmann::json::parse(std::ifstream(Path("dec_" + decoder) / "imagine.json"));
+  };
+  const nlohmann::json n = json_of("nearest"), s = json_of("support");
+  EXPECT_EQ(n["decoder"], "nearest");
+  EXPECT_EQ(s["decoder"], "support");
+  EXPECT_EQ(n["decoders"].dump(), s["decoders"].dump());
+  for (const auto& [j, name] : {std::pair{n, "nearest"}, std::pair{s, "support"}}) {
+    EXPECT_EQ(j["imagined"]["steps_until_wrong"], j["decoders"][name]["steps_until_wrong"]);
+    EXPECT_EQ(j["imagined"]["in_order_fraction"], j["decoders"][name]["in_order_fraction"]);
+    EXPECT_EQ(j["imagined"]["phase"].size(), j["truth"].size());
+  }
+  const CommandResult bad = imagine("nearest-neuron");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--decoder"), std::string::npos) << bad.output;
+}
+
 TEST_F(EsnCommandTest, BadInputGivesOneClearError) {
   const CommandResult missing =
       RunNicobench("esn --dataset " + Path("nope.h5").string() + " --som " + Path("som").string() +
