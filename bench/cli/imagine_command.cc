@@ -228,8 +228,8 @@ std::vector<int> WriteContactSheet(const ImagineOptions& o, const Dataset& datas
   render::WritePng(
       render::ComposeContactSheet(
           sheet, {.title = render::TrialSnapshots::SheetTitle(dataset, r.position, "front") +
-                           ": real (top) and imagined (bottom), " + o.run + " " + o.context +
-                           ", " + o.decoder + " decoder, prefix " + std::to_string(r.prefix) + " steps",
+                           ": real (top) and imagined (bottom), " + o.run + " " + o.context + ", " +
+                           o.decoder + " decoder, prefix " + std::to_string(r.prefix) + " steps",
                   .columns = panels}),
       std::filesystem::path(o.out_dir) / "imagine_sheet.png");
   return shown;
@@ -278,31 +278,32 @@ nlohmann::json ImagineJson(const ImagineOptions& o, const Dataset& dataset, cons
     return nlohmann::json{{"steps_until_wrong", run.steps_until_wrong},
                           {"in_order_fraction", run.in_order_fraction}};
   };
-  return {{"trial", o.trial},
-          {"run", o.run},
-          {"context", o.context},
-          {"prefix_steps", r.prefix},
-          {"decoder", o.decoder},
-          {"steps", r.trial->steps()},
-          {"truth", figure.ground_truth},
-          {"recognised", figure.predictions[0].labels},
-          {"imagined",
-           {{"phase", im.phase},
-            {"arm_bmu", im.arm_bmu},
-            {"hand_bmu", im.hand_bmu},
-            {"steps_until_wrong", im.steps_until_wrong},
-            {"in_order_fraction", im.in_order_fraction}}},
-          {"markov",
-           {{"phase", markov.phase},
-            {"steps_until_wrong", markov.steps_until_wrong},
-            {"in_order_fraction", markov.in_order_fraction}}},
-          {"decoders",
-           {{"nearest", scores(r.imagination.esn)}, {"support", scores(r.imagination.esn_support)}}},
-          {"retrieved_trial", retrieved_trial},
-          {"retrieved_frame", retrieved_frame},
-          {"panels_steps", shown},
-          {"git_commit", GitCommit()},
-          {"seconds", seconds}};
+  return {
+      {"trial", o.trial},
+      {"run", o.run},
+      {"context", o.context},
+      {"prefix_steps", r.prefix},
+      {"decoder", o.decoder},
+      {"steps", r.trial->steps()},
+      {"truth", figure.ground_truth},
+      {"recognised", figure.predictions[0].labels},
+      {"imagined",
+       {{"phase", im.phase},
+        {"arm_bmu", im.arm_bmu},
+        {"hand_bmu", im.hand_bmu},
+        {"steps_until_wrong", im.steps_until_wrong},
+        {"in_order_fraction", im.in_order_fraction}}},
+      {"markov",
+       {{"phase", markov.phase},
+        {"steps_until_wrong", markov.steps_until_wrong},
+        {"in_order_fraction", markov.in_order_fraction}}},
+      {"decoders",
+       {{"nearest", scores(r.imagination.esn)}, {"support", scores(r.imagination.esn_support)}}},
+      {"retrieved_trial", retrieved_trial},
+      {"retrieved_frame", retrieved_frame},
+      {"panels_steps", shown},
+      {"git_commit", GitCommit()},
+      {"seconds", seconds}};
 }
 
 // The model's prediction readout: loaded from --esn (`stored`), or trained here as
