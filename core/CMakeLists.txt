@@ -25,7 +25,7 @@ set(NICOBENCH_GIT_INFO_ARGS
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
     -DOUTPUT=${NICOBENCH_GENERATED_DIR}/core/common/git_info.h
     -DTEMPLATE=${CMAKE_CURRENT_SOURCE_DIR}/common/git_info.h.in
-    -DTREE_PATHS=sim,datasets,core/common
+    -DTREE_PATHS=sim,datasets,core/common,cmake,core,bench/pipeline,bench/configs,bench/study/study_unit.cc,bench/study/ablation.cc
     -DGIT=${GIT_EXECUTABLE}
     -P ${PROJECT_SOURCE_DIR}/cmake/NicobenchGitInfo.cmake)
 execute_process(COMMAND ${CMAKE_COMMAND} ${NICOBENCH_GIT_INFO_ARGS} COMMAND_ERROR_IS_FATAL ANY)

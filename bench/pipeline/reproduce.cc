@@ -636,7 +636,8 @@ void PrintRunLine(const ReproduceConfig& config, const fs::path& out,
 }  // namespace
 
 fs::path CachedDatasetPath(const ReproduceConfig& config, const fs::path& cache_dir) {
-  const std::string tree = SourceTreeHash({"sim", "datasets", "core/common"});
+  // cmake/ holds the compiler flags, which decide the floating point as much as the code.
+  const std::string tree = SourceTreeHash({"sim", "datasets", "core/common", "cmake"});
   if (tree.empty()) return {};
   const nlohmann::json key = {{"trials", config.trials},
                               {"seed", config.seed},

@@ -92,7 +92,7 @@ ProducedDataset ProduceDataset(const pipeline::ReproduceConfig& base, std::uint6
 std::string UnitCodeKey() {
   const std::string tree =
       SourceTreeHash({"core", "sim", "datasets", "bench/pipeline", "bench/configs",
-                      "bench/study/study_unit.cc", "bench/study/ablation.cc"});
+                      "bench/study/study_unit.cc", "bench/study/ablation.cc", "cmake"});
   return tree.empty() ? "uncommitted " + GitCommit() : tree;
 }
 
