@@ -2,6 +2,11 @@
 function(nicobench_target_defaults target)
   set_property(GLOBAL APPEND PROPERTY NICOBENCH_TARGETS ${target})  # for precompiled headers
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+  # No implicit a * b + c -> fma contraction: GCC forms FMAs where inlining and the
+  # optimisation level let it see the pair, so the same source gave different bits at the
+  # release -O3 and the sanitizer preset's level (the datasets diverged within one trial).
+  # Our kernels ask for their FMAs explicitly (intrinsics, Eigen's packet math).
+  target_compile_options(${target} PRIVATE -ffp-contract=off)
   if(NICOBENCH_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # GCC 12 reports false "may be used uninitialized" inside std::regex and std::function
     # once the sanitizers instrument them.
@@ -34,12 +39,11 @@ function(nicobench_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   nicobench_target_defaults(${name})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
-  # The simulator's recorded fingerprints (hashes of frames) hold for the release build's
-  # floating point: -O3 on the default architecture. Other optimisation levels or
-  # instrumentation contract a * b + c into FMAs elsewhere, so the frames differ in the
-  # last bits there and the tests that compare fingerprints skip them.
-  if(CMAKE_BUILD_TYPE STREQUAL "Release" AND CMAKE_CXX_FLAGS_RELEASE MATCHES "-O3"
-     AND NICOBENCH_ARCH STREQUAL "x86-64-v3" AND NOT NICOBENCH_SANITIZE)
+  # The simulator's recorded fingerprints (hashes of frames) hold for GCC on the default
+  # architecture at any optimisation level, instrumented or not (-ffp-contract=off above);
+  # another -march changes Eigen's packet width and so its sums' order, and another
+  # compiler its code, so the tests that compare fingerprints skip them there.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NICOBENCH_ARCH STREQUAL "x86-64-v3")
     target_compile_definitions(${name} PRIVATE NICOBENCH_FINGERPRINT_BUILD=1)
   else()
     target_compile_definitions(${name} PRIVATE NICOBENCH_FINGERPRINT_BUILD=0)

@@ -145,8 +145,9 @@ std::uint64_t Fnv1a(const void* data, std::size_t size) {
 }
 
 TEST(GeneratorTest, EveryMechanismOffGivesTheOriginalSimulatorsFrames) {
-  // The fingerprint of seed 77, trials 0..6, written by the simulator before its
-  // mechanism switches existed: all switched off must reproduce it bit for bit.
+  // The fingerprint of seed 77, trials 0..6, of the simulator before its mechanism
+  // switches existed: all switched off must reproduce it bit for bit (recorded with the
+  // build's -ffp-contract=off; the commit that set it says how it was carried over).
   GenerateOptions options = SmallRun(2);
   options.trials = 7;
   options.runner.simulator = AllMechanismsOff();
@@ -159,10 +160,10 @@ TEST(GeneratorTest, EveryMechanismOffGivesTheOriginalSimulatorsFrames) {
   EXPECT_EQ(phases.size(), 2104u);
   EXPECT_EQ(Fnv1a(phases.data(), phases.size() * sizeof(std::int32_t)), 0x43b07026325b4fe2ull);
   if (!NICOBENCH_FINGERPRINT_BUILD) {
-    GTEST_SKIP() << "the frames' fingerprint was recorded by the release build (-O3, "
-                    "x86-64-v3); this build's floating point differs in the last bits";
+    GTEST_SKIP() << "the frames' fingerprint was recorded by GCC with -march=x86-64-v3; "
+                    "this build's floating point differs in the last bits";
   }
-  EXPECT_EQ(Fnv1a(frames.data(), frames.size() * sizeof(float)), 0x03d55037ffe1930full);
+  EXPECT_EQ(Fnv1a(frames.data(), frames.size() * sizeof(float)), 0xdb08e336879a57faull);
 }
 
 TEST(GeneratorTest, SimulatorOptionsAreRecordedInTheFile) {
