@@ -89,6 +89,21 @@ class EsnCommandTest : public testing::TempDirTest {
         {"name": "A", "units": 40, "spectral_radius": 0.9, "leak": 0.5, "lambda": 1e-4},
         {"name": "B", "units": 20, "spectral_radius": 0.95, "leak": 0.3, "lambda": 1e-6}]})";
   }
+
+  // The inputs every command here shares: the dataset, the maps and the grid.
+  std::string CommonInputs() const {
+    return " --dataset " + Path("data.h5").string() + " --som " + Path("som").string() +
+           " --grid " + Path("grid.json").string();
+  }
+
+  // `predict` of run A in one context into pred/ (prefix 3), and the model it wrote.
+  datasets::EsnModel PredictRunA(const std::string& context) const {
+    const CommandResult run = RunNicobench("predict" + CommonInputs() + " --out " +
+                                           Path("pred").string() + " --runs A --contexts " +
+                                           context + " --prefix 3");
+    EXPECT_EQ(run.exit_code, 0) << run.output;
+    return datasets::ReadEsnModel(Path("pred") / "prediction_models" / ("A_" + context + ".h5"));
+  }
 };
 
 TEST_F(EsnCommandTest, WritesEsnJsonAndModelsThatReproducePredictions) {
@@ -187,14 +202,8 @@ TEST_F(EsnCommandTest, ImagineIsDeterministic) {
 // imagine with the model `predict` wrote (--esn) gives the imagine.json of the model trained
 // in place: same split, normaliser and readouts, loaded bit for bit.
 TEST_F(EsnCommandTest, ImagineFromALoadedModelEqualsTrainingInPlace) {
-  const std::string common = " --dataset " + Path("data.h5").string() + " --som " +
-                             Path("som").string() + " --grid " + Path("grid.json").string();
-  ASSERT_EQ(RunNicobench("predict" + common + " --out " + Path("pred").string() +
-                         " --runs A --contexts ctx-all --prefix 3")
-                .exit_code,
-            0);
-  const datasets::EsnModel m =
-      datasets::ReadEsnModel(Path("pred") / "prediction_models" / "A_ctx-all.h5");
+  const std::string common = CommonInputs();
+  const datasets::EsnModel m = PredictRunA("ctx-all");
   ASSERT_TRUE(m.prediction.has_value());
   EXPECT_EQ(m.prediction->horizon, 5);
   const int trial = m.test.front().trial_id;
@@ -224,14 +233,8 @@ TEST_F(EsnCommandTest, ImagineFromALoadedModelEqualsTrainingInPlace) {
 // Both closed loops run whatever --decoder says; it chooses the one imagine.json's
 // "imagined", the sheet and the timeline show.
 TEST_F(EsnCommandTest, ImagineDecoderChoosesTheLoopShown) {
-  const std::string common = " --dataset " + Path("data.h5").string() + " --som " +
-                             Path("som").string() + " --grid " + Path("grid.json").string();
-  ASSERT_EQ(RunNicobench("predict" + common + " --out " + Path("pred").string() +
-                         " --runs A --contexts ctx-no --prefix 3")
-                .exit_code,
-            0);
-  const datasets::EsnModel m =
-      datasets::ReadEsnModel(Path("pred") / "prediction_models" / "A_ctx-no.h5");
+  const std::string common = CommonInputs();
+  const datasets::EsnModel m = PredictRunA("ctx-no");
   const int trial = m.test.front().trial_id;
   auto imagine = [&](const std::string& decoder) {
     return RunNicobench("imagine" + common + " --esn " + Path("pred").string() +
