@@ -98,9 +98,9 @@ class EsnCommandTest : public testing::TempDirTest {
 
   // `predict` of run A in one context into pred/ (prefix 3), and the model it wrote.
   datasets::EsnModel PredictRunA(const std::string& context) const {
-    const CommandResult run = RunNicobench("predict" + CommonInputs() + " --out " +
-                                           Path("pred").string() + " --runs A --contexts " +
-                                           context + " --prefix 3");
+    const CommandResult run =
+        RunNicobench("predict" + CommonInputs() + " --out " + Path("pred").string() +
+                     " --runs A --contexts " + context + " --prefix 3");
     EXPECT_EQ(run.exit_code, 0) << run.output;
     return datasets::ReadEsnModel(Path("pred") / "prediction_models" / ("A_" + context + ".h5"));
   }
