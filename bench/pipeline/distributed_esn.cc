@@ -13,25 +13,22 @@
 namespace nicobench::pipeline {
 namespace {
 
-void PutSteps(ByteWriter& out, const esn::RawTrialSteps& t) {
+// A trial's steps without its features (which stay on the rank that read them).
+void PutStepsWithoutFeatures(ByteWriter& out, const esn::RawTrialSteps& t) {
   out.Put(t.trial_id);
   out.Put(t.action);
   out.PutVector(t.frame);
   out.PutVector(t.phase);
-  PutMatrix(out, t.arm);
-  PutMatrix(out, t.hand);
   PutMatrix(out, t.distance);
   PutMatrix(out, t.contact);
 }
 
-esn::RawTrialSteps GetSteps(ByteReader& in) {
+esn::RawTrialSteps GetStepsWithoutFeatures(ByteReader& in) {
   esn::RawTrialSteps t;
   t.trial_id = in.Get<int>();
   t.action = in.Get<int>();
   t.frame = in.GetVector<int>();
   t.phase = in.GetVector<int>();
-  t.arm = GetMatrix<MatrixXf>(in);
-  t.hand = GetMatrix<MatrixXf>(in);
   t.distance = GetMatrix<VectorXf>(in);
   t.contact = GetMatrix<VectorXf>(in);
   return t;
@@ -122,17 +119,20 @@ std::vector<esn::RawTrialSteps> GatherTrialSteps(const DatasetRows& part, const 
   local.Put(static_cast<std::int64_t>(mine.size()));
   for (esn::RawTrialSteps& t : mine) {
     t.trial_id += static_cast<int>(plan.first_trial);  // numbered in the whole trial table
-    PutSteps(local, t);
+    PutStepsWithoutFeatures(local, t);
   }
   const auto start = StageClock::now();
   const std::vector<std::string> parts = world.AllGather(local.data());
   Count(volume, AllGatherBytes(world, parts, local.data()), start);
   std::vector<esn::RawTrialSteps> all;
   all.reserve(part.header.trials.size());
-  for (const std::string& bytes : parts) {
-    ByteReader in(bytes);
+  for (int r = 0; r < world.size(); ++r) {
+    ByteReader in(parts[static_cast<std::size_t>(r)]);
     const auto n = in.Get<std::int64_t>();
-    for (std::int64_t i = 0; i < n; ++i) all.push_back(GetSteps(in));
+    for (std::int64_t i = 0; i < n; ++i) {
+      esn::RawTrialSteps t = GetStepsWithoutFeatures(in);
+      all.push_back(r == world.rank() ? std::move(mine[static_cast<std::size_t>(i)]) : std::move(t));
+    }
     NB_DEMAND(in.done());
   }
   NB_DEMAND(all.size() == part.header.trials.size());
@@ -173,32 +173,68 @@ esn::EncodedTrial GetEncoded(ByteReader& in) {
 
 EncodedTrials EncodeTrialsOverRanks(const std::vector<esn::RawTrialSteps>& trials,
                                     const esn::InputEncoder& encoder,
-                                    const std::vector<esn::Context>& contexts,
                                     const Parallelism& parallelism, const Communicator& world,
                                     CommunicationVolume* volume) {
-  const auto [begin, end] =
-      ContiguousRange(static_cast<std::int64_t>(trials.size()), world.rank(), world.size());
-  const std::vector<esn::RawTrialSteps> mine(trials.begin() + begin, trials.begin() + end);
-  // The inputs are built below from all trials; here only the encoding.
+  const bool holds_all = std::all_of(trials.begin(), trials.end(),
+                                     [](const esn::RawTrialSteps& t) { return t.has_features(); });
+  std::vector<int> which;
+  if (world.AllTrue(holds_all)) {
+    const auto [begin, end] =
+        ContiguousRange(static_cast<std::int64_t>(trials.size()), world.rank(), world.size());
+    for (auto i = begin; i < end; ++i) which.push_back(static_cast<int>(i));
+  } else {
+    for (std::size_t i = 0; i < trials.size(); ++i) {
+      if (trials[i].has_features()) which.push_back(static_cast<int>(i));
+    }
+  }
+  std::vector<esn::RawTrialSteps> mine;
+  for (int i : which) mine.push_back(trials[static_cast<std::size_t>(i)]);
   EncodedTrials local = EncodeTrials(mine, encoder, {}, parallelism);
+  mine.clear();
   ByteWriter out;
-  out.Put(static_cast<std::int64_t>(local.trials.size()));
-  for (const esn::EncodedTrial& e : local.trials) PutEncoded(out, e);
+  out.Put(static_cast<std::int64_t>(which.size()));
+  for (std::size_t k = 0; k < which.size(); ++k) {
+    out.Put(which[k]);
+    PutEncoded(out, local.trials[k]);
+  }
   local = {};
   const auto start = StageClock::now();
   const std::vector<std::string> parts = world.AllGather(out.data());
   Count(volume, AllGatherBytes(world, parts, out.data()), start);
   EncodedTrials all;
-  all.trials.reserve(trials.size());
+  all.trials.resize(trials.size());
+  std::vector<char> seen(trials.size(), 0);
   for (const std::string& bytes : parts) {
     ByteReader in(bytes);
     const auto n = in.Get<std::int64_t>();
-    for (std::int64_t i = 0; i < n; ++i) all.trials.push_back(GetEncoded(in));
+    for (std::int64_t k = 0; k < n; ++k) {
+      const auto i = static_cast<std::size_t>(in.Get<int>());
+      NB_DEMAND(i < trials.size() && !seen[i]);  // every trial encoded by one rank
+      seen[i] = 1;
+      all.trials[i] = GetEncoded(in);
+    }
     NB_DEMAND(in.done());
   }
-  NB_DEMAND(all.trials.size() == trials.size());
-  BuildEncodedInputs(encoder, contexts, parallelism, &all);
+  NB_DEMAND(std::all_of(seen.begin(), seen.end(), [](char s) { return s != 0; }));
   return all;
+}
+
+std::vector<char> TrialsOfRankGroups(const std::vector<esn::EncodedTrial>& trials,
+                                     const esn::TrialSplit& split, int batch_size, int rank,
+                                     int size) {
+  std::vector<char> held(trials.size(), 0);
+  for (const std::vector<int>* ids : {&split.train, &split.test}) {
+    std::vector<MatrixXf> lengths;  // placeholders: the groups need the lengths only
+    lengths.reserve(ids->size());
+    for (int i : *ids) lengths.emplace_back(0, trials[static_cast<std::size_t>(i)].steps());
+    std::vector<esn::SequenceRef> refs;
+    for (const MatrixXf& u : lengths) refs.push_back({&u, nullptr});
+    const std::vector<std::vector<int>> groups = esn::LockstepGroups(refs, batch_size);
+    for (int g : GroupsOfRank(rank, size)) {
+      for (int k : groups[static_cast<std::size_t>(g)]) held[(*ids)[k]] = 1;
+    }
+  }
+  return held;
 }
 
 esn::RidgeReadout TrainReadoutOverRanks(const esn::Reservoir& reservoir,

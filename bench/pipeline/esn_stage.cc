@@ -95,15 +95,41 @@ EncodedTrials EncodeTrials(const std::vector<esn::RawTrialSteps>& trials,
 }
 
 void BuildEncodedInputs(const esn::InputEncoder& encoder, const std::vector<esn::Context>& contexts,
-                        const Parallelism& parallelism, EncodedTrials* encoded) {
+                        const Parallelism& parallelism, EncodedTrials* encoded,
+                        const std::vector<char>* held) {
   const std::size_t n = encoded->trials.size();
+  NB_DEMAND(held == nullptr || held->size() == n);
   encoded->inputs.assign(std::size(esn::kAllContexts), {});
   for (esn::Context c : contexts) {
     std::vector<MatrixXf>& u = encoded->inputs[static_cast<int>(c)];
     u.resize(n);
 #pragma omp parallel for schedule(dynamic, 16) num_threads(parallelism.num_threads())
-    for (std::size_t i = 0; i < n; ++i) u[i] = esn::BuildInputs(encoder, encoded->trials[i], c);
+    for (std::size_t i = 0; i < n; ++i) {
+      const esn::EncodedTrial& e = encoded->trials[i];
+      u[i] = held == nullptr || (*held)[i] ? esn::BuildInputs(encoder, e, c)
+                                           : MatrixXf(0, e.steps());
+    }
   }
+}
+
+ContextInputs::ContextInputs(const EncodedTrials& encoded, const esn::InputEncoder& encoder,
+                             esn::Context context, std::span<const int> needed,
+                             const Parallelism& parallelism)
+    : built_(&encoded.inputs[static_cast<int>(context)]), here_(encoded.trials.size()) {
+  NB_DEMAND(built_->size() == encoded.trials.size());
+  std::vector<int> missing;
+  for (int i : needed) {
+    if ((*built_)[i].rows() == 0) missing.push_back(i);
+  }
+#pragma omp parallel for schedule(dynamic, 16) num_threads(parallelism.num_threads())
+  for (std::size_t k = 0; k < missing.size(); ++k) {
+    here_[missing[k]] = esn::BuildInputs(encoder, encoded.trials[missing[k]], context);
+  }
+}
+
+const MatrixXf& ContextInputs::operator[](int trial) const {
+  const MatrixXf& built = (*built_)[trial];
+  return built.rows() > 0 ? built : here_[trial];
 }
 
 namespace {
@@ -394,20 +420,28 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
   StageClock::time_point t0 = StageClock::now();
   const bool distributed = ranks != nullptr && ranks->distributed();
   CommunicationVolume encode_volume;
-  result.encoded = std::make_shared<const EncodedTrials>(
-      distributed
-          ? EncodeTrialsOverRanks(trials, encoder, grid.contexts, parallelism, *ranks, &encode_volume)
-          : EncodeTrials(trials, encoder, grid.contexts, parallelism));
-  const EncodedTrials& encoded = *result.encoded;
-  result.seconds_encode = SecondsSince(t0);
-  result.encode_communication_bytes = encode_volume.bytes;
-  result.encode_communication_seconds = encode_volume.seconds;
-
+  EncodedTrials encoding =
+      distributed ? EncodeTrialsOverRanks(trials, encoder, parallelism, *ranks, &encode_volume)
+                  : EncodeTrials(trials, encoder, grid.contexts, parallelism);
+  double encode_seconds = SecondsSince(t0);
   const UnitAssignment assigned =
-      AssignUnits(grid, encoder, encoded, result.split, parallelism, ranks, rank_teams);
+      AssignUnits(grid, encoder, encoding, result.split, parallelism, ranks, rank_teams);
   const EsnTeamPlan& plan = assigned.plan;
   const int my_team = assigned.my_team;
   const std::optional<Communicator>& team = assigned.team;
+  if (distributed) {
+    // The inputs of the trials this rank's passes run (its groups in its team) only.
+    t0 = StageClock::now();
+    const std::vector<char> held = TrialsOfRankGroups(encoding.trials, result.split,
+                                                      grid.batch_size, team->rank(), team->size());
+    BuildEncodedInputs(encoder, grid.contexts, parallelism, &encoding, &held);
+    encode_seconds += SecondsSince(t0);
+  }
+  result.encoded = std::make_shared<const EncodedTrials>(std::move(encoding));
+  const EncodedTrials& encoded = *result.encoded;
+  result.seconds_encode = encode_seconds;
+  result.encode_communication_bytes = encode_volume.bytes;
+  result.encode_communication_seconds = encode_volume.seconds;
   if (distributed) result.plan = plan;
   const std::int64_t my_units =
       std::count(plan.team_of_unit.begin(), plan.team_of_unit.end(), my_team);

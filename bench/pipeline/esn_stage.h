@@ -19,6 +19,7 @@
 #include <memory>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -65,7 +66,9 @@ std::vector<esn::RawTrialSteps> ExtractDatasetTrialSteps(const Dataset& dataset,
                                                          const EsnColumnLayout& layout, int stride);
 
 // The BMU-encoded steps of every trial and the ESN inputs per context (index = context;
-// only the listed contexts are filled).
+// only the listed contexts are filled). Under mpirun a rank builds the inputs of its lockstep
+// groups' trials only; the others' are 0 x steps placeholders (esn::SequenceRef), which
+// ContextInputs builds where a caller needs them.
 struct EncodedTrials {
   std::vector<esn::EncodedTrial> trials;
   std::vector<std::vector<MatrixXf>> inputs;
@@ -75,9 +78,26 @@ EncodedTrials EncodeTrials(const std::vector<esn::RawTrialSteps>& trials,
                            const esn::InputEncoder& encoder,
                            const std::vector<esn::Context>& contexts,
                            const Parallelism& parallelism);
-// The inputs of `contexts` from encoded->trials (the second half of EncodeTrials).
+// The inputs of `contexts` from encoded->trials (the second half of EncodeTrials); with
+// `held` ([trials], may be null: all), only those of the held trials, placeholders for the
+// others.
 void BuildEncodedInputs(const esn::InputEncoder& encoder, const std::vector<esn::Context>& contexts,
-                        const Parallelism& parallelism, EncodedTrials* encoded);
+                        const Parallelism& parallelism, EncodedTrials* encoded,
+                        const std::vector<char>* held = nullptr);
+
+// One context's inputs of every trial: the ones EncodedTrials built, and of the trials
+// `needed` that it holds as placeholders, copies built here (kept while this lives).
+class ContextInputs {
+ public:
+  ContextInputs(const EncodedTrials& encoded, const esn::InputEncoder& encoder,
+                esn::Context context, std::span<const int> needed, const Parallelism& parallelism);
+  // @pre `trial` was built by EncodedTrials or listed in `needed`.
+  const MatrixXf& operator[](int trial) const;
+
+ private:
+  const std::vector<MatrixXf>* built_;
+  std::vector<MatrixXf> here_;  // [trials], filled where built_ holds a placeholder
+};
 
 struct EsnRunResult {
   std::string run;

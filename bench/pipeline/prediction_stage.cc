@@ -48,7 +48,8 @@ TrainedPrediction TrainPrediction(const EsnRunSpec& spec, esn::Context context,
                            esn::MakeInputMatrix(spec.reservoir, encoder.dims(context)));
   esn::RidgeAccumulator phase_acc(reservoir.units(), kPhaseCount, grid.readout_bias);
   esn::RidgeAccumulator acc = [&] {
-    const std::vector<MatrixXf>& u = encoded.inputs[static_cast<int>(context)];
+    // Under mpirun a rank holds the inputs of its lockstep groups' trials only.
+    const ContextInputs u(encoded, encoder, context, train_ids, parallelism);
     std::vector<esn::SequenceRef> train;
     for (int i : train_ids) train.push_back({&u[i], &encoded.trials[i].phase});
     esn::LockstepOptions lockstep;
@@ -80,7 +81,7 @@ ImaginationSummary ImagineTestTrials(const esn::Reservoir& reservoir,
                                      const esn::MarkovChain& arm_chain,
                                      const esn::MarkovChain& hand_chain,
                                      const esn::NeuronPhaseTable& phases,
-                                     const std::vector<MatrixXf>& u, const EncodedTrials& encoded,
+                                     const ContextInputs& u, const EncodedTrials& encoded,
                                      const esn::TrialSplit& split, const EsnGrid& grid, int prefix,
                                      const Parallelism& parallelism) {
   std::vector<esn::ImaginationTrial> trials;
@@ -147,7 +148,6 @@ PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const M
   r.context = context;
   r.units = spec.reservoir.units;
   r.lambda = options.lambda >= 0.0 ? options.lambda : spec.lambda;
-  const std::vector<MatrixXf>& u = encoded.inputs[static_cast<int>(context)];
   const std::vector<esn::PredictionTruth> truth = TestTruth(encoded, split);
   StageClock::time_point t0 = StageClock::now();
   std::optional<TrainedPrediction> trained;
@@ -171,6 +171,7 @@ PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const M
                                     trained_run != nullptr ? &trained_run->w_out : nullptr));
     r.seconds_train = SecondsSince(t0);  // the shared pass and both solves
     t0 = StageClock::now();
+    const ContextInputs u(encoded, encoder, context, split.test, parallelism);
     std::vector<esn::SequenceRef> test;
     for (int i : split.test) test.push_back({&u[i], &encoded.trials[i].phase});
     esn::LockstepOptions lockstep;
@@ -291,10 +292,12 @@ void ImagineRuns(const std::vector<const EsnRunSpec*>& specs,
     const esn::PrimitivePredictor predictor(
         esn::RidgeReadout(spec.reservoir.units, inputs, grid.readout_bias, out), encoder.arm(),
         encoder.hand(), options.horizon);
+    // The test trials' inputs this rank does not hold are built for this run only.
+    const ContextInputs u(encoded, encoder, context, split.test, parallelism);
     const ImaginationSummary im =
         ImagineTestTrials(reservoir, predictor, baselines.arm_chain, baselines.hand_chain,
-                          baselines.phases, encoded.inputs[static_cast<int>(context)], encoded,
-                          split, grid, grid.warmup_steps + options.imagine_prefix, parallelism);
+                          baselines.phases, u, encoded, split, grid,
+                          grid.warmup_steps + options.imagine_prefix, parallelism);
     const double seconds = SecondsSince(t0);
     if (root) {
       result->runs[k].imagination = im;

@@ -90,7 +90,9 @@ int FindBmuAmong(const SomCodebook& som, std::span<const int> among, int also,
 // bit. @pre dims >= 1, neurons >= 1.
 int FindBmuTransposed(const float* wt, int neurons, int dims, const float* z_scored);
 
-// Per-step raw values of one trial after subsampling (one step per column).
+// Per-step raw values of one trial after subsampling (one step per column). Under mpirun a
+// rank holds the features of its own rows' trials only; the others' `arm` and `hand` have
+// no rows (bench/pipeline/distributed_esn.h).
 struct RawTrialSteps {
   int trial_id = 0;        // index of the trial in the dataset
   int action = 0;          // 0..6
@@ -101,6 +103,7 @@ struct RawTrialSteps {
   VectorXf distance;       // [steps] raw palm-object distance [m]
   VectorXf contact;        // [steps] object contact 0/1
   int steps() const { return static_cast<int>(frame.size()); }
+  bool has_features() const { return arm.rows() > 0 || hand.rows() > 0; }
 };
 
 // Frame indices kept by subsampling a trial of `length` frames: 0, stride, 2 stride, ...

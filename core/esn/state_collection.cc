@@ -34,7 +34,7 @@ void ValidateLockstepSequences(const Reservoir& reservoir, std::span<const Seque
   for (std::size_t i = 0; i < sequences.size(); ++i) {
     const SequenceRef& s = sequences[i];
     NB_DEMAND(s.inputs != nullptr);
-    NB_THROW_UNLESS(s.inputs->rows() == reservoir.input_dims(),
+    NB_THROW_UNLESS(s.inputs->rows() == reservoir.input_dims() || s.inputs->rows() == 0,
                     "esn: sequence " << i << ": inputs: expected " << reservoir.input_dims()
                                      << " rows, got " << s.inputs->rows());
     if (!need_labels) continue;
@@ -81,6 +81,7 @@ void RunLockstep(const Reservoir& reservoir, std::span<const SequenceRef> sequen
   for (std::size_t begin = 0; begin < which.size(); begin += batch_size) {
     const std::size_t end = std::min(which.size(), begin + batch_size);
     members.assign(which.begin() + begin, which.begin() + end);
+    for (int m : members) NB_DEMAND(sequences[m].inputs->rows() == dims);  // held here
     // Longest first inside the batch: the running trials are always a prefix.
     std::stable_sort(members.begin(), members.end(),
                      [&](int a, int b) { return Steps(sequences[a]) > Steps(sequences[b]); });

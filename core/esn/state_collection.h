@@ -34,7 +34,10 @@ struct LockstepOptions {
   XtxPrecision xtx_precision = XtxPrecision::kMixed;
 };
 
-// A trial's inputs [D x steps] and (for training and scoring) its labels [steps].
+// A trial's inputs [D x steps] and (for training and scoring) its labels [steps]. Inputs
+// with no rows (0 x steps, no data) stand for a trial another rank holds (under mpirun,
+// bench/pipeline/distributed_esn.h): it counts in the lockstep groups with its length, and
+// only the groups that hold none of them may be run.
 struct SequenceRef {
   const MatrixXf* inputs = nullptr;
   const std::vector<int>* labels = nullptr;  // may be null for prediction only
@@ -45,7 +48,8 @@ struct SequenceRef {
 using LockstepVisitor =
     std::function<void(int step, int active, const float* z, const int* sequence_of_column)>;
 
-// The inputs of every sequence have reservoir.input_dims() rows and, with need_labels, one
+// The inputs of every sequence have reservoir.input_dims() rows (or none, see SequenceRef)
+// and, with need_labels, one
 // label per step in [0, classes). @throws InputError naming the sequence otherwise.
 void ValidateLockstepSequences(const Reservoir& reservoir, std::span<const SequenceRef> sequences,
                                bool need_labels, int classes);

@@ -54,6 +54,20 @@ void ExpectSameRun(const EsnRunResult& a, const EsnRunResult& b) {
   EXPECT_EQ(a.evaluation.overall_mean_delay, b.evaluation.overall_mean_delay);
 }
 
+// The trials as a rank under mpirun holds them (GatherTrialSteps): the features of its
+// contiguous share only.
+std::vector<esn::RawTrialSteps> FeaturesOfShareOnly(std::vector<esn::RawTrialSteps> trials,
+                                                    const Communicator& world) {
+  const auto [begin, end] =
+      ContiguousRange(static_cast<std::int64_t>(trials.size()), world.rank(), world.size());
+  for (std::int64_t i = 0; i < static_cast<std::int64_t>(trials.size()); ++i) {
+    if (i >= begin && i < end) continue;
+    trials[static_cast<std::size_t>(i)].arm = MatrixXf();
+    trials[static_cast<std::size_t>(i)].hand = MatrixXf();
+  }
+  return trials;
+}
+
 // Two runs' prediction readouts beside their recognition ones (horizon 2).
 PredictionStatisticsRequest TwoRunPrediction() {
   return {{"S", "U"}, {esn::Context::kNone, esn::Context::kAll}, 2, true, -1.0};
@@ -169,12 +183,25 @@ TEST(EsnGridOverRanksTest, PredictionStageOverRanksGivesRankZeroTheResultOfOnePr
       RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false, nullptr, nullptr, &request);
   const PredictionStageResult one =
       RunPredictionStage(inputs, grid, options, {3, 3}, Parallelism(1), &one_esn);
-  // The planned teams (of one rank here) and every run split over all ranks.
-  for (int teams : {0, 1}) {
-    const EsnStageResult esn = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false,
-                                           nullptr, &world, &request, teams);
+  // The planned teams (of one rank here) and every run split over all ranks; then every run
+  // split, with each rank holding its share's features only, as GatherTrialSteps leaves them.
+  for (int pass : {0, 1, 2}) {
+    const int teams = pass == 0 ? 0 : 1;
+    const EsnInputs held{{}, pass == 2 ? FeaturesOfShareOnly(p.trials, world) : p.trials,
+                         p.arm, p.hand, {}};
+    const EsnStageResult esn = RunEsnStage(held.trials, p.arm, p.hand, grid, Parallelism(1),
+                                           false, nullptr, &world, &request, teams);
+    if (teams == 1 && world.distributed()) {
+      // Each rank built the inputs of its lockstep groups' trials only.
+      const std::vector<MatrixXf>& u = esn.encoded->inputs[static_cast<int>(esn::Context::kAll)];
+      const auto built = std::count_if(u.begin(), u.end(), [](const MatrixXf& m) {
+        return m.rows() > 0;
+      });
+      EXPECT_GT(built, 0);
+      EXPECT_LT(built, static_cast<std::int64_t>(u.size()) * 2 / 3);
+    }
     const PredictionStageResult over =
-        RunPredictionStage(inputs, grid, options, {3, 3}, Parallelism(1), &esn, &world);
+        RunPredictionStage(held, grid, options, {3, 3}, Parallelism(1), &esn, &world);
     EXPECT_EQ(over.imagine_communication_bytes > 0, world.distributed());
     if (!world.is_root()) {
       EXPECT_TRUE(over.runs.empty());
@@ -205,8 +232,9 @@ TEST(EsnGridOverRanksTest, PredictionStageOverRanksGivesRankZeroTheResultOfOnePr
   }
 }
 
-// Under mpirun each rank encodes its share of the trials and the encoded steps are gathered:
-// every rank gets the trials and inputs of one process, bit for bit.
+// Under mpirun each rank encodes its share of the trials (all trials' features on every
+// rank, or its share's only) and the encoded steps are gathered: every rank gets the
+// encoding of one process, bit for bit, and builds the same inputs from it.
 TEST(EsnGridOverRanksTest, SplitEncodingGivesEveryRankTheEncodingOfOneProcess) {
   const Communicator& world = Communicator::World();
   const esn::testing::SyntheticProblem p = esn::testing::MakeSyntheticProblem(37, 6);
@@ -216,30 +244,66 @@ TEST(EsnGridOverRanksTest, SplitEncodingGivesEveryRankTheEncodingOfOneProcess) {
   const std::vector<esn::Context> contexts(std::begin(esn::kAllContexts),
                                            std::end(esn::kAllContexts));
   const EncodedTrials one = EncodeTrials(p.trials, encoder, contexts, Parallelism(1));
-  CommunicationVolume volume;
-  const EncodedTrials over =
-      EncodeTrialsOverRanks(p.trials, encoder, contexts, Parallelism(1), world, &volume);
-  EXPECT_EQ(volume.bytes > 0, world.distributed());
-  ASSERT_EQ(over.trials.size(), one.trials.size());
-  for (std::size_t i = 0; i < one.trials.size(); ++i) {
-    const esn::EncodedTrial& a = one.trials[i];
-    const esn::EncodedTrial& b = over.trials[i];
-    EXPECT_EQ(a.trial_id, b.trial_id);
-    EXPECT_EQ(a.action, b.action);
-    EXPECT_EQ(a.frame, b.frame);
-    EXPECT_EQ(a.phase, b.phase);
-    EXPECT_EQ(a.arm_bmu, b.arm_bmu);
-    EXPECT_EQ(a.hand_bmu, b.hand_bmu);
-    EXPECT_TRUE(SameBits(a.distance, b.distance));
-    EXPECT_TRUE(SameBits(a.contact, b.contact));
-  }
-  ASSERT_EQ(over.inputs.size(), one.inputs.size());
-  for (esn::Context c : contexts) {
-    const auto k = static_cast<std::size_t>(c);
-    ASSERT_EQ(over.inputs[k].size(), one.inputs[k].size());
-    for (std::size_t i = 0; i < one.inputs[k].size(); ++i) {
-      EXPECT_TRUE(SameBits(one.inputs[k][i], over.inputs[k][i])) << i;
+  for (bool share_only : {false, true}) {
+    CommunicationVolume volume;
+    EncodedTrials over = EncodeTrialsOverRanks(
+        share_only ? FeaturesOfShareOnly(p.trials, world) : p.trials, encoder, Parallelism(1),
+        world, &volume);
+    EXPECT_EQ(volume.bytes > 0, world.distributed());
+    ASSERT_EQ(over.trials.size(), one.trials.size());
+    for (std::size_t i = 0; i < one.trials.size(); ++i) {
+      const esn::EncodedTrial& a = one.trials[i];
+      const esn::EncodedTrial& b = over.trials[i];
+      EXPECT_EQ(a.trial_id, b.trial_id);
+      EXPECT_EQ(a.action, b.action);
+      EXPECT_EQ(a.frame, b.frame);
+      EXPECT_EQ(a.phase, b.phase);
+      EXPECT_EQ(a.arm_bmu, b.arm_bmu);
+      EXPECT_EQ(a.hand_bmu, b.hand_bmu);
+      EXPECT_TRUE(SameBits(a.distance, b.distance));
+      EXPECT_TRUE(SameBits(a.contact, b.contact));
     }
+    // Every other trial held: the rest are placeholders of the right length, and
+    // ContextInputs builds the needed ones as one process does.
+    std::vector<char> held(one.trials.size(), 0);
+    for (std::size_t i = 0; i < held.size(); i += 2) held[i] = 1;
+    BuildEncodedInputs(encoder, contexts, Parallelism(1), &over, &held);
+    for (esn::Context c : contexts) {
+      const auto k = static_cast<std::size_t>(c);
+      ASSERT_EQ(over.inputs[k].size(), one.inputs[k].size());
+      const ContextInputs u(over, encoder, c, {all.data() + 1, 5}, Parallelism(1));
+      for (std::size_t i = 0; i < one.inputs[k].size(); ++i) {
+        if (held[i]) {
+          EXPECT_TRUE(SameBits(one.inputs[k][i], over.inputs[k][i])) << i;
+        } else {
+          EXPECT_EQ(over.inputs[k][i].rows(), 0) << i;
+          EXPECT_EQ(over.inputs[k][i].cols(), one.trials[i].steps()) << i;
+        }
+        if (held[i] || (i >= 1 && i < 6)) {
+          EXPECT_TRUE(SameBits(one.inputs[k][i], u[static_cast<int>(i)])) << i;
+        }
+      }
+    }
+  }
+}
+
+// The trials of a rank's lockstep groups: over the ranks, each training and each test trial
+// exactly once, the groups the passes give each rank.
+TEST(EsnGridOverRanksTest, TrialsOfRankGroupsCoverEveryTrialOnce) {
+  const esn::testing::SyntheticProblem p = esn::testing::MakeSyntheticProblem(53, 7);
+  const std::vector<int> first = {0, 1};
+  const esn::InputEncoder encoder(p.arm, p.hand, esn::FitDistanceNormaliser(p.trials, first));
+  const EncodedTrials encoded = EncodeTrials(p.trials, encoder, {}, Parallelism(1));
+  std::vector<int> actions;
+  for (const esn::RawTrialSteps& t : p.trials) actions.push_back(t.action);
+  const esn::TrialSplit split = esn::StratifiedSplit(actions, 0.7, 3);
+  for (int size : {1, 2, 3, 8, 9}) {
+    std::vector<int> count(p.trials.size(), 0);
+    for (int rank = 0; rank < size; ++rank) {
+      const std::vector<char> held = TrialsOfRankGroups(encoded.trials, split, 4, rank, size);
+      for (std::size_t i = 0; i < held.size(); ++i) count[i] += held[i];
+    }
+    for (std::size_t i = 0; i < count.size(); ++i) EXPECT_EQ(count[i], 1) << size << " " << i;
   }
 }
 
