@@ -491,8 +491,9 @@ RunDataset LoadRunDataset(const ReproduceOptions& options, const fs::path& out,
   return d;
 }
 
-// The ESN stage's inputs: under mpirun every rank gathers all trials' steps (small) from
-// the rows it holds (not read again: a second copy beside them doubled a rank's peak).
+// The ESN stage's inputs: under mpirun every rank gathers all trials' steps without their
+// features (small) from the rows it holds, which are not read again (a second copy beside
+// them doubled a rank's peak); the features stay with the rows' rank (distributed_esn.h).
 EsnInputs EsnInputsOfRun(const RunDataset& dataset, const FeatureArtifacts& features,
                          const SomArtifacts& som, const EsnGrid& grid, const Communicator& world,
                          CommunicationVolume* volume) {

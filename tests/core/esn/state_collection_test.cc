@@ -125,8 +125,27 @@ TEST(StateCollectionTest, OneAndTwoThreadsGiveIdenticalResults) {
             PredictLockstep(r, readout, s.refs, o, Parallelism(2)));
 }
 
-// What a data-parallel run does: each share of whole groups collected on its own, the
-// groups' sums carried as plain matrices (FromSums) and merged in group order.
+// The sequences as a rank that holds the inputs of `groups` only sees them: the others'
+// inputs are 0 x steps placeholders (SequenceRef).
+std::vector<SequenceRef> HoldingOnly(const Sequences& s, std::span<const int> groups,
+                                     int batch_size, std::vector<MatrixXf>* placeholders) {
+  const std::vector<std::vector<int>> members = LockstepGroups(s.refs, batch_size);
+  std::vector<bool> held(s.refs.size(), false);
+  for (int g : groups) {
+    for (int i : members[g]) held[i] = true;
+  }
+  placeholders->clear();
+  for (const MatrixXf& u : s.inputs) placeholders->emplace_back(0, u.cols());
+  std::vector<SequenceRef> refs = s.refs;
+  for (std::size_t i = 0; i < refs.size(); ++i) {
+    if (!held[i]) refs[i].inputs = &(*placeholders)[i];
+  }
+  return refs;
+}
+
+// What a data-parallel run does: each share of whole groups collected on its own, holding
+// the inputs of its groups' sequences only, the groups' sums carried as plain matrices
+// (FromSums) and merged in group order.
 TEST(StateCollectionTest, GroupSharesMergedInGroupOrderGiveTheSameBits) {
   const Sequences s = MakeSequences(100, 6, 6);
   const Reservoir r = MakeReservoir(40, 6);
@@ -142,8 +161,10 @@ TEST(StateCollectionTest, GroupSharesMergedInGroupOrderGiveTheSameBits) {
   for (const std::vector<std::vector<int>>& share : shares) {
     std::vector<std::optional<RidgeAccumulator>> by_group(kLockstepGroups);
     for (int k = 0; k < 2; ++k) {
+      std::vector<MatrixXf> placeholders;
+      const std::vector<SequenceRef> held = HoldingOnly(s, share[k], o.batch_size, &placeholders);
       std::vector<RidgeAccumulator> part =
-          CollectGroupRidgeStatistics(r, s.refs, 27, true, o, Parallelism(k + 1), share[k]);
+          CollectGroupRidgeStatistics(r, held, 27, true, o, Parallelism(k + 1), share[k]);
       ASSERT_EQ(part.size(), share[k].size());
       for (std::size_t i = 0; i < part.size(); ++i)
         by_group[share[k][i]].emplace(std::move(part[i]));
@@ -169,8 +190,10 @@ TEST(StateCollectionTest, GroupSharesMergedInGroupOrderGiveTheSameBits) {
     EXPECT_EQ(SolveRidge(*total, 1e-4).w_out(), readout.w_out());
 
     // Predictions of a share: its groups' sequences as in the whole pass, the others -1.
+    std::vector<MatrixXf> placeholders;
+    const std::vector<SequenceRef> held = HoldingOnly(s, share[1], o.batch_size, &placeholders);
     const std::vector<std::vector<int>> some =
-        PredictLockstep(r, readout, s.refs, o, Parallelism(1), share[1]);
+        PredictLockstep(r, readout, held, o, Parallelism(1), share[1]);
     const std::vector<std::vector<int>> members = LockstepGroups(s.refs, o.batch_size);
     std::vector<bool> mine(s.refs.size(), false);
     for (int g : share[1]) {
