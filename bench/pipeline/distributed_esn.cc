@@ -131,7 +131,8 @@ std::vector<esn::RawTrialSteps> GatherTrialSteps(const DatasetRows& part, const 
     const auto n = in.Get<std::int64_t>();
     for (std::int64_t i = 0; i < n; ++i) {
       esn::RawTrialSteps t = GetStepsWithoutFeatures(in);
-      all.push_back(r == world.rank() ? std::move(mine[static_cast<std::size_t>(i)]) : std::move(t));
+      all.push_back(r == world.rank() ? std::move(mine[static_cast<std::size_t>(i)])
+                                      : std::move(t));
     }
     NB_DEMAND(in.done());
   }

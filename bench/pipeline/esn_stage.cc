@@ -106,8 +106,8 @@ void BuildEncodedInputs(const esn::InputEncoder& encoder, const std::vector<esn:
 #pragma omp parallel for schedule(dynamic, 16) num_threads(parallelism.num_threads())
     for (std::size_t i = 0; i < n; ++i) {
       const esn::EncodedTrial& e = encoded->trials[i];
-      u[i] = held == nullptr || (*held)[i] ? esn::BuildInputs(encoder, e, c)
-                                           : MatrixXf(0, e.steps());
+      u[i] =
+          held == nullptr || (*held)[i] ? esn::BuildInputs(encoder, e, c) : MatrixXf(0, e.steps());
     }
   }
 }

@@ -76,14 +76,11 @@ PredictionStatisticsRequest StatisticsRequestOf(const PredictionOptions& options
 namespace {
 
 // Imagination from the same prefix of every test trial longer than it, averaged.
-ImaginationSummary ImagineTestTrials(const esn::Reservoir& reservoir,
-                                     const esn::PrimitivePredictor& predictor,
-                                     const esn::MarkovChain& arm_chain,
-                                     const esn::MarkovChain& hand_chain,
-                                     const esn::NeuronPhaseTable& phases,
-                                     const ContextInputs& u, const EncodedTrials& encoded,
-                                     const esn::TrialSplit& split, const EsnGrid& grid, int prefix,
-                                     const Parallelism& parallelism) {
+ImaginationSummary ImagineTestTrials(
+    const esn::Reservoir& reservoir, const esn::PrimitivePredictor& predictor,
+    const esn::MarkovChain& arm_chain, const esn::MarkovChain& hand_chain,
+    const esn::NeuronPhaseTable& phases, const ContextInputs& u, const EncodedTrials& encoded,
+    const esn::TrialSplit& split, const EsnGrid& grid, int prefix, const Parallelism& parallelism) {
   std::vector<esn::ImaginationTrial> trials;
   for (int i : split.test) {
     const esn::EncodedTrial& e = encoded.trials[i];
@@ -294,10 +291,9 @@ void ImagineRuns(const std::vector<const EsnRunSpec*>& specs,
         encoder.hand(), options.horizon);
     // The test trials' inputs this rank does not hold are built for this run only.
     const ContextInputs u(encoded, encoder, context, split.test, parallelism);
-    const ImaginationSummary im =
-        ImagineTestTrials(reservoir, predictor, baselines.arm_chain, baselines.hand_chain,
-                          baselines.phases, u, encoded, split, grid,
-                          grid.warmup_steps + options.imagine_prefix, parallelism);
+    const ImaginationSummary im = ImagineTestTrials(
+        reservoir, predictor, baselines.arm_chain, baselines.hand_chain, baselines.phases, u,
+        encoded, split, grid, grid.warmup_steps + options.imagine_prefix, parallelism);
     const double seconds = SecondsSince(t0);
     if (root) {
       result->runs[k].imagination = im;

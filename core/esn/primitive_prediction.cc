@@ -202,11 +202,10 @@ void ValidatePredictionPass(const Reservoir& reservoir, const PrimitivePredictor
                                                << " inputs, reservoir has "
                                                << reservoir.input_dims());
   for (std::size_t i = 0; i < sequences.size(); ++i) {
-    NB_THROW_UNLESS(sequences[i].inputs != nullptr &&
-                        (sequences[i].inputs->rows() == reservoir.input_dims() ||
-                         sequences[i].inputs->rows() == 0),
-                    "prediction: sequence " << i << ": inputs: expected " << reservoir.input_dims()
-                                            << " rows");
+    NB_THROW_UNLESS(
+        sequences[i].inputs != nullptr && (sequences[i].inputs->rows() == reservoir.input_dims() ||
+                                           sequences[i].inputs->rows() == 0),
+        "prediction: sequence " << i << ": inputs: expected " << reservoir.input_dims() << " rows");
   }
 }
 

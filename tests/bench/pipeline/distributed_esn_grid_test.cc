@@ -187,16 +187,15 @@ TEST(EsnGridOverRanksTest, PredictionStageOverRanksGivesRankZeroTheResultOfOnePr
   // split, with each rank holding its share's features only, as GatherTrialSteps leaves them.
   for (int pass : {0, 1, 2}) {
     const int teams = pass == 0 ? 0 : 1;
-    const EsnInputs held{{}, pass == 2 ? FeaturesOfShareOnly(p.trials, world) : p.trials,
-                         p.arm, p.hand, {}};
-    const EsnStageResult esn = RunEsnStage(held.trials, p.arm, p.hand, grid, Parallelism(1),
-                                           false, nullptr, &world, &request, teams);
+    const EsnInputs held{
+        {}, pass == 2 ? FeaturesOfShareOnly(p.trials, world) : p.trials, p.arm, p.hand, {}};
+    const EsnStageResult esn = RunEsnStage(held.trials, p.arm, p.hand, grid, Parallelism(1), false,
+                                           nullptr, &world, &request, teams);
     if (teams == 1 && world.distributed()) {
       // Each rank built the inputs of its lockstep groups' trials only.
       const std::vector<MatrixXf>& u = esn.encoded->inputs[static_cast<int>(esn::Context::kAll)];
-      const auto built = std::count_if(u.begin(), u.end(), [](const MatrixXf& m) {
-        return m.rows() > 0;
-      });
+      const auto built =
+          std::count_if(u.begin(), u.end(), [](const MatrixXf& m) { return m.rows() > 0; });
       EXPECT_GT(built, 0);
       EXPECT_LT(built, static_cast<std::int64_t>(u.size()) * 2 / 3);
     }
@@ -246,9 +245,9 @@ TEST(EsnGridOverRanksTest, SplitEncodingGivesEveryRankTheEncodingOfOneProcess) {
   const EncodedTrials one = EncodeTrials(p.trials, encoder, contexts, Parallelism(1));
   for (bool share_only : {false, true}) {
     CommunicationVolume volume;
-    EncodedTrials over = EncodeTrialsOverRanks(
-        share_only ? FeaturesOfShareOnly(p.trials, world) : p.trials, encoder, Parallelism(1),
-        world, &volume);
+    EncodedTrials over =
+        EncodeTrialsOverRanks(share_only ? FeaturesOfShareOnly(p.trials, world) : p.trials, encoder,
+                              Parallelism(1), world, &volume);
     EXPECT_EQ(volume.bytes > 0, world.distributed());
     ASSERT_EQ(over.trials.size(), one.trials.size());
     for (std::size_t i = 0; i < one.trials.size(); ++i) {
