@@ -87,6 +87,28 @@ BENCHMARK(BM_TrainArmSom<som::Algorithm::kOnline>)
     ->Name("BM_TrainArmSomOnline")
     ->ArgNames({"threads"})
     ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+// Args: threads. H-SOM 18x18 on 9 features, online, 10 epochs, no per-epoch history: a map
+// of 3 chunks of neurons, which the trainer keeps on one thread (online_trainer.h).
+void BM_TrainHandSomOnline(benchmark::State& state) {
+  const Parallelism parallelism(static_cast<int>(state.range(0)));
+  const MatrixXf x = SyntheticWindows(9, kWindows);
+  som::SomConfig config = som::HandSomConfig(som::Algorithm::kOnline);
+  config.record_history = false;
+  for (auto _ : state) {
+    som::TrainedSom trained = som::TrainSom(x, config, parallelism);
+    benchmark::DoNotOptimize(trained.map.codebook().data());
+  }
+  state.SetItemsProcessed(state.iterations() * kWindows * config.epochs);
+  state.counters["threads"] = parallelism.num_threads();
+}
+BENCHMARK(BM_TrainHandSomOnline)
+    ->ArgNames({"threads"})
+    ->Arg(1)
+    ->Arg(2)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 

@@ -92,9 +92,15 @@ static_assert(kOnlineChunk % kBlock == 0);
 }  // namespace
 
 int FeatureMajorBmu(const float* wt, int k_padded, int dim, const float* x) {
+  float distance;
+  return FeatureMajorBmuRange(wt, k_padded, dim, x, 0, k_padded, &distance);
+}
+
+int FeatureMajorBmuRange(const float* wt, int k_padded, int dim, const float* x, int j_begin,
+                         int j_end, float* distance) {
   float best = __builtin_inff();
-  int best_index = 0;
-  for (int j0 = 0; j0 < k_padded; j0 += kBlock) {
+  int best_index = j_begin;
+  for (int j0 = j_begin; j0 < j_end; j0 += kBlock) {
     Lanes::V acc[kVectors];
     for (int q = 0; q < kVectors; ++q) acc[q] = Lanes::Set1(0.0f);
     for (int f = 0; f < dim; ++f) {
@@ -119,6 +125,7 @@ int FeatureMajorBmu(const float* wt, int k_padded, int dim, const float* x) {
       }
     }
   }
+  *distance = best;
   return best_index;
 }
 

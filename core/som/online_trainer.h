@@ -11,8 +11,10 @@
 // config.neighbourhood_cutoff * sigma of the BMU, visited as the chords of that disc row by
 // row (the neurons of its bounding rectangle left out have coefficient 0, so leaving them
 // out changes no bit; tested). The two per-sample kernels, the BMU search and the update,
-// have an x86-64-v4 copy with the same bits (online_kernels.h). The Parallelism is used
-// only for the per-epoch QE/TE evaluation.
+// have an x86-64-v4 copy with the same bits (online_kernels.h). With 2 or more threads a
+// map of at least 4 chunks of neurons is split in two halves, one per thread, which
+// exchange their halves' BMUs once a step: the same codebook as one thread, bit for bit.
+// The Parallelism also runs the per-epoch QE/TE evaluation.
 #pragma once
 
 #include "core/som/online_kernels.h"

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <cmath>
 #include <limits>
 
@@ -61,6 +63,32 @@ TEST(OnlineTrainerTest, SeededAndThreadIndependent) {
   config.seed = 6;
   const TrainedSom c = OnlineTrainer(config).Train(x, Parallelism(1));
   EXPECT_NE(a.map.codebook(), c.map.codebook());
+}
+
+// Maps of 4 chunks of neurons or more are split over 2 threads, which exchange their
+// halves' BMUs each step: the codebook of one thread, bit for bit, on either topology and
+// with the halves' boundary inside a grid row (24 x 24: 5 chunks, split 3 / 2).
+TEST(OnlineTrainerTest, TwoThreadsSplittingTheMapGiveTheCodebookOfOne) {
+  const MatrixXf x = testing::GaussianBlobs(1500, 5, 6, 7);
+  for (Topology topology : {Topology::kRectangular, Topology::kHexagonal}) {
+    for (int side : {24, 35}) {
+      SomConfig config = DefaultSomConfig(side, side, Algorithm::kOnline);
+      config.topology = topology;
+      config.epochs = 2;
+      config.seed = 9;
+      const TrainedSom one = OnlineTrainer(config).Train(x, Parallelism(1));
+      const TrainedSom two = OnlineTrainer(config).Train(x, Parallelism(2));
+      EXPECT_EQ(std::memcmp(one.map.codebook().data(), two.map.codebook().data(),
+                            sizeof(float) * one.map.codebook().size()),
+                0)
+          << side;
+      ASSERT_EQ(one.history.size(), two.history.size());
+      for (std::size_t e = 0; e < one.history.size(); ++e) {
+        EXPECT_EQ(one.history[e].alpha, two.history[e].alpha);
+        EXPECT_EQ(one.history[e].sigma, two.history[e].sigma);
+      }
+    }
+  }
 }
 
 TEST(OnlineTrainerTest, HexagonalGridAndLinearSchedulesTrain) {
