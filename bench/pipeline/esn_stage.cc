@@ -1,6 +1,8 @@
 #include "bench/pipeline/esn_stage.h"
 
 #include <algorithm>
+#include <exception>
+#include <numeric>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -349,23 +351,16 @@ struct UnitAssignment {
   int my_team = 0;
 };
 
-UnitAssignment AssignUnits(const EsnGrid& grid, const esn::InputEncoder& encoder,
-                           const EncodedTrials& encoded, const esn::TrialSplit& split,
-                           const Parallelism& parallelism, const Communicator* ranks,
-                           int rank_teams) {
-  UnitAssignment a;
-  const std::size_t units = grid.runs.size() * grid.contexts.size();
-  if (ranks == nullptr || !ranks->distributed()) {
-    a.plan.team_of_unit.assign(units, 0);
-    return a;
-  }
+// The time model's cost of every unit, in grid order (esn_team_plan.h).
+std::vector<EsnUnitCost> UnitCosts(const EsnGrid& grid, const esn::InputEncoder& encoder,
+                                   const EncodedTrials& encoded, const esn::TrialSplit& split,
+                                   const EsnPlanMachine& machine) {
   // The steps each pass collects (after the warm-up), the same for every unit.
   const auto scored = [&](const std::vector<int>& trials) {
     std::int64_t steps = 0;
     for (int i : trials) steps += std::max(0, encoded.trials[i].steps() - grid.warmup_steps);
     return steps;
   };
-  const EsnPlanMachine machine = EsnPlanMachine::Measured(parallelism.num_threads());
   std::vector<EsnUnitCost> costs;
   for (const EsnRunSpec& spec : grid.runs) {
     for (esn::Context context : grid.contexts) {
@@ -380,10 +375,86 @@ UnitAssignment AssignUnits(const EsnGrid& grid, const esn::InputEncoder& encoder
       costs.push_back(EstimateEsnUnitCost(shape, machine));
     }
   }
-  a.plan = PlanEsnTeams(costs, ranks->size(), rank_teams, machine);
+  return costs;
+}
+
+UnitAssignment AssignUnits(const EsnGrid& grid, const esn::InputEncoder& encoder,
+                           const EncodedTrials& encoded, const esn::TrialSplit& split,
+                           const Parallelism& parallelism, const Communicator* ranks,
+                           int rank_teams) {
+  UnitAssignment a;
+  const std::size_t units = grid.runs.size() * grid.contexts.size();
+  if (ranks == nullptr || !ranks->distributed()) {
+    a.plan.team_of_unit.assign(units, 0);
+    return a;
+  }
+  const EsnPlanMachine machine = EsnPlanMachine::Measured(parallelism.num_threads());
+  a.plan = PlanEsnTeams(UnitCosts(grid, encoder, encoded, split, machine), ranks->size(),
+                        rank_teams, machine);
   a.my_team = a.plan.team_of_rank[static_cast<std::size_t>(ranks->rank())];
   a.team.emplace(ranks->Split(a.my_team));
   return a;
+}
+
+// One process with T threads runs min(T, units) units side by side, each on T / workers
+// threads: a unit's groups leave threads idle at its end and its serial parts (W_res, the
+// solve, scoring) run alone, which whole units beside each other fill. A unit's results do
+// not depend on its thread count, so the runs are the same bits either way.
+int UnitWorkers(const Parallelism& parallelism, std::int64_t units) {
+  return static_cast<int>(std::max<std::int64_t>(
+      1, std::min<std::int64_t>(parallelism.num_threads(), units)));
+}
+
+// Every unit of the grid on `workers` threads, the longest first by the time model
+// (esn_team_plan.h), so the last units to start are the short ones; the runs in grid order.
+// @throws InputError as RunOne: the first unit's error in grid order.
+std::vector<EsnRunResult> RunUnitsSideBySide(const EsnGrid& grid, const esn::InputEncoder& encoder,
+                                             const EncodedTrials& encoded,
+                                             const esn::TrialSplit& split,
+                                             const Parallelism& parallelism, int workers,
+                                             const PredictionStatisticsRequest* prediction,
+                                             const esn::TransitionSupport* support,
+                                             Progress* progress) {
+  const Parallelism per_unit(std::max(1, parallelism.num_threads() / workers));
+  const std::size_t contexts = grid.contexts.size();
+  const std::size_t units = grid.runs.size() * contexts;
+  // W_res of every run (one draw and one spectral radius per run, shared by its contexts).
+  std::vector<MatrixXf> w_res(grid.runs.size());
+  std::vector<double> w_res_seconds(grid.runs.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(workers)
+  for (std::size_t r = 0; r < grid.runs.size(); ++r) {
+    const StageClock::time_point t0 = StageClock::now();
+    w_res[r] = esn::MakeReservoirMatrix(grid.runs[r].reservoir).cast<float>();
+    w_res_seconds[r] = SecondsSince(t0);
+  }
+  const std::vector<EsnUnitCost> costs =
+      UnitCosts(grid, encoder, encoded, split, EsnPlanMachine::Measured(per_unit.num_threads()));
+  std::vector<std::size_t> order(units);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return costs[a].seconds > costs[b].seconds;
+  });
+  std::vector<EsnRunResult> runs(units);
+  std::vector<std::exception_ptr> errors(units);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(workers)
+  for (std::size_t k = 0; k < units; ++k) {
+    const std::size_t u = order[k];
+    const std::size_t r = u / contexts;
+    try {
+      CommunicationVolume none;
+      runs[u] = RunOne(grid.runs[r], grid.contexts[u % contexts], w_res[r], w_res_seconds[r],
+                       encoder, encoded, split, grid, per_unit, nullptr, &none, prediction,
+                       support);
+    } catch (...) {
+      errors[u] = std::current_exception();
+    }
+#pragma omp critical(esn_progress)
+    progress->Advance();
+  }
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  return runs;
 }
 
 }  // namespace
@@ -460,8 +531,15 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
   const esn::TransitionSupport support{arm_chain ? &*arm_chain : nullptr,
                                        hand_chain ? &*hand_chain : nullptr};
   Progress progress("esn", my_units, "runs", show_progress && StderrIsTerminal());
+  const int workers = distributed ? 1 : UnitWorkers(parallelism, my_units);
+  result.unit_workers = workers;
+  if (workers > 1) {
+    result.runs = RunUnitsSideBySide(grid, encoder, encoded, result.split, parallelism, workers,
+                                     prediction, arm_chain ? &support : nullptr, &progress);
+  }
   std::size_t unit = 0;
-  for (const EsnRunSpec& spec : grid.runs) {
+  for (std::size_t r = 0; workers == 1 && r < grid.runs.size(); ++r) {
+    const EsnRunSpec& spec = grid.runs[r];
     MatrixXf w_res;  // drawn by the first of this team's units of the run
     double w_res_seconds = 0.0;
     for (esn::Context context : grid.contexts) {
@@ -589,6 +667,7 @@ nlohmann::json EsnStageToJson(const EsnStageResult& r, const EsnGrid& grid,
   for (const EsnRunResult& run : r.runs) runs.push_back(RunJson(run));
   nlohmann::json out = {{"grid", EsnGridToJson(grid)},
           {"threads", threads},
+          {"units_side_by_side", r.unit_workers},
           {"train_trials", r.split.train.size()},
           {"test_trials", r.split.test.size()},
           {"test_trial_ids", r.split.test},

@@ -179,6 +179,9 @@ struct EsnStageResult {
   double encode_communication_seconds = 0.0;
   // Under mpirun: the teams of ranks the runs were divided over (esn_team_plan.h).
   std::optional<EsnTeamPlan> plan;
+  // In one process: the units run side by side, each on threads / unit_workers threads (its
+  // `seconds` are then its own wall time beside the others).
+  int unit_workers = 1;
   // The BMU-encoded steps and inputs of the grid's contexts, for the stages that follow on
   // the same inputs (the prediction stage); a caller may release them.
   std::shared_ptr<const EncodedTrials> encoded;

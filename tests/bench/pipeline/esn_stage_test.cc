@@ -19,20 +19,34 @@ EsnGrid SmallGrid() {
 }
 
 // The stage on a synthetic problem: every run x context is scored, counts add up, the
-// single-trial analysis is an Eat test trial, and 1 and 2 threads agree exactly.
+// single-trial analysis is an Eat test trial, and 1 thread, 2 threads (two units side by
+// side) and 3 (three) agree exactly, in grid order.
 TEST(EsnStageTest, RunsTheGridOnSyntheticTrials) {
   const esn::testing::SyntheticProblem p = esn::testing::MakeSyntheticProblem(140, 9);
   const EsnGrid grid = SmallGrid();
   const EsnStageResult one = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false);
-  const EsnStageResult two = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(2), false);
   ASSERT_EQ(one.runs.size(), 8u);
   EXPECT_EQ(one.split.train.size(), 112u);
   std::int64_t expected_test = 0;
   for (int i : one.split.test) expected_test += std::max(0, p.trials[i].steps() - 5);
-  for (std::size_t k = 0; k < one.runs.size(); ++k) {
-    EXPECT_EQ(one.runs[k].test_steps, expected_test);
-    EXPECT_EQ(one.runs[k].evaluation.pra, two.runs[k].evaluation.pra);
-    EXPECT_GT(one.runs[k].evaluation.pra, 0.5);
+  for (int threads : {2, 3}) {
+    const EsnStageResult more =
+        RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(threads), false);
+    ASSERT_EQ(more.runs.size(), one.runs.size());
+    for (std::size_t k = 0; k < one.runs.size(); ++k) {
+      EXPECT_EQ(one.runs[k].test_steps, expected_test);
+      EXPECT_EQ(more.runs[k].run, one.runs[k].run);
+      EXPECT_EQ(more.runs[k].context, one.runs[k].context);
+      EXPECT_EQ(more.runs[k].w_out, one.runs[k].w_out) << threads << " " << k;
+      EXPECT_EQ(more.runs[k].evaluation.pra, one.runs[k].evaluation.pra);
+      EXPECT_GT(one.runs[k].evaluation.pra, 0.5);
+      ASSERT_EQ(more.runs[k].test_predictions.size(), one.runs[k].test_predictions.size());
+      for (std::size_t t = 0; t < one.runs[k].test_predictions.size(); ++t) {
+        EXPECT_EQ(more.runs[k].test_predictions[t].predicted,
+                  one.runs[k].test_predictions[t].predicted);
+      }
+    }
+    EXPECT_EQ(more.single_trial.ctx_all, one.single_trial.ctx_all);
   }
   EXPECT_EQ(one.runs[3].dims, 4 + 3 + 9);
   const SingleTrialAnalysis& st = one.single_trial;
