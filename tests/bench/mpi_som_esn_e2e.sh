@@ -21,7 +21,7 @@ dataset=$run/dataset.h5
 maps=(--features "$run/features" --arm 12x12 --hand 8x8 --epochs 4 --grid-search 8x8,10x10)
 som=(--dataset "$dataset" "${maps[@]}")
 esn=(--dataset "$dataset" --grid bench/configs/esn_grid_small.json)
-timings=('**/*seconds*' '**/threads' '**/provenance')
+timings=('**/*seconds*' '**/threads' '**/units_side_by_side' '**/provenance')
 
 "$nicobench" som "${som[@]}" --out "$dir/one" --threads 2 >/dev/null 2>&1
 "$nicobench" esn "${esn[@]}" --som "$dir/one" --out "$dir/one-esn" --threads 2 >/dev/null 2>&1
