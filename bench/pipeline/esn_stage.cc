@@ -401,8 +401,8 @@ UnitAssignment AssignUnits(const EsnGrid& grid, const esn::InputEncoder& encoder
 // solve, scoring) run alone, which whole units beside each other fill. A unit's results do
 // not depend on its thread count, so the runs are the same bits either way.
 int UnitWorkers(const Parallelism& parallelism, std::int64_t units) {
-  return static_cast<int>(std::max<std::int64_t>(
-      1, std::min<std::int64_t>(parallelism.num_threads(), units)));
+  return static_cast<int>(
+      std::max<std::int64_t>(1, std::min<std::int64_t>(parallelism.num_threads(), units)));
 }
 
 // Every unit of the grid on `workers` threads, the longest first by the time model
@@ -442,9 +442,9 @@ std::vector<EsnRunResult> RunUnitsSideBySide(const EsnGrid& grid, const esn::Inp
     const std::size_t r = u / contexts;
     try {
       CommunicationVolume none;
-      runs[u] = RunOne(grid.runs[r], grid.contexts[u % contexts], w_res[r], w_res_seconds[r],
-                       encoder, encoded, split, grid, per_unit, nullptr, &none, prediction,
-                       support);
+      runs[u] =
+          RunOne(grid.runs[r], grid.contexts[u % contexts], w_res[r], w_res_seconds[r], encoder,
+                 encoded, split, grid, per_unit, nullptr, &none, prediction, support);
     } catch (...) {
       errors[u] = std::current_exception();
     }
@@ -666,16 +666,16 @@ nlohmann::json EsnStageToJson(const EsnStageResult& r, const EsnGrid& grid,
   nlohmann::json runs = nlohmann::json::array();
   for (const EsnRunResult& run : r.runs) runs.push_back(RunJson(run));
   nlohmann::json out = {{"grid", EsnGridToJson(grid)},
-          {"threads", threads},
-          {"units_side_by_side", r.unit_workers},
-          {"train_trials", r.split.train.size()},
-          {"test_trials", r.split.test.size()},
-          {"test_trial_ids", r.split.test},
-          {"input_layout", InputLayoutJson(r, layout)},
-          {"seconds_encode", r.seconds_encode},
-          {"seconds_total", r.seconds_total},
-          {"runs", runs},
-          {"single_trial", SingleTrialJson(r.single_trial, grid.warmup_steps)}};
+                        {"threads", threads},
+                        {"units_side_by_side", r.unit_workers},
+                        {"train_trials", r.split.train.size()},
+                        {"test_trials", r.split.test.size()},
+                        {"test_trial_ids", r.split.test},
+                        {"input_layout", InputLayoutJson(r, layout)},
+                        {"seconds_encode", r.seconds_encode},
+                        {"seconds_total", r.seconds_total},
+                        {"runs", runs},
+                        {"single_trial", SingleTrialJson(r.single_trial, grid.warmup_steps)}};
   if (r.plan.has_value()) {
     // Under mpirun: the plan the runs were divided by (units in grid order, run major).
     out["mpi_plan"] = {{"teams", r.plan->teams},
