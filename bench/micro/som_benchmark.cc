@@ -62,12 +62,14 @@ BENCHMARK(BM_BmuSearch)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
-// Args: threads. A-SOM 35x35 on 13 features, 10 epochs, no per-epoch history.
-template <som::Algorithm kAlgorithm>
-void BM_TrainArmSom(benchmark::State& state) {
+// Args: threads. 10 epochs, no per-epoch history; kArm: the A-SOM 35x35 on 13 features,
+// else the H-SOM 18x18 on 9 (3 chunks of neurons, which the online trainer keeps on one
+// thread: online_trainer.h).
+template <som::Algorithm kAlgorithm, bool kArm>
+void BM_TrainSom(benchmark::State& state) {
   const Parallelism parallelism(static_cast<int>(state.range(0)));
-  const MatrixXf x = SyntheticWindows(13, kWindows);
-  som::SomConfig config = som::ArmSomConfig(kAlgorithm);
+  const MatrixXf x = SyntheticWindows(kArm ? 13 : 9, kWindows);
+  som::SomConfig config = kArm ? som::ArmSomConfig(kAlgorithm) : som::HandSomConfig(kAlgorithm);
   config.record_history = false;
   for (auto _ : state) {
     som::TrainedSom trained = som::TrainSom(x, config, parallelism);
@@ -76,36 +78,22 @@ void BM_TrainArmSom(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * kWindows * config.epochs);
   state.counters["threads"] = parallelism.num_threads();
 }
-BENCHMARK(BM_TrainArmSom<som::Algorithm::kBatch>)
+BENCHMARK(BM_TrainSom<som::Algorithm::kBatch, true>)
     ->Name("BM_TrainArmSomBatch")
     ->ArgNames({"threads"})
     ->Arg(1)
     ->Arg(2)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_TrainArmSom<som::Algorithm::kOnline>)
+BENCHMARK(BM_TrainSom<som::Algorithm::kOnline, true>)
     ->Name("BM_TrainArmSomOnline")
     ->ArgNames({"threads"})
     ->Arg(1)
     ->Arg(2)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
-
-// Args: threads. H-SOM 18x18 on 9 features, online, 10 epochs, no per-epoch history: a map
-// of 3 chunks of neurons, which the trainer keeps on one thread (online_trainer.h).
-void BM_TrainHandSomOnline(benchmark::State& state) {
-  const Parallelism parallelism(static_cast<int>(state.range(0)));
-  const MatrixXf x = SyntheticWindows(9, kWindows);
-  som::SomConfig config = som::HandSomConfig(som::Algorithm::kOnline);
-  config.record_history = false;
-  for (auto _ : state) {
-    som::TrainedSom trained = som::TrainSom(x, config, parallelism);
-    benchmark::DoNotOptimize(trained.map.codebook().data());
-  }
-  state.SetItemsProcessed(state.iterations() * kWindows * config.epochs);
-  state.counters["threads"] = parallelism.num_threads();
-}
-BENCHMARK(BM_TrainHandSomOnline)
+BENCHMARK(BM_TrainSom<som::Algorithm::kOnline, false>)
+    ->Name("BM_TrainHandSomOnline")
     ->ArgNames({"threads"})
     ->Arg(1)
     ->Arg(2)
