@@ -122,8 +122,8 @@ EsnGrid ParseEsnGrid(const json& j, std::string_view file) {
   RejectUnknownKeys(
       j,
       {"description", "seed", "stride", "warmup_steps", "train_fraction", "batch_size",
-       "readout_bias", "input_scaling", "connectivity", "contexts", "single_trial_run", "runs",
-       "maps", "som_input"},
+       "readout_bias", "units_side_by_side", "input_scaling", "connectivity", "contexts",
+       "single_trial_run", "runs", "maps", "som_input"},
       file, "");
   EsnGrid g;
   if (j.contains("description")) {
@@ -146,6 +146,12 @@ EsnGrid ParseEsnGrid(const json& j, std::string_view file) {
         j["readout_bias"].is_boolean(),
         file << ": readout_bias: expected true or false, got " << j["readout_bias"].dump());
     g.readout_bias = j["readout_bias"].get<bool>();
+  }
+  if (j.contains("units_side_by_side")) {
+    NB_THROW_UNLESS(j["units_side_by_side"].is_boolean(),
+                    file << ": units_side_by_side: expected true or false, got "
+                         << j["units_side_by_side"].dump());
+    g.units_side_by_side = j["units_side_by_side"].get<bool>();
   }
   const double input_scaling = GetNumber(j, "input_scaling", 0.5, file, "");
   const double connectivity = GetNumber(j, "connectivity", 0.1, file, "");
@@ -204,6 +210,7 @@ json EsnGridToJson(const EsnGrid& g) {
               {"contexts", contexts},
               {"single_trial_run", g.single_trial_run},
               {"runs", runs}};
+  if (!g.units_side_by_side) out["units_side_by_side"] = false;
   // Ablation keys only when set, so the paper's grid writes the same file as before.
   if (!g.input.IsDefault()) {
     out["maps"] = std::string(esn::MapSetName(g.input.maps));

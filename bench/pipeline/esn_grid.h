@@ -10,6 +10,9 @@
 //   default: the first run with 300 units, else the first run),
 //   runs: list of {name, units, spectral_radius, leak, lambda [, input_scaling,
 //   connectivity]} with unique names.
+//   units_side_by_side (bool, true: in one process, the units run side by side, one per
+//   thread; false: one after the other, each on every thread, as a benchmark of a unit's
+//   latency wants; written back only when false).
 //   Ablations (core/esn/esn_inputs.h): maps (both / arm / hand / combined, "both"),
 //   som_input (bmu_weights / raw_features / bmu_one_hot, "bmu_weights"); written back
 //   only when one differs from its default.
@@ -41,6 +44,7 @@ struct EsnGrid {
   double train_fraction = 0.8;
   int batch_size = 64;
   bool readout_bias = true;
+  bool units_side_by_side = true;
   std::vector<esn::Context> contexts;
   std::string single_trial_run;
   std::vector<EsnRunSpec> runs;

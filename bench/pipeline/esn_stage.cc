@@ -531,7 +531,8 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
   const esn::TransitionSupport support{arm_chain ? &*arm_chain : nullptr,
                                        hand_chain ? &*hand_chain : nullptr};
   Progress progress("esn", my_units, "runs", show_progress && StderrIsTerminal());
-  const int workers = distributed ? 1 : UnitWorkers(parallelism, my_units);
+  const int workers =
+      distributed || !grid.units_side_by_side ? 1 : UnitWorkers(parallelism, my_units);
   result.unit_workers = workers;
   if (workers > 1) {
     result.runs = RunUnitsSideBySide(grid, encoder, encoded, result.split, parallelism, workers,

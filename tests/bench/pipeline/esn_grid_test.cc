@@ -50,8 +50,19 @@ TEST(EsnGridTest, DefaultsApply) {
       "g.json");
   EXPECT_EQ(g.contexts.size(), 4u);
   EXPECT_TRUE(g.readout_bias);
+  EXPECT_TRUE(g.units_side_by_side);
   EXPECT_EQ(g.single_trial_run, "A");
   EXPECT_DOUBLE_EQ(g.runs[0].reservoir.connectivity, 0.1);
+  EXPECT_FALSE(EsnGridToJson(g).contains("units_side_by_side"));
+}
+
+// units_side_by_side false round-trips through the written grid.
+TEST(EsnGridTest, UnitsOneAfterTheOtherRoundTrip) {
+  const EsnGrid g = ParseEsnGrid(nlohmann::json::parse(R"({"units_side_by_side": false,
+      "runs": [{"name": "A", "units": 50, "spectral_radius": 0.9, "leak": 0.5, "lambda": 0.001}]})"),
+                                 "g.json");
+  EXPECT_FALSE(g.units_side_by_side);
+  EXPECT_FALSE(ParseEsnGrid(EsnGridToJson(g), "back.json").units_side_by_side);
 }
 
 TEST(EsnGridTest, BadKeysAndValuesNameFileAndKey) {
@@ -79,6 +90,9 @@ TEST(EsnGridTest, BadKeysAndValuesNameFileAndKey) {
             std::string::npos);
   EXPECT_NE(ErrorOf(R"({"runs": []})").find("runs"), std::string::npos);
   EXPECT_NE(ErrorOf(R"({"runs": [)" + run + R"(], "train_fraction": 1.2})").find("train_fraction"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"runs": [)" + run + R"(], "units_side_by_side": 1})")
+                .find("grid.json: units_side_by_side: expected true or false"),
             std::string::npos);
   EXPECT_THROW(LoadEsnGrid("no/such/grid.json"), InputError);
 }

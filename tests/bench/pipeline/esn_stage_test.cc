@@ -47,6 +47,15 @@ TEST(EsnStageTest, RunsTheGridOnSyntheticTrials) {
       }
     }
     EXPECT_EQ(more.single_trial.ctx_all, one.single_trial.ctx_all);
+    EXPECT_EQ(more.unit_workers, threads);
+  }
+  EsnGrid one_after_the_other = grid;
+  one_after_the_other.units_side_by_side = false;
+  const EsnStageResult each_on_both =
+      RunEsnStage(p.trials, p.arm, p.hand, one_after_the_other, Parallelism(2), false);
+  EXPECT_EQ(each_on_both.unit_workers, 1);
+  for (std::size_t k = 0; k < one.runs.size(); ++k) {
+    EXPECT_EQ(each_on_both.runs[k].w_out, one.runs[k].w_out) << k;
   }
   EXPECT_EQ(one.runs[3].dims, 4 + 3 + 9);
   const SingleTrialAnalysis& st = one.single_trial;
