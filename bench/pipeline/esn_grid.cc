@@ -119,12 +119,11 @@ std::string SingleTrialRun(const json& j, const std::vector<EsnRunSpec>& runs,
 
 EsnGrid ParseEsnGrid(const json& j, std::string_view file) {
   NB_THROW_UNLESS(j.is_object(), file << ": expected a JSON object at the top level");
-  RejectUnknownKeys(
-      j,
-      {"description", "seed", "stride", "warmup_steps", "train_fraction", "batch_size",
-       "readout_bias", "units_side_by_side", "input_scaling", "connectivity", "contexts",
-       "single_trial_run", "runs", "maps", "som_input"},
-      file, "");
+  RejectUnknownKeys(j,
+                    {"description", "seed", "stride", "warmup_steps", "train_fraction",
+                     "batch_size", "readout_bias", "units_side_by_side", "input_scaling",
+                     "connectivity", "contexts", "single_trial_run", "runs", "maps", "som_input"},
+                    file, "");
   EsnGrid g;
   if (j.contains("description")) {
     NB_THROW_UNLESS(j["description"].is_string(), file << ": description: expected a string");
