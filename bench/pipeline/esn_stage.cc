@@ -407,7 +407,7 @@ int UnitWorkers(const Parallelism& parallelism, std::int64_t units) {
 
 // Every unit of the grid on `workers` threads, the longest first by the time model
 // (esn_team_plan.h), so the last units to start are the short ones; the runs in grid order.
-// @throws InputError as RunOne: the first unit's error in grid order.
+// @throws InputError as MakeReservoirMatrix and RunOne: the first error in grid order.
 std::vector<EsnRunResult> RunUnitsSideBySide(const EsnGrid& grid, const esn::InputEncoder& encoder,
                                              const EncodedTrials& encoded,
                                              const esn::TrialSplit& split,
@@ -421,12 +421,23 @@ std::vector<EsnRunResult> RunUnitsSideBySide(const EsnGrid& grid, const esn::Inp
   // W_res of every run (one draw and one spectral radius per run, shared by its contexts).
   std::vector<MatrixXf> w_res(grid.runs.size());
   std::vector<double> w_res_seconds(grid.runs.size());
+  std::vector<std::exception_ptr> errors(std::max(grid.runs.size(), units));
+  const auto rethrow_first = [&errors] {
+    for (const std::exception_ptr& e : errors) {
+      if (e) std::rethrow_exception(e);
+    }
+  };
 #pragma omp parallel for schedule(dynamic, 1) num_threads(workers)
   for (std::size_t r = 0; r < grid.runs.size(); ++r) {
-    const StageClock::time_point t0 = StageClock::now();
-    w_res[r] = esn::MakeReservoirMatrix(grid.runs[r].reservoir).cast<float>();
-    w_res_seconds[r] = SecondsSince(t0);
+    try {
+      const StageClock::time_point t0 = StageClock::now();
+      w_res[r] = esn::MakeReservoirMatrix(grid.runs[r].reservoir).cast<float>();
+      w_res_seconds[r] = SecondsSince(t0);
+    } catch (...) {
+      errors[r] = std::current_exception();
+    }
   }
+  rethrow_first();
   const std::vector<EsnUnitCost> costs =
       UnitCosts(grid, encoder, encoded, split, EsnPlanMachine::Measured(per_unit.num_threads()));
   std::vector<std::size_t> order(units);
@@ -435,7 +446,6 @@ std::vector<EsnRunResult> RunUnitsSideBySide(const EsnGrid& grid, const esn::Inp
     return costs[a].seconds > costs[b].seconds;
   });
   std::vector<EsnRunResult> runs(units);
-  std::vector<std::exception_ptr> errors(units);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(workers)
   for (std::size_t k = 0; k < units; ++k) {
     const std::size_t u = order[k];
@@ -451,9 +461,7 @@ std::vector<EsnRunResult> RunUnitsSideBySide(const EsnGrid& grid, const esn::Inp
 #pragma omp critical(esn_progress)
     progress->Advance();
   }
-  for (const std::exception_ptr& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
+  rethrow_first();
   return runs;
 }
 

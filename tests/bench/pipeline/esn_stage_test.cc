@@ -70,6 +70,26 @@ TEST(EsnStageTest, RunsTheGridOnSyntheticTrials) {
   EXPECT_EQ(j["single_trial"]["trial"], st.trial_id);
 }
 
+// A unit's error side by side is the error one process stops at: the first in grid order.
+TEST(EsnStageTest, AnErrorOfAUnitSideBySideIsTheErrorOfOneProcess) {
+  const esn::testing::SyntheticProblem p = esn::testing::MakeSyntheticProblem(60, 3);
+  EsnGrid grid = SmallGrid();
+  grid.runs[1].lambda = -1.0;  // the parser refuses it; the solve names it
+  std::string one, two;
+  try {
+    RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false);
+  } catch (const InputError& e) {
+    one = e.what();
+  }
+  try {
+    RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(2), false);
+  } catch (const InputError& e) {
+    two = e.what();
+  }
+  EXPECT_NE(one.find("lambda"), std::string::npos) << one;
+  EXPECT_EQ(one, two);
+}
+
 // The prediction readout trained and run in the ESN stage's passes (only for the runs and
 // contexts asked for) leaves its recognition bit-identical, and the prediction stage that
 // only scores it gives the readouts and every figure of a prediction stage making its own
