@@ -245,7 +245,8 @@ BenchSpec EsnSpec(const StageBenchInputs& in, const Parallelism& all) {
             NB_DEMAND(acc.samples() > 0);
             return Timed{static_cast<double>(acc.samples()), seconds};
           },
-          true, "dgemm", EsnGigaflopsPerStep(one, in)};
+          true, pass->lockstep.xtx_precision == esn::XtxPrecision::kMixed ? "sgemm" : "dgemm",
+          EsnGigaflopsPerStep(one, in)};
 }
 
 BenchSpec RidgeSpec(const StageBenchInputs& in, const Parallelism& all) {

@@ -35,9 +35,10 @@
 //
 // Against the machine's peaks (machine_peaks.h, same thread count): correlation against the
 // triad's GB/s; som and som_bmu against SGEMM, counting 2 K d FLOP per window (the distance
-// product); esn against DGEMM, counting per training step 2 nnz(W_res) + 2 N D (float) plus
-// (N + 1)^2 (the step's share of X^T X, double); ridge against DGEMM. generate and
-// snapshots have no bounding peak.
+// product); esn against SGEMM (against DGEMM with the all-double X^T X), counting per
+// training step 2 nnz(W_res) + 2 N D plus (N + 1)^2 (the step's share of X^T X, float
+// products summed in double per block); ridge against DGEMM. generate and snapshots have
+// no bounding peak.
 #pragma once
 
 #include <cstdint>

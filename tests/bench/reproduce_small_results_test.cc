@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -56,6 +57,23 @@ TEST(ReproduceSmallResults, MeasureEveryStageAtOneAndTwoThreads) {
     EXPECT_EQ(measured, stage == "snapshots" ? 1 : 2) << stage;
     EXPECT_EQ(results["scaling"].contains(stage), stage != "snapshots") << stage;
   }
+}
+
+// Each stage is set against the peak of the arithmetic it does: the ESN's training pass
+// sums X^T X in float products (the default mixed precision), so SGEMM bounds it.
+TEST(ReproduceSmallResults, SetEachStageAgainstThePeakOfItsArithmetic) {
+  const nlohmann::json results = ReadJsonFile(kRun / "results.json");
+  const std::map<std::string, std::string> bound = {
+      {"correlation", "triad"}, {"som", "sgemm"}, {"som_bmu", "sgemm"},
+      {"esn", "sgemm"},         {"ridge", "dgemm"}};
+  std::map<std::string, int> seen;
+  for (const auto& entry : results["peak_fractions"]) {
+    const std::string stage = entry["stage"].get<std::string>();
+    ASSERT_TRUE(bound.contains(stage)) << stage;
+    EXPECT_EQ(entry["peak"].get<std::string>(), bound.at(stage)) << stage;
+    ++seen[stage];
+  }
+  for (const auto& [stage, peak] : bound) EXPECT_EQ(seen[stage], 2) << stage;
 }
 
 // The throughput section times the run's own stages: its configuration, read from the
