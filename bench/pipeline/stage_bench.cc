@@ -236,7 +236,9 @@ std::shared_ptr<const EsnTrainingPass> MakeEsnTrainingPass(const EsnGrid& one,
 BenchSpec EsnSpec(const StageBenchInputs& in, const Parallelism& all) {
   const EsnGrid one = SingleRunGrid(in.grid);
   auto pass = MakeEsnTrainingPass(one, in.slice->esn, all);
-  return {"esn", "steps/s", [pass](const Parallelism& p) {
+  return {"esn",
+          "steps/s",
+          [pass](const Parallelism& p) {
             const auto start = StageClock::now();
             esn::RidgeAccumulator acc = esn::CollectRidgeStatistics(
                 *pass->reservoir, pass->train, kPhaseCount, pass->bias, pass->lockstep, p);
@@ -245,7 +247,8 @@ BenchSpec EsnSpec(const StageBenchInputs& in, const Parallelism& all) {
             NB_DEMAND(acc.samples() > 0);
             return Timed{static_cast<double>(acc.samples()), seconds};
           },
-          true, pass->lockstep.xtx_precision == esn::XtxPrecision::kMixed ? "sgemm" : "dgemm",
+          true,
+          pass->lockstep.xtx_precision == esn::XtxPrecision::kMixed ? "sgemm" : "dgemm",
           EsnGigaflopsPerStep(one, in)};
 }
 

@@ -63,9 +63,11 @@ TEST(ReproduceSmallResults, MeasureEveryStageAtOneAndTwoThreads) {
 // sums X^T X in float products (the default mixed precision), so SGEMM bounds it.
 TEST(ReproduceSmallResults, SetEachStageAgainstThePeakOfItsArithmetic) {
   const nlohmann::json results = ReadJsonFile(kRun / "results.json");
-  const std::map<std::string, std::string> bound = {
-      {"correlation", "triad"}, {"som", "sgemm"}, {"som_bmu", "sgemm"},
-      {"esn", "sgemm"},         {"ridge", "dgemm"}};
+  const std::map<std::string, std::string> bound = {{"correlation", "triad"},
+                                                    {"som", "sgemm"},
+                                                    {"som_bmu", "sgemm"},
+                                                    {"esn", "sgemm"},
+                                                    {"ridge", "dgemm"}};
   std::map<std::string, int> seen;
   for (const auto& entry : results["peak_fractions"]) {
     const std::string stage = entry["stage"].get<std::string>();
