@@ -545,27 +545,28 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
   if (workers > 1) {
     result.runs = RunUnitsSideBySide(grid, encoder, encoded, result.split, parallelism, workers,
                                      prediction, arm_chain ? &support : nullptr, &progress);
-  }
-  std::size_t unit = 0;
-  for (std::size_t r = 0; workers == 1 && r < grid.runs.size(); ++r) {
-    const EsnRunSpec& spec = grid.runs[r];
-    MatrixXf w_res;  // drawn by the first of this team's units of the run
-    double w_res_seconds = 0.0;
-    for (esn::Context context : grid.contexts) {
-      if (plan.team_of_unit[unit++] != my_team) continue;
-      if (w_res.size() == 0) {
-        t0 = StageClock::now();
-        w_res = esn::MakeReservoirMatrix(spec.reservoir).cast<float>();
-        w_res_seconds = SecondsSince(t0);
+  } else {
+    // One unit after the other on every thread (under mpirun: this team's units).
+    std::size_t unit = 0;
+    for (const EsnRunSpec& spec : grid.runs) {
+      MatrixXf w_res;  // drawn by the first of this team's units of the run
+      double w_res_seconds = 0.0;
+      for (esn::Context context : grid.contexts) {
+        if (plan.team_of_unit[unit++] != my_team) continue;
+        if (w_res.size() == 0) {
+          t0 = StageClock::now();
+          w_res = esn::MakeReservoirMatrix(spec.reservoir).cast<float>();
+          w_res_seconds = SecondsSince(t0);
+        }
+        CommunicationVolume volume;
+        result.runs.push_back(RunOne(spec, context, w_res, w_res_seconds, encoder, encoded,
+                                     result.split, grid, parallelism,
+                                     team.has_value() ? &*team : nullptr, &volume, prediction,
+                                     arm_chain ? &support : nullptr));
+        result.communication_bytes += volume.bytes;
+        result.communication_seconds += volume.seconds;
+        progress.Advance();
       }
-      CommunicationVolume volume;
-      result.runs.push_back(RunOne(spec, context, w_res, w_res_seconds, encoder, encoded,
-                                   result.split, grid, parallelism,
-                                   team.has_value() ? &*team : nullptr, &volume, prediction,
-                                   arm_chain ? &support : nullptr));
-      result.communication_bytes += volume.bytes;
-      result.communication_seconds += volume.seconds;
-      progress.Advance();
     }
   }
   progress.Finish();

@@ -74,10 +74,11 @@ int ExchangeBmus(BmuExchange* exchange, int me, std::int64_t step, int bmu, floa
       std::this_thread::yield();
     }
   }
-  const float d[2] = {me == 0 ? distance : other.distance[parity],
-                      me == 0 ? other.distance[parity] : distance};
-  const int j[2] = {me == 0 ? bmu : other.index[parity], me == 0 ? other.index[parity] : bmu};
-  return d[1] < d[0] ? j[1] : j[0];
+  const float other_distance = other.distance[parity];
+  const int other_bmu = other.index[parity];
+  // Thread 0 owns the lower half.
+  if (me == 0) return other_distance < distance ? other_bmu : bmu;
+  return distance < other_distance ? bmu : other_bmu;
 }
 
 // What the steps of every thread read and write.
