@@ -540,12 +540,14 @@ SomCodebook SheetSom(Rng& rng, int d, int width) {
 
 // The test pass's decoding of one output column: both maps at h = 1..5 (the paper's map
 // sizes, smooth sheets as codebooks; chains of 200,000-step grid walks, the column's current
-// BMUs and predicted vectors following the walks), both decoders. arg onepass = 1:
-// PrimitivePredictor::NearestAndSupportBmus (one pass that keeps both minima, the support a
-// bit mask, the previous horizon's neurons as hints); 0: the previous form above, in the same
-// run. The two give the same neurons (checked before timing).
+// BMUs and predicted vectors following the walks), both decoders. arg form = 2:
+// PrimitivePredictor::NearestAndSupportBmusOfColumn (DecodeOutputColumn's: all five horizons
+// in one pass over each codebook, the previous column's neurons as hints); 1:
+// NearestAndSupportBmus per horizon (one pass per horizon that keeps both minima, the support a
+// bit mask, the previous horizon's neurons as hints); 0: the form before both, above. All
+// three give the same neurons (checked before timing).
 void BM_SupportDecoding(benchmark::State& state) {
-  const bool one_pass = state.range(0) == 1;
+  const int form = static_cast<int>(state.range(0));
   const int horizon = kDefaultHorizon;
   Rng rng(6, 0);
   const SomCodebook arm = SheetSom(rng, 13, 35), hand = SheetSom(rng, 9, 18);
@@ -575,12 +577,32 @@ void BM_SupportDecoding(benchmark::State& state) {
     }
   }
   std::vector<float> distances(arm.neurons());
+  std::vector<int> arm_out(horizon), hand_out(horizon), support_arm_out(horizon),
+      support_hand_out(horizon);
+  std::vector<DecodeHints> hints(horizon);
   auto decode = [&](int c, int* out) {
     const int arm_now = arm_walk[c], hand_now = hand_walk[c];
+    if (form == 2) {  // as DecodeOutputColumn: the previous column's neurons as hints
+      for (int h = 1; h <= horizon; ++h) {
+        const int k = 4 * (h < horizon ? h : h - 1);
+        hints[h - 1] = DecodeHints{out[k], out[k + 1], out[k + 2], out[k + 3]};
+      }
+      predictor.NearestAndSupportBmusOfColumn(columns.col(c).data(), horizon, arm_now, hand_now,
+                                              support, arm_out.data(), hand_out.data(),
+                                              support_arm_out.data(), support_hand_out.data(),
+                                              hints.data());
+      for (int h = 0; h < horizon; ++h) {
+        out[4 * h] = arm_out[h];
+        out[4 * h + 1] = hand_out[h];
+        out[4 * h + 2] = support_arm_out[h];
+        out[4 * h + 3] = support_hand_out[h];
+      }
+      return;
+    }
     for (int h = 1; h <= horizon; ++h) {
       const float* block = columns.col(c).data() + (h - 1) * dims;
       int* o = out + 4 * (h - 1);
-      if (one_pass) {  // as DecodeOutputColumn: the previous horizon's neurons as hints
+      if (form == 1) {  // the previous horizon's neurons as hints
         const DecodeHints hints = h == 1 ? DecodeHints{} : DecodeHints{o[-4], o[-3], o[-2], o[-1]};
         predictor.NearestAndSupportBmus(block, h, arm_now, hand_now, support, o, o + 1, o + 2,
                                         o + 3, hints);
@@ -611,7 +633,12 @@ void BM_SupportDecoding(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
   state.SetLabel(IsaName(ActiveIsa()));
 }
-BENCHMARK(BM_SupportDecoding)->Arg(0)->Arg(1)->ArgName("onepass")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SupportDecoding)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("form")
+    ->Unit(benchmark::kMicrosecond);
 
 // The readout product of a lockstep batch of 8 columns at N = 1,000 ([x; u] of 31 inputs,
 // H = 5 horizons of 22 rows): arg rows = 0, every horizon (Outputs, 112 rows, what the

@@ -105,6 +105,62 @@ void NearestAndSupportBmu(const SomCodebook& som, const MatrixXf& som_t, std::sp
   *supported = NearestAmong(distances.data(), among, also);
 }
 
+// The dispatched many-query kernel (simd_kernels.h); decided[q] false where it does not
+// decide query q.
+void NearestAndMaskedMany(const float* wt, int neurons, int dims, const float* x, int x_stride,
+                          int queries, const std::uint64_t* const* masks, const int* guesses,
+                          const int* masked_guesses, int* nearest, int* masked, bool* decided) {
+#if defined(NICOBENCH_HAVE_V4_KERNELS)
+  if (ActiveIsa() == Isa::kV4) {
+    return v4::NearestAndMaskedNearestMany(wt, neurons, dims, x, x_stride, queries, masks, guesses,
+                                           masked_guesses, nearest, masked, decided);
+  }
+#endif
+#if defined(__AVX2__) && defined(__FMA__)
+  v3::NearestAndMaskedNearestMany(wt, neurons, dims, x, x_stride, queries, masks, guesses,
+                                  masked_guesses, nearest, masked, decided);
+#else
+  std::fill_n(decided, queries, false);
+#endif
+}
+
+// At most this many horizons of a column go through the codebooks together.
+constexpr int kHorizonsAtOnce = 8;
+
+// NearestAndSupportBmu of horizons h0 + 1 .. h0 + count of one map for one column at once:
+// query q is the block of horizon h0 + q + 1 at x + q * x_stride, its support
+// chain.SupportMask(now, h0 + q + 1), its hints hint[q] and support_hint[q].
+void NearestAndSupportBmuOfHorizons(const SomCodebook& som, const MatrixXf& som_t,
+                                    const MarkovChain& chain, int now, int h0, int count,
+                                    const float* x, int x_stride, const int* hint,
+                                    const int* support_hint, int* nearest, int* supported) {
+  NB_DEMAND(count >= 1 && count <= kHorizonsAtOnce);
+  const std::uint64_t* masks[kHorizonsAtOnce];
+  int guesses[kHorizonsAtOnce], masked_guesses[kHorizonsAtOnce];
+  bool decided[kHorizonsAtOnce];
+  for (int q = 0; q < count; ++q) {
+    const std::span<const std::uint64_t> mask = chain.SupportMask(now, h0 + q + 1);
+    NB_DEMAND(static_cast<int>(mask.size()) * 64 >= som.neurons());
+    NB_DEMAND(hint[q] < som.neurons() && support_hint[q] < som.neurons());
+    masks[q] = mask.data();
+    const bool hint_in_support =
+        support_hint[q] >= 0 && ((mask[support_hint[q] / 64] >> (support_hint[q] % 64)) & 1u) != 0;
+    masked_guesses[q] = hint_in_support ? support_hint[q] : now;
+    guesses[q] = hint[q] >= 0 ? hint[q] : masked_guesses[q];
+  }
+  NearestAndMaskedMany(som_t.data(), som.neurons(), som.dims(), x, x_stride, count, masks,
+                       guesses, masked_guesses, nearest, supported, decided);
+  for (int q = 0; q < count; ++q) {
+    if (decided[q]) continue;
+    thread_local std::vector<float> distances;  // grows once per thread
+    if (distances.size() < static_cast<std::size_t>(som.neurons())) distances.resize(som.neurons());
+    SquaredDistances(som_t.data(), som.neurons(), som.dims(), x + static_cast<long>(q) * x_stride,
+                     distances.data());
+    nearest[q] = NearestOfAll(distances.data(), som.neurons());
+    supported[q] = NearestAmong(distances.data(), chain.Reachable(now, h0 + q + 1), now);
+  }
+}
+
 // The support decoder of one map: a small support is searched neuron by neuron, a large one
 // through all distances at once (NearestAndSupportBmu); both give FindBmuAmong's neuron.
 int SupportBmu(const SomCodebook& som, const MatrixXf& som_t, std::span<const int> among, int also,
@@ -328,6 +384,36 @@ void PrimitivePredictor::NearestAndSupportBmus(const float* block, int h, int ar
                        hints.support_hand, hand_bmu, support_hand_bmu);
 }
 
+void PrimitivePredictor::NearestAndSupportBmusOfColumn(const float* column, int horizons,
+                                                       int arm_now, int hand_now,
+                                                       const TransitionSupport& support,
+                                                       int* arm_bmu, int* hand_bmu,
+                                                       int* support_arm_bmu, int* support_hand_bmu,
+                                                       const DecodeHints* hints) const {
+  NB_DEMAND(support.arm != nullptr && support.hand != nullptr);
+  NB_DEMAND(support.arm->states() == arm_->neurons() && support.hand->states() == hand_->neurons());
+  NB_DEMAND(horizons >= 1 && horizons <= horizon_);
+  const int stride = target_dims();
+  for (int h0 = 0; h0 < horizons; h0 += kHorizonsAtOnce) {
+    const int count = std::min(kHorizonsAtOnce, horizons - h0);
+    int arm_hint[kHorizonsAtOnce], hand_hint[kHorizonsAtOnce],
+        support_arm_hint[kHorizonsAtOnce], support_hand_hint[kHorizonsAtOnce];
+    for (int q = 0; q < count; ++q) {
+      const DecodeHints hq = hints != nullptr ? hints[h0 + q] : DecodeHints{};
+      arm_hint[q] = hq.arm;
+      hand_hint[q] = hq.hand;
+      support_arm_hint[q] = hq.support_arm;
+      support_hand_hint[q] = hq.support_hand;
+    }
+    const float* block = column + static_cast<long>(h0) * stride;
+    NearestAndSupportBmuOfHorizons(*arm_, arm_t_, *support.arm, arm_now, h0, count, block, stride,
+                                   arm_hint, support_arm_hint, arm_bmu + h0, support_arm_bmu + h0);
+    NearestAndSupportBmuOfHorizons(*hand_, hand_t_, *support.hand, hand_now, h0, count,
+                                   block + arm_->dims(), stride, hand_hint, support_hand_hint,
+                                   hand_bmu + h0, support_hand_bmu + h0);
+  }
+}
+
 void PrimitivePredictor::SupportBmus(const float* block, int h, int arm_now, int hand_now,
                                      const TransitionSupport& support, int* arm_bmu,
                                      int* hand_bmu) const {
@@ -485,36 +571,47 @@ void DecodeOutputColumn(const PrimitivePredictor& predictor, const float* column
   const std::vector<int>& hb = *truth.hand_bmu;
   const int steps = static_cast<int>(a.size());
   const int dims = predictor.target_dims();
-  // The previous step's entries (steps come in order): its horizon h + 1 predicted the same
-  // step t + h, so its neurons are the best hints; else this step's horizon h - 1.
-  // (Any neurons would do as hints: only the search's speed depends on them.)
-  NB_DEMAND(support == nullptr || out.support_arm_bmu.size() == out.arm_bmu.size());
-  const int previous = static_cast<int>(std::min<std::size_t>(
-      std::max(0, std::min(predictor.horizon(), steps - t)), out.arm_bmu.size()));
-  const std::size_t previous_begin = out.arm_bmu.size() - previous;
-  for (int h = 1; h <= predictor.horizon() && t + h < steps; ++h) {
-    const float* block = column + (h - 1) * dims;
-    int pa = 0, ph = 0, sa = 0, sh = 0;
-    if (support == nullptr) {
-      predictor.NearestBmus(block, &pa, &ph);
-    } else {
-      DecodeHints hints;
-      const std::size_t k = h + 1 <= previous ? previous_begin + h : out.arm_bmu.size() - 1;
-      if (h + 1 <= previous || h >= 2) {
-        hints = {out.arm_bmu[k], out.hand_bmu[k], out.support_arm_bmu[k], out.support_hand_bmu[k]};
-      }
-      predictor.NearestAndSupportBmus(block, h, a[t], hb[t], *support, &pa, &ph, &sa, &sh, hints);
+  const int horizons = std::max(0, std::min(predictor.horizon(), steps - 1 - t));
+  const std::size_t begin = out.arm_bmu.size();
+  out.arm_bmu.resize(begin + horizons);
+  out.hand_bmu.resize(begin + horizons);
+  if (support == nullptr) {
+    for (int h = 1; h <= horizons; ++h) {
+      predictor.NearestBmus(column + (h - 1) * dims, &out.arm_bmu[begin + h - 1],
+                            &out.hand_bmu[begin + h - 1]);
     }
-    out.arm_bmu.push_back(pa);
-    out.hand_bmu.push_back(ph);
+  } else if (horizons > 0) {
+    NB_DEMAND(out.support_arm_bmu.size() == begin);
+    // The previous step's entries (steps come in order) are the best hints: its horizon
+    // h + 1 predicted the same step t + h, else its horizon h the step before. (Any neurons
+    // would do: only the search's speed depends on them.)
+    const int previous = static_cast<int>(
+        std::min<std::size_t>(std::max(0, std::min(predictor.horizon(), steps - t)), begin));
+    const std::size_t previous_begin = begin - previous;
+    thread_local std::vector<DecodeHints> hints;
+    hints.assign(horizons, DecodeHints{});
+    for (int h = 1; h <= horizons && h <= previous; ++h) {
+      const std::size_t k = previous_begin + (h + 1 <= previous ? h : h - 1);
+      hints[h - 1] = {out.arm_bmu[k], out.hand_bmu[k], out.support_arm_bmu[k],
+                      out.support_hand_bmu[k]};
+    }
+    out.support_arm_bmu.resize(begin + horizons);
+    out.support_hand_bmu.resize(begin + horizons);
+    predictor.NearestAndSupportBmusOfColumn(column, horizons, a[t], hb[t], *support,
+                                            &out.arm_bmu[begin], &out.hand_bmu[begin],
+                                            &out.support_arm_bmu[begin],
+                                            &out.support_hand_bmu[begin], hints.data());
+  }
+  for (int h = 1; h <= horizons; ++h) {
+    const float* block = column + (h - 1) * dims;
+    const std::size_t k = begin + h - 1;
     out.squared_error.push_back(
         SquaredError(block, predictor.arm(), predictor.hand(), a[t + h], hb[t + h]));
-    out.snap_error.push_back(SquaredError(block, predictor.arm(), predictor.hand(), pa, ph));
+    out.snap_error.push_back(
+        SquaredError(block, predictor.arm(), predictor.hand(), out.arm_bmu[k], out.hand_bmu[k]));
     if (support == nullptr) continue;
-    out.support_arm_bmu.push_back(sa);
-    out.support_hand_bmu.push_back(sh);
-    out.support_snap_error.push_back(
-        SquaredError(block, predictor.arm(), predictor.hand(), sa, sh));
+    out.support_snap_error.push_back(SquaredError(block, predictor.arm(), predictor.hand(),
+                                                  out.support_arm_bmu[k], out.support_hand_bmu[k]));
   }
 }
 

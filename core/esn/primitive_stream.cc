@@ -39,6 +39,7 @@ PredictingRecognizer::PredictingRecognizer(const Reservoir& reservoir,
   forecast_.support_arm_bmu.assign(predictor.horizon(), -1);
   forecast_.support_hand_bmu.assign(predictor.horizon(), -1);
   forecast_.support_phase_at.assign(predictor.horizon(), -1);
+  hints_.resize(predictor.horizon());
 }
 
 void PredictingRecognizer::Reset() {
@@ -58,23 +59,27 @@ const PrimitiveForecast& PredictingRecognizer::Push(const float* arm_raw, const 
   if (!forecast_.phase.stepped) return forecast_;
   predictor_->Outputs(recognizer_.state_column(), reservoir_->column_stride(), 1,
                       outputs_.data());
-  const int dims = predictor_->target_dims();
-  for (int h = 0; h < predictor_->horizon(); ++h) {
-    const float* block = outputs_.data() + h * dims;
-    if (with_support_) {
-      // The previous horizon's neurons bound the search (DecodeHints).
-      using Hints = DecodeHints;
-      const Hints hints =
-          h == 0 ? Hints{}
-                 : Hints{forecast_.arm_bmu[h - 1], forecast_.hand_bmu[h - 1],
-                         forecast_.support_arm_bmu[h - 1], forecast_.support_hand_bmu[h - 1]};
-      predictor_->NearestAndSupportBmus(block, h + 1, forecast_.phase.arm_bmu,
-                                        forecast_.phase.hand_bmu, support_, &forecast_.arm_bmu[h],
-                                        &forecast_.hand_bmu[h], &forecast_.support_arm_bmu[h],
-                                        &forecast_.support_hand_bmu[h], hints);
-    } else {
-      predictor_->NearestBmus(block, &forecast_.arm_bmu[h], &forecast_.hand_bmu[h]);
+  const int horizon = predictor_->horizon();
+  if (with_support_) {
+    // The previous step's forecast bounds the searches (DecodeHints): its horizon h + 1
+    // predicted this step's horizon h, else its horizon h the step before.
+    for (int h = 0; h < horizon; ++h) {
+      const int k = h + 1 < horizon ? h + 1 : h;
+      hints_[h] = {forecast_.arm_bmu[k], forecast_.hand_bmu[k], forecast_.support_arm_bmu[k],
+                   forecast_.support_hand_bmu[k]};
     }
+    predictor_->NearestAndSupportBmusOfColumn(
+        outputs_.data(), horizon, forecast_.phase.arm_bmu, forecast_.phase.hand_bmu, support_,
+        forecast_.arm_bmu.data(), forecast_.hand_bmu.data(), forecast_.support_arm_bmu.data(),
+        forecast_.support_hand_bmu.data(), hints_.data());
+  } else {
+    const int dims = predictor_->target_dims();
+    for (int h = 0; h < horizon; ++h) {
+      predictor_->NearestBmus(outputs_.data() + h * dims, &forecast_.arm_bmu[h],
+                              &forecast_.hand_bmu[h]);
+    }
+  }
+  for (int h = 0; h < horizon; ++h) {
     forecast_.phase_at[h] = phases_->Dominant(forecast_.arm_bmu[h], forecast_.hand_bmu[h]);
     if (!with_support_) continue;
     forecast_.support_phase_at[h] =

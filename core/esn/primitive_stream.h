@@ -50,6 +50,7 @@ class PredictingRecognizer {
   TransitionSupport support_;
   bool with_support_ = false;
   PrimitiveForecast forecast_;
+  std::vector<DecodeHints> hints_;  // [H], with a support
   VectorXf outputs_;
 };
 

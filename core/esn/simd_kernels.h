@@ -37,7 +37,15 @@ namespace nicobench::esn {
   /* is not finite (NaN or +inf distances).                                                */   \
   bool NearestAndMaskedNearest(const float* wt, int neurons, int dims, const float* x,          \
                                const std::uint64_t* mask, int guess, int masked_guess,          \
-                               int* nearest, int* masked);
+                               int* nearest, int* masked);                                      \
+  /* NearestAndMaskedNearest of `queries` vectors, query q at x + q * x_stride with mask    */  \
+  /* masks[q] and guesses[q], masked_guesses[q], into nearest[q], masked[q]; decided[q] its  */ \
+  /* return value. Each codebook line is loaded once for up to 8 queries; every query gets  */  \
+  /* the neurons of its own call.                                                          */   \
+  void NearestAndMaskedNearestMany(const float* wt, int neurons, int dims, const float* x,      \
+                                   int x_stride, int queries, const std::uint64_t* const* masks, \
+                                   const int* guesses, const int* masked_guesses, int* nearest, \
+                                   int* masked, bool* decided);
 
 namespace v3 {
 NICOBENCH_SIMD_KERNEL_DECLARATIONS

@@ -319,101 +319,150 @@ void TakeIfNearer(float distance, int neuron, float* best_distance, int* best) {
   }
 }
 
-}  // namespace
+constexpr int kMaxQueries = 8;
 
-bool NearestAndMaskedNearest(const float* wt, int neurons, int dims, const float* x,
-                             const std::uint64_t* mask, int guess, int masked_guess,
-                             int* nearest, int* masked) {
+// NearestAndMaskedNearest for Q queries at once (see NearestAndMaskedNearestMany): every
+// codebook line is loaded once for all Q, and the Q FMA chains of a group are independent.
+// Each query's distances are its own chains, its minima its own lanes, so each query gets
+// the neurons it would get alone.
+template <int Q>
+void NearestAndMaskedOf(const float* wt, int neurons, int dims, const float* x, int x_stride,
+                        const std::uint64_t* const* masks, const int* guesses,
+                        const int* masked_guesses, int* nearest, int* masked, bool* decided) {
   const float inf = __builtin_inff();
   // The guesses' distances bound the two minima from the start (a neuron of the mask is a
   // neuron too).
-  float bound = 0.0f, masked_bound = 0.0f;
-  for (int k = 0; k < dims; ++k) {
-    const float diff = wt[static_cast<long>(k) * neurons + guess] - x[k];
-    bound = __builtin_fmaf(diff, diff, bound);
-    const float masked_diff = wt[static_cast<long>(k) * neurons + masked_guess] - x[k];
-    masked_bound = __builtin_fmaf(masked_diff, masked_diff, masked_bound);
+  float bound[Q], masked_bound[Q];
+  for (int q = 0; q < Q; ++q) {
+    const float* xq = x + static_cast<long>(q) * x_stride;
+    float b = 0.0f, mb = 0.0f;
+    for (int k = 0; k < dims; ++k) {
+      const float diff = wt[static_cast<long>(k) * neurons + guesses[q]] - xq[k];
+      b = __builtin_fmaf(diff, diff, b);
+      const float masked_diff = wt[static_cast<long>(k) * neurons + masked_guesses[q]] - xq[k];
+      mb = __builtin_fmaf(masked_diff, masked_diff, mb);
+    }
+    bound[q] = mb < b ? mb : b;
+    masked_bound[q] = mb;
   }
-  bound = masked_bound < bound ? masked_bound : bound;
-  // Per lane the first nearest neuron of all and of the mask's (strict <: ties keep the lower
-  // neuron, as the neurons come in ascending order), merged over the lanes at the end.
-  float best_all = inf, best_masked = inf;
-  int all_at = 0, masked_at = 0;
+  // Per query and lane the first nearest neuron of all and of the mask's (strict <: ties
+  // keep the lower neuron, as the neurons come in ascending order), merged over the lanes at
+  // the end.
+  float best_all[Q], best_masked[Q];
+  int all_at[Q], masked_at[Q];
+  for (int q = 0; q < Q; ++q) {
+    best_all[q] = best_masked[q] = inf;
+    all_at[q] = masked_at[q] = 0;
+  }
   int i = 0;
-  // A group of neurons is abandoned once no partial sum is both below its lane's best of all
-  // and at most the bound of all (nor, for a neuron of the mask, below its lane's best of the
-  // mask and at most the mask's bound): partial sums only grow, so none of them could win
-  // either minimum (a neuron as far as a guess is kept: it may come first).
+  // A group of neurons is abandoned once, for every query, no partial sum is both below its
+  // lane's best of all and at most the bound of all (nor, for a neuron of the mask, below its
+  // lane's best of the mask and at most the mask's bound): partial sums only grow, so none of
+  // them could win a minimum (a neuron as far as a guess is kept: it may come first).
 #if defined(__AVX512F__)
   if (neurons >= 16) {
-    __m512 lane_all = _mm512_set1_ps(inf), lane_masked = lane_all;
-    __m512i index_all = _mm512_setzero_si512(), index_masked = index_all;
-    __m512i index = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    const __m512i sixteen = _mm512_set1_epi32(16);
-    const __m512 bound16 = _mm512_set1_ps(bound), masked_bound16 = _mm512_set1_ps(masked_bound);
-    for (; i + 16 <= neurons; i += 16, index = _mm512_add_epi32(index, sixteen)) {
+    __m512 lane_all[Q], lane_masked[Q], bound16[Q], masked_bound16[Q];
+    __m512i index_all[Q], index_masked[Q];
+    for (int q = 0; q < Q; ++q) {
+      lane_all[q] = lane_masked[q] = _mm512_set1_ps(inf);
+      index_all[q] = index_masked[q] = _mm512_setzero_si512();
+      bound16[q] = _mm512_set1_ps(bound[q]);
+      masked_bound16[q] = _mm512_set1_ps(masked_bound[q]);
+    }
+    const __m512i lanes = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    for (; i + 16 <= neurons; i += 16) {
       // i % 16 == 0: the 16 bits lie in one word.
-      const __mmask16 in = static_cast<__mmask16>(mask[i >> 6] >> (i & 63));
-      __m512 sum = _mm512_setzero_ps();
+      __mmask16 in[Q];
+      __m512 sum[Q];
+      for (int q = 0; q < Q; ++q) {
+        in[q] = static_cast<__mmask16>(masks[q][i >> 6] >> (i & 63));
+        sum[q] = _mm512_setzero_ps();
+      }
       bool abandoned = false;
       for (int k = 0; k < dims; ++k) {
-        const __m512 diff = _mm512_sub_ps(_mm512_loadu_ps(wt + static_cast<long>(k) * neurons + i),
-                                          _mm512_set1_ps(x[k]));
-        sum = _mm512_fmadd_ps(diff, diff, sum);
-        if ((k & 3) == 3 && k + 1 < dims &&
-            (_mm512_mask_cmp_ps_mask(_mm512_cmp_ps_mask(sum, bound16, _CMP_LE_OQ), sum, lane_all,
-                                     _CMP_LT_OQ) |
-             _mm512_mask_cmp_ps_mask(_mm512_mask_cmp_ps_mask(in, sum, masked_bound16, _CMP_LE_OQ),
-                                     sum, lane_masked, _CMP_LT_OQ)) == 0) {
-          abandoned = true;
-          break;
+        const __m512 w = _mm512_loadu_ps(wt + static_cast<long>(k) * neurons + i);
+        for (int q = 0; q < Q; ++q) {
+          const __m512 diff = _mm512_sub_ps(w, _mm512_set1_ps(x[static_cast<long>(q) * x_stride + k]));
+          sum[q] = _mm512_fmadd_ps(diff, diff, sum[q]);
+        }
+        if ((k & 3) == 3 && k + 1 < dims) {
+          __mmask16 live = 0;
+          for (int q = 0; q < Q; ++q) {
+            live |= _mm512_mask_cmp_ps_mask(_mm512_cmp_ps_mask(sum[q], bound16[q], _CMP_LE_OQ),
+                                            sum[q], lane_all[q], _CMP_LT_OQ) |
+                    _mm512_mask_cmp_ps_mask(
+                        _mm512_mask_cmp_ps_mask(in[q], sum[q], masked_bound16[q], _CMP_LE_OQ),
+                        sum[q], lane_masked[q], _CMP_LT_OQ);
+          }
+          if (live == 0) {
+            abandoned = true;
+            break;
+          }
         }
       }
       if (abandoned) continue;
-      const __mmask16 better = _mm512_cmp_ps_mask(sum, lane_all, _CMP_LT_OQ);
-      lane_all = _mm512_mask_mov_ps(lane_all, better, sum);
-      index_all = _mm512_mask_mov_epi32(index_all, better, index);
-      const __mmask16 better_masked = _mm512_mask_cmp_ps_mask(in, sum, lane_masked, _CMP_LT_OQ);
-      lane_masked = _mm512_mask_mov_ps(lane_masked, better_masked, sum);
-      index_masked = _mm512_mask_mov_epi32(index_masked, better_masked, index);
+      const __m512i index = _mm512_add_epi32(lanes, _mm512_set1_epi32(i));
+      for (int q = 0; q < Q; ++q) {
+        const __mmask16 better = _mm512_cmp_ps_mask(sum[q], lane_all[q], _CMP_LT_OQ);
+        lane_all[q] = _mm512_mask_mov_ps(lane_all[q], better, sum[q]);
+        index_all[q] = _mm512_mask_mov_epi32(index_all[q], better, index);
+        const __mmask16 better_masked =
+            _mm512_mask_cmp_ps_mask(in[q], sum[q], lane_masked[q], _CMP_LT_OQ);
+        lane_masked[q] = _mm512_mask_mov_ps(lane_masked[q], better_masked, sum[q]);
+        index_masked[q] = _mm512_mask_mov_epi32(index_masked[q], better_masked, index);
+      }
     }
-    alignas(64) float d[16], dm[16];
-    alignas(64) int n[16], nm[16];
-    _mm512_store_ps(d, lane_all);
-    _mm512_store_ps(dm, lane_masked);
-    _mm512_store_si512(n, index_all);
-    _mm512_store_si512(nm, index_masked);
-    for (int j = 0; j < 16; ++j) {
-      TakeIfNearer(d[j], n[j], &best_all, &all_at);
-      TakeIfNearer(dm[j], nm[j], &best_masked, &masked_at);
+    for (int q = 0; q < Q; ++q) {
+      alignas(64) float d[16], dm[16];
+      alignas(64) int n[16], nm[16];
+      _mm512_store_ps(d, lane_all[q]);
+      _mm512_store_ps(dm, lane_masked[q]);
+      _mm512_store_si512(n, index_all[q]);
+      _mm512_store_si512(nm, index_masked[q]);
+      for (int j = 0; j < 16; ++j) {
+        TakeIfNearer(d[j], n[j], &best_all[q], &all_at[q]);
+        TakeIfNearer(dm[j], nm[j], &best_masked[q], &masked_at[q]);
+      }
     }
   }
 #else
   if (neurons >= 8) {
-    __m256 lane_all = _mm256_set1_ps(inf), lane_masked = lane_all;
-    __m256i index_all = _mm256_setzero_si256(), index_masked = index_all;
-    __m256i index = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    const __m256i eight = _mm256_set1_epi32(8);
+    __m256 lane_all[Q], lane_masked[Q], bound8[Q], masked_bound8[Q];
+    __m256i index_all[Q], index_masked[Q];
+    for (int q = 0; q < Q; ++q) {
+      lane_all[q] = lane_masked[q] = _mm256_set1_ps(inf);
+      index_all[q] = index_masked[q] = _mm256_setzero_si256();
+      bound8[q] = _mm256_set1_ps(bound[q]);
+      masked_bound8[q] = _mm256_set1_ps(masked_bound[q]);
+    }
+    const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
-    const __m256 bound8 = _mm256_set1_ps(bound), masked_bound8 = _mm256_set1_ps(masked_bound);
-    for (; i + 8 <= neurons; i += 8, index = _mm256_add_epi32(index, eight)) {
+    for (; i + 8 <= neurons; i += 8) {
       // i % 8 == 0: the 8 bits lie in one word; each lane's bit spread over the lane.
-      const int byte = static_cast<int>((mask[i >> 6] >> (i & 63)) & 0xffu);
-      const __m256 in = _mm256_castsi256_ps(
-          _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(byte), bit), bit));
-      __m256 sum = _mm256_setzero_ps();
+      __m256 in[Q], sum[Q];
+      for (int q = 0; q < Q; ++q) {
+        const int byte = static_cast<int>((masks[q][i >> 6] >> (i & 63)) & 0xffu);
+        in[q] = _mm256_castsi256_ps(
+            _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(byte), bit), bit));
+        sum[q] = _mm256_setzero_ps();
+      }
       bool abandoned = false;
       for (int k = 0; k < dims; ++k) {
-        const __m256 diff = _mm256_sub_ps(_mm256_loadu_ps(wt + static_cast<long>(k) * neurons + i),
-                                          _mm256_set1_ps(x[k]));
-        sum = _mm256_fmadd_ps(diff, diff, sum);
+        const __m256 w = _mm256_loadu_ps(wt + static_cast<long>(k) * neurons + i);
+        for (int q = 0; q < Q; ++q) {
+          const __m256 diff = _mm256_sub_ps(w, _mm256_set1_ps(x[static_cast<long>(q) * x_stride + k]));
+          sum[q] = _mm256_fmadd_ps(diff, diff, sum[q]);
+        }
         if ((k & 3) == 3 && k + 1 < dims) {
-          const __m256 live_all = _mm256_and_ps(_mm256_cmp_ps(sum, bound8, _CMP_LE_OQ),
-                                                _mm256_cmp_ps(sum, lane_all, _CMP_LT_OQ));
-          const __m256 live_masked =
-              _mm256_and_ps(_mm256_and_ps(in, _mm256_cmp_ps(sum, masked_bound8, _CMP_LE_OQ)),
-                            _mm256_cmp_ps(sum, lane_masked, _CMP_LT_OQ));
-          const __m256 live = _mm256_or_ps(live_all, live_masked);
+          __m256 live = _mm256_setzero_ps();
+          for (int q = 0; q < Q; ++q) {
+            const __m256 live_all = _mm256_and_ps(_mm256_cmp_ps(sum[q], bound8[q], _CMP_LE_OQ),
+                                                  _mm256_cmp_ps(sum[q], lane_all[q], _CMP_LT_OQ));
+            const __m256 live_masked = _mm256_and_ps(
+                _mm256_and_ps(in[q], _mm256_cmp_ps(sum[q], masked_bound8[q], _CMP_LE_OQ)),
+                _mm256_cmp_ps(sum[q], lane_masked[q], _CMP_LT_OQ));
+            live = _mm256_or_ps(live, _mm256_or_ps(live_all, live_masked));
+          }
           if (_mm256_movemask_ps(live) == 0) {
             abandoned = true;
             break;
@@ -421,45 +470,85 @@ bool NearestAndMaskedNearest(const float* wt, int neurons, int dims, const float
         }
       }
       if (abandoned) continue;
-      const __m256 better = _mm256_cmp_ps(sum, lane_all, _CMP_LT_OQ);
-      lane_all = _mm256_blendv_ps(lane_all, sum, better);
-      index_all = _mm256_castps_si256(_mm256_blendv_ps(_mm256_castsi256_ps(index_all),
-                                                       _mm256_castsi256_ps(index), better));
-      const __m256 better_masked = _mm256_and_ps(in, _mm256_cmp_ps(sum, lane_masked, _CMP_LT_OQ));
-      lane_masked = _mm256_blendv_ps(lane_masked, sum, better_masked);
-      index_masked = _mm256_castps_si256(_mm256_blendv_ps(
-          _mm256_castsi256_ps(index_masked), _mm256_castsi256_ps(index), better_masked));
+      const __m256i index = _mm256_add_epi32(lanes, _mm256_set1_epi32(i));
+      for (int q = 0; q < Q; ++q) {
+        const __m256 better = _mm256_cmp_ps(sum[q], lane_all[q], _CMP_LT_OQ);
+        lane_all[q] = _mm256_blendv_ps(lane_all[q], sum[q], better);
+        index_all[q] = _mm256_castps_si256(_mm256_blendv_ps(
+            _mm256_castsi256_ps(index_all[q]), _mm256_castsi256_ps(index), better));
+        const __m256 better_masked =
+            _mm256_and_ps(in[q], _mm256_cmp_ps(sum[q], lane_masked[q], _CMP_LT_OQ));
+        lane_masked[q] = _mm256_blendv_ps(lane_masked[q], sum[q], better_masked);
+        index_masked[q] = _mm256_castps_si256(_mm256_blendv_ps(
+            _mm256_castsi256_ps(index_masked[q]), _mm256_castsi256_ps(index), better_masked));
+      }
     }
-    alignas(32) float d[8], dm[8];
-    alignas(32) int n[8], nm[8];
-    _mm256_store_ps(d, lane_all);
-    _mm256_store_ps(dm, lane_masked);
-    _mm256_store_si256(reinterpret_cast<__m256i*>(n), index_all);
-    _mm256_store_si256(reinterpret_cast<__m256i*>(nm), index_masked);
-    for (int j = 0; j < 8; ++j) {
-      TakeIfNearer(d[j], n[j], &best_all, &all_at);
-      TakeIfNearer(dm[j], nm[j], &best_masked, &masked_at);
+    for (int q = 0; q < Q; ++q) {
+      alignas(32) float d[8], dm[8];
+      alignas(32) int n[8], nm[8];
+      _mm256_store_ps(d, lane_all[q]);
+      _mm256_store_ps(dm, lane_masked[q]);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(n), index_all[q]);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(nm), index_masked[q]);
+      for (int j = 0; j < 8; ++j) {
+        TakeIfNearer(d[j], n[j], &best_all[q], &all_at[q]);
+        TakeIfNearer(dm[j], nm[j], &best_masked[q], &masked_at[q]);
+      }
     }
   }
 #endif
-  for (; i < neurons; ++i) {
-    float sum = 0.0f;
-    for (int k = 0; k < dims; ++k) {
-      const float diff = wt[static_cast<long>(k) * neurons + i] - x[k];
-      sum = __builtin_fmaf(diff, diff, sum);
+  for (int q = 0; q < Q; ++q) {
+    const float* xq = x + static_cast<long>(q) * x_stride;
+    for (int r = i; r < neurons; ++r) {
+      float sum = 0.0f;
+      for (int k = 0; k < dims; ++k) {
+        const float diff = wt[static_cast<long>(k) * neurons + r] - xq[k];
+        sum = __builtin_fmaf(diff, diff, sum);
+      }
+      if (sum < best_all[q]) {
+        best_all[q] = sum;
+        all_at[q] = r;
+      }
+      if (((masks[q][r >> 6] >> (r & 63)) & 1u) != 0 && sum < best_masked[q]) {
+        best_masked[q] = sum;
+        masked_at[q] = r;
+      }
     }
-    if (sum < best_all) {
-      best_all = sum;
-      all_at = i;
-    }
-    if (((mask[i >> 6] >> (i & 63)) & 1u) != 0 && sum < best_masked) {
-      best_masked = sum;
-      masked_at = i;
-    }
+    // No finite minimum (a NaN or +inf distance, or an empty mask): the caller decides.
+    decided[q] = best_all[q] < inf && best_masked[q] < inf;
+    nearest[q] = all_at[q];
+    masked[q] = masked_at[q];
   }
-  // No finite minimum (a NaN or +inf distance, or an empty mask): the caller decides.
-  if (!(best_all < inf) || !(best_masked < inf)) return false;
-  *nearest = all_at;
-  *masked = masked_at;
+}
+
+}  // namespace
+
+bool NearestAndMaskedNearest(const float* wt, int neurons, int dims, const float* x,
+                             const std::uint64_t* mask, int guess, int masked_guess,
+                             int* nearest, int* masked) {
+  int n = 0, m = 0;
+  bool decided = false;
+  NearestAndMaskedOf<1>(wt, neurons, dims, x, dims, &mask, &guess, &masked_guess, &n, &m,
+                        &decided);
+  if (!decided) return false;
+  *nearest = n;
+  *masked = m;
   return true;
+}
+
+void NearestAndMaskedNearestMany(const float* wt, int neurons, int dims, const float* x,
+                                 int x_stride, int queries, const std::uint64_t* const* masks,
+                                 const int* guesses, const int* masked_guesses, int* nearest,
+                                 int* masked, bool* decided) {
+  using Kernel = void (*)(const float*, int, int, const float*, int, const std::uint64_t* const*,
+                          const int*, const int*, int*, int*, bool*);
+  static constexpr Kernel kOf[kMaxQueries] = {
+      &NearestAndMaskedOf<1>, &NearestAndMaskedOf<2>, &NearestAndMaskedOf<3>,
+      &NearestAndMaskedOf<4>, &NearestAndMaskedOf<5>, &NearestAndMaskedOf<6>,
+      &NearestAndMaskedOf<7>, &NearestAndMaskedOf<8>};
+  for (int q = 0; q < queries; q += kMaxQueries) {
+    const int count = queries - q < kMaxQueries ? queries - q : kMaxQueries;
+    kOf[count - 1](wt, neurons, dims, x + static_cast<long>(q) * x_stride, x_stride, masks + q,
+                   guesses + q, masked_guesses + q, nearest + q, masked + q, decided + q);
+  }
 }

@@ -4,6 +4,8 @@
 
 #include <cstring>
 #include <limits>
+#include <memory>
+#include <utility>
 
 #include "core/common/check.h"
 #include "core/common/isa.h"
@@ -178,6 +180,72 @@ TEST(SimdKernelsTest, OnePassDecoderEqualsFindBmuAndFindBmuAmong) {
     }
   }
   EXPECT_GE(checked, 600);
+}
+
+// The many-query kernel, both ISA copies: every query (1 to 11 of them, past the 8 that go
+// through the codebook together) gets the neurons of its own one-query call, with its own
+// mask and guesses, on exact ties; a query with no finite minimum is undecided alone.
+TEST(SimdKernelsTest, ManyQueryDecoderGivesEachQueryItsOwnCall) {
+  using One =
+      bool (*)(const float*, int, int, const float*, const std::uint64_t*, int, int, int*, int*);
+  using Many = void (*)(const float*, int, int, const float*, int, int,
+                        const std::uint64_t* const*, const int*, const int*, int*, int*, bool*);
+  std::vector<std::pair<One, Many>> kernels = {
+      {&v3::NearestAndMaskedNearest, &v3::NearestAndMaskedNearestMany}};
+#if defined(NICOBENCH_HAVE_V4_KERNELS)
+  if (CpuHasV4()) {
+    kernels.push_back({&v4::NearestAndMaskedNearest, &v4::NearestAndMaskedNearestMany});
+  }
+#endif
+  Rng rng(10, 0);
+  int checked = 0;
+  for (const int neurons : {5, 16, 37, 324, 1225}) {
+    const int dims = neurons % 2 == 0 ? 9 : 13;
+    MatrixXf codebook(dims, neurons);
+    for (int i = 0; i < codebook.size(); ++i) codebook.data()[i] = static_cast<float>(rng.Normal());
+    for (int i = 3; i + 2 < neurons; i += 7) codebook.col(i + 2) = codebook.col(i);  // ties
+    const MatrixXf wt = codebook.transpose();
+    const int words = (neurons + 63) / 64;
+    for (int queries = 1; queries <= 11; ++queries) {
+      const int stride = dims + 3;  // queries apart by more than their dims, as in a column
+      VectorXf x(stride * queries);
+      std::vector<std::vector<std::uint64_t>> mask_words(queries);
+      std::vector<const std::uint64_t*> masks(queries);
+      std::vector<int> guesses(queries), masked_guesses(queries);
+      for (int q = 0; q < queries; ++q) {
+        for (int k = 0; k < stride; ++k) x[q * stride + k] = static_cast<float>(rng.Normal());
+        if (q % 3 == 1) x.segment(q * stride, dims) = codebook.col(rng.UniformInt(neurons));
+        if (q == 4) x.segment(q * stride, dims).setConstant(1e30f);  // every distance +inf
+        mask_words[q].assign(words, 0);
+        masked_guesses[q] = static_cast<int>(rng.UniformInt(neurons));
+        for (int i = 0; i < neurons; ++i) {
+          if (i == masked_guesses[q] || rng.Uniform() < 0.1 * (q % 4 + 1)) {
+            mask_words[q][i / 64] |= std::uint64_t{1} << (i % 64);
+          }
+        }
+        masks[q] = mask_words[q].data();
+        guesses[q] = static_cast<int>(rng.UniformInt(neurons));
+      }
+      for (const auto& [one, many] : kernels) {
+        std::vector<int> nearest(queries, -1), masked(queries, -1);
+        std::unique_ptr<bool[]> decided(new bool[queries]);
+        many(wt.data(), neurons, dims, x.data(), stride, queries, masks.data(), guesses.data(),
+             masked_guesses.data(), nearest.data(), masked.data(), decided.get());
+        for (int q = 0; q < queries; ++q) {
+          int n1 = -1, m1 = -1;
+          const bool d1 = one(wt.data(), neurons, dims, x.data() + q * stride, masks[q],
+                              guesses[q], masked_guesses[q], &n1, &m1);
+          ASSERT_EQ(decided[q], d1) << neurons << " " << queries << " " << q;
+          ASSERT_EQ(d1, q != 4);
+          if (!d1) continue;
+          ASSERT_EQ(nearest[q], n1) << neurons << " " << queries << " " << q;
+          ASSERT_EQ(masked[q], m1) << neurons << " " << queries << " " << q;
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_GE(checked, 5 * 60);
 }
 
 TEST(NeuronPhaseTableTest, DominantPhaseSumsBothMaps) {
@@ -484,6 +552,51 @@ TEST(PrimitivePredictionTest, NearestBmusEqualFindBmu) {
   }
   EXPECT_GT(small_supports, 0);
   EXPECT_LT(small_supports, 500);
+}
+
+// A whole output column's horizons decoded together (DecodeOutputColumn's and the streaming
+// predictor's route) give each horizon the neurons of its own NearestAndSupportBmus call,
+// whatever the hints, also when fewer horizons than the predictor's are asked for.
+TEST(PrimitivePredictionTest, ColumnDecodingEqualsOneCallPerHorizon) {
+  const Data s = MakeData(40);
+  const Trained m = Train(s, 2);
+  const SomCodebook& arm = s.encoder.arm();
+  const SomCodebook& hand = s.encoder.hand();
+  const Chains chains = TrainingChains(s, 2);
+  const TransitionSupport support{&chains.arm, &chains.hand};
+  const int horizon = m.predictor.horizon(), dims = m.predictor.target_dims();
+  ASSERT_EQ(horizon, 2);
+  Rng rng(4, 0);
+  VectorXf column(horizon * dims);
+  for (int trial = 0; trial < 300; ++trial) {
+    for (int i = 0; i < column.size(); ++i) column[i] = static_cast<float>(rng.Normal());
+    if (trial % 5 == 0) column.head(arm.dims()) = arm.codebook.col(trial % arm.neurons());
+    if (trial == 7) column.setConstant(1e30f);  // the scalar fall-back
+    const int now_a = static_cast<int>(rng.UniformInt(arm.neurons()));
+    const int now_h = static_cast<int>(rng.UniformInt(hand.neurons()));
+    const int horizons = 1 + trial % horizon;
+    std::vector<DecodeHints> hints(horizons);
+    for (DecodeHints& h : hints) {
+      if (trial % 2 == 0) continue;  // none
+      h = {static_cast<int>(rng.UniformInt(arm.neurons())),
+           static_cast<int>(rng.UniformInt(hand.neurons())),
+           static_cast<int>(rng.UniformInt(arm.neurons())),
+           static_cast<int>(rng.UniformInt(hand.neurons()))};
+    }
+    std::vector<int> na(horizons), nh(horizons), sa(horizons), sh(horizons);
+    m.predictor.NearestAndSupportBmusOfColumn(column.data(), horizons, now_a, now_h, support,
+                                              na.data(), nh.data(), sa.data(), sh.data(),
+                                              trial % 3 == 0 ? nullptr : hints.data());
+    for (int h = 1; h <= horizons; ++h) {
+      int a = -1, b = -1, c = -1, d = -1;
+      m.predictor.NearestAndSupportBmus(column.data() + (h - 1) * dims, h, now_a, now_h, support,
+                                        &a, &b, &c, &d);
+      ASSERT_EQ(na[h - 1], a) << trial << " " << h;
+      ASSERT_EQ(nh[h - 1], b) << trial << " " << h;
+      ASSERT_EQ(sa[h - 1], c) << trial << " " << h;
+      ASSERT_EQ(sh[h - 1], d) << trial << " " << h;
+    }
+  }
 }
 
 // On the synthetic task the metrics are in range, the readout beats persistence on RMSE, and the evaluation does not depend on the thread count.
