@@ -112,15 +112,19 @@ int FindBmu(const SomCodebook& som, const float* x) {
   return best;
 }
 
-int FindBmuTransposed(const float* wt, int neurons, int dims, const float* x) {
+int FindBmuTransposed(const float* wt, int neurons, int dims, const float* x, int guess) {
+  NB_DEMAND(guess < neurons);
 #if defined(NICOBENCH_HAVE_V4_KERNELS)
-  if (ActiveIsa() == Isa::kV4) return v4::FindBmuTransposed16(wt, neurons, dims, x);
+  if (ActiveIsa() == Isa::kV4) return v4::FindBmuTransposed16(wt, neurons, dims, x, guess);
 #endif
   int i = 0;
   int best = 0;
   float best_distance = std::numeric_limits<float>::infinity();
 #if defined(__AVX2__)
   if (neurons >= 8) {
+    // The guess's distance bounds the minimum from the start.
+    const __m256 bound = _mm256_set1_ps(guess >= 0 ? SquaredDistance(wt + guess, neurons, dims, x)
+                                                   : std::numeric_limits<float>::infinity());
     __m256 lane_best = _mm256_set1_ps(std::numeric_limits<float>::infinity());
     __m256i lane_index = _mm256_setzero_si256();
     __m256i index = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
@@ -133,10 +137,12 @@ int FindBmuTransposed(const float* wt, int neurons, int dims, const float* x) {
                                           _mm256_set1_ps(x[k]));
         sum = _mm256_fmadd_ps(diff, diff, sum);
         // Partial-distance elimination: partial sums of squares only grow, so once no lane's
-        // partial sum is below that lane's best, none of these 8 neurons can replace it
-        // (strict <). Exact: the surviving neurons' sums are the same FMA chains.
+        // partial sum is below that lane's best and at most the bound, none of these 8
+        // neurons can replace it (strict <; a neuron as far as the guess may come first).
+        // Exact: the surviving neurons' sums are the same FMA chains.
         if ((k & 3) == 3 && k + 1 < dims &&
-            _mm256_movemask_ps(_mm256_cmp_ps(sum, lane_best, _CMP_LT_OQ)) == 0) {
+            _mm256_movemask_ps(_mm256_and_ps(_mm256_cmp_ps(sum, bound, _CMP_LE_OQ),
+                                             _mm256_cmp_ps(sum, lane_best, _CMP_LT_OQ))) == 0) {
           beaten = true;
           break;
         }
@@ -246,20 +252,20 @@ int InputEncoder::bmu_dims() const {
 }
 
 namespace {
-int ZScoredBmu(const SomCodebook& som, const MatrixXf& transposed, const float* raw) {
+int ZScoredBmu(const SomCodebook& som, const MatrixXf& transposed, const float* raw, int guess) {
   // d <= a few dozen: a stack buffer keeps the streaming path free of allocations.
   constexpr int kMaxDims = 256;
   NB_DEMAND(som.dims() <= kMaxDims);
   float z[kMaxDims];
   for (int k = 0; k < som.dims(); ++k) z[k] = (raw[k] - som.mean[k]) / som.stddev[k];
-  return FindBmuTransposed(transposed.data(), som.neurons(), som.dims(), z);
+  return FindBmuTransposed(transposed.data(), som.neurons(), som.dims(), z, guess);
 }
 }  // namespace
 
 void InputEncoder::FindBmus(const float* arm_raw, const float* hand_raw, int* arm_bmu,
-                            int* hand_bmu) const {
-  *arm_bmu = ZScoredBmu(arm_, arm_t_, arm_raw);
-  *hand_bmu = ZScoredBmu(hand_, hand_t_, hand_raw);
+                            int* hand_bmu, int arm_guess, int hand_guess) const {
+  *arm_bmu = ZScoredBmu(arm_, arm_t_, arm_raw, arm_guess);
+  *hand_bmu = ZScoredBmu(hand_, hand_t_, hand_raw, hand_guess);
 }
 
 void InputEncoder::WriteInput(Context context, int arm_bmu, int hand_bmu, int action,
@@ -313,8 +319,10 @@ EncodedTrial EncodeTrial(const InputEncoder& encoder, const RawTrialSteps& trial
     NB_THROW_UNLESS(
         trial.phase[t] >= 0 && trial.phase[t] < kPhaseCount,
         "trial " << trial.trial_id << ": phase: expected 0..26, got " << trial.phase[t]);
+    // The previous step's BMUs bound the searches (consecutive steps are mostly near).
     encoder.FindBmus(trial.arm.col(t).data(), trial.hand.col(t).data(), &out.arm_bmu[t],
-                     &out.hand_bmu[t]);
+                     &out.hand_bmu[t], t > 0 ? out.arm_bmu[t - 1] : -1,
+                     t > 0 ? out.hand_bmu[t - 1] : -1);
   }
   const InputVariant& variant = encoder.variant();
   const int da = encoder.arm().dims(), dh = encoder.hand().dims();

@@ -87,8 +87,11 @@ int FindBmuAmong(const SomCodebook& som, std::span<const int> among, int also,
 // grow, so no abandoned neuron could have won): each lane computes the same squared
 // distance as FindBmu (one FMA per feature, in feature order) and the
 // per-lane minima are merged with the same tie rule, so the result is FindBmu's, bit for
-// bit. @pre dims >= 1, neurons >= 1.
-int FindBmuTransposed(const float* wt, int neurons, int dims, const float* z_scored);
+// bit. A `guess` neuron (e.g. the previous step's BMU) bounds the search from the start:
+// groups whose partial sums all exceed its distance are abandoned too; no guess changes the
+// result. @pre dims >= 1, neurons >= 1, guess < neurons (-1: none).
+int FindBmuTransposed(const float* wt, int neurons, int dims, const float* z_scored,
+                      int guess = -1);
 
 // Per-step raw values of one trial after subsampling (one step per column). Under mpirun a
 // rank holds the features of its own rows' trials only; the others' `arm` and `hand` have
@@ -141,8 +144,10 @@ class InputEncoder {
   int bmu_dims() const;
   int dims(Context context) const { return bmu_dims() + ContextExtraDims(context); }
 
-  // BMUs of one step from raw features (z-scored here with each SOM's statistics).
-  void FindBmus(const float* arm_raw, const float* hand_raw, int* arm_bmu, int* hand_bmu) const;
+  // BMUs of one step from raw features (z-scored here with each SOM's statistics). Guesses
+  // (e.g. the previous step's BMUs; -1: none) only speed the searches up (FindBmuTransposed).
+  void FindBmus(const float* arm_raw, const float* hand_raw, int* arm_bmu, int* hand_bmu,
+                int arm_guess = -1, int hand_guess = -1) const;
   // Writes one step's input u(t) [dims(context)] (layout in the file comment).
   // @pre 0 <= action < 7 when the context uses it; the default InputVariant.
   void WriteInput(Context context, int arm_bmu, int hand_bmu, int action, float distance_raw,

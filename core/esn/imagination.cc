@@ -66,12 +66,12 @@ namespace {
 void Decode(const PrimitivePredictor& predictor, const float* next,
             const TransitionSupport* support, const ImaginedRun& run, int observed_arm,
             int observed_hand, int* arm, int* hand) {
-  if (support == nullptr) {
-    predictor.NearestBmus(next, arm, hand);
-    return;
-  }
   const int now_arm = run.arm_bmu.empty() ? observed_arm : run.arm_bmu.back();
   const int now_hand = run.hand_bmu.empty() ? observed_hand : run.hand_bmu.back();
+  if (support == nullptr) {  // the BMUs fed back last bound the search
+    predictor.NearestBmus(next, arm, hand, now_arm, now_hand);
+    return;
+  }
   predictor.SupportBmus(next, 1, now_arm, now_hand, *support, arm, hand);
 }
 

@@ -43,7 +43,10 @@ const PhaseEstimate& PhaseRecognizer::Push(const float* arm_raw, const float* ha
                   "phase recogniser: " << ContextName(context_)
                                        << ": frame context action: expected 0..6, got "
                                        << context.action);
-  encoder_->FindBmus(arm_raw, hand_raw, &estimate_.arm_bmu, &estimate_.hand_bmu);
+  // The previous step's BMUs bound the searches.
+  const bool previous = estimate_.step >= 0;
+  encoder_->FindBmus(arm_raw, hand_raw, &estimate_.arm_bmu, &estimate_.hand_bmu,
+                     previous ? estimate_.arm_bmu : -1, previous ? estimate_.hand_bmu : -1);
   encoder_->WriteInput(context_, estimate_.arm_bmu, estimate_.hand_bmu, context.action,
                        context.distance, context.contact, column_.data() + reservoir_->input_row());
   reservoir_->AdvanceColumns(column_.data(), 1, pre_.data());

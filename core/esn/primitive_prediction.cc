@@ -361,10 +361,11 @@ void PrimitivePredictor::NextOutputs(const float* z, int ldz, int n, float* out)
   readout_.LeadingOutputs(z, ldz, n, next_rows(), out);
 }
 
-void PrimitivePredictor::NearestBmus(const float* block, int* arm_bmu, int* hand_bmu) const {
-  *arm_bmu = FindBmuTransposed(arm_t_.data(), arm_->neurons(), arm_->dims(), block);
+void PrimitivePredictor::NearestBmus(const float* block, int* arm_bmu, int* hand_bmu,
+                                     int arm_guess, int hand_guess) const {
+  *arm_bmu = FindBmuTransposed(arm_t_.data(), arm_->neurons(), arm_->dims(), block, arm_guess);
   *hand_bmu = FindBmuTransposed(hand_t_.data(), hand_->neurons(), hand_->dims(),
-                                block + arm_->dims());
+                                block + arm_->dims(), hand_guess);
 }
 
 void PrimitivePredictor::NearestAndSupportBmus(const float* block, int h, int arm_now, int hand_now,

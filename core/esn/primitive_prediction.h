@@ -85,8 +85,10 @@ class PrimitivePredictor {
   void NextOutputs(const float* z, int ldz, int n, float* out) const;
   int next_rows() const { return (target_dims() + 7) / 8 * 8; }
   // The nearest neurons of one horizon's block [target_dims] of an output column (FindBmu's
-  // neurons, found 8 at a time on transposed copies of the codebooks).
-  void NearestBmus(const float* block, int* arm_bmu, int* hand_bmu) const;
+  // neurons, found 8 at a time on transposed copies of the codebooks); guesses (-1: none)
+  // bound the searches and change no result (FindBmuTransposed).
+  void NearestBmus(const float* block, int* arm_bmu, int* hand_bmu, int arm_guess = -1,
+                   int hand_guess = -1) const;
   // The support decoder: the nearest neurons of the horizon-h block among each chain's
   // neurons reached from the current BMUs in h transitions, plus the current BMUs
   // (FindBmuAmong's distances and ties). @pre both chains cover h and the maps' neurons.

@@ -95,7 +95,8 @@ TEST(EsnInputsTest, BmuAmongASetIsFindBmuOnThatSet) {
 }
 
 // The vectorised search (8 or 16 lanes) returns FindBmu's neuron for any size, including many exact ties
-// (values on a coarse grid) and neurons past the last full group of 8.
+// (values on a coarse grid) and neurons past the last full group of 8, whatever neuron
+// bounds it.
 TEST(EsnInputsTest, TransposedBmuSearchEqualsFindBmu) {
   Rng rng(21, 0);
   for (int neurons : {1, 7, 8, 9, 15, 16, 17, 31, 33, 324, 1225}) {
@@ -112,15 +113,18 @@ TEST(EsnInputsTest, TransposedBmuSearchEqualsFindBmu) {
           z[k] = trial % 2 ? static_cast<float>(rng.UniformInt(5)) * 0.5f
                            : static_cast<float>(rng.Normal());
         }
-        ASSERT_EQ(FindBmuTransposed(wt.data(), neurons, dims, z.data()), FindBmu(s, z.data()))
-            << neurons << " " << dims << " " << trial;
+        const int expected = FindBmu(s, z.data());
+        // Without a guess, with the answer itself (or one of its ties) and with any neuron.
+        for (const int guess : {-1, expected, static_cast<int>(rng.UniformInt(neurons))}) {
+          ASSERT_EQ(FindBmuTransposed(wt.data(), neurons, dims, z.data(), guess), expected)
+              << neurons << " " << dims << " " << trial << " " << guess;
 #if defined(NICOBENCH_HAVE_V4_KERNELS)
-        if (CpuHasV4()) {  // the 16-lane copy, whichever ISA is active
-          ASSERT_EQ(v4::FindBmuTransposed16(wt.data(), neurons, dims, z.data()),
-                    FindBmu(s, z.data()))
-              << neurons << " " << dims << " " << trial;
-        }
+          if (CpuHasV4()) {  // the 16-lane copy, whichever ISA is active
+            ASSERT_EQ(v4::FindBmuTransposed16(wt.data(), neurons, dims, z.data(), guess), expected)
+                << neurons << " " << dims << " " << trial << " " << guess;
+          }
 #endif
+        }
       }
     }
   }
