@@ -252,6 +252,41 @@ void AddGramLower(const float* a, int lda, int n, int k, double* c, int ldc, flo
   }
 }
 
+namespace {
+
+// The smaller of two (distance, neuron) candidates: ties to the lower neuron.
+void TakeIfNearer(float distance, int neuron, float* best_distance, int* best) {
+  if (distance < *best_distance || (distance == *best_distance && neuron < *best)) {
+    *best_distance = distance;
+    *best = neuron;
+  }
+}
+
+// Per-lane minima (no NaN lane) merged into (*best_distance, *best) as TakeIfNearer over the
+// lanes in any order would: the smallest distance, ties to the lowest neuron. Without a
+// branch per lane (which mispredicts on near-equal lanes).
+#if defined(__AVX512F__)
+void TakeLanesIfNearer(__m512 d, __m512i n, float* best_distance, int* best) {
+  const float m = _mm512_reduce_min_ps(d);
+  const __mmask16 at = _mm512_cmp_ps_mask(d, _mm512_set1_ps(m), _CMP_EQ_OQ);
+  TakeIfNearer(m, _mm512_mask_reduce_min_epi32(at, n), best_distance, best);
+}
+#else
+void TakeLanesIfNearer(__m256 d, __m256i n, float* best_distance, int* best) {
+  __m256 m = _mm256_min_ps(d, _mm256_permute2f128_ps(d, d, 1));
+  m = _mm256_min_ps(m, _mm256_permute_ps(m, 0x4e));  // lanes 2, 3, 0, 1 of each half
+  m = _mm256_min_ps(m, _mm256_permute_ps(m, 0xb1));  // lanes 1, 0, 3, 2
+  const __m256i at = _mm256_castps_si256(_mm256_cmp_ps(d, m, _CMP_EQ_OQ));
+  __m256i i = _mm256_blendv_epi8(_mm256_set1_epi32(0x7fffffff), n, at);
+  i = _mm256_min_epi32(i, _mm256_permute2x128_si256(i, i, 1));
+  i = _mm256_min_epi32(i, _mm256_shuffle_epi32(i, 0x4e));
+  i = _mm256_min_epi32(i, _mm256_shuffle_epi32(i, 0xb1));
+  TakeIfNearer(_mm256_cvtss_f32(m), _mm256_cvtsi256_si32(i), best_distance, best);
+}
+#endif
+
+}  // namespace
+
 #if defined(__AVX512F__)
 int FindBmuTransposed16(const float* wt, int neurons, int dims, const float* x, int guess) {
   int i = 0;
@@ -296,16 +331,7 @@ int FindBmuTransposed16(const float* wt, int neurons, int dims, const float* x, 
       }
       index = _mm512_add_epi32(index, sixteen);
     }
-    alignas(64) float d[16];
-    alignas(64) int n[16];
-    _mm512_store_ps(d, lane_best);
-    _mm512_store_si512(n, lane_index);
-    for (int j = 0; j < 16; ++j) {  // the smallest distance, ties to the lowest index
-      if (d[j] < best_distance || (d[j] == best_distance && n[j] < best)) {
-        best_distance = d[j];
-        best = n[j];
-      }
-    }
+    TakeLanesIfNearer(lane_best, lane_index, &best_distance, &best);
   }
   for (; i < neurons; ++i) {
     float sum = 0.0f;
@@ -323,14 +349,6 @@ int FindBmuTransposed16(const float* wt, int neurons, int dims, const float* x, 
 #endif
 
 namespace {
-
-// The smaller of two (distance, neuron) candidates: ties to the lower neuron.
-void TakeIfNearer(float distance, int neuron, float* best_distance, int* best) {
-  if (distance < *best_distance || (distance == *best_distance && neuron < *best)) {
-    *best_distance = distance;
-    *best = neuron;
-  }
-}
 
 constexpr int kMaxQueries = 8;
 
@@ -426,16 +444,8 @@ void NearestAndMaskedOf(const float* wt, int neurons, int dims, const float* x, 
       }
     }
     for (int q = 0; q < Q; ++q) {
-      alignas(64) float d[16], dm[16];
-      alignas(64) int n[16], nm[16];
-      _mm512_store_ps(d, lane_all[q]);
-      _mm512_store_ps(dm, lane_masked[q]);
-      _mm512_store_si512(n, index_all[q]);
-      _mm512_store_si512(nm, index_masked[q]);
-      for (int j = 0; j < 16; ++j) {
-        TakeIfNearer(d[j], n[j], &best_all[q], &all_at[q]);
-        TakeIfNearer(dm[j], nm[j], &best_masked[q], &masked_at[q]);
-      }
+      TakeLanesIfNearer(lane_all[q], index_all[q], &best_all[q], &all_at[q]);
+      TakeLanesIfNearer(lane_masked[q], index_masked[q], &best_masked[q], &masked_at[q]);
     }
   }
 #else
@@ -497,16 +507,8 @@ void NearestAndMaskedOf(const float* wt, int neurons, int dims, const float* x, 
       }
     }
     for (int q = 0; q < Q; ++q) {
-      alignas(32) float d[8], dm[8];
-      alignas(32) int n[8], nm[8];
-      _mm256_store_ps(d, lane_all[q]);
-      _mm256_store_ps(dm, lane_masked[q]);
-      _mm256_store_si256(reinterpret_cast<__m256i*>(n), index_all[q]);
-      _mm256_store_si256(reinterpret_cast<__m256i*>(nm), index_masked[q]);
-      for (int j = 0; j < 8; ++j) {
-        TakeIfNearer(d[j], n[j], &best_all[q], &all_at[q]);
-        TakeIfNearer(dm[j], nm[j], &best_masked[q], &masked_at[q]);
-      }
+      TakeLanesIfNearer(lane_all[q], index_all[q], &best_all[q], &all_at[q]);
+      TakeLanesIfNearer(lane_masked[q], index_masked[q], &best_masked[q], &masked_at[q]);
     }
   }
 #endif
