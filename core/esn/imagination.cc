@@ -162,6 +162,11 @@ std::vector<Imagination> ImagineMany(const Reservoir& reservoir,
     MatrixXf z(stride, size);
     VectorXf workspace(reservoir.workspace_floats(size));
     MatrixXf next(predictor.next_rows(), size);
+    // The nearest-neuron loops' blocks, gathered to be decoded together, their guesses (the
+    // BMUs each fed back last) and neurons.
+    MatrixXf gathered(predictor.target_dims(), size);
+    std::vector<int> guess_arm(size), guess_hand(size), nearest_arm(size), nearest_hand(size);
+    std::vector<int> slot(size);
     reservoir.ResetColumns(z.data(), size);
     int active = size;
     for (int t = 0;; ++t) {
@@ -176,14 +181,34 @@ std::vector<Imagination> ImagineMany(const Reservoir& reservoir,
         // The h = 1 prediction of every running loop becomes its next BMU input; the
         // context rows keep their last observed values.
         predictor.NextOutputs(z.data(), stride, active, next.data());
+        int gathered_count = 0;
+        for (int j = 0; j < active; ++j) {
+          if (members[j] % loops == 1) continue;
+          const int i = members[j] / loops;
+          const ImaginedRun& run = out[i].esn;
+          guess_arm[gathered_count] =
+              run.arm_bmu.empty() ? (*trials[i].arm_bmu)[prefix - 1] : run.arm_bmu.back();
+          guess_hand[gathered_count] =
+              run.hand_bmu.empty() ? (*trials[i].hand_bmu)[prefix - 1] : run.hand_bmu.back();
+          gathered.col(gathered_count) = next.col(j).head(predictor.target_dims());
+          slot[j] = gathered_count++;
+        }
+        predictor.NearestBmusOfBlocks(gathered.data(), static_cast<int>(gathered.rows()),
+                                      gathered_count, guess_arm.data(), guess_hand.data(),
+                                      nearest_arm.data(), nearest_hand.data());
         for (int j = 0; j < active; ++j) {
           const int i = members[j] / loops;
           const bool on_support = members[j] % loops == 1;
           const ImaginationTrial& trial = trials[i];
           ImaginedRun& run = on_support ? out[i].esn_support : out[i].esn;
           int a = 0, h = 0;
-          Decode(predictor, next.col(j).data(), on_support ? support : nullptr, run,
-                 (*trial.arm_bmu)[prefix - 1], (*trial.hand_bmu)[prefix - 1], &a, &h);
+          if (on_support) {
+            Decode(predictor, next.col(j).data(), support, run, (*trial.arm_bmu)[prefix - 1],
+                   (*trial.hand_bmu)[prefix - 1], &a, &h);
+          } else {
+            a = nearest_arm[slot[j]];
+            h = nearest_hand[slot[j]];
+          }
           run.arm_bmu.push_back(a);
           run.hand_bmu.push_back(h);
           run.phase.push_back(phases.Dominant(a, h));

@@ -124,6 +124,37 @@ void NearestAndMaskedMany(const float* wt, int neurons, int dims, const float* x
 #endif
 }
 
+// NearestBmus of `count` blocks on one map: the many-query kernel where it decides, else
+// FindBmuTransposed (FindBmu's neuron also for non-finite distances).
+void NearestOfBlocks(const SomCodebook& som, const MatrixXf& som_t, const float* x, int x_stride,
+                     int count, const int* guesses, int* nearest) {
+  constexpr int kAtOnce = 64;
+  bool decided[kAtOnce];
+  for (int q0 = 0; q0 < count; q0 += kAtOnce) {
+    const int n = std::min(kAtOnce, count - q0);
+    const float* xq = x + static_cast<long>(q0) * x_stride;
+#if defined(NICOBENCH_HAVE_V4_KERNELS)
+    if (ActiveIsa() == Isa::kV4) {
+      v4::NearestNeuronsMany(som_t.data(), som.neurons(), som.dims(), xq, x_stride, n,
+                             guesses + q0, nearest + q0, decided);
+    } else
+#endif
+    {
+#if defined(__AVX2__) && defined(__FMA__)
+      v3::NearestNeuronsMany(som_t.data(), som.neurons(), som.dims(), xq, x_stride, n,
+                             guesses + q0, nearest + q0, decided);
+#else
+      std::fill_n(decided, n, false);
+#endif
+    }
+    for (int q = 0; q < n; ++q) {
+      if (decided[q]) continue;
+      nearest[q0 + q] = FindBmuTransposed(som_t.data(), som.neurons(), som.dims(),
+                                          xq + static_cast<long>(q) * x_stride);
+    }
+  }
+}
+
 // At most this many horizons of a column go through the codebooks together.
 constexpr int kHorizonsAtOnce = 8;
 
@@ -383,6 +414,18 @@ void PrimitivePredictor::NearestAndSupportBmus(const float* block, int h, int ar
   NearestAndSupportBmu(*hand_, hand_t_, support.hand->Reachable(hand_now, h), hand_now,
                        support.hand->SupportMask(hand_now, h), block + arm_->dims(), hints.hand,
                        hints.support_hand, hand_bmu, support_hand_bmu);
+}
+
+void PrimitivePredictor::NearestBmusOfBlocks(const float* blocks, int ld, int count,
+                                            const int* arm_guess, const int* hand_guess,
+                                            int* arm_bmu, int* hand_bmu) const {
+  NB_DEMAND(count >= 0 && ld >= target_dims());
+  for (int q = 0; q < count; ++q) {
+    NB_DEMAND(arm_guess[q] >= 0 && arm_guess[q] < arm_->neurons() && hand_guess[q] >= 0 &&
+              hand_guess[q] < hand_->neurons());
+  }
+  NearestOfBlocks(*arm_, arm_t_, blocks, ld, count, arm_guess, arm_bmu);
+  NearestOfBlocks(*hand_, hand_t_, blocks + arm_->dims(), ld, count, hand_guess, hand_bmu);
 }
 
 void PrimitivePredictor::NearestAndSupportBmusOfColumn(const float* column, int horizons,

@@ -100,6 +100,11 @@ class PrimitivePredictor {
                              const TransitionSupport& support, int* arm_bmu, int* hand_bmu,
                              int* support_arm_bmu, int* support_hand_bmu,
                              const DecodeHints& hints = {}) const;
+  // NearestBmus of `count` blocks (block q at blocks + q * ld), bounded by guesses (neurons,
+  // e.g. the BMUs fed back last): each codebook line loaded once for up to 8 blocks, the
+  // same neurons as a call per block.
+  void NearestBmusOfBlocks(const float* blocks, int ld, int count, const int* arm_guess,
+                           const int* hand_guess, int* arm_bmu, int* hand_bmu) const;
   // NearestAndSupportBmus of the blocks of horizons 1..horizons of one output column (block
   // h at column + (h - 1) * target_dims()), hints[h - 1] for horizon h (nullptr: none), into
   // the arrays' elements h - 1: one pass over each codebook for all the horizons, the same

@@ -45,7 +45,11 @@ namespace nicobench::esn {
   void NearestAndMaskedNearestMany(const float* wt, int neurons, int dims, const float* x,      \
                                    int x_stride, int queries, const std::uint64_t* const* masks, \
                                    const int* guesses, const int* masked_guesses, int* nearest, \
-                                   int* masked, bool* decided);
+                                   int* masked, bool* decided);                                 \
+  /* The nearest neurons alone (FindBmu's) of `queries` vectors, bounded by guesses[q]:    */   \
+  /* decided[q] false where the minimum is not finite.                                     */   \
+  void NearestNeuronsMany(const float* wt, int neurons, int dims, const float* x, int x_stride, \
+                          int queries, const int* guesses, int* nearest, bool* decided);
 
 namespace v3 {
 NICOBENCH_SIMD_KERNEL_DECLARATIONS

@@ -355,8 +355,9 @@ constexpr int kMaxQueries = 8;
 // NearestAndMaskedNearest for Q queries at once (see NearestAndMaskedNearestMany): every
 // codebook line is loaded once for all Q, and the Q FMA chains of a group are independent.
 // Each query's distances are its own chains, its minima its own lanes, so each query gets
-// the neurons it would get alone.
-template <int Q>
+// the neurons it would get alone. kMasked false: the nearest of all only (FindBmu's), with
+// masks, masked_guesses and masked unread.
+template <int Q, bool kMasked = true>
 void NearestAndMaskedOf(const float* wt, int neurons, int dims, const float* x, int x_stride,
                         const std::uint64_t* const* masks, const int* guesses,
                         const int* masked_guesses, int* nearest, int* masked, bool* decided) {
@@ -370,10 +371,12 @@ void NearestAndMaskedOf(const float* wt, int neurons, int dims, const float* x, 
     for (int k = 0; k < dims; ++k) {
       const float diff = wt[static_cast<long>(k) * neurons + guesses[q]] - xq[k];
       b = __builtin_fmaf(diff, diff, b);
-      const float masked_diff = wt[static_cast<long>(k) * neurons + masked_guesses[q]] - xq[k];
-      mb = __builtin_fmaf(masked_diff, masked_diff, mb);
+      if constexpr (kMasked) {
+        const float masked_diff = wt[static_cast<long>(k) * neurons + masked_guesses[q]] - xq[k];
+        mb = __builtin_fmaf(masked_diff, masked_diff, mb);
+      }
     }
-    bound[q] = mb < b ? mb : b;
+    bound[q] = kMasked && mb < b ? mb : b;
     masked_bound[q] = mb;
   }
   // Per query and lane the first nearest neuron of all and of the mask's (strict <: ties
@@ -406,7 +409,7 @@ void NearestAndMaskedOf(const float* wt, int neurons, int dims, const float* x, 
       __mmask16 in[Q];
       __m512 sum[Q];
       for (int q = 0; q < Q; ++q) {
-        in[q] = static_cast<__mmask16>(masks[q][i >> 6] >> (i & 63));
+        in[q] = kMasked ? static_cast<__mmask16>(masks[q][i >> 6] >> (i & 63)) : 0;
         sum[q] = _mm512_setzero_ps();
       }
       bool abandoned = false;
@@ -420,10 +423,12 @@ void NearestAndMaskedOf(const float* wt, int neurons, int dims, const float* x, 
           __mmask16 live = 0;
           for (int q = 0; q < Q; ++q) {
             live |= _mm512_mask_cmp_ps_mask(_mm512_cmp_ps_mask(sum[q], bound16[q], _CMP_LE_OQ),
-                                            sum[q], lane_all[q], _CMP_LT_OQ) |
-                    _mm512_mask_cmp_ps_mask(
-                        _mm512_mask_cmp_ps_mask(in[q], sum[q], masked_bound16[q], _CMP_LE_OQ),
-                        sum[q], lane_masked[q], _CMP_LT_OQ);
+                                            sum[q], lane_all[q], _CMP_LT_OQ);
+            if constexpr (kMasked) {
+              live |= _mm512_mask_cmp_ps_mask(
+                  _mm512_mask_cmp_ps_mask(in[q], sum[q], masked_bound16[q], _CMP_LE_OQ), sum[q],
+                  lane_masked[q], _CMP_LT_OQ);
+            }
           }
           if (live == 0) {
             abandoned = true;
@@ -437,6 +442,7 @@ void NearestAndMaskedOf(const float* wt, int neurons, int dims, const float* x, 
         const __mmask16 better = _mm512_cmp_ps_mask(sum[q], lane_all[q], _CMP_LT_OQ);
         lane_all[q] = _mm512_mask_mov_ps(lane_all[q], better, sum[q]);
         index_all[q] = _mm512_mask_mov_epi32(index_all[q], better, index);
+        if constexpr (!kMasked) continue;
         const __mmask16 better_masked =
             _mm512_mask_cmp_ps_mask(in[q], sum[q], lane_masked[q], _CMP_LT_OQ);
         lane_masked[q] = _mm512_mask_mov_ps(lane_masked[q], better_masked, sum[q]);
@@ -445,7 +451,9 @@ void NearestAndMaskedOf(const float* wt, int neurons, int dims, const float* x, 
     }
     for (int q = 0; q < Q; ++q) {
       TakeLanesIfNearer(lane_all[q], index_all[q], &best_all[q], &all_at[q]);
-      TakeLanesIfNearer(lane_masked[q], index_masked[q], &best_masked[q], &masked_at[q]);
+      if constexpr (kMasked) {
+        TakeLanesIfNearer(lane_masked[q], index_masked[q], &best_masked[q], &masked_at[q]);
+      }
     }
   }
 #else
@@ -464,7 +472,7 @@ void NearestAndMaskedOf(const float* wt, int neurons, int dims, const float* x, 
       // i % 8 == 0: the 8 bits lie in one word; each lane's bit spread over the lane.
       __m256 in[Q], sum[Q];
       for (int q = 0; q < Q; ++q) {
-        const int byte = static_cast<int>((masks[q][i >> 6] >> (i & 63)) & 0xffu);
+        const int byte = kMasked ? static_cast<int>((masks[q][i >> 6] >> (i & 63)) & 0xffu) : 0;
         in[q] = _mm256_castsi256_ps(
             _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(byte), bit), bit));
         sum[q] = _mm256_setzero_ps();
@@ -481,10 +489,13 @@ void NearestAndMaskedOf(const float* wt, int neurons, int dims, const float* x, 
           for (int q = 0; q < Q; ++q) {
             const __m256 live_all = _mm256_and_ps(_mm256_cmp_ps(sum[q], bound8[q], _CMP_LE_OQ),
                                                   _mm256_cmp_ps(sum[q], lane_all[q], _CMP_LT_OQ));
-            const __m256 live_masked = _mm256_and_ps(
-                _mm256_and_ps(in[q], _mm256_cmp_ps(sum[q], masked_bound8[q], _CMP_LE_OQ)),
-                _mm256_cmp_ps(sum[q], lane_masked[q], _CMP_LT_OQ));
-            live = _mm256_or_ps(live, _mm256_or_ps(live_all, live_masked));
+            live = _mm256_or_ps(live, live_all);
+            if constexpr (kMasked) {
+              live = _mm256_or_ps(
+                  live, _mm256_and_ps(_mm256_and_ps(in[q], _mm256_cmp_ps(sum[q], masked_bound8[q],
+                                                                         _CMP_LE_OQ)),
+                                      _mm256_cmp_ps(sum[q], lane_masked[q], _CMP_LT_OQ)));
+            }
           }
           if (_mm256_movemask_ps(live) == 0) {
             abandoned = true;
@@ -499,6 +510,7 @@ void NearestAndMaskedOf(const float* wt, int neurons, int dims, const float* x, 
         lane_all[q] = _mm256_blendv_ps(lane_all[q], sum[q], better);
         index_all[q] = _mm256_castps_si256(_mm256_blendv_ps(
             _mm256_castsi256_ps(index_all[q]), _mm256_castsi256_ps(index), better));
+        if constexpr (!kMasked) continue;
         const __m256 better_masked =
             _mm256_and_ps(in[q], _mm256_cmp_ps(sum[q], lane_masked[q], _CMP_LT_OQ));
         lane_masked[q] = _mm256_blendv_ps(lane_masked[q], sum[q], better_masked);
@@ -508,7 +520,9 @@ void NearestAndMaskedOf(const float* wt, int neurons, int dims, const float* x, 
     }
     for (int q = 0; q < Q; ++q) {
       TakeLanesIfNearer(lane_all[q], index_all[q], &best_all[q], &all_at[q]);
-      TakeLanesIfNearer(lane_masked[q], index_masked[q], &best_masked[q], &masked_at[q]);
+      if constexpr (kMasked) {
+        TakeLanesIfNearer(lane_masked[q], index_masked[q], &best_masked[q], &masked_at[q]);
+      }
     }
   }
 #endif
@@ -524,15 +538,15 @@ void NearestAndMaskedOf(const float* wt, int neurons, int dims, const float* x, 
         best_all[q] = sum;
         all_at[q] = r;
       }
-      if (((masks[q][r >> 6] >> (r & 63)) & 1u) != 0 && sum < best_masked[q]) {
+      if (kMasked && ((masks[q][r >> 6] >> (r & 63)) & 1u) != 0 && sum < best_masked[q]) {
         best_masked[q] = sum;
         masked_at[q] = r;
       }
     }
     // No finite minimum (a NaN or +inf distance, or an empty mask): the caller decides.
-    decided[q] = best_all[q] < inf && best_masked[q] < inf;
+    decided[q] = best_all[q] < inf && (!kMasked || best_masked[q] < inf);
     nearest[q] = all_at[q];
-    masked[q] = masked_at[q];
+    if (kMasked) masked[q] = masked_at[q];
   }
 }
 
@@ -565,5 +579,20 @@ void NearestAndMaskedNearestMany(const float* wt, int neurons, int dims, const f
     const int count = queries - q < kMaxQueries ? queries - q : kMaxQueries;
     kOf[count - 1](wt, neurons, dims, x + static_cast<long>(q) * x_stride, x_stride, masks + q,
                    guesses + q, masked_guesses + q, nearest + q, masked + q, decided + q);
+  }
+}
+
+void NearestNeuronsMany(const float* wt, int neurons, int dims, const float* x, int x_stride,
+                        int queries, const int* guesses, int* nearest, bool* decided) {
+  using Kernel = void (*)(const float*, int, int, const float*, int, const std::uint64_t* const*,
+                          const int*, const int*, int*, int*, bool*);
+  static constexpr Kernel kOf[kMaxQueries] = {
+      &NearestAndMaskedOf<1, false>, &NearestAndMaskedOf<2, false>, &NearestAndMaskedOf<3, false>,
+      &NearestAndMaskedOf<4, false>, &NearestAndMaskedOf<5, false>, &NearestAndMaskedOf<6, false>,
+      &NearestAndMaskedOf<7, false>, &NearestAndMaskedOf<8, false>};
+  for (int q = 0; q < queries; q += kMaxQueries) {
+    const int count = queries - q < kMaxQueries ? queries - q : kMaxQueries;
+    kOf[count - 1](wt, neurons, dims, x + static_cast<long>(q) * x_stride, x_stride, nullptr,
+                   guesses + q, nullptr, nearest + q, nullptr, decided + q);
   }
 }

@@ -181,8 +181,10 @@ TEST(PredictionStatisticsTest, ReusedPartialsEqualFreshOnes) {
   }
 }
 
-// The merge order of ReduceGroupsInOrder is the group order whatever the threads, and
-// fewer partials than groups are made.
+// The merge order of ReduceGroupsInOrder is the group order whatever the threads. On one
+// thread only two partials are made (the total and one reused for every later group); on two,
+// how many depends on the timing (a thread held up on group 0 leaves the other one a partial
+// per group), so only the order is checked there.
 struct OrderRecorder {
   std::vector<int> order;
   void Merge(OrderRecorder& other) { order.insert(order.end(), other.order.begin(), other.order.end()); }
@@ -200,7 +202,10 @@ TEST(PredictionStatisticsTest, GroupsAreMergedInOrder) {
         },
         [](int g, OrderRecorder& acc) { acc.order.push_back(g); });
     EXPECT_EQ(total.order, (std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7})) << threads;
-    EXPECT_LT(made, 8) << threads;
+    if (threads == 1) {
+      EXPECT_EQ(made, 2);
+    }
+    EXPECT_LE(made, 8) << threads;
   }
 }
 

@@ -182,19 +182,28 @@ TEST(SimdKernelsTest, OnePassDecoderEqualsFindBmuAndFindBmuAmong) {
   EXPECT_GE(checked, 600);
 }
 
-// The many-query kernel, both ISA copies: every query (1 to 11 of them, past the 8 that go
+// The many-query kernels, both ISA copies: every query (1 to 11 of them, past the 8 that go
 // through the codebook together) gets the neurons of its own one-query call, with its own
-// mask and guesses, on exact ties; a query with no finite minimum is undecided alone.
+// mask and guesses, on exact ties, and so does the nearest-only kernel; a query with no
+// finite minimum is undecided alone.
 TEST(SimdKernelsTest, ManyQueryDecoderGivesEachQueryItsOwnCall) {
   using One =
       bool (*)(const float*, int, int, const float*, const std::uint64_t*, int, int, int*, int*);
   using Many = void (*)(const float*, int, int, const float*, int, int,
                         const std::uint64_t* const*, const int*, const int*, int*, int*, bool*);
-  std::vector<std::pair<One, Many>> kernels = {
-      {&v3::NearestAndMaskedNearest, &v3::NearestAndMaskedNearestMany}};
+  using NearestOnly = void (*)(const float*, int, int, const float*, int, int, const int*, int*,
+                               bool*);
+  struct Kernels {
+    One one;
+    Many many;
+    NearestOnly nearest_only;
+  };
+  std::vector<Kernels> kernels = {{&v3::NearestAndMaskedNearest, &v3::NearestAndMaskedNearestMany,
+                                   &v3::NearestNeuronsMany}};
 #if defined(NICOBENCH_HAVE_V4_KERNELS)
   if (CpuHasV4()) {
-    kernels.push_back({&v4::NearestAndMaskedNearest, &v4::NearestAndMaskedNearestMany});
+    kernels.push_back({&v4::NearestAndMaskedNearest, &v4::NearestAndMaskedNearestMany,
+                       &v4::NearestNeuronsMany});
   }
 #endif
   Rng rng(10, 0);
@@ -226,20 +235,25 @@ TEST(SimdKernelsTest, ManyQueryDecoderGivesEachQueryItsOwnCall) {
         masks[q] = mask_words[q].data();
         guesses[q] = static_cast<int>(rng.UniformInt(neurons));
       }
-      for (const auto& [one, many] : kernels) {
-        std::vector<int> nearest(queries, -1), masked(queries, -1);
-        std::unique_ptr<bool[]> decided(new bool[queries]);
-        many(wt.data(), neurons, dims, x.data(), stride, queries, masks.data(), guesses.data(),
-             masked_guesses.data(), nearest.data(), masked.data(), decided.get());
+      for (const Kernels& k : kernels) {
+        std::vector<int> nearest(queries, -1), masked(queries, -1), alone(queries, -1);
+        std::unique_ptr<bool[]> decided(new bool[queries]), decided_alone(new bool[queries]);
+        k.many(wt.data(), neurons, dims, x.data(), stride, queries, masks.data(), guesses.data(),
+               masked_guesses.data(), nearest.data(), masked.data(), decided.get());
+        // The nearest neurons alone, bounded by the guesses only.
+        k.nearest_only(wt.data(), neurons, dims, x.data(), stride, queries, guesses.data(),
+                       alone.data(), decided_alone.get());
         for (int q = 0; q < queries; ++q) {
           int n1 = -1, m1 = -1;
-          const bool d1 = one(wt.data(), neurons, dims, x.data() + q * stride, masks[q],
-                              guesses[q], masked_guesses[q], &n1, &m1);
+          const bool d1 = k.one(wt.data(), neurons, dims, x.data() + q * stride, masks[q],
+                                guesses[q], masked_guesses[q], &n1, &m1);
           ASSERT_EQ(decided[q], d1) << neurons << " " << queries << " " << q;
+          ASSERT_EQ(decided_alone[q], d1) << neurons << " " << queries << " " << q;
           ASSERT_EQ(d1, q != 4);
           if (!d1) continue;
           ASSERT_EQ(nearest[q], n1) << neurons << " " << queries << " " << q;
           ASSERT_EQ(masked[q], m1) << neurons << " " << queries << " " << q;
+          ASSERT_EQ(alone[q], n1) << neurons << " " << queries << " " << q;
           ++checked;
         }
       }
@@ -596,6 +610,37 @@ TEST(PrimitivePredictionTest, ColumnDecodingEqualsOneCallPerHorizon) {
       ASSERT_EQ(sa[h - 1], c) << trial << " " << h;
       ASSERT_EQ(sh[h - 1], d) << trial << " " << h;
     }
+  }
+}
+
+// Blocks decoded together to their nearest neurons (the imagination's nearest-neuron loops)
+// are NearestBmus's, whatever the guesses, past the 64 blocks of one call and on blocks
+// with no finite distance.
+TEST(PrimitivePredictionTest, NearestBmusOfBlocksEqualNearestBmus) {
+  const Data s = MakeData(40);
+  const Trained m = Train(s, 2);
+  const SomCodebook& arm = s.encoder.arm();
+  const SomCodebook& hand = s.encoder.hand();
+  const int dims = m.predictor.target_dims(), ld = dims + 5, count = 150;
+  Rng rng(5, 0);
+  MatrixXf blocks(ld, count);
+  for (int i = 0; i < blocks.size(); ++i) blocks.data()[i] = static_cast<float>(rng.Normal());
+  blocks.col(3).head(arm.dims()) = arm.codebook.col(1);
+  blocks.col(70).setConstant(1e30f);
+  blocks(2, 71) = std::numeric_limits<float>::quiet_NaN();
+  std::vector<int> guess_arm(count), guess_hand(count), arm_bmu(count), hand_bmu(count);
+  for (int q = 0; q < count; ++q) {
+    guess_arm[q] = static_cast<int>(rng.UniformInt(arm.neurons()));
+    guess_hand[q] = static_cast<int>(rng.UniformInt(hand.neurons()));
+  }
+  m.predictor.NearestBmusOfBlocks(blocks.data(), ld, count, guess_arm.data(), guess_hand.data(),
+                                  arm_bmu.data(), hand_bmu.data());
+  for (int q = 0; q < count; ++q) {
+    int a = -1, h = -1;
+    m.predictor.NearestBmus(blocks.col(q).data(), &a, &h);
+    ASSERT_EQ(arm_bmu[q], a) << q;
+    ASSERT_EQ(hand_bmu[q], h) << q;
+    ASSERT_EQ(a, FindBmu(arm, blocks.col(q).data())) << q;
   }
 }
 
