@@ -587,10 +587,9 @@ void BM_SupportDecoding(benchmark::State& state) {
         const int k = 4 * (h < horizon ? h : h - 1);
         hints[h - 1] = DecodeHints{out[k], out[k + 1], out[k + 2], out[k + 3]};
       }
-      predictor.NearestAndSupportBmusOfColumn(columns.col(c).data(), horizon, arm_now, hand_now,
-                                              support, arm_out.data(), hand_out.data(),
-                                              support_arm_out.data(), support_hand_out.data(),
-                                              hints.data());
+      predictor.NearestAndSupportBmusOfColumn(
+          columns.col(c).data(), horizon, arm_now, hand_now, support, arm_out.data(),
+          hand_out.data(), support_arm_out.data(), support_hand_out.data(), hints.data());
       for (int h = 0; h < horizon; ++h) {
         out[4 * h] = arm_out[h];
         out[4 * h + 1] = hand_out[h];

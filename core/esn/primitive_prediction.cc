@@ -135,14 +135,14 @@ void NearestOfBlocks(const SomCodebook& som, const MatrixXf& som_t, const float*
     const float* xq = x + static_cast<long>(q0) * x_stride;
 #if defined(NICOBENCH_HAVE_V4_KERNELS)
     if (ActiveIsa() == Isa::kV4) {
-      v4::NearestNeuronsMany(som_t.data(), som.neurons(), som.dims(), xq, x_stride, n,
-                             guesses + q0, nearest + q0, decided);
+      v4::NearestNeuronsMany(som_t.data(), som.neurons(), som.dims(), xq, x_stride, n, guesses + q0,
+                             nearest + q0, decided);
     } else
 #endif
     {
 #if defined(__AVX2__) && defined(__FMA__)
-      v3::NearestNeuronsMany(som_t.data(), som.neurons(), som.dims(), xq, x_stride, n,
-                             guesses + q0, nearest + q0, decided);
+      v3::NearestNeuronsMany(som_t.data(), som.neurons(), som.dims(), xq, x_stride, n, guesses + q0,
+                             nearest + q0, decided);
 #else
       std::fill_n(decided, n, false);
 #endif
@@ -179,8 +179,8 @@ void NearestAndSupportBmuOfHorizons(const SomCodebook& som, const MatrixXf& som_
     masked_guesses[q] = hint_in_support ? support_hint[q] : now;
     guesses[q] = hint[q] >= 0 ? hint[q] : masked_guesses[q];
   }
-  NearestAndMaskedMany(som_t.data(), som.neurons(), som.dims(), x, x_stride, count, masks,
-                       guesses, masked_guesses, nearest, supported, decided);
+  NearestAndMaskedMany(som_t.data(), som.neurons(), som.dims(), x, x_stride, count, masks, guesses,
+                       masked_guesses, nearest, supported, decided);
   for (int q = 0; q < count; ++q) {
     if (decided[q]) continue;
     thread_local std::vector<float> distances;  // grows once per thread
@@ -392,8 +392,8 @@ void PrimitivePredictor::NextOutputs(const float* z, int ldz, int n, float* out)
   readout_.LeadingOutputs(z, ldz, n, next_rows(), out);
 }
 
-void PrimitivePredictor::NearestBmus(const float* block, int* arm_bmu, int* hand_bmu,
-                                     int arm_guess, int hand_guess) const {
+void PrimitivePredictor::NearestBmus(const float* block, int* arm_bmu, int* hand_bmu, int arm_guess,
+                                     int hand_guess) const {
   *arm_bmu = FindBmuTransposed(arm_t_.data(), arm_->neurons(), arm_->dims(), block, arm_guess);
   *hand_bmu = FindBmuTransposed(hand_t_.data(), hand_->neurons(), hand_->dims(),
                                 block + arm_->dims(), hand_guess);
@@ -417,8 +417,8 @@ void PrimitivePredictor::NearestAndSupportBmus(const float* block, int h, int ar
 }
 
 void PrimitivePredictor::NearestBmusOfBlocks(const float* blocks, int ld, int count,
-                                            const int* arm_guess, const int* hand_guess,
-                                            int* arm_bmu, int* hand_bmu) const {
+                                             const int* arm_guess, const int* hand_guess,
+                                             int* arm_bmu, int* hand_bmu) const {
   NB_DEMAND(count >= 0 && ld >= target_dims());
   for (int q = 0; q < count; ++q) {
     NB_DEMAND(arm_guess[q] >= 0 && arm_guess[q] < arm_->neurons() && hand_guess[q] >= 0 &&
@@ -440,8 +440,8 @@ void PrimitivePredictor::NearestAndSupportBmusOfColumn(const float* column, int 
   const int stride = target_dims();
   for (int h0 = 0; h0 < horizons; h0 += kHorizonsAtOnce) {
     const int count = std::min(kHorizonsAtOnce, horizons - h0);
-    int arm_hint[kHorizonsAtOnce], hand_hint[kHorizonsAtOnce],
-        support_arm_hint[kHorizonsAtOnce], support_hand_hint[kHorizonsAtOnce];
+    int arm_hint[kHorizonsAtOnce], hand_hint[kHorizonsAtOnce], support_arm_hint[kHorizonsAtOnce],
+        support_hand_hint[kHorizonsAtOnce];
     for (int q = 0; q < count; ++q) {
       const DecodeHints hq = hints != nullptr ? hints[h0 + q] : DecodeHints{};
       arm_hint[q] = hq.arm;
@@ -641,10 +641,9 @@ void DecodeOutputColumn(const PrimitivePredictor& predictor, const float* column
     }
     out.support_arm_bmu.resize(begin + horizons);
     out.support_hand_bmu.resize(begin + horizons);
-    predictor.NearestAndSupportBmusOfColumn(column, horizons, a[t], hb[t], *support,
-                                            &out.arm_bmu[begin], &out.hand_bmu[begin],
-                                            &out.support_arm_bmu[begin],
-                                            &out.support_hand_bmu[begin], hints.data());
+    predictor.NearestAndSupportBmusOfColumn(
+        column, horizons, a[t], hb[t], *support, &out.arm_bmu[begin], &out.hand_bmu[begin],
+        &out.support_arm_bmu[begin], &out.support_hand_bmu[begin], hints.data());
   }
   for (int h = 1; h <= horizons; ++h) {
     const float* block = column + (h - 1) * dims;

@@ -110,8 +110,8 @@ class PrimitivePredictor {
   // the arrays' elements h - 1: one pass over each codebook for all the horizons, the same
   // neurons as a call per horizon. @pre 1 <= horizons <= horizon().
   void NearestAndSupportBmusOfColumn(const float* column, int horizons, int arm_now, int hand_now,
-                                     const TransitionSupport& support, int* arm_bmu,
-                                     int* hand_bmu, int* support_arm_bmu, int* support_hand_bmu,
+                                     const TransitionSupport& support, int* arm_bmu, int* hand_bmu,
+                                     int* support_arm_bmu, int* support_hand_bmu,
                                      const DecodeHints* hints = nullptr) const;
 
  private:

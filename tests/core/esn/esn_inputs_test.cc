@@ -94,9 +94,9 @@ TEST(EsnInputsTest, BmuAmongASetIsFindBmuOnThatSet) {
   EXPECT_EQ(FindBmuAmong(line, {}, -1, &x), -1);
 }
 
-// The vectorised search (8 or 16 lanes) returns FindBmu's neuron for any size, including many exact ties
-// (values on a coarse grid) and neurons past the last full group of 8, whatever neuron
-// bounds it.
+// The vectorised search (8 or 16 lanes) returns FindBmu's neuron for any size, including many exact
+// ties (values on a coarse grid) and neurons past the last full group of 8, whatever neuron bounds
+// it.
 TEST(EsnInputsTest, TransposedBmuSearchEqualsFindBmu) {
   Rng rng(21, 0);
   for (int neurons : {1, 7, 8, 9, 15, 16, 17, 31, 33, 324, 1225}) {

@@ -189,21 +189,21 @@ TEST(SimdKernelsTest, OnePassDecoderEqualsFindBmuAndFindBmuAmong) {
 TEST(SimdKernelsTest, ManyQueryDecoderGivesEachQueryItsOwnCall) {
   using One =
       bool (*)(const float*, int, int, const float*, const std::uint64_t*, int, int, int*, int*);
-  using Many = void (*)(const float*, int, int, const float*, int, int,
-                        const std::uint64_t* const*, const int*, const int*, int*, int*, bool*);
-  using NearestOnly = void (*)(const float*, int, int, const float*, int, int, const int*, int*,
-                               bool*);
+  using Many = void (*)(const float*, int, int, const float*, int, int, const std::uint64_t* const*,
+                        const int*, const int*, int*, int*, bool*);
+  using NearestOnly =
+      void (*)(const float*, int, int, const float*, int, int, const int*, int*, bool*);
   struct Kernels {
     One one;
     Many many;
     NearestOnly nearest_only;
   };
-  std::vector<Kernels> kernels = {{&v3::NearestAndMaskedNearest, &v3::NearestAndMaskedNearestMany,
-                                   &v3::NearestNeuronsMany}};
+  std::vector<Kernels> kernels = {
+      {&v3::NearestAndMaskedNearest, &v3::NearestAndMaskedNearestMany, &v3::NearestNeuronsMany}};
 #if defined(NICOBENCH_HAVE_V4_KERNELS)
   if (CpuHasV4()) {
-    kernels.push_back({&v4::NearestAndMaskedNearest, &v4::NearestAndMaskedNearestMany,
-                       &v4::NearestNeuronsMany});
+    kernels.push_back(
+        {&v4::NearestAndMaskedNearest, &v4::NearestAndMaskedNearestMany, &v4::NearestNeuronsMany});
   }
 #endif
   Rng rng(10, 0);
