@@ -266,10 +266,21 @@ void TakeIfNearer(float distance, int neuron, float* best_distance, int* best) {
 // lanes in any order would: the smallest distance, ties to the lowest neuron. Without a
 // branch per lane (which mispredicts on near-equal lanes).
 #if defined(__AVX512F__)
+// (By shuffles, not GCC's _mm512_reduce_min_*, whose undefined operands trip
+// -Wuninitialized in the sanitizer build.)
 void TakeLanesIfNearer(__m512 d, __m512i n, float* best_distance, int* best) {
-  const float m = _mm512_reduce_min_ps(d);
-  const __mmask16 at = _mm512_cmp_ps_mask(d, _mm512_set1_ps(m), _CMP_EQ_OQ);
-  TakeIfNearer(m, _mm512_mask_reduce_min_epi32(at, n), best_distance, best);
+  __m512 m = _mm512_min_ps(d, _mm512_shuffle_f32x4(d, d, 0x4e));  // 128-bit lanes 2, 3, 0, 1
+  m = _mm512_min_ps(m, _mm512_shuffle_f32x4(m, m, 0xb1));         // 1, 0, 3, 2
+  m = _mm512_min_ps(m, _mm512_permute_ps(m, 0x4e));               // within: 2, 3, 0, 1
+  m = _mm512_min_ps(m, _mm512_permute_ps(m, 0xb1));               // within: 1, 0, 3, 2
+  const __mmask16 at = _mm512_cmp_ps_mask(d, m, _CMP_EQ_OQ);
+  __m512i i = _mm512_mask_blend_epi32(at, _mm512_set1_epi32(0x7fffffff), n);
+  i = _mm512_min_epi32(i, _mm512_shuffle_i32x4(i, i, 0x4e));
+  i = _mm512_min_epi32(i, _mm512_shuffle_i32x4(i, i, 0xb1));
+  i = _mm512_min_epi32(i, _mm512_shuffle_epi32(i, static_cast<_MM_PERM_ENUM>(0x4e)));
+  i = _mm512_min_epi32(i, _mm512_shuffle_epi32(i, static_cast<_MM_PERM_ENUM>(0xb1)));
+  TakeIfNearer(_mm_cvtss_f32(_mm512_castps512_ps128(m)),
+               _mm_cvtsi128_si32(_mm512_castsi512_si128(i)), best_distance, best);
 }
 #else
 void TakeLanesIfNearer(__m256 d, __m256i n, float* best_distance, int* best) {
