@@ -448,6 +448,15 @@ Chains TrainingChains(const Data& s, int horizon) {
           MarkovChain(hand_seqs, s.encoder.hand().neurons(), horizon)};
 }
 
+// A predictor of horizon 2 trained on 40 synthetic trials, with its training chains as the
+// support decoder's.
+struct TrainedDecoders {
+  Data s = MakeData(40);
+  Trained m = Train(s, 2);
+  Chains chains = TrainingChains(s, 2);
+  TransitionSupport support{&chains.arm, &chains.hand};
+};
+
 // The test trials' truth, in test order.
 std::vector<PredictionTruth> TestTruth(const Data& s) {
   std::vector<PredictionTruth> truth;
@@ -514,12 +523,12 @@ TEST(PrimitivePredictionTest, StreamingEqualsBatch) {
 // The predictor's nearest neurons (transposed, 8 at a time) are FindBmu's on every block,
 // including blocks far from any neuron and exactly on one.
 TEST(PrimitivePredictionTest, NearestBmusEqualFindBmu) {
-  const Data s = MakeData(40);
-  const Trained m = Train(s, 2);
-  const SomCodebook& arm = s.encoder.arm();
-  const SomCodebook& hand = s.encoder.hand();
-  const Chains chains = TrainingChains(s, 2);
-  const TransitionSupport support{&chains.arm, &chains.hand};
+  const TrainedDecoders d;
+  const Trained& m = d.m;
+  const Chains& chains = d.chains;
+  const TransitionSupport& support = d.support;
+  const SomCodebook& arm = d.s.encoder.arm();
+  const SomCodebook& hand = d.s.encoder.hand();
   int small_supports = 0;
   Rng rng(3, 0);
   VectorXf block(arm.dims() + hand.dims());
@@ -572,12 +581,11 @@ TEST(PrimitivePredictionTest, NearestBmusEqualFindBmu) {
 // predictor's route) give each horizon the neurons of its own NearestAndSupportBmus call,
 // whatever the hints, also when fewer horizons than the predictor's are asked for.
 TEST(PrimitivePredictionTest, ColumnDecodingEqualsOneCallPerHorizon) {
-  const Data s = MakeData(40);
-  const Trained m = Train(s, 2);
-  const SomCodebook& arm = s.encoder.arm();
-  const SomCodebook& hand = s.encoder.hand();
-  const Chains chains = TrainingChains(s, 2);
-  const TransitionSupport support{&chains.arm, &chains.hand};
+  const TrainedDecoders d;
+  const Trained& m = d.m;
+  const TransitionSupport& support = d.support;
+  const SomCodebook& arm = d.s.encoder.arm();
+  const SomCodebook& hand = d.s.encoder.hand();
   const int horizon = m.predictor.horizon(), dims = m.predictor.target_dims();
   ASSERT_EQ(horizon, 2);
   Rng rng(4, 0);
@@ -617,10 +625,10 @@ TEST(PrimitivePredictionTest, ColumnDecodingEqualsOneCallPerHorizon) {
 // are NearestBmus's, whatever the guesses, past the 64 blocks of one call and on blocks
 // with no finite distance.
 TEST(PrimitivePredictionTest, NearestBmusOfBlocksEqualNearestBmus) {
-  const Data s = MakeData(40);
-  const Trained m = Train(s, 2);
-  const SomCodebook& arm = s.encoder.arm();
-  const SomCodebook& hand = s.encoder.hand();
+  const TrainedDecoders d;
+  const Trained& m = d.m;
+  const SomCodebook& arm = d.s.encoder.arm();
+  const SomCodebook& hand = d.s.encoder.hand();
   const int dims = m.predictor.target_dims(), ld = dims + 5, count = 150;
   Rng rng(5, 0);
   MatrixXf blocks(ld, count);
