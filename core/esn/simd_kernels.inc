@@ -266,19 +266,22 @@ void TakeIfNearer(float distance, int neuron, float* best_distance, int* best) {
 // lanes in any order would: the smallest distance, ties to the lowest neuron. Without a
 // branch per lane (which mispredicts on near-equal lanes).
 #if defined(__AVX512F__)
-// (By shuffles, not GCC's _mm512_reduce_min_*, whose undefined operands trip
-// -Wuninitialized in the sanitizer build.)
+// (The masked forms with every lane set: GCC 12's unmasked ones pass an undefined source
+// that -Wuninitialized flags in the sanitizer build.)
 void TakeLanesIfNearer(__m512 d, __m512i n, float* best_distance, int* best) {
-  __m512 m = _mm512_min_ps(d, _mm512_shuffle_f32x4(d, d, 0x4e));  // 128-bit lanes 2, 3, 0, 1
-  m = _mm512_min_ps(m, _mm512_shuffle_f32x4(m, m, 0xb1));         // 1, 0, 3, 2
-  m = _mm512_min_ps(m, _mm512_permute_ps(m, 0x4e));               // within: 2, 3, 0, 1
-  m = _mm512_min_ps(m, _mm512_permute_ps(m, 0xb1));               // within: 1, 0, 3, 2
+  constexpr __mmask16 kAll = 0xffff;
+  const auto min_of = [&](__m512 v, __m512 w) { return _mm512_mask_min_ps(v, kAll, v, w); };
+  __m512 m = min_of(d, _mm512_mask_shuffle_f32x4(d, kAll, d, d, 0x4e));  // 128-bit lanes 2301
+  m = min_of(m, _mm512_mask_shuffle_f32x4(m, kAll, m, m, 0xb1));         // 1032
+  m = min_of(m, _mm512_mask_permute_ps(m, kAll, m, 0x4e));               // within a lane: 2301
+  m = min_of(m, _mm512_mask_permute_ps(m, kAll, m, 0xb1));               // 1032
   const __mmask16 at = _mm512_cmp_ps_mask(d, m, _CMP_EQ_OQ);
   __m512i i = _mm512_mask_blend_epi32(at, _mm512_set1_epi32(0x7fffffff), n);
-  i = _mm512_min_epi32(i, _mm512_shuffle_i32x4(i, i, 0x4e));
-  i = _mm512_min_epi32(i, _mm512_shuffle_i32x4(i, i, 0xb1));
-  i = _mm512_min_epi32(i, _mm512_shuffle_epi32(i, static_cast<_MM_PERM_ENUM>(0x4e)));
-  i = _mm512_min_epi32(i, _mm512_shuffle_epi32(i, static_cast<_MM_PERM_ENUM>(0xb1)));
+  const auto imin_of = [&](__m512i v, __m512i w) { return _mm512_mask_min_epi32(v, kAll, v, w); };
+  i = imin_of(i, _mm512_mask_shuffle_i32x4(i, kAll, i, i, 0x4e));
+  i = imin_of(i, _mm512_mask_shuffle_i32x4(i, kAll, i, i, 0xb1));
+  i = imin_of(i, _mm512_mask_shuffle_epi32(i, kAll, i, static_cast<_MM_PERM_ENUM>(0x4e)));
+  i = imin_of(i, _mm512_mask_shuffle_epi32(i, kAll, i, static_cast<_MM_PERM_ENUM>(0xb1)));
   TakeIfNearer(_mm_cvtss_f32(_mm512_castps512_ps128(m)),
                _mm_cvtsi128_si32(_mm512_castsi512_si128(i)), best_distance, best);
 }
