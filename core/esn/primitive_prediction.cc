@@ -83,6 +83,25 @@ bool NearestAndMasked(const float* wt, int neurons, int dims, const float* x,
 #endif
 }
 
+// The kernels' guess of the support's minimum: `support_hint` if in the support, else `also`
+// (the current BMU, always in it).
+int MaskedGuess(std::span<const std::uint64_t> mask, int support_hint, int also) {
+  const bool hint_in_support =
+      support_hint >= 0 && ((mask[support_hint / 64] >> (support_hint % 64)) & 1u) != 0;
+  return hint_in_support ? support_hint : also;
+}
+
+// Where the kernels do not decide (no finite minimum): the scalar scans of every distance.
+void ScanNearestAndSupport(const SomCodebook& som, const MatrixXf& som_t,
+                           std::span<const int> among, int also, const float* x, int* nearest,
+                           int* supported) {
+  thread_local std::vector<float> distances;  // grows once per thread
+  if (distances.size() < static_cast<std::size_t>(som.neurons())) distances.resize(som.neurons());
+  SquaredDistances(som_t.data(), som.neurons(), som.dims(), x, distances.data());
+  *nearest = NearestOfAll(distances.data(), som.neurons());
+  *supported = NearestAmong(distances.data(), among, also);
+}
+
 // The nearest neuron of all and of the chain's support (`among` plus `also`, as the bit mask
 // `mask`) of one map: one vectorised pass that keeps both minima and abandons the neurons
 // that can win neither, bounded from the start by `hint` (any neuron, -1: none) and
@@ -91,18 +110,11 @@ bool NearestAndMasked(const float* wt, int neurons, int dims, const float* x,
 void NearestAndSupportBmu(const SomCodebook& som, const MatrixXf& som_t, std::span<const int> among,
                           int also, std::span<const std::uint64_t> mask, const float* x, int hint,
                           int support_hint, int* nearest, int* supported) {
-  const bool hint_in_support =
-      support_hint >= 0 && ((mask[support_hint / 64] >> (support_hint % 64)) & 1u) != 0;
-  const int masked_guess = hint_in_support ? support_hint : also;
-  if (NearestAndMasked(som_t.data(), som.neurons(), som.dims(), x, mask,
-                       hint >= 0 ? hint : masked_guess, masked_guess, nearest, supported)) {
-    return;
+  const int masked_guess = MaskedGuess(mask, support_hint, also);
+  if (!NearestAndMasked(som_t.data(), som.neurons(), som.dims(), x, mask,
+                        hint >= 0 ? hint : masked_guess, masked_guess, nearest, supported)) {
+    ScanNearestAndSupport(som, som_t, among, also, x, nearest, supported);
   }
-  thread_local std::vector<float> distances;  // grows once per thread
-  if (distances.size() < static_cast<std::size_t>(som.neurons())) distances.resize(som.neurons());
-  SquaredDistances(som_t.data(), som.neurons(), som.dims(), x, distances.data());
-  *nearest = NearestOfAll(distances.data(), som.neurons());
-  *supported = NearestAmong(distances.data(), among, also);
 }
 
 // The dispatched many-query kernel (simd_kernels.h); decided[q] false where it does not
@@ -174,21 +186,15 @@ void NearestAndSupportBmuOfHorizons(const SomCodebook& som, const MatrixXf& som_
     NB_DEMAND(static_cast<int>(mask.size()) * 64 >= som.neurons());
     NB_DEMAND(hint[q] < som.neurons() && support_hint[q] < som.neurons());
     masks[q] = mask.data();
-    const bool hint_in_support =
-        support_hint[q] >= 0 && ((mask[support_hint[q] / 64] >> (support_hint[q] % 64)) & 1u) != 0;
-    masked_guesses[q] = hint_in_support ? support_hint[q] : now;
+    masked_guesses[q] = MaskedGuess(mask, support_hint[q], now);
     guesses[q] = hint[q] >= 0 ? hint[q] : masked_guesses[q];
   }
   NearestAndMaskedMany(som_t.data(), som.neurons(), som.dims(), x, x_stride, count, masks, guesses,
                        masked_guesses, nearest, supported, decided);
   for (int q = 0; q < count; ++q) {
     if (decided[q]) continue;
-    thread_local std::vector<float> distances;  // grows once per thread
-    if (distances.size() < static_cast<std::size_t>(som.neurons())) distances.resize(som.neurons());
-    SquaredDistances(som_t.data(), som.neurons(), som.dims(), x + static_cast<long>(q) * x_stride,
-                     distances.data());
-    nearest[q] = NearestOfAll(distances.data(), som.neurons());
-    supported[q] = NearestAmong(distances.data(), chain.Reachable(now, h0 + q + 1), now);
+    ScanNearestAndSupport(som, som_t, chain.Reachable(now, h0 + q + 1), now,
+                          x + static_cast<long>(q) * x_stride, &nearest[q], &supported[q]);
   }
 }
 
