@@ -63,11 +63,19 @@ namespace {
 // The BMUs a closed loop feeds back after its h = 1 block `next`: the nearest neurons, or with
 // `support` the support decoder's from the loop's current BMUs (its last, else the last
 // observed ones).
+// A closed loop's current BMUs: those it fed back last, else the last observed ones.
+int CurrentArmBmu(const ImaginedRun& run, int observed) {
+  return run.arm_bmu.empty() ? observed : run.arm_bmu.back();
+}
+int CurrentHandBmu(const ImaginedRun& run, int observed) {
+  return run.hand_bmu.empty() ? observed : run.hand_bmu.back();
+}
+
 void Decode(const PrimitivePredictor& predictor, const float* next,
             const TransitionSupport* support, const ImaginedRun& run, int observed_arm,
             int observed_hand, int* arm, int* hand) {
-  const int now_arm = run.arm_bmu.empty() ? observed_arm : run.arm_bmu.back();
-  const int now_hand = run.hand_bmu.empty() ? observed_hand : run.hand_bmu.back();
+  const int now_arm = CurrentArmBmu(run, observed_arm);
+  const int now_hand = CurrentHandBmu(run, observed_hand);
   if (support == nullptr) {  // the BMUs fed back last bound the search
     predictor.NearestBmus(next, arm, hand, now_arm, now_hand);
     return;
@@ -186,10 +194,8 @@ std::vector<Imagination> ImagineMany(const Reservoir& reservoir,
           if (members[j] % loops == 1) continue;
           const int i = members[j] / loops;
           const ImaginedRun& run = out[i].esn;
-          guess_arm[gathered_count] =
-              run.arm_bmu.empty() ? (*trials[i].arm_bmu)[prefix - 1] : run.arm_bmu.back();
-          guess_hand[gathered_count] =
-              run.hand_bmu.empty() ? (*trials[i].hand_bmu)[prefix - 1] : run.hand_bmu.back();
+          guess_arm[gathered_count] = CurrentArmBmu(run, (*trials[i].arm_bmu)[prefix - 1]);
+          guess_hand[gathered_count] = CurrentHandBmu(run, (*trials[i].hand_bmu)[prefix - 1]);
           gathered.col(gathered_count) = next.col(j).head(predictor.target_dims());
           slot[j] = gathered_count++;
         }

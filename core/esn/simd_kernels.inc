@@ -579,34 +579,42 @@ bool NearestAndMaskedNearest(const float* wt, int neurons, int dims, const float
   return true;
 }
 
+namespace {
+
+// NearestAndMaskedOf<Q, kMasked> over `queries` queries, up to kMaxQueries per pass.
+template <bool kMasked>
+void ManyQueriesInPasses(const float* wt, int neurons, int dims, const float* x, int x_stride,
+                         int queries, const std::uint64_t* const* masks, const int* guesses,
+                         const int* masked_guesses, int* nearest, int* masked, bool* decided) {
+  using Kernel = void (*)(const float*, int, int, const float*, int, const std::uint64_t* const*,
+                          const int*, const int*, int*, int*, bool*);
+  static constexpr Kernel kOf[kMaxQueries] = {
+      &NearestAndMaskedOf<1, kMasked>, &NearestAndMaskedOf<2, kMasked>,
+      &NearestAndMaskedOf<3, kMasked>, &NearestAndMaskedOf<4, kMasked>,
+      &NearestAndMaskedOf<5, kMasked>, &NearestAndMaskedOf<6, kMasked>,
+      &NearestAndMaskedOf<7, kMasked>, &NearestAndMaskedOf<8, kMasked>};
+  for (int q = 0; q < queries; q += kMaxQueries) {
+    const int count = queries - q < kMaxQueries ? queries - q : kMaxQueries;
+    // Without a mask the mask arguments are null, and stay so (no offset on a null pointer).
+    kOf[count - 1](wt, neurons, dims, x + static_cast<long>(q) * x_stride,
+                   x_stride, kMasked ? masks + q : nullptr, guesses + q,
+                   kMasked ? masked_guesses + q : nullptr, nearest + q,
+                   kMasked ? masked + q : nullptr, decided + q);
+  }
+}
+
+}  // namespace
+
 void NearestAndMaskedNearestMany(const float* wt, int neurons, int dims, const float* x,
                                  int x_stride, int queries, const std::uint64_t* const* masks,
                                  const int* guesses, const int* masked_guesses, int* nearest,
                                  int* masked, bool* decided) {
-  using Kernel = void (*)(const float*, int, int, const float*, int, const std::uint64_t* const*,
-                          const int*, const int*, int*, int*, bool*);
-  static constexpr Kernel kOf[kMaxQueries] = {
-      &NearestAndMaskedOf<1>, &NearestAndMaskedOf<2>, &NearestAndMaskedOf<3>,
-      &NearestAndMaskedOf<4>, &NearestAndMaskedOf<5>, &NearestAndMaskedOf<6>,
-      &NearestAndMaskedOf<7>, &NearestAndMaskedOf<8>};
-  for (int q = 0; q < queries; q += kMaxQueries) {
-    const int count = queries - q < kMaxQueries ? queries - q : kMaxQueries;
-    kOf[count - 1](wt, neurons, dims, x + static_cast<long>(q) * x_stride, x_stride, masks + q,
-                   guesses + q, masked_guesses + q, nearest + q, masked + q, decided + q);
-  }
+  ManyQueriesInPasses<true>(wt, neurons, dims, x, x_stride, queries, masks, guesses,
+                            masked_guesses, nearest, masked, decided);
 }
 
 void NearestNeuronsMany(const float* wt, int neurons, int dims, const float* x, int x_stride,
                         int queries, const int* guesses, int* nearest, bool* decided) {
-  using Kernel = void (*)(const float*, int, int, const float*, int, const std::uint64_t* const*,
-                          const int*, const int*, int*, int*, bool*);
-  static constexpr Kernel kOf[kMaxQueries] = {
-      &NearestAndMaskedOf<1, false>, &NearestAndMaskedOf<2, false>, &NearestAndMaskedOf<3, false>,
-      &NearestAndMaskedOf<4, false>, &NearestAndMaskedOf<5, false>, &NearestAndMaskedOf<6, false>,
-      &NearestAndMaskedOf<7, false>, &NearestAndMaskedOf<8, false>};
-  for (int q = 0; q < queries; q += kMaxQueries) {
-    const int count = queries - q < kMaxQueries ? queries - q : kMaxQueries;
-    kOf[count - 1](wt, neurons, dims, x + static_cast<long>(q) * x_stride, x_stride, nullptr,
-                   guesses + q, nullptr, nearest + q, nullptr, decided + q);
-  }
+  ManyQueriesInPasses<false>(wt, neurons, dims, x, x_stride, queries, nullptr, guesses, nullptr,
+                             nearest, nullptr, decided);
 }
