@@ -185,6 +185,87 @@ std::vector<std::string> Communicator::GatherToRoot(const std::string& local) co
   return parts;
 }
 
+void Communicator::InRankOrder(std::span<double> state,
+                               const std::function<void(std::span<double>)>& step) const {
+  if (size_ == 1) {
+    step(state);
+    return;
+  }
+#ifdef NICOBENCH_HAVE_MPI
+  constexpr int kTag = 31;
+  const MPI_Comm comm = CommOf(comm_.get());
+  const int n = CountOf(state.size());
+  if (rank_ > 0) MPI_Recv(state.data(), n, MPI_DOUBLE, rank_ - 1, kTag, comm, MPI_STATUS_IGNORE);
+  step(state);
+  if (rank_ + 1 < size_) MPI_Send(state.data(), n, MPI_DOUBLE, rank_ + 1, kTag, comm);
+  MPI_Bcast(state.data(), n, MPI_DOUBLE, size_ - 1, comm);
+#endif
+}
+
+void Communicator::StreamToRoot(
+    const std::string& local,
+    const std::function<void(int rank, const std::string& bytes)>& use) const {
+  if (rank_ == 0) use(0, local);
+  if (size_ == 1) return;
+#ifdef NICOBENCH_HAVE_MPI
+  constexpr int kTag = 32;
+  const MPI_Comm comm = CommOf(comm_.get());
+  // One rank after another: a rank sends only when rank 0 asks, so the parts do not all
+  // arrive at once.
+  if (rank_ == 0) {
+    std::string part;
+    for (int r = 1; r < size_; ++r) {
+      const char ready = 1;
+      MPI_Send(&ready, 1, MPI_CHAR, r, kTag, comm);
+      std::uint64_t n = 0;
+      MPI_Recv(&n, 1, MPI_UINT64_T, r, kTag, comm, MPI_STATUS_IGNORE);
+      part.resize(n);
+      MPI_Recv(part.data(), CountOf(n), MPI_CHAR, r, kTag, comm, MPI_STATUS_IGNORE);
+      use(r, part);
+    }
+  } else {
+    char ready = 0;
+    MPI_Recv(&ready, 1, MPI_CHAR, 0, kTag, comm, MPI_STATUS_IGNORE);
+    const std::uint64_t n = local.size();
+    MPI_Send(&n, 1, MPI_UINT64_T, 0, kTag, comm);
+    MPI_Send(local.data(), CountOf(n), MPI_CHAR, 0, kTag, comm);
+  }
+#endif
+}
+
+std::vector<std::string> Communicator::Exchange(const std::vector<std::string>& to_each) const {
+  NB_DEMAND(to_each.size() == static_cast<std::size_t>(size_));
+  if (size_ == 1) return to_each;
+  std::vector<std::string> received(static_cast<std::size_t>(size_));
+#ifdef NICOBENCH_HAVE_MPI
+  const MPI_Comm comm = CommOf(comm_.get());
+  std::vector<std::int64_t> send_lengths(static_cast<std::size_t>(size_));
+  std::vector<std::int64_t> receive_lengths(static_cast<std::size_t>(size_));
+  for (int r = 0; r < size_; ++r) send_lengths[r] = static_cast<std::int64_t>(to_each[r].size());
+  MPI_Alltoall(send_lengths.data(), 1, MPI_INT64_T, receive_lengths.data(), 1, MPI_INT64_T, comm);
+  std::string send, receive;
+  std::vector<int> send_counts(size_), send_offsets(size_), receive_counts(size_),
+      receive_offsets(size_);
+  for (int r = 0; r < size_; ++r) {
+    send_offsets[r] = CountOf(send.size());
+    send_counts[r] = CountOf(to_each[r].size());
+    send += to_each[r];
+    receive_offsets[r] = r == 0 ? 0 : CountOf(static_cast<std::size_t>(receive_offsets[r - 1]) +
+                                              static_cast<std::size_t>(receive_counts[r - 1]));
+    receive_counts[r] = CountOf(static_cast<std::size_t>(receive_lengths[r]));
+  }
+  receive.resize(static_cast<std::size_t>(receive_offsets[size_ - 1]) +
+                 static_cast<std::size_t>(receive_counts[size_ - 1]));
+  MPI_Alltoallv(send.data(), send_counts.data(), send_offsets.data(), MPI_CHAR, receive.data(),
+                receive_counts.data(), receive_offsets.data(), MPI_CHAR, comm);
+  for (int r = 0; r < size_; ++r) {
+    received[r].assign(receive.data() + receive_offsets[r],
+                       static_cast<std::size_t>(receive_counts[r]));
+  }
+#endif
+  return received;
+}
+
 std::vector<std::string> Communicator::AllGather(const std::string& local) const {
   if (size_ == 1) return {local};
   std::vector<std::string> parts = GatherToRoot(local);

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -54,8 +55,23 @@ class Communicator {
   void OrderedBlockSum(std::span<const double> local_blocks, std::int64_t block_size,
                        std::span<double> sum) const;
 
+  // A fold that travels through the ranks in rank order: rank 0 applies `step` to
+  // `state`, sends it to rank 1, which applies its own `step` to what it received, and so
+  // on; every rank returns with the last rank's state. A sequential computation over data
+  // held in rank order (each rank continuing where the previous one stopped) so gives one
+  // process's bits for any rank count. `state` has the same length on every rank.
+  void InRankOrder(std::span<double> state,
+                   const std::function<void(std::span<double>)>& step) const;
   // Every rank's bytes, on rank 0 in rank order (empty vector on the other ranks).
   std::vector<std::string> GatherToRoot(const std::string& local) const;
+  // Every rank's bytes passed to `use` on rank 0, rank by rank in rank order, one received
+  // at a time: rank 0 never holds more than its own part and one other (for example, to
+  // write a file from parts too large to gather). `use` runs on rank 0 only.
+  void StreamToRoot(const std::string& local,
+                    const std::function<void(int rank, const std::string& bytes)>& use) const;
+  // All-to-all: `to_each[r]` (one entry per rank) goes to rank r; returns what every rank
+  // sent to this one, in rank order (the entry for itself included).
+  std::vector<std::string> Exchange(const std::vector<std::string>& to_each) const;
 
   // Every rank's bytes, on every rank in rank order (gathered to rank 0 and broadcast).
   std::vector<std::string> AllGather(const std::string& local) const;

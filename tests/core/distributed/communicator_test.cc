@@ -165,6 +165,70 @@ TEST(CommunicatorTest, SplitGivesEachColourItsRanksInOrder) {
   EXPECT_EQ(whole.rank(), world.rank());
 }
 
+TEST(CommunicatorTest, InRankOrderContinuesTheStateOfTheRanksBefore) {
+  // Each rank folds its own values of a global sequence into a running sum whose bits depend
+  // on the order: every rank must end with the sequential sum of one process.
+  const Communicator& world = Communicator::World();
+  const std::vector<double> values = BlockPartials(12, 1);
+  std::vector<double> expected = {0.0, 0.0};
+  for (double v : values) {
+    expected[0] += v;
+    expected[1] = expected[1] * 0.5 + v;
+  }
+  const auto [begin, end] = ContiguousRange(static_cast<std::int64_t>(values.size()),
+                                            world.rank(), world.size());
+  std::vector<double> state = {0.0, 0.0};
+  int calls = 0;
+  world.InRankOrder(state, [&](std::span<double> s) {
+    ++calls;
+    for (std::int64_t i = begin; i < end; ++i) {
+      s[0] += values[static_cast<std::size_t>(i)];
+      s[1] = s[1] * 0.5 + values[static_cast<std::size_t>(i)];
+    }
+  });
+  EXPECT_EQ(calls, 1);
+  EXPECT_TRUE(SameBits(state, expected));
+}
+
+TEST(CommunicatorTest, StreamToRootHandsRootEveryPartInRankOrder) {
+  const Communicator& world = Communicator::World();
+  std::vector<std::string> seen;
+  std::vector<int> ranks;
+  world.StreamToRoot(std::string(static_cast<std::size_t>(world.rank()) * 3, 'a' + world.rank()),
+                     [&](int rank, const std::string& bytes) {
+                       ranks.push_back(rank);
+                       seen.push_back(bytes);
+                     });
+  if (!world.is_root()) {
+    EXPECT_TRUE(seen.empty());
+    return;
+  }
+  ASSERT_EQ(static_cast<int>(seen.size()), world.size());
+  for (int r = 0; r < world.size(); ++r) {
+    EXPECT_EQ(ranks[r], r);
+    EXPECT_EQ(seen[r], std::string(static_cast<std::size_t>(r) * 3, 'a' + r));
+  }
+}
+
+TEST(CommunicatorTest, ExchangeDeliversEachRankWhatEveryRankSentIt) {
+  const Communicator& world = Communicator::World();
+  std::vector<std::string> to_each;
+  for (int r = 0; r < world.size(); ++r) {
+    // Empty for some pairs: a rank may send nothing to another.
+    to_each.push_back((world.rank() + r) % 2 == 0 && world.size() > 1
+                          ? std::string()
+                          : std::to_string(world.rank()) + ">" + std::to_string(r));
+  }
+  const std::vector<std::string> received = world.Exchange(to_each);
+  ASSERT_EQ(static_cast<int>(received.size()), world.size());
+  for (int r = 0; r < world.size(); ++r) {
+    const std::string expected = (r + world.rank()) % 2 == 0 && world.size() > 1
+                                     ? std::string()
+                                     : std::to_string(r) + ">" + std::to_string(world.rank());
+    EXPECT_EQ(received[r], expected);
+  }
+}
+
 TEST(CommunicatorTest, AllTrueIsFalseWhenAnyRankSaysNo) {
   const Communicator& world = Communicator::World();
   EXPECT_TRUE(world.AllTrue(true));
