@@ -38,12 +38,6 @@ void Moments::Merge(const Moments& other) {
 
 namespace {
 
-// Frames per block: a [D x kBlock] double block of 57 candidates is 233 KiB and stays in
-// L2 between its conversion, centring and the rank-k update.
-constexpr Eigen::Index kBlockFrames = 512;
-constexpr Eigen::Index kChunkFrames = kMomentChunkFrames;
-static_assert(kChunkFrames % kBlockFrames == 0);
-
 bool IsContiguous(std::span<const int> rows) {
   for (std::size_t d = 1; d < rows.size(); ++d) {
     if (rows[d] != rows[0] + static_cast<int>(d)) return false;
@@ -55,8 +49,8 @@ bool IsContiguous(std::span<const int> rows) {
 void AccumulateChunk(ConstRef<MatrixXf> frames, std::span<const int> rows, bool contiguous,
                      Eigen::Index begin, Eigen::Index end, MatrixXd& block, Moments& out) {
   const Eigen::Index d = static_cast<Eigen::Index>(rows.size());
-  for (Eigen::Index start = begin; start < end; start += kBlockFrames) {
-    const Eigen::Index b = std::min(kBlockFrames, end - start);
+  for (Eigen::Index start = begin; start < end; start += kMomentBlockFrames) {
+    const Eigen::Index b = std::min(kMomentBlockFrames, end - start);
     auto x = block.leftCols(b);
     if (contiguous) {
       x = frames.block(rows[0], start, d, b).cast<double>();
@@ -81,19 +75,52 @@ void AccumulateChunk(ConstRef<MatrixXf> frames, std::span<const int> rows, bool 
   }
 }
 
-// Throws naming the first non-finite value (serial scan; only on the error path).
+// Throws naming the first non-finite value (serial scan; only on the error path). Column f
+// of `frames` is frame first_frame + f of the whole sequence.
 [[noreturn]] void ThrowNonFinite(ConstRef<MatrixXf> frames, std::span<const int> rows,
-                                 const std::string& what) {
+                                 const std::string& what, std::int64_t first_frame) {
   for (Eigen::Index f = 0; f < frames.cols(); ++f) {
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const float v = frames(rows[i], f);
       NB_THROW_UNLESS(std::isfinite(v), what << ": candidate "
                                             << i << " (frame row " << rows[i]
                                             << "): expected finite values, got " << v
-                                            << " at frame " << f);
+                                            << " at frame " << first_frame + f);
     }
   }
   NB_DEMAND(false);
+}
+
+// The n, mean, lower triangle of m, min and max of `moments`, appended to `out`.
+void SaveMoments(const Moments& moments, std::vector<double>& out) {
+  const Eigen::Index d = moments.mean.size();
+  out.push_back(static_cast<double>(moments.n));
+  out.insert(out.end(), moments.mean.data(), moments.mean.data() + d);
+  for (Eigen::Index j = 0; j < d; ++j) {
+    for (Eigen::Index i = j; i < d; ++i) out.push_back(moments.m(i, j));
+  }
+  out.insert(out.end(), moments.min.data(), moments.min.data() + d);
+  out.insert(out.end(), moments.max.data(), moments.max.data() + d);
+}
+
+std::size_t SavedMomentsSize(Eigen::Index d) {
+  const auto size = static_cast<std::size_t>(d);
+  return 1 + 3 * size + size * (size + 1) / 2;
+}
+
+// The inverse of SaveMoments, reading from `state` at `at` (advanced past what it read).
+Moments LoadMoments(std::span<const double> state, std::size_t& at, Eigen::Index d) {
+  Moments moments(d);
+  const double n = state[at++];
+  NB_DEMAND(n >= 0 && n == std::floor(n) && n <= 0x1p53);
+  moments.n = static_cast<std::int64_t>(n);
+  for (Eigen::Index i = 0; i < d; ++i) moments.mean(i) = state[at++];
+  for (Eigen::Index j = 0; j < d; ++j) {
+    for (Eigen::Index i = j; i < d; ++i) moments.m(i, j) = state[at++];
+  }
+  for (Eigen::Index i = 0; i < d; ++i) moments.min(i) = state[at++];
+  for (Eigen::Index i = 0; i < d; ++i) moments.max(i) = state[at++];
+  return moments;
 }
 
 }  // namespace
@@ -103,21 +130,21 @@ std::vector<Moments> ComputeChunkMoments(ConstRef<MatrixXf> frames, std::span<co
   const Eigen::Index d = static_cast<Eigen::Index>(rows.size());
   const Eigen::Index n = frames.cols();
   const bool contiguous = IsContiguous(rows);
-  const Eigen::Index chunks = (n + kChunkFrames - 1) / kChunkFrames;
+  const Eigen::Index chunks = (n + kMomentChunkFrames - 1) / kMomentChunkFrames;
   std::vector<Moments> partial(static_cast<std::size_t>(chunks), Moments(d));
 #pragma omp parallel num_threads(parallelism.num_threads())
   {
-    MatrixXd block(d, kBlockFrames);  // per-thread workspace, reused across chunks
+    MatrixXd block(d, kMomentBlockFrames);  // per-thread workspace, reused across chunks
 #pragma omp for schedule(dynamic, 1)
     for (Eigen::Index c = 0; c < chunks; ++c) {
-      const Eigen::Index begin = c * kChunkFrames;
-      const Eigen::Index end = std::min(n, begin + kChunkFrames);
+      const Eigen::Index begin = c * kMomentChunkFrames;
+      const Eigen::Index end = std::min(n, begin + kMomentChunkFrames);
       AccumulateChunk(frames, rows, contiguous, begin, end, block,
                       partial[static_cast<std::size_t>(c)]);
     }
   }
   for (const Moments& part : partial) {
-    if (!part.finite) ThrowNonFinite(frames, rows, what);
+    if (!part.finite) ThrowNonFinite(frames, rows, what, 0);
   }
   return partial;
 }
@@ -135,6 +162,62 @@ Moments ComputeMoments(ConstRef<MatrixXf> frames, std::span<const int> rows,
   Moments total = MergeChunkMoments(chunks, static_cast<Eigen::Index>(rows.size()));
   NB_DEMAND(total.n == frames.cols());
   return total;
+}
+
+MomentsFold::MomentsFold(Eigen::Index d) : finished_(d), chunk_(d) {}
+
+void MomentsFold::Add(ConstRef<MatrixXf> columns, std::span<const int> rows,
+                      const std::string& what) {
+  const Eigen::Index d = finished_.mean.size();
+  NB_DEMAND(static_cast<Eigen::Index>(rows.size()) == d);
+  const Eigen::Index n = columns.cols();
+  if (n == 0) return;
+  // The blocks of this piece are those of the whole sequence only if it starts on one.
+  NB_DEMAND(columns_seen() % kMomentBlockFrames == 0);
+  // Work on copies, so that a non-finite value leaves the fold as it was.
+  Moments finished = finished_;
+  Moments chunk = chunk_;
+  const bool contiguous = IsContiguous(rows);
+  MatrixXd block(d, kMomentBlockFrames);
+  for (Eigen::Index begin = 0; begin < n;) {
+    // The rest of the current chunk of the whole sequence, or of the piece.
+    const Eigen::Index end = std::min(n, begin + (kMomentChunkFrames - chunk.n));
+    AccumulateChunk(columns, rows, contiguous, begin, end, block, chunk);
+    if (!chunk.finite) ThrowNonFinite(columns, rows, what, columns_seen());
+    if (chunk.n == kMomentChunkFrames) {
+      finished.Merge(chunk);  // as MergeChunkMoments: in chunk order
+      chunk = Moments(d);
+    }
+    begin = end;
+  }
+  finished_ = std::move(finished);
+  chunk_ = std::move(chunk);
+}
+
+Moments MomentsFold::Result() const {
+  Moments total = finished_;
+  total.Merge(chunk_);
+  return total;
+}
+
+std::size_t MomentsFold::StateSize(Eigen::Index d) { return 2 * SavedMomentsSize(d); }
+
+std::vector<double> MomentsFold::Save() const {
+  std::vector<double> state;
+  state.reserve(StateSize(finished_.mean.size()));
+  SaveMoments(finished_, state);
+  SaveMoments(chunk_, state);
+  return state;
+}
+
+MomentsFold MomentsFold::Load(std::span<const double> state, Eigen::Index d) {
+  NB_DEMAND(d >= 0 && state.size() == StateSize(d));
+  MomentsFold fold(d);
+  std::size_t at = 0;
+  fold.finished_ = LoadMoments(state, at, d);
+  fold.chunk_ = LoadMoments(state, at, d);
+  NB_DEMAND(fold.finished_.n % kMomentChunkFrames == 0 && fold.chunk_.n < kMomentChunkFrames);
+  return fold;
 }
 
 }  // namespace nicobench::features
