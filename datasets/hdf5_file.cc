@@ -425,10 +425,11 @@ std::string File::Where(std::string_view object_path) const {
 // ---------------------------------------------------------------------------------------
 // Arrays
 
-namespace internal {
+namespace {
 
-void WriteArray(File& file, std::string_view path, Element element, const void* data,
-                const std::vector<hsize_t>& dims, const ArrayOptions& options) {
+// Creates the dataset `path` [dims] of `element`, laid out as `options` say.
+DatasetId CreateDataset(File& file, std::string_view path, Element element,
+                        const std::vector<hsize_t>& dims, const ArrayOptions& options) {
   NB_DEMAND(dims.size() == 1 || dims.size() == 2);
   NB_DEMAND(options.deflate_level >= 0 && options.deflate_level <= 9);
   const DataspaceId space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr));
@@ -443,15 +444,81 @@ void WriteArray(File& file, std::string_view path, Element element, const void* 
   }
   file.CreateParentGroups(path);
   const PropertyListId lcpl = IntermediateGroups();
-  const DatasetId dataset(H5Dcreate2(file.id(), std::string(path).c_str(), FileType(element),
-                                     space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT));
+  DatasetId dataset(H5Dcreate2(file.id(), std::string(path).c_str(), FileType(element),
+                               space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT));
   NB_THROW_UNLESS(dataset.valid(), WithDetail(file.Where(path) + ": cannot create dataset"));
+  return dataset;
+}
+
+// The file and memory dataspaces of rows [begin, begin + count) of the 1-D or 2-D
+// `dataset` at `path` of `element` (nothing selected when count == 0).
+// @throws InputError if out of range or mistyped.
+std::pair<DataspaceId, DataspaceId> SelectRows(const File& file, std::string_view path,
+                                               const DatasetId& dataset, Element element,
+                                               hsize_t begin, hsize_t count) {
+  const TypeId type(H5Dget_type(dataset.get()));
+  DataspaceId space(H5Dget_space(dataset.get()));
+  const std::vector<hsize_t> dims = SpaceDims(space.get());
+  NB_THROW_UNLESS((dims.size() == 1 || dims.size() == 2) && Matches(type.get(), element),
+                  file.Where(path) << ": expected 1-D or 2-D " << ElementName(element) << ", got "
+                                   << DescribeShape(dims) << " " << DescribeType(type.get()));
+  NB_THROW_UNLESS(begin <= dims[0] && count <= dims[0] - begin,
+                  file.Where(path) << ": expected rows [" << begin << ", " << begin + count
+                                   << ") within " << dims[0] << " rows");
+  std::vector<hsize_t> start(dims.size(), 0);
+  std::vector<hsize_t> block = dims;
+  start[0] = begin;
+  block[0] = count;
+  DataspaceId memory(H5Screate_simple(static_cast<int>(block.size()), block.data(), nullptr));
+  if (count > 0) {
+    H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start.data(), nullptr, block.data(), nullptr);
+  }
+  return {std::move(space), std::move(memory)};
+}
+
+}  // namespace
+
+void CreateArray(File& file, std::string_view path, Element element,
+                 const std::vector<hsize_t>& dims) {
+  const DatasetId dataset = CreateDataset(file, path, element, dims, {});
+  hsize_t count = 1;
+  for (hsize_t d : dims) count *= d;
+  if (count == 0) return;  // as WriteArray: an empty array has no storage
+  // A contiguous dataset gets its storage at its first write (HDF5's default, late
+  // allocation, which the file records): write one zero now, so that the storage is placed
+  // where writing the whole array at this point would have placed it.
+  const std::vector<hsize_t> one(dims.size(), 1);
+  const DataspaceId space(H5Dget_space(dataset.get()));
+  const std::vector<hsize_t> origin(dims.size(), 0);
+  H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, origin.data(), nullptr, one.data(), nullptr);
+  const DataspaceId memory(H5Screate_simple(static_cast<int>(one.size()), one.data(), nullptr));
+  const std::uint64_t zero = 0;  // wide enough for every Element, all bits 0
+  NB_THROW_UNLESS(H5Dwrite(dataset.get(), MemoryType(element), memory.get(), space.get(),
+                           H5P_DEFAULT, &zero) >= 0,
+                  WithDetail(file.Where(path) + ": write failed"));
+}
+
+namespace internal {
+
+void WriteArray(File& file, std::string_view path, Element element, const void* data,
+                const std::vector<hsize_t>& dims, const ArrayOptions& options) {
+  const DatasetId dataset = CreateDataset(file, path, element, dims, options);
   hsize_t count = 1;
   for (hsize_t d : dims) count *= d;
   if (count == 0) return;
   NB_THROW_UNLESS(
       H5Dwrite(dataset.get(), MemoryType(element), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0,
       WithDetail(file.Where(path) + ": write failed"));
+}
+
+void WriteRows(File& file, std::string_view path, Element element, hsize_t begin, hsize_t count,
+               const void* data) {
+  const DatasetId dataset = file.OpenDataset(path);
+  const auto [space, memory] = SelectRows(file, path, dataset, element, begin, count);
+  if (count == 0) return;
+  NB_THROW_UNLESS(H5Dwrite(dataset.get(), MemoryType(element), memory.get(), space.get(),
+                           H5P_DEFAULT, data) >= 0,
+                  WithDetail(file.Where(path) + ": write failed"));
 }
 
 std::vector<hsize_t> CheckArray(const File& file, std::string_view path, Element element,
@@ -483,22 +550,8 @@ void ReadArray(const File& file, std::string_view path, Element element, void* o
 void ReadRows(const File& file, std::string_view path, Element element, hsize_t begin,
               hsize_t count, void* out) {
   const DatasetId dataset = file.OpenDataset(path);
-  const TypeId type(H5Dget_type(dataset.get()));
-  const DataspaceId space(H5Dget_space(dataset.get()));
-  const std::vector<hsize_t> dims = SpaceDims(space.get());
-  NB_THROW_UNLESS((dims.size() == 1 || dims.size() == 2) && Matches(type.get(), element),
-                  file.Where(path) << ": expected 1-D or 2-D " << ElementName(element) << ", got "
-                                   << DescribeShape(dims) << " " << DescribeType(type.get()));
-  NB_THROW_UNLESS(begin + count <= dims[0], file.Where(path) << ": expected rows [" << begin << ", "
-                                                             << begin + count << ") within "
-                                                             << dims[0] << " rows");
+  const auto [space, memory] = SelectRows(file, path, dataset, element, begin, count);
   if (count == 0) return;
-  std::vector<hsize_t> start(dims.size(), 0);
-  std::vector<hsize_t> block = dims;
-  start[0] = begin;
-  block[0] = count;
-  H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start.data(), nullptr, block.data(), nullptr);
-  const DataspaceId memory(H5Screate_simple(static_cast<int>(block.size()), block.data(), nullptr));
   NB_THROW_UNLESS(
       H5Dread(dataset.get(), MemoryType(element), memory.get(), space.get(), H5P_DEFAULT, out) >= 0,
       WithDetail(file.Where(path) + ": read failed (truncated or damaged file?)"));

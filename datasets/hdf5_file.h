@@ -173,6 +173,8 @@ std::vector<hsize_t> CheckArray(const File& file, std::string_view path, Element
 void ReadArray(const File& file, std::string_view path, Element element, void* out);
 void ReadRows(const File& file, std::string_view path, Element element, hsize_t begin,
               hsize_t count, void* out);
+void WriteRows(File& file, std::string_view path, Element element, hsize_t begin, hsize_t count,
+               const void* data);
 }  // namespace internal
 
 // Writes a 1-D array. @pre the dataset does not exist yet.
@@ -231,6 +233,21 @@ Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Read2D(const F
 template <typename T>
 void ReadRows(const File& file, std::string_view path, hsize_t begin, hsize_t count, T* out) {
   internal::ReadRows(file, path, ElementOf<T>::value, begin, count, out);
+}
+
+// An array of its final size, written later row range by row range (WriteRows), so that
+// no one needs all of it at once. A 1-D ([dims[0]]) or 2-D ([dims[0], dims[1]]) contiguous
+// dataset, like Write1D/Write2D's without options; its storage is allocated now, at the
+// place in the file that a Write1D/Write2D at this point would give it, so that writing it
+// in parts gives the same file as writing it in one go. @pre the dataset does not exist.
+void CreateArray(File& file, std::string_view path, Element element,
+                 const std::vector<hsize_t>& dims);
+
+// Writes rows [begin, begin + count) of an existing 1-D or 2-D array of type T from `data`
+// (count * cols values, row-major). @throws InputError if out of range or mistyped.
+template <typename T>
+void WriteRows(File& file, std::string_view path, hsize_t begin, hsize_t count, const T* data) {
+  internal::WriteRows(file, path, ElementOf<T>::value, begin, count, data);
 }
 
 // A chunked 1-D ([n]) or 2-D ([n, cols]) dataset with an unlimited first dimension that

@@ -8,6 +8,7 @@
 #include <iterator>
 
 #include "core/common/check.h"
+#include "core/common/eigen_types.h"
 #include "tests/datasets/test_directory.h"
 
 namespace nicobench::h5 {
@@ -103,6 +104,62 @@ TEST_F(Hdf5FileTest, AppendableArrayEqualsTheConcatenation) {
   EXPECT_EQ(std::vector<float>(matrix.data(), matrix.data() + matrix.size()), all);
   EXPECT_EQ(Read1D<std::int64_t>(file, "/values"),
             (std::vector<std::int64_t>{0, 0, 1, -1, 2, -2, 3, -3, 4, -4}));
+}
+
+std::string FileBytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// CreateArray then WriteRows in parts gives the file that Write2D/Write1D at the same point
+// give, byte for byte, whatever comes between creation and the rows.
+TEST_F(Hdf5FileTest, ArraysWrittenByRowRangesEqualArraysWrittenInOneGo) {
+  RowMatrixXf matrix(7, 3);
+  for (Eigen::Index i = 0; i < matrix.size(); ++i) matrix.data()[i] = 0.5f * i - 3;
+  const std::vector<std::int32_t> labels = {4, -1, 9, 16, 25, 36, 49};
+  const std::vector<double> after = {1.0, 2.0};
+  {
+    File file = File::Create(Path("whole.h5"));
+    WriteMatrix(file, "/g/matrix", matrix);
+    Write1D(file, "/g/labels", labels);
+    Write1D(file, "/after", after);
+    WriteIntAttribute(file, "/g", "rows", 7);
+    Write1D(file, "/empty", std::vector<float>{});
+    file.Close();
+  }
+  {
+    File file = File::Create(Path("parts.h5"));
+    CreateArray(file, "/g/matrix", Element::kFloat32, {7, 3});
+    CreateArray(file, "/g/labels", Element::kInt32, {7});
+    Write1D(file, "/after", after);
+    WriteIntAttribute(file, "/g", "rows", 7);
+    CreateArray(file, "/empty", Element::kFloat32, {0});
+    for (const auto& [begin, count] : {std::pair<hsize_t, hsize_t>{5, 2}, {0, 0}, {0, 4}, {4, 1}}) {
+      WriteRows(file, "/g/matrix", begin, count, matrix.data() + begin * 3);
+      WriteRows(file, "/g/labels", begin, count, labels.data() + begin);
+    }
+    WriteRows(file, "/empty", 0, 0, static_cast<const float*>(nullptr));
+    file.Close();
+  }
+  EXPECT_TRUE(FileBytes(Path("parts.h5")) == FileBytes(Path("whole.h5")));
+  const File file = File::OpenReadOnly(Path("parts.h5"));
+  EXPECT_EQ(Read2D<float>(file, "/g/matrix"), matrix);
+  EXPECT_EQ(Read1D<std::int32_t>(file, "/g/labels"), labels);
+}
+
+TEST_F(Hdf5FileTest, WritingRowsOutOfRangeOrOfAnotherTypeNamesTheFileAndObject) {
+  File file = File::Create(Path("rows.h5"));
+  CreateArray(file, "/matrix", Element::kFloat32, {4, 2});
+  const std::vector<float> values(8, 1.0f);
+  const std::vector<double> doubles(8, 1.0);
+  std::string error = testing::InputErrorOf([&] { WriteRows(file, "/matrix", 3, 2, values.data()); });
+  EXPECT_NE(error.find("rows.h5: /matrix: expected rows [3, 5) within 4 rows"), std::string::npos)
+      << error;
+  error = testing::InputErrorOf([&] { WriteRows(file, "/matrix", 0, 1, doubles.data()); });
+  EXPECT_NE(error.find("rows.h5: /matrix: expected 1-D or 2-D float64"), std::string::npos)
+      << error;
+  error = testing::InputErrorOf([&] { WriteRows(file, "/missing", 0, 1, values.data()); });
+  EXPECT_NE(error.find("rows.h5: /missing"), std::string::npos) << error;
 }
 
 TEST_F(Hdf5FileTest, Utf8StringsAndAttributesRoundTrip) {
