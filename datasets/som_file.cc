@@ -1,6 +1,7 @@
 #include "datasets/som_file.h"
 
 #include <algorithm>
+#include <array>
 #include <span>
 
 #include "core/common/check.h"
@@ -10,6 +11,15 @@
 namespace nicobench::datasets {
 
 namespace {
+
+// The label datasets of a map's windows, in file order, and the labels of a part in that
+// order.
+constexpr std::array<const char*, 5> kWindowLabels = {"window_trial", "window_start",
+                                                      "window_phase", "window_action",
+                                                      "window_grasp"};
+std::array<std::span<const std::int32_t>, 5> InFileOrder(const SomWindowLabels& labels) {
+  return {labels.trial, labels.start, labels.phase, labels.action, labels.grasp};
+}
 
 void CheckStored(const StoredSom& s) {
   const auto d = static_cast<std::size_t>(s.map.dimension());
@@ -36,7 +46,9 @@ void CheckStored(const StoredSom& s) {
                         << s.config.cols);
 }
 
-void WriteOne(h5::File& file, const StoredSom& s) {
+// Every object of map `s` in WriteSomFile's order, with `windows` windows: the window
+// datasets are created at that size, for SomFileWriter::Append to fill.
+void WriteMapWithoutWindows(h5::File& file, const StoredSom& s, std::int64_t windows) {
   const std::string g = "/" + s.name;
   file.CreateGroup(g);
   // [d x K] column-major is [K, d] row-major: neuron k is row k of the dataset.
@@ -46,13 +58,12 @@ void WriteOne(h5::File& file, const StoredSom& s) {
                       std::span<const double>(s.zscore_mean.data(), s.zscore_mean.size()));
   h5::Write1D<double>(file, g + "/zscore_std",
                       std::span<const double>(s.zscore_std.data(), s.zscore_std.size()));
-  const MatrixXf windows = s.windows.cols() == 0 ? MatrixXf(s.map.dimension(), 0) : s.windows;
-  h5::WriteMatrix(file, g + "/windows", windows.transpose());
-  h5::Write1D(file, g + "/window_trial", s.window_trial);
-  h5::Write1D(file, g + "/window_start", s.window_start);
-  h5::Write1D(file, g + "/window_phase", s.window_phase);
-  h5::Write1D(file, g + "/window_action", s.window_action);
-  h5::Write1D(file, g + "/window_grasp", s.window_grasp);
+  const auto n = static_cast<hsize_t>(windows);
+  h5::CreateArray(file, g + "/windows", h5::Element::kFloat32,
+                  {n, static_cast<hsize_t>(s.map.dimension())});
+  for (const char* labels : kWindowLabels) {
+    h5::CreateArray(file, g + "/" + labels, h5::Element::kInt32, {n});
+  }
   std::vector<double> qe, te, sigma, alpha;
   for (const som::EpochStats& e : s.history) {
     qe.push_back(e.quantization_error);
@@ -162,24 +173,137 @@ StoredSom ReadOne(const h5::File& file, const std::string& name) {
 
 }  // namespace
 
-void WriteSomFile(const std::filesystem::path& path, const std::vector<StoredSom>& maps) {
+struct SomFileWriter::State {
+  explicit State(const std::filesystem::path& path)
+      : out(path), file(h5::File::Create(out.temp_path(), path.string())) {}
+  OutputFile out;  // declared before `file`: the file is closed before its temporary goes
+  h5::File file;
+  std::vector<std::string> names;
+  std::vector<Eigen::Index> dimensions;
+  std::int64_t windows = 0;
+  std::int64_t written = 0;
+  bool committed = false;
+};
+
+SomFileWriter::SomFileWriter(const std::filesystem::path& path, std::vector<StoredSom> maps,
+                             std::int64_t windows) {
+  NB_THROW_UNLESS(windows >= 0, path.string() << ": windows: expected >= 0, got " << windows);
   std::vector<std::string> names;
   for (const StoredSom& s : maps) {
-    CheckStored(s);
+    CheckStored(s);  // so also no labels
+    NB_THROW_UNLESS(s.windows.cols() == 0,
+                    "som map \"" << s.name << "\": windows: expected none before the parts, got "
+                                 << s.windows.cols());
     NB_THROW_UNLESS(std::find(names.begin(), names.end(), s.name) == names.end(),
                     "som map \"" << s.name << "\": expected unique map names, got it twice");
     names.push_back(s.name);
   }
-  OutputFile out(path);
-  {
-    h5::File file = h5::File::Create(out.temp_path(), path.string());
-    h5::WriteStringAttribute(file, "/", "format", "nicobench-som");
-    h5::WriteIntAttribute(file, "/", "format_version", kSomFormatVersion);
-    h5::WriteStringListAttribute(file, "/", "maps", names);
-    for (const StoredSom& s : maps) WriteOne(file, s);
-    file.Close();
+  state_ = std::make_unique<State>(path);
+  State& state = *state_;
+  h5::File& file = state.file;
+  h5::WriteStringAttribute(file, "/", "format", "nicobench-som");
+  h5::WriteIntAttribute(file, "/", "format_version", kSomFormatVersion);
+  h5::WriteStringListAttribute(file, "/", "maps", names);
+  for (const StoredSom& s : maps) {
+    WriteMapWithoutWindows(file, s, windows);
+    state.dimensions.push_back(s.map.dimension());
   }
-  out.Commit();
+  state.names = std::move(names);
+  state.windows = windows;
+}
+
+SomFileWriter::~SomFileWriter() = default;
+SomFileWriter::SomFileWriter(SomFileWriter&&) noexcept = default;
+SomFileWriter& SomFileWriter::operator=(SomFileWriter&&) noexcept = default;
+
+void SomFileWriter::Append(std::span<const MatrixXf> windows,
+                           std::span<const SomWindowLabels> labels) {
+  NB_DEMAND(state_ != nullptr && !state_->committed);
+  State& state = *state_;
+  h5::File& file = state.file;
+  const std::size_t maps = state.names.size();
+  NB_THROW_UNLESS(windows.size() == maps && labels.size() == maps,
+                  file.name() << ": expected the windows and labels of " << maps
+                              << " maps, got " << windows.size() << " and " << labels.size());
+  const Eigen::Index m = maps == 0 ? 0 : windows[0].cols();
+  for (std::size_t i = 0; i < maps; ++i) {
+    const std::string where = file.name() + ": som map \"" + state.names[i] + "\": ";
+    NB_THROW_UNLESS(windows[i].cols() == m, where << "windows: expected " << m
+                                                  << " windows as in the first map's part, got "
+                                                  << windows[i].cols());
+    NB_THROW_UNLESS(m == 0 || windows[i].rows() == state.dimensions[i],
+                    where << "windows: expected dimension " << state.dimensions[i] << ", got "
+                          << windows[i].rows());
+    for (const std::span<const std::int32_t> values : InFileOrder(labels[i])) {
+      NB_THROW_UNLESS(static_cast<Eigen::Index>(values.size()) == m,
+                      where << "window labels: expected " << m << " entries, got "
+                            << values.size());
+    }
+  }
+  NB_THROW_UNLESS(m <= state.windows - state.written,
+                  file.name() << ": expected " << state.windows << " windows in all, got "
+                              << state.written + m << " with this part");
+  const auto begin = static_cast<hsize_t>(state.written);
+  const auto count = static_cast<hsize_t>(m);
+  for (std::size_t i = 0; i < maps; ++i) {
+    const std::string g = "/" + state.names[i];
+    // [d x m] column-major is [m, d] row-major: window j is row begin + j of the dataset.
+    h5::WriteRows(file, g + "/windows", begin, count, windows[i].data());
+    const auto values = InFileOrder(labels[i]);
+    for (std::size_t k = 0; k < kWindowLabels.size(); ++k) {
+      h5::WriteRows(file, g + "/" + kWindowLabels[k], begin, count, values[k].data());
+    }
+  }
+  state.written += m;
+}
+
+std::int64_t SomFileWriter::windows_written() const {
+  NB_DEMAND(state_ != nullptr);
+  return state_->written;
+}
+
+void SomFileWriter::Commit() {
+  NB_DEMAND(state_ != nullptr && !state_->committed);
+  State& state = *state_;
+  NB_THROW_UNLESS(state.written == state.windows,
+                  state.file.name() << ": expected " << state.windows << " windows, got "
+                                    << state.written);
+  state.file.Close();
+  state.out.Commit();
+  state.committed = true;
+}
+
+void WriteSomFile(const std::filesystem::path& path, const std::vector<StoredSom>& maps) {
+  std::vector<StoredSom> without_windows;
+  std::vector<MatrixXf> windows;  // a copy (the windows are small beside the dataset)
+  std::vector<SomWindowLabels> labels;
+  for (const StoredSom& s : maps) {
+    CheckStored(s);
+    NB_THROW_UNLESS(s.windows.cols() == maps.front().windows.cols(),
+                    "som map \"" << s.name << "\": windows: expected as many as map \""
+                                 << maps.front().name << "\" (" << maps.front().windows.cols()
+                                 << "), got " << s.windows.cols());
+    without_windows.push_back({.name = s.name,
+                               .config = s.config,
+                               .map = s.map,
+                               .feature_names = s.feature_names,
+                               .zscore_mean = s.zscore_mean,
+                               .zscore_std = s.zscore_std,
+                               .windows = {},
+                               .window_trial = {},
+                               .window_start = {},
+                               .window_phase = {},
+                               .window_action = {},
+                               .window_grasp = {},
+                               .history = s.history});
+    windows.push_back(s.windows);
+    labels.push_back({s.window_trial, s.window_start, s.window_phase, s.window_action,
+                      s.window_grasp});
+  }
+  const std::int64_t n = maps.empty() ? 0 : maps.front().windows.cols();
+  SomFileWriter writer(path, std::move(without_windows), n);
+  writer.Append(windows, labels);
+  writer.Commit();
 }
 
 std::vector<StoredSom> ReadSomFile(const std::filesystem::path& path) {

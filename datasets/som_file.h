@@ -17,6 +17,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -43,10 +45,48 @@ struct StoredSom {
   std::vector<som::EpochStats> history;
 };
 
-// Writes all maps to `path` atomically (temporary file + rename).
-// @throws InputError when sizes disagree (naming the map and field) or the file cannot
-//   be written.
+// Writes all maps to `path` atomically (temporary file + rename): a SomFileWriter with one
+// Append of every map's windows. @throws InputError when sizes disagree (naming the map and
+// field; the maps must have the same number of windows) or the file cannot be written.
 void WriteSomFile(const std::filesystem::path& path, const std::vector<StoredSom>& maps);
+
+// The five label arrays of some windows (the same length each).
+struct SomWindowLabels {
+  std::span<const std::int32_t> trial, start, phase, action, grasp;
+};
+
+// som.h5 written with the windows given in consecutive parts, so that no process needs all
+// of them at once (rank 0 receiving one rank's windows at a time). The file is the one
+// WriteSomFile writes for the concatenated windows, byte for byte: every dataset is created
+// at its final size, in WriteSomFile's order, and the window datasets are filled row range
+// by row range.
+class SomFileWriter {
+ public:
+  // `maps`: every field but the windows and their labels, which must be empty;
+  // `windows`: n, the windows every map will have (all parts together).
+  // @throws InputError as WriteSomFile on inconsistent maps, or if the file cannot be
+  //   created.
+  SomFileWriter(const std::filesystem::path& path, std::vector<StoredSom> maps,
+                std::int64_t windows);
+  ~SomFileWriter();  // removes the temporary file unless committed
+  SomFileWriter(SomFileWriter&&) noexcept;
+  SomFileWriter& operator=(SomFileWriter&&) noexcept;
+
+  // The next m windows: windows[i] is [d_i x m] for maps[i] (one window per column);
+  // labels[i] their labels. @throws InputError when a count or shape disagrees, or the
+  //   parts would exceed n.
+  void Append(std::span<const MatrixXf> windows, std::span<const SomWindowLabels> labels);
+  std::int64_t windows_written() const;
+
+  // @throws InputError unless exactly n windows were appended; then closes the file and
+  //   renames it into place. Until then only the temporary file exists, so a crash leaves
+  //   no som.h5 that looks whole.
+  void Commit();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 // Reads every map listed in the file's `maps` attribute.
 // @throws InputError naming the file and object on a missing file, a wrong format or
