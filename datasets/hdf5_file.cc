@@ -444,8 +444,8 @@ DatasetId CreateDataset(File& file, std::string_view path, Element element,
   }
   file.CreateParentGroups(path);
   const PropertyListId lcpl = IntermediateGroups();
-  DatasetId dataset(H5Dcreate2(file.id(), std::string(path).c_str(), FileType(element),
-                               space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT));
+  DatasetId dataset(H5Dcreate2(file.id(), std::string(path).c_str(), FileType(element), space.get(),
+                               lcpl.get(), dcpl.get(), H5P_DEFAULT));
   NB_THROW_UNLESS(dataset.valid(), WithDetail(file.Where(path) + ": cannot create dataset"));
   return dataset;
 }

@@ -14,9 +14,8 @@ namespace {
 
 // The label datasets of a map's windows, in file order, and the labels of a part in that
 // order.
-constexpr std::array<const char*, 5> kWindowLabels = {"window_trial", "window_start",
-                                                      "window_phase", "window_action",
-                                                      "window_grasp"};
+constexpr std::array<const char*, 5> kWindowLabels = {
+    "window_trial", "window_start", "window_phase", "window_action", "window_grasp"};
 std::array<std::span<const std::int32_t>, 5> InFileOrder(const SomWindowLabels& labels) {
   return {labels.trial, labels.start, labels.phase, labels.action, labels.grasp};
 }
@@ -223,8 +222,8 @@ void SomFileWriter::Append(std::span<const MatrixXf> windows,
   h5::File& file = state.file;
   const std::size_t maps = state.names.size();
   NB_THROW_UNLESS(windows.size() == maps && labels.size() == maps,
-                  file.name() << ": expected the windows and labels of " << maps
-                              << " maps, got " << windows.size() << " and " << labels.size());
+                  file.name() << ": expected the windows and labels of " << maps << " maps, got "
+                              << windows.size() << " and " << labels.size());
   const Eigen::Index m = maps == 0 ? 0 : windows[0].cols();
   for (std::size_t i = 0; i < maps; ++i) {
     const std::string where = file.name() + ": som map \"" + state.names[i] + "\": ";
@@ -235,9 +234,9 @@ void SomFileWriter::Append(std::span<const MatrixXf> windows,
                     where << "windows: expected dimension " << state.dimensions[i] << ", got "
                           << windows[i].rows());
     for (const std::span<const std::int32_t> values : InFileOrder(labels[i])) {
-      NB_THROW_UNLESS(static_cast<Eigen::Index>(values.size()) == m,
-                      where << "window labels: expected " << m << " entries, got "
-                            << values.size());
+      NB_THROW_UNLESS(
+          static_cast<Eigen::Index>(values.size()) == m,
+          where << "window labels: expected " << m << " entries, got " << values.size());
     }
   }
   NB_THROW_UNLESS(m <= state.windows - state.written,
@@ -265,9 +264,9 @@ std::int64_t SomFileWriter::windows_written() const {
 void SomFileWriter::Commit() {
   NB_DEMAND(state_ != nullptr && !state_->committed);
   State& state = *state_;
-  NB_THROW_UNLESS(state.written == state.windows,
-                  state.file.name() << ": expected " << state.windows << " windows, got "
-                                    << state.written);
+  NB_THROW_UNLESS(state.written == state.windows, state.file.name()
+                                                      << ": expected " << state.windows
+                                                      << " windows, got " << state.written);
   state.file.Close();
   state.out.Commit();
   state.committed = true;
@@ -297,8 +296,8 @@ void WriteSomFile(const std::filesystem::path& path, const std::vector<StoredSom
                                .window_grasp = {},
                                .history = s.history});
     windows.push_back(s.windows);
-    labels.push_back({s.window_trial, s.window_start, s.window_phase, s.window_action,
-                      s.window_grasp});
+    labels.push_back(
+        {s.window_trial, s.window_start, s.window_phase, s.window_action, s.window_grasp});
   }
   const std::int64_t n = maps.empty() ? 0 : maps.front().windows.cols();
   SomFileWriter writer(path, std::move(without_windows), n);

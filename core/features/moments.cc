@@ -82,10 +82,9 @@ void AccumulateChunk(ConstRef<MatrixXf> frames, std::span<const int> rows, bool 
   for (Eigen::Index f = 0; f < frames.cols(); ++f) {
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const float v = frames(rows[i], f);
-      NB_THROW_UNLESS(std::isfinite(v), what << ": candidate "
-                                            << i << " (frame row " << rows[i]
-                                            << "): expected finite values, got " << v
-                                            << " at frame " << first_frame + f);
+      NB_THROW_UNLESS(std::isfinite(v), what << ": candidate " << i << " (frame row " << rows[i]
+                                             << "): expected finite values, got " << v
+                                             << " at frame " << first_frame + f);
     }
   }
   NB_DEMAND(false);

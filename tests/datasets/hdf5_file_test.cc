@@ -2,13 +2,12 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/common/input_error.h"
-
 #include <fstream>
 #include <iterator>
 
 #include "core/common/check.h"
 #include "core/common/eigen_types.h"
+#include "tests/common/input_error.h"
 #include "tests/datasets/test_directory.h"
 
 namespace nicobench::h5 {
@@ -152,7 +151,8 @@ TEST_F(Hdf5FileTest, WritingRowsOutOfRangeOrOfAnotherTypeNamesTheFileAndObject) 
   CreateArray(file, "/matrix", Element::kFloat32, {4, 2});
   const std::vector<float> values(8, 1.0f);
   const std::vector<double> doubles(8, 1.0);
-  std::string error = testing::InputErrorOf([&] { WriteRows(file, "/matrix", 3, 2, values.data()); });
+  std::string error =
+      testing::InputErrorOf([&] { WriteRows(file, "/matrix", 3, 2, values.data()); });
   EXPECT_NE(error.find("rows.h5: /matrix: expected rows [3, 5) within 4 rows"), std::string::npos)
       << error;
   error = testing::InputErrorOf([&] { WriteRows(file, "/matrix", 0, 1, doubles.data()); });

@@ -153,11 +153,10 @@ Part PartOf(const std::vector<StoredSom>& maps, Eigen::Index begin, Eigen::Index
   const auto b = static_cast<std::size_t>(begin), c = static_cast<std::size_t>(count);
   for (const StoredSom& s : maps) {
     part.windows.push_back(s.windows.middleCols(begin, count));
-    part.labels.push_back({std::span(s.window_trial).subspan(b, c),
-                           std::span(s.window_start).subspan(b, c),
-                           std::span(s.window_phase).subspan(b, c),
-                           std::span(s.window_action).subspan(b, c),
-                           std::span(s.window_grasp).subspan(b, c)});
+    part.labels.push_back(
+        {std::span(s.window_trial).subspan(b, c), std::span(s.window_start).subspan(b, c),
+         std::span(s.window_phase).subspan(b, c), std::span(s.window_action).subspan(b, c),
+         std::span(s.window_grasp).subspan(b, c)});
   }
   return part;
 }
@@ -211,8 +210,19 @@ TEST_F(SomFileTest, WindowsInPartsGiveTheBytesOfWriteSomFile) {
 StoredSom Untrained(const std::string& name, int dim, int n) {
   som::SomConfig config = som::DefaultSomConfig(5, 6);
   const MatrixXf codebook = Data(dim, 30, 5);
-  StoredSom s{name, config, som::SomMap(config.grid(), codebook), {}, {}, {}, Data(dim, n, 6),
-              {},   {},     {},                                     {}, {}, {}};
+  StoredSom s{name,
+              config,
+              som::SomMap(config.grid(), codebook),
+              {},
+              {},
+              {},
+              Data(dim, n, 6),
+              {},
+              {},
+              {},
+              {},
+              {},
+              {}};
   for (int f = 0; f < dim; ++f) s.feature_names.push_back("feature_" + std::to_string(f));
   s.zscore_mean = VectorXd::Zero(dim);
   s.zscore_std = VectorXd::Ones(dim);
@@ -270,16 +280,14 @@ TEST_F(SomFileTest, WrongPartsAreInputErrors) {
   // More windows than announced.
   part = PartOf(maps, 100, 200);
   error = testing::InputErrorOf([&] { writer.Append(part.windows, part.labels); });
-  EXPECT_NE(error.find("som.h5: expected 300 windows in all, got 400"), std::string::npos)
-      << error;
+  EXPECT_NE(error.find("som.h5: expected 300 windows in all, got 400"), std::string::npos) << error;
   // A map of the wrong dimension, maps with different window counts, short labels, a
   // missing map.
   part = PartOf(maps, 200, 50);
   Part wrong = part;
   wrong.windows[1] = MatrixXf::Zero(8, 50);
   error = testing::InputErrorOf([&] { writer.Append(wrong.windows, wrong.labels); });
-  EXPECT_NE(error.find("som map \"hand\": windows: expected dimension 9, got 8"),
-            std::string::npos)
+  EXPECT_NE(error.find("som map \"hand\": windows: expected dimension 9, got 8"), std::string::npos)
       << error;
   wrong = part;
   wrong.windows[1] = part.windows[1].leftCols(49);

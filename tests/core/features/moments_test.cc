@@ -73,10 +73,10 @@ TEST(MomentsFoldTest, PiecesOnBlockBoundariesEqualComputeMomentsBitForBit) {
   const Eigen::Index b = kMomentBlockFrames, c = kMomentChunkFrames;
   const std::vector<std::vector<Eigen::Index>> cut_lists = {
       {0, 70'001},
-      {0, 10 * b, c, 100 * b, 2 * c + 2 * b, 70'001},     // pieces end on and across chunks
-      {0, b, b, 3 * c / 2, 3 * c / 2, 70'001, 70'001},    // empty pieces, also the last
-      {0, 0, 63 * b, 65 * b, 127 * b, 129 * b, 70'001},   // an empty first piece
-      {0, 2 * c, 136 * b, 70'001},                        // a last piece under a block
+      {0, 10 * b, c, 100 * b, 2 * c + 2 * b, 70'001},    // pieces end on and across chunks
+      {0, b, b, 3 * c / 2, 3 * c / 2, 70'001, 70'001},   // empty pieces, also the last
+      {0, 0, 63 * b, 65 * b, 127 * b, 129 * b, 70'001},  // an empty first piece
+      {0, 2 * c, 136 * b, 70'001},                       // a last piece under a block
   };
   for (const auto& rows : {kRows, kContiguousRows}) {
     const Moments expected = ComputeMoments(frames, rows, Parallelism(1), "test");
@@ -158,7 +158,7 @@ TEST(MomentsFoldTest, NonFiniteValueNamesTheColumnOfTheWholeSequence) {
 TEST(MomentsFoldTest, MisalignedPiecesAndBadStatesAreBugs) {
   const MatrixXf frames = TestFrames(3'000, 6);
   MomentsFold fold(5);
-  fold.Add(frames.leftCols(1'000), kRows, "test");  // not a multiple of 512: must be the last
+  fold.Add(frames.leftCols(1'000), kRows, "test");       // not a multiple of 512: must be the last
   fold.Add(frames.middleCols(1'000, 0), kRows, "test");  // an empty piece is harmless
   EXPECT_THROW(fold.Add(frames.rightCols(2'000), kRows, "test"), InternalError);
   EXPECT_EQ(fold.columns_seen(), 1'000);
