@@ -11,6 +11,7 @@ add_library(nicobench_core STATIC
   common/progress.cc
   common/random.cc
   common/run_directory.cc
+  common/sequence_share.cc
   common/utf8_text.cc)
 add_library(nicobench::core ALIAS nicobench_core)
 nicobench_target_defaults(nicobench_core)

@@ -1,6 +1,8 @@
 #include "core/metrics/som_metrics.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <vector>
 
 #include "core/common/check.h"
 
@@ -76,22 +78,38 @@ double MeanPurity(const Eigen::MatrixXi& counts) {
 }
 
 double QuantizationError(const som::BmuResult& bmus) {
-  if (bmus.distance.size() == 0) return 0.0;
-  return bmus.distance.cast<double>().mean();
+  return QuantizationError(bmus, WholeSequence(bmus.distance.size()));
+}
+
+double QuantizationError(const som::BmuResult& bmus, const SequenceShare& share) {
+  if (share.total() == 0) return 0.0;
+  double sum = 0.0;
+  share.InOrder({&sum, 1}, [&](std::span<double> s) {
+    for (Eigen::Index i = 0; i < bmus.distance.size(); ++i) {
+      s[0] += static_cast<double>(bmus.distance(i));
+    }
+  });
+  return sum / static_cast<double>(share.total());
 }
 
 double TopographicError(const som::SomGrid& grid, const som::BmuResult& bmus) {
+  return TopographicError(grid, bmus, WholeSequence(bmus.bmu.size()));
+}
+
+double TopographicError(const som::SomGrid& grid, const som::BmuResult& bmus,
+                        const SequenceShare& share) {
   const Eigen::Index n = bmus.bmu.size();
-  if (n == 0) return 0.0;
   NB_THROW_UNLESS(bmus.second.size() == n, "som topographic error: expected second BMUs for "
                                                << n << " samples, got " << bmus.second.size());
-  Eigen::Index errors = 0;
+  std::int64_t errors = 0;
   for (Eigen::Index s = 0; s < n; ++s) {
     CheckBmu(bmus.bmu(s), grid.size());
     CheckBmu(bmus.second(s), grid.size());
     if (!grid.AreNeighbours(bmus.bmu(s), bmus.second(s))) ++errors;
   }
-  return static_cast<double>(errors) / n;
+  share.SumCounts({&errors, 1});
+  return share.total() == 0 ? 0.0
+                            : static_cast<double>(errors) / static_cast<double>(share.total());
 }
 
 VectorXf UMatrix(const som::SomMap& map) {
@@ -122,24 +140,45 @@ SomReport EvaluateSom(const som::SomMap& map, ConstRef<MatrixXf> samples,
 
 SomReport EvaluateSom(const som::SomMap& map, const som::BmuResult& bmus,
                       const SampleLabels& labels) {
+  return EvaluateSom(map, bmus, labels, WholeSequence(bmus.bmu.size()));
+}
+
+namespace {
+// Every holder's counts summed into `counts`.
+template <typename Matrix>
+void SumOverParts(Matrix* counts, const SequenceShare& share) {
+  std::vector<std::int64_t> values(counts->data(), counts->data() + counts->size());
+  share.SumCounts(values);
+  for (Eigen::Index i = 0; i < counts->size(); ++i) {
+    counts->data()[i] = static_cast<typename Matrix::Scalar>(values[static_cast<std::size_t>(i)]);
+  }
+}
+}  // namespace
+
+SomReport EvaluateSom(const som::SomMap& map, const som::BmuResult& bmus,
+                      const SampleLabels& labels, const SequenceShare& share) {
   const int k = map.size();
   const std::span<const int> bmu(bmus.bmu.data(), static_cast<std::size_t>(bmus.bmu.size()));
   SomReport report;
   report.neurons = k;
   report.hits = BmuHitCounts(bmu, k);
-  report.active_neurons = static_cast<int>((report.hits.array() > 0).count());
-  report.active = static_cast<double>(report.active_neurons) / k;
   report.phase_counts = NeuronLabelCounts(bmu, labels.phase, k, labels.num_phases);
   report.action_counts = NeuronLabelCounts(bmu, labels.action, k, labels.num_actions);
   report.grasp_counts = NeuronLabelCounts(bmu, labels.grasp, k, labels.num_grasps);
+  SumOverParts(&report.hits, share);
+  SumOverParts(&report.phase_counts, share);
+  SumOverParts(&report.action_counts, share);
+  SumOverParts(&report.grasp_counts, share);
+  report.active_neurons = static_cast<int>((report.hits.array() > 0).count());
+  report.active = static_cast<double>(report.active_neurons) / k;
   report.dominant_phase = DominantLabelsOf(report.phase_counts);
   report.dominant_action = DominantLabelsOf(report.action_counts);
   report.dominant_grasp = DominantLabelsOf(report.grasp_counts);
   report.phase_purity = MeanPurity(report.phase_counts);
   report.action_purity = MeanPurity(report.action_counts);
   report.grasp_purity = MeanPurity(report.grasp_counts);
-  report.quantization_error = QuantizationError(bmus);
-  report.topographic_error = k >= 2 ? TopographicError(map.grid(), bmus) : 0.0;
+  report.quantization_error = QuantizationError(bmus, share);
+  report.topographic_error = k >= 2 ? TopographicError(map.grid(), bmus, share) : 0.0;
   report.u_matrix = UMatrix(map);
   return report;
 }

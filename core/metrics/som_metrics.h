@@ -18,6 +18,7 @@
 
 #include "core/common/eigen_types.h"
 #include "core/common/parallelism.h"
+#include "core/common/sequence_share.h"
 #include "core/som/bmu_search.h"
 #include "core/som/som_map.h"
 
@@ -46,11 +47,15 @@ DominantLabels DominantLabelsOf(const Eigen::MatrixXi& counts);
 // Mean of DominantLabelsOf(counts).purity over active neurons; 0 when none is active.
 double MeanPurity(const Eigen::MatrixXi& counts);
 
-// Mean of bmus.distance; 0 for no samples.
+// Mean of bmus.distance (summed in sample order); 0 for no samples.
 double QuantizationError(const som::BmuResult& bmus);
+// The same over samples held in parts: `bmus` are this holder's part of `share`.
+double QuantizationError(const som::BmuResult& bmus, const SequenceShare& share);
 
 // @throws InputError when bmus.second is empty but bmus.bmu is not (needs K >= 2).
 double TopographicError(const som::SomGrid& grid, const som::BmuResult& bmus);
+double TopographicError(const som::SomGrid& grid, const som::BmuResult& bmus,
+                        const SequenceShare& share);
 
 // U-matrix: per neuron, the mean Euclidean distance from its weight vector to those of
 // its grid neighbours [K], row-major over the grid.
@@ -93,5 +98,9 @@ SomReport EvaluateSom(const som::SomMap& map, ConstRef<MatrixXf> samples,
 // The same from an existing BMU result for those samples.
 SomReport EvaluateSom(const som::SomMap& map, const som::BmuResult& bmus,
                       const SampleLabels& labels);
+// The same over samples held in parts: `bmus` and `labels` are this holder's part of
+// `share`; every holder gets the report of the whole sequence.
+SomReport EvaluateSom(const som::SomMap& map, const som::BmuResult& bmus,
+                      const SampleLabels& labels, const SequenceShare& share);
 
 }  // namespace nicobench::metrics

@@ -81,11 +81,12 @@ void SmoothOverGrid(const SomGrid& grid, double sigma, const MatrixXd& sums, Mat
 BatchTrainer::BatchTrainer(SomConfig config) : config_(std::move(config)) { config_.Validate(); }
 
 TrainedSom BatchTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& parallelism,
-                               const BmuSearch& search) const {
-  internal::CheckTrainingSamples(samples);
-  const BmuSearch find_bmus = search ? search : BmuSearch(FindBmusInto);
+                               const SequenceShare* share) const {
+  const WholeSequence whole(samples.cols());
+  const SequenceShare& part = share != nullptr ? *share : whole;
+  internal::CheckTrainingSamples(samples, part.total());
   const SomGrid grid = config_.grid();
-  const SomMap initial = InitialMap(config_, samples, parallelism);
+  const SomMap initial = InitialMap(config_, samples, parallelism, share);
   const int dim = static_cast<int>(samples.rows());
   const int n = static_cast<int>(samples.cols());
   const int k = grid.size();
@@ -106,8 +107,8 @@ TrainedSom BatchTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& pa
     EpochStats stats;
     stats.epoch = epoch;
     stats.sigma = sigma;
-    stats.quantization_error = metrics::QuantizationError(view);
-    stats.topographic_error = second ? metrics::TopographicError(grid, view) : 0.0;
+    stats.quantization_error = metrics::QuantizationError(view, part);
+    stats.topographic_error = second ? metrics::TopographicError(grid, view, part) : 0.0;
     result.history.push_back(stats);
   };
 
@@ -115,9 +116,9 @@ TrainedSom BatchTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& pa
   for (int epoch = 0; epoch < config_.epochs; ++epoch) {
     const double t = config_.epochs > 1 ? static_cast<double>(epoch) / (config_.epochs - 1) : 1.0;
     const double sigma = config_.sigma.At(t);
-    find_bmus(codebook, norms, samples, parallelism, bmu.data(),
-              second ? second_bmu.data() : nullptr,
-              config_.record_history ? distance.data() : nullptr);
+    FindBmusInto(codebook, norms, samples, parallelism, bmu.data(),
+                 second ? second_bmu.data() : nullptr,
+                 config_.record_history ? distance.data() : nullptr);
     // These BMUs describe the map the previous epoch produced.
     if (config_.record_history && epoch > 0) record(epoch - 1, previous_sigma);
 
@@ -128,16 +129,20 @@ TrainedSom BatchTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& pa
     std::vector<int> cursor(offsets.begin(), offsets.end() - 1);
     for (int s = 0; s < n; ++s) members[cursor[bmu[s]]++] = s;
 
-    // Neurons hold very different sample counts: dynamic chunks balance the threads.
+    // Each part continues the sums the parts before it left. Neurons hold very different
+    // sample counts: dynamic chunks balance the threads.
+    sums.setZero();
+    part.InOrder({sums.data(), static_cast<std::size_t>(sums.size())}, [&](std::span<double> s) {
+      Eigen::Map<MatrixXd> running(s.data(), dim + 1, k);
 #pragma omp parallel for schedule(dynamic, 16) num_threads(parallelism.num_threads())
-    for (int j = 0; j < k; ++j) {
-      auto column = sums.col(j);
-      column.setZero();
-      for (int m = offsets[j]; m < offsets[j + 1]; ++m) {
-        column.head(dim) += samples.col(members[m]).cast<double>();
+      for (int j = 0; j < k; ++j) {
+        auto column = running.col(j);
+        for (int m = offsets[j]; m < offsets[j + 1]; ++m) {
+          column.head(dim) += samples.col(members[m]).cast<double>();
+        }
+        column(dim) += offsets[j + 1] - offsets[j];
       }
-      column(dim) = offsets[j + 1] - offsets[j];
-    }
+    });
 
     SmoothOverGrid(grid, sigma, sums, &smoothed, &scratch, parallelism);
 #pragma omp parallel for schedule(static) num_threads(parallelism.num_threads())
@@ -151,8 +156,8 @@ TrainedSom BatchTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& pa
     previous_sigma = sigma;
   }
   if (config_.record_history) {
-    find_bmus(codebook, norms, samples, parallelism, bmu.data(),
-              second ? second_bmu.data() : nullptr, distance.data());
+    FindBmusInto(codebook, norms, samples, parallelism, bmu.data(),
+                 second ? second_bmu.data() : nullptr, distance.data());
     record(config_.epochs - 1, previous_sigma);
   }
   result.map = SomMap(grid, std::move(codebook));

@@ -3,7 +3,8 @@
 //      samples, parallel over sample blocks with OpenMP);
 //   2. per neuron k, the sum S_k of its samples and their count n_k, added in sample
 //      order (parallel over neurons: each neuron's sum is one thread's, so the bits do
-//      not depend on the thread count);
+//      not depend on the thread count; samples held in parts continue the sums part after
+//      part, SequenceShare::InOrder, so the bits do not depend on the split either);
 //   3. w_j = sum_k h(k, j) S_k / sum_k h(k, j) n_k with the full Gaussian
 //      h = exp(-dist^2 / (2 sigma_e^2)), sigma_e = config.sigma.At(e / (epochs - 1))
 //      (a single epoch uses sigma.end). The Gaussian is separable in the grid's x and y,
@@ -25,11 +26,13 @@ class BatchTrainer {
 
   const SomConfig& config() const { return config_; }
 
-  // @param samples [d x n]. @param search  the BMU searches (step 1 and the history); empty:
-  // FindBmusInto. Every other step is computed here from the samples and the BMUs.
+  // @param samples [d x n]. @param share  when not null, `samples` is this holder's part
+  // of the training sequence (starting on a features::kMomentBlockFrames boundary, so the
+  // BMU blocks and the PCA's moments are those of one process); every holder returns the
+  // map and history one process trains on the whole sequence.
   // @throws InputError for empty or non-finite samples.
   TrainedSom Train(ConstRef<MatrixXf> samples, const Parallelism& parallelism,
-                   const BmuSearch& search = {}) const;
+                   const SequenceShare* share = nullptr) const;
 
  private:
   SomConfig config_;

@@ -105,11 +105,6 @@ void FindBmusInto(ConstRef<MatrixXf> codebook, ConstRef<VectorXf> squared_norms,
 
 BmuResult FindBmus(const SomMap& map, ConstRef<MatrixXf> samples, const Parallelism& parallelism,
                    bool with_second) {
-  return FindBmus(map, samples, parallelism, with_second, BmuSearch());
-}
-
-BmuResult FindBmus(const SomMap& map, ConstRef<MatrixXf> samples, const Parallelism& parallelism,
-                   bool with_second, const BmuSearch& search) {
   NB_THROW_UNLESS(samples.rows() == map.dimension(), "som samples: expected dimension "
                                                          << map.dimension() << " (the map's), got "
                                                          << samples.rows());
@@ -120,10 +115,8 @@ BmuResult FindBmus(const SomMap& map, ConstRef<MatrixXf> samples, const Parallel
   result.distance.resize(n);
   const bool second = with_second && map.size() >= 2;
   if (second) result.second.resize(n);
-  (search ? search : BmuSearch(FindBmusInto))(map.codebook(), map.squared_norms(), samples,
-                                              parallelism, result.bmu.data(),
-                                              second ? result.second.data() : nullptr,
-                                              result.distance.data());
+  FindBmusInto(map.codebook(), map.squared_norms(), samples, parallelism, result.bmu.data(),
+               second ? result.second.data() : nullptr, result.distance.data());
   return result;
 }
 

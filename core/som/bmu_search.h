@@ -16,8 +16,6 @@
 // exactly as ||x - w_bmu|| for the chosen BMU.
 #pragma once
 
-#include <functional>
-
 #include "core/common/eigen_types.h"
 #include "core/common/parallelism.h"
 #include "core/som/som_map.h"
@@ -46,17 +44,5 @@ BmuResult FindBmus(const SomMap& map, ConstRef<MatrixXf> samples, const Parallel
 void FindBmusInto(ConstRef<MatrixXf> codebook, ConstRef<VectorXf> squared_norms,
                   ConstRef<MatrixXf> samples, const Parallelism& parallelism, int* bmu, int* second,
                   float* distance);
-
-// How a trainer runs its BMU searches: FindBmusInto's contract (same arguments, every
-// sample's result written). Empty means FindBmusInto on this process; a data-parallel run
-// passes a search that splits the samples over ranks (bench/pipeline/distributed_som.h).
-using BmuSearch =
-    std::function<void(ConstRef<MatrixXf> codebook, ConstRef<VectorXf> squared_norms,
-                       ConstRef<MatrixXf> samples, const Parallelism& parallelism, int* bmu,
-                       int* second, float* distance)>;
-
-// FindBmus through `search` (FindBmusInto when empty).
-BmuResult FindBmus(const SomMap& map, ConstRef<MatrixXf> samples, const Parallelism& parallelism,
-                   bool with_second, const BmuSearch& search);
 
 }  // namespace nicobench::som

@@ -13,7 +13,7 @@ std::vector<GridSearchRow> RunGridSearch(ConstRef<MatrixXf> samples,
                                          const metrics::SampleLabels& labels,
                                          const std::vector<std::pair<int, int>>& sizes,
                                          const SomConfig& base, const Parallelism& parallelism,
-                                         const BmuSearch& search) {
+                                         const SequenceShare* share) {
   NB_THROW_UNLESS(!sizes.empty(), "som grid search: expected at least one grid size, got none");
   std::vector<GridSearchRow> table;
   for (const auto& [rows, cols] : sizes) {
@@ -22,9 +22,11 @@ std::vector<GridSearchRow> RunGridSearch(ConstRef<MatrixXf> samples,
     config.cols = cols;
     config.sigma.start = std::max(1.0, std::max(rows, cols) / 2.0);
     config.record_history = false;
-    const TrainedSom trained = TrainSom(samples, config, parallelism, search);
-    const metrics::SomReport report = metrics::EvaluateSom(
-        trained.map, FindBmus(trained.map, samples, parallelism, true, search), labels);
+    const TrainedSom trained = TrainSom(samples, config, parallelism, share);
+    const BmuResult bmus = FindBmus(trained.map, samples, parallelism, true);
+    const metrics::SomReport report =
+        share != nullptr ? metrics::EvaluateSom(trained.map, bmus, labels, *share)
+                         : metrics::EvaluateSom(trained.map, bmus, labels);
     GridSearchRow row;
     row.rows = rows;
     row.cols = cols;

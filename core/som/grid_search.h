@@ -27,14 +27,14 @@ struct GridSearchRow {
 
 // Trains one map per (rows, cols) with `base` (its grid replaced, and sigma.start reset
 // to max(rows, cols) / 2 as in DefaultSomConfig) and evaluates it on the training
-// samples. @param samples [d x n]; labels one per sample. @param search  the BMU searches
-// of training and evaluation (empty: FindBmusInto).
+// samples. @param samples [d x n]; labels one per sample. @param share  samples (and
+// labels) held in parts, as TrainSom; every holder gets the whole table.
 // @throws InputError for an empty size list, a bad size, or bad samples/labels.
 std::vector<GridSearchRow> RunGridSearch(ConstRef<MatrixXf> samples,
                                          const metrics::SampleLabels& labels,
                                          const std::vector<std::pair<int, int>>& sizes,
                                          const SomConfig& base, const Parallelism& parallelism,
-                                         const BmuSearch& search = {});
+                                         const SequenceShare* share = nullptr);
 
 // A Markdown table: grid, active share, phase/action/grasp purity (%), QE, TE, and the
 // phase-purity gain in points over the first row.

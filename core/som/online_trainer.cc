@@ -228,7 +228,7 @@ OnlineTrainer::OnlineTrainer(SomConfig config, internal::OnlineShortcuts shortcu
 }
 
 TrainedSom OnlineTrainer::Train(ConstRef<MatrixXf> samples, const Parallelism& parallelism) const {
-  internal::CheckTrainingSamples(samples);
+  internal::CheckTrainingSamples(samples, samples.cols());
   const SomGrid grid = config_.grid();
   const SomMap initial = InitialMap(config_, samples, parallelism);
   const int dim = static_cast<int>(samples.rows());

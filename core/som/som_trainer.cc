@@ -9,20 +9,23 @@
 namespace nicobench::som {
 
 namespace internal {
-void CheckTrainingSamples(ConstRef<MatrixXf> samples) {
+void CheckTrainingSamples(ConstRef<MatrixXf> samples, std::int64_t total) {
   NB_THROW_UNLESS(samples.rows() >= 1, "som training samples: expected dimension >= 1, got 0");
-  NB_THROW_UNLESS(samples.cols() >= 1, "som training samples: expected at least 1 sample, got 0");
+  NB_THROW_UNLESS(total >= 1, "som training samples: expected at least 1 sample, got 0");
   NB_THROW_UNLESS(samples.allFinite(),
                   "som training samples: expected finite values, got NaN or inf");
 }
 }  // namespace internal
 
 TrainedSom TrainSom(ConstRef<MatrixXf> samples, const SomConfig& config,
-                    const Parallelism& parallelism, const BmuSearch& search) {
+                    const Parallelism& parallelism, const SequenceShare* share) {
   if (config.algorithm == Algorithm::kOnline) {
+    NB_THROW_UNLESS(share == nullptr || share->total() == samples.cols(),
+                    "som: online training: expected every sample in this process, got "
+                        << samples.cols() << " of " << share->total());
     return OnlineTrainer(config).Train(samples, parallelism);
   }
-  return BatchTrainer(config).Train(samples, parallelism, search);
+  return BatchTrainer(config).Train(samples, parallelism, share);
 }
 
 EpochStats EvaluateEpoch(const SomMap& map, ConstRef<MatrixXf> samples,

@@ -19,6 +19,7 @@
 
 #include "core/common/eigen_types.h"
 #include "core/common/parallelism.h"
+#include "core/common/sequence_share.h"
 #include "core/som/bmu_search.h"
 #include "core/som/som_config.h"
 #include "core/som/som_map.h"
@@ -40,19 +41,20 @@ struct TrainedSom {
 };
 
 // Trains with config.algorithm. @param samples [d x n] (z-scored windows, one per column).
-// @param search  the batch trainer's BMU searches (BatchTrainer::Train); the online trainer
-// is sequential and ignores it.
-// @throws InputError for an invalid config, d == 0, n == 0 or non-finite samples.
+// @param share  samples held in parts (BatchTrainer::Train); the online trainer is
+// sequential and needs the whole sequence in one process.
+// @throws InputError for an invalid config, d == 0, n == 0 or non-finite samples, and for
+//         the online trainer on a part of the samples.
 TrainedSom TrainSom(ConstRef<MatrixXf> samples, const SomConfig& config,
-                    const Parallelism& parallelism, const BmuSearch& search = {});
+                    const Parallelism& parallelism, const SequenceShare* share = nullptr);
 
 // QE and TE of `map` on `samples` (used for the per-epoch history).
 EpochStats EvaluateEpoch(const SomMap& map, ConstRef<MatrixXf> samples,
                          const Parallelism& parallelism);
 
 namespace internal {
-// @throws InputError unless samples is non-empty and finite.
-void CheckTrainingSamples(ConstRef<MatrixXf> samples);
+// @throws InputError unless the samples (`total` over all parts) are non-empty and finite.
+void CheckTrainingSamples(ConstRef<MatrixXf> samples, std::int64_t total);
 }  // namespace internal
 
 }  // namespace nicobench::som

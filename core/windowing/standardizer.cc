@@ -1,6 +1,8 @@
 #include "core/windowing/standardizer.h"
 
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "core/common/check.h"
 
@@ -23,21 +25,50 @@ Standardizer::Standardizer(VectorXd mean, VectorXd stddev)
 }
 
 Standardizer Standardizer::Fit(ConstRef<MatrixXf> samples, std::span<const std::string> names) {
-  const Eigen::Index d = samples.rows(), n = samples.cols();
+  return Fit(samples, names, WholeSequence(samples.cols()));
+}
+
+Standardizer Standardizer::Fit(ConstRef<MatrixXf> samples, std::span<const std::string> names,
+                               const SequenceShare& share) {
+  const Eigen::Index d = samples.rows();
+  const std::int64_t n = share.total();
   NB_THROW_UNLESS(names.empty() || static_cast<Eigen::Index>(names.size()) == d,
                   "standardizer: names: expected 0 or " << d << ", got " << names.size());
   NB_THROW_UNLESS(n > 0, "standardizer: training samples: expected at least 1, got 0");
   const auto name = [&](Eigen::Index i) {
     return names.empty() ? std::string() : " (" + names[i] + ")";
   };
-  VectorXd mean(d), stddev(d);
+  // Counted over all parts first, so that every holder throws, not one alone.
+  std::vector<std::int64_t> non_finite(static_cast<std::size_t>(d), 0);
+  for (Eigen::Index i = 0; i < d; ++i) non_finite[i] = samples.row(i).allFinite() ? 0 : 1;
+  share.SumCounts(non_finite);
   for (Eigen::Index i = 0; i < d; ++i) {
-    // Two passes in double per feature: exact enough for any window count.
-    const auto row = samples.row(i).cast<double>();
-    NB_THROW_UNLESS(row.allFinite(),
+    NB_THROW_UNLESS(non_finite[i] == 0,
                     "standardizer: feature " << i << name(i) << ": expected finite values");
-    mean(i) = row.mean();
-    stddev(i) = std::sqrt((row.array() - mean(i)).square().sum() / static_cast<double>(n));
+  }
+  // Two passes in double per feature, each a sequential sum in sample order: exact enough
+  // for any window count, and the same bits for any split of the samples.
+  VectorXd mean = VectorXd::Zero(d), stddev = VectorXd::Zero(d);
+  share.InOrder({mean.data(), static_cast<std::size_t>(d)}, [&](std::span<double> sum) {
+    for (Eigen::Index i = 0; i < d; ++i) {
+      double s = sum[i];
+      for (Eigen::Index c = 0; c < samples.cols(); ++c) s += static_cast<double>(samples(i, c));
+      sum[i] = s;
+    }
+  });
+  mean /= static_cast<double>(n);
+  share.InOrder({stddev.data(), static_cast<std::size_t>(d)}, [&](std::span<double> sum) {
+    for (Eigen::Index i = 0; i < d; ++i) {
+      double s = sum[i];
+      for (Eigen::Index c = 0; c < samples.cols(); ++c) {
+        const double centred = static_cast<double>(samples(i, c)) - mean(i);
+        s += centred * centred;
+      }
+      sum[i] = s;
+    }
+  });
+  for (Eigen::Index i = 0; i < d; ++i) {
+    stddev(i) = std::sqrt(stddev(i) / static_cast<double>(n));
     NB_THROW_UNLESS(stddev(i) > 0.0, "standardizer: feature "
                                          << i << name(i) << ": expected a varying feature, got "
                                          << "zero variance over " << n << " training samples");

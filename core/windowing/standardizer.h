@@ -9,6 +9,7 @@
 
 #include "core/common/eigen_types.h"
 #include "core/common/parallelism.h"
+#include "core/common/sequence_share.h"
 
 namespace nicobench::windowing {
 
@@ -26,6 +27,11 @@ class Standardizer {
   //         zero variance (no epsilon is added: a constant SOM input is a selection bug
   //         that must surface; the message names the feature).
   static Standardizer Fit(ConstRef<MatrixXf> samples, std::span<const std::string> names = {});
+  // The same over a sequence of samples held in parts (`samples` is this holder's part of
+  // `share`): the sums run in sample order through the parts, so every holder gets the
+  // statistics one process fits on the whole sequence, bit for bit.
+  static Standardizer Fit(ConstRef<MatrixXf> samples, std::span<const std::string> names,
+                          const SequenceShare& share);
 
   Eigen::Index size() const { return mean_.size(); }
   const VectorXd& mean() const { return mean_; }

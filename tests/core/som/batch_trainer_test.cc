@@ -4,59 +4,81 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
+#include <vector>
 
 #include "core/common/check.h"
 #include "core/metrics/som_metrics.h"
 #include "core/som/bmu_search.h"
 #include "core/som/online_trainer.h"
 #include "core/som/som_init.h"
+#include "tests/common/threaded_parts.h"
 #include "tests/core/som/som_test_data.h"
 #include "tests/core/som/trainer_test_util.h"
 
 namespace nicobench::som {
 namespace {
 
-// A search that runs FindBmusInto on shares of whole kBmuBlockSamples blocks, one after
-// another, as ranks of a data-parallel run do: the same GEMM blocks, so the same bits.
-BmuSearch SharedSearch(int shares, int* calls) {
-  return [shares, calls](ConstRef<MatrixXf> codebook, ConstRef<VectorXf> norms,
-                         ConstRef<MatrixXf> samples, const Parallelism& parallelism, int* bmu,
-                         int* second, float* distance) {
-    ++*calls;
-    const int n = static_cast<int>(samples.cols());
-    const int blocks = (n + kBmuBlockSamples - 1) / kBmuBlockSamples;
-    for (int r = 0; r < shares; ++r) {
-      const int begin = std::min(n, blocks * r / shares * kBmuBlockSamples);
-      const int end = std::min(n, blocks * (r + 1) / shares * kBmuBlockSamples);
-      FindBmusInto(codebook, norms, samples.middleCols(begin, end - begin), parallelism,
-                   bmu + begin, second != nullptr ? second + begin : nullptr,
-                   distance != nullptr ? distance + begin : nullptr);
-    }
-  };
+// The samples split into parts (multiples of 512, the unit ranks hold), each trained on by
+// its own holder: every holder gets the map, history and report of one process, bit for bit.
+void ExpectPartsTrainTheMapOfOneProcess(Initialisation initialisation) {
+  const MatrixXf x = testing::GaussianBlobs(3000, 4, 5, 3);
+  const std::vector<int> labels = [&] {
+    std::vector<int> l(static_cast<std::size_t>(x.cols()));
+    for (std::size_t s = 0; s < l.size(); ++s) l[s] = static_cast<int>(s * 7 % 5);
+    return l;
+  }();
+  SomConfig config = DefaultSomConfig(6, 7, Algorithm::kBatch);
+  config.initialisation = initialisation;
+  config.seed = 4;
+  config.epochs = 4;
+  const TrainedSom whole = BatchTrainer(config).Train(x, Parallelism(2));
+  const metrics::SampleLabels whole_labels{labels, labels, labels, 5, 5, 5};
+  const metrics::SomReport whole_report =
+      metrics::EvaluateSom(whole.map, FindBmus(whole.map, x, Parallelism(1)), whole_labels);
+  for (const std::vector<std::int64_t>& bounds :
+       std::vector<std::vector<std::int64_t>>{{0, 512, 3000}, {0, 1024, 2048, 3000},
+                                              {0, 0, 3000}, {0, 2560, 3000, 3000}}) {
+    nicobench::testing::RunInParts(bounds, [&](int p, const SequenceShare& share) {
+      const Eigen::Index begin = bounds[p], n = bounds[p + 1] - bounds[p];
+      const auto mine = x.middleCols(begin, n);
+      const TrainedSom part = BatchTrainer(config).Train(mine, Parallelism(1), &share);
+      EXPECT_EQ(part.map.codebook(), whole.map.codebook()) << "part " << p;
+      ASSERT_EQ(part.history.size(), whole.history.size());
+      for (std::size_t e = 0; e < whole.history.size(); ++e) {
+        EXPECT_EQ(part.history[e].quantization_error, whole.history[e].quantization_error);
+        EXPECT_EQ(part.history[e].topographic_error, whole.history[e].topographic_error);
+      }
+      const std::span<const int> my_labels(labels.data() + begin, static_cast<std::size_t>(n));
+      const metrics::SomReport report = metrics::EvaluateSom(
+          part.map, FindBmus(part.map, mine, Parallelism(1)),
+          {my_labels, my_labels, my_labels, 5, 5, 5}, share);
+      EXPECT_EQ(report.hits, whole_report.hits);
+      EXPECT_EQ(report.phase_counts, whole_report.phase_counts);
+      EXPECT_EQ(report.phase_purity, whole_report.phase_purity);
+      EXPECT_EQ(report.active, whole_report.active);
+      EXPECT_EQ(report.quantization_error, whole_report.quantization_error);
+      EXPECT_EQ(report.topographic_error, whole_report.topographic_error);
+    });
+  }
 }
 
-TEST(BatchTrainerTest, BmuSearchOnBlockSharesGivesTheSameMapAndHistory) {
-  const MatrixXf x = testing::GaussianBlobs(1000, 4, 5, 3);
-  SomConfig config = DefaultSomConfig(6, 7, Algorithm::kBatch);
-  config.epochs = 4;
-  const TrainedSom plain = BatchTrainer(config).Train(x, Parallelism(2));
-  for (int shares : {2, 3, 9}) {
-    int calls = 0;
-    const TrainedSom split =
-        BatchTrainer(config).Train(x, Parallelism(1), SharedSearch(shares, &calls));
-    EXPECT_EQ(calls, config.epochs + 1);  // every epoch and the final history entry
-    EXPECT_EQ(split.map.codebook(), plain.map.codebook());
-    ASSERT_EQ(split.history.size(), plain.history.size());
-    for (std::size_t e = 0; e < plain.history.size(); ++e) {
-      EXPECT_EQ(split.history[e].quantization_error, plain.history[e].quantization_error);
-      EXPECT_EQ(split.history[e].topographic_error, plain.history[e].topographic_error);
-    }
-    const BmuResult a = FindBmus(plain.map, x, Parallelism(1), true);
-    const BmuResult b = FindBmus(plain.map, x, Parallelism(1), true, SharedSearch(shares, &calls));
-    EXPECT_EQ(a.bmu, b.bmu);
-    EXPECT_EQ(a.second, b.second);
-    EXPECT_EQ(a.distance, b.distance);
-  }
+TEST(BatchTrainerTest, PartsOfThePcaInitialisedSamplesTrainTheMapOfOneProcess) {
+  ExpectPartsTrainTheMapOfOneProcess(Initialisation::kPca);
+}
+
+TEST(BatchTrainerTest, PartsOfRandomlyInitialisedSamplesTrainTheMapOfOneProcess) {
+  ExpectPartsTrainTheMapOfOneProcess(Initialisation::kRandomSamples);
+}
+
+TEST(BatchTrainerTest, TheOnlineTrainerRefusesAPartOfTheSamples) {
+  const MatrixXf x = testing::GaussianBlobs(600, 3, 3, 2);
+  SomConfig config = DefaultSomConfig(3, 3, Algorithm::kOnline);
+  nicobench::testing::RunInParts({0, 512, 600}, [&](int p, const SequenceShare& share) {
+    const Eigen::Index begin = p == 0 ? 0 : 512;
+    EXPECT_THROW(TrainSom(x.middleCols(begin, p == 0 ? 512 : 88), config, Parallelism(1), &share),
+                 InputError);
+  });
 }
 
 TEST(BatchTrainerTest, OneDimensionalMapOfALineComesOutOrdered) {

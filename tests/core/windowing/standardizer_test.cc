@@ -2,11 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include "core/common/check.h"
 #include "core/common/random.h"
+#include "tests/common/threaded_parts.h"
 
 namespace nicobench::windowing {
 namespace {
@@ -47,6 +49,32 @@ TEST(StandardizerTest, MatchesDirectStatistics) {
   const MatrixXf z = s.Transform(x);
   EXPECT_FLOAT_EQ(z(1, 0), -1.0f);
   EXPECT_FLOAT_EQ(z(1, 3), 1.0f);
+}
+
+// The samples split into parts, each fitted by its own holder through the share: every
+// holder gets one process's statistics, bit for bit, also the sequential sum's bits (the
+// large offsets make the order of addition visible), and all of them see a bad part.
+TEST(StandardizerTest, PartsOfTheSamplesFitTheStatisticsOfOneProcess) {
+  const MatrixXf x = MixedScaleSamples(3001, 4);
+  const Standardizer whole = Standardizer::Fit(x);
+  VectorXd sequential = VectorXd::Zero(5);
+  for (Eigen::Index j = 0; j < x.cols(); ++j) sequential += x.col(j).cast<double>();
+  EXPECT_EQ(whole.mean(), VectorXd(sequential / 3001.0));
+  for (const std::vector<std::int64_t>& bounds :
+       std::vector<std::vector<std::int64_t>>{{0, 1, 3001}, {0, 1000, 1001, 3001}, {0, 0, 3001}}) {
+    nicobench::testing::RunInParts(bounds, [&](int p, const SequenceShare& share) {
+      const auto mine = x.middleCols(bounds[p], bounds[p + 1] - bounds[p]);
+      const Standardizer part = Standardizer::Fit(mine, {}, share);
+      EXPECT_EQ(part.mean(), whole.mean());
+      EXPECT_EQ(part.stddev(), whole.stddev());
+    });
+  }
+  MatrixXf bad = x;
+  bad(2, 2000) = NAN;
+  nicobench::testing::RunInParts({0, 1000, 3001}, [&](int p, const SequenceShare& share) {
+    const auto mine = bad.middleCols(p == 0 ? 0 : 1000, p == 0 ? 1000 : 2001);
+    EXPECT_THROW(Standardizer::Fit(mine, {}, share), InputError) << "part " << p;
+  });
 }
 
 // Arm and hand sets are fitted separately on row blocks of one window matrix (views).
