@@ -97,15 +97,15 @@ void RunFeatures(const FeaturesOptions& options) {
   std::unique_ptr<pipeline::SomInputs> som_inputs;
   try {
     if (world.distributed()) {
-      std::optional<pipeline::SomInputs> gathered = pipeline::PrepareSomInputsDistributed(
+      pipeline::SomInputs parts = pipeline::PrepareSomInputsDistributed(
           dataset.part, dataset.plan, sets, params, seed, parallelism, world, &volume);
       if (!world.is_root()) return;
-      som_inputs = std::make_unique<pipeline::SomInputs>(std::move(*gathered));
+      som_inputs = std::make_unique<pipeline::SomInputs>(std::move(parts));
     } else {
       som_inputs = std::make_unique<pipeline::SomInputs>(
           pipeline::PrepareSomInputs(*dataset.whole, sets, params, seed, parallelism));
     }
-    const Eigen::Index kept = som_inputs->windows.size();
+    const Eigen::Index kept = som_inputs->total_windows();
     log << "windowing: W " << params.width << ", S " << params.stride << ": "
               << som_inputs->windows_before_stratification << " windows; stratified to " << kept
               << " ("

@@ -2,8 +2,8 @@
 //               [--epochs E] [--online] [--arm RxC] [--hand RxC] [--grid-search RxC,...]
 // Windows the features selected in DIR/features.json, trains the A-SOM and the H-SOM and
 // writes OUT/som.h5, OUT/som.json and OUT/figures/*.png. Under mpirun each rank reads its
-// rows, the BMU searches are split over the ranks (bench/pipeline/distributed_som.h) and
-// rank 0 writes the same files as one process.
+// rows and trains on its part of the windows (bench/pipeline/distributed_som.h), and rank 0
+// writes the same files as one process.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
@@ -43,10 +43,11 @@ std::pair<int, int> GridSize(const std::string& text) {
   return ParseSize(text, "--grid-search", 1, pipeline::limits::kMaxGridSide);
 }
 
-// The SOM inputs as one process prepares them, on every rank: under mpirun each rank reads
-// only its rows and the windows are gathered to all (bench/pipeline/distributed_som.h).
+// The SOM inputs as one process prepares them: under mpirun each rank reads only its rows
+// and keeps its part of the windows, or all of them for the online trainer
+// (bench/pipeline/distributed_som.h).
 pipeline::SomInputs PrepareInputs(const std::string& path, const pipeline::FeatureSets& sets,
-                                  const std::optional<std::uint64_t>& seed,
+                                  const std::optional<std::uint64_t>& seed, bool online,
                                   const Parallelism& parallelism, const Communicator& world,
                                   std::uint64_t* dataset_seed,
                                   pipeline::CommunicationVolume* volume) {
@@ -60,9 +61,10 @@ pipeline::SomInputs PrepareInputs(const std::string& path, const pipeline::Featu
       pipeline::PlanRankRows(ReadDatasetHeader(path), world.rank(), world.size());
   const DatasetRows part = ReadDatasetRows(path, plan.begin, plan.read_end);
   *dataset_seed = part.header.seed;
-  return *pipeline::PrepareSomInputsDistributed(
+  return pipeline::PrepareSomInputsDistributed(
       part, plan, sets, windowing::WindowParams{}, seed.value_or(part.header.seed), parallelism,
-      world, volume, pipeline::SomInputsOn::kEveryRank);
+      world, volume,
+      online ? pipeline::SomInputsHeld::kEveryRank : pipeline::SomInputsHeld::kParts);
 }
 
 void RunSom(const SomOptions& o) {
@@ -70,10 +72,10 @@ void RunSom(const SomOptions& o) {
   const Communicator& world = Communicator::World();
   const std::filesystem::path features_json = std::filesystem::path(o.features) / "features.json";
   const pipeline::FeatureSets sets = pipeline::ReadFeatureSets(features_json);
-  pipeline::CommunicationVolume windows_volume, bmu_volume;
+  pipeline::CommunicationVolume windows_volume, write_volume;
   std::uint64_t dataset_seed = 0;
-  const pipeline::SomInputs inputs =
-      PrepareInputs(o.dataset, sets, o.seed, parallelism, world, &dataset_seed, &windows_volume);
+  const pipeline::SomInputs inputs = PrepareInputs(o.dataset, sets, o.seed, o.online, parallelism,
+                                                   world, &dataset_seed, &windows_volume);
 
   pipeline::SomStageOptions options;
   options.arm_rows = o.arm[0];
@@ -88,21 +90,22 @@ void RunSom(const SomOptions& o) {
   }
 
   if (world.is_root()) {
-    std::cerr << "som: " << inputs.windows.size() << " windows, arm d=" << inputs.arm.rows()
+    std::cerr << "som: " << inputs.total_windows() << " windows, arm d=" << inputs.arm.rows()
               << ", hand d=" << inputs.hand.rows() << ", " << parallelism.num_threads()
               << " threads";
     if (world.distributed()) std::cerr << " x " << world.size() << " ranks";
     std::cerr << "\n";
   }
-  const pipeline::SomStageResult result = pipeline::RunSomStage(
-      inputs, options, parallelism, pipeline::RankSplitBmuSearch(world, &bmu_volume));
-  if (!world.is_root()) return;  // rank 0 writes and prints
+  const pipeline::SomStageResult result = pipeline::RunSomStage(inputs, options, parallelism);
+  const pipeline::CommunicationVolume folds = pipeline::FoldVolumeOf(inputs.share.get());
   const std::filesystem::path out(o.out);
   const nlohmann::json provenance = {{"dataset", o.dataset},
                                      {"features", features_json.string()},
                                      {"git_commit", GitCommit()},
                                      {"threads", parallelism.num_threads()}};
-  pipeline::WriteSomOutputs(result, inputs, sets, options, provenance, out);
+  pipeline::WriteSomOutputsOverRanks(result, inputs, sets, options, provenance, out, world,
+                                     &write_volume);
+  if (!world.is_root()) return;  // rank 0 wrote and prints
   pipeline::DrawSomFigures(result, out / "figures");
 
   std::printf("%-5s %-7s %8s %8s %8s %8s %8s %8s %8s\n", "map", "grid", "active", "phase", "action",
@@ -117,7 +120,8 @@ void RunSom(const SomOptions& o) {
   if (!result.grid_search.empty()) std::cout << "\n" << som::GridSearchTable(result.grid_search);
   if (world.distributed()) {
     std::cout << "mpi: windows " << windows_volume.bytes << " bytes, " << windows_volume.seconds
-              << " s; BMU searches " << bmu_volume.bytes << " bytes, " << bmu_volume.seconds
+              << " s; folds " << folds.bytes << " bytes, " << folds.seconds << " s; som.h5 parts "
+              << write_volume.bytes << " bytes, " << write_volume.seconds
               << " s in collectives on rank 0 (waiting for the slowest rank included)\n";
   }
   std::cout << "som: wrote " << (out / "som.h5").string() << " and " << (out / "som.json").string()

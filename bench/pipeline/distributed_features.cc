@@ -1,10 +1,12 @@
 #include "bench/pipeline/distributed_features.h"
 
 #include <algorithm>
+#include <memory>
 #include <string>
 #include <type_traits>
 #include <vector>
 
+#include "bench/pipeline/distributed_som.h"
 #include "bench/pipeline/stopwatch.h"
 #include "core/common/check.h"
 #include "core/distributed/byte_buffer.h"
@@ -150,36 +152,21 @@ FeatureAnalysis AnalyseFeaturesDistributed(const DatasetRows& part, const RankRo
   return analysis;
 }
 
-std::optional<SomInputs> PrepareSomInputsDistributed(const DatasetRows& part, const RankRows& plan,
-                                                     const FeatureSets& sets,
-                                                     const windowing::WindowParams& params,
-                                                     std::uint64_t seed,
-                                                     const Parallelism& parallelism,
-                                                     const Communicator& world,
-                                                     CommunicationVolume* volume,
-                                                     SomInputsOn on) {
-  static_assert(std::is_same_v<Eigen::VectorXi::Scalar, std::int32_t>);
-  const std::span<const std::int32_t> phases(part.phases.data(),
-                                             static_cast<std::size_t>(part.phases.size()));
-  const std::span<const TrialRecord> trials(
-      part.header.trials.data() + plan.first_trial,
-      static_cast<std::size_t>(plan.end_trial - plan.first_trial));
-  const windowing::Windows mine =
-      WindowTrials(part.FrameColumns(), phases, part.first_row, trials,
-                   static_cast<std::int32_t>(plan.first_trial), sets, params, parallelism);
+namespace {
+
+// Every rank's windows on every rank, in trial order, stratified and z-scored as one
+// process does (for the online SOM).
+SomInputs SomInputsOnEveryRank(const windowing::Windows& mine, const FeatureSets& sets,
+                               const windowing::WindowParams& params, std::uint64_t seed,
+                               const Communicator& world, CommunicationVolume* volume) {
   ByteWriter local;
   PutWindows(local, mine);
   const auto comm_start = StageClock::now();
-  const bool everywhere = on == SomInputsOn::kEveryRank;
-  const std::vector<std::string> parts =
-      everywhere ? world.AllGather(local.data()) : world.GatherToRoot(local.data());
+  const std::vector<std::string> parts = world.AllGather(local.data());
   std::size_t broadcast = 0;
-  if (everywhere) {
-    for (const std::string& part : parts) broadcast += part.size() + sizeof(std::uint64_t);
-  }
+  for (const std::string& part : parts) broadcast += part.size() + sizeof(std::uint64_t);
   Count(volume, world, world.is_root() ? parts : std::vector<std::string>{}, local.data(),
         broadcast, comm_start);
-  if (!world.is_root() && !everywhere) return std::nullopt;
   windowing::Windows all;
   all.width = params.width;
   all.stride = params.stride;
@@ -191,20 +178,122 @@ std::optional<SomInputs> PrepareSomInputsDistributed(const DatasetRows& part, co
   return SomInputsFromWindows(std::move(all), sets, params, seed);
 }
 
+// This rank's part of the stratified windows: the stratification decided from every
+// window's action, then each kept window sent to the rank whose part holds its position.
+SomInputs SomInputsInParts(const windowing::Windows& mine, const FeatureSets& sets,
+                           const windowing::WindowParams& params, std::uint64_t seed,
+                           const Communicator& world, CommunicationVolume* volume) {
+  auto comm_start = StageClock::now();
+  ByteWriter local_actions;
+  local_actions.Put(mine.action.data(), mine.action.size());
+  const std::vector<std::string> action_parts = world.AllGather(local_actions.data());
+  std::size_t broadcast = 0;
+  for (const std::string& part : action_parts) broadcast += part.size() + sizeof(std::uint64_t);
+  Count(volume, world, world.is_root() ? action_parts : std::vector<std::string>{},
+        local_actions.data(), broadcast, comm_start);
+  std::vector<std::int32_t> actions;
+  std::int64_t offset = 0;  // this rank's first window in the windows of all ranks
+  for (int r = 0; r < world.size(); ++r) {
+    if (r == world.rank()) offset = static_cast<std::int64_t>(actions.size());
+    const std::string& bytes = action_parts[static_cast<std::size_t>(r)];
+    const std::size_t n = bytes.size() / sizeof(std::int32_t);
+    actions.resize(actions.size() + n);
+    ByteReader in(bytes);
+    in.Get(actions.data() + actions.size() - n, n);
+    NB_DEMAND(in.done());
+  }
+  NB_THROW_UNLESS(!actions.empty(), "som inputs: expected at least one trial of "
+                                        << params.width << " frames or more, got none");
+  SomInputs inputs;
+  inputs.windows_before_stratification = static_cast<Eigen::Index>(actions.size());
+  for (std::int32_t a : actions) {
+    if (static_cast<std::size_t>(a) >= inputs.windows_per_action.size()) {
+      inputs.windows_per_action.resize(static_cast<std::size_t>(a) + 1, 0);
+    }
+    ++inputs.windows_per_action[a];
+  }
+  const std::vector<Eigen::Index> kept = windowing::StratifyByAction(actions, seed);
+  const auto total = static_cast<std::int64_t>(kept.size());
+  // Kept is ascending, so this rank's kept windows are the positions [lo, hi) of it.
+  const auto position_of = [&](std::int64_t window) {
+    return std::lower_bound(kept.begin(), kept.end(), window) - kept.begin();
+  };
+  const std::int64_t lo = position_of(offset);
+  const std::int64_t hi = position_of(offset + mine.size());
+  std::vector<std::string> to_each(static_cast<std::size_t>(world.size()));
+  std::int64_t sent = 0;
+  for (int r = 0; r < world.size(); ++r) {
+    const auto [begin, end] = WindowPart(total, r, world.size());
+    std::vector<Eigen::Index> indices;
+    for (std::int64_t p = std::max(lo, begin); p < std::min(hi, end); ++p) {
+      indices.push_back(kept[static_cast<std::size_t>(p)] - offset);
+    }
+    ByteWriter out;
+    PutWindows(out, windowing::SelectWindows(mine, indices));
+    to_each[static_cast<std::size_t>(r)] = out.data();
+    if (r != world.rank()) sent += static_cast<std::int64_t>(out.data().size());
+  }
+  comm_start = StageClock::now();
+  const std::vector<std::string> received = world.Exchange(to_each);
+  to_each.clear();
+  inputs.windows.width = params.width;
+  inputs.windows.stride = params.stride;
+  std::int64_t got = 0;
+  for (int r = 0; r < world.size(); ++r) {
+    const std::string& bytes = received[static_cast<std::size_t>(r)];
+    if (r != world.rank()) got += static_cast<std::int64_t>(bytes.size());
+    ByteReader in(bytes);
+    AppendWindows(in, &inputs.windows);
+    NB_DEMAND(in.done());
+  }
+  if (volume != nullptr) {
+    volume->bytes += sent + got;
+    volume->seconds += SecondsSince(comm_start);
+  }
+  const auto [first, end] = WindowPart(total, world.rank(), world.size());
+  NB_DEMAND(inputs.windows.size() == end - first);
+  inputs.share = std::make_shared<RankShare>(world, first, total);
+  inputs.stratified_per_action.assign(inputs.windows_per_action.size(), 0);
+  for (std::int32_t a : inputs.windows.action) ++inputs.stratified_per_action[a];
+  inputs.share->SumCounts(inputs.stratified_per_action);
+  StandardizeSomInputs(sets, &inputs);
+  return inputs;
+}
+
+}  // namespace
+
+SomInputs PrepareSomInputsDistributed(const DatasetRows& part, const RankRows& plan,
+                                      const FeatureSets& sets,
+                                      const windowing::WindowParams& params, std::uint64_t seed,
+                                      const Parallelism& parallelism, const Communicator& world,
+                                      CommunicationVolume* volume, SomInputsHeld held) {
+  static_assert(std::is_same_v<Eigen::VectorXi::Scalar, std::int32_t>);
+  const std::span<const std::int32_t> phases(part.phases.data(),
+                                             static_cast<std::size_t>(part.phases.size()));
+  const std::span<const TrialRecord> trials(
+      part.header.trials.data() + plan.first_trial,
+      static_cast<std::size_t>(plan.end_trial - plan.first_trial));
+  const windowing::Windows mine =
+      WindowTrials(part.FrameColumns(), phases, part.first_row, trials,
+                   static_cast<std::int32_t>(plan.first_trial), sets, params, parallelism);
+  return held == SomInputsHeld::kEveryRank
+             ? SomInputsOnEveryRank(mine, sets, params, seed, world, volume)
+             : SomInputsInParts(mine, sets, params, seed, world, volume);
+}
+
 FeatureArtifacts RunFeatureStageDistributed(const DatasetRows& part, const RankRows& plan,
                                             const FeatureStageConfig& config,
                                             const Parallelism& parallelism,
                                             const Communicator& world,
-                                            CommunicationVolume* volume) {
+                                            CommunicationVolume* volume, SomInputsHeld held) {
   FeatureArtifacts out;
   out.config = config;
   out.analysis =
       AnalyseFeaturesDistributed(part, plan, config.tau, parallelism, world, volume);
   out.sets = config.selection == FeatureSelectionMode::kPaper ? PaperFeatureSets(config.tau)
                                                               : FeatureSetsOf(out.analysis);
-  out.som_inputs =
-      *PrepareSomInputsDistributed(part, plan, out.sets, config.windows, config.seed, parallelism,
-                                   world, volume, SomInputsOn::kEveryRank);
+  out.som_inputs = PrepareSomInputsDistributed(part, plan, out.sets, config.windows, config.seed,
+                                               parallelism, world, volume, held);
   return out;
 }
 

@@ -5,8 +5,10 @@
 //     order, exactly the merge one process does, so R, the linkage and the selection are
 //     the same bits as one process for any rank count;
 //   - the windows: rank r windows the trials that start in its rows (reading on to the end
-//     of its last trial); the windows (about 1/100 of the frames' bytes) go to rank 0 in
-//     trial order, where stratification and z-scores run as in one process: same bits.
+//     of its last trial). The stratification is decided from every window's action (4
+//     bytes a window, gathered to all), and each rank keeps its part of the stratified
+//     windows (WindowPart, bench/pipeline/distributed_som.h) or, for the online SOM, all of
+//     them; the z-scores are fitted through the parts in window order: same bits.
 #pragma once
 
 #include <cstdint>
@@ -55,28 +57,28 @@ FeatureAnalysis AnalyseFeaturesDistributed(const DatasetRows& part, const RankRo
                                            const Communicator& world,
                                            CommunicationVolume* volume = nullptr);
 
-// Which ranks PrepareSomInputsDistributed returns the inputs on.
-enum class SomInputsOn { kRoot, kEveryRank };
+// What each rank holds of the SOM inputs PrepareSomInputsDistributed returns: its part of
+// the stratified windows (inputs.share set; the batch SOM trains on parts), or all of them
+// (the online SOM, which is sequential).
+enum class SomInputsHeld { kParts, kEveryRank };
 
-// PrepareSomInputs from every rank's windows: on rank 0 (nullopt on the others), or, for a
-// SOM stage that trains over the ranks, the same bits on every rank (the windows gathered
-// to all; each rank stratifies and z-scores them as one process does).
-// @throws InputError (on rank 0, or on every rank with kEveryRank) as SomInputsFromWindows.
-std::optional<SomInputs> PrepareSomInputsDistributed(const DatasetRows& part, const RankRows& plan,
-                                                     const FeatureSets& sets,
-                                                     const windowing::WindowParams& params,
-                                                     std::uint64_t seed,
-                                                     const Parallelism& parallelism,
-                                                     const Communicator& world,
-                                                     CommunicationVolume* volume = nullptr,
-                                                     SomInputsOn on = SomInputsOn::kRoot);
+// PrepareSomInputs from every rank's windows. Counts, statistics and (with kEveryRank) the
+// windows are one process's bits on every rank; with kParts each rank holds the windows of
+// WindowPart(total, rank, size) in stratified order.
+// @throws InputError on every rank, as SomInputsFromWindows.
+SomInputs PrepareSomInputsDistributed(const DatasetRows& part, const RankRows& plan,
+                                      const FeatureSets& sets,
+                                      const windowing::WindowParams& params, std::uint64_t seed,
+                                      const Parallelism& parallelism, const Communicator& world,
+                                      CommunicationVolume* volume = nullptr,
+                                      SomInputsHeld held = SomInputsHeld::kParts);
 
-// FeatureStage::Run on a dataset read by rows: the same artifacts on every rank (the
-// SOM inputs with kEveryRank). @throws InputError as FeatureStage::Run.
+// FeatureStage::Run on a dataset read by rows: the same artifacts on every rank, but for
+// the SOM inputs' windows, held as `held` says. @throws InputError as FeatureStage::Run.
 FeatureArtifacts RunFeatureStageDistributed(const DatasetRows& part, const RankRows& plan,
                                             const FeatureStageConfig& config,
                                             const Parallelism& parallelism,
                                             const Communicator& world,
-                                            CommunicationVolume* volume = nullptr);
+                                            CommunicationVolume* volume, SomInputsHeld held);
 
 }  // namespace nicobench::pipeline

@@ -205,16 +205,24 @@ SomInputs SomInputsFromWindows(windowing::Windows all, const FeatureSets& sets,
   }
   const std::vector<Eigen::Index> kept = windowing::StratifyByAction(all.action, seed);
   inputs.windows = windowing::SelectWindows(all, kept);
+  inputs.stratified_per_action.assign(inputs.windows_per_action.size(), 0);
+  for (std::int32_t a : inputs.windows.action) ++inputs.stratified_per_action[a];
+  StandardizeSomInputs(sets, &inputs);
+  return inputs;
+}
 
+void StandardizeSomInputs(const FeatureSets& sets, SomInputs* inputs) {
   const auto n_arm = static_cast<Eigen::Index>(sets.arm_columns.size());
   const auto n_hand = static_cast<Eigen::Index>(sets.hand_columns.size());
-  inputs.arm_standardizer =
-      windowing::Standardizer::Fit(inputs.windows.features.topRows(n_arm), sets.arm_names);
-  inputs.hand_standardizer =
-      windowing::Standardizer::Fit(inputs.windows.features.bottomRows(n_hand), sets.hand_names);
-  inputs.arm = inputs.arm_standardizer->Transform(inputs.windows.features.topRows(n_arm));
-  inputs.hand = inputs.hand_standardizer->Transform(inputs.windows.features.bottomRows(n_hand));
-  return inputs;
+  const WholeSequence whole(inputs->windows.size());
+  const SequenceShare& share = inputs->share ? *inputs->share : whole;
+  const MatrixXf& features = inputs->windows.features;
+  inputs->arm_standardizer =
+      windowing::Standardizer::Fit(features.topRows(n_arm), sets.arm_names, share);
+  inputs->hand_standardizer =
+      windowing::Standardizer::Fit(features.bottomRows(n_hand), sets.hand_names, share);
+  inputs->arm = inputs->arm_standardizer->Transform(features.topRows(n_arm));
+  inputs->hand = inputs->hand_standardizer->Transform(features.bottomRows(n_hand));
 }
 
 SomInputs PrepareSomInputs(const Dataset& dataset, const FeatureSets& sets,
@@ -284,15 +292,13 @@ nlohmann::json FeatureAnalysisToJson(const FeatureAnalysis& analysis, const std:
                    {"context", context.size()}};
 
   if (som_inputs != nullptr) {
-    std::vector<std::int64_t> stratified(som_inputs->windows_per_action.size(), 0);
-    for (std::int32_t a : som_inputs->windows.action) ++stratified[a];
     doc["windowing"] = {{"width", params.width},
                         {"stride", params.stride},
                         {"seed", seed},
                         {"windows", som_inputs->windows_before_stratification},
                         {"windows_per_action", som_inputs->windows_per_action},
-                        {"stratified_per_action", stratified},
-                        {"stratified_windows", som_inputs->windows.size()},
+                        {"stratified_per_action", som_inputs->stratified_per_action},
+                        {"stratified_windows", som_inputs->total_windows()},
                         {"arm",
                          {{"mean", VectorJson(som_inputs->arm_standardizer->mean())},
                           {"std", VectorJson(som_inputs->arm_standardizer->stddev())}}},

@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <span>
@@ -29,6 +30,7 @@
 #include "bench/pipeline/feature_selection_mode.h"
 #include "core/common/eigen_types.h"
 #include "core/common/parallelism.h"
+#include "core/common/sequence_share.h"
 #include "core/features/correlation.h"
 #include "core/features/feature_selection.h"
 #include "core/features/ward_linkage.h"
@@ -79,15 +81,23 @@ struct FeatureSets {
 // The selected arm and hand sets of an analysis, in selection order.
 FeatureSets FeatureSetsOf(const FeatureAnalysis& analysis);
 
-// The windows the SOMs train on, z-scored with their own statistics per set.
+// The windows the SOMs train on, z-scored with their own statistics per set. In one process
+// all of them; under mpirun a rank may hold only its part of the stratified windows
+// (`share`, bench/pipeline/distributed_som.h); the counts and statistics are always those of
+// all windows.
 struct SomInputs {
   windowing::Windows windows;  // stratified; rows: arm features, then hand features
   Eigen::Index windows_before_stratification = 0;
-  std::vector<std::int64_t> windows_per_action;             // before stratification, index = action
+  std::vector<std::int64_t> windows_per_action;  // before stratification, index = action
+  std::vector<std::int64_t> stratified_per_action;          // after, index = action
   MatrixXf arm;                                             // [arm features x windows], z-scored
   MatrixXf hand;                                            // [hand features x windows], z-scored
-  std::optional<windowing::Standardizer> arm_standardizer;  // fitted on these windows
+  std::optional<windowing::Standardizer> arm_standardizer;  // fitted on all the windows
   std::optional<windowing::Standardizer> hand_standardizer;  // (always set)
+  // Null: `windows` are all of them. Otherwise they are this rank's part of the sequence.
+  std::shared_ptr<const SequenceShare> share;
+
+  Eigen::Index total_windows() const { return share ? share->total() : windows.size(); }
 };
 
 // Windows every trial of `dataset` (W, S), labels from the central frame (phase from
@@ -111,6 +121,9 @@ windowing::Windows WindowTrials(ConstRef<MatrixXf> frames, std::span<const std::
                                 const Parallelism& parallelism);
 SomInputs SomInputsFromWindows(windowing::Windows all, const FeatureSets& sets,
                                const windowing::WindowParams& params, std::uint64_t seed);
+// The last step of SomInputsFromWindows: the z-score statistics fitted on the stratified
+// `inputs->windows` (over all parts when `inputs->share` is set), and `arm` and `hand`.
+void StandardizeSomInputs(const FeatureSets& sets, SomInputs* inputs);
 
 // The features.json document; `windowing` may be null (no "windowing" key).
 nlohmann::json FeatureAnalysisToJson(const FeatureAnalysis& analysis, const std::string& dataset,

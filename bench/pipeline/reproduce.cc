@@ -192,12 +192,12 @@ report::FeaturesSection FeaturesSectionOf(const FeatureArtifacts& f) {
 }
 
 report::WindowsSection WindowsSectionOf(const FeatureArtifacts& f) {
-  const windowing::Windows& windows = f.som_inputs.windows;
-  const std::int64_t actions_present =
-      std::max<std::int64_t>(1, std::set<int>(windows.action.begin(), windows.action.end()).size());
+  const std::vector<std::int64_t>& stratified = f.som_inputs.stratified_per_action;
+  const std::int64_t actions_present = std::max<std::int64_t>(
+      1, std::count_if(stratified.begin(), stratified.end(), [](std::int64_t n) { return n > 0; }));
   report::WindowsSection section;
-  section.per_action = windows.size() / actions_present;
-  section.total = windows.size();
+  section.per_action = f.som_inputs.total_windows() / actions_present;
+  section.total = f.som_inputs.total_windows();
   section.before_stratification = f.som_inputs.windows_before_stratification;
   section.length = f.config.windows.width;
   section.stride = f.config.windows.stride;
@@ -570,7 +570,10 @@ FeatureArtifacts RunFeaturesOfRun(const ReproduceConfig& config, const RunDatase
   const FeatureArtifacts features =
       world.distributed()
           ? RunFeatureStageDistributed(dataset.held.part, dataset.held.plan,
-                                       FeatureStageConfigOf(config), parallelism, world, &volume)
+                                       FeatureStageConfigOf(config), parallelism, world, &volume,
+                                       SomStageConfigOf(config).algorithm == som::Algorithm::kOnline
+                                           ? SomInputsHeld::kEveryRank
+                                           : SomInputsHeld::kParts)
           : FeatureStage().Run(*dataset.held.whole, FeatureStageConfigOf(config), parallelism);
   if (place.writes)
     features.Write(place.out / "features", dataset.path.string(), dataset.held.header());
@@ -578,7 +581,7 @@ FeatureArtifacts RunFeaturesOfRun(const ReproduceConfig& config, const RunDatase
   results->windows = WindowsSectionOf(features);
   log.End(std::to_string(features.sets.arm_names.size()) + " arm + " +
           std::to_string(features.sets.hand_names.size()) + " hand features, " +
-          std::to_string(features.som_inputs.windows.size()) + " windows" +
+          std::to_string(features.som_inputs.total_windows()) + " windows" +
           CollectivesOfStage("features", volume, world, results));
   return features;
 }
@@ -588,9 +591,14 @@ SomArtifacts RunSomOfRun(const ReproduceConfig& config, const FeatureArtifacts& 
                          const Communicator& world, StageLog& log, report::Results* results) {
   log.Begin("som", "A-SOM, H-SOM and the A-SOM grid search");
   CommunicationVolume volume;
-  SomArtifacts som = SomStage().Run(features, SomStageConfigOf(config), parallelism,
-                                    RankSplitBmuSearch(world, &volume));
-  if (place.writes) som.Write(place.out / "som", features, place.provenance);
+  SomArtifacts som = SomStage().Run(features, SomStageConfigOf(config), parallelism);
+  volume = FoldVolumeOf(features.som_inputs.share.get());
+  if (world.distributed()) {
+    WriteSomOutputsOverRanks(som.maps, features.som_inputs, features.sets, som.config,
+                             place.provenance, place.out / "som", world, &volume);
+  } else if (place.writes) {
+    som.Write(place.out / "som", features, place.provenance);
+  }
   results->som = SomSectionOf(som);
   log.End("phase purity arm " + std::to_string(som.maps.arm.report.phase_purity) + ", hand " +
           std::to_string(som.maps.hand.report.phase_purity) +

@@ -44,9 +44,7 @@ nlohmann::json TrainedMapJson(const TrainedMap& m) {
 
 namespace {
 
-datasets::StoredSom Stored(const TrainedMap& m, const MatrixXf& windows_z,
-                           const windowing::Windows& windows,
-                           const windowing::Standardizer& standardizer,
+datasets::StoredSom Stored(const TrainedMap& m, const windowing::Standardizer& standardizer,
                            const std::vector<std::string>& names) {
   return datasets::StoredSom{.name = m.name,
                              .config = m.config,
@@ -54,12 +52,12 @@ datasets::StoredSom Stored(const TrainedMap& m, const MatrixXf& windows_z,
                              .feature_names = names,
                              .zscore_mean = standardizer.mean(),
                              .zscore_std = standardizer.stddev(),
-                             .windows = windows_z,
-                             .window_trial = windows.trial,
-                             .window_start = windows.start,
-                             .window_phase = windows.phase,
-                             .window_action = windows.action,
-                             .window_grasp = windows.grasp,
+                             .windows = MatrixXf(m.trained.map.dimension(), 0),
+                             .window_trial = {},
+                             .window_start = {},
+                             .window_phase = {},
+                             .window_action = {},
+                             .window_grasp = {},
                              .history = m.trained.history};
 }
 
@@ -85,26 +83,29 @@ metrics::SampleLabels WindowLabels(const windowing::Windows& windows) {
 
 TrainedMap TrainSomMap(const std::string& name, ConstRef<MatrixXf> samples, int rows, int cols,
                        const SomStageOptions& options, const metrics::SampleLabels& labels,
-                       const Parallelism& parallelism, const som::BmuSearch& search) {
+                       const Parallelism& parallelism, const SequenceShare* share) {
   som::SomConfig config = som::DefaultSomConfig(rows, cols, options.algorithm);
   config.epochs = options.epochs;
   config.seed = options.seed;
   const auto start = StageClock::now();
-  som::TrainedSom trained = som::TrainSom(samples, config, parallelism, search);
+  som::TrainedSom trained = som::TrainSom(samples, config, parallelism, share);
   const double seconds = SecondsSince(start);
-  metrics::SomReport report = metrics::EvaluateSom(
-      trained.map, som::FindBmus(trained.map, samples, parallelism, true, search), labels);
+  const som::BmuResult bmus = som::FindBmus(trained.map, samples, parallelism, true);
+  metrics::SomReport report = share != nullptr
+                                  ? metrics::EvaluateSom(trained.map, bmus, labels, *share)
+                                  : metrics::EvaluateSom(trained.map, bmus, labels);
   return TrainedMap{name, config, std::move(trained), std::move(report), seconds};
 }
 
 SomStageResult RunSomStage(const SomInputs& inputs, const SomStageOptions& options,
-                           const Parallelism& parallelism, const som::BmuSearch& search) {
-  NB_THROW_UNLESS(inputs.windows.size() > 0, "som: expected training windows, got none");
+                           const Parallelism& parallelism) {
+  const SequenceShare* share = inputs.share.get();
+  NB_THROW_UNLESS(inputs.total_windows() > 0, "som: expected training windows, got none");
   const metrics::SampleLabels labels = WindowLabels(inputs.windows);
   TrainedMap arm = TrainSomMap("arm", inputs.arm, options.arm_rows, options.arm_cols, options,
-                               labels, parallelism, search);
+                               labels, parallelism, share);
   TrainedMap hand = TrainSomMap("hand", inputs.hand, options.hand_rows, options.hand_cols, options,
-                                labels, parallelism, search);
+                                labels, parallelism, share);
   std::vector<som::GridSearchRow> grid_search;
   double grid_search_seconds = 0.0;
   if (!options.arm_grid_search.empty()) {
@@ -120,7 +121,7 @@ SomStageResult RunSomStage(const SomInputs& inputs, const SomStageOptions& optio
     }
     const std::vector<som::GridSearchRow> trained =
         to_train.empty() ? std::vector<som::GridSearchRow>()
-                         : som::RunGridSearch(inputs.arm, labels, to_train, a, parallelism, search);
+                         : som::RunGridSearch(inputs.arm, labels, to_train, a, parallelism, share);
     std::size_t next = 0;
     for (const auto& [rows, cols] : options.arm_grid_search) {
       if (arm_size_known && rows == a.rows && cols == a.cols) {
@@ -138,7 +139,7 @@ SomStageResult RunSomStage(const SomInputs& inputs, const SomStageOptions& optio
     MatrixXf both(inputs.arm.rows() + inputs.hand.rows(), inputs.arm.cols());
     both << inputs.arm, inputs.hand;
     combined = TrainSomMap("combined", both, options.combined_rows, options.combined_cols,
-                           options, labels, parallelism, search);
+                           options, labels, parallelism, share);
   }
   return SomStageResult{std::move(arm), std::move(hand), std::move(grid_search),
                         grid_search_seconds, std::move(combined)};
@@ -169,19 +170,36 @@ nlohmann::json SomStageToJson(const SomStageResult& result, const SomStageOption
   return out;
 }
 
+std::vector<datasets::StoredSom> StoredMapsWithoutWindows(const SomStageResult& result,
+                                                          const SomInputs& inputs,
+                                                          const FeatureSets& sets) {
+  NB_DEMAND(inputs.arm_standardizer.has_value() && inputs.hand_standardizer.has_value());
+  return {Stored(result.arm, *inputs.arm_standardizer, sets.arm_names),
+          Stored(result.hand, *inputs.hand_standardizer, sets.hand_names)};
+}
+
 void WriteSomOutputs(const SomStageResult& result, const SomInputs& inputs, const FeatureSets& sets,
                      const SomStageOptions& options, const nlohmann::json& provenance,
                      const std::filesystem::path& dir) {
-  NB_DEMAND(inputs.arm_standardizer.has_value() && inputs.hand_standardizer.has_value());
-  datasets::WriteSomFile(dir / "som.h5", {Stored(result.arm, inputs.arm, inputs.windows,
-                                                 *inputs.arm_standardizer, sets.arm_names),
-                                          Stored(result.hand, inputs.hand, inputs.windows,
-                                                 *inputs.hand_standardizer, sets.hand_names)});
+  NB_DEMAND(!inputs.share);
+  datasets::SomFileWriter writer(dir / "som.h5", StoredMapsWithoutWindows(result, inputs, sets),
+                                 inputs.windows.size());
+  const windowing::Windows& w = inputs.windows;
+  const datasets::SomWindowLabels labels{w.trial, w.start, w.phase, w.action, w.grasp};
+  writer.Append(std::vector<MatrixXf>{inputs.arm, inputs.hand},
+                std::vector<datasets::SomWindowLabels>{labels, labels});
+  writer.Commit();
+  WriteSomJson(result, inputs, sets, options, provenance, dir);
+}
+
+void WriteSomJson(const SomStageResult& result, const SomInputs& inputs, const FeatureSets& sets,
+                  const SomStageOptions& options, const nlohmann::json& provenance,
+                  const std::filesystem::path& dir) {
   nlohmann::json document = SomStageToJson(result, options);
   document["provenance"] = provenance;
   document["arm"]["features"] = sets.arm_names;
   document["hand"]["features"] = sets.hand_names;
-  document["windows"] = inputs.windows.size();
+  document["windows"] = inputs.total_windows();
   WriteFileAtomically(dir / "som.json", document.dump(2) + "\n");
 }
 
@@ -194,10 +212,10 @@ esn::SomCodebook CodebookOf(const som::SomMap& map, const VectorXd& mean, const 
 }
 
 SomArtifacts SomStage::Run(const FeatureArtifacts& features, const SomStageOptions& config,
-                           const Parallelism& parallelism, const som::BmuSearch& search) const {
+                           const Parallelism& parallelism) const {
   const SomInputs& inputs = features.som_inputs;
   NB_DEMAND(inputs.arm_standardizer.has_value() && inputs.hand_standardizer.has_value());
-  SomArtifacts out{config, RunSomStage(inputs, config, parallelism, search), {}, {}, {}};
+  SomArtifacts out{config, RunSomStage(inputs, config, parallelism), {}, {}, {}};
   out.arm_codebook = CodebookOf(out.maps.arm.trained.map, inputs.arm_standardizer->mean(),
                                 inputs.arm_standardizer->stddev());
   out.hand_codebook = CodebookOf(out.maps.hand.trained.map, inputs.hand_standardizer->mean(),

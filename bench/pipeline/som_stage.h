@@ -20,6 +20,7 @@
 #include "core/som/grid_search.h"
 #include "core/som/som_config.h"
 #include "core/som/som_trainer.h"
+#include "datasets/som_file.h"
 
 namespace nicobench::pipeline {
 
@@ -53,19 +54,20 @@ struct SomStageResult {
 
 // One map trained as the stage trains it (DefaultSomConfig of the size, the options' epochs,
 // algorithm and seed), evaluated on the same samples; train_seconds times the training only.
-// `search` runs the BMU searches of training and evaluation (empty: this process alone).
+// `share` (null: this process holds every sample): `samples` and `labels` are this holder's
+// part of the windows (som::TrainSom).
 TrainedMap TrainSomMap(const std::string& name, ConstRef<MatrixXf> samples, int rows, int cols,
                        const SomStageOptions& options, const metrics::SampleLabels& labels,
-                       const Parallelism& parallelism, const som::BmuSearch& search = {});
+                       const Parallelism& parallelism, const SequenceShare* share = nullptr);
 
 // The labels of the SOM windows, for the metrics.
 metrics::SampleLabels WindowLabels(const windowing::Windows& windows);
 
-// @param search  the BMU searches of every map (empty: this process alone; over MPI ranks:
-// bench/pipeline/distributed_som.h, every rank calling with the same inputs).
+// On inputs held in parts (inputs.share, bench/pipeline/distributed_som.h) every holder
+// calls it and gets the result of one process.
 // @throws InputError for empty inputs or an invalid grid.
 SomStageResult RunSomStage(const SomInputs& inputs, const SomStageOptions& options,
-                           const Parallelism& parallelism, const som::BmuSearch& search = {});
+                           const Parallelism& parallelism);
 
 // One map in som.json: size, training configuration, metrics, training time and history.
 nlohmann::json TrainedMapJson(const TrainedMap& map);
@@ -77,10 +79,18 @@ nlohmann::json GridSearchRowJson(const som::GridSearchRow& row);
 nlohmann::json SomStageToJson(const SomStageResult& result, const SomStageOptions& options);
 
 // Writes `dir`/som.h5 (both maps with their z-score statistics and training windows) and
-// `dir`/som.json, atomically.
+// `dir`/som.json, atomically, from inputs held whole (over ranks: WriteSomOutputsOverRanks).
 void WriteSomOutputs(const SomStageResult& result, const SomInputs& inputs, const FeatureSets& sets,
                      const SomStageOptions& options, const nlohmann::json& provenance,
                      const std::filesystem::path& dir);
+// The two halves: the maps as som.h5 stores them, without their windows (which
+// datasets::SomFileWriter appends), and `dir`/som.json.
+std::vector<datasets::StoredSom> StoredMapsWithoutWindows(const SomStageResult& result,
+                                                          const SomInputs& inputs,
+                                                          const FeatureSets& sets);
+void WriteSomJson(const SomStageResult& result, const SomInputs& inputs, const FeatureSets& sets,
+                  const SomStageOptions& options, const nlohmann::json& provenance,
+                  const std::filesystem::path& dir);
 
 // A map as the ESN reads it: codebook and the z-score statistics of its training windows.
 esn::SomCodebook CodebookOf(const som::SomMap& map, const VectorXd& mean, const VectorXd& stddev);
@@ -100,9 +110,9 @@ struct SomArtifacts {
 
 class SomStage {
  public:
-  // RunSomStage on the feature stage's windows (`search` as RunSomStage's).
+  // RunSomStage on the feature stage's windows.
   SomArtifacts Run(const FeatureArtifacts& features, const SomStageOptions& config,
-                   const Parallelism& parallelism, const som::BmuSearch& search = {}) const;
+                   const Parallelism& parallelism) const;
 };
 
 // The paper's Figs. 2-3 and U-matrices into `figures_dir`: a_som_phase.png,
