@@ -91,9 +91,7 @@ TrainedMap TrainSomMap(const std::string& name, ConstRef<MatrixXf> samples, int 
   som::TrainedSom trained = som::TrainSom(samples, config, parallelism, share);
   const double seconds = SecondsSince(start);
   const som::BmuResult bmus = som::FindBmus(trained.map, samples, parallelism, true);
-  metrics::SomReport report = share != nullptr
-                                  ? metrics::EvaluateSom(trained.map, bmus, labels, *share)
-                                  : metrics::EvaluateSom(trained.map, bmus, labels);
+  metrics::SomReport report = metrics::EvaluateSom(trained.map, bmus, labels, share);
   return TrainedMap{name, config, std::move(trained), std::move(report), seconds};
 }
 

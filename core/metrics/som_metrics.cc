@@ -138,11 +138,6 @@ SomReport EvaluateSom(const som::SomMap& map, ConstRef<MatrixXf> samples,
   return EvaluateSom(map, som::FindBmus(map, samples, parallelism, true), labels);
 }
 
-SomReport EvaluateSom(const som::SomMap& map, const som::BmuResult& bmus,
-                      const SampleLabels& labels) {
-  return EvaluateSom(map, bmus, labels, WholeSequence(bmus.bmu.size()));
-}
-
 namespace {
 // Every holder's counts summed into `counts`.
 template <typename Matrix>
@@ -156,7 +151,9 @@ void SumOverParts(Matrix* counts, const SequenceShare& share) {
 }  // namespace
 
 SomReport EvaluateSom(const som::SomMap& map, const som::BmuResult& bmus,
-                      const SampleLabels& labels, const SequenceShare& share) {
+                      const SampleLabels& labels, const SequenceShare* parts) {
+  const WholeSequence whole(bmus.bmu.size());
+  const SequenceShare& share = parts != nullptr ? *parts : whole;
   const int k = map.size();
   const std::span<const int> bmu(bmus.bmu.data(), static_cast<std::size_t>(bmus.bmu.size()));
   SomReport report;

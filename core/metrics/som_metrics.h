@@ -95,12 +95,10 @@ struct SomReport {
 // @throws InputError on a dimension or label-count mismatch.
 SomReport EvaluateSom(const som::SomMap& map, ConstRef<MatrixXf> samples,
                       const SampleLabels& labels, const Parallelism& parallelism);
-// The same from an existing BMU result for those samples.
+// The same from an existing BMU result for those samples. With `share`, `bmus` and
+// `labels` are this holder's part of the samples, and every holder gets the report of the
+// whole sequence.
 SomReport EvaluateSom(const som::SomMap& map, const som::BmuResult& bmus,
-                      const SampleLabels& labels);
-// The same over samples held in parts: `bmus` and `labels` are this holder's part of
-// `share`; every holder gets the report of the whole sequence.
-SomReport EvaluateSom(const som::SomMap& map, const som::BmuResult& bmus,
-                      const SampleLabels& labels, const SequenceShare& share);
+                      const SampleLabels& labels, const SequenceShare* share = nullptr);
 
 }  // namespace nicobench::metrics

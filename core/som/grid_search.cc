@@ -24,9 +24,7 @@ std::vector<GridSearchRow> RunGridSearch(ConstRef<MatrixXf> samples,
     config.record_history = false;
     const TrainedSom trained = TrainSom(samples, config, parallelism, share);
     const BmuResult bmus = FindBmus(trained.map, samples, parallelism, true);
-    const metrics::SomReport report =
-        share != nullptr ? metrics::EvaluateSom(trained.map, bmus, labels, *share)
-                         : metrics::EvaluateSom(trained.map, bmus, labels);
+    const metrics::SomReport report = metrics::EvaluateSom(trained.map, bmus, labels, share);
     GridSearchRow row;
     row.rows = rows;
     row.cols = cols;

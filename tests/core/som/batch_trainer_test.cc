@@ -52,7 +52,7 @@ void ExpectPartsTrainTheMapOfOneProcess(Initialisation initialisation) {
       const std::span<const int> my_labels(labels.data() + begin, static_cast<std::size_t>(n));
       const metrics::SomReport report = metrics::EvaluateSom(
           part.map, FindBmus(part.map, mine, Parallelism(1)),
-          {my_labels, my_labels, my_labels, 5, 5, 5}, share);
+          {my_labels, my_labels, my_labels, 5, 5, 5}, &share);
       EXPECT_EQ(report.hits, whole_report.hits);
       EXPECT_EQ(report.phase_counts, whole_report.phase_counts);
       EXPECT_EQ(report.phase_purity, whole_report.phase_purity);
