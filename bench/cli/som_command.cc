@@ -8,7 +8,9 @@
 #include <cstdio>
 #include <iostream>
 #include <optional>
+#include <string>
 #include <tuple>
+#include <vector>
 
 #include "bench/cli/option_checks.h"
 #include "bench/cli/subcommand.h"
@@ -96,6 +98,8 @@ void RunSom(const SomOptions& o) {
     if (world.distributed()) std::cerr << " x " << world.size() << " ranks";
     std::cerr << "\n";
   }
+  // What each rank holds (the measurement of the split, printed below).
+  const std::vector<std::string> held = world.AllGather(std::to_string(inputs.windows.size()));
   const pipeline::SomStageResult result = pipeline::RunSomStage(inputs, options, parallelism);
   const pipeline::CommunicationVolume folds = pipeline::FoldVolumeOf(inputs.share.get());
   const std::filesystem::path out(o.out);
@@ -119,6 +123,9 @@ void RunSom(const SomOptions& o) {
   }
   if (!result.grid_search.empty()) std::cout << "\n" << som::GridSearchTable(result.grid_search);
   if (world.distributed()) {
+    std::cout << "mpi: windows held per rank:";
+    for (const std::string& n : held) std::cout << " " << n;
+    std::cout << " of " << inputs.total_windows() << "\n";
     std::cout << "mpi: windows " << windows_volume.bytes << " bytes, " << windows_volume.seconds
               << " s; folds " << folds.bytes << " bytes, " << folds.seconds << " s; som.h5 parts "
               << write_volume.bytes << " bytes, " << write_volume.seconds

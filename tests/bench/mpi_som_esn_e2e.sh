@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # som and esn under mpirun on the small preset's run: 2 and 3 ranks write the som.json,
-# som.h5, esn.json and ESN model files of one process, bit for bit (the SOM's BMU searches
-# split on its GEMM blocks; the ESN's runs whole per rank, or split over a team of ranks by
-# lockstep groups merged in group order), for the batch and the online SOM trainer. A
+# som.h5, esn.json and ESN model files of one process, bit for bit (each rank of the batch
+# SOM holding only its part of the windows, the sums folded through the ranks in window
+# order; the ESN's runs whole per rank, or split over a team of ranks by lockstep groups
+# merged in group order), for the batch and the online SOM trainer. A
 # damaged chunk that only the last rank reads ends the job with that rank's error, and
 # rank 0 writes nothing.
 # Usage: mpi_som_esn_e2e.sh NICOBENCH RUN_DIR WORK_DIR   (NICOBENCH_MPIRUN from the ctest)
@@ -30,6 +31,10 @@ for ranks in 2 3; do
   $mpirun -n "$ranks" "$nicobench" som "${som[@]}" --out "$dir/n$ranks" --threads 1 \
     >"$dir/n$ranks.log" 2>&1
   grep -q "x $ranks ranks" "$dir/n$ranks.log"
+  # Every rank holds a part of the windows, none all of them, and the parts add up.
+  /usr/bin/python3 -c "import re, sys; m = re.search(r'^mpi: windows held per rank: ([0-9 ]+) of ([0-9]+)$', \
+open(sys.argv[1]).read(), re.M); held = [int(n) for n in m.group(1).split()]; total = int(m.group(2)); \
+assert len(held) == $ranks and sum(held) == total and 0 < max(held) < total, (held, total)" "$dir/n$ranks.log"
   $same_json "$dir/one/som.json" "$dir/n$ranks/som.json" "${timings[@]}"
   $same_h5 "$dir/one/som.h5" "$dir/n$ranks/som.h5"
   test -s "$dir/n$ranks/figures/a_som_phase.png"
