@@ -284,8 +284,8 @@ SomInputs PrepareSomInputsDistributed(const DatasetRows& part, const RankRows& p
 FeatureArtifacts RunFeatureStageDistributed(const DatasetRows& part, const RankRows& plan,
                                             const FeatureStageConfig& config,
                                             const Parallelism& parallelism,
-                                            const Communicator& world,
-                                            CommunicationVolume* volume, SomInputsHeld held) {
+                                            const Communicator& world, CommunicationVolume* volume,
+                                            SomInputsHeld held) {
   FeatureArtifacts out;
   out.config = config;
   out.analysis =

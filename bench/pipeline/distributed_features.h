@@ -78,7 +78,7 @@ SomInputs PrepareSomInputsDistributed(const DatasetRows& part, const RankRows& p
 FeatureArtifacts RunFeatureStageDistributed(const DatasetRows& part, const RankRows& plan,
                                             const FeatureStageConfig& config,
                                             const Parallelism& parallelism,
-                                            const Communicator& world,
-                                            CommunicationVolume* volume, SomInputsHeld held);
+                                            const Communicator& world, CommunicationVolume* volume,
+                                            SomInputsHeld held);
 
 }  // namespace nicobench::pipeline

@@ -14,9 +14,8 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <utility>
-
 #include <nlohmann/json_fwd.hpp>
+#include <utility>
 
 #include "bench/pipeline/distributed_features.h"
 #include "bench/pipeline/feature_stage.h"

@@ -88,7 +88,7 @@ FeatureSets FeatureSetsOf(const FeatureAnalysis& analysis);
 struct SomInputs {
   windowing::Windows windows;  // stratified; rows: arm features, then hand features
   Eigen::Index windows_before_stratification = 0;
-  std::vector<std::int64_t> windows_per_action;  // before stratification, index = action
+  std::vector<std::int64_t> windows_per_action;             // before stratification, index = action
   std::vector<std::int64_t> stratified_per_action;          // after, index = action
   MatrixXf arm;                                             // [arm features x windows], z-scored
   MatrixXf hand;                                            // [hand features x windows], z-scored

@@ -136,8 +136,8 @@ SomStageResult RunSomStage(const SomInputs& inputs, const SomStageOptions& optio
   if (options.combined_rows > 0 && options.combined_cols > 0) {
     MatrixXf both(inputs.arm.rows() + inputs.hand.rows(), inputs.arm.cols());
     both << inputs.arm, inputs.hand;
-    combined = TrainSomMap("combined", both, options.combined_rows, options.combined_cols,
-                           options, labels, parallelism, share);
+    combined = TrainSomMap("combined", both, options.combined_rows, options.combined_cols, options,
+                           labels, parallelism, share);
   }
   return SomStageResult{std::move(arm), std::move(hand), std::move(grid_search),
                         grid_search_seconds, std::move(combined)};

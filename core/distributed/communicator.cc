@@ -250,8 +250,9 @@ std::vector<std::string> Communicator::Exchange(const std::vector<std::string>& 
     send_offsets[r] = CountOf(send.size());
     send_counts[r] = CountOf(to_each[r].size());
     send += to_each[r];
-    receive_offsets[r] = r == 0 ? 0 : CountOf(static_cast<std::size_t>(receive_offsets[r - 1]) +
-                                              static_cast<std::size_t>(receive_counts[r - 1]));
+    receive_offsets[r] = r == 0 ? 0
+                                : CountOf(static_cast<std::size_t>(receive_offsets[r - 1]) +
+                                          static_cast<std::size_t>(receive_counts[r - 1]));
     receive_counts[r] = CountOf(static_cast<std::size_t>(receive_lengths[r]));
   }
   receive.resize(static_cast<std::size_t>(receive_offsets[size_ - 1]) +

@@ -93,8 +93,7 @@ SomMap PcaInit(const SomGrid& grid, ConstRef<MatrixXf> samples, const Parallelis
   const features::Moments moments = MomentsOfAll(samples, rows, parallelism, share);
   const VectorXd& mean = moments.mean;
   // The solver reads the lower triangle, the one the moments hold.
-  const MatrixXd covariance =
-      moments.m / std::max<double>(1.0, static_cast<double>(moments.n - 1));
+  const MatrixXd covariance = moments.m / std::max<double>(1.0, static_cast<double>(moments.n - 1));
   Eigen::SelfAdjointEigenSolver<MatrixXd> solver(covariance);
   NB_DEMAND(solver.info() == Eigen::Success);
   // Eigenvalues ascend: the last two columns are the leading components.

@@ -175,8 +175,8 @@ TEST(CommunicatorTest, InRankOrderContinuesTheStateOfTheRanksBefore) {
     expected[0] += v;
     expected[1] = expected[1] * 0.5 + v;
   }
-  const auto [begin, end] = ContiguousRange(static_cast<std::int64_t>(values.size()),
-                                            world.rank(), world.size());
+  const auto [begin, end] =
+      ContiguousRange(static_cast<std::int64_t>(values.size()), world.rank(), world.size());
   std::vector<double> state = {0.0, 0.0};
   int calls = 0;
   world.InRankOrder(state, [&](std::span<double> s) {

@@ -36,9 +36,8 @@ void ExpectPartsTrainTheMapOfOneProcess(Initialisation initialisation) {
   const metrics::SampleLabels whole_labels{labels, labels, labels, 5, 5, 5};
   const metrics::SomReport whole_report =
       metrics::EvaluateSom(whole.map, FindBmus(whole.map, x, Parallelism(1)), whole_labels);
-  for (const std::vector<std::int64_t>& bounds :
-       std::vector<std::vector<std::int64_t>>{{0, 512, 3000}, {0, 1024, 2048, 3000},
-                                              {0, 0, 3000}, {0, 2560, 3000, 3000}}) {
+  for (const std::vector<std::int64_t>& bounds : std::vector<std::vector<std::int64_t>>{
+           {0, 512, 3000}, {0, 1024, 2048, 3000}, {0, 0, 3000}, {0, 2560, 3000, 3000}}) {
     nicobench::testing::RunInParts(bounds, [&](int p, const SequenceShare& share) {
       const Eigen::Index begin = bounds[p], n = bounds[p + 1] - bounds[p];
       const auto mine = x.middleCols(begin, n);
@@ -50,9 +49,9 @@ void ExpectPartsTrainTheMapOfOneProcess(Initialisation initialisation) {
         EXPECT_EQ(part.history[e].topographic_error, whole.history[e].topographic_error);
       }
       const std::span<const int> my_labels(labels.data() + begin, static_cast<std::size_t>(n));
-      const metrics::SomReport report = metrics::EvaluateSom(
-          part.map, FindBmus(part.map, mine, Parallelism(1)),
-          {my_labels, my_labels, my_labels, 5, 5, 5}, &share);
+      const metrics::SomReport report =
+          metrics::EvaluateSom(part.map, FindBmus(part.map, mine, Parallelism(1)),
+                               {my_labels, my_labels, my_labels, 5, 5, 5}, &share);
       EXPECT_EQ(report.hits, whole_report.hits);
       EXPECT_EQ(report.phase_counts, whole_report.phase_counts);
       EXPECT_EQ(report.phase_purity, whole_report.phase_purity);
