@@ -342,7 +342,7 @@ BENCHMARK(BM_DenseProduct)
     ->Unit(benchmark::kMicrosecond);
 
 // The encoder's BMU lookup on the 35 x 35 x 13 A-SOM: arg 0 the scalar reference FindBmu,
-// 1 FindBmuTransposed (the same neuron, 8 neurons per instruction). 3 flops per weight.
+// 1 FindBmuTransposed (the same neuron, 8 or 16 neurons per instruction). 3 flops per weight.
 void BM_EncodeBmu(benchmark::State& state) {
   const bool transposed = state.range(0) != 0;
   const int dims = 13, neurons = 35 * 35;

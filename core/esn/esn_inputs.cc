@@ -1,9 +1,5 @@
 #include "core/esn/esn_inputs.h"
 
-#if defined(__AVX2__)
-#include <immintrin.h>
-#endif
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -114,63 +110,26 @@ int FindBmu(const SomCodebook& som, const float* x) {
 
 int FindBmuTransposed(const float* wt, int neurons, int dims, const float* x, int guess) {
   NB_DEMAND(guess < neurons);
+  // The many-query kernel on this one query; its guess only bounds the search (neuron 0
+  // when there is none).
+  const int bound_by = guess >= 0 ? guess : 0;
+  int nearest = 0;
+  bool decided = false;
 #if defined(NICOBENCH_HAVE_V4_KERNELS)
-  if (ActiveIsa() == Isa::kV4) return v4::FindBmuTransposed16(wt, neurons, dims, x, guess);
+  if (ActiveIsa() == Isa::kV4) {
+    v4::NearestNeuronsMany(wt, neurons, dims, x, dims, 1, &bound_by, &nearest, &decided);
+  } else
 #endif
-  int i = 0;
+  {
+#if defined(__AVX2__) && defined(__FMA__)
+    v3::NearestNeuronsMany(wt, neurons, dims, x, dims, 1, &bound_by, &nearest, &decided);
+#endif
+  }
+  if (decided) return nearest;
+  // A minimum that is not finite (NaN or +inf distances): FindBmu's rule, neuron by neuron.
   int best = 0;
   float best_distance = std::numeric_limits<float>::infinity();
-#if defined(__AVX2__)
-  if (neurons >= 8) {
-    // The guess's distance bounds the minimum from the start.
-    const __m256 bound = _mm256_set1_ps(guess >= 0 ? SquaredDistance(wt + guess, neurons, dims, x)
-                                                   : std::numeric_limits<float>::infinity());
-    __m256 lane_best = _mm256_set1_ps(std::numeric_limits<float>::infinity());
-    __m256i lane_index = _mm256_setzero_si256();
-    __m256i index = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    const __m256i eight = _mm256_set1_epi32(8);
-    for (; i + 8 <= neurons; i += 8) {
-      __m256 sum = _mm256_setzero_ps();
-      bool beaten = false;
-      for (int k = 0; k < dims; ++k) {
-        const __m256 diff = _mm256_sub_ps(_mm256_loadu_ps(wt + static_cast<long>(k) * neurons + i),
-                                          _mm256_set1_ps(x[k]));
-        sum = _mm256_fmadd_ps(diff, diff, sum);
-        // Partial-distance elimination: partial sums of squares only grow, so once no lane's
-        // partial sum is below that lane's best and at most the bound, none of these 8
-        // neurons can replace it (strict <; a neuron as far as the guess may come first).
-        // Exact: the surviving neurons' sums are the same FMA chains.
-        if ((k & 3) == 3 && k + 1 < dims &&
-            _mm256_movemask_ps(_mm256_and_ps(_mm256_cmp_ps(sum, bound, _CMP_LE_OQ),
-                                             _mm256_cmp_ps(sum, lane_best, _CMP_LT_OQ))) == 0) {
-          beaten = true;
-          break;
-        }
-      }
-      if (beaten) {
-        index = _mm256_add_epi32(index, eight);
-        continue;
-      }
-      // Strict < per lane: a lane keeps its lowest index among equal distances.
-      const __m256 better = _mm256_cmp_ps(sum, lane_best, _CMP_LT_OQ);
-      lane_best = _mm256_blendv_ps(lane_best, sum, better);
-      lane_index = _mm256_blendv_epi8(lane_index, index, _mm256_castps_si256(better));
-      index = _mm256_add_epi32(index, eight);
-    }
-    alignas(32) float d[8];
-    alignas(32) int n[8];
-    _mm256_store_ps(d, lane_best);
-    _mm256_store_si256(reinterpret_cast<__m256i*>(n), lane_index);
-    // The smallest distance, ties to the lowest index: FindBmu's first minimum.
-    for (int j = 0; j < 8; ++j) {
-      if (d[j] < best_distance || (d[j] == best_distance && n[j] < best)) {
-        best_distance = d[j];
-        best = n[j];
-      }
-    }
-  }
-#endif
-  for (; i < neurons; ++i) {
+  for (int i = 0; i < neurons; ++i) {
     const float sum = SquaredDistance(wt + i, neurons, dims, x);
     if (sum < best_distance) {
       best_distance = sum;

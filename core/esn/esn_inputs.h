@@ -82,14 +82,12 @@ int FindBmuAmong(const SomCodebook& som, std::span<const int> among, int also,
                  const float* z_scored);
 
 // FindBmu on the transposed codebook wt [neurons x dims] (column-major: feature k of all
-// neurons contiguous), 8 neurons per instruction, a group of 8 abandoned after 4, 8, ...
-// features once none of its partial sums is below its lane's best (partial sums only
-// grow, so no abandoned neuron could have won): each lane computes the same squared
-// distance as FindBmu (one FMA per feature, in feature order) and the
-// per-lane minima are merged with the same tie rule, so the result is FindBmu's, bit for
-// bit. A `guess` neuron (e.g. the previous step's BMU) bounds the search from the start:
-// groups whose partial sums all exceed its distance are abandoned too; no guess changes the
-// result. @pre dims >= 1, neurons >= 1, guess < neurons (-1: none).
+// neurons contiguous): the prediction decoders' nearest-neuron kernel on one query
+// (NearestNeuronsMany, simd_kernels.h: 8 or 16 neurons per instruction, each lane FindBmu's
+// FMA chain, groups abandoned once none of their partial sums can win, the lanes merged with
+// FindBmu's tie rule), so the result is FindBmu's, bit for bit. A `guess` neuron (e.g. the
+// previous step's BMU) bounds the search from the start; no guess changes the result.
+// @pre dims >= 1, neurons >= 1, guess < neurons (-1: none).
 int FindBmuTransposed(const float* wt, int neurons, int dims, const float* z_scored,
                       int guess = -1);
 

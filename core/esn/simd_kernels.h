@@ -56,9 +56,6 @@ NICOBENCH_SIMD_KERNEL_DECLARATIONS
 }  // namespace v3
 namespace v4 {
 NICOBENCH_SIMD_KERNEL_DECLARATIONS
-// FindBmuTransposed (esn_inputs.h) with 16 neurons per instruction: each lane the same FMA
-// chain, the same tie rule, the same bound from `guess`, so the same neuron.
-int FindBmuTransposed16(const float* wt, int neurons, int dims, const float* x, int guess);
 }  // namespace v4
 
 #undef NICOBENCH_SIMD_KERNEL_DECLARATIONS

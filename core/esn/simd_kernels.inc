@@ -301,66 +301,6 @@ void TakeLanesIfNearer(__m256 d, __m256i n, float* best_distance, int* best) {
 
 }  // namespace
 
-#if defined(__AVX512F__)
-int FindBmuTransposed16(const float* wt, int neurons, int dims, const float* x, int guess) {
-  int i = 0;
-  int best = 0;
-  float best_distance = __builtin_inff();
-  // The guess's distance bounds the minimum from the start.
-  float bound = __builtin_inff();
-  if (guess >= 0) {
-    bound = 0.0f;
-    for (int k = 0; k < dims; ++k) {
-      const float diff = wt[static_cast<long>(k) * neurons + guess] - x[k];
-      bound = __builtin_fmaf(diff, diff, bound);
-    }
-  }
-  if (neurons >= 16) {
-    __m512 lane_best = _mm512_set1_ps(__builtin_inff());
-    __m512i lane_index = _mm512_setzero_si512();
-    __m512i index = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    const __m512 bound16 = _mm512_set1_ps(bound);
-    const __m512i sixteen = _mm512_set1_epi32(16);
-    for (; i + 16 <= neurons; i += 16) {
-      __m512 sum = _mm512_setzero_ps();
-      bool beaten = false;
-      for (int k = 0; k < dims; ++k) {
-        const __m512 diff = _mm512_sub_ps(_mm512_loadu_ps(wt + static_cast<long>(k) * neurons + i),
-                                          _mm512_set1_ps(x[k]));
-        sum = _mm512_fmadd_ps(diff, diff, sum);
-        // Partial sums only grow: once no lane is below its best and at most the bound, none
-        // of the 16 can win (a neuron as far as the guess may come first).
-        if ((k & 3) == 3 && k + 1 < dims &&
-            _mm512_mask_cmp_ps_mask(_mm512_cmp_ps_mask(sum, bound16, _CMP_LE_OQ), sum, lane_best,
-                                    _CMP_LT_OQ) == 0) {
-          beaten = true;
-          break;
-        }
-      }
-      if (!beaten) {
-        // Strict < per lane: a lane keeps its lowest index among equal distances.
-        const __mmask16 better = _mm512_cmp_ps_mask(sum, lane_best, _CMP_LT_OQ);
-        lane_best = _mm512_mask_mov_ps(lane_best, better, sum);
-        lane_index = _mm512_mask_mov_epi32(lane_index, better, index);
-      }
-      index = _mm512_add_epi32(index, sixteen);
-    }
-    TakeLanesIfNearer(lane_best, lane_index, &best_distance, &best);
-  }
-  for (; i < neurons; ++i) {
-    float sum = 0.0f;
-    for (int k = 0; k < dims; ++k) {
-      const float diff = wt[static_cast<long>(k) * neurons + i] - x[k];
-      sum = __builtin_fmaf(diff, diff, sum);
-    }
-    if (sum < best_distance) {
-      best_distance = sum;
-      best = i;
-    }
-  }
-  return best;
-}
-#endif
 
 namespace {
 

@@ -118,10 +118,18 @@ TEST(EsnInputsTest, TransposedBmuSearchEqualsFindBmu) {
         for (const int guess : {-1, expected, static_cast<int>(rng.UniformInt(neurons))}) {
           ASSERT_EQ(FindBmuTransposed(wt.data(), neurons, dims, z.data(), guess), expected)
               << neurons << " " << dims << " " << trial << " " << guess;
+          // Its kernel at both lane widths, whichever ISA is active.
+          const int bound_by = guess >= 0 ? guess : 0;
+          int nearest = -1;
+          bool decided = false;
+          v3::NearestNeuronsMany(wt.data(), neurons, dims, z.data(), dims, 1, &bound_by, &nearest,
+                                 &decided);
+          ASSERT_TRUE(decided && nearest == expected) << neurons << " " << dims << " " << trial;
 #if defined(NICOBENCH_HAVE_V4_KERNELS)
-          if (CpuHasV4()) {  // the 16-lane copy, whichever ISA is active
-            ASSERT_EQ(v4::FindBmuTransposed16(wt.data(), neurons, dims, z.data(), guess), expected)
-                << neurons << " " << dims << " " << trial << " " << guess;
+          if (CpuHasV4()) {
+            v4::NearestNeuronsMany(wt.data(), neurons, dims, z.data(), dims, 1, &bound_by,
+                                   &nearest, &decided);
+            ASSERT_TRUE(decided && nearest == expected) << neurons << " " << dims << " " << trial;
           }
 #endif
         }
