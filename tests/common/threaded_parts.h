@@ -20,7 +20,9 @@ namespace nicobench::testing {
 
 // Runs `work(part, share)` for the parts [bounds[p], bounds[p + 1]) of a sequence of
 // bounds.back() items, all at once on threads of their own. Every part must make the same
-// InOrder calls in the same order. The first exception of a part is rethrown.
+// InOrder calls in the same order (a part that throws before a fold the others make leaves
+// them waiting, as a rank would without MPI_Abort). The first exception of a part is
+// rethrown.
 inline void RunInParts(const std::vector<std::int64_t>& bounds,
                        const std::function<void(int part, const SequenceShare& share)>& work) {
   struct Round {
