@@ -1,6 +1,7 @@
 #include "bench/pipeline/distributed_som.h"
 
 #include <algorithm>
+#include <optional>
 #include <string>
 #include <vector>
 
