@@ -217,6 +217,13 @@ SomFileWriter& SomFileWriter::operator=(SomFileWriter&&) noexcept = default;
 
 void SomFileWriter::Append(std::span<const MatrixXf> windows,
                            std::span<const SomWindowLabels> labels) {
+  std::vector<const MatrixXf*> each;
+  for (const MatrixXf& w : windows) each.push_back(&w);
+  Append(std::span<const MatrixXf* const>(each), labels);
+}
+
+void SomFileWriter::Append(std::span<const MatrixXf* const> windows,
+                           std::span<const SomWindowLabels> labels) {
   NB_DEMAND(state_ != nullptr && !state_->committed);
   State& state = *state_;
   h5::File& file = state.file;
@@ -224,15 +231,15 @@ void SomFileWriter::Append(std::span<const MatrixXf> windows,
   NB_THROW_UNLESS(windows.size() == maps && labels.size() == maps,
                   file.name() << ": expected the windows and labels of " << maps << " maps, got "
                               << windows.size() << " and " << labels.size());
-  const Eigen::Index m = maps == 0 ? 0 : windows[0].cols();
+  const Eigen::Index m = maps == 0 ? 0 : windows[0]->cols();
   for (std::size_t i = 0; i < maps; ++i) {
     const std::string where = file.name() + ": som map \"" + state.names[i] + "\": ";
-    NB_THROW_UNLESS(windows[i].cols() == m, where << "windows: expected " << m
-                                                  << " windows as in the first map's part, got "
-                                                  << windows[i].cols());
-    NB_THROW_UNLESS(m == 0 || windows[i].rows() == state.dimensions[i],
+    NB_THROW_UNLESS(windows[i]->cols() == m, where << "windows: expected " << m
+                                                   << " windows as in the first map's part, got "
+                                                   << windows[i]->cols());
+    NB_THROW_UNLESS(m == 0 || windows[i]->rows() == state.dimensions[i],
                     where << "windows: expected dimension " << state.dimensions[i] << ", got "
-                          << windows[i].rows());
+                          << windows[i]->rows());
     for (const std::span<const std::int32_t> values : InFileOrder(labels[i])) {
       NB_THROW_UNLESS(
           static_cast<Eigen::Index>(values.size()) == m,
@@ -247,7 +254,7 @@ void SomFileWriter::Append(std::span<const MatrixXf> windows,
   for (std::size_t i = 0; i < maps; ++i) {
     const std::string g = "/" + state.names[i];
     // [d x m] column-major is [m, d] row-major: window j is row begin + j of the dataset.
-    h5::WriteRows(file, g + "/windows", begin, count, windows[i].data());
+    h5::WriteRows(file, g + "/windows", begin, count, windows[i]->data());
     const auto values = InFileOrder(labels[i]);
     for (std::size_t k = 0; k < kWindowLabels.size(); ++k) {
       h5::WriteRows(file, g + "/" + kWindowLabels[k], begin, count, values[k].data());
@@ -274,7 +281,7 @@ void SomFileWriter::Commit() {
 
 void WriteSomFile(const std::filesystem::path& path, const std::vector<StoredSom>& maps) {
   std::vector<StoredSom> without_windows;
-  std::vector<MatrixXf> windows;  // a copy (the windows are small beside the dataset)
+  std::vector<const MatrixXf*> windows;
   std::vector<SomWindowLabels> labels;
   for (const StoredSom& s : maps) {
     CheckStored(s);
@@ -295,13 +302,13 @@ void WriteSomFile(const std::filesystem::path& path, const std::vector<StoredSom
                                .window_action = {},
                                .window_grasp = {},
                                .history = s.history});
-    windows.push_back(s.windows);
+    windows.push_back(&s.windows);
     labels.push_back(
         {s.window_trial, s.window_start, s.window_phase, s.window_action, s.window_grasp});
   }
   const std::int64_t n = maps.empty() ? 0 : maps.front().windows.cols();
   SomFileWriter writer(path, std::move(without_windows), n);
-  writer.Append(windows, labels);
+  writer.Append(std::span<const MatrixXf* const>(windows), labels);
   writer.Commit();
 }
 

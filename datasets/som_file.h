@@ -75,6 +75,7 @@ class SomFileWriter {
   // The next m windows: windows[i] is [d_i x m] for maps[i] (one window per column);
   // labels[i] their labels. @throws InputError when a count or shape disagrees, or the
   //   parts would exceed n.
+  void Append(std::span<const MatrixXf* const> windows, std::span<const SomWindowLabels> labels);
   void Append(std::span<const MatrixXf> windows, std::span<const SomWindowLabels> labels);
   std::int64_t windows_written() const;
 

@@ -154,6 +154,19 @@ FeatureAnalysis AnalyseFeaturesDistributed(const DatasetRows& part, const RankRo
 
 namespace {
 
+// Communicator::AllGather, counted: rank 0 receives every part and sends them all (with
+// their lengths) to each other rank.
+std::vector<std::string> CountedAllGather(const Communicator& world, const std::string& local,
+                                          CommunicationVolume* volume) {
+  const auto start = StageClock::now();
+  std::vector<std::string> parts = world.AllGather(local);
+  std::size_t broadcast = 0;
+  for (const std::string& part : parts) broadcast += part.size() + sizeof(std::uint64_t);
+  Count(volume, world, world.is_root() ? parts : std::vector<std::string>{}, local, broadcast,
+        start);
+  return parts;
+}
+
 // Every rank's windows on every rank, in trial order, stratified and z-scored as one
 // process does (for the online SOM).
 SomInputs SomInputsOnEveryRank(const windowing::Windows& mine, const FeatureSets& sets,
@@ -161,12 +174,7 @@ SomInputs SomInputsOnEveryRank(const windowing::Windows& mine, const FeatureSets
                                const Communicator& world, CommunicationVolume* volume) {
   ByteWriter local;
   PutWindows(local, mine);
-  const auto comm_start = StageClock::now();
-  const std::vector<std::string> parts = world.AllGather(local.data());
-  std::size_t broadcast = 0;
-  for (const std::string& part : parts) broadcast += part.size() + sizeof(std::uint64_t);
-  Count(volume, world, world.is_root() ? parts : std::vector<std::string>{}, local.data(),
-        broadcast, comm_start);
+  const std::vector<std::string> parts = CountedAllGather(world, local.data(), volume);
   windowing::Windows all;
   all.width = params.width;
   all.stride = params.stride;
@@ -183,14 +191,10 @@ SomInputs SomInputsOnEveryRank(const windowing::Windows& mine, const FeatureSets
 SomInputs SomInputsInParts(const windowing::Windows& mine, const FeatureSets& sets,
                            const windowing::WindowParams& params, std::uint64_t seed,
                            const Communicator& world, CommunicationVolume* volume) {
-  auto comm_start = StageClock::now();
   ByteWriter local_actions;
   local_actions.Put(mine.action.data(), mine.action.size());
-  const std::vector<std::string> action_parts = world.AllGather(local_actions.data());
-  std::size_t broadcast = 0;
-  for (const std::string& part : action_parts) broadcast += part.size() + sizeof(std::uint64_t);
-  Count(volume, world, world.is_root() ? action_parts : std::vector<std::string>{},
-        local_actions.data(), broadcast, comm_start);
+  const std::vector<std::string> action_parts =
+      CountedAllGather(world, local_actions.data(), volume);
   std::vector<std::int32_t> actions;
   std::int64_t offset = 0;  // this rank's first window in the windows of all ranks
   for (int r = 0; r < world.size(); ++r) {
@@ -233,7 +237,7 @@ SomInputs SomInputsInParts(const windowing::Windows& mine, const FeatureSets& se
     to_each[static_cast<std::size_t>(r)] = out.data();
     if (r != world.rank()) sent += static_cast<std::int64_t>(out.data().size());
   }
-  comm_start = StageClock::now();
+  const auto comm_start = StageClock::now();
   const std::vector<std::string> received = world.Exchange(to_each);
   to_each.clear();
   inputs.windows.width = params.width;

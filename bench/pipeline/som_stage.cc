@@ -184,8 +184,9 @@ void WriteSomOutputs(const SomStageResult& result, const SomInputs& inputs, cons
                                  inputs.windows.size());
   const windowing::Windows& w = inputs.windows;
   const datasets::SomWindowLabels labels{w.trial, w.start, w.phase, w.action, w.grasp};
-  writer.Append(std::vector<MatrixXf>{inputs.arm, inputs.hand},
-                std::vector<datasets::SomWindowLabels>{labels, labels});
+  const MatrixXf* const windows[] = {&inputs.arm, &inputs.hand};
+  const datasets::SomWindowLabels per_map[] = {labels, labels};
+  writer.Append(windows, per_map);
   writer.Commit();
   WriteSomJson(result, inputs, sets, options, provenance, dir);
 }
