@@ -360,7 +360,7 @@ void Run(const ImagineOptions& o) {
       inputs.arm, inputs.hand,
       stored ? stored->distance : esn::FitDistanceNormaliser(inputs.trials, split.train));
   const pipeline::EncodedTrials encoded =
-      pipeline::EncodeTrials(inputs.trials, encoder, {context}, parallelism);
+      pipeline::EncodeTrials(inputs.trials, encoder, parallelism);
   pipeline::PredictionOptions options;
   if (stored) options.horizon = stored->prediction->horizon;
   const pipeline::PredictionBaselines baselines = pipeline::BuildPredictionBaselines(
@@ -370,7 +370,7 @@ void Run(const ImagineOptions& o) {
       stored, spec, context, encoder, encoded, split, grid, options, parallelism);
 
   r.trial = &encoded.trials[r.position];
-  const MatrixXf& u = encoded.inputs[static_cast<int>(context)][r.position];
+  const MatrixXf u = esn::BuildInputs(encoder, *r.trial, context);
   r.prefix = r.warmup + o.prefix;
   r.support_decoder = o.decoder == "support";
   const esn::TransitionSupport support{&baselines.arm_chain, &baselines.hand_chain};

@@ -190,7 +190,7 @@ EncodedTrials EncodeTrialsOverRanks(const std::vector<esn::RawTrialSteps>& trial
   }
   std::vector<esn::RawTrialSteps> mine;
   for (int i : which) mine.push_back(trials[static_cast<std::size_t>(i)]);
-  EncodedTrials local = EncodeTrials(mine, encoder, {}, parallelism);
+  EncodedTrials local = EncodeTrials(mine, encoder, parallelism);
   mine.clear();
   ByteWriter out;
   out.Put(static_cast<std::int64_t>(which.size()));
@@ -218,24 +218,6 @@ EncodedTrials EncodeTrialsOverRanks(const std::vector<esn::RawTrialSteps>& trial
   }
   NB_DEMAND(std::all_of(seen.begin(), seen.end(), [](char s) { return s != 0; }));
   return all;
-}
-
-std::vector<char> TrialsOfRankGroups(const std::vector<esn::EncodedTrial>& trials,
-                                     const esn::TrialSplit& split, int batch_size, int rank,
-                                     int size) {
-  std::vector<char> held(trials.size(), 0);
-  for (const std::vector<int>* ids : {&split.train, &split.test}) {
-    std::vector<MatrixXf> lengths;  // placeholders: the groups need the lengths only
-    lengths.reserve(ids->size());
-    for (int i : *ids) lengths.emplace_back(0, trials[static_cast<std::size_t>(i)].steps());
-    std::vector<esn::SequenceRef> refs;
-    for (const MatrixXf& u : lengths) refs.push_back({&u, nullptr});
-    const std::vector<std::vector<int>> groups = esn::LockstepGroups(refs, batch_size);
-    for (int g : GroupsOfRank(rank, size)) {
-      for (int k : groups[static_cast<std::size_t>(g)]) held[(*ids)[k]] = 1;
-    }
-  }
-  return held;
 }
 
 esn::RidgeReadout TrainReadoutOverRanks(const esn::Reservoir& reservoir,

@@ -4,9 +4,8 @@
 //     contact: 16 bytes a step) are gathered to every rank in trial order, so every rank
 //     holds the same trial list as one process and decides the split from it; the features
 //     stay on rank r, which encodes (BMU searches) its trials. The encoded steps (BMUs, 8
-//     bytes a step more) are gathered to every rank, and each rank builds the reservoir
-//     inputs of the trials of its lockstep groups only (TrialsOfRankGroups), so the heavy
-//     per-step data grows with a rank's share, not with the dataset.
+//     bytes a step more) are gathered to every rank. No rank stores reservoir inputs: the
+//     passes compute u(t) from the encoded steps where they read it (ContextInputs).
 //   - Training pass: every rank holds the global LockstepGroups of the training trials and
 //     collects the X^T X and X^T Y of its groups (r, r + K, r + 2K, ... of the
 //     kLockstepGroups: the groups run longest trials first, so interleaving balances the
@@ -56,19 +55,12 @@ std::vector<esn::RawTrialSteps> GatherTrialSteps(const DatasetRows& part, const 
 // whose features it holds (its own rows'; when every rank holds them all, its contiguous
 // share, ContiguousRange), and the encoded trials (BMUs, distances, contact, and the
 // ablations' extra rows) are gathered to every rank in trial order: the same bits as one
-// process (each trial is encoded alone). No inputs are built (BuildEncodedInputs).
+// process (each trial is encoded alone).
 // @throws InputError (on the rank that encodes it) as EncodeTrials.
 EncodedTrials EncodeTrialsOverRanks(const std::vector<esn::RawTrialSteps>& trials,
                                     const esn::InputEncoder& encoder,
                                     const Parallelism& parallelism, const Communicator& world,
                                     CommunicationVolume* volume = nullptr);
-
-// Per trial, whether it is in the lockstep groups of `rank` of `size` ranks (the groups the
-// passes below give it) among the training or among the test trials of `split`: the trials
-// whose inputs that rank needs.
-std::vector<char> TrialsOfRankGroups(const std::vector<esn::EncodedTrial>& trials,
-                                     const esn::TrialSplit& split, int batch_size, int rank,
-                                     int size);
 
 // SolveRidge(CollectRidgeStatistics(...), lambda) with the training pass split over the
 // ranks by lockstep groups; every rank gets the same readout. `samples` (may be null)

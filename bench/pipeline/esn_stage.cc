@@ -77,9 +77,7 @@ std::vector<esn::RawTrialSteps> ExtractTrialSteps(ConstRef<MatrixXf> frames,
 }
 
 EncodedTrials EncodeTrials(const std::vector<esn::RawTrialSteps>& trials,
-                           const esn::InputEncoder& encoder,
-                           const std::vector<esn::Context>& contexts,
-                           const Parallelism& parallelism) {
+                           const esn::InputEncoder& encoder, const Parallelism& parallelism) {
   EncodedTrials out;
   out.trials.resize(trials.size());
   std::vector<std::string> errors(trials.size());
@@ -92,46 +90,19 @@ EncodedTrials EncodeTrials(const std::vector<esn::RawTrialSteps>& trials,
     }
   }
   for (const std::string& e : errors) NB_THROW_UNLESS(e.empty(), "esn: " << e);
-  BuildEncodedInputs(encoder, contexts, parallelism, &out);
   return out;
 }
 
-void BuildEncodedInputs(const esn::InputEncoder& encoder, const std::vector<esn::Context>& contexts,
-                        const Parallelism& parallelism, EncodedTrials* encoded,
-                        const std::vector<char>* held) {
-  const std::size_t n = encoded->trials.size();
-  NB_DEMAND(held == nullptr || held->size() == n);
-  encoded->inputs.assign(std::size(esn::kAllContexts), {});
-  for (esn::Context c : contexts) {
-    std::vector<MatrixXf>& u = encoded->inputs[static_cast<int>(c)];
-    u.resize(n);
-#pragma omp parallel for schedule(dynamic, 16) num_threads(parallelism.num_threads())
-    for (std::size_t i = 0; i < n; ++i) {
-      const esn::EncodedTrial& e = encoded->trials[i];
-      u[i] =
-          held == nullptr || (*held)[i] ? esn::BuildInputs(encoder, e, c) : MatrixXf(0, e.steps());
-    }
-  }
-}
-
 ContextInputs::ContextInputs(const EncodedTrials& encoded, const esn::InputEncoder& encoder,
-                             esn::Context context, std::span<const int> needed,
-                             const Parallelism& parallelism)
-    : built_(&encoded.inputs[static_cast<int>(context)]), here_(encoded.trials.size()) {
-  NB_DEMAND(built_->size() == encoded.trials.size());
-  std::vector<int> missing;
-  for (int i : needed) {
-    if ((*built_)[i].rows() == 0) missing.push_back(i);
-  }
-#pragma omp parallel for schedule(dynamic, 16) num_threads(parallelism.num_threads())
-  for (std::size_t k = 0; k < missing.size(); ++k) {
-    here_[missing[k]] = esn::BuildInputs(encoder, encoded.trials[missing[k]], context);
-  }
+                             esn::Context context)
+    : encoded_(&encoded) {
+  columns_.reserve(encoded.trials.size());
+  for (const esn::EncodedTrial& e : encoded.trials) columns_.emplace_back(encoder, e, context);
 }
 
-const MatrixXf& ContextInputs::operator[](int trial) const {
-  const MatrixXf& built = (*built_)[trial];
-  return built.rows() > 0 ? built : here_[trial];
+esn::SequenceRef ContextInputs::operator[](int trial) const {
+  return {nullptr, &encoded_->trials[static_cast<std::size_t>(trial)].phase,
+          &columns_[static_cast<std::size_t>(trial)]};
 }
 
 namespace {
@@ -174,10 +145,10 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
                                  esn::MakeInputMatrix(spec.reservoir, run.dims));
   const double w_res_share = w_res_seconds / grid.contexts.size();
   run.seconds_reservoir = w_res_share + SecondsSince(t0);
-  const std::vector<MatrixXf>& u = encoded.inputs[static_cast<int>(context)];
+  const ContextInputs u(encoded, encoder, context);
   std::vector<esn::SequenceRef> train, test;
-  for (int i : split.train) train.push_back({&u[i], &encoded.trials[i].phase});
-  for (int i : split.test) test.push_back({&u[i], &encoded.trials[i].phase});
+  for (int i : split.train) train.push_back(u[i]);
+  for (int i : split.test) test.push_back(u[i]);
   esn::LockstepOptions options;
   options.warmup_steps = grid.warmup_steps;
   options.batch_size = grid.batch_size;
@@ -501,21 +472,13 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
   CommunicationVolume encode_volume;
   EncodedTrials encoding =
       distributed ? EncodeTrialsOverRanks(trials, encoder, parallelism, *ranks, &encode_volume)
-                  : EncodeTrials(trials, encoder, grid.contexts, parallelism);
-  double encode_seconds = SecondsSince(t0);
+                  : EncodeTrials(trials, encoder, parallelism);
+  const double encode_seconds = SecondsSince(t0);
   const UnitAssignment assigned =
       AssignUnits(grid, encoder, encoding, result.split, parallelism, ranks, rank_teams);
   const EsnTeamPlan& plan = assigned.plan;
   const int my_team = assigned.my_team;
   const std::optional<Communicator>& team = assigned.team;
-  if (distributed) {
-    // The inputs of the trials this rank's passes run (its groups in its team) only.
-    t0 = StageClock::now();
-    const std::vector<char> held = TrialsOfRankGroups(encoding.trials, result.split,
-                                                      grid.batch_size, team->rank(), team->size());
-    BuildEncodedInputs(encoder, grid.contexts, parallelism, &encoding, &held);
-    encode_seconds += SecondsSince(t0);
-  }
   result.encoded = std::make_shared<const EncodedTrials>(std::move(encoding));
   const EncodedTrials& encoded = *result.encoded;
   result.seconds_encode = encode_seconds;

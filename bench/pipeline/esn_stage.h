@@ -65,38 +65,27 @@ EsnColumnLayout LayoutOfFeatureSets(const FeatureSets& sets);
 std::vector<esn::RawTrialSteps> ExtractDatasetTrialSteps(const Dataset& dataset,
                                                          const EsnColumnLayout& layout, int stride);
 
-// The BMU-encoded steps of every trial and the ESN inputs per context (index = context;
-// only the listed contexts are filled). Under mpirun a rank builds the inputs of its lockstep
-// groups' trials only; the others' are 0 x steps placeholders (esn::SequenceRef), which
-// ContextInputs builds where a caller needs them.
+// The BMU-encoded steps of every trial. The ESN inputs u(t) are not stored: the passes
+// compute them from these steps where they read them (ContextInputs).
 struct EncodedTrials {
   std::vector<esn::EncodedTrial> trials;
-  std::vector<std::vector<MatrixXf>> inputs;
 };
 // @throws InputError naming the trial's problem when a trial does not fit the encoder.
 EncodedTrials EncodeTrials(const std::vector<esn::RawTrialSteps>& trials,
-                           const esn::InputEncoder& encoder,
-                           const std::vector<esn::Context>& contexts,
-                           const Parallelism& parallelism);
-// The inputs of `contexts` from encoded->trials (the second half of EncodeTrials); with
-// `held` ([trials], may be null: all), only those of the held trials, placeholders for the
-// others.
-void BuildEncodedInputs(const esn::InputEncoder& encoder, const std::vector<esn::Context>& contexts,
-                        const Parallelism& parallelism, EncodedTrials* encoded,
-                        const std::vector<char>* held = nullptr);
+                           const esn::InputEncoder& encoder, const Parallelism& parallelism);
 
-// One context's inputs of every trial: the ones EncodedTrials built, and of the trials
-// `needed` that it holds as placeholders, copies built here (kept while this lives).
+// One context's inputs of every trial, computed from the encoded steps at each read
+// (esn::EncodedInputColumns). Holds references to `encoded` and `encoder`.
 class ContextInputs {
  public:
   ContextInputs(const EncodedTrials& encoded, const esn::InputEncoder& encoder,
-                esn::Context context, std::span<const int> needed, const Parallelism& parallelism);
-  // @pre `trial` was built by EncodedTrials or listed in `needed`.
-  const MatrixXf& operator[](int trial) const;
+                esn::Context context);
+  // The trial's sequence: its inputs, and its phases as labels.
+  esn::SequenceRef operator[](int trial) const;
 
  private:
-  const std::vector<MatrixXf>* built_;
-  std::vector<MatrixXf> here_;  // [trials], filled where built_ holds a placeholder
+  const EncodedTrials* encoded_;
+  std::vector<esn::EncodedInputColumns> columns_;  // [trials]
 };
 
 struct EsnRunResult {

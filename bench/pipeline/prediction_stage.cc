@@ -48,10 +48,9 @@ TrainedPrediction TrainPrediction(const EsnRunSpec& spec, esn::Context context,
                            esn::MakeInputMatrix(spec.reservoir, encoder.dims(context)));
   esn::RidgeAccumulator phase_acc(reservoir.units(), kPhaseCount, grid.readout_bias);
   esn::RidgeAccumulator acc = [&] {
-    // Under mpirun a rank holds the inputs of its lockstep groups' trials only.
-    const ContextInputs u(encoded, encoder, context, train_ids, parallelism);
+    const ContextInputs u(encoded, encoder, context);
     std::vector<esn::SequenceRef> train;
-    for (int i : train_ids) train.push_back({&u[i], &encoded.trials[i].phase});
+    for (int i : train_ids) train.push_back(u[i]);
     esn::LockstepOptions lockstep;
     lockstep.warmup_steps = grid.warmup_steps;
     lockstep.batch_size = grid.batch_size;
@@ -84,7 +83,7 @@ ImaginationSummary ImagineTestTrials(
   std::vector<esn::ImaginationTrial> trials;
   for (int i : split.test) {
     const esn::EncodedTrial& e = encoded.trials[i];
-    if (e.steps() > prefix) trials.push_back({&u[i], &e.arm_bmu, &e.hand_bmu, &e.phase});
+    if (e.steps() > prefix) trials.push_back({u[i], &e.arm_bmu, &e.hand_bmu, &e.phase});
   }
   const esn::TransitionSupport support{&arm_chain, &hand_chain};
   const std::vector<esn::Imagination> runs =
@@ -168,9 +167,9 @@ PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const M
                                     trained_run != nullptr ? &trained_run->w_out : nullptr));
     r.seconds_train = SecondsSince(t0);  // the shared pass and both solves
     t0 = StageClock::now();
-    const ContextInputs u(encoded, encoder, context, split.test, parallelism);
+    const ContextInputs u(encoded, encoder, context);
     std::vector<esn::SequenceRef> test;
-    for (int i : split.test) test.push_back({&u[i], &encoded.trials[i].phase});
+    for (int i : split.test) test.push_back(u[i]);
     esn::LockstepOptions lockstep;
     lockstep.warmup_steps = grid.warmup_steps;
     lockstep.batch_size = grid.batch_size;
@@ -289,8 +288,7 @@ void ImagineRuns(const std::vector<const EsnRunSpec*>& specs,
     const esn::PrimitivePredictor predictor(
         esn::RidgeReadout(spec.reservoir.units, inputs, grid.readout_bias, out), encoder.arm(),
         encoder.hand(), options.horizon);
-    // The test trials' inputs this rank does not hold are built for this run only.
-    const ContextInputs u(encoded, encoder, context, split.test, parallelism);
+    const ContextInputs u(encoded, encoder, context);
     const ImaginationSummary im = ImagineTestTrials(
         reservoir, predictor, baselines.arm_chain, baselines.hand_chain, baselines.phases, u,
         encoded, split, grid, grid.warmup_steps + options.imagine_prefix, parallelism);
@@ -362,23 +360,17 @@ nlohmann::json MethodJson(const std::vector<esn::HorizonMetrics>& per_h) {
   return out;
 }
 
-// The ESN stage's encoding when it has every context asked for (same split, hence the same
-// normaliser and BMUs), else encoded here.
+// The ESN stage's encoding when it kept one (same split, hence the same normaliser and
+// BMUs), else encoded here.
 std::shared_ptr<const EncodedTrials> EncodingOf(const EsnInputs& inputs,
                                                 const esn::InputEncoder& encoder,
-                                                const PredictionOptions& options,
                                                 const EsnStageResult* recognition,
                                                 const Parallelism& parallelism) {
-  if (recognition != nullptr && recognition->encoded != nullptr) {
-    bool complete = true;
-    for (esn::Context c : options.contexts) {
-      complete = complete &&
-                 recognition->encoded->inputs[static_cast<int>(c)].size() == inputs.trials.size();
-    }
-    if (complete) return recognition->encoded;
+  if (recognition != nullptr && recognition->encoded != nullptr &&
+      recognition->encoded->trials.size() == inputs.trials.size()) {
+    return recognition->encoded;
   }
-  return std::make_shared<const EncodedTrials>(
-      EncodeTrials(inputs.trials, encoder, options.contexts, parallelism));
+  return std::make_shared<const EncodedTrials>(EncodeTrials(inputs.trials, encoder, parallelism));
 }
 
 // W_res as the ESN stage drew it for this run (the same matrix: one draw and one spectral
@@ -419,7 +411,7 @@ PredictionStageResult RunPredictionStage(const EsnInputs& inputs, const EsnGrid&
              recognition->distance.stddev == encoder.distance().stddev));
   StageClock::time_point t0 = StageClock::now();
   const std::shared_ptr<const EncodedTrials> shared =
-      EncodingOf(inputs, encoder, options, recognition, parallelism);
+      EncodingOf(inputs, encoder, recognition, parallelism);
   const EncodedTrials& encoded = *shared;
   PredictionStageResult result;
   result.horizon = options.horizon;

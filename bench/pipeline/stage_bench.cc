@@ -199,6 +199,8 @@ BenchSpec SomBmuSpec(const StageBenchInputs& in) {
 // split, the BMU-encoded ctx-no inputs of the training trials and the run's reservoir.
 struct EsnTrainingPass {
   EncodedTrials encoded;
+  std::unique_ptr<esn::InputEncoder> encoder;
+  std::unique_ptr<ContextInputs> inputs;
   std::vector<esn::SequenceRef> train;
   std::unique_ptr<esn::Reservoir> reservoir;
   esn::LockstepOptions lockstep;
@@ -213,13 +215,13 @@ std::shared_ptr<const EsnTrainingPass> MakeEsnTrainingPass(const EsnGrid& one,
   for (const esn::RawTrialSteps& t : in.trials) actions.push_back(t.action);
   const esn::TrialSplit split = esn::StratifiedSplit(actions, one.train_fraction, one.seed);
   NB_THROW_UNLESS(!split.train.empty(), "esn: the split left no training trial");
-  const esn::InputEncoder encoder(in.arm, in.hand,
-                                  esn::FitDistanceNormaliser(in.trials, split.train), one.input,
-                                  in.combined);
+  pass->encoder = std::make_unique<esn::InputEncoder>(
+      in.arm, in.hand, esn::FitDistanceNormaliser(in.trials, split.train), one.input, in.combined);
+  const esn::InputEncoder& encoder = *pass->encoder;
   const esn::Context context = one.contexts.front();
-  pass->encoded = EncodeTrials(in.trials, encoder, {context}, all);
-  const std::vector<MatrixXf>& u = pass->encoded.inputs[static_cast<int>(context)];
-  for (int i : split.train) pass->train.push_back({&u[i], &pass->encoded.trials[i].phase});
+  pass->encoded = EncodeTrials(in.trials, encoder, all);
+  pass->inputs = std::make_unique<ContextInputs>(pass->encoded, encoder, context);
+  for (int i : split.train) pass->train.push_back((*pass->inputs)[i]);
   const EsnRunSpec& spec = one.runs.front();
   pass->reservoir = std::make_unique<esn::Reservoir>(
       spec.reservoir, esn::MakeReservoirMatrix(spec.reservoir).cast<float>(),

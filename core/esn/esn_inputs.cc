@@ -355,15 +355,16 @@ void WriteSomPart(const InputEncoder& encoder, const EncodedTrial& trial, int t,
 
 }  // namespace
 
+void EncodedInputColumns::Write(int t, float* u) const {
+  WriteSomPart(*encoder_, *trial_, t, u);
+  encoder_->WriteContext(context_, trial_->action, trial_->distance[t], trial_->contact[t],
+                         u + som_rows_);
+}
+
 MatrixXf BuildInputs(const InputEncoder& encoder, const EncodedTrial& trial, Context context) {
-  MatrixXf u(encoder.dims(context), trial.steps());
-  const int som_rows = encoder.bmu_dims();
-  for (int t = 0; t < trial.steps(); ++t) {
-    float* column = u.col(t).data();
-    WriteSomPart(encoder, trial, t, column);
-    encoder.WriteContext(context, trial.action, trial.distance[t], trial.contact[t],
-                         column + som_rows);
-  }
+  const EncodedInputColumns columns(encoder, trial, context);
+  MatrixXf u(columns.rows(), columns.steps());
+  for (int t = 0; t < columns.steps(); ++t) columns.Write(t, u.col(t).data());
   return u;
 }
 

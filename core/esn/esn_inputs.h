@@ -37,6 +37,7 @@
 #include "core/common/eigen_types.h"
 #include "core/common/label_counts.h"
 #include "core/esn/context.h"
+#include "core/esn/input_columns.h"
 
 namespace nicobench::esn {
 
@@ -185,7 +186,29 @@ struct EncodedTrial {
 // label is out of range.
 EncodedTrial EncodeTrial(const InputEncoder& encoder, const RawTrialSteps& trial);
 
-// u(t) for every step of a trial: [dims(context) x steps].
+// u(t) of an encoded trial in one context, computed from its BMUs at each read
+// (input_columns.h), so that no [dims(context) x steps] matrix is kept. Holds references to
+// the encoder and the trial.
+class EncodedInputColumns final : public InputColumns {
+ public:
+  EncodedInputColumns(const InputEncoder& encoder, const EncodedTrial& trial, Context context)
+      : encoder_(&encoder),
+        trial_(&trial),
+        context_(context),
+        som_rows_(encoder.bmu_dims()),
+        rows_(encoder.dims(context)) {}
+  int rows() const override { return rows_; }
+  int steps() const override { return trial_->steps(); }
+  void Write(int t, float* u) const override;
+
+ private:
+  const InputEncoder* encoder_;
+  const EncodedTrial* trial_;
+  Context context_;
+  int som_rows_, rows_;
+};
+
+// u(t) for every step of a trial: [dims(context) x steps] (EncodedInputColumns's columns).
 MatrixXf BuildInputs(const InputEncoder& encoder, const EncodedTrial& trial, Context context);
 
 // Stratified split by action: within each action (in action order) the trial indices are

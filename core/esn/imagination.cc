@@ -138,13 +138,13 @@ std::vector<Imagination> ImagineMany(const Reservoir& reservoir,
                                      int batch_size, const Parallelism& parallelism,
                                      const TransitionSupport* support) {
   NB_DEMAND(batch_size >= 1);
-  const auto steps_of = [&](int i) { return static_cast<int>(trials[i].inputs->cols()); };
+  const auto steps_of = [&](int i) { return trials[i].inputs.steps(); };
   for (std::size_t i = 0; i < trials.size(); ++i) {
     const int steps = steps_of(static_cast<int>(i));
     NB_THROW_UNLESS(prefix >= 1 && prefix < steps, "imagine: prefix: expected 1.."
                                                        << steps - 1 << " steps, got " << prefix);
     NB_DEMAND(static_cast<int>(trials[i].truth_phase->size()) == steps &&
-              trials[i].inputs->rows() == reservoir.input_dims());
+              trials[i].inputs.rows() == reservoir.input_dims());
   }
   // The closed loops: loop l is trial l / loops with decoder l % loops (0: nearest neurons,
   // 1: the support decoder). Longest first (ties by index): the loops still running are a
@@ -159,7 +159,6 @@ std::vector<Imagination> ImagineMany(const Reservoir& reservoir,
   const SomCodebook& hand = predictor.hand();
   const int stride = reservoir.column_stride();
   const int input_row = reservoir.input_row();
-  const int dims = reservoir.input_dims();
   std::vector<Imagination> out(trials.size());
   for (Imagination& im : out) im.prefix = prefix;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(parallelism.num_threads())
@@ -182,8 +181,8 @@ std::vector<Imagination> ImagineMany(const Reservoir& reservoir,
       if (active == 0) break;
       if (t < prefix) {
         for (int j = 0; j < active; ++j) {
-          std::copy_n(trials[members[j] / loops].inputs->col(t).data(), dims,
-                      z.data() + static_cast<long>(j) * stride + input_row);
+          trials[members[j] / loops].inputs.Write(
+              t, z.data() + static_cast<long>(j) * stride + input_row);
         }
       } else {
         // The h = 1 prediction of every running loop becomes its next BMU input; the
@@ -219,7 +218,7 @@ std::vector<Imagination> ImagineMany(const Reservoir& reservoir,
           run.hand_bmu.push_back(h);
           run.phase.push_back(phases.Dominant(a, h));
           float* u = z.data() + static_cast<long>(j) * stride + input_row;
-          std::copy_n(trial.inputs->col(prefix - 1).data(), dims, u);
+          trial.inputs.Write(prefix - 1, u);
           std::copy_n(arm.codebook.col(a).data(), arm.dims(), u);
           std::copy_n(hand.codebook.col(h).data(), hand.dims(), u + arm.dims());
         }

@@ -20,6 +20,7 @@
 
 #include "core/common/parallelism.h"
 #include "core/esn/primitive_prediction.h"
+#include "core/esn/state_collection.h"
 
 namespace nicobench::esn {
 
@@ -46,7 +47,7 @@ Imagination Imagine(const Reservoir& reservoir, const PrimitivePredictor& predic
 
 // One trial of a batch: the arguments of Imagine that belong to the trial.
 struct ImaginationTrial {
-  const MatrixXf* inputs = nullptr;
+  SequenceRef inputs;  // its labels unread
   const std::vector<int>* arm_bmu = nullptr;
   const std::vector<int>* hand_bmu = nullptr;
   const std::vector<int>* truth_phase = nullptr;

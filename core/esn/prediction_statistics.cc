@@ -144,12 +144,6 @@ RidgeAccumulator PredictionStatistics::NormalEquations(RidgeAccumulator& phase) 
 
 namespace {
 
-int Steps(const SequenceRef& s) { return static_cast<int>(s.inputs->cols()); }
-
-}  // namespace
-
-namespace {
-
 // The checks of CollectTrainingStatistics and the shape of its statistics.
 struct TrainingShape {
   int units, inputs, outputs, classes;
@@ -185,7 +179,7 @@ void RunTrainingGroup(const Reservoir& reservoir, std::span<const SequenceRef> s
   const int stride = reservoir.column_stride();
   const int input_row = reservoir.input_row();
   const int warmup = options.warmup_steps;
-  VectorXf y(target_dims * horizon);
+  VectorXf y(target_dims * horizon), u(reservoir.input_dims());
   RunLockstep(reservoir, sequences, group, options.batch_size,
               [&](int t, int active, const float* z, const int* seq) {
                 if (t < warmup) return;
@@ -193,13 +187,13 @@ void RunTrainingGroup(const Reservoir& reservoir, std::span<const SequenceRef> s
                   const float* column = z + static_cast<long>(j) * stride;
                   const SequenceRef& s = sequences[seq[j]];
                   acc.phase.Add(column, (*s.labels)[t]);
-                  if (t + horizon >= Steps(s)) {
+                  if (t + horizon >= s.steps()) {
                     acc.prediction.AddTail(column);
                     continue;
                   }
                   for (int h = 1; h <= horizon; ++h) {
-                    std::copy_n(s.inputs->col(t + h).data(), target_dims,
-                                y.data() + (h - 1) * target_dims);
+                    s.Write(t + h, u.data());
+                    std::copy_n(u.data(), target_dims, y.data() + (h - 1) * target_dims);
                   }
                   acc.prediction.Add(column, column + input_row, y.data());
                 }

@@ -18,7 +18,7 @@
 namespace nicobench::esn {
 namespace {
 
-int Steps(const SequenceRef& s) { return static_cast<int>(s.inputs->cols()); }
+int Steps(const SequenceRef& s) { return s.steps(); }
 
 // Every neuron's squared distance to x on the transposed codebook wt [neurons x dims], 8
 // neurons per instruction: per lane FindBmu's chain (one FMA per feature, in feature order,
@@ -295,9 +295,10 @@ void ValidatePredictionPass(const Reservoir& reservoir, const PrimitivePredictor
                                                << " inputs, reservoir has "
                                                << reservoir.input_dims());
   for (std::size_t i = 0; i < sequences.size(); ++i) {
+    const SequenceRef& s = sequences[i];
     NB_THROW_UNLESS(
-        sequences[i].inputs != nullptr && (sequences[i].inputs->rows() == reservoir.input_dims() ||
-                                           sequences[i].inputs->rows() == 0),
+        (s.inputs != nullptr || s.columns != nullptr) &&
+            (s.rows() == reservoir.input_dims() || (s.inputs != nullptr && s.rows() == 0)),
         "prediction: sequence " << i << ": inputs: expected " << reservoir.input_dims() << " rows");
   }
 }
@@ -366,9 +367,9 @@ RidgeAccumulator CollectPredictionStatistics(const Reservoir& reservoir,
   std::vector<std::vector<int>> zeros(sequences.size());
   std::vector<SequenceRef> unlabelled(sequences.begin(), sequences.end());
   for (std::size_t i = 0; i < sequences.size(); ++i) {
-    NB_THROW_UNLESS(sequences[i].inputs != nullptr,
+    NB_THROW_UNLESS(sequences[i].inputs != nullptr || sequences[i].columns != nullptr,
                     "prediction: sequence " << i << ": expected inputs");
-    zeros[i].assign(sequences[i].inputs->cols(), 0);
+    zeros[i].assign(Steps(sequences[i]), 0);
     unlabelled[i].labels = &zeros[i];
   }
   TrainingStatistics stats =

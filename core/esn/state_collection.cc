@@ -9,7 +9,7 @@
 namespace nicobench::esn {
 namespace {
 
-int Steps(const SequenceRef& s) { return static_cast<int>(s.inputs->cols()); }
+int Steps(const SequenceRef& s) { return s.steps(); }
 
 // Adds the post-warm-up steps of one lockstep group to acc, then flushes it.
 void AccumulateGroup(const Reservoir& reservoir, std::span<const SequenceRef> sequences,
@@ -33,10 +33,10 @@ void ValidateLockstepSequences(const Reservoir& reservoir, std::span<const Seque
                                bool need_labels, int classes) {
   for (std::size_t i = 0; i < sequences.size(); ++i) {
     const SequenceRef& s = sequences[i];
-    NB_DEMAND(s.inputs != nullptr);
-    NB_THROW_UNLESS(s.inputs->rows() == reservoir.input_dims() || s.inputs->rows() == 0,
+    NB_DEMAND(s.inputs != nullptr || s.columns != nullptr);
+    NB_THROW_UNLESS(s.rows() == reservoir.input_dims() || (s.inputs != nullptr && s.rows() == 0),
                     "esn: sequence " << i << ": inputs: expected " << reservoir.input_dims()
-                                     << " rows, got " << s.inputs->rows());
+                                     << " rows, got " << s.rows());
     if (!need_labels) continue;
     NB_THROW_UNLESS(s.labels != nullptr && static_cast<int>(s.labels->size()) == Steps(s),
                     "esn: sequence " << i << ": expected " << Steps(s) << " labels");
@@ -81,7 +81,7 @@ void RunLockstep(const Reservoir& reservoir, std::span<const SequenceRef> sequen
   for (std::size_t begin = 0; begin < which.size(); begin += batch_size) {
     const std::size_t end = std::min(which.size(), begin + batch_size);
     members.assign(which.begin() + begin, which.begin() + end);
-    for (int m : members) NB_DEMAND(sequences[m].inputs->rows() == dims);  // held here
+    for (int m : members) NB_DEMAND(sequences[m].rows() == dims);  // held here
     // Longest first inside the batch: the running trials are always a prefix.
     std::stable_sort(members.begin(), members.end(),
                      [&](int a, int b) { return Steps(sequences[a]) > Steps(sequences[b]); });
@@ -92,8 +92,7 @@ void RunLockstep(const Reservoir& reservoir, std::span<const SequenceRef> sequen
       while (active > 0 && Steps(sequences[members[active - 1]]) <= t) --active;
       if (active == 0) break;
       for (int j = 0; j < active; ++j) {
-        const float* u = sequences[members[j]].inputs->col(t).data();
-        std::copy_n(u, dims, z.data() + static_cast<long>(j) * stride + input_row);
+        sequences[members[j]].Write(t, z.data() + static_cast<long>(j) * stride + input_row);
       }
       reservoir.AdvanceColumns(z.data(), active, pre.data());
       visit(t, active, z.data(), members.data());

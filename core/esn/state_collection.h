@@ -14,12 +14,14 @@
 // predictions are bit-identical for any thread count.
 #pragma once
 
+#include <algorithm>
 #include <functional>
 #include <span>
 #include <vector>
 
 #include "core/common/eigen_types.h"
 #include "core/common/parallelism.h"
+#include "core/esn/input_columns.h"
 #include "core/esn/reservoir.h"
 #include "core/esn/ridge_readout.h"
 
@@ -34,13 +36,27 @@ struct LockstepOptions {
   XtxPrecision xtx_precision = XtxPrecision::kMixed;
 };
 
-// A trial's inputs [D x steps] and (for training and scoring) its labels [steps]. Inputs
-// with no rows (0 x steps, no data) stand for a trial another rank holds (under mpirun,
-// bench/pipeline/distributed_esn.h): it counts in the lockstep groups with its length, and
-// only the groups that hold none of them may be run.
+// A trial's inputs [D x steps], stored (`inputs`) or computed where read (`columns`, when
+// `inputs` is null), and (for training and scoring) its labels [steps]. Stored inputs with
+// no rows (0 x steps, no data) stand for a trial another process holds: it counts in the
+// lockstep groups with its length, and only the groups that hold none of them may be run.
 struct SequenceRef {
   const MatrixXf* inputs = nullptr;
   const std::vector<int>* labels = nullptr;  // may be null for prediction only
+  const InputColumns* columns = nullptr;
+
+  int steps() const {
+    return static_cast<int>(inputs != nullptr ? inputs->cols() : columns->steps());
+  }
+  int rows() const { return static_cast<int>(inputs != nullptr ? inputs->rows() : columns->rows()); }
+  // u(t) [rows()] into `u`. @pre 0 <= t < steps(), rows() > 0.
+  void Write(int t, float* u) const {
+    if (inputs != nullptr) {
+      std::copy_n(inputs->col(t).data(), inputs->rows(), u);
+    } else {
+      columns->Write(t, u);
+    }
+  }
 };
 
 // Called after every lockstep step t with the `active` state columns (z, leading dimension

@@ -191,14 +191,6 @@ TEST(EsnGridOverRanksTest, PredictionStageOverRanksGivesRankZeroTheResultOfOnePr
         {}, pass == 2 ? FeaturesOfShareOnly(p.trials, world) : p.trials, p.arm, p.hand, {}};
     const EsnStageResult esn = RunEsnStage(held.trials, p.arm, p.hand, grid, Parallelism(1), false,
                                            nullptr, &world, &request, teams);
-    if (teams == 1 && world.distributed()) {
-      // Each rank built the inputs of its lockstep groups' trials only.
-      const std::vector<MatrixXf>& u = esn.encoded->inputs[static_cast<int>(esn::Context::kAll)];
-      const auto built =
-          std::count_if(u.begin(), u.end(), [](const MatrixXf& m) { return m.rows() > 0; });
-      EXPECT_GT(built, 0);
-      EXPECT_LT(built, static_cast<std::int64_t>(u.size()) * 2 / 3);
-    }
     const PredictionStageResult over =
         RunPredictionStage(held, grid, options, {3, 3}, Parallelism(1), &esn, &world);
     EXPECT_EQ(over.imagine_communication_bytes > 0, world.distributed());
@@ -233,7 +225,7 @@ TEST(EsnGridOverRanksTest, PredictionStageOverRanksGivesRankZeroTheResultOfOnePr
 
 // Under mpirun each rank encodes its share of the trials (all trials' features on every
 // rank, or its share's only) and the encoded steps are gathered: every rank gets the
-// encoding of one process, bit for bit, and builds the same inputs from it.
+// encoding of one process, bit for bit, and computes the same inputs from it.
 TEST(EsnGridOverRanksTest, SplitEncodingGivesEveryRankTheEncodingOfOneProcess) {
   const Communicator& world = Communicator::World();
   const esn::testing::SyntheticProblem p = esn::testing::MakeSyntheticProblem(37, 6);
@@ -242,7 +234,7 @@ TEST(EsnGridOverRanksTest, SplitEncodingGivesEveryRankTheEncodingOfOneProcess) {
   const esn::InputEncoder encoder(p.arm, p.hand, esn::FitDistanceNormaliser(p.trials, all));
   const std::vector<esn::Context> contexts(std::begin(esn::kAllContexts),
                                            std::end(esn::kAllContexts));
-  const EncodedTrials one = EncodeTrials(p.trials, encoder, contexts, Parallelism(1));
+  const EncodedTrials one = EncodeTrials(p.trials, encoder, Parallelism(1));
   for (bool share_only : {false, true}) {
     CommunicationVolume volume;
     EncodedTrials over =
@@ -262,47 +254,20 @@ TEST(EsnGridOverRanksTest, SplitEncodingGivesEveryRankTheEncodingOfOneProcess) {
       EXPECT_TRUE(SameBits(a.distance, b.distance));
       EXPECT_TRUE(SameBits(a.contact, b.contact));
     }
-    // Every other trial held: the rest are placeholders of the right length, and
-    // ContextInputs builds the needed ones as one process does.
-    std::vector<char> held(one.trials.size(), 0);
-    for (std::size_t i = 0; i < held.size(); i += 2) held[i] = 1;
-    BuildEncodedInputs(encoder, contexts, Parallelism(1), &over, &held);
+    // The inputs computed from the gathered steps are one process's.
     for (esn::Context c : contexts) {
-      const auto k = static_cast<std::size_t>(c);
-      ASSERT_EQ(over.inputs[k].size(), one.inputs[k].size());
-      const ContextInputs u(over, encoder, c, {all.data() + 1, 5}, Parallelism(1));
-      for (std::size_t i = 0; i < one.inputs[k].size(); ++i) {
-        if (held[i]) {
-          EXPECT_TRUE(SameBits(one.inputs[k][i], over.inputs[k][i])) << i;
-        } else {
-          EXPECT_EQ(over.inputs[k][i].rows(), 0) << i;
-          EXPECT_EQ(over.inputs[k][i].cols(), one.trials[i].steps()) << i;
-        }
-        if (held[i] || (i >= 1 && i < 6)) {
-          EXPECT_TRUE(SameBits(one.inputs[k][i], u[static_cast<int>(i)])) << i;
-        }
+      const ContextInputs u(over, encoder, c);
+      for (std::size_t i = 0; i < one.trials.size(); ++i) {
+        const esn::SequenceRef s = u[static_cast<int>(i)];
+        const MatrixXf expected = esn::BuildInputs(encoder, one.trials[i], c);
+        ASSERT_EQ(s.rows(), expected.rows());
+        ASSERT_EQ(s.steps(), expected.cols());
+        MatrixXf got(s.rows(), s.steps());
+        for (int t = 0; t < s.steps(); ++t) s.Write(t, got.col(t).data());
+        EXPECT_TRUE(SameBits(expected, got)) << i;
+        EXPECT_EQ(*s.labels, one.trials[i].phase) << i;
       }
     }
-  }
-}
-
-// The trials of a rank's lockstep groups: over the ranks, each training and each test trial
-// exactly once, the groups the passes give each rank.
-TEST(EsnGridOverRanksTest, TrialsOfRankGroupsCoverEveryTrialOnce) {
-  const esn::testing::SyntheticProblem p = esn::testing::MakeSyntheticProblem(53, 7);
-  const std::vector<int> first = {0, 1};
-  const esn::InputEncoder encoder(p.arm, p.hand, esn::FitDistanceNormaliser(p.trials, first));
-  const EncodedTrials encoded = EncodeTrials(p.trials, encoder, {}, Parallelism(1));
-  std::vector<int> actions;
-  for (const esn::RawTrialSteps& t : p.trials) actions.push_back(t.action);
-  const esn::TrialSplit split = esn::StratifiedSplit(actions, 0.7, 3);
-  for (int size : {1, 2, 3, 8, 9}) {
-    std::vector<int> count(p.trials.size(), 0);
-    for (int rank = 0; rank < size; ++rank) {
-      const std::vector<char> held = TrialsOfRankGroups(encoded.trials, split, 4, rank, size);
-      for (std::size_t i = 0; i < held.size(); ++i) count[i] += held[i];
-    }
-    for (std::size_t i = 0; i < count.size(); ++i) EXPECT_EQ(count[i], 1) << size << " " << i;
   }
 }
 

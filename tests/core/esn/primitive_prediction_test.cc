@@ -11,6 +11,7 @@
 #include "core/common/isa.h"
 #include "core/common/random.h"
 #include "core/esn/imagination.h"
+#include "core/esn/prediction_statistics.h"
 #include "core/esn/primitive_stream.h"
 #include "core/esn/simd_kernels.h"
 #include "tests/core/esn/esn_test_data.h"
@@ -882,6 +883,99 @@ TEST(ImaginationTest, ClosedLoopStartsFromTheBatchPrediction) {
 
 // The batched imagination equals one trial at a time bit for bit, for batch sizes that
 // use the dense (< 8 columns) and the sparse product, on 1 and 2 threads.
+bool SameBits(const MatrixXd& a, const MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+}
+
+// The lower triangles (what a solve reads of X^T X).
+bool SameLowerBits(const MatrixXd& a, const MatrixXd& b) {
+  if (a.rows() != b.rows() || a.cols() != b.cols()) return false;
+  for (Eigen::Index j = 0; j < a.cols(); ++j) {
+    if (std::memcmp(a.col(j).data() + j, b.col(j).data() + j, sizeof(double) * (a.rows() - j))) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Inputs computed from the encoded steps where the passes read them (EncodedInputColumns)
+// give every pass the bits of the stored BuildInputs matrices: the training sums of both
+// readouts (which read u(t + h) ahead as targets), the decoded test pass and the
+// imagination's loops.
+TEST(PrimitivePredictionTest, InputsComputedWhereReadGiveTheBitsOfStoredInputs) {
+  const Data s = MakeData(40);
+  const Trained m = Train(s, 3);
+  std::vector<EncodedInputColumns> columns;
+  for (const EncodedTrial& e : s.encoded) columns.emplace_back(s.encoder, e, Context::kAll);
+  for (std::size_t i = 0; i < s.encoded.size(); ++i) {
+    ASSERT_EQ(columns[i].rows(), s.inputs[i].rows());
+    ASSERT_EQ(columns[i].steps(), s.inputs[i].cols());
+  }
+  auto refs = [&](const std::vector<int>& ids, bool computed) {
+    std::vector<SequenceRef> out;
+    for (int i : ids) {
+      out.push_back(computed ? SequenceRef{nullptr, &s.encoded[i].phase, &columns[i]}
+                             : SequenceRef{&s.inputs[i], &s.encoded[i].phase});
+    }
+    return out;
+  };
+  LockstepOptions options;
+  options.batch_size = 4;
+  const PredictionTargets targets{s.encoder.bmu_dims(), 3, true};
+  TrainingStatistics stored = CollectTrainingStatistics(
+      m.reservoir, refs(s.split.train, false), kPhaseCount, true, targets, options, Parallelism(2));
+  TrainingStatistics computed = CollectTrainingStatistics(
+      m.reservoir, refs(s.split.train, true), kPhaseCount, true, targets, options, Parallelism(2));
+  EXPECT_TRUE(SameLowerBits(stored.phase.xtx_lower(), computed.phase.xtx_lower()));
+  EXPECT_TRUE(SameBits(stored.phase.xty(), computed.phase.xty()));
+  const RidgeAccumulator a = stored.PredictionEquations(), b = computed.PredictionEquations();
+  EXPECT_TRUE(SameLowerBits(a.xtx_lower(), b.xtx_lower()));
+  EXPECT_TRUE(SameBits(a.xty(), b.xty()));
+
+  const Chains chains = TrainingChains(s, 3);
+  const TransitionSupport support{&chains.arm, &chains.hand};
+  std::vector<std::vector<int>> phases_stored, phases_computed;
+  const std::vector<DecodedPredictions> d_stored = DecodePrimitivesLockstep(
+      m.reservoir, m.predictor, refs(s.split.test, false), TestTruth(s), options, Parallelism(2),
+      &m.phase_readout, &phases_stored, &support);
+  const std::vector<DecodedPredictions> d_computed = DecodePrimitivesLockstep(
+      m.reservoir, m.predictor, refs(s.split.test, true), TestTruth(s), options, Parallelism(2),
+      &m.phase_readout, &phases_computed, &support);
+  EXPECT_EQ(phases_stored, phases_computed);
+  ASSERT_EQ(d_stored.size(), d_computed.size());
+  for (std::size_t k = 0; k < d_stored.size(); ++k) {
+    EXPECT_EQ(d_stored[k].arm_bmu, d_computed[k].arm_bmu) << k;
+    EXPECT_EQ(d_stored[k].hand_bmu, d_computed[k].hand_bmu) << k;
+    EXPECT_EQ(d_stored[k].squared_error, d_computed[k].squared_error) << k;
+    EXPECT_EQ(d_stored[k].support_arm_bmu, d_computed[k].support_arm_bmu) << k;
+  }
+
+  const int prefix = kDefaultWarmupSteps + 2;
+  std::vector<ImaginationTrial> stored_trials, computed_trials;
+  const std::vector<SequenceRef> test_stored = refs(s.split.test, false);
+  const std::vector<SequenceRef> test_computed = refs(s.split.test, true);
+  for (std::size_t k = 0; k < s.split.test.size(); ++k) {
+    const EncodedTrial& e = s.encoded[s.split.test[k]];
+    if (e.steps() <= prefix) continue;
+    stored_trials.push_back({test_stored[k], &e.arm_bmu, &e.hand_bmu, &e.phase});
+    computed_trials.push_back({test_computed[k], &e.arm_bmu, &e.hand_bmu, &e.phase});
+  }
+  ASSERT_GE(stored_trials.size(), 4u);
+  const std::vector<Imagination> i_stored =
+      ImagineMany(m.reservoir, m.predictor, m.phases, chains.arm, chains.hand, stored_trials,
+                  prefix, 3, Parallelism(2), &support);
+  const std::vector<Imagination> i_computed =
+      ImagineMany(m.reservoir, m.predictor, m.phases, chains.arm, chains.hand, computed_trials,
+                  prefix, 3, Parallelism(2), &support);
+  ASSERT_EQ(i_stored.size(), i_computed.size());
+  for (std::size_t k = 0; k < i_stored.size(); ++k) {
+    EXPECT_EQ(i_stored[k].esn.arm_bmu, i_computed[k].esn.arm_bmu) << k;
+    EXPECT_EQ(i_stored[k].esn.hand_bmu, i_computed[k].esn.hand_bmu) << k;
+    EXPECT_EQ(i_stored[k].esn_support.arm_bmu, i_computed[k].esn_support.arm_bmu) << k;
+  }
+}
+
 TEST(ImaginationTest, ManyTrialsInLockstepEqualOneAtATime) {
   const Data s = MakeData(60);
   const Trained m = Train(s, 2);
@@ -894,7 +988,7 @@ TEST(ImaginationTest, ManyTrialsInLockstepEqualOneAtATime) {
   for (int i : s.split.test) {
     const EncodedTrial& e = s.encoded[i];
     if (e.steps() <= prefix) continue;
-    trials.push_back({&s.inputs[i], &e.arm_bmu, &e.hand_bmu, &e.phase});
+    trials.push_back({SequenceRef{&s.inputs[i]}, &e.arm_bmu, &e.hand_bmu, &e.phase});
     single.push_back(Imagine(m.reservoir, m.predictor, m.phases, arm_chain, hand_chain,
                              s.inputs[i], e.arm_bmu, e.hand_bmu, e.phase, prefix));
   }
@@ -920,7 +1014,7 @@ TEST(ImaginationTest, ManyTrialsInLockstepEqualOneAtATime) {
   std::vector<Imagination> single_support;
   for (const ImaginationTrial& t : trials) {
     single_support.push_back(Imagine(m.reservoir, m.predictor, m.phases, arm_chain, hand_chain,
-                                     *t.inputs, *t.arm_bmu, *t.hand_bmu, *t.truth_phase, prefix,
+                                     *t.inputs.inputs, *t.arm_bmu, *t.hand_bmu, *t.truth_phase, prefix,
                                      &support));
   }
   int differing = 0;
