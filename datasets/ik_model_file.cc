@@ -71,6 +71,7 @@ void WriteIkModel(const std::filesystem::path& path, const sim::TrainedIkNetwork
     h5::WriteIntAttribute(f, "/", "format_version", kIkModelFormatVersion);
     h5::WriteIntAttribute(f, "/", "layers", static_cast<std::int64_t>(m.network.layers.size()));
     h5::WriteStringAttribute(f, "/", "kinematics_hash", m.kinematics_hash);
+    h5::WriteStringAttribute(f, "/", "source_tree", m.source_tree);
     h5::WriteStringAttribute(f, "/", "training_options", sim::DescribeIkTrainingOptions(o));
     h5::WriteUint64Attribute(f, "/", "seed", o.seed);
     h5::WriteIntAttribute(f, "/", "training_samples", o.training_samples);
@@ -137,6 +138,10 @@ sim::TrainedIkNetwork ReadIkModel(const std::filesystem::path& path) {
   const std::vector<std::int32_t> hidden = h5::Read1D<std::int32_t>(f, "/training/hidden");
   o.hidden.assign(hidden.begin(), hidden.end());
   m.kinematics_hash = h5::ReadStringAttribute(f, "/", "kinematics_hash");
+  // Absent in the files of earlier builds: unknown code.
+  if (h5::HasAttribute(f, "/", "source_tree")) {
+    m.source_tree = h5::ReadStringAttribute(f, "/", "source_tree");
+  }
   o.seed = h5::ReadUint64Attribute(f, "/", "seed");
   o.training_samples = static_cast<int>(h5::ReadIntAttribute(f, "/", "training_samples"));
   o.held_out_samples = static_cast<int>(h5::ReadIntAttribute(f, "/", "held_out_samples"));

@@ -9,7 +9,8 @@
 //   /output_mean, /output_scale float64 [6]  q = mean + scale * y
 //   /training/hidden            int32 [hidden layers]
 //   root attributes: format = "nicobench-ik-network", format_version = 3, layers,
-//     kinematics_hash, training_options (the "key=value" text matched by the cache),
+//     kinematics_hash, source_tree (the code that trained it, GeneratorSourceTree; absent
+//     in earlier files), training_options (the "key=value" text matched by the cache),
 //     seed, training_samples, held_out_samples, epochs, batch_size, learning_rate,
 //     final_learning_rate, beta1, beta2, epsilon
 //   /report attributes: held_out_poses, {network,refined,dls}_{position_m,orientation_rad}

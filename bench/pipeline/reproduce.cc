@@ -645,8 +645,7 @@ void PrintRunLine(const ReproduceConfig& config, const fs::path& out,
 }  // namespace
 
 fs::path CachedDatasetPath(const ReproduceConfig& config, const fs::path& cache_dir) {
-  // cmake/ holds the compiler flags, which decide the floating point as much as the code.
-  const std::string tree = SourceTreeHash({"sim", "datasets", "core/common", "cmake"});
+  const std::string tree = GeneratorSourceTree();
   if (tree.empty()) return {};
   const nlohmann::json key = {{"trials", config.trials},
                               {"seed", config.seed},

@@ -32,6 +32,10 @@ std::string SourceTreeHash(const std::vector<std::string>& paths) {
   return joined;
 }
 
+std::string GeneratorSourceTree() {
+  return SourceTreeHash({"sim", "datasets", "core/common", "cmake"});
+}
+
 std::string MachineDescription() {
   std::string cpu = "unknown CPU";
   std::ifstream cpuinfo("/proc/cpuinfo");

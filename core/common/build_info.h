@@ -19,6 +19,11 @@ const std::string& GitCommit();
 // cached artefact (a generated dataset) was made by.
 std::string SourceTreeHash(const std::vector<std::string>& paths);
 
+// SourceTreeHash of the trees that decide what the generator writes: sim, datasets,
+// core/common, and cmake/ (the compiler flags decide the floating point as much as the
+// code). Names the code of a cached dataset or IK network ("" when unknown).
+std::string GeneratorSourceTree();
+
 // Data that ships with nicobench (the ESN grid files, the URDF), given relative to the
 // source root: `path` itself when it is absolute or exists from the working directory
 // (a user's own file), else the same path under the source root this binary was built

@@ -7,7 +7,8 @@ namespace nicobench::sim {
 
 LoadedIkNetwork LoadOrTrainIkNetwork(const RobotModel& model, const IkTrainingOptions& options,
                                      const std::filesystem::path& cache_path,
-                                     const Parallelism& parallelism) {
+                                     const Parallelism& parallelism,
+                                     const std::string& source_tree) {
   ValidateIkTrainingOptions(options);
   LoadedIkNetwork loaded;
   if (std::filesystem::exists(cache_path)) {
@@ -24,12 +25,14 @@ LoadedIkNetwork LoadOrTrainIkNetwork(const RobotModel& model, const IkTrainingOp
                        " (the IK network cache is unreadable; delete it to retrain)");
     }
     if (current_version && cached.kinematics_hash == IkKinematicsHash(model) &&
-        DescribeIkTrainingOptions(cached.options) == DescribeIkTrainingOptions(options)) {
+        DescribeIkTrainingOptions(cached.options) == DescribeIkTrainingOptions(options) &&
+        (source_tree.empty() || cached.source_tree == source_tree)) {
       loaded.model = std::move(cached);
       return loaded;
     }
   }
   loaded.model = TrainIkNetwork(model, options, parallelism);
+  loaded.model.source_tree = source_tree;
   loaded.trained = true;
   datasets::WriteIkModel(cache_path, loaded.model);
   return loaded;

@@ -92,6 +92,7 @@ struct TrainedIkNetwork {
   IkTrainingOptions options;
   IkTrainingReport report;
   std::string kinematics_hash;  // IkKinematicsHash of the model it was trained on
+  std::string source_tree;      // GeneratorSourceTree of the code that trained it ("": unknown)
 };
 
 // A hash (FNV-1a, 16 hex digits) of everything the palm's forward kinematics depends on:

@@ -110,6 +110,16 @@ TEST_F(IkModelFileTest, CacheReusesAMatchingFileAndRetrainsAStaleOne) {
   const auto third = sim::LoadOrTrainIkNetwork(model, other, Path("cache/ik.h5"), Parallelism(1));
   EXPECT_TRUE(third.trained);
   EXPECT_EQ(ReadIkModel(Path("cache/ik.h5")).options.epochs, 3);
+  // The code that trained a cache names it: another build's cache is retrained (other code
+  // may train other weights from the same seed), and an unknown tree ("": uncommitted
+  // changes) trusts it.
+  const std::filesystem::path tree = Path("tree/ik.h5");
+  EXPECT_TRUE(sim::LoadOrTrainIkNetwork(model, Tiny(), tree, Parallelism(1), "tree-a").trained);
+  EXPECT_EQ(ReadIkModel(tree).source_tree, "tree-a");
+  EXPECT_FALSE(sim::LoadOrTrainIkNetwork(model, Tiny(), tree, Parallelism(1), "tree-a").trained);
+  EXPECT_FALSE(sim::LoadOrTrainIkNetwork(model, Tiny(), tree, Parallelism(1), "").trained);
+  EXPECT_TRUE(sim::LoadOrTrainIkNetwork(model, Tiny(), tree, Parallelism(1), "tree-b").trained);
+  EXPECT_EQ(ReadIkModel(tree).source_tree, "tree-b");
   // A cache of another file format version (an older nicobench) is retrained, not refused.
   {
     h5::File f = h5::File::OpenReadWrite(Path("cache/ik.h5"));
