@@ -1,5 +1,6 @@
 #include "bench/pipeline/distributed_esn_grid.h"
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <utility>
@@ -13,7 +14,45 @@
 namespace nicobench::pipeline {
 namespace {
 
-// The prediction readout and its decoded test predictions, after a flag (0: none).
+// The doubles of a horizon's metrics, in declaration order.
+template <typename Metrics>
+auto MetricFields(Metrics& m) {
+  return std::array{&m.arm_top1,
+                    &m.hand_top1,
+                    &m.both_top1,
+                    &m.arm_grid_distance,
+                    &m.hand_grid_distance,
+                    &m.rmse,
+                    &m.phase_accuracy,
+                    &m.arm_change_fraction,
+                    &m.hand_change_fraction,
+                    &m.arm_change_top1,
+                    &m.hand_change_top1,
+                    &m.arm_predicted_stay,
+                    &m.hand_predicted_stay,
+                    &m.snap_rmse};
+}
+
+void PutMetrics(ByteWriter& out, const std::vector<esn::HorizonMetrics>& metrics) {
+  out.Put(static_cast<std::uint64_t>(metrics.size()));
+  for (const esn::HorizonMetrics& m : metrics) {
+    out.Put(m.horizon);
+    out.Put(m.samples);
+    for (const double* field : MetricFields(m)) out.Put(*field);
+  }
+}
+
+std::vector<esn::HorizonMetrics> GetMetrics(ByteReader& in) {
+  std::vector<esn::HorizonMetrics> metrics(static_cast<std::size_t>(in.Get<std::uint64_t>()));
+  for (esn::HorizonMetrics& m : metrics) {
+    m.horizon = in.Get<int>();
+    m.samples = in.Get<std::int64_t>();
+    for (double* field : MetricFields(m)) *field = in.Get<double>();
+  }
+  return metrics;
+}
+
+// The prediction readout and its test scores, after a flag (0: none).
 void PutPrediction(ByteWriter& out, const EsnPredictionResult* p) {
   out.Put(static_cast<std::uint8_t>(p != nullptr));
   if (p == nullptr) return;
@@ -26,8 +65,11 @@ void PutPrediction(ByteWriter& out, const EsnPredictionResult* p) {
   out.Put(p->lambda);
   out.Put(p->train_samples);
   out.Put(p->seconds_solve);
-  out.Put(static_cast<std::uint64_t>(p->test.size()));
-  for (const esn::DecodedPredictions& d : p->test) PutDecodedPredictions(out, d);
+  for (const auto* metrics : {&p->evaluation.model, &p->evaluation.persistence,
+                              &p->evaluation.markov, &p->evaluation.support}) {
+    PutMetrics(out, *metrics);
+  }
+  out.Put(p->seconds_score);
 }
 
 std::shared_ptr<const EsnPredictionResult> GetPrediction(ByteReader& in) {
@@ -43,8 +85,11 @@ std::shared_ptr<const EsnPredictionResult> GetPrediction(ByteReader& in) {
   p->lambda = in.Get<double>();
   p->train_samples = in.Get<std::int64_t>();
   p->seconds_solve = in.Get<double>();
-  p->test.resize(static_cast<std::size_t>(in.Get<std::uint64_t>()));
-  for (esn::DecodedPredictions& d : p->test) d = GetDecodedPredictions(in);
+  for (auto* metrics : {&p->evaluation.model, &p->evaluation.persistence, &p->evaluation.markov,
+                        &p->evaluation.support}) {
+    *metrics = GetMetrics(in);
+  }
+  p->seconds_score = in.Get<double>();
   return p;
 }
 

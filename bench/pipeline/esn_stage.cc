@@ -105,6 +105,21 @@ esn::SequenceRef ContextInputs::operator[](int trial) const {
           &columns_[static_cast<std::size_t>(trial)]};
 }
 
+PredictionBaselines BuildPredictionBaselines(const EncodedTrials& encoded,
+                                             const std::vector<int>& train, int arm_neurons,
+                                             int hand_neurons, int horizon) {
+  std::vector<const std::vector<int>*> arm_seqs, hand_seqs;
+  esn::NeuronPhaseTable phases(arm_neurons, hand_neurons);
+  for (int i : train) {
+    const esn::EncodedTrial& e = encoded.trials[i];
+    arm_seqs.push_back(&e.arm_bmu);
+    hand_seqs.push_back(&e.hand_bmu);
+    for (int t = 0; t < e.steps(); ++t) phases.Add(e.arm_bmu[t], e.hand_bmu[t], e.phase[t]);
+  }
+  return {std::move(phases), esn::MarkovChain(arm_seqs, arm_neurons, horizon),
+          esn::MarkovChain(hand_seqs, hand_neurons, horizon)};
+}
+
 namespace {
 
 // The test trials' predictions after the warm-up, with their ground truth and frames.
@@ -132,7 +147,7 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
                     const EncodedTrials& encoded, const esn::TrialSplit& split, const EsnGrid& grid,
                     const Parallelism& parallelism, const Communicator* ranks,
                     CommunicationVolume* volume, const PredictionStatisticsRequest* prediction,
-                    const esn::TransitionSupport* support) {
+                    const PredictionBaselines* baselines) {
   const StageClock::time_point run_start = StageClock::now();
   EsnRunResult run;
   run.run = spec.name;
@@ -225,31 +240,42 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
   t0 = StageClock::now();
   std::vector<std::vector<int>> phases;
   std::vector<esn::PredictionTruth> truth;
+  std::vector<esn::DecodedPredictions> decoded;
+  std::optional<esn::TransitionSupport> support;
   if (predicted != nullptr) {
+    NB_DEMAND(baselines != nullptr);
+    support.emplace(esn::TransitionSupport{&baselines->arm_chain, &baselines->hand_chain});
     for (int i : split.test) {
       const esn::EncodedTrial& e = encoded.trials[i];
       truth.push_back({&e.arm_bmu, &e.hand_bmu, &e.phase});
     }
   }
   if (distributed && predicted != nullptr) {
-    predicted->test =
-        DecodeLockstepOverRanks(reservoir, *predictor, test, truth, options, parallelism, *readout,
-                                &phases, support, *ranks, volume);
+    decoded = DecodeLockstepOverRanks(reservoir, *predictor, test, truth, options, parallelism,
+                                      *readout, &phases, &*support, *ranks, volume);
   } else if (distributed) {
     phases =
         PredictLockstepOverRanks(reservoir, *readout, test, options, parallelism, *ranks, volume);
   } else if (predicted != nullptr) {
     // The prediction readout on the same states: one more product per step.
-    predicted->test = esn::DecodePrimitivesLockstep(reservoir, *predictor, test, truth, options,
-                                                    parallelism, &*readout, &phases, support);
+    decoded = esn::DecodePrimitivesLockstep(reservoir, *predictor, test, truth, options,
+                                            parallelism, &*readout, &phases, &*support);
   } else {
     phases = esn::PredictLockstep(reservoir, *readout, test, options, parallelism);
   }
-  run.prediction = std::move(predicted);
   run.test_predictions = TestPredictions(phases, encoded, split, grid.warmup_steps);
   run.evaluation = esn::EvaluatePhases(run.test_predictions, kPhaseCount);
   run.test_steps = run.evaluation.scored_steps;
   run.seconds_test = SecondsSince(t0);
+  if (predicted != nullptr) {
+    // Scored here, so the decoded steps are not kept.
+    t0 = StageClock::now();
+    predicted->evaluation = esn::EvaluateDecodedPrediction(
+        decoded, truth, *predictor, baselines->arm_chain, baselines->hand_chain,
+        baselines->phases, prediction->widths, grid.warmup_steps, parallelism);
+    predicted->seconds_score = SecondsSince(t0);
+  }
+  run.prediction = std::move(predicted);
   run.w_res = w_res;
   run.w_in = reservoir.w_in();
   run.w_out = readout->w_out();
@@ -384,7 +410,7 @@ std::vector<EsnRunResult> RunUnitsSideBySide(const EsnGrid& grid, const esn::Inp
                                              const esn::TrialSplit& split,
                                              const Parallelism& parallelism, int workers,
                                              const PredictionStatisticsRequest* prediction,
-                                             const esn::TransitionSupport* support,
+                                             const PredictionBaselines* baselines,
                                              Progress* progress) {
   const Parallelism per_unit(std::max(1, parallelism.num_threads() / workers));
   const std::size_t contexts = grid.contexts.size();
@@ -425,7 +451,7 @@ std::vector<EsnRunResult> RunUnitsSideBySide(const EsnGrid& grid, const esn::Inp
       CommunicationVolume none;
       runs[u] =
           RunOne(grid.runs[r], grid.contexts[u % contexts], w_res[r], w_res_seconds[r], encoder,
-                 encoded, split, grid, per_unit, nullptr, &none, prediction, support);
+                 encoded, split, grid, per_unit, nullptr, &none, prediction, baselines);
     } catch (...) {
       errors[u] = std::current_exception();
     }
@@ -487,27 +513,20 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
   if (distributed) result.plan = plan;
   const std::int64_t my_units =
       std::count(plan.team_of_unit.begin(), plan.team_of_unit.end(), my_team);
-  // The support decoder's chains (the training trials' BMU transitions), for the prediction
-  // readout's test pass.
-  std::optional<esn::MarkovChain> arm_chain, hand_chain;
+  // The support decoder's chains and the neurons' phases (the training trials' steps), for
+  // the prediction readout's test pass and its scores.
+  std::optional<PredictionBaselines> baselines;
   if (prediction != nullptr && grid.input.IsDefault()) {
-    std::vector<const std::vector<int>*> arm_seqs, hand_seqs;
-    for (int i : result.split.train) {
-      arm_seqs.push_back(&encoded.trials[i].arm_bmu);
-      hand_seqs.push_back(&encoded.trials[i].hand_bmu);
-    }
-    arm_chain.emplace(arm_seqs, arm.neurons(), prediction->horizon);
-    hand_chain.emplace(hand_seqs, hand.neurons(), prediction->horizon);
+    baselines.emplace(BuildPredictionBaselines(encoded, result.split.train, arm.neurons(),
+                                               hand.neurons(), prediction->horizon));
   }
-  const esn::TransitionSupport support{arm_chain ? &*arm_chain : nullptr,
-                                       hand_chain ? &*hand_chain : nullptr};
   Progress progress("esn", my_units, "runs", show_progress && StderrIsTerminal());
   const int workers =
       distributed || !grid.units_side_by_side ? 1 : UnitWorkers(parallelism, my_units);
   result.unit_workers = workers;
   if (workers > 1) {
     result.runs = RunUnitsSideBySide(grid, encoder, encoded, result.split, parallelism, workers,
-                                     prediction, arm_chain ? &support : nullptr, &progress);
+                                     prediction, baselines ? &*baselines : nullptr, &progress);
   } else {
     // One unit after the other on every thread (under mpirun: this team's units).
     std::size_t unit = 0;
@@ -525,7 +544,7 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
         result.runs.push_back(RunOne(spec, context, w_res, w_res_seconds, encoder, encoded,
                                      result.split, grid, parallelism,
                                      team.has_value() ? &*team : nullptr, &volume, prediction,
-                                     arm_chain ? &support : nullptr));
+                                     baselines ? &*baselines : nullptr));
         result.communication_bytes += volume.bytes;
         result.communication_seconds += volume.seconds;
         progress.Advance();

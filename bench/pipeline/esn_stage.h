@@ -107,15 +107,17 @@ struct EsnRunResult {
   MatrixXd w_out;
   std::vector<esn::TrialPredictions> test_predictions;  // in test-trial order
   // When the run and context were asked for (PredictionStatisticsRequest): the prediction
-  // readout solved from the same training pass and its test predictions decoded in the
-  // same test pass; null otherwise. A caller may release it.
+  // readout solved from the same training pass and its test predictions decoded and scored
+  // in the same test pass; null otherwise. A caller may release it.
   std::shared_ptr<const struct EsnPredictionResult> prediction;
 };
 
 // The next-primitive readout of a run and context trained in the ESN stage's training pass
 // (its statistics beside recognition's, prediction_statistics.h) and run in its test pass
 // (one more product on the states recognition scores), for the request's horizon, readout
-// input and lambda.
+// input and lambda. Its decoded test predictions are scored there against the baselines
+// (EvaluateDecodedPrediction with PredictionBaselines) and not kept: 5 horizons x 40 B a
+// test step.
 struct EsnPredictionResult {
   esn::RidgeReadout readout;
   int horizon = 0;
@@ -123,11 +125,21 @@ struct EsnPredictionResult {
   double lambda = 0.0;
   std::int64_t train_samples = 0;  // prediction samples (steps with all H targets)
   double seconds_solve = 0.0;
-  std::vector<esn::DecodedPredictions> test;  // in test-trial order
+  esn::PredictionEvaluation evaluation;
+  double seconds_score = 0.0;
 };
 
-// Runs and contexts whose training and test passes also train and run the next-primitive
-// readout, so that the prediction stage only scores instead of stepping the reservoirs over
+// The neurons' phases and the two Markov chains, from the training trials' steps.
+struct PredictionBaselines {
+  esn::NeuronPhaseTable phases;
+  esn::MarkovChain arm_chain, hand_chain;
+};
+PredictionBaselines BuildPredictionBaselines(const EncodedTrials& encoded,
+                                             const std::vector<int>& train, int arm_neurons,
+                                             int hand_neurons, int horizon);
+
+// Runs and contexts whose training and test passes also train, run and score the
+// next-primitive readout, so that the prediction stage does not step the reservoirs over
 // the training and test trials again. Only with the default ESN input (the targets are its
 // BMU rows).
 struct PredictionStatisticsRequest {
@@ -136,6 +148,7 @@ struct PredictionStatisticsRequest {
   int horizon = 1;
   bool readout_input = true;
   double lambda = -1.0;  // of the prediction readout; < 0: the run's own
+  esn::MapWidths widths;  // of the two maps, for the grid distances
   bool Wants(const std::string& run, esn::Context context) const;
 };
 

@@ -24,21 +24,6 @@ const EsnRunSpec& FindEsnRun(const EsnGrid& grid, const std::string& name) {
   return *it;
 }
 
-PredictionBaselines BuildPredictionBaselines(const EncodedTrials& encoded,
-                                             const std::vector<int>& train, int arm_neurons,
-                                             int hand_neurons, int horizon) {
-  std::vector<const std::vector<int>*> arm_seqs, hand_seqs;
-  esn::NeuronPhaseTable phases(arm_neurons, hand_neurons);
-  for (int i : train) {
-    const esn::EncodedTrial& e = encoded.trials[i];
-    arm_seqs.push_back(&e.arm_bmu);
-    hand_seqs.push_back(&e.hand_bmu);
-    for (int t = 0; t < e.steps(); ++t) phases.Add(e.arm_bmu[t], e.hand_bmu[t], e.phase[t]);
-  }
-  return {std::move(phases), esn::MarkovChain(arm_seqs, arm_neurons, horizon),
-          esn::MarkovChain(hand_seqs, hand_neurons, horizon)};
-}
-
 TrainedPrediction TrainPrediction(const EsnRunSpec& spec, esn::Context context,
                                   const MatrixXf& w_res, const esn::InputEncoder& encoder,
                                   const EncodedTrials& encoded, const std::vector<int>& train_ids,
@@ -68,8 +53,10 @@ TrainedPrediction TrainPrediction(const EsnRunSpec& spec, esn::Context context,
   return {std::move(reservoir), std::move(phase_readout), std::move(predictor), samples};
 }
 
-PredictionStatisticsRequest StatisticsRequestOf(const PredictionOptions& options) {
-  return {options.runs, options.contexts, options.horizon, options.readout_input, options.lambda};
+PredictionStatisticsRequest StatisticsRequestOf(const PredictionOptions& options,
+                                                esn::MapWidths widths) {
+  return {options.runs,          options.contexts, options.horizon,
+          options.readout_input, options.lambda,   widths};
 }
 
 namespace {
@@ -195,10 +182,12 @@ PredictionRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const M
   const esn::PrimitivePredictor& predictor = trained->predictor;
   t0 = StageClock::now();
   r.pra = esn::EvaluatePhases(scored, kPhaseCount).pra;
-  r.evaluation = esn::EvaluateDecodedPrediction(done != nullptr ? done->test : decoded, truth,
-                                                predictor, arm_chain, hand_chain, phases, widths,
-                                                grid.warmup_steps, parallelism, baselines);
-  r.seconds_score = SecondsSince(t0);
+  // Scored in the ESN stage's test pass when it ran the readout (the same call there).
+  r.evaluation = done != nullptr ? done->evaluation
+                                 : esn::EvaluateDecodedPrediction(
+                                       decoded, truth, predictor, arm_chain, hand_chain, phases,
+                                       widths, grid.warmup_steps, parallelism, baselines);
+  r.seconds_score = SecondsSince(t0) + (done != nullptr ? done->seconds_score : 0.0);
   r.reservoir = spec.reservoir;
   r.w_res = w_res;
   r.w_in = reservoir.w_in();

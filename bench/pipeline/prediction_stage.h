@@ -78,15 +78,6 @@ struct PredictionStageResult {
   double imagine_communication_seconds = 0.0;
 };
 
-// The neurons' phases and the two Markov chains, from the training trials' steps.
-struct PredictionBaselines {
-  esn::NeuronPhaseTable phases;
-  esn::MarkovChain arm_chain, hand_chain;
-};
-PredictionBaselines BuildPredictionBaselines(const EncodedTrials& encoded,
-                                             const std::vector<int>& train, int arm_neurons,
-                                             int hand_neurons, int horizon);
-
 // One run and context trained as the stage trains it when the ESN stage did not (the shared
 // pass, both readouts; with `phase_w_out`, the recognition readout the ESN stage solved for
 // this run and context is taken as it is and the pass collects the prediction statistics
@@ -107,8 +98,9 @@ TrainedPrediction TrainPrediction(const EsnRunSpec& spec, esn::Context context,
                                   const Parallelism& parallelism,
                                   const MatrixXd* phase_w_out = nullptr);
 
-// What the ESN stage gathers for a later prediction stage with these options.
-PredictionStatisticsRequest StatisticsRequestOf(const PredictionOptions& options);
+// What the ESN stage gathers for a later prediction stage with these options and maps.
+PredictionStatisticsRequest StatisticsRequestOf(const PredictionOptions& options,
+                                                esn::MapWidths widths);
 
 // With `recognition` (the ESN stage's result on the same inputs and grid), its recognition
 // readouts and W_res are reused instead of made again, and where it also trained and ran

@@ -542,6 +542,11 @@ std::string PredictionStageDescription(const ReproduceConfig& config) {
 
 // The prediction stage on the ESN stage's inputs, which every rank holds: under mpirun rank 0
 // scores and writes, the imagination is divided over the ranks; returns the stage's log line.
+// The grid widths of the two maps, for the prediction's grid distances.
+esn::MapWidths MapWidthsOf(const SomArtifacts& som) {
+  return {som.maps.arm.config.cols, som.maps.hand.config.cols};
+}
+
 std::string RunPredictionStageOfRun(const ReproduceConfig& config, const EsnInputs& inputs,
                                     const EsnGrid& grid, const SomArtifacts& som,
                                     const EsnArtifacts& esn, const RunPlace& place,
@@ -549,8 +554,8 @@ std::string RunPredictionStageOfRun(const ReproduceConfig& config, const EsnInpu
                                     report::Results* results) {
   if (!config.prediction) return "skipped";
   const PredictionArtifacts prediction = PredictionStage().Run(
-      inputs, grid, PredictionOptionsOf(config),
-      {som.maps.arm.config.cols, som.maps.hand.config.cols}, parallelism, &esn.result, &world);
+      inputs, grid, PredictionOptionsOf(config), MapWidthsOf(som), parallelism, &esn.result,
+      &world);
   if (!world.is_root()) return "on rank 0";
   prediction.Write(place.out / "esn", place.provenance);
   results->prediction = PredictionSectionOf(prediction);
@@ -611,12 +616,13 @@ SomArtifacts RunSomOfRun(const ReproduceConfig& config, const FeatureArtifacts& 
 // `inputs_volume`: the collectives that made `inputs` (the trial steps), counted here.
 EsnArtifacts RunEsnOfRun(const ReproduceOptions& options, const EsnInputs& inputs,
                          const CommunicationVolume& inputs_volume, const EsnGrid& grid,
-                         const RunPlace& place, const Parallelism& parallelism,
-                         const Communicator& world, StageLog& log, report::Results* results) {
+                         esn::MapWidths widths, const RunPlace& place,
+                         const Parallelism& parallelism, const Communicator& world,
+                         StageLog& log, report::Results* results) {
   const ReproduceConfig& config = options.config;
   log.Begin("esn", std::to_string(grid.runs.size() * grid.contexts.size()) + " runs");
   const PredictionStatisticsRequest statistics =
-      config.prediction ? StatisticsRequestOf(PredictionOptionsOf(config))
+      config.prediction ? StatisticsRequestOf(PredictionOptionsOf(config), widths)
                         : PredictionStatisticsRequest{};
   EsnArtifacts esn = EsnStage().Run(inputs, grid, parallelism, options.progress && world.is_root(),
                                     &world, config.prediction ? &statistics : nullptr);
@@ -711,8 +717,8 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   dataset.held.whole.reset();
   dataset.held.part.frames = RowMatrixXf();
   dataset.held.part.phases = Eigen::VectorXi();
-  EsnArtifacts esn = RunEsnOfRun(options, esn_inputs, esn_inputs_volume, grid, place, parallelism,
-                                 world, log, &results);
+  EsnArtifacts esn = RunEsnOfRun(options, esn_inputs, esn_inputs_volume, grid, MapWidthsOf(som),
+                                 place, parallelism, world, log, &results);
 
   log.Begin("prediction", PredictionStageDescription(config));
   log.End(RunPredictionStageOfRun(config, esn_inputs, grid, som, esn, place, parallelism, world,

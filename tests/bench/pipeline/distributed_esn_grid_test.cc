@@ -70,7 +70,7 @@ std::vector<esn::RawTrialSteps> FeaturesOfShareOnly(std::vector<esn::RawTrialSte
 
 // Two runs' prediction readouts beside their recognition ones (horizon 2).
 PredictionStatisticsRequest TwoRunPrediction() {
-  return {{"S", "U"}, {esn::Context::kNone, esn::Context::kAll}, 2, true, -1.0};
+  return {{"S", "U"}, {esn::Context::kNone, esn::Context::kAll}, 2, true, -1.0, {3, 3}};
 }
 
 void ExpectSamePrediction(const EsnPredictionResult* a, const EsnPredictionResult* b) {
@@ -84,18 +84,25 @@ void ExpectSamePrediction(const EsnPredictionResult* a, const EsnPredictionResul
   EXPECT_EQ(a->readout_input, b->readout_input);
   EXPECT_EQ(a->lambda, b->lambda);
   EXPECT_EQ(a->train_samples, b->train_samples);
-  ASSERT_EQ(a->test.size(), b->test.size());
-  for (std::size_t k = 0; k < a->test.size(); ++k) {
-    const esn::DecodedPredictions& x = a->test[k];
-    const esn::DecodedPredictions& y = b->test[k];
-    EXPECT_EQ(x.arm_bmu, y.arm_bmu);
-    EXPECT_EQ(x.hand_bmu, y.hand_bmu);
-    EXPECT_EQ(x.squared_error, y.squared_error);
-    EXPECT_EQ(x.snap_error, y.snap_error);
-    EXPECT_EQ(x.support_arm_bmu, y.support_arm_bmu);
-    EXPECT_EQ(x.support_hand_bmu, y.support_hand_bmu);
-    EXPECT_EQ(x.support_snap_error, y.support_snap_error);
-  }
+  // The scores of the decoded test predictions (the model's, the support decoder's and the
+  // baselines'), bit for bit.
+  const auto same = [](const std::vector<esn::HorizonMetrics>& x,
+                       const std::vector<esn::HorizonMetrics>& y) {
+    ASSERT_EQ(x.size(), y.size());
+    for (std::size_t h = 0; h < x.size(); ++h) {
+      EXPECT_EQ(x[h].horizon, y[h].horizon);
+      EXPECT_EQ(x[h].samples, y[h].samples);
+      const double* dx = &x[h].arm_top1;
+      const double* dy = &y[h].arm_top1;
+      EXPECT_EQ(std::memcmp(dx, dy, sizeof(double) * 14), 0) << h;  // the 14 doubles
+    }
+  };
+  ASSERT_FALSE(a->evaluation.model.empty());
+  ASSERT_FALSE(a->evaluation.support.empty());
+  same(a->evaluation.model, b->evaluation.model);
+  same(a->evaluation.support, b->evaluation.support);
+  same(a->evaluation.persistence, b->evaluation.persistence);
+  same(a->evaluation.markov, b->evaluation.markov);
 }
 
 TEST(EsnGridOverRanksTest, PackedRunsUnpackToTheSameBits) {
@@ -177,7 +184,7 @@ TEST(EsnGridOverRanksTest, PredictionStageOverRanksGivesRankZeroTheResultOfOnePr
   options.runs = {"S", "U", "T"};
   options.horizon = 2;
   options.imagine_prefix = 2;
-  const PredictionStatisticsRequest request = StatisticsRequestOf(options);
+  const PredictionStatisticsRequest request = StatisticsRequestOf(options, {3, 3});
   const EsnInputs inputs{{}, p.trials, p.arm, p.hand, {}};
   const EsnStageResult one_esn =
       RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false, nullptr, nullptr, &request);

@@ -102,7 +102,7 @@ TEST(EsnStageTest, PredictionStatisticsFromTheEsnPassEqualAPassOfTheirOwn) {
   options.contexts = {esn::Context::kNone, esn::Context::kAll};
   options.horizon = 3;
   options.imagine_prefix = 2;
-  const PredictionStatisticsRequest request = StatisticsRequestOf(options);
+  const PredictionStatisticsRequest request = StatisticsRequestOf(options, {3, 3});
   const EsnStageResult plain = RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(1), false);
   const EsnStageResult fused =
       RunEsnStage(p.trials, p.arm, p.hand, grid, Parallelism(2), false, /*combined=*/nullptr,
