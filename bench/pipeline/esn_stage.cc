@@ -271,8 +271,8 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
     // Scored here, so the decoded steps are not kept.
     t0 = StageClock::now();
     predicted->evaluation = esn::EvaluateDecodedPrediction(
-        decoded, truth, *predictor, baselines->arm_chain, baselines->hand_chain,
-        baselines->phases, prediction->widths, grid.warmup_steps, parallelism);
+        decoded, truth, *predictor, baselines->arm_chain, baselines->hand_chain, baselines->phases,
+        prediction->widths, grid.warmup_steps, parallelism);
     predicted->seconds_score = SecondsSince(t0);
   }
   run.prediction = std::move(predicted);

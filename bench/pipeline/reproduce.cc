@@ -553,9 +553,9 @@ std::string RunPredictionStageOfRun(const ReproduceConfig& config, const EsnInpu
                                     const Parallelism& parallelism, const Communicator& world,
                                     report::Results* results) {
   if (!config.prediction) return "skipped";
-  const PredictionArtifacts prediction = PredictionStage().Run(
-      inputs, grid, PredictionOptionsOf(config), MapWidthsOf(som), parallelism, &esn.result,
-      &world);
+  const PredictionArtifacts prediction =
+      PredictionStage().Run(inputs, grid, PredictionOptionsOf(config), MapWidthsOf(som),
+                            parallelism, &esn.result, &world);
   if (!world.is_root()) return "on rank 0";
   prediction.Write(place.out / "esn", place.provenance);
   results->prediction = PredictionSectionOf(prediction);
@@ -617,8 +617,8 @@ SomArtifacts RunSomOfRun(const ReproduceConfig& config, const FeatureArtifacts& 
 EsnArtifacts RunEsnOfRun(const ReproduceOptions& options, const EsnInputs& inputs,
                          const CommunicationVolume& inputs_volume, const EsnGrid& grid,
                          esn::MapWidths widths, const RunPlace& place,
-                         const Parallelism& parallelism, const Communicator& world,
-                         StageLog& log, report::Results* results) {
+                         const Parallelism& parallelism, const Communicator& world, StageLog& log,
+                         report::Results* results) {
   const ReproduceConfig& config = options.config;
   log.Begin("esn", std::to_string(grid.runs.size() * grid.contexts.size()) + " runs");
   const PredictionStatisticsRequest statistics =

@@ -48,7 +48,9 @@ struct SequenceRef {
   int steps() const {
     return static_cast<int>(inputs != nullptr ? inputs->cols() : columns->steps());
   }
-  int rows() const { return static_cast<int>(inputs != nullptr ? inputs->rows() : columns->rows()); }
+  int rows() const {
+    return static_cast<int>(inputs != nullptr ? inputs->rows() : columns->rows());
+  }
   // u(t) [rows()] into `u`. @pre 0 <= t < steps(), rows() > 0.
   void Write(int t, float* u) const {
     if (inputs != nullptr) {

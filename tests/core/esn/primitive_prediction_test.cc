@@ -936,9 +936,9 @@ TEST(PrimitivePredictionTest, InputsComputedWhereReadGiveTheBitsOfStoredInputs) 
   const Chains chains = TrainingChains(s, 3);
   const TransitionSupport support{&chains.arm, &chains.hand};
   std::vector<std::vector<int>> phases_stored, phases_computed;
-  const std::vector<DecodedPredictions> d_stored = DecodePrimitivesLockstep(
-      m.reservoir, m.predictor, refs(s.split.test, false), TestTruth(s), options, Parallelism(2),
-      &m.phase_readout, &phases_stored, &support);
+  const std::vector<DecodedPredictions> d_stored =
+      DecodePrimitivesLockstep(m.reservoir, m.predictor, refs(s.split.test, false), TestTruth(s),
+                               options, Parallelism(2), &m.phase_readout, &phases_stored, &support);
   const std::vector<DecodedPredictions> d_computed = DecodePrimitivesLockstep(
       m.reservoir, m.predictor, refs(s.split.test, true), TestTruth(s), options, Parallelism(2),
       &m.phase_readout, &phases_computed, &support);
@@ -1014,8 +1014,8 @@ TEST(ImaginationTest, ManyTrialsInLockstepEqualOneAtATime) {
   std::vector<Imagination> single_support;
   for (const ImaginationTrial& t : trials) {
     single_support.push_back(Imagine(m.reservoir, m.predictor, m.phases, arm_chain, hand_chain,
-                                     *t.inputs.inputs, *t.arm_bmu, *t.hand_bmu, *t.truth_phase, prefix,
-                                     &support));
+                                     *t.inputs.inputs, *t.arm_bmu, *t.hand_bmu, *t.truth_phase,
+                                     prefix, &support));
   }
   int differing = 0;
   for (int batch : {3, 16}) {
