@@ -515,18 +515,18 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
       std::count(plan.team_of_unit.begin(), plan.team_of_unit.end(), my_team);
   // The support decoder's chains and the neurons' phases (the training trials' steps), for
   // the prediction readout's test pass and its scores.
-  std::optional<PredictionBaselines> baselines;
   if (prediction != nullptr && grid.input.IsDefault()) {
-    baselines.emplace(BuildPredictionBaselines(encoded, result.split.train, arm.neurons(),
-                                               hand.neurons(), prediction->horizon));
+    result.baselines = std::make_shared<const PredictionBaselines>(BuildPredictionBaselines(
+        encoded, result.split.train, arm.neurons(), hand.neurons(), prediction->horizon));
   }
+  const PredictionBaselines* baselines = result.baselines.get();
   Progress progress("esn", my_units, "runs", show_progress && StderrIsTerminal());
   const int workers =
       distributed || !grid.units_side_by_side ? 1 : UnitWorkers(parallelism, my_units);
   result.unit_workers = workers;
   if (workers > 1) {
     result.runs = RunUnitsSideBySide(grid, encoder, encoded, result.split, parallelism, workers,
-                                     prediction, baselines ? &*baselines : nullptr, &progress);
+                                     prediction, baselines, &progress);
   } else {
     // One unit after the other on every thread (under mpirun: this team's units).
     std::size_t unit = 0;
@@ -544,7 +544,7 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
         result.runs.push_back(RunOne(spec, context, w_res, w_res_seconds, encoder, encoded,
                                      result.split, grid, parallelism,
                                      team.has_value() ? &*team : nullptr, &volume, prediction,
-                                     baselines ? &*baselines : nullptr));
+                                     baselines));
         result.communication_bytes += volume.bytes;
         result.communication_seconds += volume.seconds;
         progress.Advance();

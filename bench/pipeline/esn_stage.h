@@ -184,9 +184,12 @@ struct EsnStageResult {
   // In one process: the units run side by side, each on threads / unit_workers threads (its
   // `seconds` are then its own wall time beside the others).
   int unit_workers = 1;
-  // The BMU-encoded steps and inputs of the grid's contexts, for the stages that follow on
-  // the same inputs (the prediction stage); a caller may release them.
+  // The BMU-encoded steps, for the stages that follow on the same inputs (the prediction
+  // stage); a caller may release them.
   std::shared_ptr<const EncodedTrials> encoded;
+  // With a prediction request: the baselines its runs were scored with (the request's
+  // horizon), for the prediction stage.
+  std::shared_ptr<const PredictionBaselines> baselines;
 };
 
 // `combined` (may be null) is the combined map, needed when grid.input.maps is kCombined.

@@ -407,9 +407,16 @@ PredictionStageResult RunPredictionStage(const EsnInputs& inputs, const EsnGrid&
   result.distance = encoder.distance();
   result.seconds_encode = SecondsSince(t0);
 
-  // Baselines and the neurons' phases from the training trials (all steps).
-  const PredictionBaselines baselines = BuildPredictionBaselines(
-      encoded, split.train, inputs.arm.neurons(), inputs.hand.neurons(), options.horizon);
+  // Baselines and the neurons' phases from the training trials (all steps): the ESN
+  // stage's when it built them for this horizon.
+  const std::shared_ptr<const PredictionBaselines> built =
+      recognition != nullptr && recognition->baselines != nullptr &&
+              recognition->baselines->arm_chain.max_horizon() == options.horizon
+          ? recognition->baselines
+          : std::make_shared<const PredictionBaselines>(
+                BuildPredictionBaselines(encoded, split.train, inputs.arm.neurons(),
+                                         inputs.hand.neurons(), options.horizon));
+  const PredictionBaselines& baselines = *built;
   const esn::MarkovChain& arm_chain = baselines.arm_chain;
   const esn::MarkovChain& hand_chain = baselines.hand_chain;
   const esn::NeuronPhaseTable& phases = baselines.phases;
