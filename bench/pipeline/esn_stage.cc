@@ -541,10 +541,9 @@ EsnStageResult RunEsnStage(const std::vector<esn::RawTrialSteps>& trials,
           w_res_seconds = SecondsSince(t0);
         }
         CommunicationVolume volume;
-        result.runs.push_back(RunOne(spec, context, w_res, w_res_seconds, encoder, encoded,
-                                     result.split, grid, parallelism,
-                                     team.has_value() ? &*team : nullptr, &volume, prediction,
-                                     baselines));
+        result.runs.push_back(RunOne(
+            spec, context, w_res, w_res_seconds, encoder, encoded, result.split, grid, parallelism,
+            team.has_value() ? &*team : nullptr, &volume, prediction, baselines));
         result.communication_bytes += volume.bytes;
         result.communication_seconds += volume.seconds;
         progress.Advance();
