@@ -24,8 +24,8 @@ namespace nicobench::pipeline {
 
 // A finished unit's result as bytes (every field but the name, context, reservoir and
 // lambda, which the grid gives, and the evaluation, which UnpackEsnRun recomputes from the
-// predictions; with the prediction readout and its decoded test predictions where the unit
-// trained one), and back. Unpacking gives the same bits as the packed result.
+// predictions; with the prediction readout and its test scores where the unit trained
+// one), and back. Unpacking gives the same bits as the packed result.
 std::string PackEsnRun(const EsnRunResult& run);
 EsnRunResult UnpackEsnRun(const std::string& bytes, const EsnRunSpec& spec, esn::Context context,
                           int classes);

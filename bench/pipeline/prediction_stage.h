@@ -52,7 +52,7 @@ struct PredictionRunResult {
   double lambda = 0.0;
   std::int64_t train_samples = 0;
   double pra = 0.0;  // recognition on the same pass (equals the ESN stage's run)
-  // The readouts and test outputs came from the ESN stage's passes (only scored here).
+  // The readouts and the test scores came from the ESN stage's passes.
   bool from_esn_stage = false;
   esn::PredictionEvaluation evaluation;
   ImaginationSummary imagination;
@@ -104,8 +104,8 @@ PredictionStatisticsRequest StatisticsRequestOf(const PredictionOptions& options
 
 // With `recognition` (the ESN stage's result on the same inputs and grid), its recognition
 // readouts and W_res are reused instead of made again, and where it also trained and ran
-// the prediction readout (StatisticsRequestOf(options)) its decoded test predictions are
-// only scored here: no reservoir pass over the training or test trials.
+// the prediction readout (StatisticsRequestOf(options)) its readout and test scores are
+// taken as they are: no reservoir pass over the training or test trials.
 // With `ranks` (every rank calls, each with its own ESN stage result as `recognition`),
 // rank 0 scores every run and gets the result of one process; the closed-loop imagination,
 // most of the stage's time, is divided over the ranks by whole runs (the others return no
