@@ -443,9 +443,11 @@ std::vector<esn::DecodedPredictions> DecodeLockstepOverRanks(
     }
   }
   const auto start = StageClock::now();
-  const std::vector<std::string> parts = world.AllGather(local.data());
-  for (int r = 0; r < world.size(); ++r) {
-    if (r == world.rank()) continue;
+  const std::vector<std::string> parts = world.GatherToRoot(local.data());
+  Count(volume, world.is_root() ? TotalSize(parts) - local.data().size() : local.data().size(),
+        start);
+  if (!world.is_root()) return result;
+  for (int r = 1; r < world.size(); ++r) {
     ByteReader in(parts[static_cast<std::size_t>(r)]);
     for (int g : GroupsOfRank(r, world.size())) {
       for (int i : groups[static_cast<std::size_t>(g)]) {
@@ -455,7 +457,6 @@ std::vector<esn::DecodedPredictions> DecodeLockstepOverRanks(
     }
     NB_DEMAND(in.done());
   }
-  Count(volume, AllGatherBytes(world, parts, local.data()), start);
   return result;
 }
 

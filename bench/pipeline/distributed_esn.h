@@ -15,7 +15,8 @@
 //     gathered to every rank, which then scores them (PRA) as one process does.
 //   - With the prediction readout (TrainReadoutsOverRanks, DecodeLockstepOverRanks): the
 //     groups' prediction statistics travel beside X^T X and are merged in the same order;
-//     the decoded test predictions are gathered like the phases.
+//     the decoded test predictions and their phases are gathered to rank 0, which scores
+//     them.
 #pragma once
 
 #include <cstdint>
@@ -104,7 +105,8 @@ std::vector<std::vector<int>> PredictLockstepOverRanks(const esn::Reservoir& res
                                                        CommunicationVolume* volume);
 
 // DecodePrimitivesLockstep (with the recognition readout's `phases`) split over the ranks
-// by lockstep groups; every rank gets every sequence's decoded predictions and phases.
+// by lockstep groups; rank 0 gets every sequence's decoded predictions and phases (to
+// score them in order), the others those of their own groups only.
 std::vector<esn::DecodedPredictions> DecodeLockstepOverRanks(
     const esn::Reservoir& reservoir, const esn::PrimitivePredictor& predictor,
     std::span<const esn::SequenceRef> test, std::span<const esn::PredictionTruth> truth,

@@ -263,11 +263,16 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
   } else {
     phases = esn::PredictLockstep(reservoir, *readout, test, options, parallelism);
   }
-  run.test_predictions = TestPredictions(phases, encoded, split, grid.warmup_steps);
-  run.evaluation = esn::EvaluatePhases(run.test_predictions, kPhaseCount);
-  run.test_steps = run.evaluation.scored_steps;
+  // A split unit's other members hold their own groups' predictions only: the team's first
+  // rank, which has them all, scores the unit and sends its result.
+  const bool scores = !distributed || predicted == nullptr || ranks->is_root();
+  if (scores) {
+    run.test_predictions = TestPredictions(phases, encoded, split, grid.warmup_steps);
+    run.evaluation = esn::EvaluatePhases(run.test_predictions, kPhaseCount);
+    run.test_steps = run.evaluation.scored_steps;
+  }
   run.seconds_test = SecondsSince(t0);
-  if (predicted != nullptr) {
+  if (predicted != nullptr && scores) {
     // Scored here, so the decoded steps are not kept.
     t0 = StageClock::now();
     predicted->evaluation = esn::EvaluateDecodedPrediction(
