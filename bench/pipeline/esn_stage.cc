@@ -241,10 +241,10 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
   std::vector<std::vector<int>> phases;
   std::vector<esn::PredictionTruth> truth;
   std::vector<esn::DecodedPredictions> decoded;
-  std::optional<esn::TransitionSupport> support;
+  esn::TransitionSupport support;
   if (predicted != nullptr) {
     NB_DEMAND(baselines != nullptr);
-    support.emplace(esn::TransitionSupport{&baselines->arm_chain, &baselines->hand_chain});
+    support = {&baselines->arm_chain, &baselines->hand_chain};
     for (int i : split.test) {
       const esn::EncodedTrial& e = encoded.trials[i];
       truth.push_back({&e.arm_bmu, &e.hand_bmu, &e.phase});
@@ -252,14 +252,14 @@ EsnRunResult RunOne(const EsnRunSpec& spec, esn::Context context, const MatrixXf
   }
   if (distributed && predicted != nullptr) {
     decoded = DecodeLockstepOverRanks(reservoir, *predictor, test, truth, options, parallelism,
-                                      *readout, &phases, &*support, *ranks, volume);
+                                      *readout, &phases, &support, *ranks, volume);
   } else if (distributed) {
     phases =
         PredictLockstepOverRanks(reservoir, *readout, test, options, parallelism, *ranks, volume);
   } else if (predicted != nullptr) {
     // The prediction readout on the same states: one more product per step.
     decoded = esn::DecodePrimitivesLockstep(reservoir, *predictor, test, truth, options,
-                                            parallelism, &*readout, &phases, &*support);
+                                            parallelism, &*readout, &phases, &support);
   } else {
     phases = esn::PredictLockstep(reservoir, *readout, test, options, parallelism);
   }

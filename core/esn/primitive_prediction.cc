@@ -18,7 +18,6 @@
 namespace nicobench::esn {
 namespace {
 
-int Steps(const SequenceRef& s) { return s.steps(); }
 
 // Every neuron's squared distance to x on the transposed codebook wt [neurons x dims], 8
 // neurons per instruction: per lane FindBmu's chain (one FMA per feature, in feature order,
@@ -295,10 +294,8 @@ void ValidatePredictionPass(const Reservoir& reservoir, const PrimitivePredictor
                                                << " inputs, reservoir has "
                                                << reservoir.input_dims());
   for (std::size_t i = 0; i < sequences.size(); ++i) {
-    const SequenceRef& s = sequences[i];
     NB_THROW_UNLESS(
-        (s.inputs != nullptr || s.columns != nullptr) &&
-            (s.rows() == reservoir.input_dims() || (s.inputs != nullptr && s.rows() == 0)),
+        sequences[i].Fits(reservoir.input_dims()),
         "prediction: sequence " << i << ": inputs: expected " << reservoir.input_dims() << " rows");
   }
 }
@@ -318,7 +315,7 @@ void RunPredictionPass(const Reservoir& reservoir, const PrimitivePredictor& pre
   if (phases != nullptr) {
     phases->assign(sequences.size(), {});
     for (std::size_t i = 0; i < sequences.size(); ++i) {
-      (*phases)[i].assign(std::max(0, Steps(sequences[i]) - warmup), -1);
+      (*phases)[i].assign(std::max(0, sequences[i].steps() - warmup), -1);
     }
   }
   const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
@@ -369,7 +366,7 @@ RidgeAccumulator CollectPredictionStatistics(const Reservoir& reservoir,
   for (std::size_t i = 0; i < sequences.size(); ++i) {
     NB_THROW_UNLESS(sequences[i].inputs != nullptr || sequences[i].columns != nullptr,
                     "prediction: sequence " << i << ": expected inputs");
-    zeros[i].assign(Steps(sequences[i]), 0);
+    zeros[i].assign(sequences[i].steps(), 0);
     unlabelled[i].labels = &zeros[i];
   }
   TrainingStatistics stats =
@@ -485,7 +482,7 @@ std::vector<MatrixXf> PredictPrimitivesLockstep(
   const int warmup = options.warmup_steps;
   std::vector<MatrixXf> result(sequences.size());
   for (std::size_t i = 0; i < sequences.size(); ++i) {
-    result[i].resize(predictor.output_rows(), std::max(0, Steps(sequences[i]) - warmup));
+    result[i].resize(predictor.output_rows(), std::max(0, sequences[i].steps() - warmup));
   }
   RunPredictionPass(reservoir, predictor, sequences, options, parallelism, phase_readout, phases,
                     AllLockstepGroups(), [&](int t, int sequence, const float* column) {
@@ -729,10 +726,10 @@ std::vector<DecodedPredictions> DecodePrimitivesLockstep(
   const int warmup = options.warmup_steps;
   std::vector<DecodedPredictions> result(sequences.size());
   for (std::size_t i = 0; i < sequences.size(); ++i) {
-    NB_THROW_UNLESS(static_cast<int>(truth[i].arm_bmu->size()) == Steps(sequences[i]) &&
-                        static_cast<int>(truth[i].hand_bmu->size()) == Steps(sequences[i]),
+    NB_THROW_UNLESS(static_cast<int>(truth[i].arm_bmu->size()) == sequences[i].steps() &&
+                        static_cast<int>(truth[i].hand_bmu->size()) == sequences[i].steps(),
                     "prediction: sequence " << i << ": expected one true BMU per step");
-    ReserveDecoded(result[i], DecodedEntries(Steps(sequences[i]), warmup, predictor.horizon()),
+    ReserveDecoded(result[i], DecodedEntries(sequences[i].steps(), warmup, predictor.horizon()),
                    support != nullptr);
   }
   // A sequence belongs to one group, and its steps come in order: appends stay in order.

@@ -9,7 +9,6 @@
 namespace nicobench::esn {
 namespace {
 
-int Steps(const SequenceRef& s) { return s.steps(); }
 
 // Adds the post-warm-up steps of one lockstep group to acc, then flushes it.
 void AccumulateGroup(const Reservoir& reservoir, std::span<const SequenceRef> sequences,
@@ -34,12 +33,12 @@ void ValidateLockstepSequences(const Reservoir& reservoir, std::span<const Seque
   for (std::size_t i = 0; i < sequences.size(); ++i) {
     const SequenceRef& s = sequences[i];
     NB_DEMAND(s.inputs != nullptr || s.columns != nullptr);
-    NB_THROW_UNLESS(s.rows() == reservoir.input_dims() || (s.inputs != nullptr && s.rows() == 0),
+    NB_THROW_UNLESS(s.Fits(reservoir.input_dims()),
                     "esn: sequence " << i << ": inputs: expected " << reservoir.input_dims()
                                      << " rows, got " << s.rows());
     if (!need_labels) continue;
-    NB_THROW_UNLESS(s.labels != nullptr && static_cast<int>(s.labels->size()) == Steps(s),
-                    "esn: sequence " << i << ": expected " << Steps(s) << " labels");
+    NB_THROW_UNLESS(s.labels != nullptr && static_cast<int>(s.labels->size()) == s.steps(),
+                    "esn: sequence " << i << ": expected " << s.steps() << " labels");
     for (int label : *s.labels) {
       NB_THROW_UNLESS(label >= 0 && label < classes, "esn: sequence "
                                                          << i << ": label: expected 0.."
@@ -55,7 +54,7 @@ std::vector<std::vector<int>> LockstepGroups(std::span<const SequenceRef> sequen
   std::vector<int> order(sequences.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return Steps(sequences[a]) > Steps(sequences[b]); });
+                   [&](int a, int b) { return sequences[a].steps() > sequences[b].steps(); });
   const int batches = (static_cast<int>(order.size()) + batch_size - 1) / batch_size;
   std::vector<std::vector<int>> groups(kLockstepGroups);
   for (int g = 0; g < kLockstepGroups; ++g) {
@@ -84,12 +83,12 @@ void RunLockstep(const Reservoir& reservoir, std::span<const SequenceRef> sequen
     for (int m : members) NB_DEMAND(sequences[m].rows() == dims);  // held here
     // Longest first inside the batch: the running trials are always a prefix.
     std::stable_sort(members.begin(), members.end(),
-                     [&](int a, int b) { return Steps(sequences[a]) > Steps(sequences[b]); });
+                     [&](int a, int b) { return sequences[a].steps() > sequences[b].steps(); });
     const int size = static_cast<int>(members.size());
     reservoir.ResetColumns(z.data(), size);
     int active = size;
     for (int t = 0;; ++t) {
-      while (active > 0 && Steps(sequences[members[active - 1]]) <= t) --active;
+      while (active > 0 && sequences[members[active - 1]].steps() <= t) --active;
       if (active == 0) break;
       for (int j = 0; j < active; ++j) {
         sequences[members[j]].Write(t, z.data() + static_cast<long>(j) * stride + input_row);
@@ -166,7 +165,7 @@ std::vector<std::vector<int>> PredictLockstep(const Reservoir& reservoir,
   const int warmup = options.warmup_steps;
   std::vector<std::vector<int>> result(sequences.size());
   for (std::size_t i = 0; i < sequences.size(); ++i) {
-    result[i].assign(std::max(0, Steps(sequences[i]) - warmup), -1);
+    result[i].assign(std::max(0, sequences[i].steps() - warmup), -1);
   }
   const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
   const int stride = reservoir.column_stride();
@@ -192,7 +191,7 @@ std::vector<MatrixXf> CollectStates(const Reservoir& reservoir,
   ValidateLockstepSequences(reservoir, sequences, /*need_labels=*/false, 0);
   std::vector<MatrixXf> result(sequences.size());
   for (std::size_t i = 0; i < sequences.size(); ++i) {
-    result[i].resize(reservoir.units(), Steps(sequences[i]));
+    result[i].resize(reservoir.units(), sequences[i].steps());
   }
   const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
   const int stride = reservoir.column_stride();
@@ -221,7 +220,7 @@ MatrixXf StatesStepByStep(const Reservoir& reservoir, ConstRef<MatrixXf> inputs)
 
 std::int64_t CountScoredSteps(std::span<const SequenceRef> sequences, int warmup_steps) {
   std::int64_t total = 0;
-  for (const SequenceRef& s : sequences) total += std::max(0, Steps(s) - warmup_steps);
+  for (const SequenceRef& s : sequences) total += std::max(0, s.steps() - warmup_steps);
   return total;
 }
 

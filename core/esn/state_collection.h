@@ -51,6 +51,11 @@ struct SequenceRef {
   int rows() const {
     return static_cast<int>(inputs != nullptr ? inputs->rows() : columns->rows());
   }
+  // Inputs of `dims` rows, or a stored placeholder (no rows).
+  bool Fits(int dims) const {
+    return (inputs != nullptr || columns != nullptr) &&
+           (rows() == dims || (inputs != nullptr && rows() == 0));
+  }
   // u(t) [rows()] into `u`. @pre 0 <= t < steps(), rows() > 0.
   void Write(int t, float* u) const {
     if (inputs != nullptr) {
