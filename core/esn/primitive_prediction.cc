@@ -18,7 +18,6 @@
 namespace nicobench::esn {
 namespace {
 
-
 // Every neuron's squared distance to x on the transposed codebook wt [neurons x dims], 8
 // neurons per instruction: per lane FindBmu's chain (one FMA per feature, in feature order,
 // from +0), so each distance has FindBmu's bits.

@@ -9,7 +9,6 @@
 namespace nicobench::esn {
 namespace {
 
-
 // Adds the post-warm-up steps of one lockstep group to acc, then flushes it.
 void AccumulateGroup(const Reservoir& reservoir, std::span<const SequenceRef> sequences,
                      std::span<const int> group, const LockstepOptions& options,
@@ -33,9 +32,9 @@ void ValidateLockstepSequences(const Reservoir& reservoir, std::span<const Seque
   for (std::size_t i = 0; i < sequences.size(); ++i) {
     const SequenceRef& s = sequences[i];
     NB_DEMAND(s.inputs != nullptr || s.columns != nullptr);
-    NB_THROW_UNLESS(s.Fits(reservoir.input_dims()),
-                    "esn: sequence " << i << ": inputs: expected " << reservoir.input_dims()
-                                     << " rows, got " << s.rows());
+    NB_THROW_UNLESS(s.Fits(reservoir.input_dims()), "esn: sequence " << i << ": inputs: expected "
+                                                                     << reservoir.input_dims()
+                                                                     << " rows, got " << s.rows());
     if (!need_labels) continue;
     NB_THROW_UNLESS(s.labels != nullptr && static_cast<int>(s.labels->size()) == s.steps(),
                     "esn: sequence " << i << ": expected " << s.steps() << " labels");
