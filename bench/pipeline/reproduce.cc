@@ -438,15 +438,6 @@ nlohmann::json WriteReport(const report::RunMeta& meta, const fs::path& out,
   return report::ReadJsonFile(out / "results.json");
 }
 
-// results/latest -> the newest run (relative link when the run is under results/).
-void LinkLatest(const fs::path& out) {
-  const fs::path latest = "results/latest";
-  std::error_code ignored;
-  fs::remove(latest, ignored);
-  const fs::path target = fs::absolute(out).lexically_relative(fs::absolute("results"));
-  fs::create_directory_symlink(target.empty() ? fs::absolute(out) : target, latest, ignored);
-}
-
 // Everything the stages will need that can be checked before the first one runs: the ESN
 // grid, the prediction runs, the snapshot camera.
 void CheckBeforeStages(const ReproduceConfig& config) {
@@ -662,6 +653,20 @@ fs::path CachedDatasetPath(const ReproduceConfig& config, const fs::path& cache_
                       std::to_string(config.seed) + "-" + HashHex(key.dump()) + ".h5");
 }
 
+bool LinkLatestRun(const fs::path& out, const fs::path& results) {
+  std::error_code error;
+  const fs::path root = fs::weakly_canonical(fs::absolute(results), error);
+  if (error || !fs::is_directory(root)) return false;
+  const fs::path run = fs::weakly_canonical(fs::absolute(out), error);
+  if (error) return false;
+  const fs::path target = run.lexically_relative(root);
+  if (target.empty() || target == "." || *target.begin() == "..") return false;
+  const fs::path latest = results / "latest";
+  fs::remove(latest, error);
+  fs::create_directory_symlink(target, latest, error);
+  return !error;
+}
+
 nlohmann::json RunReproduce(const ReproduceOptions& options) {
   const auto run_start = StageClock::now();
   const ReproduceConfig& config = options.config;
@@ -753,7 +758,7 @@ nlohmann::json RunReproduce(const ReproduceOptions& options) {
   nlohmann::json written;
   if (root) written = WriteReport(meta, out, parallelism, results);
   log.End("wrote " + (out / "results.json").string());
-  if (root) LinkLatest(out);
+  if (root) LinkLatestRun(out);
   return written;
 }
 

@@ -36,6 +36,12 @@ struct ReproduceOptions {
 std::filesystem::path CachedDatasetPath(const ReproduceConfig& config,
                                         const std::filesystem::path& cache_dir);
 
+// Points `results`/latest at the run directory `out` (a relative link) when `out` lies inside
+// `results`; a run elsewhere (e.g. --out /tmp/x, or a test's directory) leaves the link alone.
+// @return whether the link now points at `out`.
+bool LinkLatestRun(const std::filesystem::path& out,
+                   const std::filesystem::path& results = "results");
+
 // Runs every stage and returns results.json's content (also written to out_dir).
 // @throws InputError for bad configuration or data; EGL absence only skips snapshots.
 nlohmann::json RunReproduce(const ReproduceOptions& options);

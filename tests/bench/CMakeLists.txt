@@ -13,6 +13,7 @@ nicobench_add_test(bench_pipeline_test
   SOURCES
     pipeline/distributed_features_test.cc
     pipeline/feature_stage_test.cc
+    pipeline/latest_link_test.cc
     pipeline/reproduce_config_test.cc
     pipeline/som_stage_test.cc
   LIBS nicobench::pipeline)
