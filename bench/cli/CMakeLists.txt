@@ -15,7 +15,8 @@ add_executable(nicobench
   snapshot_command.cc
   som_command.cc
   study_command.cc
-  subcommands.cc)
+  subcommands.cc
+  successor_command.cc)
 nicobench_target_defaults(nicobench)
 target_link_libraries(nicobench PRIVATE
   nicobench::core nicobench::datasets nicobench::sim nicobench::pipeline nicobench::report

@@ -31,6 +31,7 @@ void AddReproduceCommand(CLI::App& app, CommandContext& context);
 void AddSnapshotCommand(CLI::App& app, CommandContext& context);
 void AddSomCommand(CLI::App& app, CommandContext& context);
 void AddStudyCommand(CLI::App& app, CommandContext& context);
+void AddSuccessorCommand(CLI::App& app, CommandContext& context);
 
 // Registers all subcommands on `app`, in the order `nicobench --help` lists them.
 void AddSubcommands(CLI::App& app, CommandContext& context);

@@ -13,7 +13,8 @@ target_sources(nicobench_core PRIVATE
   reservoir_config.cc
   ridge_readout.cc
   simd_kernels_v3.cc
-  state_collection.cc)
+  state_collection.cc
+  successor_readout.cc)
 
 # The AVX-512 copy of the dispatched kernels (simd_kernels.h): built for x86-64-v4 on top of
 # the x86-64-v3 build, and chosen at run time only on a CPU that has AVX-512.

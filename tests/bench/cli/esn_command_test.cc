@@ -166,6 +166,40 @@ TEST_F(EsnCommandTest, PredictWritesMetricsAndMatchesEsnRecognition) {
   EXPECT_NE(bad.output.find("prediction.runs"), std::string::npos) << bad.output;
 }
 
+// successor writes one entry per run and context with H horizons of fractions, the same on
+// 1 and 2 threads, and names a run the grid does not have.
+TEST_F(EsnCommandTest, SuccessorWritesTopOnePerHorizonTheSameOnAnyThreadCount) {
+  auto run = [&](const std::string& out, int threads) {
+    return RunNicobench("successor" + CommonInputs() + " --out " + Path(out).string() +
+                        " --runs A,B --contexts ctx-no,ctx-all --horizon 2 --threads " +
+                        std::to_string(threads));
+  };
+  const CommandResult one = run("s1", 1);
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  ASSERT_EQ(run("s2", 2).exit_code, 0);
+  nlohmann::json a = nlohmann::json::parse(std::ifstream(Path("s1") / "successor.json"));
+  nlohmann::json b = nlohmann::json::parse(std::ifstream(Path("s2") / "successor.json"));
+  ASSERT_EQ(a["runs"].size(), 4u);
+  for (auto& r : a["runs"]) {
+    ASSERT_EQ(r["horizons"].size(), 2u);
+    for (const auto& h : r["horizons"]) {
+      EXPECT_GT(h["samples"].get<int>(), 0);
+      for (const char* key : {"arm_top1", "hand_top1", "markov_arm_top1", "persistence_hand_top1"}) {
+        EXPECT_GE(h[key].get<double>(), 0.0) << key;
+        EXPECT_LE(h[key].get<double>(), 1.0) << key;
+      }
+    }
+    r.erase("seconds");
+  }
+  for (auto& r : b["runs"]) r.erase("seconds");
+  EXPECT_EQ(a["runs"], b["runs"]);
+  const CommandResult bad = RunNicobench("successor" + CommonInputs() + " --out " +
+                                         Path("s3").string() + " --runs Z");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("--runs: expected a run of"), std::string::npos) << bad.output;
+  EXPECT_FALSE(std::filesystem::exists(Path("s3") / "successor.json"));
+}
+
 // imagine renders the same PNG bytes twice (skipped without EGL).
 TEST_F(EsnCommandTest, ImagineIsDeterministic) {
   const nlohmann::json split_probe = [&] {

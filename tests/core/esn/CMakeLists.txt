@@ -11,4 +11,5 @@ nicobench_add_test(core_esn_test
     reservoir_test.cc
     ridge_readout_test.cc
     state_collection_test.cc
+    successor_readout_test.cc
   LIBS nicobench::core)
