@@ -4,9 +4,10 @@ namespace nicobench::cli {
 
 void AddSubcommands(CLI::App& app, CommandContext& context) {
   for (const AddSubcommandFn add :
-       {AddGenerateCommand, AddFeaturesCommand, AddSomCommand, AddEsnCommand, AddPredictCommand, AddSuccessorCommand, AddImagineCommand,
-        AddSnapshotCommand, AddCodebookCommand,
-        AddBenchCommand, AddCompareCommand, AddReproduceCommand, AddStudyCommand, AddReportCommand}) {
+       {AddGenerateCommand, AddFeaturesCommand, AddSomCommand, AddEsnCommand, AddPredictCommand,
+        AddSuccessorCommand, AddImagineCommand, AddSnapshotCommand, AddCodebookCommand,
+        AddBenchCommand, AddCompareCommand, AddReproduceCommand, AddStudyCommand,
+        AddReportCommand}) {
     add(app, context);
   }
 }

@@ -73,7 +73,8 @@ void RunSuccessor(const SuccessorOptions& o) {
   const esn::TrialSplit split = esn::StratifiedSplit(actions, grid.train_fraction, grid.seed);
   const esn::InputEncoder encoder(inputs.arm, inputs.hand,
                                   esn::FitDistanceNormaliser(inputs.trials, split.train));
-  const pipeline::EncodedTrials encoded = pipeline::EncodeTrials(inputs.trials, encoder, parallelism);
+  const pipeline::EncodedTrials encoded =
+      pipeline::EncodeTrials(inputs.trials, encoder, parallelism);
   const pipeline::PredictionBaselines baselines = pipeline::BuildPredictionBaselines(
       encoded, split.train, inputs.arm.neurons(), inputs.hand.neurons(), o.horizon);
   esn::LockstepOptions options;
@@ -97,12 +98,11 @@ void RunSuccessor(const SuccessorOptions& o) {
         return trials;
       };
       const esn::SuccessorReadout readout = esn::TrainSuccessorReadout(
-          reservoir, trials_of(split.train), inputs.arm.neurons(), inputs.hand.neurons(),
-          o.horizon, spec->lambda, options, parallelism);
-      const std::vector<esn::SuccessorHorizon> scores =
-          esn::EvaluateSuccessorReadout(reservoir, readout, trials_of(split.test),
-                                        baselines.arm_chain, baselines.hand_chain, options,
-                                        parallelism);
+          reservoir, trials_of(split.train), inputs.arm.neurons(), inputs.hand.neurons(), o.horizon,
+          spec->lambda, options, parallelism);
+      const std::vector<esn::SuccessorHorizon> scores = esn::EvaluateSuccessorReadout(
+          reservoir, readout, trials_of(split.test), baselines.arm_chain, baselines.hand_chain,
+          options, parallelism);
       const double seconds = pipeline::SecondsSince(start);
       nlohmann::json horizons = nlohmann::json::array();
       for (const esn::SuccessorHorizon& h : scores) horizons.push_back(HorizonJson(h));

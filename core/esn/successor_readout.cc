@@ -154,14 +154,14 @@ std::vector<SequenceRef> CheckedSequences(const Reservoir& reservoir,
                         static_cast<int>(trial.hand_bmu->size()) == trial.inputs.steps(),
                     "successor readout: trial " << i << ": expected one BMU of each map per step");
     for (int b : *trial.arm_bmu) {
-      NB_THROW_UNLESS(0 <= b && b < arm_neurons, "successor readout: trial "
-                                                     << i << ": arm BMU " << b << " outside 0.."
-                                                     << arm_neurons - 1);
+      NB_THROW_UNLESS(0 <= b && b < arm_neurons, "successor readout: trial " << i << ": arm BMU "
+                                                                             << b << " outside 0.."
+                                                                             << arm_neurons - 1);
     }
     for (int b : *trial.hand_bmu) {
-      NB_THROW_UNLESS(0 <= b && b < hand_neurons, "successor readout: trial "
-                                                      << i << ": hand BMU " << b << " outside 0.."
-                                                      << hand_neurons - 1);
+      NB_THROW_UNLESS(0 <= b && b < hand_neurons, "successor readout: trial " << i << ": hand BMU "
+                                                                              << b << " outside 0.."
+                                                                              << hand_neurons - 1);
     }
     sequences.push_back(SequenceRef{trial.inputs.inputs, nullptr, trial.inputs.columns});
   }
@@ -225,20 +225,17 @@ SuccessorReadout TrainSuccessorReadout(const Reservoir& reservoir,
   return SuccessorReadout(sums.arm.Solve(units, lambda), sums.hand.Solve(units, lambda), horizon);
 }
 
-std::vector<SuccessorHorizon> EvaluateSuccessorReadout(const Reservoir& reservoir,
-                                                       const SuccessorReadout& readout,
-                                                       std::span<const SuccessorTrial> trials,
-                                                       const MarkovChain& arm_chain,
-                                                       const MarkovChain& hand_chain,
-                                                       const LockstepOptions& options,
-                                                       const Parallelism& parallelism) {
+std::vector<SuccessorHorizon> EvaluateSuccessorReadout(
+    const Reservoir& reservoir, const SuccessorReadout& readout,
+    std::span<const SuccessorTrial> trials, const MarkovChain& arm_chain,
+    const MarkovChain& hand_chain, const LockstepOptions& options, const Parallelism& parallelism) {
   const int horizon = readout.horizon();
   NB_THROW_UNLESS(arm_chain.max_horizon() >= horizon && hand_chain.max_horizon() >= horizon &&
                       arm_chain.states() == readout.arm_neurons() &&
                       hand_chain.states() == readout.hand_neurons(),
                   "successor readout: the Markov chains do not cover the maps and the horizon");
-  const std::vector<SequenceRef> sequences = CheckedSequences(
-      reservoir, trials, readout.arm_neurons(), readout.hand_neurons(), horizon);
+  const std::vector<SequenceRef> sequences =
+      CheckedSequences(reservoir, trials, readout.arm_neurons(), readout.hand_neurons(), horizon);
   const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
   // Integer counts per group and horizon: [model arm, model hand, markov arm, markov hand,
   // persistence arm, persistence hand, samples], summed in any order.
@@ -288,8 +285,8 @@ std::vector<SuccessorHorizon> EvaluateSuccessorReadout(const Reservoir& reservoi
       }
     }
     const double n = static_cast<double>(std::max<std::int64_t>(1, total[6]));
-    result[h] = SuccessorHorizon{h + 1,          total[6],         total[0] / n, total[1] / n,
-                                 total[2] / n,   total[3] / n,     total[4] / n, total[5] / n};
+    result[h] = SuccessorHorizon{h + 1,        total[6],     total[0] / n, total[1] / n,
+                                 total[2] / n, total[3] / n, total[4] / n, total[5] / n};
   }
   return result;
 }

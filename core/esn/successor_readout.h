@@ -69,9 +69,9 @@ class SuccessorStatistics {
 
  private:
   int state_features_, neurons_, horizon_;
-  RidgeAccumulator gram_;   // G (one dummy class)
-  MatrixXd by_current_;     // B [F x K]
-  MatrixXd by_next_;        // C [F x H K]
+  RidgeAccumulator gram_;    // G (one dummy class)
+  MatrixXd by_current_;      // B [F x K]
+  MatrixXd by_next_;         // C [F x H K]
   VectorXd current_counts_;  // n [K]
   // T as (current * H K + column) keys, one per sample and h; counted at Solve.
   std::vector<std::int64_t> transitions_;
@@ -102,8 +102,8 @@ class SuccessorReadout {
   const SuccessorStatistics::Solution& hand() const { return hand_; }
   // The predicted BMUs at t+1..t+H of n state columns (reservoir layout, leading dimension
   // ldz) whose current BMUs are arm_now[j], hand_now[j]: arm[j * H + h - 1], hand[...].
-  void Predict(const float* z, int ldz, int n, const int* arm_now, const int* hand_now,
-               int* arm, int* hand) const;
+  void Predict(const float* z, int ldz, int n, const int* arm_now, const int* hand_now, int* arm,
+               int* hand) const;
 
  private:
   static void PredictMap(const SuccessorStatistics::Solution& map, int horizon, const float* z,
@@ -130,12 +130,9 @@ struct SuccessorHorizon {
   double markov_arm_top1 = 0.0, markov_hand_top1 = 0.0;
   double persistence_arm_top1 = 0.0, persistence_hand_top1 = 0.0;
 };
-std::vector<SuccessorHorizon> EvaluateSuccessorReadout(const Reservoir& reservoir,
-                                                       const SuccessorReadout& readout,
-                                                       std::span<const SuccessorTrial> trials,
-                                                       const MarkovChain& arm_chain,
-                                                       const MarkovChain& hand_chain,
-                                                       const LockstepOptions& options,
-                                                       const Parallelism& parallelism);
+std::vector<SuccessorHorizon> EvaluateSuccessorReadout(
+    const Reservoir& reservoir, const SuccessorReadout& readout,
+    std::span<const SuccessorTrial> trials, const MarkovChain& arm_chain,
+    const MarkovChain& hand_chain, const LockstepOptions& options, const Parallelism& parallelism);
 
 }  // namespace nicobench::esn

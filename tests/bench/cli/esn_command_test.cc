@@ -184,7 +184,8 @@ TEST_F(EsnCommandTest, SuccessorWritesTopOnePerHorizonTheSameOnAnyThreadCount) {
     ASSERT_EQ(r["horizons"].size(), 2u);
     for (const auto& h : r["horizons"]) {
       EXPECT_GT(h["samples"].get<int>(), 0);
-      for (const char* key : {"arm_top1", "hand_top1", "markov_arm_top1", "persistence_hand_top1"}) {
+      for (const char* key :
+           {"arm_top1", "hand_top1", "markov_arm_top1", "persistence_hand_top1"}) {
         EXPECT_GE(h[key].get<double>(), 0.0) << key;
         EXPECT_LE(h[key].get<double>(), 1.0) << key;
       }
@@ -193,8 +194,8 @@ TEST_F(EsnCommandTest, SuccessorWritesTopOnePerHorizonTheSameOnAnyThreadCount) {
   }
   for (auto& r : b["runs"]) r.erase("seconds");
   EXPECT_EQ(a["runs"], b["runs"]);
-  const CommandResult bad = RunNicobench("successor" + CommonInputs() + " --out " +
-                                         Path("s3").string() + " --runs Z");
+  const CommandResult bad =
+      RunNicobench("successor" + CommonInputs() + " --out " + Path("s3").string() + " --runs Z");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("--runs: expected a run of"), std::string::npos) << bad.output;
   EXPECT_FALSE(std::filesystem::exists(Path("s3") / "successor.json"));

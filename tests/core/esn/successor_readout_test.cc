@@ -181,7 +181,8 @@ TEST(SuccessorReadoutTest, TheLockstepPassGivesTheSumsOfTrialsSteppedAlone) {
   options.batch_size = 8;
   const SuccessorReadout lockstep = TrainSuccessorReadout(
       reservoir, t.trials, arm_neurons, hand_neurons, horizon, 1e-3, options, Parallelism(2));
-  SuccessorStatistics arm(units + dims, arm_neurons, horizon), hand(units + dims, hand_neurons, horizon);
+  SuccessorStatistics arm(units + dims, arm_neurons, horizon),
+      hand(units + dims, hand_neurons, horizon);
   std::vector<float> s(units + dims);
   for (std::size_t i = 0; i < t.trials.size(); ++i) {
     const MatrixXf& u = t.sequences.inputs[i];
@@ -208,10 +209,10 @@ TEST(SuccessorReadoutTest, TheLockstepPassGivesTheSumsOfTrialsSteppedAlone) {
     const MatrixXf x = StatesStepByStep(reservoir, u);
     for (int step = 0; step < u.cols(); ++step) {
       const std::vector<float> z = Column(units, x.col(step).data(), dims, u.col(step).data());
-      worst = std::max(worst, (Fitted(lockstep.arm(), z, t.arm[i][step]) -
-                               Fitted(direct_arm, z, t.arm[i][step]))
-                                  .cwiseAbs()
-                                  .maxCoeff());
+      worst = std::max(
+          worst, (Fitted(lockstep.arm(), z, t.arm[i][step]) - Fitted(direct_arm, z, t.arm[i][step]))
+                     .cwiseAbs()
+                     .maxCoeff());
       worst = std::max(worst, (Fitted(lockstep.hand(), z, t.hand[i][step]) -
                                Fitted(direct_hand, z, t.hand[i][step]))
                                   .cwiseAbs()
@@ -238,9 +239,9 @@ TEST(SuccessorReadoutTest, TrainingAndScoringGiveTheSameBitsOnOneAndTwoThreads) 
   std::vector<std::vector<SuccessorHorizon>> scores;
   std::vector<MatrixXd> weights;
   for (int threads : {1, 2}) {
-    const SuccessorReadout readout = TrainSuccessorReadout(
-        reservoir, train.trials, arm_neurons, hand_neurons, horizon, 1e-2, options,
-        Parallelism(threads));
+    const SuccessorReadout readout =
+        TrainSuccessorReadout(reservoir, train.trials, arm_neurons, hand_neurons, horizon, 1e-2,
+                              options, Parallelism(threads));
     weights.push_back(readout.arm().state.w_out());
     scores.push_back(EvaluateSuccessorReadout(reservoir, readout, test.trials, arm_chain,
                                               hand_chain, options, Parallelism(threads)));
@@ -274,16 +275,15 @@ TEST(SuccessorReadoutTest, ScoresEveryStepAndHorizonAsCountedDirectly) {
   const std::vector<SuccessorHorizon> scores = EvaluateSuccessorReadout(
       reservoir, readout, test.trials, arm_chain, hand_chain, options, Parallelism(2));
   // Each test trial stepped alone, each column predicted alone.
-  std::vector<std::int64_t> n(horizon), arm(horizon), hand(horizon), markov(horizon),
-      stay(horizon);
+  std::vector<std::int64_t> n(horizon), arm(horizon), hand(horizon), markov(horizon), stay(horizon);
   for (std::size_t i = 0; i < test.trials.size(); ++i) {
     const MatrixXf& u = test.sequences.inputs[i];
     const MatrixXf x = StatesStepByStep(reservoir, u);
     for (int t = options.warmup_steps; t < u.cols(); ++t) {
       const std::vector<float> z = Column(units, x.col(t).data(), dims, u.col(t).data());
       int a[3], b[3];
-      readout.Predict(z.data(), static_cast<int>(z.size()), 1, &test.arm[i][t], &test.hand[i][t],
-                      a, b);
+      readout.Predict(z.data(), static_cast<int>(z.size()), 1, &test.arm[i][t], &test.hand[i][t], a,
+                      b);
       for (int h = 1; h <= horizon && t + h < u.cols(); ++h) {
         ++n[h - 1];
         arm[h - 1] += a[h - 1] == test.arm[i][t + h];
@@ -309,21 +309,17 @@ TEST(SuccessorReadoutTest, BadInputIsAnError) {
   Trials t = MakeTrials(10, dims, 5, 3, 51);
   const Reservoir reservoir = MakeReservoir(units, dims);
   const LockstepOptions options;
-  EXPECT_THROW(
-      TrainSuccessorReadout(reservoir, t.trials, 5, 3, 0, 1e-3, options, Parallelism(1)),
-      InputError);
-  EXPECT_THROW(
-      TrainSuccessorReadout(reservoir, t.trials, 5, 3, 2, -1.0, options, Parallelism(1)),
-      InputError);
+  EXPECT_THROW(TrainSuccessorReadout(reservoir, t.trials, 5, 3, 0, 1e-3, options, Parallelism(1)),
+               InputError);
+  EXPECT_THROW(TrainSuccessorReadout(reservoir, t.trials, 5, 3, 2, -1.0, options, Parallelism(1)),
+               InputError);
   // A BMU outside the map.
-  EXPECT_THROW(
-      TrainSuccessorReadout(reservoir, t.trials, 4, 3, 2, 1e-3, options, Parallelism(1)),
-      InputError);
+  EXPECT_THROW(TrainSuccessorReadout(reservoir, t.trials, 4, 3, 2, 1e-3, options, Parallelism(1)),
+               InputError);
   // BMUs missing for some steps.
   t.arm[7].pop_back();
-  EXPECT_THROW(
-      TrainSuccessorReadout(reservoir, t.trials, 5, 3, 2, 1e-3, options, Parallelism(1)),
-      InputError);
+  EXPECT_THROW(TrainSuccessorReadout(reservoir, t.trials, 5, 3, 2, 1e-3, options, Parallelism(1)),
+               InputError);
 }
 
 }  // namespace
