@@ -49,10 +49,7 @@ nlohmann::json HorizonJson(const esn::SuccessorHorizon& h) {
 void RunSuccessor(const SuccessorOptions& o) {
   const Parallelism parallelism(o.threads);
   pipeline::EsnGrid grid = pipeline::LoadEsnGrid(o.grid);
-  if (o.seed >= 0) {
-    grid.seed = static_cast<std::uint64_t>(o.seed);
-    for (pipeline::EsnRunSpec& run : grid.runs) run.reservoir.seed = grid.seed;
-  }
+  if (o.seed >= 0) pipeline::ReseedEsnGrid(grid, static_cast<std::uint64_t>(o.seed));
   std::vector<const pipeline::EsnRunSpec*> specs;
   for (const std::string& name : o.runs) {
     const auto it = std::find_if(grid.runs.begin(), grid.runs.end(),

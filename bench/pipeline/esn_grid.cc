@@ -179,6 +179,11 @@ EsnGrid ParseEsnGrid(const json& j, std::string_view file) {
   return g;
 }
 
+void ReseedEsnGrid(EsnGrid& grid, std::uint64_t seed) {
+  grid.seed = seed;
+  for (EsnRunSpec& run : grid.runs) run.reservoir.seed = seed;
+}
+
 EsnGrid LoadEsnGrid(const std::filesystem::path& given) {
   // The shipped grids (bench/configs/) are found from any working directory.
   const std::filesystem::path path = InstalledDataPath(given);

@@ -56,6 +56,9 @@ struct EsnGrid {
 EsnGrid ParseEsnGrid(const nlohmann::json& json, std::string_view file);
 // Reads and parses a grid file. @throws InputError if unreadable or invalid.
 EsnGrid LoadEsnGrid(const std::filesystem::path& path);
+// Keys the grid by `seed`: the split (grid.seed) and every run's reservoir weights
+// (reservoir.seed), as `reproduce` and `study` key them by their run seed.
+void ReseedEsnGrid(EsnGrid& grid, std::uint64_t seed);
 // The grid as JSON (the same keys), for result files.
 nlohmann::json EsnGridToJson(const EsnGrid& grid);
 

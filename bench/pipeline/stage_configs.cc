@@ -24,7 +24,7 @@ SomStageOptions SomStageConfigOf(const ReproduceConfig& config) {
 
 EsnGrid EsnGridOf(const ReproduceConfig& config) {
   EsnGrid grid = LoadEsnGrid(config.esn_grid);
-  grid.seed = config.seed;
+  ReseedEsnGrid(grid, config.seed);
   return grid;
 }
 

@@ -4,7 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/pipeline/reproduce_config.h"
+#include "bench/pipeline/stage_configs.h"
 #include "core/common/check.h"
+#include "core/esn/reservoir.h"
 
 namespace nicobench::pipeline {
 namespace {
@@ -41,6 +44,22 @@ TEST(EsnGridTest, ShippedGridHasNineRunsAndFourContexts) {
   const EsnGrid again = ParseEsnGrid(EsnGridToJson(g), "again");
   EXPECT_EQ(again.runs.size(), 9u);
   EXPECT_DOUBLE_EQ(again.runs[3].reservoir.leak, g.runs[3].reservoir.leak);
+}
+
+// reproduce and study key the split and every reservoir by the run seed, so two seeds draw
+// different reservoirs (the study's model axis) and the grid file's seed is not used.
+TEST(EsnGridTest, TheRunSeedKeysTheSplitAndEveryReservoir) {
+  ReproduceConfig config = PresetConfig("paper");
+  config.seed = 7;
+  const EsnGrid grid = EsnGridOf(config);
+  EXPECT_EQ(grid.seed, 7u);
+  for (const EsnRunSpec& run : grid.runs) EXPECT_EQ(run.reservoir.seed, 7u) << run.name;
+  config.seed = 8;
+  const EsnGrid other = EsnGridOf(config);
+  EsnRunSpec r1 = grid.runs.front(), r1_other = other.runs.front();
+  EXPECT_NE(esn::ReservoirKey(r1.reservoir.seed, r1.reservoir.run_index),
+            esn::ReservoirKey(r1_other.reservoir.seed, r1_other.reservoir.run_index));
+  EXPECT_NE(esn::MakeInputMatrix(r1.reservoir, 4), esn::MakeInputMatrix(r1_other.reservoir, 4));
 }
 
 TEST(EsnGridTest, DefaultsApply) {
