@@ -97,6 +97,7 @@ void RunSuccessor(const SuccessorOptions& o) {
       const esn::SuccessorReadout readout = esn::TrainSuccessorReadout(
           reservoir, trials_of(split.train), inputs.arm.neurons(), inputs.hand.neurons(), o.horizon,
           spec->lambda, options, parallelism);
+      const double seconds_train = pipeline::SecondsSince(start);
       const std::vector<esn::SuccessorHorizon> scores = esn::EvaluateSuccessorReadout(
           reservoir, readout, trials_of(split.test), baselines.arm_chain, baselines.hand_chain,
           options, parallelism);
@@ -108,6 +109,8 @@ void RunSuccessor(const SuccessorOptions& o) {
                       {"N", spec->reservoir.units},
                       {"lambda", spec->lambda},
                       {"seconds", seconds},
+                      {"seconds_train", seconds_train},
+                      {"seconds_test", seconds - seconds_train},
                       {"horizons", horizons}});
       const esn::SuccessorHorizon& h1 = scores.front();
       std::cout << spec->name << " " << esn::ContextName(context) << " h=1 top-1 A "

@@ -97,31 +97,32 @@ SuccessorStatistics::Solution SuccessorStatistics::Solve(int units, double lambd
   w_current = d_inverse.asDiagonal() * w_current;
   NB_DEMAND(w_state.rows() == features);
   return Solution{RidgeReadout(units, state_features_ - units, /*bias=*/true, std::move(w_state)),
-                  w_current.cast<float>()};
+                  w_current.transpose().cast<float>()};
 }
 
 SuccessorReadout::SuccessorReadout(SuccessorStatistics::Solution arm,
                                    SuccessorStatistics::Solution hand, int horizon)
     : arm_(std::move(arm)), hand_(std::move(hand)), horizon_(horizon) {
-  NB_DEMAND(arm_.state.classes() == horizon * arm_.current.rows() &&
-            hand_.state.classes() == horizon * hand_.current.rows());
+  NB_DEMAND(arm_.state.classes() == horizon * arm_.current.cols() &&
+            hand_.state.classes() == horizon * hand_.current.cols());
 }
 
 void SuccessorReadout::PredictMap(const SuccessorStatistics::Solution& map, int horizon,
                                   const float* z, int ldz, int n, const int* now, int* out,
                                   std::vector<float>& scores) {
   const int rows = map.state.padded_classes();
-  const int neurons = static_cast<int>(map.current.rows());
+  const int neurons = static_cast<int>(map.current.cols());
   scores.resize(static_cast<std::size_t>(rows) * n);
   map.state.Outputs(z, ldz, n, scores.data());
   for (int j = 0; j < n; ++j) {
     const float* s = scores.data() + static_cast<std::size_t>(j) * rows;
+    const float* e = map.current.col(now[j]).data();
     for (int h = 0; h < horizon; ++h) {
       const Eigen::Index first = static_cast<Eigen::Index>(h) * neurons;
       int best = 0;
-      float best_score = s[first] + map.current(now[j], first);
+      float best_score = s[first] + e[first];
       for (int k = 1; k < neurons; ++k) {
-        const float score = s[first + k] + map.current(now[j], first + k);
+        const float score = s[first + k] + e[first + k];
         if (score > best_score) {
           best = k;
           best_score = score;

@@ -62,7 +62,7 @@ class SuccessorStatistics {
 
   // Solves the normal equations. W_s comes back as a RidgeReadout of the extended state
   // (units, inputs = state_features - units, bias) with H K outputs (column (h - 1) K + j:
-  // neuron j at horizon h), W_e as [K x H K] float.
+  // neuron j at horizon h), W_e transposed, [H K x K] float.
   // @throws InputError if lambda < 0 or no sample was added.
   struct Solution;
   Solution Solve(int units, double lambda);
@@ -80,7 +80,7 @@ class SuccessorStatistics {
 
 struct SuccessorStatistics::Solution {
   RidgeReadout state;  // W_s
-  MatrixXf current;    // W_e [K x H K]
+  MatrixXf current;    // W_e^T [H K x K]: the column of a current BMU holds its scores
 };
 
 // A trial as the successor readout reads it.
@@ -96,8 +96,8 @@ class SuccessorReadout {
   SuccessorReadout(SuccessorStatistics::Solution arm, SuccessorStatistics::Solution hand,
                    int horizon);
   int horizon() const { return horizon_; }
-  int arm_neurons() const { return static_cast<int>(arm_.current.rows()); }
-  int hand_neurons() const { return static_cast<int>(hand_.current.rows()); }
+  int arm_neurons() const { return static_cast<int>(arm_.current.cols()); }
+  int hand_neurons() const { return static_cast<int>(hand_.current.cols()); }
   const SuccessorStatistics::Solution& arm() const { return arm_; }
   const SuccessorStatistics::Solution& hand() const { return hand_; }
   // The predicted BMUs at t+1..t+H of n state columns (reservoir layout, leading dimension

@@ -190,9 +190,11 @@ TEST_F(EsnCommandTest, SuccessorWritesTopOnePerHorizonTheSameOnAnyThreadCount) {
         EXPECT_LE(h[key].get<double>(), 1.0) << key;
       }
     }
-    r.erase("seconds");
+    for (const char* key : {"seconds", "seconds_train", "seconds_test"}) r.erase(key);
   }
-  for (auto& r : b["runs"]) r.erase("seconds");
+  for (auto& r : b["runs"]) {
+    for (const char* key : {"seconds", "seconds_train", "seconds_test"}) r.erase(key);
+  }
   EXPECT_EQ(a["runs"], b["runs"]);
   const CommandResult bad =
       RunNicobench("successor" + CommonInputs() + " --out " + Path("s3").string() + " --runs Z");

@@ -63,7 +63,7 @@ TEST(SuccessorReadoutTest, EliminatingTheOneHotBlockSolvesTheFullNormalEquations
     // X^T X is summed in float blocks (kMixed), hence the tolerance.
     EXPECT_LT((solution.state.w_out() - direct.topRows(f)).cwiseAbs().maxCoeff(), 1e-4)
         << "lambda " << lambda;
-    EXPECT_LT((solution.current.cast<double>() - direct.bottomRows(neurons)).cwiseAbs().maxCoeff(),
+    EXPECT_LT((solution.current.transpose().cast<double>() - direct.bottomRows(neurons)).cwiseAbs().maxCoeff(),
               1e-4)
         << "lambda " << lambda;
   }
@@ -84,8 +84,8 @@ VectorXd Fitted(const SuccessorStatistics::Solution& map, const std::vector<floa
                 int current) {
   std::vector<float> scores(map.state.padded_classes());
   map.state.Outputs(z.data(), static_cast<int>(z.size()), 1, scores.data());
-  VectorXd out(map.current.cols());
-  for (Eigen::Index k = 0; k < out.size(); ++k) out[k] = scores[k] + map.current(current, k);
+  VectorXd out(map.current.rows());
+  for (Eigen::Index k = 0; k < out.size(); ++k) out[k] = scores[k] + map.current(k, current);
   return out;
 }
 
