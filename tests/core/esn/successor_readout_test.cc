@@ -63,7 +63,9 @@ TEST(SuccessorReadoutTest, EliminatingTheOneHotBlockSolvesTheFullNormalEquations
     // X^T X is summed in float blocks (kMixed), hence the tolerance.
     EXPECT_LT((solution.state.w_out() - direct.topRows(f)).cwiseAbs().maxCoeff(), 1e-4)
         << "lambda " << lambda;
-    EXPECT_LT((solution.current.transpose().cast<double>() - direct.bottomRows(neurons)).cwiseAbs().maxCoeff(),
+    EXPECT_LT((solution.current.transpose().cast<double>() - direct.bottomRows(neurons))
+                  .cwiseAbs()
+                  .maxCoeff(),
               1e-4)
         << "lambda " << lambda;
   }
