@@ -1,5 +1,6 @@
 // nicobench successor --dataset FILE --som DIR --out DIR [--grid FILE] [--runs R5,R9]
-//                     [--contexts ctx-no,ctx-all] [--horizon 5] [--seed S] [--threads T]
+//                     [--contexts ctx-no,ctx-all] [--horizon 5] [--seed S] [--ablate-state]
+//                     [--threads T]
 // The successor readout (core/esn/successor_readout.h): next-BMU prediction as a mode
 // estimate, scored per horizon beside persistence and the prediction stage's Markov chains
 // on the same split and steps. Writes DIR/successor.json (atomically) and prints the h = 1
@@ -33,6 +34,7 @@ struct SuccessorOptions {
   int horizon = esn::kDefaultHorizon;
   int threads = 0;
   long long seed = -1;  // < 0: the grid file's
+  bool ablate_state = false;
 };
 
 nlohmann::json HorizonJson(const esn::SuccessorHorizon& h) {
@@ -127,6 +129,7 @@ void RunSuccessor(const SuccessorOptions& o) {
                                    {"grid", o.grid},
                                    {"seed", grid.seed},
                                    {"horizon", o.horizon},
+                                   {"state_features", !o.ablate_state},
                                    {"threads", parallelism.num_threads()},
                                    {"train_trials", split.train.size()},
                                    {"test_trials", split.test.size()},
@@ -162,6 +165,8 @@ void AddSuccessorCommand(CLI::App& app, CommandContext& /*context*/) {
   sub->add_option("--seed", options->seed,
                   "split and reservoir seed (< 0: the grid file's; reproduce uses its run seed)")
       ->capture_default_str();
+  sub->add_flag("--ablate-state", options->ablate_state,
+                "the readout without [x(t); u(t)]: the current BMU's one-hot and the bias only");
   sub->add_option("--threads", options->threads, "OpenMP threads (0 = all)")->capture_default_str();
   sub->callback([options] { RunSuccessor(*options); });
 }

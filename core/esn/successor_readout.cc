@@ -188,7 +188,7 @@ SuccessorReadout TrainSuccessorReadout(const Reservoir& reservoir,
                                        std::span<const SuccessorTrial> trials, int arm_neurons,
                                        int hand_neurons, int horizon, double lambda,
                                        const LockstepOptions& options,
-                                       const Parallelism& parallelism) {
+                                       const Parallelism& parallelism, bool state) {
   const std::vector<SequenceRef> sequences =
       CheckedSequences(reservoir, trials, arm_neurons, hand_neurons, horizon);
   const std::vector<std::vector<int>> groups = LockstepGroups(sequences, options.batch_size);
@@ -203,7 +203,7 @@ SuccessorReadout TrainSuccessorReadout(const Reservoir& reservoir,
                         SuccessorStatistics(units + inputs, hand_neurons, horizon)};
       },
       [&](int g, BothMaps& acc) {
-        std::vector<float> s(units + inputs);
+        std::vector<float> s(units + inputs, 0.0f);
         std::vector<int> arm_next(horizon), hand_next(horizon);
         RunLockstep(reservoir, sequences, groups[g], options.batch_size,
                     [&](int t, int active, const float* z, const int* seq) {
@@ -212,8 +212,10 @@ SuccessorReadout TrainSuccessorReadout(const Reservoir& reservoir,
                         const SuccessorTrial& trial = trials[seq[j]];
                         if (t + horizon >= trial.inputs.steps()) continue;
                         const float* column = z + static_cast<long>(j) * stride;
-                        std::copy_n(column, units, s.data());
-                        std::copy_n(column + input_row, inputs, s.data() + units);
+                        if (state) {
+                          std::copy_n(column, units, s.data());
+                          std::copy_n(column + input_row, inputs, s.data() + units);
+                        }
                         for (int h = 0; h < horizon; ++h) {
                           arm_next[h] = (*trial.arm_bmu)[t + h + 1];
                           hand_next[h] = (*trial.hand_bmu)[t + h + 1];

@@ -115,11 +115,13 @@ class SuccessorReadout {
 // The training pass over the trials' post-warm-up steps t with t + H < steps (the
 // prediction readout's samples), in the lockstep groups, merged in group order.
 // @throws InputError on mismatched dimensions or BMUs out of range, horizon < 1.
+// With `state` false (the ablation), the samples' [x; u] are zeros: the readout sees [1; e]
+// only, its state weights solve to zero, and it is the lag-h successor table of the chain.
 SuccessorReadout TrainSuccessorReadout(const Reservoir& reservoir,
                                        std::span<const SuccessorTrial> trials, int arm_neurons,
                                        int hand_neurons, int horizon, double lambda,
                                        const LockstepOptions& options,
-                                       const Parallelism& parallelism);
+                                       const Parallelism& parallelism, bool state = true);
 
 // Top-1 per horizon over every post-warm-up step t and h with t + h < steps (the prediction
 // readout's scored steps), beside persistence and the Markov chains on the same steps.

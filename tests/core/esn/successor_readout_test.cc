@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <vector>
 
 #include "core/common/check.h"
@@ -304,6 +305,43 @@ TEST(SuccessorReadoutTest, ScoresEveryStepAndHorizonAsCountedDirectly) {
     EXPECT_DOUBLE_EQ(scores[h].markov_arm_top1, static_cast<double>(markov[h]) / n[h]);
     EXPECT_DOUBLE_EQ(scores[h].persistence_arm_top1, static_cast<double>(stay[h]) / n[h]);
   }
+}
+
+// The ablation: without [x; u] the readout is the table of the most frequent lag-h successor
+// of each current BMU, whatever the state column holds.
+TEST(SuccessorReadoutTest, WithoutTheStateItIsTheSuccessorTableOfTheTrainingSteps) {
+  const int dims = 3, arm_neurons = 6, hand_neurons = 4, horizon = 2, units = 12;
+  const Trials t = MakeTrials(120, dims, arm_neurons, hand_neurons, 61);
+  const Reservoir reservoir = MakeReservoir(units, dims);
+  const LockstepOptions options;
+  const SuccessorReadout readout =
+      TrainSuccessorReadout(reservoir, t.trials, arm_neurons, hand_neurons, horizon, 1e-6,
+                            options, Parallelism(2), /*state=*/false);
+  std::vector<std::vector<int>> counts(horizon, std::vector<int>(arm_neurons * arm_neurons, 0));
+  for (const std::vector<int>& arm : t.arm) {
+    for (int step = options.warmup_steps; step + horizon < static_cast<int>(arm.size()); ++step) {
+      for (int h = 1; h <= horizon; ++h) ++counts[h - 1][arm[step] * arm_neurons + arm[step + h]];
+    }
+  }
+  std::vector<float> x(units), u(dims);
+  Rng rng(7, 1);
+  for (float& v : x) v = static_cast<float>(rng.Normal());
+  for (float& v : u) v = static_cast<float>(rng.Normal());
+  const std::vector<float> z = Column(units, x.data(), dims, u.data());
+  int checked = 0;
+  for (int now = 0; now < arm_neurons; ++now) {
+    int arm[2], hand[2];
+    const int hand_now = 0;
+    readout.Predict(z.data(), static_cast<int>(z.size()), 1, &now, &hand_now, arm, hand);
+    for (int h = 0; h < horizon; ++h) {
+      const int* row = counts[h].data() + now * arm_neurons;
+      const int best = *std::max_element(row, row + arm_neurons);
+      if (best == 0 || std::count(row, row + arm_neurons, best) > 1) continue;
+      EXPECT_EQ(arm[h], std::max_element(row, row + arm_neurons) - row) << now << " h " << h + 1;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 6);
 }
 
 TEST(SuccessorReadoutTest, BadInputIsAnError) {
