@@ -98,7 +98,7 @@ void RunSuccessor(const SuccessorOptions& o) {
       };
       const esn::SuccessorReadout readout = esn::TrainSuccessorReadout(
           reservoir, trials_of(split.train), inputs.arm.neurons(), inputs.hand.neurons(), o.horizon,
-          spec->lambda, options, parallelism);
+          spec->lambda, options, parallelism, !o.ablate_state);
       const double seconds_train = pipeline::SecondsSince(start);
       const std::vector<esn::SuccessorHorizon> scores = esn::EvaluateSuccessorReadout(
           reservoir, readout, trials_of(split.test), baselines.arm_chain, baselines.hand_chain,

@@ -196,6 +196,25 @@ TEST_F(EsnCommandTest, SuccessorWritesTopOnePerHorizonTheSameOnAnyThreadCount) {
     for (const char* key : {"seconds", "seconds_train", "seconds_test"}) r.erase(key);
   }
   EXPECT_EQ(a["runs"], b["runs"]);
+  // Without the state, the readout is the successor table: other figures, same steps.
+  ASSERT_EQ(RunNicobench("successor" + CommonInputs() + " --out " + Path("s4").string() +
+                         " --runs A,B --contexts ctx-no,ctx-all --horizon 2 --ablate-state")
+                .exit_code,
+            0);
+  const nlohmann::json c = nlohmann::json::parse(std::ifstream(Path("s4") / "successor.json"));
+  EXPECT_FALSE(c["state_features"].get<bool>());
+  EXPECT_TRUE(a["state_features"].get<bool>());
+  int differing = 0;
+  for (std::size_t r = 0; r < a["runs"].size(); ++r) {
+    for (std::size_t h = 0; h < 2; ++h) {
+      const auto& full = a["runs"][r]["horizons"][h];
+      const auto& table = c["runs"][r]["horizons"][h];
+      EXPECT_EQ(full["samples"], table["samples"]);
+      EXPECT_EQ(full["markov_arm_top1"], table["markov_arm_top1"]);
+      differing += full["arm_top1"] != table["arm_top1"] || full["hand_top1"] != table["hand_top1"];
+    }
+  }
+  EXPECT_GT(differing, 0);
   const CommandResult bad =
       RunNicobench("successor" + CommonInputs() + " --out " + Path("s3").string() + " --runs Z");
   EXPECT_EQ(bad.exit_code, 2);
