@@ -166,6 +166,13 @@ Trials MakeTrials(int count, int dims, int arm_neurons, int hand_neurons, std::u
   return t;
 }
 
+// The baseline chain of one map, counted on the trials' BMU sequences.
+MarkovChain ChainOf(const std::vector<std::vector<int>>& bmus, int neurons, int horizon) {
+  std::vector<const std::vector<int>*> sequences;
+  for (const std::vector<int>& b : bmus) sequences.push_back(&b);
+  return MarkovChain(sequences, neurons, horizon);
+}
+
 Reservoir MakeReservoir(int units, int dims) {
   ReservoirConfig c;
   c.units = units;
@@ -232,13 +239,8 @@ TEST(SuccessorReadoutTest, TrainingAndScoringGiveTheSameBitsOnOneAndTwoThreads) 
   const Reservoir reservoir = MakeReservoir(units, dims);
   LockstepOptions options;
   options.batch_size = 4;
-  std::vector<const std::vector<int>*> arm_sequences, hand_sequences;
-  for (std::size_t i = 0; i < train.arm.size(); ++i) {
-    arm_sequences.push_back(&train.arm[i]);
-    hand_sequences.push_back(&train.hand[i]);
-  }
-  const MarkovChain arm_chain(arm_sequences, arm_neurons, horizon);
-  const MarkovChain hand_chain(hand_sequences, hand_neurons, horizon);
+  const MarkovChain arm_chain = ChainOf(train.arm, arm_neurons, horizon);
+  const MarkovChain hand_chain = ChainOf(train.hand, hand_neurons, horizon);
   std::vector<std::vector<SuccessorHorizon>> scores;
   std::vector<MatrixXd> weights;
   for (int threads : {1, 2}) {
@@ -266,13 +268,8 @@ TEST(SuccessorReadoutTest, ScoresEveryStepAndHorizonAsCountedDirectly) {
   const Reservoir reservoir = MakeReservoir(units, dims);
   LockstepOptions options;
   options.batch_size = 8;
-  std::vector<const std::vector<int>*> arm_sequences, hand_sequences;
-  for (std::size_t i = 0; i < train.arm.size(); ++i) {
-    arm_sequences.push_back(&train.arm[i]);
-    hand_sequences.push_back(&train.hand[i]);
-  }
-  const MarkovChain arm_chain(arm_sequences, arm_neurons, horizon);
-  const MarkovChain hand_chain(hand_sequences, hand_neurons, horizon);
+  const MarkovChain arm_chain = ChainOf(train.arm, arm_neurons, horizon);
+  const MarkovChain hand_chain = ChainOf(train.hand, hand_neurons, horizon);
   const SuccessorReadout readout = TrainSuccessorReadout(
       reservoir, train.trials, arm_neurons, hand_neurons, horizon, 1e-2, options, Parallelism(2));
   const std::vector<SuccessorHorizon> scores = EvaluateSuccessorReadout(
