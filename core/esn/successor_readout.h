@@ -8,10 +8,9 @@
 // the predicted BMU), from
 //   f(t) = [x(t); u(t); 1; e(BMU(t))],
 // the extended state of the prediction readout plus the one-hot code e of the map's current
-// BMU. With the reservoir part removed, the least-squares solution of the e block is the
-// training steps' h-step successor frequencies of each neuron, whose argmax is the
-// frequency table of a chain counted at lag h: the readout nests a Markov predictor, and the
-// reservoir's weights are what it adds to it.
+// BMU. Without [x; u] (the ablation) its scores are, up to lambda, the training steps'
+// lag-h successor frequencies of the current neuron, so its argmax is a Markov predictor
+// counted at lag h: the readout contains one, and the state's weights are what it adds.
 //
 // Normal equations, per map (K neurons, F = N + D + 1 state features, lambda on every
 // diagonal element as in Eq. 4):
@@ -26,7 +25,8 @@
 // groups, state_collection.h), so the readout does not depend on the thread count.
 //
 // Scores: W_s^T s through RidgeReadout's fixed-order product on the state columns, plus the
-// row of W_e of the current BMU; argmax over the map's neurons per h, ties to the lowest.
+// current BMU's row of W_e (stored as a column of W_e^T); argmax over the map's neurons per
+// h, ties to the lowest.
 #pragma once
 
 #include <cstdint>
