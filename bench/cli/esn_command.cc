@@ -1,4 +1,5 @@
-// nicobench esn --dataset FILE --som DIR --out DIR [--grid FILE] [--threads T] [--teams N]
+// nicobench esn --dataset FILE --som DIR --out DIR [--grid FILE] [--seed S] [--threads T]
+//               [--teams N]
 // Trains and evaluates the ESN grid (bench/configs/esn_grid.json by default) and writes
 // DIR/esn.json and one model file per run and context, DIR/models/<run>_<context>.h5.
 // Under mpirun each rank reads its rows (the trial steps are then gathered to all), the
@@ -8,7 +9,7 @@
 // writes the files of one process.
 //
 // nicobench predict --dataset FILE --som DIR --out DIR [--grid FILE] [--runs R1,R5,R8,R9]
-//                   [--contexts ctx-no,ctx-all] [--horizon 5] [--threads T]
+//                   [--contexts ctx-no,ctx-all] [--horizon 5] [--seed S] [--threads T]
 // Next-primitive prediction on the same inputs (bench/pipeline/prediction_stage.h):
 // DIR/prediction.json. Both commands read the dataset and som.h5 the same way.
 #include <filesystem>
@@ -35,6 +36,7 @@ struct EsnOptions {
   std::string som_dir;
   std::string out_dir;
   std::string grid = "bench/configs/esn_grid.json";
+  long long seed = -1;  // < 0: the grid file's
   int threads = 0;
   int teams = 0;
   bool models = true;
@@ -43,7 +45,8 @@ struct EsnOptions {
 void Run(const EsnOptions& o) {
   const Parallelism parallelism(o.threads);
   const Communicator& world = Communicator::World();
-  const pipeline::EsnGrid grid = pipeline::LoadEsnGrid(o.grid);
+  pipeline::EsnGrid grid = pipeline::LoadEsnGrid(o.grid);
+  if (o.seed >= 0) pipeline::ReseedEsnGrid(grid, static_cast<std::uint64_t>(o.seed));
   const std::filesystem::path som_path = std::filesystem::path(o.som_dir) / "som.h5";
   if (world.is_root()) std::cerr << "esn: reading " << o.dataset << "\n";
   pipeline::CommunicationVolume inputs_volume;
@@ -92,12 +95,14 @@ struct PredictOptions {
   double lambda = -1.0;
   bool readout_input = true;
   int prefix = 10;
+  long long seed = -1;  // < 0: the grid file's
   int threads = 0;
 };
 
 void RunPredict(const PredictOptions& o) {
   const Parallelism parallelism(o.threads);
-  const pipeline::EsnGrid grid = pipeline::LoadEsnGrid(o.grid);
+  pipeline::EsnGrid grid = pipeline::LoadEsnGrid(o.grid);
+  if (o.seed >= 0) pipeline::ReseedEsnGrid(grid, static_cast<std::uint64_t>(o.seed));
   pipeline::PredictionOptions options;
   options.runs = o.runs;
   options.contexts.clear();
@@ -160,6 +165,9 @@ void AddPredictCommand(CLI::App& app, CommandContext& /*context*/) {
       ->capture_default_str();
   sub->add_flag("!--no-readout-input", options->readout_input,
                 "prediction readout on x(t) only (default: [x(t); u(t)])");
+  sub->add_option("--seed", options->seed,
+                  "split and reservoir seed (< 0: the grid file's; reproduce uses its run seed)")
+      ->capture_default_str();
   sub->add_option("--threads", options->threads, "OpenMP threads (0 = all)")->capture_default_str();
   sub->callback([options] { RunPredict(*options); });
 }
@@ -174,6 +182,9 @@ void AddEsnCommand(CLI::App& app, CommandContext& /*context*/) {
   sub->add_option("--out", options->out_dir, "output directory for esn.json and models/")
       ->required();
   sub->add_option("--grid", options->grid, "ESN grid config (JSON)")->capture_default_str();
+  sub->add_option("--seed", options->seed,
+                  "split and reservoir seed (< 0: the grid file's; reproduce uses its run seed)")
+      ->capture_default_str();
   sub->add_option("--threads", options->threads, "OpenMP threads (0 = all)")->capture_default_str();
   sub->add_option("--teams", options->teams,
                   "under mpirun: teams of ranks the runs are divided over (0: planned from the "

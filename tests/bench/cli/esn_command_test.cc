@@ -166,6 +166,28 @@ TEST_F(EsnCommandTest, PredictWritesMetricsAndMatchesEsnRecognition) {
   EXPECT_NE(bad.output.find("prediction.runs"), std::string::npos) << bad.output;
 }
 
+// --seed keys the split and the reservoirs as reproduce's run seed does: the grid file's
+// own seed (3) gives the default run, another seed other reservoirs.
+TEST_F(EsnCommandTest, SeedKeysTheSplitAndTheReservoirs) {
+  auto esn = [&](const std::string& out, const std::string& seed) {
+    const CommandResult r = RunNicobench("esn" + CommonInputs() + " --out " + Path(out).string() +
+                                         " --no-models" + seed);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return nlohmann::json::parse(std::ifstream(Path(out) / "esn.json"));
+  };
+  const nlohmann::json plain = esn("e0", ""), three = esn("e3", " --seed 3"),
+                       five = esn("e5", " --seed 5");
+  EXPECT_EQ(three["grid"]["seed"], 3);
+  EXPECT_EQ(five["grid"]["seed"], 5);
+  EXPECT_EQ(plain["test_trial_ids"], three["test_trial_ids"]);
+  ASSERT_EQ(plain["runs"].size(), five["runs"].size());
+  for (std::size_t i = 0; i < plain["runs"].size(); ++i) {
+    EXPECT_EQ(plain["runs"][i]["reservoir_seed"], three["runs"][i]["reservoir_seed"]);
+    EXPECT_EQ(plain["runs"][i]["pra"], three["runs"][i]["pra"]);
+    EXPECT_NE(plain["runs"][i]["reservoir_seed"], five["runs"][i]["reservoir_seed"]);
+  }
+}
+
 // successor writes one entry per run and context with H horizons of fractions, the same on
 // 1 and 2 threads, and names a run the grid does not have.
 TEST_F(EsnCommandTest, SuccessorWritesTopOnePerHorizonTheSameOnAnyThreadCount) {
