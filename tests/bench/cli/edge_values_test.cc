@@ -37,7 +37,8 @@ TEST_P(EdgeValuesTest, IsRefusedWithOneLineAndExitTwo) {
 
 const std::string kHelp = " (see 'nicobench --help')";
 const std::string kSubcommands =
-    "expected a subcommand (generate, features, som, esn, predict, successor, imagine, snapshot, codebook, "
+    "expected a subcommand (generate, features, som, esn, predict, successor, imagine, snapshot, "
+    "codebook, "
     "bench, compare, reproduce, study, report; "
     "see 'nicobench --help')";
 

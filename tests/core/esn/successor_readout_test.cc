@@ -312,8 +312,8 @@ TEST(SuccessorReadoutTest, WithoutTheStateItIsTheSuccessorTableOfTheTrainingStep
   const Reservoir reservoir = MakeReservoir(units, dims);
   const LockstepOptions options;
   const SuccessorReadout readout =
-      TrainSuccessorReadout(reservoir, t.trials, arm_neurons, hand_neurons, horizon, 1e-6,
-                            options, Parallelism(2), /*state=*/false);
+      TrainSuccessorReadout(reservoir, t.trials, arm_neurons, hand_neurons, horizon, 1e-6, options,
+                            Parallelism(2), /*state=*/false);
   std::vector<std::vector<int>> counts(horizon, std::vector<int>(arm_neurons * arm_neurons, 0));
   for (const std::vector<int>& arm : t.arm) {
     for (int step = options.warmup_steps; step + horizon < static_cast<int>(arm.size()); ++step) {
