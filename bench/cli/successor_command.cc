@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "bench/cli/esn_inputs_loader.h"
@@ -20,6 +21,7 @@
 #include "core/common/check.h"
 #include "core/common/output_file.h"
 #include "core/common/parallelism.h"
+#include "core/common/progress.h"
 #include "core/esn/successor_readout.h"
 #include "datasets/dataset_io.h"
 
@@ -81,6 +83,8 @@ void RunSuccessor(const SuccessorOptions& o) {
   options.batch_size = grid.batch_size;
 
   nlohmann::json runs = nlohmann::json::array();
+  std::ostringstream summary;  // printed after the progress line
+  Progress progress("successor", static_cast<std::int64_t>(specs.size() * contexts.size()), "runs");
   for (const pipeline::EsnRunSpec* spec : specs) {
     const MatrixXf w_res = esn::MakeReservoirMatrix(spec->reservoir).cast<float>();
     for (esn::Context context : contexts) {
@@ -115,13 +119,16 @@ void RunSuccessor(const SuccessorOptions& o) {
                       {"seconds_test", seconds - seconds_train},
                       {"horizons", horizons}});
       const esn::SuccessorHorizon& h1 = scores.front();
-      std::cout << spec->name << " " << esn::ContextName(context) << " h=1 top-1 A "
+      summary << spec->name << " " << esn::ContextName(context) << " h=1 top-1 A "
                 << 100.0 * h1.arm_top1 << " % H " << 100.0 * h1.hand_top1 << " % (Markov A "
                 << 100.0 * h1.markov_arm_top1 << " % H " << 100.0 * h1.markov_hand_top1
                 << " %, persistence A " << 100.0 * h1.persistence_arm_top1 << " % H "
                 << 100.0 * h1.persistence_hand_top1 << " %) " << seconds << " s\n";
+      progress.Advance();
     }
   }
+  progress.Finish();
+  std::cout << summary.str();
   const nlohmann::json document = {{"git_commit", GitCommit()},
                                    {"machine", MachineDescription()},
                                    {"dataset", o.dataset},
