@@ -8,8 +8,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "bench/cli/esn_inputs_loader.h"
 #include "bench/cli/subcommand.h"
@@ -120,10 +120,10 @@ void RunSuccessor(const SuccessorOptions& o) {
                       {"horizons", horizons}});
       const esn::SuccessorHorizon& h1 = scores.front();
       summary << spec->name << " " << esn::ContextName(context) << " h=1 top-1 A "
-                << 100.0 * h1.arm_top1 << " % H " << 100.0 * h1.hand_top1 << " % (Markov A "
-                << 100.0 * h1.markov_arm_top1 << " % H " << 100.0 * h1.markov_hand_top1
-                << " %, persistence A " << 100.0 * h1.persistence_arm_top1 << " % H "
-                << 100.0 * h1.persistence_hand_top1 << " %) " << seconds << " s\n";
+              << 100.0 * h1.arm_top1 << " % H " << 100.0 * h1.hand_top1 << " % (Markov A "
+              << 100.0 * h1.markov_arm_top1 << " % H " << 100.0 * h1.markov_hand_top1
+              << " %, persistence A " << 100.0 * h1.persistence_arm_top1 << " % H "
+              << 100.0 * h1.persistence_hand_top1 << " %) " << seconds << " s\n";
       progress.Advance();
     }
   }
