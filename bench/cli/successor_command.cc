@@ -5,7 +5,6 @@
 // estimate, scored per horizon beside persistence and the prediction stage's Markov chains
 // on the same split and steps. Writes DIR/successor.json (atomically) and prints the h = 1
 // figures. Reads the dataset and som.h5 as `esn` and `predict` do.
-#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -54,14 +53,10 @@ void RunSuccessor(const SuccessorOptions& o) {
   const Parallelism parallelism(o.threads);
   pipeline::EsnGrid grid = pipeline::LoadEsnGrid(o.grid);
   if (o.seed >= 0) pipeline::ReseedEsnGrid(grid, static_cast<std::uint64_t>(o.seed));
+  NB_THROW_UNLESS(grid.input.IsDefault(), o.grid << ": expected the default ESN input (both maps' "
+                                                     "BMU weight vectors), got another");
   std::vector<const pipeline::EsnRunSpec*> specs;
-  for (const std::string& name : o.runs) {
-    const auto it = std::find_if(grid.runs.begin(), grid.runs.end(),
-                                 [&](const pipeline::EsnRunSpec& r) { return r.name == name; });
-    NB_THROW_UNLESS(it != grid.runs.end(),
-                    "--runs: expected a run of " << o.grid << ", got '" << name << "'");
-    specs.push_back(&*it);
-  }
+  for (const std::string& name : o.runs) specs.push_back(&pipeline::FindEsnRun(grid, name, "--runs"));
   std::vector<esn::Context> contexts;
   for (const std::string& c : o.contexts) contexts.push_back(esn::ParseContext(c, "--contexts"));
   const std::filesystem::path som_path = std::filesystem::path(o.som_dir) / "som.h5";

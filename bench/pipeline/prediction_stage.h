@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bench/pipeline/distributed_features.h"
@@ -89,8 +90,9 @@ struct TrainedPrediction {
   esn::PrimitivePredictor predictor;
   std::int64_t train_samples = 0;
 };
-// @throws InputError for a run name not in the grid.
-const EsnRunSpec& FindEsnRun(const EsnGrid& grid, const std::string& name);
+// @throws InputError for a run name not in the grid, naming `where` (the option or key).
+const EsnRunSpec& FindEsnRun(const EsnGrid& grid, const std::string& name,
+                             std::string_view where = "prediction.runs");
 TrainedPrediction TrainPrediction(const EsnRunSpec& spec, esn::Context context,
                                   const MatrixXf& w_res, const esn::InputEncoder& encoder,
                                   const EncodedTrials& encoded, const std::vector<int>& train,
