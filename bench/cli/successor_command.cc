@@ -54,9 +54,10 @@ void RunSuccessor(const SuccessorOptions& o) {
   pipeline::EsnGrid grid = pipeline::LoadEsnGrid(o.grid);
   if (o.seed >= 0) pipeline::ReseedEsnGrid(grid, static_cast<std::uint64_t>(o.seed));
   NB_THROW_UNLESS(grid.input.IsDefault(), o.grid << ": expected the default ESN input (both maps' "
-                                                     "BMU weight vectors), got another");
+                                                    "BMU weight vectors), got another");
   std::vector<const pipeline::EsnRunSpec*> specs;
-  for (const std::string& name : o.runs) specs.push_back(&pipeline::FindEsnRun(grid, name, "--runs"));
+  for (const std::string& name : o.runs)
+    specs.push_back(&pipeline::FindEsnRun(grid, name, "--runs"));
   std::vector<esn::Context> contexts;
   for (const std::string& c : o.contexts) contexts.push_back(esn::ParseContext(c, "--contexts"));
   const std::filesystem::path som_path = std::filesystem::path(o.som_dir) / "som.h5";
