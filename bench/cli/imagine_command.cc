@@ -1,6 +1,6 @@
 // nicobench imagine --dataset FILE --som DIR --trial K --out DIR [--esn DIR] [--grid FILE]
 //                   [--run R5] [--context ctx-all] [--prefix P] [--decoder nearest]
-//                   [--panels 8] [--threads T]
+//                   [--panels 8] [--seed S] [--threads T]
 // Closed-loop imagination of one test trial (core/esn/imagination.h) with the prediction
 // readout loaded from --esn DIR (the model files `nicobench predict` and `reproduce` write:
 // the model's own split, normaliser and readouts) or trained as `nicobench predict` trains
@@ -54,6 +54,7 @@ struct ImagineOptions {
   std::string decoder = "nearest";  // or "support"
   std::string esn_dir;  // with prediction_models/ (nicobench predict, reproduce's esn/)
   int panels = 8;
+  long long seed = -1;  // < 0: the grid file's
   int threads = 0;
 };
 
@@ -327,7 +328,11 @@ pipeline::TrainedPrediction LoadOrTrainPrediction(
 void Run(const ImagineOptions& o) {
   const auto start = pipeline::StageClock::now();
   const Parallelism parallelism(o.threads);
-  const pipeline::EsnGrid grid = pipeline::LoadEsnGrid(o.grid);
+  NB_THROW_UNLESS(o.seed < 0 || o.esn_dir.empty(),
+                  "--seed: expected no --esn with it (a model file holds its own split and "
+                  "reservoir)");
+  pipeline::EsnGrid grid = pipeline::LoadEsnGrid(o.grid);
+  if (o.seed >= 0) pipeline::ReseedEsnGrid(grid, static_cast<std::uint64_t>(o.seed));
   const esn::Context context = esn::ParseContext(o.context, "--context");
   const pipeline::EsnRunSpec& spec = pipeline::FindEsnRun(grid, o.run);
   NB_THROW_UNLESS(std::filesystem::is_regular_file(o.dataset),
@@ -427,6 +432,10 @@ void AddImagineCommand(CLI::App& app, CommandContext& /*context*/) {
       ->capture_default_str();
   sub->add_option("--panels", o->panels, "steps shown on the contact sheet")
       ->check(CLI::Range(1, 32))
+      ->capture_default_str();
+  sub->add_option("--seed", o->seed,
+                  "split and reservoir seed when training in place (< 0: the grid file's; "
+                  "reproduce uses its run seed)")
       ->capture_default_str();
   sub->add_option("--threads", o->threads, "OpenMP threads (0 = all)")->capture_default_str();
   sub->callback([o] { Run(*o); });

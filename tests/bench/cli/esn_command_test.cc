@@ -308,6 +308,38 @@ TEST_F(EsnCommandTest, ImagineFromALoadedModelEqualsTrainingInPlace) {
       << missing.output;
 }
 
+// imagine --seed trains in place as predict --seed does: the same imagination as the model
+// predict wrote with that seed; --seed beside --esn is refused.
+TEST_F(EsnCommandTest, ImagineWithASeedEqualsTheModelPredictTrainedWithIt) {
+  const std::string common = CommonInputs();
+  ASSERT_EQ(RunNicobench("predict" + common + " --out " + Path("pred5").string() +
+                         " --runs A --contexts ctx-all --prefix 3 --seed 5")
+                .exit_code,
+            0);
+  const datasets::EsnModel m =
+      datasets::ReadEsnModel(Path("pred5") / "prediction_models" / "A_ctx-all.h5");
+  const int trial = m.test.front().trial_id;
+  auto imagine = [&](const std::string& out, const std::string& extra) {
+    return RunNicobench("imagine" + common + " --run A --trial " + std::to_string(trial) +
+                        " --prefix 3 --panels 2 --out " + Path(out).string() + extra);
+  };
+  const CommandResult trained = imagine("seeded", " --seed 5");
+  if (trained.exit_code != 0 && trained.output.find("EGL") != std::string::npos) {
+    GTEST_SKIP() << "EGL unavailable: " << trained.output;
+  }
+  ASSERT_EQ(trained.exit_code, 0) << trained.output;
+  ASSERT_EQ(imagine("loaded", " --esn " + Path("pred5").string()).exit_code, 0);
+  auto json_of = [&](const std::string& dir) {
+    nlohmann::json j = nlohmann::json::parse(std::ifstream(Path(dir) / "imagine.json"));
+    j.erase("seconds");
+    return j;
+  };
+  EXPECT_EQ(json_of("seeded").dump(), json_of("loaded").dump());
+  const CommandResult both = imagine("x", " --seed 5 --esn " + Path("pred5").string());
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_NE(both.output.find("--seed: expected no --esn"), std::string::npos) << both.output;
+}
+
 // Both closed loops run whatever --decoder says; it chooses the one imagine.json's
 // "imagined", the sheet and the timeline show.
 TEST_F(EsnCommandTest, ImagineDecoderChoosesTheLoopShown) {
