@@ -104,6 +104,17 @@ class EsnCommandTest : public testing::TempDirTest {
     EXPECT_EQ(run.exit_code, 0) << run.output;
     return datasets::ReadEsnModel(Path("pred") / "prediction_models" / ("A_" + context + ".h5"));
   }
+  // `imagine` of run A's test trial into out/ (prefix 3, 2 panels), and its imagine.json
+  // without the timing.
+  CommandResult ImagineTrial(int trial, const std::string& out, const std::string& extra) const {
+    return RunNicobench("imagine" + CommonInputs() + " --run A --trial " + std::to_string(trial) +
+                        " --prefix 3 --panels 2 --out " + Path(out).string() + extra);
+  }
+  nlohmann::json ImagineJson(const std::string& out) const {
+    nlohmann::json j = nlohmann::json::parse(std::ifstream(Path(out) / "imagine.json"));
+    j.erase("seconds");
+    return j;
+  }
 };
 
 TEST_F(EsnCommandTest, WritesEsnJsonAndModelsThatReproducePredictions) {
@@ -280,29 +291,19 @@ TEST_F(EsnCommandTest, ImagineIsDeterministic) {
 // imagine with the model `predict` wrote (--esn) gives the imagine.json of the model trained
 // in place: same split, normaliser and readouts, loaded bit for bit.
 TEST_F(EsnCommandTest, ImagineFromALoadedModelEqualsTrainingInPlace) {
-  const std::string common = CommonInputs();
   const datasets::EsnModel m = PredictRunA("ctx-all");
   ASSERT_TRUE(m.prediction.has_value());
   EXPECT_EQ(m.prediction->horizon, 5);
   const int trial = m.test.front().trial_id;
-  auto imagine = [&](const std::string& out, const std::string& extra) {
-    return RunNicobench("imagine" + common + " --run A --trial " + std::to_string(trial) +
-                        " --prefix 3 --panels 2 --out " + Path(out).string() + extra);
-  };
-  const CommandResult trained = imagine("trained", "");
+  const CommandResult trained = ImagineTrial(trial, "trained", "");
   if (trained.exit_code != 0 && trained.output.find("EGL") != std::string::npos) {
     GTEST_SKIP() << "EGL unavailable: " << trained.output;
   }
   ASSERT_EQ(trained.exit_code, 0) << trained.output;
-  const CommandResult loaded = imagine("loaded", " --esn " + Path("pred").string());
+  const CommandResult loaded = ImagineTrial(trial, "loaded", " --esn " + Path("pred").string());
   ASSERT_EQ(loaded.exit_code, 0) << loaded.output;
-  auto json_of = [&](const std::string& dir) {
-    nlohmann::json j = nlohmann::json::parse(std::ifstream(Path(dir) / "imagine.json"));
-    j.erase("seconds");
-    return j;
-  };
-  EXPECT_EQ(json_of("trained").dump(), json_of("loaded").dump());
-  const CommandResult missing = imagine("x", " --esn " + Path("nowhere").string());
+  EXPECT_EQ(ImagineJson("trained").dump(), ImagineJson("loaded").dump());
+  const CommandResult missing = ImagineTrial(trial, "x", " --esn " + Path("nowhere").string());
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.output.find("prediction_models/A_ctx-all.h5"), std::string::npos)
       << missing.output;
@@ -311,31 +312,21 @@ TEST_F(EsnCommandTest, ImagineFromALoadedModelEqualsTrainingInPlace) {
 // imagine --seed trains in place as predict --seed does: the same imagination as the model
 // predict wrote with that seed; --seed beside --esn is refused.
 TEST_F(EsnCommandTest, ImagineWithASeedEqualsTheModelPredictTrainedWithIt) {
-  const std::string common = CommonInputs();
-  ASSERT_EQ(RunNicobench("predict" + common + " --out " + Path("pred5").string() +
+  ASSERT_EQ(RunNicobench("predict" + CommonInputs() + " --out " + Path("pred5").string() +
                          " --runs A --contexts ctx-all --prefix 3 --seed 5")
                 .exit_code,
             0);
   const datasets::EsnModel m =
       datasets::ReadEsnModel(Path("pred5") / "prediction_models" / "A_ctx-all.h5");
   const int trial = m.test.front().trial_id;
-  auto imagine = [&](const std::string& out, const std::string& extra) {
-    return RunNicobench("imagine" + common + " --run A --trial " + std::to_string(trial) +
-                        " --prefix 3 --panels 2 --out " + Path(out).string() + extra);
-  };
-  const CommandResult trained = imagine("seeded", " --seed 5");
+  const CommandResult trained = ImagineTrial(trial, "seeded", " --seed 5");
   if (trained.exit_code != 0 && trained.output.find("EGL") != std::string::npos) {
     GTEST_SKIP() << "EGL unavailable: " << trained.output;
   }
   ASSERT_EQ(trained.exit_code, 0) << trained.output;
-  ASSERT_EQ(imagine("loaded", " --esn " + Path("pred5").string()).exit_code, 0);
-  auto json_of = [&](const std::string& dir) {
-    nlohmann::json j = nlohmann::json::parse(std::ifstream(Path(dir) / "imagine.json"));
-    j.erase("seconds");
-    return j;
-  };
-  EXPECT_EQ(json_of("seeded").dump(), json_of("loaded").dump());
-  const CommandResult both = imagine("x", " --seed 5 --esn " + Path("pred5").string());
+  ASSERT_EQ(ImagineTrial(trial, "loaded", " --esn " + Path("pred5").string()).exit_code, 0);
+  EXPECT_EQ(ImagineJson("seeded").dump(), ImagineJson("loaded").dump());
+  const CommandResult both = ImagineTrial(trial, "x", " --seed 5 --esn " + Path("pred5").string());
   EXPECT_EQ(both.exit_code, 2);
   EXPECT_NE(both.output.find("--seed: expected no --esn"), std::string::npos) << both.output;
 }
