@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "bench/cli/esn_inputs_loader.h"
+#include "bench/cli/field_options.h"
 #include "bench/cli/subcommand.h"
 #include "bench/pipeline/esn_grid.h"
 #include "bench/pipeline/esn_stage.h"
@@ -56,8 +57,7 @@ void RunSuccessor(const SuccessorOptions& o) {
   NB_THROW_UNLESS(grid.input.IsDefault(), o.grid << ": expected the default ESN input (both maps' "
                                                     "BMU weight vectors), got another");
   std::vector<const pipeline::EsnRunSpec*> specs;
-  for (const std::string& name : o.runs)
-    specs.push_back(&pipeline::FindEsnRun(grid, name, "--runs"));
+  for (const std::string& name : o.runs) specs.push_back(&pipeline::FindEsnRun(grid, name));
   std::vector<esn::Context> contexts;
   for (const std::string& c : o.contexts) contexts.push_back(esn::ParseContext(c, "--contexts"));
   const std::filesystem::path som_path = std::filesystem::path(o.som_dir) / "som.h5";
@@ -171,7 +171,9 @@ void AddSuccessorCommand(CLI::App& app, CommandContext& /*context*/) {
   sub->add_flag("--ablate-state", options->ablate_state,
                 "the readout without [x(t); u(t)]: the current BMU's one-hot and the bias only");
   sub->add_option("--threads", options->threads, "OpenMP threads (0 = all)")->capture_default_str();
-  sub->callback([options] { RunSuccessor(*options); });
+  sub->callback([options] {
+    WithFieldOptions({{"prediction.runs", "--runs"}}, [&] { RunSuccessor(*options); });
+  });
 }
 
 }  // namespace nicobench::cli

@@ -16,11 +16,11 @@
 
 namespace nicobench::pipeline {
 
-const EsnRunSpec& FindEsnRun(const EsnGrid& grid, const std::string& name, std::string_view where) {
+const EsnRunSpec& FindEsnRun(const EsnGrid& grid, const std::string& name) {
   const auto it = std::find_if(grid.runs.begin(), grid.runs.end(),
                                [&](const EsnRunSpec& spec) { return spec.name == name; });
   NB_THROW_UNLESS(it != grid.runs.end(),
-                  where << ": expected a run of the ESN grid, got '" << name << "'");
+                  "prediction.runs: expected a run of the ESN grid, got '" << name << "'");
   return *it;
 }
 

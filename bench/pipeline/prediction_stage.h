@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "bench/pipeline/distributed_features.h"
@@ -90,9 +89,8 @@ struct TrainedPrediction {
   esn::PrimitivePredictor predictor;
   std::int64_t train_samples = 0;
 };
-// @throws InputError for a run name not in the grid, naming `where` (the option or key).
-const EsnRunSpec& FindEsnRun(const EsnGrid& grid, const std::string& name,
-                             std::string_view where = "prediction.runs");
+// @throws InputError for a run name not in the grid.
+const EsnRunSpec& FindEsnRun(const EsnGrid& grid, const std::string& name);
 TrainedPrediction TrainPrediction(const EsnRunSpec& spec, esn::Context context,
                                   const MatrixXf& w_res, const esn::InputEncoder& encoder,
                                   const EncodedTrials& encoded, const std::vector<int>& train,
